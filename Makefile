@@ -1,0 +1,73 @@
+# libarrest top-level Makefile.
+#
+#   make                 build/libarrest.a and the host tools (float build)
+#   make test            install missing Debian packages, then every test: float, double, clang,
+#                        ASan+UBSan builds, symbol checks, end-to-end tool tests
+#   make demo            install missing packages, build, run the main job on a shipped trace
+#   make install PREFIX=/usr/local   headers, library, arrest.pc
+#
+# Variables: O (output directory, default build), REAL (float|double), CC, GAINS_DESIGN
+# (emulation|prototype: which shipped design the library's default gains carry).
+
+O ?= build
+REAL ?= float
+PREFIX ?= /usr/local
+GAINS_DESIGN ?= emulation
+# Debian's python3 (numpy/scipy come from apt, not from a pyenv or venv on PATH)
+PYTHON ?= /usr/bin/python3
+
+include arrest.mk
+
+# Generated files and the host gains tool are shared by every variant.
+GEN := build/gen
+HOSTBIN := build/host
+
+STRICT := -std=c99 -pedantic -Wall -Wextra -Werror -Wconversion -Wshadow -Wdouble-promotion
+OPT ?= -O2 -g
+ifeq ($(REAL),double)
+REALDEF := -DARREST_USE_DOUBLE
+else
+REALDEF :=
+endif
+SAN ?=
+CFLAGS_LIB := $(STRICT) $(OPT) $(REALDEF) $(SAN) -I$(ARREST_INC) -I$(GEN) $(EXTRA_CFLAGS)
+# Tools and tests: C99 + POSIX, same warnings minus -pedantic's objections to POSIX headers.
+CFLAGS_TOOL := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow $(OPT) $(REALDEF) \
+    $(SAN) -I$(ARREST_INC) -I$(GEN) -Icli $(EXTRA_CFLAGS)
+LDLIBS := -lm
+
+LIB := $(O)/libarrest.a
+LIB_OBJ := $(patsubst src/%.c,$(O)/obj/%.o,$(ARREST_SRC))
+HOST_OBJ := $(patsubst src/%.c,$(O)/obj/%.o,$(ARREST_HOST_SRC))
+
+.PHONY: all lib tools test unit demo deps install clean check-symbols variants
+all: lib tools
+
+lib: $(LIB)
+
+$(O)/obj/%.o: src/%.c $(wildcard include/arrest/*.h) $(wildcard src/*.h) $(GEN)/arrest_gains_table.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_LIB) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+deps:
+	@scripts/install-deps.sh
+
+include mk/gains.mk
+include mk/tools.mk
+include mk/tests.mk
+
+install: $(LIB)
+	install -d $(DESTDIR)$(PREFIX)/include/arrest $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 include/arrest/*.h $(DESTDIR)$(PREFIX)/include/arrest/
+	install -m 644 $(GEN)/arrest_gains_table.h $(DESTDIR)$(PREFIX)/include/arrest/
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@CFLAGS@|$(REALDEF)|' arrest.pc.in \
+	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/arrest.pc
+
+clean:
+	rm -rf build

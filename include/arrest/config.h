@@ -1,0 +1,51 @@
+/*
+ * libarrest compile-time configuration.
+ *
+ * Every option below can be overridden with -D on the compiler command line; the defaults
+ * reproduce the ARREST prototype (Ghosh, Tran, Krishnamachari, IEEE TMC 2019).
+ *
+ *   ARREST_USE_DOUBLE       define (to anything) to make arrest_real_t a double (default float)
+ *   ARREST_SWEEP_BINS       antenna orientations per 360 degree sweep (default 200, 1.8 degrees
+ *                           per step, the Nema 17 stepper of Table I). Must be even, 4..1024.
+ *   ARREST_RSSI_MIN_DBM     smallest RSSI the library accepts (default -127 dBm)
+ *   ARREST_RSSI_MAX_DBM     largest RSSI the library accepts (default 20 dBm)
+ *   ARREST_AOA_MIN_VALID    fewest valid samples an angle estimate needs (default 2)
+ *   ARREST_AOA_MARGIN_BINS  half-width, in bins, of the window around the best angle that the
+ *                           "margin" quality figure excludes when it looks for a runner-up
+ *                           (default ARREST_SWEEP_BINS / 10, i.e. 36 degrees at 200 bins)
+ *   ARREST_MPC_MAX_K        largest window of the Multipath Angle Correction trigger (default 8)
+ */
+#ifndef ARREST_CONFIG_H
+#define ARREST_CONFIG_H
+
+#ifndef ARREST_SWEEP_BINS
+#define ARREST_SWEEP_BINS 200
+#endif
+
+#if (ARREST_SWEEP_BINS % 2) != 0 || ARREST_SWEEP_BINS < 4 || ARREST_SWEEP_BINS > 1024
+#error "ARREST_SWEEP_BINS must be even and within 4..1024"
+#endif
+
+/** Angular step between two bins, degrees. */
+#define ARREST_SWEEP_STEP_DEG (360.0 / (double)ARREST_SWEEP_BINS)
+
+#ifndef ARREST_RSSI_MIN_DBM
+#define ARREST_RSSI_MIN_DBM (-127)
+#endif
+#ifndef ARREST_RSSI_MAX_DBM
+#define ARREST_RSSI_MAX_DBM 20
+#endif
+
+#ifndef ARREST_AOA_MIN_VALID
+#define ARREST_AOA_MIN_VALID 2
+#endif
+
+#ifndef ARREST_AOA_MARGIN_BINS
+#define ARREST_AOA_MARGIN_BINS (ARREST_SWEEP_BINS / 10)
+#endif
+
+#ifndef ARREST_MPC_MAX_K
+#define ARREST_MPC_MAX_K 8
+#endif
+
+#endif /* ARREST_CONFIG_H */

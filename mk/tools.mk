@@ -1,0 +1,2 @@
+test-cli:
+	@echo "no CLI tests yet"

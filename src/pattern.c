@@ -1,0 +1,171 @@
+/*
+ * Antenna gain patterns on the sweep bins (Section V-B).
+ */
+#include "arrest/pattern.h"
+
+#include "arrest/sweep.h"
+#include "mathx.h"
+
+static void fill_zero(arrest_pattern_t *p)
+{
+    uint32_t j;
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        p->g_db[j] = ARREST_R(0.0);
+    }
+}
+
+/* Subtract the maximum, so that the pattern is 0 dB at its peak (g_abs of eq. (8)). */
+static void normalise(arrest_pattern_t *p)
+{
+    uint32_t j;
+    arrest_real_t mx = p->g_db[0];
+    for (j = 1; j < ARREST_SWEEP_BINS; j++) {
+        if (p->g_db[j] > mx) {
+            mx = p->g_db[j];
+        }
+    }
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        p->g_db[j] -= mx;
+    }
+}
+
+arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, uint32_t n)
+{
+    uint32_t j;
+    if (p == NULL || g_db == NULL) {
+        if (p != NULL) {
+            fill_zero(p);
+        }
+        return ARREST_ERR_NULL;
+    }
+    fill_zero(p);
+    if (n != ARREST_SWEEP_BINS) {
+        return ARREST_ERR_PARAM;
+    }
+    for (j = 0; j < n; j++) {
+        if (!arrest_isfinite(g_db[j])) {
+            return ARREST_ERR_NONFINITE;
+        }
+    }
+    for (j = 0; j < n; j++) {
+        p->g_db[j] = g_db[j];
+    }
+    normalise(p);
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_pattern_resample(arrest_pattern_t *p, const arrest_real_t *angle_deg,
+                                     const arrest_real_t *gain_db, uint32_t n)
+{
+    uint32_t i;
+    uint32_t j;
+    if (p == NULL || angle_deg == NULL || gain_db == NULL) {
+        if (p != NULL) {
+            fill_zero(p);
+        }
+        return ARREST_ERR_NULL;
+    }
+    fill_zero(p);
+    if (n < 2) {
+        return ARREST_ERR_PARAM;
+    }
+    for (i = 0; i < n; i++) {
+        if (!arrest_isfinite(angle_deg[i]) || !arrest_isfinite(gain_db[i])) {
+            return ARREST_ERR_NONFINITE;
+        }
+        if (angle_deg[i] < ARREST_R(-180.0) || angle_deg[i] > ARREST_R(180.0)) {
+            return ARREST_ERR_RANGE;
+        }
+        if (i > 0 && !(angle_deg[i] > angle_deg[i - 1])) {
+            return ARREST_ERR_PARAM;
+        }
+    }
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        /* target offset in [-180, 180); find the bracketing pair on the circle */
+        arrest_real_t x = arrest_sweep_bin_angle(j);
+        arrest_real_t x0;
+        arrest_real_t x1;
+        arrest_real_t y0;
+        arrest_real_t y1;
+        uint32_t k = 0;
+        while (k < n && angle_deg[k] <= x) {
+            k++;
+        }
+        if (k == 0 || k == n) {
+            /* between the last point and the first one, across +-180 */
+            x0 = angle_deg[n - 1];
+            y0 = gain_db[n - 1];
+            x1 = angle_deg[0] + ARREST_R(360.0);
+            y1 = gain_db[0];
+            if (k == 0) {
+                x += ARREST_R(360.0);
+            }
+        } else {
+            x0 = angle_deg[k - 1];
+            y0 = gain_db[k - 1];
+            x1 = angle_deg[k];
+            y1 = gain_db[k];
+        }
+        if (x1 - x0 <= ARREST_R(0.0)) {
+            p->g_db[j] = y0; /* the first and last point coincide on the circle (-180 and 180) */
+        } else {
+            p->g_db[j] = y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+        }
+    }
+    normalise(p);
+    return ARREST_OK;
+}
+
+arrest_real_t arrest_pattern_model_gain(arrest_real_t offset_deg)
+{
+    arrest_real_t x = arrest_wrap_deg(offset_deg) / ARREST_R(ARREST_PATTERN_MODEL_HPBW_DEG);
+    arrest_real_t att = ARREST_R(12.0) * x * x;
+    if (att > ARREST_R(ARREST_PATTERN_MODEL_FTB_DB)) {
+        att = ARREST_R(ARREST_PATTERN_MODEL_FTB_DB);
+    }
+    return -att;
+}
+
+arrest_err_t arrest_pattern_model(arrest_pattern_t *p)
+{
+    uint32_t j;
+    if (p == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        p->g_db[j] = arrest_pattern_model_gain(arrest_sweep_bin_angle(j));
+    }
+    normalise(p);
+    return ARREST_OK;
+}
+
+arrest_real_t arrest_pattern_gain(const arrest_pattern_t *p, arrest_real_t offset_deg)
+{
+    arrest_real_t x;
+    arrest_real_t f;
+    int32_t j0;
+    uint32_t a;
+    uint32_t b;
+    if (p == NULL || !arrest_isfinite(offset_deg)) {
+        return ARREST_R(0.0);
+    }
+    x = (arrest_wrap_deg(offset_deg) + ARREST_R(180.0)) / ARREST_R(ARREST_SWEEP_STEP_DEG);
+    j0 = (int32_t)RFLOOR(x);
+    f = x - (arrest_real_t)j0;
+    a = (uint32_t)(j0 % ARREST_SWEEP_BINS);
+    b = (a + 1u) % ARREST_SWEEP_BINS;
+    return p->g_db[a] + (p->g_db[b] - p->g_db[a]) * f;
+}
+
+arrest_real_t arrest_pattern_mean(const arrest_pattern_t *p)
+{
+    uint32_t j;
+    double acc = 0.0;
+    if (p == NULL) {
+        return ARREST_R(0.0);
+    }
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        acc += (double)p->g_db[j];
+    }
+    return (arrest_real_t)(acc / (double)ARREST_SWEEP_BINS);
+}
