@@ -37,8 +37,8 @@ CFLAGS_TOOL := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow
 LDLIBS := -lm
 
 LIB := $(O)/libarrest.a
-LIB_OBJ := $(patsubst src/%.c,$(O)/obj/%.o,$(ARREST_SRC))
-HOST_OBJ := $(patsubst src/%.c,$(O)/obj/%.o,$(ARREST_HOST_SRC))
+LIB_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(O)/obj/%.o,$(ARREST_SRC))
+HOST_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(O)/obj/%.o,$(ARREST_HOST_SRC))
 
 .PHONY: all lib tools test unit demo deps install clean check-symbols variants
 all: lib tools

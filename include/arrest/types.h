@@ -4,6 +4,7 @@
 #ifndef ARREST_TYPES_H
 #define ARREST_TYPES_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "arrest/config.h"

@@ -1,0 +1,22 @@
+/*
+ * libarrest: everything in one include.
+ */
+#ifndef ARREST_ARREST_H
+#define ARREST_ARREST_H
+
+#include "arrest/aoa.h"
+#include "arrest/config.h"
+#include "arrest/distance.h"
+#include "arrest/frames.h"
+#include "arrest/gains.h"
+#include "arrest/lqg.h"
+#include "arrest/pattern.h"
+#include "arrest/rng.h"
+#include "arrest/speed.h"
+#include "arrest/sweep.h"
+#include "arrest/tracker.h"
+#include "arrest/types.h"
+
+#define ARREST_VERSION "0.1.0"
+
+#endif /* ARREST_ARREST_H */

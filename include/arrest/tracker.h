@@ -1,0 +1,140 @@
+/*
+ * The tracker: one call per decision period runs CANE (sweep -> distance and angle observations)
+ * and CAST (speed observation, LQG, rotation tweak, LQR, strategic speed controller, Multipath
+ * Angle Correction) and returns the command for PRICE, with every intermediate quantity.
+ *
+ * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md); about 200 bytes for float.
+ * The pattern is held by pointer and must outlive the tracker.
+ */
+#ifndef ARREST_TRACKER_H
+#define ARREST_TRACKER_H
+
+#include <stdint.h>
+
+#include "arrest/aoa.h"
+#include "arrest/distance.h"
+#include "arrest/gains.h"
+#include "arrest/lqg.h"
+#include "arrest/pattern.h"
+#include "arrest/rng.h"
+#include "arrest/speed.h"
+#include "arrest/sweep.h"
+#include "arrest/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Tracker configuration. Fill with arrest_tracker_config_default(), then adjust. */
+typedef struct {
+    arrest_strategy_t strategy;    /**< Optimistic, Pragmatic or Baseline */
+    arrest_aoa_config_t aoa;       /**< AoA method (Baseline always uses the basic method) */
+    arrest_pathloss_t pathloss;    /**< calibrated channel: P_ref, eta, d_ref */
+    uint8_t compensate_distance;   /**< 1: pattern-compensated distance power (default 0) */
+    uint8_t mpc_enable;            /**< 1: Multipath Angle Correction on (default 0) */
+    uint8_t mpc_k;                 /**< trigger window k, periods, 1..ARREST_MPC_MAX_K (default 3) */
+    uint8_t mpc_spacing;           /**< at least this many ordinary periods between two randomised
+                                        ones (default 5) */
+    arrest_real_t mpc_eps_m;       /**< "distance changes less than eps over k periods", m (default 0.2) */
+    arrest_real_t dt_s;            /**< delta t of the state update, s, > 0 (must equal gains.dt_s
+                                        for Optimistic and Pragmatic) */
+    arrest_real_t v_f_max_mps;     /**< TrackBot's top speed, m/s, > 0 */
+    arrest_gains_t gains;          /**< K and L (ignored by Baseline) */
+    uint32_t seed;                 /**< seed of the Multipath Angle Correction's generator */
+} arrest_tracker_config_t;
+
+/** Tracker state. Caller-owned; initialise with arrest_tracker_init(). */
+typedef struct {
+    arrest_tracker_config_t cfg;
+    const arrest_pattern_t *pattern;
+    arrest_lqg_t lqg;
+    arrest_real_t v_l_est;                   /**< v_L^e for the period being driven */
+    arrest_real_t d_post_prev;               /**< previous posterior distance d^e[n-1], m */
+    arrest_real_t d_hist[ARREST_MPC_MAX_K];  /**< last posterior distances (Multipath Angle Correction) */
+    uint32_t period;                         /**< periods stepped so far */
+    uint8_t initialised;                     /**< 1 once a first observation set the state */
+    uint8_t obstacle_run;                    /**< consecutive periods with the obstacle flag */
+    uint8_t since_random;                    /**< periods since the last randomised one (saturates) */
+    uint8_t hist_n;                          /**< valid entries of d_hist */
+    arrest_rng_t rng;
+} arrest_tracker_t;
+
+/** Result flags. */
+#define ARREST_TRK_INIT 0x01u         /**< this period initialised the state from the observation */
+#define ARREST_TRK_PREDICT_ONLY 0x02u /**< no usable observation: prediction only (see obs_err) */
+#define ARREST_TRK_NO_STATE 0x04u     /**< no state yet (no observation ever): command is stop */
+#define ARREST_TRK_EXTERNAL 0x08u     /**< the observation came from another sensing modality */
+#define ARREST_TRK_CLAMP_LOW 0x10u    /**< speed command limited to 0 (the robot never reverses) */
+#define ARREST_TRK_CLAMP_HIGH 0x20u   /**< speed command limited to v_F^max */
+#define ARREST_TRK_RANDOMISED 0x40u   /**< Multipath Angle Correction chose a random heading */
+
+/** Everything one period computed. Angles in degrees, counter-clockwise positive, in R_F[n]. */
+typedef struct {
+    uint32_t period;            /**< period index n (0 for the first call) */
+    uint32_t flags;             /**< ARREST_TRK_* */
+    arrest_err_t obs_err;       /**< ARREST_OK if the observation was used, else why not */
+    arrest_aoa_result_t aoa;    /**< angle estimate and quality (sweep input only) */
+    arrest_real_t p_mean_dbm;   /**< power used for the distance observation, dBm */
+    arrest_real_t d_obs_m;      /**< d^m[n] */
+    arrest_real_t aoa_obs_deg;  /**< theta^m[n] */
+    arrest_real_t d_e_m;        /**< d^e[n] the speed observation used */
+    arrest_speed_obs_t speed;   /**< v_rel^m[n], v_L^e[n+1] ... */
+    arrest_real_t x_prior[3];   /**< S^-[n]: d (m), v_rel (m/s), theta (deg) */
+    arrest_real_t x_post[3];    /**< S^[n] before the rotation tweak: d (m), v_rel (m/s), theta (deg) */
+    arrest_real_t v_l_est_mps;  /**< v_L^e[n+1] */
+    arrest_real_t v_rel_est_mps;/**< v_rel^e[n+1] = v_rel^e[n] + u_2 */
+    arrest_real_t turn_deg;     /**< command: rotate the chassis by this, degrees */
+    arrest_real_t v_f_cmd_mps;  /**< command: then drive forward at this speed, m/s, [0, v_F^max] */
+    arrest_real_t duration_s;   /**< ... for this long (delta t), s */
+} arrest_tracker_result_t;
+
+/**
+ * @brief Defaults for a strategy: the compiled-in gains, their design's dt and v_F^max, weighted
+ *        AoA with sum of squares, plain distance, Multipath Angle Correction off (k 3, spacing 5,
+ *        eps 0.2 m), seed 1, and placeholder channel parameters P_ref = -40 dBm, eta = 2,
+ *        d_ref = 1 m that a user must calibrate (arrest_eta_initial / arrest_eta_pairwise).
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (unknown strategy; cfg zeroed)
+ */
+arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy);
+
+/**
+ * @brief Initialise a tracker.
+ * @param[out] trk     the tracker (zeroed on error)
+ * @param[in]  cfg     configuration, copied
+ * @param[in]  pattern the antenna pattern; must outlive the tracker
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE, ARREST_ERR_PARAM (dt or v_F^max <= 0,
+ *         unknown strategy/method/metric, mpc_k outside 1..ARREST_MPC_MAX_K, gains designed for
+ *         another dt, eta or d_ref <= 0)
+ */
+arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_config_t *cfg,
+                                 const arrest_pattern_t *pattern);
+
+/**
+ * @brief One decision period from a closed sweep.
+ * @param[in,out] trk      the tracker
+ * @param[in]     sweep    the sweep of this period (NULL: no observation, predict only)
+ * @param[in]     v_f_mps  the TrackBot's own speed over the last period, v_F[n], m/s
+ * @param[in]     obstacle 1 if the TrackBot hit an obstacle during the last period
+ * @param[out]    res      the result
+ * @return ARREST_OK (including predict-only periods: see res->flags and res->obs_err);
+ *         ARREST_ERR_NULL; ARREST_ERR_NONFINITE (v_f_mps): then the state is unchanged and
+ *         res holds a stop command
+ */
+arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
+                                 arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res);
+
+/**
+ * @brief One decision period from an external (d, theta) observation (another sensing modality,
+ *        Section X-B). An invalid observation (non-finite, d <= 0, angle outside [-180, 180))
+ *        makes the period predict-only with res->obs_err set.
+ * @return as arrest_tracker_step()
+ */
+arrest_err_t arrest_tracker_step_obs(arrest_tracker_t *trk, arrest_real_t d_m, arrest_real_t aoa_deg,
+                                     arrest_real_t v_f_mps, int obstacle,
+                                     arrest_tracker_result_t *res);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ARREST_TRACKER_H */

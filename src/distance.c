@@ -1,0 +1,205 @@
+/*
+ * Distance observations: eq. (6), eq. (7) and the pairwise eta of Section VII-A.
+ */
+#include "arrest/distance.h"
+
+#include "mathx.h"
+
+static arrest_err_t check_pl(const arrest_pathloss_t *pl)
+{
+    if (!arrest_isfinite(pl->p_ref_dbm) || !arrest_isfinite(pl->eta) ||
+        !arrest_isfinite(pl->d_ref_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (pl->eta <= ARREST_R(0.0) || pl->d_ref_m <= ARREST_R(0.0)) {
+        return ARREST_ERR_PARAM;
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_pathloss_distance(const arrest_pathloss_t *pl, arrest_real_t p_dbm,
+                                      arrest_real_t *d_m)
+{
+    arrest_err_t err;
+    if (pl == NULL || d_m == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *d_m = ARREST_R(0.0);
+    err = check_pl(pl);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (!arrest_isfinite(p_dbm)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    *d_m = pl->d_ref_m * RPOW(ARREST_R(10.0), (pl->p_ref_dbm - p_dbm) / (ARREST_R(10.0) * pl->eta));
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_pathloss_power(const arrest_pathloss_t *pl, arrest_real_t d_m,
+                                   arrest_real_t *p_dbm)
+{
+    arrest_err_t err;
+    if (pl == NULL || p_dbm == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *p_dbm = ARREST_R(0.0);
+    err = check_pl(pl);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (!arrest_isfinite(d_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (d_m <= ARREST_R(0.0)) {
+        return ARREST_ERR_PARAM;
+    }
+    *p_dbm = pl->p_ref_dbm - ARREST_R(10.0) * pl->eta * RLOG10(d_m / pl->d_ref_m);
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_eta_initial(arrest_real_t p_ref_dbm, arrest_real_t p0_dbm, arrest_real_t d0_m,
+                                arrest_real_t d_ref_m, arrest_real_t *eta)
+{
+    arrest_real_t e;
+    if (eta == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *eta = ARREST_R(0.0);
+    if (!arrest_isfinite(p_ref_dbm) || !arrest_isfinite(p0_dbm) || !arrest_isfinite(d0_m) ||
+        !arrest_isfinite(d_ref_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (d_ref_m <= ARREST_R(0.0)) {
+        return ARREST_ERR_PARAM;
+    }
+    if (d0_m <= d_ref_m) {
+        return ARREST_ERR_CALIB; /* log10(d0/d_ref) <= 0: eq. (7) divides by zero or flips sign */
+    }
+    e = (p_ref_dbm - p0_dbm) / (ARREST_R(10.0) * RLOG10(d0_m / d_ref_m));
+    if (!(e > ARREST_R(0.0)) || !arrest_isfinite(e)) {
+        return ARREST_ERR_CALIB;
+    }
+    *eta = e;
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *p_dbm, uint32_t n,
+                                 arrest_real_t d_ref_m, arrest_real_t *eta,
+                                 arrest_real_t *p_ref_dbm)
+{
+    uint32_t i;
+    uint32_t j;
+    int32_t pairs = 0;
+    double acc = 0.0;
+    double e;
+    double pr = 0.0;
+    if (eta != NULL) {
+        *eta = ARREST_R(0.0);
+    }
+    if (p_ref_dbm != NULL) {
+        *p_ref_dbm = ARREST_R(0.0);
+    }
+    if (d_m == NULL || p_dbm == NULL || eta == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (!arrest_isfinite(d_ref_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (d_ref_m <= ARREST_R(0.0)) {
+        return ARREST_ERR_PARAM;
+    }
+    for (i = 0; i < n; i++) {
+        if (!arrest_isfinite(d_m[i]) || !arrest_isfinite(p_dbm[i])) {
+            return ARREST_ERR_NONFINITE;
+        }
+        if (d_m[i] <= ARREST_R(0.0)) {
+            return ARREST_ERR_PARAM;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (j = i + 1; j < n; j++) {
+            /* eq. (7) with d_i in place of d_ref and P_i in place of P_ref */
+            double lr = log10((double)d_m[j] / (double)d_m[i]);
+            if (fabs(lr) < 1e-9) {
+                continue; /* same distance: no information about eta */
+            }
+            acc += ((double)p_dbm[i] - (double)p_dbm[j]) / (10.0 * lr);
+            pairs++;
+            if (pairs == INT32_MAX) {
+                return ARREST_ERR_OVERFLOW;
+            }
+        }
+    }
+    if (pairs == 0) {
+        return ARREST_ERR_CALIB;
+    }
+    e = acc / (double)pairs;
+    if (!(e > 0.0)) {
+        return ARREST_ERR_CALIB;
+    }
+    for (i = 0; i < n; i++) {
+        pr += (double)p_dbm[i] + 10.0 * e * log10((double)d_m[i] / (double)d_ref_m);
+    }
+    *eta = (arrest_real_t)e;
+    if (p_ref_dbm != NULL) {
+        *p_ref_dbm = (arrest_real_t)(pr / (double)n);
+    }
+    return pairs;
+}
+
+arrest_err_t arrest_distance_power(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                   arrest_real_t aoa_deg, arrest_real_t *p_dbm)
+{
+    uint32_t k;
+    double acc = 0.0;
+    if (sweep == NULL || p_dbm == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *p_dbm = ARREST_R(0.0);
+    if (pattern == NULL) {
+        return arrest_sweep_mean(sweep, p_dbm);
+    }
+    if (sweep->n_valid == 0) {
+        return ARREST_ERR_EMPTY;
+    }
+    if (!arrest_isfinite(aoa_deg)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+        if (sweep->count[k] > 0) {
+            double r = (double)sweep->sum[k] / (double)sweep->count[k];
+            /* the Leader is at offset (aoa - phi_k) from the antenna's boresight at bin k */
+            double g = (double)arrest_pattern_gain(pattern, aoa_deg - arrest_sweep_bin_angle(k));
+            acc += r - g;
+        }
+    }
+    *p_dbm = (arrest_real_t)(acc / (double)sweep->n_valid + (double)arrest_pattern_mean(pattern));
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_distance_observe(const arrest_pathloss_t *pl, const arrest_sweep_t *sweep,
+                                     const arrest_pattern_t *pattern, arrest_real_t aoa_deg,
+                                     arrest_real_t *d_m, arrest_real_t *p_dbm)
+{
+    arrest_real_t p;
+    arrest_err_t err;
+    if (d_m == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *d_m = ARREST_R(0.0);
+    if (p_dbm != NULL) {
+        *p_dbm = ARREST_R(0.0);
+    }
+    if (pl == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    err = arrest_distance_power(sweep, pattern, aoa_deg, &p);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (p_dbm != NULL) {
+        *p_dbm = p;
+    }
+    return arrest_pathloss_distance(pl, p, d_m);
+}

@@ -1,0 +1,353 @@
+/*
+ * One decision period: CANE -> CAST -> command (Sections IV-A, V, VII-B, IX-E).
+ */
+#include "arrest/tracker.h"
+
+#include <string.h>
+
+#include "mathx.h"
+
+arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy)
+{
+    static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
+    arrest_gains_t g;
+    arrest_err_t err;
+    if (cfg == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(cfg, 0, sizeof(*cfg));
+    if (strategy != ARREST_STRATEGY_OPTIMISTIC && strategy != ARREST_STRATEGY_PRAGMATIC &&
+        strategy != ARREST_STRATEGY_BASELINE) {
+        return ARREST_ERR_PARAM;
+    }
+    /* Baseline needs no gains; it still takes the design's dt and v_F^max */
+    err = arrest_gains_builtin(strategy == ARREST_STRATEGY_BASELINE ? ARREST_STRATEGY_OPTIMISTIC
+                                                                    : strategy,
+                               &g);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    cfg->strategy = strategy;
+    cfg->aoa = aoa;
+    cfg->pathloss.p_ref_dbm = ARREST_R(-40.0);
+    cfg->pathloss.eta = ARREST_R(2.0);
+    cfg->pathloss.d_ref_m = ARREST_R(ARREST_D_REF_M);
+    cfg->compensate_distance = 0;
+    cfg->mpc_enable = 0;
+    cfg->mpc_k = 3;
+    cfg->mpc_spacing = 5;
+    cfg->mpc_eps_m = ARREST_R(0.2);
+    cfg->dt_s = g.dt_s;
+    cfg->v_f_max_mps = g.v_f_max_mps;
+    cfg->gains = g;
+    cfg->seed = 1u;
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_config_t *cfg,
+                                 const arrest_pattern_t *pattern)
+{
+    const arrest_tracker_config_t *c = cfg;
+    uint32_t i;
+    uint32_t j;
+    if (trk == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(trk, 0, sizeof(*trk));
+    if (cfg == NULL || pattern == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (!arrest_isfinite(c->dt_s) || !arrest_isfinite(c->v_f_max_mps) ||
+        !arrest_isfinite(c->mpc_eps_m) || !arrest_isfinite(c->pathloss.p_ref_dbm) ||
+        !arrest_isfinite(c->pathloss.eta) || !arrest_isfinite(c->pathloss.d_ref_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            if (!arrest_isfinite(c->gains.K[i][j]) || !arrest_isfinite(c->gains.L[i][j])) {
+                return ARREST_ERR_NONFINITE;
+            }
+        }
+    }
+    if (c->dt_s <= ARREST_R(0.0) || c->v_f_max_mps <= ARREST_R(0.0) ||
+        c->pathloss.eta <= ARREST_R(0.0) || c->pathloss.d_ref_m <= ARREST_R(0.0) ||
+        c->mpc_eps_m < ARREST_R(0.0) || c->mpc_k < 1 || c->mpc_k > ARREST_MPC_MAX_K) {
+        return ARREST_ERR_PARAM;
+    }
+    if (c->strategy != ARREST_STRATEGY_OPTIMISTIC && c->strategy != ARREST_STRATEGY_PRAGMATIC &&
+        c->strategy != ARREST_STRATEGY_BASELINE) {
+        return ARREST_ERR_PARAM;
+    }
+    if ((c->aoa.method != ARREST_AOA_BASIC && c->aoa.method != ARREST_AOA_CLUSTER &&
+         c->aoa.method != ARREST_AOA_WEIGHTED) ||
+        (c->aoa.metric != ARREST_METRIC_L2SQ && c->aoa.metric != ARREST_METRIC_L1)) {
+        return ARREST_ERR_PARAM;
+    }
+    /* K and L depend on dt through A and B: gains of another design would be silently wrong */
+    if (c->strategy != ARREST_STRATEGY_BASELINE &&
+        RFABS(c->gains.dt_s - c->dt_s) > ARREST_R(1e-5) * c->dt_s) {
+        return ARREST_ERR_PARAM;
+    }
+    trk->cfg = *c;
+    trk->pattern = pattern;
+    trk->since_random = UINT8_MAX;
+    arrest_rng_seed(&trk->rng, c->seed);
+    return arrest_lqg_init(&trk->lqg, c->dt_s, NULL);
+}
+
+/* CANE: observations from a sweep. Returns ARREST_OK or the reason there is none. */
+static arrest_err_t observe_sweep(const arrest_tracker_t *trk, const arrest_sweep_t *sweep,
+                                  arrest_tracker_result_t *res)
+{
+    arrest_aoa_config_t acfg = trk->cfg.aoa;
+    arrest_err_t err;
+    if (sweep == NULL) {
+        return ARREST_ERR_EMPTY;
+    }
+    if (trk->cfg.strategy == ARREST_STRATEGY_BASELINE) {
+        acfg.method = ARREST_AOA_BASIC; /* Section VII-B: basic correlation only */
+    }
+    err = arrest_aoa_estimate(sweep, trk->pattern, &acfg, &res->aoa);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    err = arrest_distance_observe(&trk->cfg.pathloss, sweep,
+                                  trk->cfg.compensate_distance ? trk->pattern : NULL,
+                                  res->aoa.aoa_deg, &res->d_obs_m, &res->p_mean_dbm);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    res->aoa_obs_deg = res->aoa.aoa_deg;
+    return ARREST_OK;
+}
+
+static arrest_real_t clamp_speed(const arrest_tracker_t *trk, arrest_real_t v, uint32_t *flags)
+{
+    if (v < ARREST_R(0.0)) {
+        *flags |= ARREST_TRK_CLAMP_LOW;
+        return ARREST_R(0.0);
+    }
+    if (v > trk->cfg.v_f_max_mps) {
+        *flags |= ARREST_TRK_CLAMP_HIGH;
+        return trk->cfg.v_f_max_mps;
+    }
+    return v;
+}
+
+/* Section IX-E, Multipath Angle Correction: after k consecutive obstacle periods, or k periods over
+ * which the estimated distance moved less than eps, turn to a uniformly random heading for one
+ * period, with at least mpc_spacing ordinary periods between two randomised ones. */
+static void multipath_correction(arrest_tracker_t *trk, int obstacle, arrest_real_t theta_post_rad,
+                                 arrest_tracker_result_t *res)
+{
+    const arrest_tracker_config_t *c = &trk->cfg;
+    uint32_t i;
+    int stuck = 0;
+    if (!obstacle) {
+        trk->obstacle_run = 0;
+    } else if (trk->obstacle_run < UINT8_MAX) {
+        trk->obstacle_run++;
+    }
+    if (trk->since_random < UINT8_MAX) {
+        trk->since_random++;
+    }
+    /* history of the last k posterior distances, newest last */
+    if (trk->hist_n == c->mpc_k) {
+        for (i = 1; i < c->mpc_k; i++) {
+            trk->d_hist[i - 1] = trk->d_hist[i];
+        }
+        trk->hist_n--;
+    }
+    trk->d_hist[trk->hist_n++] = trk->lqg.x[ARREST_S_D];
+    if (trk->hist_n == c->mpc_k && c->mpc_k > 1) {
+        arrest_real_t lo = trk->d_hist[0];
+        arrest_real_t hi = trk->d_hist[0];
+        for (i = 1; i < c->mpc_k; i++) {
+            lo = (trk->d_hist[i] < lo) ? trk->d_hist[i] : lo;
+            hi = (trk->d_hist[i] > hi) ? trk->d_hist[i] : hi;
+        }
+        stuck = (hi - lo) < c->mpc_eps_m;
+    }
+    if ((trk->obstacle_run >= c->mpc_k || stuck) && trk->since_random > c->mpc_spacing) {
+        arrest_real_t turn = arrest_rng_uniform(&trk->rng) * ARREST_R(360.0) - ARREST_R(180.0);
+        res->turn_deg = turn;
+        res->flags |= ARREST_TRK_RANDOMISED;
+        /* the Leader estimate is now at bearing theta^ - turn from the new heading; the LQR does
+         * not steer theta (Section IV-A), so the prior keeps it */
+        trk->lqg.x[ARREST_S_THETA] = arrest_wrap_rad(theta_post_rad - arrest_deg2rad(turn));
+        trk->lqg.u[ARREST_S_THETA] = ARREST_R(0.0);
+        trk->since_random = 0;
+        trk->obstacle_run = 0;
+        trk->hist_n = 0;
+    }
+}
+
+static void result_state(arrest_real_t *dst, const arrest_real_t *x)
+{
+    dst[0] = x[0];
+    dst[1] = x[1];
+    dst[2] = arrest_rad2deg(x[2]);
+}
+
+/* CAST for the Baseline of Section VII-B: no filter, turn to the observation, v = min(v_F^max, d/dt). */
+static void step_baseline(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_tracker_result_t *res)
+{
+    if (obs_err != ARREST_OK) {
+        res->flags |= ARREST_TRK_PREDICT_ONLY | (trk->initialised ? 0u : ARREST_TRK_NO_STATE);
+        return; /* stop: no estimate to act on */
+    }
+    if (!trk->initialised) {
+        res->flags |= ARREST_TRK_INIT;
+        trk->initialised = 1;
+    }
+    trk->lqg.x[ARREST_S_D] = res->d_obs_m;
+    trk->lqg.x[ARREST_S_V] = ARREST_R(0.0);
+    trk->lqg.x[ARREST_S_THETA] = arrest_deg2rad(res->aoa_obs_deg);
+    result_state(res->x_prior, trk->lqg.x);
+    result_state(res->x_post, trk->lqg.x);
+    res->turn_deg = res->aoa_obs_deg;
+    trk->lqg.x[ARREST_S_THETA] = ARREST_R(0.0);
+    res->v_f_cmd_mps = clamp_speed(trk, res->d_obs_m / trk->cfg.dt_s, &res->flags);
+    res->v_rel_est_mps = res->v_f_cmd_mps;
+}
+
+/* CAST for Optimistic and Pragmatic. */
+static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t v_f,
+                     arrest_tracker_result_t *res)
+{
+    const arrest_tracker_config_t *c = &trk->cfg;
+    arrest_lqg_t *q = &trk->lqg;
+    arrest_real_t turn;
+    arrest_real_t v_cmd;
+
+    if (!trk->initialised) {
+        arrest_real_t x0[3];
+        if (obs_err != ARREST_OK) {
+            res->flags |= ARREST_TRK_PREDICT_ONLY | ARREST_TRK_NO_STATE;
+            return;
+        }
+        /* S^(0) = E(S(0)): the first observation, relative speed 0, v_L^e = 0 */
+        x0[0] = res->d_obs_m;
+        x0[1] = ARREST_R(0.0);
+        x0[2] = arrest_deg2rad(res->aoa_obs_deg);
+        (void)arrest_lqg_init(q, c->dt_s, x0);
+        trk->v_l_est = ARREST_R(0.0);
+        trk->initialised = 1;
+        res->flags |= ARREST_TRK_INIT;
+        result_state(res->x_prior, q->x);
+    } else {
+        (void)arrest_lqg_predict(q);
+        result_state(res->x_prior, q->x);
+        if (obs_err == ARREST_OK) {
+            arrest_real_t obs[3];
+            arrest_real_t th = arrest_deg2rad(res->aoa_obs_deg);
+            if (c->strategy == ARREST_STRATEGY_OPTIMISTIC) {
+                /* eq. (12) with d^e[n], v_rel^e[n] the LQG prior for period n */
+                res->d_e_m = q->x[ARREST_S_D];
+                (void)arrest_speed_optimistic(res->d_obs_m, th, res->d_e_m, q->x[ARREST_S_V],
+                                              c->dt_s, &res->speed);
+            } else {
+                /* eq. (13) with d^e[n] = the Leader's last estimated position seen from where the
+                 * TrackBot now is: it turned to face it, then drove v_F[n] * dt towards it */
+                res->d_e_m = trk->d_post_prev - c->dt_s * v_f;
+                (void)arrest_speed_pragmatic(res->d_obs_m, th, res->d_e_m, v_f, c->dt_s,
+                                             &res->speed);
+            }
+            obs[0] = res->d_obs_m;
+            obs[1] = res->speed.v_rel_mps;
+            obs[2] = th;
+            if (arrest_lqg_update(q, &c->gains, obs) == ARREST_OK) {
+                trk->v_l_est = res->speed.v_l_next_mps;
+            } else {
+                res->flags |= ARREST_TRK_PREDICT_ONLY;
+                res->obs_err = ARREST_ERR_NONFINITE;
+            }
+        } else {
+            res->flags |= ARREST_TRK_PREDICT_ONLY;
+        }
+    }
+    result_state(res->x_post, q->x);
+    trk->d_post_prev = q->x[ARREST_S_D];
+
+    /* rotation tweak (Section IV-A): turn by theta^, set theta^ = 0, then the LQR */
+    (void)arrest_lqg_rotate(q, &turn);
+    res->turn_deg = arrest_rad2deg(turn);
+    (void)arrest_lqg_control(q, &c->gains);
+
+    /* strategic speed controller: v_F[n+1] = v_L^e[n+1] + v_rel^e[n+1], v_rel^e[n+1] = v_rel^e + u_2 */
+    res->v_l_est_mps = trk->v_l_est;
+    res->v_rel_est_mps = q->x[ARREST_S_V] + q->u[ARREST_S_V];
+    v_cmd = clamp_speed(trk, trk->v_l_est + res->v_rel_est_mps, &res->flags);
+    if (res->flags & (ARREST_TRK_CLAMP_LOW | ARREST_TRK_CLAMP_HIGH)) {
+        /* the robot will move at v_cmd, not at the unconstrained speed: make the next prior
+         * predict with the relative speed actually commanded */
+        q->u[ARREST_S_V] = v_cmd - trk->v_l_est - q->x[ARREST_S_V];
+        res->v_rel_est_mps = v_cmd - trk->v_l_est;
+    }
+    res->v_f_cmd_mps = v_cmd;
+}
+
+static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep_t *sweep,
+                         arrest_real_t d_m, arrest_real_t aoa_deg, arrest_real_t v_f, int obstacle,
+                         arrest_tracker_result_t *res)
+{
+    arrest_err_t obs_err;
+    if (res == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(res, 0, sizeof(*res));
+    if (trk == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    res->period = trk->period;
+    res->duration_s = trk->cfg.dt_s;
+    if (!arrest_isfinite(v_f)) {
+        res->flags = ARREST_TRK_PREDICT_ONLY;
+        res->obs_err = ARREST_ERR_NONFINITE;
+        return ARREST_ERR_NONFINITE;
+    }
+    if (external) {
+        res->flags |= ARREST_TRK_EXTERNAL;
+        if (!arrest_isfinite(d_m) || !arrest_isfinite(aoa_deg)) {
+            obs_err = ARREST_ERR_NONFINITE;
+        } else if (d_m <= ARREST_R(0.0) || aoa_deg < ARREST_R(-180.0) || aoa_deg >= ARREST_R(180.0)) {
+            obs_err = ARREST_ERR_RANGE;
+        } else {
+            res->d_obs_m = d_m;
+            res->aoa_obs_deg = aoa_deg;
+            obs_err = ARREST_OK;
+        }
+    } else {
+        obs_err = observe_sweep(trk, sweep, res);
+    }
+    if (obs_err != ARREST_OK) {
+        /* no observation: report zeros, not half-computed figures */
+        res->d_obs_m = ARREST_R(0.0);
+        res->aoa_obs_deg = ARREST_R(0.0);
+        res->p_mean_dbm = ARREST_R(0.0);
+    }
+    res->obs_err = obs_err;
+    if (trk->cfg.strategy == ARREST_STRATEGY_BASELINE) {
+        step_baseline(trk, obs_err, res);
+    } else {
+        step_lqg(trk, obs_err, v_f, res);
+    }
+    if (trk->cfg.mpc_enable && trk->initialised) {
+        multipath_correction(trk, obstacle, arrest_deg2rad(res->x_post[ARREST_S_THETA]), res);
+    }
+    trk->period++;
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
+                                 arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res)
+{
+    return step(trk, 0, sweep, ARREST_R(0.0), ARREST_R(0.0), v_f_mps, obstacle, res);
+}
+
+arrest_err_t arrest_tracker_step_obs(arrest_tracker_t *trk, arrest_real_t d_m, arrest_real_t aoa_deg,
+                                     arrest_real_t v_f_mps, int obstacle,
+                                     arrest_tracker_result_t *res)
+{
+    return step(trk, 1, NULL, d_m, aoa_deg, v_f_mps, obstacle, res);
+}
