@@ -57,7 +57,10 @@ $(LIB): $(LIB_OBJ)
 deps:
 	@scripts/install-deps.sh
 
+# Each fragment owns one area; unit-test lists (UNIT_TESTS) must be complete before tests.mk.
 include mk/gains.mk
+include mk/synth.mk
+include mk/firmware.mk
 include mk/tools.mk
 include mk/tests.mk
 

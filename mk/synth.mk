@@ -1,0 +1,1 @@
+# mk/synth.mk: arrest-synth and the shipped traces (issue 4).
