@@ -34,6 +34,9 @@ variants:
 	$(MAKE) O=build/clang-double CC=clang REAL=double lib
 	$(MAKE) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
 
+# Fragments append their own end-to-end targets to TEST_TARGETS (test-gains, test-synth ...).
+TEST_TARGETS += test-cli
+
 test: deps
 	$(MAKE) variants
-	$(MAKE) test-cli
+	$(MAKE) $(TEST_TARGETS)
