@@ -137,8 +137,7 @@ static arrest_real_t clamp_speed(const arrest_tracker_t *trk, arrest_real_t v, u
 /* Section IX-E, Multipath Angle Correction: after k consecutive obstacle periods, or k periods over
  * which the estimated distance moved less than eps, turn to a uniformly random heading for one
  * period, with at least mpc_spacing ordinary periods between two randomised ones. */
-static void multipath_correction(arrest_tracker_t *trk, int obstacle, arrest_real_t theta_post_rad,
-                                 arrest_tracker_result_t *res)
+static void multipath_correction(arrest_tracker_t *trk, int obstacle, arrest_tracker_result_t *res)
 {
     const arrest_tracker_config_t *c = &trk->cfg;
     uint32_t i;
@@ -172,10 +171,7 @@ static void multipath_correction(arrest_tracker_t *trk, int obstacle, arrest_rea
         arrest_real_t turn = arrest_rng_uniform(&trk->rng) * ARREST_R(360.0) - ARREST_R(180.0);
         res->turn_deg = turn;
         res->flags |= ARREST_TRK_RANDOMISED;
-        /* the Leader estimate is now at bearing theta^ - turn from the new heading; the LQR does
-         * not steer theta (Section IV-A), so the prior keeps it */
-        trk->lqg.x[ARREST_S_THETA] = arrest_wrap_rad(theta_post_rad - arrest_deg2rad(turn));
-        trk->lqg.u[ARREST_S_THETA] = ARREST_R(0.0);
+        /* the next prior puts the Leader at theta^ - turn from the new heading (step_lqg) */
         trk->since_random = 0;
         trk->obstacle_run = 0;
         trk->hist_n = 0;
@@ -207,6 +203,7 @@ static void step_baseline(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_tr
     result_state(res->x_post, trk->lqg.x);
     res->turn_deg = res->aoa_obs_deg;
     trk->lqg.x[ARREST_S_THETA] = ARREST_R(0.0);
+    trk->turn_cmd_prev = arrest_deg2rad(res->turn_deg);
     res->v_f_cmd_mps = clamp_speed(trk, res->d_obs_m / trk->cfg.dt_s, &res->flags);
     res->v_rel_est_mps = res->v_f_cmd_mps;
 }
@@ -236,6 +233,16 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
         res->flags |= ARREST_TRK_INIT;
         result_state(res->x_prior, q->x);
     } else {
+        /* The prior from the motion actually made: after turning, the last estimate lies at
+         * alpha = theta^[n-1] - turn from the heading (0 when the commanded turn was made), and
+         * the TrackBot drove v_F[n] along it. With the command executed this is exactly
+         * S^- = A S^ + B U of eq. (4); docs/model.md, "Prior". */
+        arrest_real_t turn_done = trk->turn_done_set ? trk->turn_done : trk->turn_cmd_prev;
+        arrest_real_t alpha = arrest_wrap_rad(trk->theta_post_prev - turn_done);
+        arrest_real_t v_along = v_f * RCOS(alpha);
+        q->x[ARREST_S_THETA] = alpha;
+        q->u[ARREST_S_THETA] = ARREST_R(0.0);
+        q->u[ARREST_S_V] = v_along - trk->v_l_est - q->x[ARREST_S_V];
         (void)arrest_lqg_predict(q);
         result_state(res->x_prior, q->x);
         if (obs_err == ARREST_OK) {
@@ -249,9 +256,10 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
             } else {
                 /* eq. (13) with d^e[n] = the Leader's last estimated position seen from where the
                  * TrackBot now is: it turned to face it, then drove v_F[n] * dt towards it */
-                res->d_e_m = trk->d_post_prev - c->dt_s * v_f;
-                (void)arrest_speed_pragmatic(res->d_obs_m, th, res->d_e_m, v_f, c->dt_s,
-                                             &res->speed);
+                res->d_e_m = trk->d_post_prev * RCOS(alpha) - c->dt_s * v_f;
+                (void)arrest_speed_pragmatic_xy(res->d_obs_m, th, res->d_e_m,
+                                                trk->d_post_prev * RSIN(alpha), v_f, c->dt_s,
+                                                &res->speed);
             }
             obs[0] = res->d_obs_m;
             obs[1] = res->speed.v_rel_mps;
@@ -268,9 +276,11 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
     }
     result_state(res->x_post, q->x);
     trk->d_post_prev = q->x[ARREST_S_D];
+    trk->theta_post_prev = q->x[ARREST_S_THETA];
 
     /* rotation tweak (Section IV-A): turn by theta^, set theta^ = 0, then the LQR */
     (void)arrest_lqg_rotate(q, &turn);
+    trk->turn_cmd_prev = turn;
     res->turn_deg = arrest_rad2deg(turn);
     (void)arrest_lqg_control(q, &c->gains);
 
@@ -279,9 +289,8 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
     res->v_rel_est_mps = q->x[ARREST_S_V] + q->u[ARREST_S_V];
     v_cmd = clamp_speed(trk, trk->v_l_est + res->v_rel_est_mps, &res->flags);
     if (res->flags & (ARREST_TRK_CLAMP_LOW | ARREST_TRK_CLAMP_HIGH)) {
-        /* the robot will move at v_cmd, not at the unconstrained speed: make the next prior
-         * predict with the relative speed actually commanded */
-        q->u[ARREST_S_V] = v_cmd - trk->v_l_est - q->x[ARREST_S_V];
+        /* the robot will move at v_cmd, not at the unconstrained speed; the next prior uses the
+         * speed it reports (step_lqg), here we report the relative speed it will have */
         res->v_rel_est_mps = v_cmd - trk->v_l_est;
     }
     res->v_f_cmd_mps = v_cmd;
@@ -332,8 +341,12 @@ static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep
     } else {
         step_lqg(trk, obs_err, v_f, res);
     }
+    trk->turn_done_set = 0;
     if (trk->cfg.mpc_enable && trk->initialised) {
-        multipath_correction(trk, obstacle, arrest_deg2rad(res->x_post[ARREST_S_THETA]), res);
+        multipath_correction(trk, obstacle, res);
+        if (res->flags & ARREST_TRK_RANDOMISED) {
+            trk->turn_cmd_prev = arrest_deg2rad(res->turn_deg);
+        }
     }
     trk->period++;
     return ARREST_OK;
@@ -350,4 +363,17 @@ arrest_err_t arrest_tracker_step_obs(arrest_tracker_t *trk, arrest_real_t d_m, a
                                      arrest_tracker_result_t *res)
 {
     return step(trk, 1, NULL, d_m, aoa_deg, v_f_mps, obstacle, res);
+}
+
+arrest_err_t arrest_tracker_set_turn(arrest_tracker_t *trk, arrest_real_t turn_deg)
+{
+    if (trk == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (!arrest_isfinite(turn_deg)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    trk->turn_done = arrest_wrap_rad(arrest_deg2rad(turn_deg));
+    trk->turn_done_set = 1;
+    return ARREST_OK;
 }

@@ -61,6 +61,17 @@ arrest_err_t arrest_speed_optimistic(arrest_real_t d_m, arrest_real_t theta_rad,
 arrest_err_t arrest_speed_pragmatic(arrest_real_t d_m, arrest_real_t theta_rad, arrest_real_t d_e,
                                     arrest_real_t v_f, arrest_real_t dt, arrest_speed_obs_t *out);
 
+/**
+ * @brief eq. (13) for a Leader reference point off the x axis: v1 = d^m cos(theta^m) - x_e,
+ *        v2 = d^m sin(theta^m) - y_e, then as arrest_speed_pragmatic(). With y_e = 0 this is
+ *        eq. (13) exactly; y_e != 0 arises only when the TrackBot's last turn differed from the
+ *        command (replayed traces, randomised moves), see docs/model.md.
+ * @return as arrest_speed_pragmatic()
+ */
+arrest_err_t arrest_speed_pragmatic_xy(arrest_real_t d_m, arrest_real_t theta_rad, arrest_real_t x_e,
+                                       arrest_real_t y_e, arrest_real_t v_f, arrest_real_t dt,
+                                       arrest_speed_obs_t *out);
+
 #ifdef __cplusplus
 }
 #endif

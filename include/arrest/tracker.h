@@ -50,6 +50,10 @@ typedef struct {
     arrest_lqg_t lqg;
     arrest_real_t v_l_est;                   /**< v_L^e for the period being driven */
     arrest_real_t d_post_prev;               /**< previous posterior distance d^e[n-1], m */
+    arrest_real_t theta_post_prev;           /**< previous posterior bearing, before the rotation tweak, rad */
+    arrest_real_t turn_cmd_prev;             /**< turn commanded last period, rad */
+    arrest_real_t turn_done;                 /**< turn actually made, rad (arrest_tracker_set_turn) */
+    uint8_t turn_done_set;                   /**< 1 if turn_done overrides turn_cmd_prev */
     arrest_real_t d_hist[ARREST_MPC_MAX_K];  /**< last posterior distances (Multipath Angle Correction) */
     uint32_t period;                         /**< periods stepped so far */
     uint8_t initialised;                     /**< 1 once a first observation set the state */
@@ -113,7 +117,8 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
  * @brief One decision period from a closed sweep.
  * @param[in,out] trk      the tracker
  * @param[in]     sweep    the sweep of this period (NULL: no observation, predict only)
- * @param[in]     v_f_mps  the TrackBot's own speed over the last period, v_F[n], m/s
+ * @param[in]     v_f_mps  the TrackBot's own speed over the last period, v_F[n], m/s (what it
+ *                         actually drove: 0 if an obstacle stopped it); the prior uses it
  * @param[in]     obstacle 1 if the TrackBot hit an obstacle during the last period
  * @param[out]    res      the result
  * @return ARREST_OK (including predict-only periods: see res->flags and res->obs_err);
@@ -122,6 +127,15 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
  */
 arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
                                  arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res);
+
+/**
+ * @brief Tell the tracker the chassis rotation the TrackBot actually made after the last command,
+ *        when it differs from the commanded turn (a replayed trace of a robot that did not follow
+ *        this tracker, a turn cut short). Applies to the next step only. Without this call the
+ *        tracker assumes the commanded turn was made.
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE
+ */
+arrest_err_t arrest_tracker_set_turn(arrest_tracker_t *trk, arrest_real_t turn_deg);
 
 /**
  * @brief One decision period from an external (d, theta) observation (another sensing modality,
