@@ -1,0 +1,897 @@
+/*
+ * arrest-replay: replay a CSV RSSI trace through the ARREST tracker and write, per sweep, what the
+ * TrackBot would have estimated and commanded (and, with ground truth, how wrong it was).
+ * Trace format: traces/FORMAT.md. Exit codes: 0 success, 1 bad data or I/O error, 2 usage error.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "arrest/arrest.h"
+#include "arrest/dare.h"
+#include "csv.h"
+#include "patternfile.h"
+#include "replay_out.h"
+#include "stats.h"
+
+#define PROG "arrest-replay"
+#define REPLAY_PI 3.14159265358979323846
+#define CALIB_MAX_SWEEPS 4096
+
+static void usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "%s: ", PROG);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nTry '%s --help' for more information.\n", PROG);
+    exit(2);
+}
+
+static void help(void)
+{
+    arrest_gains_t g;
+    arrest_gains_builtin(ARREST_STRATEGY_OPTIMISTIC, &g);
+    printf("Usage: %s [OPTIONS] TRACE.csv|-\n"
+"Replay an RSSI trace (traces/FORMAT.md) through the ARREST estimator and controller and write,\n"
+"for every sweep, the observations, the LQG estimate and the command, as CSV (default) or JSON\n"
+"Lines on stdout. With ground truth in the trace, error columns are added.\n"
+"\n"
+"Calibration (one of):\n"
+"  --calib FILE        calibration trace (sweeps at known distances, true_d_m column): eta and\n"
+"                      P_ref by the pairwise method of Section VII-A\n"
+"  --d0 M --pref DBM   initial distance and sweep-average power at 1 m: eta from the first\n"
+"                      sweep by eq. (7)\n"
+"  --eta E --pref DBM  give the channel directly\n"
+"Estimator:\n"
+"  --pattern FILE      antenna gain pattern angle_deg,gain_db (default: built-in model of a 5 dBi,\n"
+"                      70 degree HPBW panel)\n"
+"  --method M          basic | cluster | weighted (default weighted), Section V-B\n"
+"  --metric M          l2 (sum of squares, default) | l1\n"
+"  --refine            parabolic sub-bin refinement of the correlation minimum\n"
+"  --compensate        pattern-compensated distance power (docs/model.md)\n"
+"Controller:\n"
+"  --strategy S        optimistic | pragmatic | baseline (default pragmatic)\n"
+"  --dt S              decision period of the state update, s (default %g, the built-in design)\n"
+"  --vl-max M/S        Leader's top speed, m/s (default %g)\n"
+"  --vf-max M/S        TrackBot's top speed, m/s (default 1.8 x --vl-max)\n"
+"                      Giving any of --dt/--vl-max/--vf-max solves the Riccati equations at\n"
+"                      start-up; otherwise the compiled-in %s gains are used.\n"
+"  --mpc               enable Multipath Angle Correction (Section IX-E); --seed N seeds it\n"
+"Output:\n"
+"  --format F          csv (default) | jsonl\n"
+"  --truth             print an error summary (P50/P90/P99/max, within 1 m / 40 deg / 1 m/s)\n"
+"                      to stderr; needs ground-truth columns\n"
+"  --rate X            pace by the trace's timestamps: 1 real time, 2 twice as fast, 0 as fast\n"
+"                      as possible (default 0)\n"
+"  --loop              start again at the end of the file (not with stdin); Ctrl-C stops\n"
+"  --start S           skip sweeps that begin earlier than S seconds after the first row\n"
+"  --duration S        stop after sweeps beginning more than S seconds after --start\n"
+"  --progress          progress on stderr (default when stderr is a terminal)\n"
+"  --plot-sweep N      draw sweep N (polar: RSSI against the fitted, shifted pattern) with\n"
+"                      gnuplot to --plot-out FILE (.svg or .png; default sweep-N.svg) and stop\n"
+"  -h, --help          this help;  -V, --version  version\n"
+"\n"
+"Output columns: %s\n"
+"  (+ %s with ground truth)\n"
+"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error.\n",
+           PROG, (double)g.dt_s, (double)g.v_l_max_mps,
+           arrest_gains_builtin_design(), replay_columns(), replay_truth_columns());
+    exit(0);
+}
+
+typedef struct {
+    const char *trace;
+    const char *pattern;
+    const char *calib;
+    double d0, pref, eta;
+    int have_d0, have_pref, have_eta;
+    arrest_aoa_config_t aoa;
+    int compensate;
+    arrest_strategy_t strategy;
+    double dt, vl, vf;
+    int have_dt, have_vl, have_vf;
+    int mpc;
+    unsigned long seed;
+    int jsonl;
+    int truth;
+    double rate;
+    int loop;
+    double start, duration;
+    int have_duration;
+    int progress;
+    long plot_sweep;
+    const char *plot_out;
+} opts_t;
+
+static double parse_num_opt(const char *name, const char *arg, double lo, int lo_open)
+{
+    double v;
+    if (csv_parse_double(arg, &v) != 0) {
+        usage_error("--%s: '%s' is not a finite number", name, arg);
+    }
+    if (lo_open ? !(v > lo) : !(v >= lo)) {
+        usage_error("--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
+    }
+    return v;
+}
+
+static void parse_opts(int argc, char **argv, opts_t *o)
+{
+    enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
+           O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
+           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN };
+    static const struct option lo[] = {
+        { "pattern", required_argument, NULL, O_PATTERN }, { "d0", required_argument, NULL, O_D0 },
+        { "pref", required_argument, NULL, O_PREF },       { "eta", required_argument, NULL, O_ETA },
+        { "calib", required_argument, NULL, O_CALIB },     { "method", required_argument, NULL, O_METHOD },
+        { "metric", required_argument, NULL, O_METRIC },   { "refine", no_argument, NULL, O_REFINE },
+        { "compensate", no_argument, NULL, O_COMP },       { "strategy", required_argument, NULL, O_STRATEGY },
+        { "dt", required_argument, NULL, O_DT },           { "vl-max", required_argument, NULL, O_VL },
+        { "vf-max", required_argument, NULL, O_VF },       { "mpc", no_argument, NULL, O_MPC },
+        { "seed", required_argument, NULL, O_SEED },       { "format", required_argument, NULL, O_FORMAT },
+        { "truth", no_argument, NULL, O_TRUTH },           { "rate", required_argument, NULL, O_RATE },
+        { "loop", no_argument, NULL, O_LOOP },             { "start", required_argument, NULL, O_START },
+        { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
+        { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
+        { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
+        { NULL, 0, NULL, 0 }
+    };
+    static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
+    int c;
+    memset(o, 0, sizeof(*o));
+    o->aoa = aoa;
+    o->strategy = ARREST_STRATEGY_PRAGMATIC;
+    o->plot_sweep = -1;
+    o->seed = 1;
+    o->progress = isatty(STDERR_FILENO);
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help();
+            break;
+        case 'V':
+            printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
+                   ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+            exit(0);
+        case O_PATTERN: o->pattern = optarg; break;
+        case O_CALIB: o->calib = optarg; break;
+        case O_D0: o->d0 = parse_num_opt("d0", optarg, 0.0, 1); o->have_d0 = 1; break;
+        case O_PREF: o->pref = parse_num_opt("pref", optarg, -1e9, 0); o->have_pref = 1; break;
+        case O_ETA: o->eta = parse_num_opt("eta", optarg, 0.0, 1); o->have_eta = 1; break;
+        case O_METHOD:
+            if (strcmp(optarg, "basic") == 0) {
+                o->aoa.method = ARREST_AOA_BASIC;
+            } else if (strcmp(optarg, "cluster") == 0) {
+                o->aoa.method = ARREST_AOA_CLUSTER;
+            } else if (strcmp(optarg, "weighted") == 0) {
+                o->aoa.method = ARREST_AOA_WEIGHTED;
+            } else {
+                usage_error("--method: '%s' is not basic, cluster or weighted", optarg);
+            }
+            break;
+        case O_METRIC:
+            if (strcmp(optarg, "l2") == 0) {
+                o->aoa.metric = ARREST_METRIC_L2SQ;
+            } else if (strcmp(optarg, "l1") == 0) {
+                o->aoa.metric = ARREST_METRIC_L1;
+            } else {
+                usage_error("--metric: '%s' is not l2 or l1", optarg);
+            }
+            break;
+        case O_REFINE: o->aoa.refine = 1; break;
+        case O_COMP: o->compensate = 1; break;
+        case O_STRATEGY:
+            if (strcmp(optarg, "optimistic") == 0) {
+                o->strategy = ARREST_STRATEGY_OPTIMISTIC;
+            } else if (strcmp(optarg, "pragmatic") == 0) {
+                o->strategy = ARREST_STRATEGY_PRAGMATIC;
+            } else if (strcmp(optarg, "baseline") == 0) {
+                o->strategy = ARREST_STRATEGY_BASELINE;
+            } else {
+                usage_error("--strategy: '%s' is not optimistic, pragmatic or baseline", optarg);
+            }
+            break;
+        case O_DT: o->dt = parse_num_opt("dt", optarg, 0.0, 1); o->have_dt = 1; break;
+        case O_VL: o->vl = parse_num_opt("vl-max", optarg, 0.0, 1); o->have_vl = 1; break;
+        case O_VF: o->vf = parse_num_opt("vf-max", optarg, 0.0, 1); o->have_vf = 1; break;
+        case O_MPC: o->mpc = 1; break;
+        case O_SEED: o->seed = (unsigned long)parse_num_opt("seed", optarg, 0.0, 0); break;
+        case O_FORMAT:
+            if (strcmp(optarg, "csv") == 0) {
+                o->jsonl = 0;
+            } else if (strcmp(optarg, "jsonl") == 0) {
+                o->jsonl = 1;
+            } else {
+                usage_error("--format: '%s' is not csv or jsonl", optarg);
+            }
+            break;
+        case O_TRUTH: o->truth = 1; break;
+        case O_RATE: o->rate = parse_num_opt("rate", optarg, 0.0, 0); break;
+        case O_LOOP: o->loop = 1; break;
+        case O_START: o->start = parse_num_opt("start", optarg, 0.0, 0); break;
+        case O_DURATION: o->duration = parse_num_opt("duration", optarg, 0.0, 1); o->have_duration = 1; break;
+        case O_PROGRESS: o->progress = 1; break;
+        case O_PLOT: o->plot_sweep = (long)parse_num_opt("plot-sweep", optarg, 0.0, 0); break;
+        case O_PLOTOUT: o->plot_out = optarg; break;
+        case '?':
+        default:
+            if (optopt != 0) {
+                usage_error("option '-%c' is unknown or needs an argument", optopt);
+            }
+            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1) {
+        usage_error(optind >= argc ? "missing TRACE argument" : "more than one TRACE argument");
+    }
+    o->trace = argv[optind];
+    if (o->calib == NULL && !(o->have_pref && (o->have_d0 || o->have_eta))) {
+        usage_error("no calibration: give --calib FILE, --d0 M --pref DBM, or --eta E --pref DBM");
+    }
+    if (o->calib != NULL && (o->have_d0 || o->have_eta)) {
+        usage_error("--calib excludes --d0 and --eta");
+    }
+    if (o->have_d0 && o->have_eta) {
+        usage_error("--d0 and --eta exclude each other");
+    }
+    if (o->have_d0 && o->d0 <= ARREST_D_REF_M) {
+        usage_error("--d0 %g must exceed the reference distance %g m (eq. (7))", o->d0, ARREST_D_REF_M);
+    }
+    if (o->loop && strcmp(o->trace, "-") == 0) {
+        usage_error("--loop needs a file, not stdin");
+    }
+    if (o->plot_out != NULL && o->plot_sweep < 0) {
+        usage_error("--plot-out needs --plot-sweep");
+    }
+}
+
+/* ---- calibration file: per sweep mean power and known distance -> pairwise eta ---- */
+
+static int load_calibration(const char *path, double *eta, double *pref, int *pairs, int *nsweeps)
+{
+    static csv_reader_t r;
+    static arrest_real_t dist[CALIB_MAX_SWEEPS];
+    static arrest_real_t pw[CALIB_MAX_SWEEPS];
+    static arrest_sweep_t sw;
+    int isw, ia, ir, id;
+    long cur = -1;
+    double dsum = 0.0;
+    unsigned long dn = 0;
+    uint32_t n = 0;
+    int rc;
+    arrest_real_t e_out;
+    arrest_real_t p_out;
+    arrest_err_t e;
+
+    if (csv_open(&r, path) != 0) {
+        goto fail;
+    }
+    rc = csv_next(&r);
+    if (rc <= 0) {
+        if (rc == 0) {
+            csv_fail(&r, "empty calibration file (no header)");
+        }
+        goto fail;
+    }
+    isw = csv_column(&r, "sweep");
+    ia = csv_column(&r, "angle_deg");
+    ir = csv_column(&r, "rssi_dbm");
+    id = csv_column(&r, "true_d_m");
+    if (isw < 0 || ia < 0 || ir < 0 || id < 0) {
+        csv_fail(&r, "calibration header needs columns sweep, angle_deg, rssi_dbm and true_d_m");
+        goto fail;
+    }
+    arrest_sweep_init(&sw);
+    for (;;) {
+        long s = -1;
+        double a, d;
+        long rssi;
+        rc = csv_next(&r);
+        if (rc < 0) {
+            goto fail;
+        }
+        if (rc == 1) {
+            int need = isw;
+            need = ia > need ? ia : need;
+            need = ir > need ? ir : need;
+            need = id > need ? id : need;
+            if (r.nfield <= need) {
+                csv_fail(&r, "expected at least %d fields, found %d", need + 1, r.nfield);
+                goto fail;
+            }
+            if (csv_parse_long(r.field[isw], 0, 2000000000L, &s) != 0) {
+                csv_fail(&r, "column 'sweep': '%s' is not a non-negative integer", r.field[isw]);
+                goto fail;
+            }
+        }
+        if (rc == 0 || s != cur) {
+            if (cur >= 0 && sw.n_valid > 0) {
+                arrest_real_t m;
+                if (n == CALIB_MAX_SWEEPS) {
+                    csv_fail(&r, "more than %d calibration sweeps", CALIB_MAX_SWEEPS);
+                    goto fail;
+                }
+                arrest_sweep_mean(&sw, &m);
+                pw[n] = m;
+                dist[n] = (arrest_real_t)(dsum / (double)dn);
+                n++;
+            }
+            if (rc == 0) {
+                break;
+            }
+            if (s < cur) {
+                csv_fail(&r, "sweep id %ld goes backwards (previous %ld)", s, cur);
+                goto fail;
+            }
+            cur = s;
+            arrest_sweep_init(&sw);
+            dsum = 0.0;
+            dn = 0;
+        }
+        if (csv_field_double(&r, ia, "angle_deg", &a) != 0 || csv_field_double(&r, id, "true_d_m", &d) != 0) {
+            goto fail;
+        }
+        if (csv_parse_long(r.field[ir], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM, &rssi) != 0) {
+            csv_fail(&r, "column 'rssi_dbm': '%s' is not an integer in [%d, %d] dBm", r.field[ir],
+                     ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
+            goto fail;
+        }
+        if (d <= 0.0) {
+            csv_fail(&r, "true_d_m %g must be > 0", d);
+            goto fail;
+        }
+        if (arrest_sweep_add(&sw, (arrest_real_t)a, (int16_t)rssi) != ARREST_OK) {
+            csv_fail(&r, "angle_deg %g outside [-180, 180)", a);
+            goto fail;
+        }
+        dsum += d;
+        dn++;
+    }
+    e = arrest_eta_pairwise(dist, pw, n, ARREST_R(ARREST_D_REF_M), &e_out, &p_out);
+    if (e < 0) {
+        snprintf(r.err, sizeof(r.err), "%s: cannot calibrate from %u sweeps: %s (need sweeps at two or "
+                 "more distinct distances, with power falling with distance)", path, n, arrest_strerror(e));
+        goto fail;
+    }
+    *eta = (double)e_out;
+    *pref = (double)p_out;
+    *pairs = (int)e;
+    *nsweeps = (int)n;
+    csv_close(&r);
+    return 0;
+fail:
+    fprintf(stderr, "%s: %s\n", PROG, r.err);
+    csv_close(&r);
+    return -1;
+}
+
+/* ---- the replay ---- */
+
+typedef struct {
+    int t, sweep, angle, rssi, vf, turn, obstacle, td, ta, tv;
+    int max_index;
+} cols_t;
+
+typedef struct {
+    long id;
+    arrest_sweep_t sw;
+    double t_first, t_last;
+    double vf;
+    int have_vf;
+    double turn;
+    int have_turn;
+    int obstacle;
+    double sum_d, sum_s, sum_c, sum_v;
+    unsigned long n_d, n_a, n_v;
+} acc_t;
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void sleep_s(double s)
+{
+    struct timespec ts;
+    if (s <= 0) {
+        return;
+    }
+    ts.tv_sec = (time_t)s;
+    ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR && !stop_requested) {
+    }
+}
+
+static int map_header(csv_reader_t *r, cols_t *c)
+{
+    static const char *known[] = { "t_s", "sweep", "angle_deg", "rssi_dbm", "v_f_mps", "turn_deg",
+                                   "obstacle", "true_d_m", "true_aoa_deg", "true_v_l_mps" };
+    char unknown[512] = "";
+    int i, k;
+    int *slot[10];
+    slot[0] = &c->t; slot[1] = &c->sweep; slot[2] = &c->angle; slot[3] = &c->rssi; slot[4] = &c->vf;
+    slot[5] = &c->turn; slot[6] = &c->obstacle; slot[7] = &c->td; slot[8] = &c->ta; slot[9] = &c->tv;
+    for (k = 0; k < 10; k++) {
+        *slot[k] = -1;
+    }
+    for (i = 0; i < r->nfield; i++) {
+        int found = 0;
+        double dummy;
+        if (csv_parse_double(r->field[i], &dummy) == 0) {
+            return csv_fail(r, "missing header row: field %d is the number '%s' (expected a header "
+                            "naming t_s,sweep,angle_deg,rssi_dbm)", i + 1, r->field[i]);
+        }
+        for (k = 0; k < 10; k++) {
+            if (strcmp(r->field[i], known[k]) == 0) {
+                if (*slot[k] >= 0) {
+                    return csv_fail(r, "column '%s' appears twice in the header", known[k]);
+                }
+                *slot[k] = i;
+                found = 1;
+            }
+        }
+        if (!found && strlen(unknown) + strlen(r->field[i]) + 4 < sizeof(unknown)) {
+            strcat(unknown, unknown[0] ? ", '" : "'");
+            strcat(unknown, r->field[i]);
+            strcat(unknown, "'");
+        }
+    }
+    for (k = 0; k < 4; k++) {
+        if (*slot[k] < 0) {
+            return csv_fail(r, "header lacks required column '%s' (need t_s,sweep,angle_deg,rssi_dbm)", known[k]);
+        }
+    }
+    if (unknown[0]) {
+        fprintf(stderr, "%s: %s:%lu: warning: ignoring unknown column(s) %s\n", PROG, r->name, r->line, unknown);
+    }
+    c->max_index = 0;
+    for (k = 0; k < 10; k++) {
+        if (*slot[k] > c->max_index) {
+            c->max_index = *slot[k];
+        }
+    }
+    return 0;
+}
+
+/* optional numeric field: empty means absent; returns 1 present, 0 absent, -1 error */
+static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
+{
+    if (idx < 0 || r->field[idx][0] == '\0') {
+        return 0;
+    }
+    return csv_field_double(r, idx, name, v) == 0 ? 1 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    static arrest_pattern_t pattern;
+    static csv_reader_t r;
+    static acc_t acc;
+    static arrest_tracker_t trk;
+    static stats_t st_d, st_a, st_v;
+    arrest_tracker_config_t cfg;
+    replay_out_t out;
+    cols_t c;
+    char err[CSV_MAX_LINE + 300];
+    double eta = 0, pref = 0;
+    int calibrated = 0;
+    double t_origin = 0;
+    int have_origin = 0;
+    double prev_t = -INFINITY;
+    long prev_sweep = -1;
+    double loop_t_offset = 0;
+    long loop_sweep_offset = 0;
+    long max_sweep_seen = 0;
+    double max_t_seen = 0;
+    double wall0 = 0, trace0 = 0;
+    int have_pace = 0;
+    double next_progress = 0;
+    unsigned long rows = 0, sweeps_out = 0;
+    long file_size = -1;
+    double last_cmd_v = 0.0;
+    int has_truth;
+    int rc;
+    int status = 0;
+    arrest_err_t e;
+
+    parse_opts(argc, argv, &o);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE), reported once */
+
+    if (o.pattern != NULL) {
+        if (patternfile_load(o.pattern, &pattern, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: %s\n", PROG, err);
+            return 1;
+        }
+    } else {
+        arrest_pattern_model(&pattern);
+    }
+
+    if (o.calib != NULL) {
+        int pairs, ns;
+        if (load_calibration(o.calib, &eta, &pref, &pairs, &ns) != 0) {
+            return 1;
+        }
+        fprintf(stderr, "%s: calibration %s: eta %.4f, P_ref %.2f dBm (%d sweeps, %d pairs)\n", PROG,
+                o.calib, eta, pref, ns, pairs);
+        calibrated = 1;
+    } else if (o.have_eta) {
+        eta = o.eta;
+        pref = o.pref;
+        calibrated = 1;
+    } else {
+        pref = o.pref; /* eta from the first sweep, eq. (7) */
+    }
+
+    /* controller configuration; gains compiled in, or solved now for the given design */
+    arrest_tracker_config_default(&cfg, o.strategy);
+    cfg.aoa = o.aoa;
+    cfg.compensate_distance = (uint8_t)o.compensate;
+    cfg.mpc_enable = (uint8_t)o.mpc;
+    cfg.seed = (uint32_t)o.seed;
+    if (o.have_dt || o.have_vl || o.have_vf) {
+        double dt = o.have_dt ? o.dt : (double)cfg.dt_s;
+        double vl = o.have_vl ? o.vl : (double)cfg.gains.v_l_max_mps;
+        double vf = o.have_vf ? o.vf : 1.8 * vl;
+        cfg.dt_s = (arrest_real_t)dt;
+        cfg.v_f_max_mps = (arrest_real_t)vf;
+        if (o.strategy != ARREST_STRATEGY_BASELINE) {
+            double K[3][3], L[3][3];
+            static arrest_dare_lqg_t design;
+            int i, j;
+            e = arrest_dare_arrest_gains(o.strategy == ARREST_STRATEGY_OPTIMISTIC ? ARREST_DARE_OPTIMISTIC
+                                                                                 : ARREST_DARE_PRAGMATIC,
+                                         dt, vl, vf, K, L, &design);
+            if (e != ARREST_OK) {
+                char why[512];
+                arrest_dare_format(&design.fault, why, sizeof(why));
+                usage_error("cannot design gains for dt %g, v_L^max %g, v_F^max %g: %s", dt, vl, vf, why);
+            }
+            for (i = 0; i < 3; i++) {
+                for (j = 0; j < 3; j++) {
+                    cfg.gains.K[i][j] = (arrest_real_t)K[i][j];
+                    cfg.gains.L[i][j] = (arrest_real_t)L[i][j];
+                }
+            }
+            cfg.gains.dt_s = (arrest_real_t)dt;
+            cfg.gains.v_l_max_mps = (arrest_real_t)vl;
+            cfg.gains.v_f_max_mps = (arrest_real_t)vf;
+        }
+    }
+    cfg.pathloss.p_ref_dbm = (arrest_real_t)pref;
+    cfg.pathloss.eta = (arrest_real_t)(calibrated ? eta : 2.0);
+    cfg.pathloss.d_ref_m = ARREST_R(ARREST_D_REF_M);
+    e = arrest_tracker_init(&trk, &cfg, &pattern);
+    if (e != ARREST_OK) {
+        usage_error("invalid controller configuration: %s", arrest_strerror(e));
+    }
+
+    stats_init(&st_d, "distance", "m", 0.001, 1.0);
+    stats_init(&st_a, "angle", "deg", 0.01, 40.0);
+    stats_init(&st_v, "speed", "m/s", 0.001, 1.0);
+
+reopen:
+    if (csv_open(&r, o.trace) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, r.err);
+        return 1;
+    }
+    if (r.fp != stdin) {
+        struct stat sb;
+        if (fstat(fileno(r.fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
+            file_size = (long)sb.st_size;
+        }
+    }
+    rc = csv_next(&r);
+    if (rc <= 0) {
+        if (rc == 0) {
+            csv_fail(&r, "empty trace (no header row)");
+        }
+        fprintf(stderr, "%s: %s\n", PROG, r.err);
+        return 1;
+    }
+    if (map_header(&r, &c) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, r.err);
+        return 1;
+    }
+    has_truth = c.td >= 0 || c.ta >= 0 || c.tv >= 0;
+    if (sweeps_out == 0 && loop_sweep_offset == 0) {
+        replay_out_init(&out, stdout, o.jsonl, has_truth, o.rate > 0);
+        if (o.plot_sweep < 0 && replay_out_header(&out) != 0) {
+            goto write_error;
+        }
+    }
+    acc.id = -1;
+    prev_sweep = -1;
+    prev_t = -INFINITY;
+
+    for (;;) {
+        double t = 0, a = 0, v;
+        long sweep = 0, rssi = 0;
+        int closing;
+        int prc;
+        if (stop_requested) {
+            break;
+        }
+        rc = csv_next(&r);
+        if (rc < 0) {
+            goto data_error;
+        }
+        if (rc == 1) {
+            rows++;
+            if (r.nfield <= c.max_index) {
+                csv_fail(&r, "expected %d fields as in the header, found %d", c.max_index + 1, r.nfield);
+                goto data_error;
+            }
+            if (csv_field_double(&r, c.t, "t_s", &t) != 0) {
+                goto data_error;
+            }
+            if (csv_parse_long(r.field[c.sweep], 0, 2000000000L, &sweep) != 0) {
+                csv_fail(&r, "column 'sweep': '%s' is not a non-negative integer", r.field[c.sweep]);
+                goto data_error;
+            }
+            if (csv_field_double(&r, c.angle, "angle_deg", &a) != 0) {
+                goto data_error;
+            }
+            if (a < -180.0 || a >= 180.0) {
+                csv_fail(&r, "angle_deg %s outside [-180, 180)", r.field[c.angle]);
+                goto data_error;
+            }
+            prc = csv_parse_long(r.field[c.rssi], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM, &rssi);
+            if (prc != 0) {
+                double dv;
+                if (csv_parse_double(r.field[c.rssi], &dv) == -2) {
+                    csv_fail(&r, "column 'rssi_dbm': '%s' is not finite", r.field[c.rssi]);
+                } else if (prc == -2 || csv_parse_double(r.field[c.rssi], &dv) == 0) {
+                    csv_fail(&r, "rssi_dbm %s outside the radio range [%d, %d] dBm (or not an integer)",
+                             r.field[c.rssi], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
+                } else {
+                    csv_fail(&r, "column 'rssi_dbm': '%s' is not an integer", r.field[c.rssi]);
+                }
+                goto data_error;
+            }
+            if (t < prev_t) {
+                csv_fail(&r, "t_s %s goes backwards (previous row %.9g)", r.field[c.t], prev_t);
+                goto data_error;
+            }
+            if (sweep < prev_sweep) {
+                csv_fail(&r, "sweep id %ld goes backwards (previous row %ld)", sweep, prev_sweep);
+                goto data_error;
+            }
+            prev_t = t;
+            prev_sweep = sweep;
+        }
+        closing = (rc == 0) || (acc.id >= 0 && sweep != acc.id);
+        if (closing && acc.id >= 0) {
+            /* close the sweep: one decision period */
+            double rel = acc.t_first - t_origin;
+            int in_window = rel >= o.start - 1e-9 &&
+                            (!o.have_duration || rel < o.start + o.duration - 1e-9);
+            if (!o.have_duration || rel < o.start + o.duration - 1e-9 || o.plot_sweep >= 0) {
+                /* fine */
+            } else if (!o.loop) {
+                break;
+            }
+            if (in_window || o.plot_sweep >= 0) {
+                arrest_tracker_result_t res;
+                replay_row_t row;
+                double vf = acc.have_vf ? acc.vf : last_cmd_v;
+                if (!calibrated) {
+                    arrest_real_t m;
+                    arrest_real_t et;
+                    if (arrest_sweep_mean(&acc.sw, &m) != ARREST_OK ||
+                        (e = arrest_eta_initial((arrest_real_t)pref, m, (arrest_real_t)o.d0,
+                                                ARREST_R(ARREST_D_REF_M), &et)) != ARREST_OK) {
+                        fprintf(stderr, "%s: %s: sweep %ld: cannot estimate eta by eq. (7) from the first "
+                                "sweep (d0 %g m, P_ref %g dBm): %s\n", PROG, r.name, acc.id, o.d0, pref,
+                                acc.sw.n_valid ? "power not below P_ref" : "no samples");
+                        status = 1;
+                        goto done;
+                    }
+                    trk.cfg.pathloss.eta = et;
+                    calibrated = 1;
+                    fprintf(stderr, "%s: eta %.4f from the first sweep (eq. (7))\n", PROG, (double)et);
+                }
+                if (acc.have_turn) {
+                    arrest_tracker_set_turn(&trk, (arrest_real_t)acc.turn);
+                }
+                e = arrest_tracker_step(&trk, &acc.sw, (arrest_real_t)vf, acc.obstacle, &res);
+                if (e != ARREST_OK) {
+                    fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, r.name,
+                            acc.id, arrest_strerror(e));
+                    status = 1;
+                    goto done;
+                }
+                last_cmd_v = (double)res.v_f_cmd_mps;
+                if (o.plot_sweep >= 0) {
+                    if (acc.id == o.plot_sweep) {
+                        double ta = acc.n_a ? atan2(acc.sum_s, acc.sum_c) * 180.0 / REPLAY_PI : NAN;
+                        status = replay_plot_sweep(&acc.sw, &pattern, &res, ta, o.plot_out, acc.id, PROG);
+                        goto done;
+                    }
+                } else {
+                    memset(&row, 0, sizeof(row));
+                    row.sweep = acc.id + loop_sweep_offset;
+                    row.t_s = acc.t_last + loop_t_offset;
+                    row.res = &res;
+                    row.has_truth = has_truth;
+                    row.truth_d = acc.n_d ? acc.sum_d / (double)acc.n_d : NAN;
+                    row.truth_aoa = acc.n_a ? atan2(acc.sum_s, acc.sum_c) * 180.0 / REPLAY_PI : NAN;
+                    row.truth_vl = acc.n_v ? acc.sum_v / (double)acc.n_v : NAN;
+                    if (o.rate > 0) {
+                        if (!have_pace) {
+                            wall0 = now_s();
+                            trace0 = row.t_s;
+                            have_pace = 1;
+                        }
+                        sleep_s((row.t_s - trace0) / o.rate - (now_s() - wall0));
+                    }
+                    if (replay_out_row(&out, &row) != 0) {
+                        goto write_error;
+                    }
+                    sweeps_out++;
+                    if (o.truth && has_truth) {
+                        if (acc.n_d) {
+                            stats_add(&st_d, row.err_d);
+                        }
+                        if (acc.n_a) {
+                            stats_add(&st_a, row.err_aoa);
+                        }
+                        if (acc.n_v) {
+                            stats_add(&st_v, row.err_vl);
+                        }
+                    }
+                }
+            }
+            acc.id = -1;
+        }
+        if (rc == 0) {
+            break;
+        }
+        if (!have_origin) {
+            t_origin = t;
+            have_origin = 1;
+        }
+        if (sweep > max_sweep_seen) {
+            max_sweep_seen = sweep;
+        }
+        if (t > max_t_seen) {
+            max_t_seen = t;
+        }
+        if (acc.id < 0) {
+            memset(&acc, 0, sizeof(acc));
+            acc.id = sweep;
+            arrest_sweep_init(&acc.sw);
+            acc.t_first = t;
+            if ((prc = opt_field(&r, c.vf, "v_f_mps", &v)) < 0) {
+                goto data_error;
+            }
+            acc.have_vf = prc;
+            acc.vf = v;
+            if ((prc = opt_field(&r, c.turn, "turn_deg", &v)) < 0) {
+                goto data_error;
+            }
+            acc.have_turn = prc;
+            acc.turn = v;
+            if ((prc = opt_field(&r, c.obstacle, "obstacle", &v)) < 0) {
+                goto data_error;
+            }
+            if (prc == 1 && v != 0.0 && v != 1.0) {
+                csv_fail(&r, "obstacle '%s' is not 0 or 1", r.field[c.obstacle]);
+                goto data_error;
+            }
+            acc.obstacle = prc == 1 && v == 1.0;
+        }
+        acc.t_last = t;
+        e = arrest_sweep_add(&acc.sw, (arrest_real_t)a, (int16_t)rssi);
+        if (e != ARREST_OK) {
+            csv_fail(&r, "sample refused: %s", arrest_strerror(e));
+            goto data_error;
+        }
+        if ((prc = opt_field(&r, c.td, "true_d_m", &v)) < 0) {
+            goto data_error;
+        }
+        if (prc == 1) {
+            acc.sum_d += v;
+            acc.n_d++;
+        }
+        if ((prc = opt_field(&r, c.ta, "true_aoa_deg", &v)) < 0) {
+            goto data_error;
+        }
+        if (prc == 1) {
+            acc.sum_s += sin(v * REPLAY_PI / 180.0);
+            acc.sum_c += cos(v * REPLAY_PI / 180.0);
+            acc.n_a++;
+        }
+        if ((prc = opt_field(&r, c.tv, "true_v_l_mps", &v)) < 0) {
+            goto data_error;
+        }
+        if (prc == 1) {
+            acc.sum_v += v;
+            acc.n_v++;
+        }
+        if (o.progress && (rows & 4095u) == 0) {
+            double tn = now_s();
+            if (tn >= next_progress) {
+                long pos = r.fp != stdin ? ftell(r.fp) : -1;
+                if (file_size > 0 && pos >= 0) {
+                    fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, sweeps_out, rows,
+                            100.0 * (double)pos / (double)file_size);
+                } else {
+                    fprintf(stderr, "\r%s: %lu sweeps, %lu rows   ", PROG, sweeps_out, rows);
+                }
+                next_progress = tn + 0.5;
+            }
+        }
+    }
+    if (o.plot_sweep >= 0) {
+        fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, r.name, o.plot_sweep);
+        status = 1;
+        goto done;
+    }
+    if (o.loop && !stop_requested) {
+        csv_close(&r);
+        loop_sweep_offset += max_sweep_seen + 1;
+        loop_t_offset += max_t_seen - t_origin + (double)cfg.dt_s;
+        have_origin = 0;
+        max_sweep_seen = 0;
+        max_t_seen = 0;
+        goto reopen;
+    }
+    goto done;
+
+data_error:
+    fprintf(stderr, "%s: %s\n", PROG, r.err);
+    status = 1;
+done:
+    if (replay_out_finish(&out) != 0) {
+        goto write_error;
+    }
+    if (o.progress) {
+        fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, sweeps_out, rows,
+                stop_requested ? " (interrupted)" : "");
+    }
+    if (o.truth && o.plot_sweep < 0) {
+        if (!has_truth) {
+            fprintf(stderr, "%s: --truth: the trace has no ground-truth columns\n", PROG);
+        } else {
+            fprintf(stderr, "%s: errors over %lu sweeps (absolute; percentiles to 0.001 m, 0.01 deg, "
+                    "0.001 m/s):\n", PROG, sweeps_out);
+            stats_print(&st_d, stderr);
+            stats_print(&st_a, stderr);
+            stats_print(&st_v, stderr);
+        }
+    }
+    csv_close(&r);
+    if (stop_requested && status == 0) {
+        return 130;
+    }
+    return status;
+
+write_error:
+    fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+    csv_close(&r);
+    return 1;
+}
