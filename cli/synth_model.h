@@ -80,6 +80,8 @@ typedef struct {
     double init_dir_deg;     /**< global direction TrackBot -> Leader at t = 0 */
     double init_bearing_deg; /**< bearing of the Leader in R_F at t = 0 */
     int init_bearing_random;
+    double leader_heading_deg; /**< Leader's heading in R_G at t = 0 */
+    int leader_heading_random;
     synth_agent_t leader;
     synth_agent_t trackbot;
     double follow_dist_m;

@@ -15,3 +15,14 @@ tools: $(TOOLS)
 
 test-cli: tools
 	@sh test/cli/test_replay.sh $(BIN)
+
+$(BIN)/arrest-sizes: $(O)/cli/sizes.o $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) -o $@
+
+TOOLS += $(BIN)/arrest-sizes
+tools: $(BIN)/arrest-sizes
+
+.PHONY: sizes
+sizes: $(BIN)/arrest-sizes
+	@$(BIN)/arrest-sizes

@@ -8,7 +8,7 @@
  *   arrest_lqg_update()   S^  = S^- + K (O - C S^-)        (posterior), or keep S^- when no O
  *   arrest_lqg_rotate()   turn = theta^, theta^ = 0        (the rotation tweak of Section IV-A)
  *   arrest_lqg_control()  U = -L S^
- * sizeof(arrest_lqg_t) = 10 * sizeof(arrest_real_t) (40 bytes for float).
+ * sizeof(arrest_lqg_t) = 8 * sizeof(arrest_real_t) (32 bytes for float).
  */
 #ifndef ARREST_LQG_H
 #define ARREST_LQG_H

@@ -3,7 +3,7 @@
  * and CAST (speed observation, LQG, rotation tweak, LQR, strategic speed controller, Multipath
  * Angle Correction) and returns the command for PRICE, with every intermediate quantity.
  *
- * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md); about 200 bytes for float.
+ * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 248 bytes for float.
  * The pattern is held by pointer and must outlive the tracker.
  */
 #ifndef ARREST_TRACKER_H
