@@ -187,12 +187,15 @@ int replay_plot_sweep(const arrest_sweep_t *sw, const arrest_pattern_t *pat,
         double phi = -180.0 + (double)k;
         fprintf(fp, "%.3f %.3f\n", phi, (double)arrest_pattern_gain(pat, (arrest_real_t)(beta - phi)));
     }
-    fprintf(fp, "EOD\n");
+    fprintf(fp, "EOD\n$est << EOD\n%.3f %g\n%.3f 0\nEOD\n", beta, floor_db, beta);
+    if (!isnan(true_aoa_deg)) {
+        fprintf(fp, "$truth << EOD\n%.3f %g\n%.3f 0\nEOD\n", true_aoa_deg, floor_db, true_aoa_deg);
+    }
     fprintf(fp, "plot $fit using 1:2 with lines lw 2 title 'pattern shifted to the estimate', \\\n"
                 "     $rssi using 1:2 with points pt 7 ps 0.5 title \"RSSI - max (dB)\", \\\n"
-                "     '+' using (%.3f):(t) with lines dt 2 title 'estimate'", beta);
+                "     $est using 1:2 with lines dt 2 lw 2 title 'estimate'");
     if (!isnan(true_aoa_deg)) {
-        fprintf(fp, ", \\\n     '+' using (%.3f):(t) with lines dt 3 title 'truth'", true_aoa_deg);
+        fprintf(fp, ", \\\n     $truth using 1:2 with lines dt 3 lw 2 title 'truth'");
     }
     fprintf(fp, "\n");
     if (fclose(fp) != 0) {
