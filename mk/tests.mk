@@ -20,16 +20,27 @@ unit: $(TEST_BIN)
 FORBIDDEN_SYMS := malloc calloc realloc free alloca __builtin_alloca printf fprintf sprintf snprintf \
     puts fputs putchar fwrite fopen exit abort _exit assert __assert_fail
 check-symbols: $(LIB)
-	@undef=$$(nm -u $(LIB) | awk '{print $$NF}' | sort -u); \
+	@defined=$$(nm -g --defined-only $(LIB) 2>/dev/null | awk 'NF == 3 {print $$3}' | sort -u); \
+	undef=$$(nm -u $(LIB) | awk 'NF >= 2 {print $$NF}' | sort -u); \
+	ext=$$(printf '%s\n' "$$undef" | grep -vxF "$$defined" | tr '\n' ' '); \
 	bad=""; for s in $(FORBIDDEN_SYMS); do \
-	    if echo "$$undef" | grep -qx "$$s"; then bad="$$bad $$s"; fi; done; \
+	    if printf '%s\n' $$ext | grep -qx "$$s"; then bad="$$bad $$s"; fi; done; \
 	if [ -n "$$bad" ]; then echo "check-symbols: $(LIB) references:$$bad"; exit 1; fi; \
-	echo "check-symbols: $(LIB) references no heap/stdio/exit symbols (undefined: $$(echo $$undef | tr '\n' ' '))"
+	echo "check-symbols: $(LIB) references no heap/stdio/exit symbols; external: $$ext"
+
+# make install into a scratch prefix, then build a program against it with pkg-config
+check-install: $(LIB)
+	@rm -rf $(O)/install-check && $(MAKE) --no-print-directory install PREFIX=$(CURDIR)/$(O)/install-check >/dev/null
+	@printf '#include "arrest/arrest.h"\nint main(void) { arrest_pattern_t p; return arrest_pattern_model(&p); }\n' \
+	    > $(O)/install-check/t.c
+	@PKG_CONFIG_PATH=$(CURDIR)/$(O)/install-check/lib/pkgconfig $(CC) -std=c99 $(O)/install-check/t.c \
+	    $$(PKG_CONFIG_PATH=$(CURDIR)/$(O)/install-check/lib/pkgconfig pkg-config --cflags --libs arrest) \
+	    -o $(O)/install-check/t && $(O)/install-check/t && echo "check-install: installed headers, library and arrest.pc work"
 
 # Every variant the issue asks for. Each is a recursive make with its own O.
 variants:
-	$(MAKE) O=build unit check-symbols
-	$(MAKE) O=build/double REAL=double unit check-symbols
+	$(MAKE) O=build unit check-symbols check-install
+	$(MAKE) O=build/double REAL=double unit check-symbols check-install
 	$(MAKE) O=build/clang CC=clang lib check-symbols
 	$(MAKE) O=build/clang-double CC=clang REAL=double lib
 	$(MAKE) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
