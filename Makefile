@@ -66,7 +66,8 @@ include mk/tests.mk
 
 install: $(LIB)
 	install -d $(DESTDIR)$(PREFIX)/include/arrest $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 include/arrest/*.h $(DESTDIR)$(PREFIX)/include/arrest/
+	install -m 644 $(filter-out include/arrest/dare.h,$(wildcard include/arrest/*.h)) \
+	    $(DESTDIR)$(PREFIX)/include/arrest/
 	install -m 644 $(GEN)/arrest_gains_table.h $(DESTDIR)$(PREFIX)/include/arrest/
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@CFLAGS@|$(REALDEF)|' arrest.pc.in \

@@ -9,16 +9,18 @@
  * steady-state LQG of Section IV-A of the paper (eq. (2)-(5)):
  *
  *     control DARE (A,  B,  Q,    H)    -> X,  L = (B'XB + H)^-1 B'XA,        u = -L s
- *     filter  DARE (A', C', S_ZZ, S_WW) -> P,  K = P C'(C P C' + S_WW)^-1      (filter form, eq. (4))
+ *     filter  DARE (A', C', S_ZZ, S_WW) -> P,  K = P C'(C P C' + S_WW)^-1   (filter form, eq. (4))
  *
  * K is the a-posteriori (filter) gain that eq. (4) applies to the innovation O[n+1] - C(A s + B u),
  * not the predictor gain A K that some tools return.
  *
  * This module is never linked into firmware images (arrest.mk lists it in ARREST_HOST_SRC):
  * firmware compiles in the gains that arrest-gains emitted. It computes in double whatever
- * arrest_real_t is, does not allocate and does not print. Worst-case stack use is about 12 KiB
- * (arrest_dare_lqg(): two problems' worth of 8x8 double matrices); sizeof(arrest_dare_mat_t) is
- * 520 bytes, sizeof(arrest_dare_lqg_problem_t) 3640, sizeof(arrest_dare_lqg_t) about 2.3 KiB.
+ * arrest_real_t is, does not allocate and does not print. Worst-case stack use is about 24 KiB,
+ * on the path arrest_dare_arrest_gains() -> arrest_dare_lqg() -> solve -> refinement (gcc 12
+ * -fstack-usage, -O0 and -O2): fine on a host, which is the only place this runs.
+ * sizeof(arrest_dare_mat_t) = 520 bytes, sizeof(arrest_dare_lqg_problem_t) = 3640,
+ * sizeof(arrest_dare_lqg_t) = 2280 (x86-64).
  *
  * Method, tolerances and checks are documented in docs/gains.md.
  */
@@ -44,6 +46,12 @@ extern "C" {
  * ||H_{k+1} - H_k||_F <= tol * ||H_{k+1}||_F.
  */
 #define ARREST_DARE_TOL 1e-15
+
+/**
+ * Default acceptance threshold: a solution whose relative residual (after refinement) exceeds it
+ * is refused as ARREST_DARE_INACCURATE instead of returned.
+ */
+#define ARREST_DARE_RES_MAX 1e-8
 
 /**
  * Relative tolerance of the input checks: symmetry (|M_ij - M_ji| <= tol * max|M|), positive
@@ -72,7 +80,7 @@ typedef struct {
 typedef enum {
     ARREST_DARE_OK = 0,            /**< no fault */
     ARREST_DARE_BAD_SIZE,          /**< a dimension outside 1..ARREST_DARE_MAX or inconsistent */
-    ARREST_DARE_BAD_PARAM,         /**< a preset parameter (dt, v_L^max, v_F^max, strategy) invalid */
+    ARREST_DARE_BAD_PARAM,         /**< dt, v_L^max, v_F^max, strategy or an option invalid */
     ARREST_DARE_NONFINITE,         /**< an element is NaN or infinite */
     ARREST_DARE_ASYMMETRIC,        /**< Q, R (H), S_ZZ or S_WW is not symmetric */
     ARREST_DARE_NOT_PSD,           /**< Q or S_ZZ is not positive semi-definite */
@@ -82,6 +90,7 @@ typedef enum {
     ARREST_DARE_NOT_DETECTABLE,    /**< (A, C) or (A, Q) is not detectable */
     ARREST_DARE_NO_CONVERGENCE,    /**< the doubling did not converge within max_iter steps */
     ARREST_DARE_NOT_STABILISING,   /**< the solution leaves a closed-loop spectral radius >= 1 */
+    ARREST_DARE_INACCURATE,        /**< the residual exceeds res_max: numerically ill-conditioned */
     ARREST_DARE_SINGULAR,          /**< a matrix that must be inverted is numerically singular */
     ARREST_DARE_EIG_FAILED         /**< the eigenvalue (QR) iteration did not converge */
 } arrest_dare_reason_t;
@@ -103,6 +112,7 @@ typedef enum {
  *   NO_CONVERGENCE    what = the equation ("control DARE", "filter DARE", "DARE");
  *                     row = steps taken; value[0] = last relative change
  *   NOT_STABILISING   what = the equation; value[0] = closed-loop spectral radius
+ *   INACCURATE        what = the equation; value = { relative residual, res_max }
  *   SINGULAR          what = the matrix ("B'XB + R", "I + G H", ...)
  *   EIG_FAILED        what = the matrix whose eigenvalues were wanted
  * Rows and columns count from 0 here; arrest_dare_format() prints them counting from 1.
@@ -119,21 +129,25 @@ typedef struct {
 typedef struct {
     arrest_dare_fault_t fault; /**< reason ARREST_DARE_OK on success */
     int iterations;            /**< doubling steps taken */
+    int refinements;           /**< Newton refinement steps kept after the doubling (0..10) */
+    double residual_sda;       /**< relative residual of the doubling's result, before refinement */
     double change;             /**< last relative change ||H_{k+1} - H_k||_F / ||H_{k+1}||_F */
-    double residual;           /**< ||X - (A'XA - A'XB(B'XB+R)^-1 B'XA + Q)||_F / max(||X||_F, ||Q||_F) */
+    double residual;           /**< ||X - (A'XA - A'XB(B'XB+R)^-1 B'XA + Q)||_F
+                                    / max(||X||_F, ||Q||_F) (1 if both are 0) */
     double rho;                /**< spectral radius of the closed loop A - B (B'XB+R)^-1 B'XA */
 } arrest_dare_report_t;
 
-/** Solver options. Pass NULL to any function taking them for the defaults (ARREST_DARE_OPTS_INIT). */
+/** Solver options. Pass NULL to any function taking them for the defaults (OPTS_INIT). */
 typedef struct {
     int max_iter;    /**< cap on doubling steps, >= 1 (default ARREST_DARE_MAX_ITER) */
     double tol;      /**< convergence tolerance, > 0 (default ARREST_DARE_TOL) */
+    double res_max;  /**< largest relative residual accepted, > 0 (ARREST_DARE_RES_MAX) */
     int skip_checks; /**< 1: skip the definiteness, stabilisability and detectability checks (tests
                           and experts only; sizes, finiteness and symmetry are always checked) */
 } arrest_dare_opts_t;
 
 /** Default options. */
-#define ARREST_DARE_OPTS_INIT { ARREST_DARE_MAX_ITER, ARREST_DARE_TOL, 0 }
+#define ARREST_DARE_OPTS_INIT { ARREST_DARE_MAX_ITER, ARREST_DARE_TOL, ARREST_DARE_RES_MAX, 0 }
 
 /** A full LQG design problem, eq. (2)-(3): n states, m inputs, p outputs. */
 typedef struct {
@@ -154,7 +168,7 @@ typedef struct {
     arrest_dare_mat_t l;          /**< m x n LQR gain (B'XB + H)^-1 B'XA */
     arrest_dare_report_t control; /**< control DARE; rho = spectral radius of A - B L */
     arrest_dare_report_t filter;  /**< filter DARE; rho = spectral radius of (I - K C) A */
-    arrest_dare_fault_t fault;    /**< the first refusal or failure; reason ARREST_DARE_OK on success */
+    arrest_dare_fault_t fault;    /**< the first refusal or failure; ARREST_DARE_OK on success */
 } arrest_dare_lqg_t;
 
 /** Observation-speed strategy of Section V-C, which selects S_WW of eq. (15). */
@@ -188,8 +202,11 @@ arrest_err_t arrest_dare_mat_init(arrest_dare_mat_t *m, int rows, int cols);
  * symmetry of Q and R, Q positive semi-definite, R positive definite, (A, B) stabilisable,
  * (A, Q) detectable (every mode of A that Q does not weigh is stable).
  *
- * @param[in]  a, b, q, r  the DARE's matrices (none may be NULL)
- * @param[out] fault       the first condition violated; may be NULL
+ * @param[in]  a      n x n state transition
+ * @param[in]  b      n x m input matrix
+ * @param[in]  q      n x n weight, symmetric positive semi-definite
+ * @param[in]  r      m x m weight, symmetric positive definite
+ * @param[out] fault  the first condition violated; may be NULL
  * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_RANGE (BAD_SIZE); ARREST_ERR_NONFINITE;
  *         ARREST_ERR_PARAM (ASYMMETRIC, NOT_PSD, NOT_PD, NOT_STABILISABLE, NOT_DETECTABLE);
  *         ARREST_ERR_TIMEOUT (EIG_FAILED)
@@ -201,16 +218,21 @@ arrest_err_t arrest_dare_check(const arrest_dare_mat_t *a, const arrest_dare_mat
 /**
  * @brief Solve X = A'XA - A'XB (B'XB + R)^-1 B'XA + Q for the stabilising solution.
  *
- * Runs arrest_dare_check() (unless opts->skip_checks), then the doubling algorithm, then verifies
- * that the closed loop A - B (B'XB + R)^-1 B'XA has spectral radius < 1.
+ * Runs arrest_dare_check() (unless opts->skip_checks), then the doubling algorithm, then Newton
+ * refinement steps while they reduce the residual; then verifies that the relative residual is at
+ * most opts->res_max and that the closed loop A - B (B'XB + R)^-1 B'XA has spectral radius < 1.
  *
- * @param[in]  a, b, q, r  the DARE's matrices; Q and R are used as (M + M')/2
- * @param[in]  opts        NULL for the defaults
- * @param[out] x           n x n solution, symmetric; all zeros (n x n) after a failure. Must not
- *                         alias an input.
- * @param[out] rep         iterations, change, residual, rho and the fault; may be NULL
+ * @param[in]  a     n x n state transition
+ * @param[in]  b     n x m input matrix
+ * @param[in]  q     n x n weight, symmetric PSD (used as (Q + Q')/2)
+ * @param[in]  r     m x m weight, symmetric PD (used as (R + R')/2)
+ * @param[in]  opts  NULL for the defaults
+ * @param[out] x     n x n solution, symmetric; all zeros (n x n, or 0 x 0 for bad sizes) after
+ *                   a failure. Must not alias an input.
+ * @param[out] rep   iterations, change, residual, rho and the fault; may be NULL
  * @return ARREST_OK; the codes of arrest_dare_check(); ARREST_ERR_PARAM for bad opts,
- *         NOT_STABILISING or SINGULAR; ARREST_ERR_TIMEOUT for NO_CONVERGENCE or EIG_FAILED
+ *         NOT_STABILISING or SINGULAR; ARREST_ERR_TIMEOUT for NO_CONVERGENCE, INACCURATE or
+ *         EIG_FAILED
  */
 arrest_err_t arrest_dare_solve(const arrest_dare_mat_t *a, const arrest_dare_mat_t *b,
                                const arrest_dare_mat_t *q, const arrest_dare_mat_t *r,
@@ -256,7 +278,10 @@ arrest_err_t arrest_dare_arrest_problem(arrest_dare_strategy_t strategy, double 
  *
  * arrest_dare_arrest_problem() followed by arrest_dare_lqg() with default options.
  *
- * @param[in]  strategy, dt, vl, vf  as for arrest_dare_arrest_problem()
+ * @param[in]  strategy  as for arrest_dare_arrest_problem()
+ * @param[in]  dt        as for arrest_dare_arrest_problem()
+ * @param[in]  vl        as for arrest_dare_arrest_problem()
+ * @param[in]  vf        as for arrest_dare_arrest_problem()
  * @param[out] k       Kalman gain, filter form (eq. (4)); zeros after a failure
  * @param[out] l       LQR gain (u = -L s); zeros after a failure
  * @param[out] design  the whole design (X, P, reports, fault); may be NULL
