@@ -134,7 +134,8 @@ typedef struct {
     double h_deg;   /* heading in R_G, degrees */
     double c;       /* cos, sin of the heading */
     double s;
-    double v;       /* Leader: speed; TrackBot: commanded speed (average over an unobstructed period) */
+    double v;       /* Leader: speed; TrackBot: commanded speed (its average over an unobstructed
+                       period) */
     double w;       /* TrackBot: wheel speed while driving, m/s */
     double t_on_s;  /* TrackBot: time into the period at which the chassis starts driving, s */
     double s_total; /* TrackBot: distance driven in the period, m */
@@ -350,7 +351,7 @@ static void drive_trackbot(const synth_config_t *cfg, agent_t *f, const agent_t 
     }
 }
 
-/* ---- the generator ---------------------------------------------------------------------------- */
+/* ---- the generator ------------------------------------------------------------------------- */
 
 typedef struct {
     double re; /* unit phasor of a ray's phase */
@@ -379,12 +380,16 @@ static int check_frames(const agent_t *f, double fx, double fy, double lx, doubl
     pose.x = (arrest_real_t)fx;
     pose.y = (arrest_real_t)fy;
     pose.theta_rot = (arrest_real_t)(f->h_deg * DEG);
+    /* tolerances: a few ulps of the library's real type at the coordinates' magnitude */
+    double eps = ARREST_REAL_IS_DOUBLE ? 1e-13 : 1e-6;
+    double scale = 1.0 + fabs(fx) + fabs(fy) + fabs(lx) + fabs(ly);
     arrest_frame_to_local(&pose, (arrest_real_t)lx, (arrest_real_t)ly, &xr, &yr);
     arrest_frame_polar(xr, yr, &dl, &th);
-    if (fabs((double)dl - d) > 1e-3 * (1.0 + d)) {
+    if (fabs((double)dl - d) > 1e-4 + 10.0 * eps * scale) {
         return -1;
     }
-    if (d >= 0.5 && fabs(synth_wrap_deg((double)th / DEG - beta_deg)) > 0.02) {
+    if (d >= 0.5 &&
+        fabs(synth_wrap_deg((double)th / DEG - beta_deg)) > 0.01 + 10.0 * eps * scale / d / DEG) {
         return -1;
     }
     return 0;
@@ -473,10 +478,12 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
         l.x0 = -f.x0;
         l.y0 = -f.y0;
         set_heading(&f, cfg->init_dir_deg - bearing);
-        set_heading(&l, cfg->leader_heading_random ? -180.0 + 360.0 * u_h : cfg->leader_heading_deg);
+        set_heading(&l, cfg->leader_heading_random ? -180.0 + 360.0 * u_h
+                                                   : cfg->leader_heading_deg);
         switch (cfg->leader.mode) {
         case SYNTH_MOVE_RANDOM:
-            l.v = cfg->leader.speed_min_mps + u_v * (cfg->leader.speed_mps - cfg->leader.speed_min_mps);
+            l.v = cfg->leader.speed_min_mps +
+                  u_v * (cfg->leader.speed_mps - cfg->leader.speed_min_mps);
             break;
         case SYNTH_MOVE_STRAIGHT:
             l.v = cfg->leader.speed_mps;
@@ -543,7 +550,8 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
                     nlos = 0;
                 }
                 shadow_sweep = cfg->sweep_corr * shadow_sweep +
-                               sqrt(1.0 - cfg->sweep_corr * cfg->sweep_corr) * cfg->sweep_sigma_db * n;
+                               sqrt(1.0 - cfg->sweep_corr * cfg->sweep_corr) *
+                                   cfg->sweep_sigma_db * n;
             } else {
                 shadow_sweep = cfg->sweep_sigma_db * n;
             }
@@ -582,7 +590,8 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
             leader_pos(&l, 0.0, &lx, &ly);
             relative(&f, fx, fy, lx, ly, &d, &beta, &dx, &dy);
             if (check_frames(&f, fx, fy, lx, ly, d, beta) != 0) {
-                snprintf(err, errlen, "internal error: geometry disagrees with arrest_frame_to_local()");
+                snprintf(err, errlen,
+                         "internal error: geometry disagrees with arrest_frame_to_local()");
                 return -1;
             }
         }

@@ -96,7 +96,7 @@ typedef struct {
 /** Margin kept between an agent and the area's edge, m. */
 #define SYNTH_WALL_MARGIN_M 0.2
 
-/** @brief Stationary loss probability of the Gilbert-Elliott chain (sensitivity losses excluded). */
+/** @brief Stationary loss probability of the Gilbert-Elliott chain (without sensitivity losses). */
 double synth_ge_stationary_loss(const synth_config_t *cfg);
 
 /** @brief Stationary probability of the bad state. */
