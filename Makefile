@@ -40,7 +40,7 @@ LIB := $(O)/libarrest.a
 LIB_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(O)/obj/%.o,$(ARREST_SRC))
 HOST_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(O)/obj/%.o,$(ARREST_HOST_SRC))
 
-.PHONY: all lib tools test unit demo deps install clean check-symbols variants
+.PHONY: all lib tools test unit deps install clean check-symbols variants
 all: lib tools
 
 lib: $(LIB)

@@ -3,7 +3,7 @@
 # A unit test is test/<name>.c, a cmocka program linked with the library (and the host-only
 # objects); list it in UNIT_TESTS. Tests run from the repository root (vectors under test/vectors).
 
-UNIT_TESTS += test_types test_sweep test_aoa test_pattern test_frames test_speed test_distance test_lqg test_tracker
+UNIT_TESTS += test_types test_sweep test_aoa test_pattern test_frames test_speed test_distance test_lqg test_tracker test_aoa_fast
 
 TEST_BIN := $(patsubst %,$(O)/test/%,$(UNIT_TESTS))
 TEST_LDLIBS := -lcmocka -lm

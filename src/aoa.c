@@ -10,6 +10,7 @@
 #include "mathx.h"
 
 #define N ARREST_SWEEP_BINS
+#define NC (ARREST_SWEEP_BINS / 2)
 
 /* Preconditions shared by the cost curve and the estimate. */
 static arrest_err_t check_sweep(const arrest_sweep_t *sweep, arrest_real_t *max_dbm)
@@ -33,50 +34,48 @@ static arrest_err_t check_sweep(const arrest_sweep_t *sweep, arrest_real_t *max_
 }
 
 /* Both cost curves in one pass over the valid samples: c1 with unit weights (eq. (9)), c2 with
- * weights 1/|Lambda| (eq. (10)); either may be NULL. Each is normalised by its weight sum. */
+ * weights 1/|Lambda| (eq. (10)); either may be NULL. Each is normalised by its weight sum.
+ * Accumulated in double whatever arrest_real_t is, so that the reference's own rounding does not
+ * decide near-ties (it is the yardstick of the fast path; speed is not its concern). */
 static void cost_curves(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                         arrest_metric_t metric, const arrest_clusters_t *cl, arrest_real_t max_dbm,
                         arrest_real_t *c1, arrest_real_t *c2)
 {
     uint32_t k;
     uint32_t b;
-    arrest_real_t wsum1 = ARREST_R(0.0);
-    arrest_real_t wsum2 = ARREST_R(0.0);
-    if (c1 != NULL) {
-        memset(c1, 0, N * sizeof(c1[0]));
-    }
-    if (c2 != NULL) {
-        memset(c2, 0, N * sizeof(c2[0]));
+    double a1[N];
+    double a2[N];
+    double wsum1 = 0.0;
+    double wsum2 = 0.0;
+    for (b = 0; b < N; b++) {
+        a1[b] = 0.0;
+        a2[b] = 0.0;
     }
     for (k = 0; k < N; k++) {
-        arrest_real_t rp;
-        arrest_real_t w2;
+        double rp;
+        double w2;
         if (sweep->count[k] == 0) {
             continue;
         }
         /* eq. (8): r'_k = r_k - max(r_v) */
-        rp = (arrest_real_t)sweep->sum[k] / (arrest_real_t)sweep->count[k] - max_dbm;
-        w2 = ARREST_R(1.0) / (arrest_real_t)cl->size[k];
-        wsum1 += ARREST_R(1.0);
+        rp = (double)sweep->sum[k] / (double)sweep->count[k] - (double)max_dbm;
+        w2 = 1.0 / (double)cl->size[k];
+        wsum1 += 1.0;
         wsum2 += w2;
         for (b = 0; b < N; b++) {
             /* pattern index of offset (beta_b - phi_k) = (b - k) * step: (b - k + N/2) mod N */
-            arrest_real_t e = rp - pattern->g_db[(b + N + N / 2 - k) % N];
-            arrest_real_t d = (metric == ARREST_METRIC_L1) ? RFABS(e) : e * e;
-            if (c1 != NULL) {
-                c1[b] += d;
-            }
-            if (c2 != NULL) {
-                c2[b] += w2 * d;
-            }
+            double e = rp - (double)pattern->g_db[(b + N + N / 2 - k) % N];
+            double d = (metric == ARREST_METRIC_L1) ? fabs(e) : e * e;
+            a1[b] += d;
+            a2[b] += w2 * d;
         }
     }
     for (b = 0; b < N; b++) {
         if (c1 != NULL) {
-            c1[b] /= wsum1;
+            c1[b] = (arrest_real_t)(a1[b] / wsum1);
         }
         if (c2 != NULL) {
-            c2[b] /= wsum2;
+            c2[b] = (arrest_real_t)(a2[b] / wsum2);
         }
     }
 }
@@ -185,10 +184,11 @@ static void fill_result(arrest_aoa_result_t *res, const curve_summary_t *s)
     res->margin = s->margin;
 }
 
-arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
-                                 const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
+static const arrest_aoa_config_t def_cfg = ARREST_AOA_CONFIG_INIT;
+
+arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                     const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
 {
-    static const arrest_aoa_config_t def = ARREST_AOA_CONFIG_INIT;
     arrest_real_t c1[N];
     arrest_real_t c2[N];
     arrest_clusters_t cl;
@@ -208,7 +208,7 @@ arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_patte
         return ARREST_ERR_NULL;
     }
     if (cfg == NULL) {
-        cfg = &def;
+        cfg = &def_cfg;
     }
     if ((cfg->method != ARREST_AOA_BASIC && cfg->method != ARREST_AOA_CLUSTER &&
          cfg->method != ARREST_AOA_WEIGHTED) ||
@@ -255,4 +255,322 @@ arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_patte
         fill_result(res, (a >= ARREST_R(0.5)) ? &s1 : &s2);
     }
     return ARREST_OK;
+}
+
+/* ---- the fast exact path ---- */
+
+/* sum_{i<n} r[i] * g[-i]: the cross-correlation of a run of valid samples with the pattern read
+ * backwards; unrolled by four (the compiler at -Os would not) */
+static int64_t xcorr_down(const int16_t *r, const int16_t *g, int32_t n)
+{
+    int64_t x = 0;
+    while (n >= 4) {
+        x += (int32_t)r[0] * g[0];
+        x += (int32_t)r[1] * g[-1];
+        x += (int32_t)r[2] * g[-2];
+        x += (int32_t)r[3] * g[-3];
+        r += 4;
+        g -= 4;
+        n -= 4;
+    }
+    while (n-- > 0) {
+        x += (int32_t)*r++ * *g--;
+    }
+    return x;
+}
+
+/* Cost of one cluster for bearing bin b, in (1/256 dB)^2: sum_k (2 R_k - G_j)^2 over the cluster,
+ * j = (b - k + N/2) mod N, from sum R^2, a window of the prefix sum of G^2 and the
+ * cross-correlation. Exact. */
+static int64_t cluster_cost(const arrest_pattern_t *p, const int16_t *r, int32_t len, int32_t j0,
+                            int64_t sr2)
+{
+    int64_t x;
+    int64_t e;
+    int32_t n1 = (len < j0 + 1) ? len : j0 + 1;
+    /* samples i = 0..n1-1 meet pattern bins j0 down to j0-n1+1; the rest wrap to N-1 down */
+    x = xcorr_down(r, &p->g_q[j0], n1);
+    e = p->g2_prefix[j0 + 1] - p->g2_prefix[j0 + 1 - n1];
+    if (n1 < len) {
+        int32_t n2 = len - n1;
+        x += xcorr_down(r + n1, &p->g_q[N - 1], n2);
+        e += p->g2_prefix[N] - p->g2_prefix[N - n2];
+    }
+    /* R is in 1/128 dB, G in 1/256 dB: (2R - G)^2 = 4R^2 - 4RG + G^2 */
+    return 4 * sr2 - 4 * x + e;
+}
+
+/* Right shift that brings any cost of this sweep below 2^32 (bound: n * (2 Rmax + Gmax)^2). */
+static uint32_t cost_shift(uint32_t n, int32_t rmax, const arrest_pattern_t *p)
+{
+    int32_t gmax = 0;
+    uint32_t j;
+    uint32_t s = 0;
+    uint64_t bound;
+    for (j = 0; j < N; j++) {
+        int32_t g = -p->g_q[j];
+        gmax = g > gmax ? g : gmax;
+    }
+    bound = (uint64_t)n * (uint64_t)(2 * rmax + gmax) * (uint64_t)(2 * rmax + gmax);
+    while ((bound >> s) >= 0xFFFFFFFFull) {
+        s++;
+    }
+    return s;
+}
+
+/* Summary of a scaled curve: figures from the stored curve, exact argmin passed in. */
+static void summarise_fast(const uint32_t *c, uint32_t best, uint64_t sum_scaled, int refine,
+                           arrest_real_t unit, curve_summary_t *s)
+{
+    uint32_t b;
+    uint32_t runner = 0;
+    int have_runner = 0;
+    arrest_real_t cmin = (arrest_real_t)c[best];
+    arrest_real_t cmean = (arrest_real_t)((double)sum_scaled / (double)N);
+    for (b = 0; b < N; b++) {
+        if (circ_dist(b, best) > ARREST_AOA_MARGIN_BINS && (!have_runner || c[b] < runner)) {
+            runner = c[b];
+            have_runner = 1;
+        }
+    }
+    s->best = best;
+    s->cmin = cmin * unit;
+    s->cmean = cmean * unit;
+    s->contrast = (cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0);
+    if (have_runner && cmean > cmin) {
+        arrest_real_t m = ((arrest_real_t)runner - cmin) / (cmean - cmin);
+        s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : m;
+    } else {
+        s->margin = ARREST_R(0.0);
+    }
+    s->angle_deg = arrest_sweep_bin_angle(best);
+    if (refine) {
+        arrest_real_t cm = (arrest_real_t)c[(best + N - 1) % N];
+        arrest_real_t cp = (arrest_real_t)c[(best + 1) % N];
+        arrest_real_t den = cm - ARREST_R(2.0) * cmin + cp;
+        if (den > ARREST_R(0.0)) {
+            arrest_real_t off = ARREST_R(0.5) * (cm - cp) / den;
+            off = off > ARREST_R(0.5) ? ARREST_R(0.5) : off;
+            off = off < ARREST_R(-0.5) ? ARREST_R(-0.5) : off;
+            s->angle_deg = arrest_wrap_deg(s->angle_deg + off * ARREST_R(ARREST_SWEEP_STEP_DEG));
+        }
+    }
+}
+
+arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                    const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
+                                    arrest_aoa_result_t *res)
+{
+    int16_t rp[N];          /* r' of the valid samples in cluster order, 1/128 dB */
+    uint16_t cl_start[NC];  /* per cluster: first bin */
+    uint16_t cl_len[NC];    /* per cluster: length */
+    uint16_t cl_off[NC];    /* per cluster: offset of its samples in rp */
+    int64_t cl_sr2[NC];     /* per cluster: sum of R^2 */
+    int32_t qmax = INT32_MIN;
+    int32_t rmax = 0;
+    uint32_t ncl = 0;
+    uint32_t nv = 0;
+    uint32_t k;
+    uint32_t b;
+    uint32_t c;
+    uint32_t start;
+    uint32_t shift;
+    uint32_t w2shift;
+    int64_t best1 = INT64_MAX;
+    int64_t best2 = INT64_MAX;
+    uint32_t arg1 = 0;
+    uint32_t arg2 = 0;
+    uint64_t sum1 = 0;
+    uint64_t sum2 = 0;
+    int32_t w2[NC];         /* 2^20 / |Lambda| */
+    curve_summary_t s1;
+    curve_summary_t s2;
+    int64_t wden;
+    arrest_real_t step = ARREST_R(ARREST_SWEEP_STEP_DEG);
+    arrest_real_t lam;
+    arrest_real_t mu;
+    arrest_real_t dummy;
+    int need1;
+    int need2;
+    arrest_err_t err;
+
+    if (res == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(res, 0, sizeof(*res));
+    memset(&s1, 0, sizeof(s1));
+    memset(&s2, 0, sizeof(s2));
+    if (sweep == NULL || pattern == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (cfg == NULL) {
+        cfg = &def_cfg;
+    }
+    if (cfg->metric == ARREST_METRIC_L1) {
+        return arrest_aoa_estimate_ref(sweep, pattern, cfg, res);
+    }
+    if (work == NULL) {
+        arrest_aoa_work_t local;
+        return arrest_aoa_estimate_ws(sweep, pattern, cfg, &local, res);
+    }
+    if ((cfg->method != ARREST_AOA_BASIC && cfg->method != ARREST_AOA_CLUSTER &&
+         cfg->method != ARREST_AOA_WEIGHTED) ||
+        cfg->metric != ARREST_METRIC_L2SQ) {
+        return ARREST_ERR_PARAM;
+    }
+
+    /* clusters on the circle, walked from a cluster start (as arrest_sweep_clusters) */
+    nv = sweep->n_valid;
+    if (nv > 0 && nv < N) {
+        start = 0;
+        while (!(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
+            start++;
+        }
+        for (k = 0; k < N; k++) {
+            uint32_t i = (start + k) % N;
+            if (sweep->count[i] == 0) {
+                continue;
+            }
+            if (sweep->count[(i + N - 1) % N] == 0) {
+                cl_start[ncl] = (uint16_t)i;
+                cl_len[ncl] = 0;
+                ncl++;
+            }
+            cl_len[ncl - 1]++;
+        }
+    } else if (nv == N) {
+        cl_start[0] = 0;
+        cl_len[0] = N;
+        ncl = 1;
+    }
+    res->n_valid = (uint16_t)nv;
+    res->n_clusters = (uint16_t)ncl;
+    lam = ncl ? (arrest_real_t)nv / (arrest_real_t)ncl : ARREST_R(0.0);
+    mu = (ncl && nv < N) ? (arrest_real_t)(N - nv) / (arrest_real_t)ncl : ARREST_R(0.0);
+    res->mean_cluster_deg = lam * step;
+    res->mean_gap_deg = mu * step;
+    err = check_sweep(sweep, &dummy);
+    if (err != ARREST_OK) {
+        return err;
+    }
+
+    /* r' = r - max(r) (eq. (8)) in 1/128 dB: round(128 * sum / count) - max of the same */
+    for (k = 0; k < N; k++) {
+        if (sweep->count[k] > 0) {
+            int32_t num = 256 * sweep->sum[k];
+            int32_t den = 2 * (int32_t)sweep->count[k];
+            int32_t q = (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+            qmax = q > qmax ? q : qmax;
+        }
+    }
+    nv = 0;
+    for (c = 0; c < ncl; c++) {
+        int64_t sr2 = 0;
+        cl_off[c] = (uint16_t)nv;
+        for (k = 0; k < cl_len[c]; k++) {
+            uint32_t i = (cl_start[c] + k) % N;
+            int32_t num = 256 * sweep->sum[i];
+            int32_t den = 2 * (int32_t)sweep->count[i];
+            int32_t q = (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+            int32_t r = q - qmax;
+            rp[nv++] = (int16_t)r;
+            sr2 += (int64_t)r * r;
+            rmax = -r > rmax ? -r : rmax;
+        }
+        cl_sr2[c] = sr2;
+    }
+
+    need1 = cfg->method != ARREST_AOA_CLUSTER;
+    need2 = cfg->method == ARREST_AOA_CLUSTER || (cfg->method == ARREST_AOA_WEIGHTED && !(lam > mu));
+    shift = cost_shift(nv, rmax, pattern);
+    /* eq. (10)'s weights 1/|Lambda| as integers D/|Lambda| over a common denominator D: exact when
+     * the least common multiple of the cluster lengths is small enough that every weighted cost
+     * stays below 2^62 (the usual case); otherwise D = 2^20 and each weight is rounded down. */
+    {
+        int64_t limit = (int64_t)1 << (62 - 32 - (shift > 29 ? 29 : shift));
+        int64_t d = 1;
+        for (c = 0; c < ncl && d <= limit; c++) {
+            int64_t a = d;
+            int64_t bb = cl_len[c];
+            while (bb != 0) {
+                int64_t t = a % bb;
+                a = bb;
+                bb = t;
+            }
+            d = d / a * cl_len[c];
+        }
+        if (d <= limit) {
+            wden = d;
+            w2shift = 0;
+        } else {
+            wden = (int64_t)1 << 20;
+            w2shift = shift > 10 ? shift - 10 : 0; /* (cost >> w2shift) * 2^20 < 2^62 */
+        }
+        for (c = 0; c < ncl; c++) {
+            w2[c] = (int32_t)(wden / cl_len[c]);
+        }
+    }
+
+    /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
+    for (b = 0; b < N; b++) {
+        int64_t c1 = 0;
+        int64_t c2 = 0;
+        for (c = 0; c < ncl; c++) {
+            int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
+            int64_t cc = cluster_cost(pattern, &rp[cl_off[c]], cl_len[c], j0, cl_sr2[c]);
+            c1 += cc;
+            if (need2) {
+                c2 += (cc >> w2shift) * w2[c];
+            }
+        }
+        if (c1 < best1) {
+            best1 = c1;
+            arg1 = b;
+        }
+        work->c1[b] = (uint32_t)((uint64_t)c1 >> shift);
+        sum1 += work->c1[b];
+        if (need2) {
+            if (c2 < best2) {
+                best2 = c2;
+                arg2 = b;
+            }
+            /* c2 <= c1 * D / 2^w2shift: bring it to the scale of c1 */
+            work->c2[b] = (uint32_t)(((uint64_t)c2 / (uint64_t)wden) >> (shift - w2shift));
+            sum2 += work->c2[b];
+        }
+    }
+
+    {
+        /* back to dB^2 per unit weight, as the reference reports */
+        arrest_real_t unit = (arrest_real_t)((double)(1ull << shift) / 65536.0);
+        if (need1) {
+            summarise_fast(work->c1, arg1, sum1, cfg->refine, unit / (arrest_real_t)nv, &s1);
+            res->basic_deg = s1.angle_deg;
+        }
+        if (need2) {
+            summarise_fast(work->c2, arg2, sum2, cfg->refine, unit / (arrest_real_t)ncl, &s2);
+            res->cluster_deg = s2.angle_deg;
+        }
+    }
+    if (cfg->method == ARREST_AOA_BASIC || (need1 && !need2)) {
+        res->blend = ARREST_R(1.0);
+        res->aoa_deg = s1.angle_deg;
+        fill_result(res, &s1);
+    } else if (cfg->method == ARREST_AOA_CLUSTER) {
+        res->blend = ARREST_R(0.0);
+        res->aoa_deg = s2.angle_deg;
+        fill_result(res, &s2);
+    } else {
+        arrest_real_t a = lam / mu;
+        res->blend = a;
+        res->aoa_deg = arrest_aoa_blend_deg(s1.angle_deg, s2.angle_deg, a);
+        fill_result(res, (a >= ARREST_R(0.5)) ? &s1 : &s2);
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                 const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
+{
+    return arrest_aoa_estimate_ws(sweep, pattern, cfg, NULL, res);
 }

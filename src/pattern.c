@@ -3,30 +3,59 @@
  */
 #include "arrest/pattern.h"
 
+#include <string.h>
+
 #include "arrest/sweep.h"
 #include "mathx.h"
 
 static void fill_zero(arrest_pattern_t *p)
 {
-    uint32_t j;
-    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
-        p->g_db[j] = ARREST_R(0.0);
-    }
+    memset(p, 0, sizeof(*p));
 }
 
-/* Subtract the maximum, so that the pattern is 0 dB at its peak (g_abs of eq. (8)). */
+/* Subtract the maximum, so that the pattern is 0 dB at its peak (g_abs of eq. (8)), then put it on
+ * the 1/256 dB grid and build the integer tables of the fast correlation (aoa.c). */
 static void normalise(arrest_pattern_t *p)
 {
+    (void)arrest_pattern_prepare(p);
+}
+
+arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
+{
     uint32_t j;
-    arrest_real_t mx = p->g_db[0];
+    arrest_real_t mx;
+    int64_t acc = 0;
+    if (p == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        if (!arrest_isfinite(p->g_db[j])) {
+            fill_zero(p);
+            return ARREST_ERR_NONFINITE;
+        }
+    }
+    mx = p->g_db[0];
     for (j = 1; j < ARREST_SWEEP_BINS; j++) {
         if (p->g_db[j] > mx) {
             mx = p->g_db[j];
         }
     }
     for (j = 0; j < ARREST_SWEEP_BINS; j++) {
-        p->g_db[j] -= mx;
+        arrest_real_t g = p->g_db[j] - mx;
+        int32_t q;
+        if (g < ARREST_R(-ARREST_PATTERN_FLOOR_DB)) {
+            g = ARREST_R(-ARREST_PATTERN_FLOOR_DB);
+        }
+        /* round half away from zero; g <= 0 */
+        q = -(int32_t)(ARREST_R(0.5) - g * ARREST_R(ARREST_PATTERN_Q));
+        p->g_q[j] = (int16_t)q;
+        /* exact in float: |q| < 2^15 */
+        p->g_db[j] = (arrest_real_t)q / ARREST_R(ARREST_PATTERN_Q);
+        p->g2_prefix[j] = acc;
+        acc += (int64_t)q * q;
     }
+    p->g2_prefix[ARREST_SWEEP_BINS] = acc;
+    return ARREST_OK;
 }
 
 arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, uint32_t n)

@@ -96,7 +96,7 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
 }
 
 /* CANE: observations from a sweep. Returns ARREST_OK or the reason there is none. */
-static arrest_err_t observe_sweep(const arrest_tracker_t *trk, const arrest_sweep_t *sweep,
+static arrest_err_t observe_sweep(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
                                   arrest_tracker_result_t *res)
 {
     arrest_aoa_config_t acfg = trk->cfg.aoa;
@@ -107,7 +107,7 @@ static arrest_err_t observe_sweep(const arrest_tracker_t *trk, const arrest_swee
     if (trk->cfg.strategy == ARREST_STRATEGY_BASELINE) {
         acfg.method = ARREST_AOA_BASIC; /* Section VII-B: basic correlation only */
     }
-    err = arrest_aoa_estimate(sweep, trk->pattern, &acfg, &res->aoa);
+    err = arrest_aoa_estimate_ws(sweep, trk->pattern, &acfg, &trk->aoa_work, &res->aoa);
     if (err != ARREST_OK) {
         return err;
     }

@@ -1,6 +1,9 @@
 /* Gain patterns: normalisation, the built-in model, resampling, interpolation, bad input. */
 #include "testutil.h"
 
+/* patterns live on a 1/256 dB grid (pattern.h): comparisons allow half a grid step */
+#define GRID (0.5 / ARREST_PATTERN_Q + 1e-6)
+
 static void test_model(void **state)
 {
     arrest_pattern_t p;
@@ -35,7 +38,7 @@ static void test_set_normalises(void **state)
     }
     assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_OK);
     assert_near(p.g_db[N - 1], 0.0, 0);
-    assert_near(p.g_db[0], -0.01 * (N - 1), 1e-4);
+    assert_near(p.g_db[0], -0.01 * (N - 1), GRID);
     assert_int_equal(arrest_pattern_set(&p, g, N - 1), ARREST_ERR_PARAM);
     g[4] = (arrest_real_t)NAN;
     assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_ERR_NONFINITE);
@@ -60,12 +63,12 @@ static void test_resample(void **state)
     for (j = 0; j < N; j++) {
         double x = (double)arrest_sweep_bin_angle(j);
         double want = x >= 0 ? -x / 10.0 : x / 20.0;
-        assert_near(p.g_db[j], want, 1e-4);
+        assert_near(p.g_db[j], want, GRID);
     }
     /* interpolation between bins */
-    assert_near(arrest_pattern_gain(&p, ARREST_R(0.9)), -0.09, 1e-4);
-    assert_near(arrest_pattern_gain(&p, ARREST_R(-0.9)), -0.045, 1e-4);
-    assert_near(arrest_pattern_gain(&p, ARREST_R(360.9)), -0.09, 1e-4);
+    assert_near(arrest_pattern_gain(&p, ARREST_R(0.9)), -0.09, GRID);
+    assert_near(arrest_pattern_gain(&p, ARREST_R(-0.9)), -0.045, GRID);
+    assert_near(arrest_pattern_gain(&p, ARREST_R(360.9)), -0.09, GRID);
 }
 
 static void test_resample_wraps(void **state)
@@ -98,6 +101,34 @@ static void test_resample_bad(void **state)
     assert_near(arrest_pattern_mean(NULL), 0.0, 0);
 }
 
+static void test_grid_and_tables(void **state)
+{
+    /* every gain is a multiple of 1/256 dB, the integer tables match it, the floor clips */
+    arrest_pattern_t p;
+    arrest_real_t g[N];
+    uint32_t j;
+    int64_t acc = 0;
+    (void)state;
+    for (j = 0; j < N; j++) {
+        g[j] = (arrest_real_t)(-0.37 * j);
+    }
+    assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_OK);
+    for (j = 0; j < N; j++) {
+        double want = -0.37 * j;
+        if (want < -ARREST_PATTERN_FLOOR_DB) {
+            want = -ARREST_PATTERN_FLOOR_DB;
+        }
+        assert_near(p.g_db[j], want, GRID);
+        assert_true((double)p.g_db[j] * ARREST_PATTERN_Q == (double)p.g_q[j]);
+        assert_true(p.g2_prefix[j] == acc);
+        acc += (int64_t)p.g_q[j] * p.g_q[j];
+    }
+    assert_true(p.g2_prefix[N] == acc);
+    p.g_db[3] = (arrest_real_t)NAN;
+    assert_int_equal(arrest_pattern_prepare(&p), ARREST_ERR_NONFINITE);
+    assert_int_equal(arrest_pattern_prepare(NULL), ARREST_ERR_NULL);
+}
+
 static void test_mean(void **state)
 {
     arrest_pattern_t p;
@@ -119,6 +150,7 @@ int main(void)
         cmocka_unit_test(test_resample),
         cmocka_unit_test(test_resample_wraps),
         cmocka_unit_test(test_resample_bad),
+        cmocka_unit_test(test_grid_and_tables),
         cmocka_unit_test(test_mean),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

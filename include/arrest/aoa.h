@@ -79,7 +79,50 @@ arrest_err_t arrest_aoa_cost(const arrest_sweep_t *sweep, const arrest_pattern_t
                              arrest_metric_t metric, int clustered, arrest_real_t *cost);
 
 /**
- * @brief Estimate the angle of arrival of a sweep.
+ * Workspace of the fast estimator: the two cost curves, scaled to 32 bits (for the quality
+ * figures and the refinement; the argmin itself is taken on exact 64-bit costs).
+ * sizeof = 8 * ARREST_SWEEP_BINS (1600 bytes at 200 bins). The tracker carries one.
+ */
+typedef struct {
+    uint32_t c1[ARREST_SWEEP_BINS]; /**< basic cost curve >> shift */
+    uint32_t c2[ARREST_SWEEP_BINS]; /**< clustering cost curve >> shift */
+} arrest_aoa_work_t;
+
+/**
+ * @brief Estimate the angle of arrival of a sweep: the fast exact path.
+ *
+ * Integer arithmetic throughout the correlation: RSSI in 1/128 dB, the pattern on its 1/256 dB grid,
+ * the squared-difference sum split into sum r'^2 + sum g^2 - 2 sum r' g, where the g^2 part of each
+ * cluster is a window of a prefix sum and the cross-correlation is a 64-bit multiply-accumulate
+ * over the valid samples, both methods' costs accumulated in the same pass. Same argmin as
+ * arrest_aoa_estimate_ref() (test_aoa_fast); figures agree to float precision.
+ * The L1 metric has no such split and always takes the reference path.
+ *
+ * @param[in]  sweep   the sweep
+ * @param[in]  pattern the antenna's normalised gain pattern (built by the pattern functions)
+ * @param[in]  cfg     method, metric, refinement (NULL: ARREST_AOA_CONFIG_INIT)
+ * @param[out] work    caller-owned workspace (NULL: one on the stack, 1.6 KB more stack)
+ * @param[out] res     the estimate and quality figures (all 0 on error, except the sample and
+ *                     cluster counts, which are filled whenever sweep is not NULL)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (method or metric), ARREST_ERR_EMPTY
+ *         (no valid sample), ARREST_ERR_TOO_FEW (fewer than ARREST_AOA_MIN_VALID),
+ *         ARREST_ERR_FLAT (all samples equal)
+ */
+arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                    const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
+                                    arrest_aoa_result_t *res);
+
+/**
+ * @brief The straightforward floating-point implementation of eq. (8)-(11), kept as the reference
+ *        the fast path is tested against (N * N_valid float terms per curve).
+ * @return as arrest_aoa_estimate()
+ */
+arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                     const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res);
+
+/**
+ * @brief Estimate the angle of arrival of a sweep (arrest_aoa_estimate_ws() with a workspace on
+ *        the stack).
  * @param[in]  sweep   the sweep
  * @param[in]  pattern the antenna's normalised gain pattern
  * @param[in]  cfg     method, metric, refinement (NULL: ARREST_AOA_CONFIG_INIT)

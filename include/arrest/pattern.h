@@ -4,7 +4,13 @@
  * -180 + j * ARREST_SWEEP_STEP_DEG degrees from boresight, counter-clockwise positive.
  * Boresight is bin ARREST_SWEEP_BINS / 2. Patterns need not be symmetric.
  *
- * sizeof(arrest_pattern_t) = ARREST_SWEEP_BINS * sizeof(arrest_real_t) (800 bytes at 200 float bins).
+ * The gains are kept on a grid of 1/256 dB (ARREST_PATTERN_Q), far below any measurement's
+ * accuracy, so that the integer correlation of aoa.c is exact; the float reference computes on the
+ * same values. Gains below -ARREST_PATTERN_FLOOR_DB are clipped to it.
+ *
+ * sizeof(arrest_pattern_t) = ARREST_SWEEP_BINS * (sizeof(arrest_real_t) + 2 + 8) + 8
+ * (2808 bytes at 200 float bins). Fill it only through the functions below (or call
+ * arrest_pattern_prepare() after editing g_db by hand).
  */
 #ifndef ARREST_PATTERN_H
 #define ARREST_PATTERN_H
@@ -24,10 +30,25 @@ extern "C" {
 /** Front-to-back ratio assumed by the built-in model, dB (not given by the data sheet). */
 #define ARREST_PATTERN_MODEL_FTB_DB 15.0
 
-/** A normalised gain pattern on the sweep bins. */
+/** Gain grid of the pattern: 1/ARREST_PATTERN_Q dB. */
+#define ARREST_PATTERN_Q 256
+/** Lowest gain kept, dB below the peak (the integer tables are int16 in 1/256 dB). */
+#define ARREST_PATTERN_FLOOR_DB 120
+
+/** A normalised gain pattern on the sweep bins, with the integer tables of the fast correlation. */
 typedef struct {
-    arrest_real_t g_db[ARREST_SWEEP_BINS]; /**< dB, <= 0, max exactly 0 */
+    arrest_real_t g_db[ARREST_SWEEP_BINS];    /**< dB, in [-ARREST_PATTERN_FLOOR_DB, 0], max exactly 0 */
+    int16_t g_q[ARREST_SWEEP_BINS];           /**< g_db * ARREST_PATTERN_Q, exactly */
+    int64_t g2_prefix[ARREST_SWEEP_BINS + 1]; /**< g2_prefix[i] = sum_{j<i} g_q[j]^2 */
 } arrest_pattern_t;
+
+/**
+ * @brief Normalise g_db (max 0 dB), put it on the 1/256 dB grid, clip at the floor and rebuild the
+ *        integer tables. The set/resample/model functions call it; call it yourself only after
+ *        writing g_db directly.
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE (pattern zeroed)
+ */
+arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p);
 
 /**
  * @brief Set the pattern from ARREST_SWEEP_BINS gains (any dB reference) and normalise so that

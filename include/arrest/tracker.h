@@ -3,7 +3,8 @@
  * and CAST (speed observation, LQG, rotation tweak, LQR, strategic speed controller, Multipath
  * Angle Correction) and returns the command for PRICE, with every intermediate quantity.
  *
- * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 248 bytes for float.
+ * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 1848 bytes for float, of
+ * which 1600 are the AoA workspace.
  * The pattern is held by pointer and must outlive the tracker.
  */
 #ifndef ARREST_TRACKER_H
@@ -61,6 +62,7 @@ typedef struct {
     uint8_t since_random;                    /**< periods since the last randomised one (saturates) */
     uint8_t hist_n;                          /**< valid entries of d_hist */
     arrest_rng_t rng;
+    arrest_aoa_work_t aoa_work;              /**< workspace of the fast AoA estimator */
 } arrest_tracker_t;
 
 /** Result flags. */

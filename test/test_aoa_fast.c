@@ -1,0 +1,147 @@
+/* The fast exact AoA path against the floating-point reference: the same argmin (so the same
+ * estimate, bit for bit) on every vector, quality figures within float precision. */
+#include "testutil.h"
+
+static const arrest_aoa_method_t methods[3] = { ARREST_AOA_BASIC, ARREST_AOA_CLUSTER,
+                                                ARREST_AOA_WEIGHTED };
+static unsigned long compared;
+
+static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refine)
+{
+    int m;
+    for (m = 0; m < 3; m++) {
+        arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
+        arrest_aoa_result_t a;
+        arrest_aoa_result_t b;
+        arrest_aoa_work_t w;
+        arrest_err_t ea;
+        arrest_err_t eb;
+        cfg.method = methods[m];
+        cfg.refine = (uint8_t)refine;
+        ea = arrest_aoa_estimate_ref(s, p, &cfg, &a);
+        eb = arrest_aoa_estimate_ws(s, p, &cfg, &w, &b);
+        assert_int_equal(ea, eb);
+        assert_int_equal(a.n_valid, b.n_valid);
+        assert_int_equal(a.n_clusters, b.n_clusters);
+        assert_near(a.mean_cluster_deg, b.mean_cluster_deg, 1e-4);
+        assert_near(a.mean_gap_deg, b.mean_gap_deg, 1e-4);
+        if (ea != ARREST_OK) {
+            continue;
+        }
+        if (!refine) {
+            /* the same bins, hence bit-identical angles */
+            assert_true(a.basic_deg == b.basic_deg);
+            assert_true(a.cluster_deg == b.cluster_deg);
+            assert_true(a.aoa_deg == b.aoa_deg);
+        } else {
+            assert_near(angdiff((double)a.aoa_deg, (double)b.aoa_deg), 0.0, 0.01);
+        }
+        assert_near(a.blend, b.blend, 1e-6);
+        assert_near(a.cost_min, b.cost_min, 1e-4 * (double)a.cost_mean + 1e-6);
+        assert_near(a.cost_mean, b.cost_mean, 1e-4 * (double)a.cost_mean + 1e-6);
+        assert_near(a.contrast, b.contrast, 1e-4);
+        assert_near(a.margin, b.margin, 1e-3);
+        compared++;
+    }
+}
+
+static void test_noise_free_all_bins(void **state)
+{
+    arrest_pattern_t p;
+    uint32_t b;
+    int which;
+    (void)state;
+    for (which = 0; which < 2; which++) {
+        if (which == 0) {
+            test_pattern_asym(&p);
+        } else {
+            arrest_pattern_model(&p);
+        }
+        for (b = 0; b < N; b++) {
+            arrest_sweep_t s;
+            synth_sweep(&s, &p, -50.0, (double)arrest_sweep_bin_angle(b), 0.0, NULL, NULL);
+            compare(&s, &p, 0);
+        }
+    }
+}
+
+static void test_noisy_sparse_vectors(void **state)
+{
+    arrest_pattern_t p;
+    trng_t r = { 31337 };
+    int t;
+    (void)state;
+    arrest_pattern_model(&p);
+    for (t = 0; t < 3000; t++) {
+        arrest_sweep_t s;
+        uint8_t keep[N];
+        double beta = -180.0 + 360.0 * trng_uniform(&r);
+        double lc = 1.0 + 20.0 * trng_uniform(&r);
+        double lg = 1.0 + 20.0 * trng_uniform(&r);
+        if (t % 5 == 0) {
+            memset(keep, 1, sizeof(keep));
+        } else {
+            burst_mask(keep, lc, lg, &r);
+        }
+        synth_sweep(&s, &p, -40.0 - 40.0 * trng_uniform(&r), beta, 3.0 * trng_uniform(&r), keep, &r);
+        compare(&s, &p, t % 7 == 0);
+    }
+}
+
+/* repeated hits (averages that are not integers), saturation and floor values, extreme spans */
+static void test_repeated_and_extreme(void **state)
+{
+    arrest_pattern_t p;
+    trng_t r = { 4 };
+    int t;
+    (void)state;
+    test_pattern_asym(&p);
+    for (t = 0; t < 500; t++) {
+        arrest_sweep_t s;
+        uint32_t k;
+        arrest_sweep_init(&s);
+        for (k = 0; k < N; k++) {
+            int h;
+            int hits = (int)(trng_next(&r) % 4);
+            for (h = 0; h < hits; h++) {
+                int v = -60 + (int)(trng_next(&r) % 30);
+                if (t % 10 == 0) {
+                    v = (trng_next(&r) % 2) ? ARREST_RSSI_MIN_DBM : ARREST_RSSI_MAX_DBM;
+                }
+                arrest_sweep_add_bin(&s, (uint16_t)k, (int16_t)v);
+            }
+        }
+        compare(&s, &p, 0);
+    }
+}
+
+static void test_all_patterns_of_few_samples(void **state)
+{
+    /* 2 and 3 samples everywhere: tiny clusters, flat sweeps, errors */
+    arrest_pattern_t p;
+    uint32_t a;
+    (void)state;
+    arrest_pattern_model(&p);
+    for (a = 0; a < N; a += 3) {
+        uint32_t b;
+        for (b = a + 1; b < N; b += 7) {
+            arrest_sweep_t s;
+            arrest_sweep_init(&s);
+            arrest_sweep_add_bin(&s, (uint16_t)a, -50);
+            arrest_sweep_add_bin(&s, (uint16_t)b, (int16_t)(-50 - (int)(b % 3)));
+            compare(&s, &p, 0);
+        }
+    }
+    print_message("compared %lu estimates\n", compared);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_noise_free_all_bins),
+        cmocka_unit_test(test_noisy_sparse_vectors),
+        cmocka_unit_test(test_repeated_and_extreme),
+        cmocka_unit_test(test_all_patterns_of_few_samples),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
