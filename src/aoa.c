@@ -102,9 +102,9 @@ static void summarise(const arrest_real_t *c, int refine, curve_summary_t *s)
     uint32_t best = 0;
     arrest_real_t runner = ARREST_R(0.0);
     int have_runner = 0;
-    double acc = 0.0;
+    arrest_real_t acc = ARREST_R(0.0);
     for (b = 0; b < N; b++) {
-        acc += (double)c[b];
+        acc += c[b];
         if (c[b] < c[best]) {
             best = b;
         }
@@ -117,7 +117,7 @@ static void summarise(const arrest_real_t *c, int refine, curve_summary_t *s)
     }
     s->best = best;
     s->cmin = c[best];
-    s->cmean = (arrest_real_t)(acc / (double)N);
+    s->cmean = acc / (arrest_real_t)N;
     s->contrast = (s->cmean > ARREST_R(0.0)) ? (s->cmean - s->cmin) / s->cmean : ARREST_R(0.0);
     if (have_runner && s->cmean > s->cmin) {
         arrest_real_t m = (runner - s->cmin) / (s->cmean - s->cmin);
@@ -204,6 +204,8 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
         return ARREST_ERR_NULL;
     }
     memset(res, 0, sizeof(*res));
+    memset(&s1, 0, sizeof(s1));
+    memset(&s2, 0, sizeof(s2));
     if (sweep == NULL || pattern == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -279,11 +281,10 @@ static int64_t xcorr_down(const int16_t *r, const int16_t *g, int32_t n)
     return x;
 }
 
-/* Cost of one cluster for bearing bin b, in (1/256 dB)^2: sum_k (2 R_k - G_j)^2 over the cluster,
- * j = (b - k + N/2) mod N, from sum R^2, a window of the prefix sum of G^2 and the
- * cross-correlation. Exact. */
-static int64_t cluster_cost(const arrest_pattern_t *p, const int16_t *r, int32_t len, int32_t j0,
-                            int64_t sr2)
+/* Bearing-dependent part of one cluster's cost for bearing bin b, in (1/256 dB)^2:
+ * sum_k G_j^2 - 4 R_k G_j over the cluster, j = (b - k + N/2) mod N, from a window of the prefix sum
+ * of G^2 and the cross-correlation. Adding 4 sum R^2 gives sum_k (2 R_k - G_j)^2 exactly. */
+static int64_t cluster_cost(const arrest_pattern_t *p, const int16_t *r, int32_t len, int32_t j0)
 {
     int64_t x;
     int64_t e;
@@ -297,7 +298,7 @@ static int64_t cluster_cost(const arrest_pattern_t *p, const int16_t *r, int32_t
         e += p->g2_prefix[N] - p->g2_prefix[N - n2];
     }
     /* R is in 1/128 dB, G in 1/256 dB: (2R - G)^2 = 4R^2 - 4RG + G^2 */
-    return 4 * sr2 - 4 * x + e;
+    return e - 4 * x;
 }
 
 /* Right shift that brings any cost of this sweep below 2^32 (bound: n * (2 Rmax + Gmax)^2). */
@@ -318,35 +319,86 @@ static uint32_t cost_shift(uint32_t n, int32_t rmax, const arrest_pattern_t *p)
     return s;
 }
 
-/* Summary of a scaled curve: figures from the stored curve, exact argmin passed in. */
-static void summarise_fast(const uint32_t *c, uint32_t best, uint64_t sum_scaled, int refine,
+/* One cost curve followed online: exact argmin, sum, and the minimum's two neighbours (for the
+ * parabolic refinement), without storing the curve. */
+typedef struct {
+    int64_t best;
+    int64_t left;
+    int64_t right;
+    int64_t first;
+    int64_t prev;
+    int64_t sum;
+    uint32_t arg;
+    int want_right;
+} track_t;
+
+static void track_init(track_t *t)
+{
+    memset(t, 0, sizeof(*t));
+    t->best = INT64_MAX;
+}
+
+static void track_add(track_t *t, uint32_t b, int64_t c)
+{
+    if (t->want_right) {
+        t->right = c;
+        t->want_right = 0;
+    }
+    if (b == 0) {
+        t->first = c;
+    }
+    if (c < t->best) {
+        t->best = c;
+        t->arg = b;
+        t->left = t->prev; /* for b = 0 fixed at the end */
+        t->want_right = 1;
+    }
+    t->prev = c;
+    t->sum += c;
+}
+
+static void track_end(track_t *t)
+{
+    if (t->arg == 0) {
+        t->left = t->prev; /* cost at N - 1 */
+    }
+    if (t->want_right) {
+        t->right = t->first; /* best at N - 1: its right neighbour is bin 0 */
+    }
+}
+
+/* Quality figures of a tracked curve. `stored` (the curve >> shift) gives the runner-up for the
+ * margin; unit converts a cost to dB^2 per unit weight. */
+static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t shift, int refine,
                            arrest_real_t unit, curve_summary_t *s)
 {
     uint32_t b;
     uint32_t runner = 0;
     int have_runner = 0;
-    arrest_real_t cmin = (arrest_real_t)c[best];
-    arrest_real_t cmean = (arrest_real_t)((double)sum_scaled / (double)N);
-    for (b = 0; b < N; b++) {
-        if (circ_dist(b, best) > ARREST_AOA_MARGIN_BINS && (!have_runner || c[b] < runner)) {
-            runner = c[b];
-            have_runner = 1;
-        }
-    }
-    s->best = best;
+    arrest_real_t cmin = (arrest_real_t)t->best;
+    arrest_real_t cmean = (arrest_real_t)t->sum / (arrest_real_t)N;
+    s->best = t->arg;
     s->cmin = cmin * unit;
     s->cmean = cmean * unit;
     s->contrast = (cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0);
-    if (have_runner && cmean > cmin) {
-        arrest_real_t m = ((arrest_real_t)runner - cmin) / (cmean - cmin);
-        s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : m;
-    } else {
-        s->margin = ARREST_R(0.0);
+    s->margin = ARREST_R(0.0);
+    if (stored != NULL) {
+        for (b = 0; b < N; b++) {
+            if (circ_dist(b, t->arg) > ARREST_AOA_MARGIN_BINS && (!have_runner || stored[b] < runner)) {
+                runner = stored[b];
+                have_runner = 1;
+            }
+        }
+        if (have_runner && cmean > cmin) {
+            arrest_real_t r = (arrest_real_t)((uint64_t)runner << shift);
+            arrest_real_t m = (r - cmin) / (cmean - cmin);
+            s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : (m < ARREST_R(0.0) ? ARREST_R(0.0) : m);
+        }
     }
-    s->angle_deg = arrest_sweep_bin_angle(best);
+    s->angle_deg = arrest_sweep_bin_angle(t->arg);
     if (refine) {
-        arrest_real_t cm = (arrest_real_t)c[(best + N - 1) % N];
-        arrest_real_t cp = (arrest_real_t)c[(best + 1) % N];
+        arrest_real_t cm = (arrest_real_t)t->left;
+        arrest_real_t cp = (arrest_real_t)t->right;
         arrest_real_t den = cm - ARREST_R(2.0) * cmin + cp;
         if (den > ARREST_R(0.0)) {
             arrest_real_t off = ARREST_R(0.5) * (cm - cp) / den;
@@ -357,41 +409,46 @@ static void summarise_fast(const uint32_t *c, uint32_t best, uint64_t sum_scaled
     }
 }
 
+static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
+{
+    /* round(128 * sum / count), half away from zero */
+    int32_t num = 256 * sweep->sum[i];
+    int32_t den = 2 * (int32_t)sweep->count[i];
+    return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+}
+
 arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                     const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
                                     arrest_aoa_result_t *res)
 {
-    int16_t rp[N];          /* r' of the valid samples in cluster order, 1/128 dB */
-    uint16_t cl_start[NC];  /* per cluster: first bin */
-    uint16_t cl_len[NC];    /* per cluster: length */
-    uint16_t cl_off[NC];    /* per cluster: offset of its samples in rp */
-    int64_t cl_sr2[NC];     /* per cluster: sum of R^2 */
+    uint16_t cl_start[NC]; /* per cluster: first bin */
+    uint16_t cl_len[NC];   /* per cluster: length */
+    int16_t *rp;           /* r' of the valid samples in cluster order, 1/128 dB */
+    int32_t *w2;           /* per cluster: D / |Lambda| */
     int32_t qmax = INT32_MIN;
     int32_t rmax = 0;
     uint32_t ncl = 0;
-    uint32_t nv = 0;
+    uint32_t nv;
     uint32_t k;
     uint32_t b;
     uint32_t c;
-    uint32_t start;
     uint32_t shift;
-    uint32_t w2shift;
-    int64_t best1 = INT64_MAX;
-    int64_t best2 = INT64_MAX;
-    uint32_t arg1 = 0;
-    uint32_t arg2 = 0;
-    uint64_t sum1 = 0;
-    uint64_t sum2 = 0;
-    int32_t w2[NC];         /* 2^20 / |Lambda| */
+    uint32_t w2shift = 0;
+    int64_t wden = 1;
+    int64_t const1 = 0; /* 4 sum R^2 */
+    int64_t const2 = 0; /* sum over clusters of w2 * 4 sum R^2 */
+    track_t t1;
+    track_t t2;
     curve_summary_t s1;
     curve_summary_t s2;
-    int64_t wden;
     arrest_real_t step = ARREST_R(ARREST_SWEEP_STEP_DEG);
     arrest_real_t lam;
     arrest_real_t mu;
+    arrest_real_t a = ARREST_R(1.0);
     arrest_real_t dummy;
     int need1;
     int need2;
+    int store2;
     arrest_err_t err;
 
     if (res == NULL) {
@@ -410,19 +467,20 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         return arrest_aoa_estimate_ref(sweep, pattern, cfg, res);
     }
     if (work == NULL) {
-        arrest_aoa_work_t local;
-        return arrest_aoa_estimate_ws(sweep, pattern, cfg, &local, res);
+        return ARREST_ERR_NULL;
     }
     if ((cfg->method != ARREST_AOA_BASIC && cfg->method != ARREST_AOA_CLUSTER &&
          cfg->method != ARREST_AOA_WEIGHTED) ||
         cfg->metric != ARREST_METRIC_L2SQ) {
         return ARREST_ERR_PARAM;
     }
+    rp = work->rp;
+    w2 = work->w2;
 
     /* clusters on the circle, walked from a cluster start (as arrest_sweep_clusters) */
     nv = sweep->n_valid;
     if (nv > 0 && nv < N) {
-        start = 0;
+        uint32_t start = 0;
         while (!(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
             start++;
         }
@@ -454,101 +512,120 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         return err;
     }
 
-    /* r' = r - max(r) (eq. (8)) in 1/128 dB: round(128 * sum / count) - max of the same */
+    /* eq. (11): theta^1 alone when lambda_a > mu_a (this includes a sweep without gaps) */
+    need1 = cfg->method != ARREST_AOA_CLUSTER;
+    need2 = cfg->method == ARREST_AOA_CLUSTER || (cfg->method == ARREST_AOA_WEIGHTED && !(lam > mu));
+    if (need1 && need2) {
+        a = lam / mu;
+    }
+    /* the curve whose figures are reported is stored for its runner-up */
+    store2 = need2 && !(need1 && a >= ARREST_R(0.5));
+
+    /* r' = r - max(r) (eq. (8)) in 1/128 dB, in cluster order */
     for (k = 0; k < N; k++) {
         if (sweep->count[k] > 0) {
-            int32_t num = 256 * sweep->sum[k];
-            int32_t den = 2 * (int32_t)sweep->count[k];
-            int32_t q = (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+            int32_t q = q7_of(sweep, k);
             qmax = q > qmax ? q : qmax;
         }
     }
     nv = 0;
     for (c = 0; c < ncl; c++) {
         int64_t sr2 = 0;
-        cl_off[c] = (uint16_t)nv;
         for (k = 0; k < cl_len[c]; k++) {
-            uint32_t i = (cl_start[c] + k) % N;
-            int32_t num = 256 * sweep->sum[i];
-            int32_t den = 2 * (int32_t)sweep->count[i];
-            int32_t q = (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
-            int32_t r = q - qmax;
+            int32_t r = q7_of(sweep, (cl_start[c] + k) % N) - qmax;
             rp[nv++] = (int16_t)r;
             sr2 += (int64_t)r * r;
             rmax = -r > rmax ? -r : rmax;
         }
-        cl_sr2[c] = sr2;
+        const1 += 4 * sr2;
     }
-
-    need1 = cfg->method != ARREST_AOA_CLUSTER;
-    need2 = cfg->method == ARREST_AOA_CLUSTER || (cfg->method == ARREST_AOA_WEIGHTED && !(lam > mu));
     shift = cost_shift(nv, rmax, pattern);
-    /* eq. (10)'s weights 1/|Lambda| as integers D/|Lambda| over a common denominator D: exact when
-     * the least common multiple of the cluster lengths is small enough that every weighted cost
-     * stays below 2^62 (the usual case); otherwise D = 2^20 and each weight is rounded down. */
-    {
+    if (need2) {
+        /* eq. (10)'s weights 1/|Lambda| as integers D/|Lambda| over a common denominator D: exact
+         * when the least common multiple of the cluster lengths is small enough that every
+         * weighted cost stays below 2^62 (the usual case); otherwise D = 2^20, each weight
+         * rounded down and the costs shifted by w2shift first. */
         int64_t limit = (int64_t)1 << (62 - 32 - (shift > 29 ? 29 : shift));
         int64_t d = 1;
         for (c = 0; c < ncl && d <= limit; c++) {
-            int64_t a = d;
-            int64_t bb = cl_len[c];
-            while (bb != 0) {
-                int64_t t = a % bb;
-                a = bb;
-                bb = t;
+            int64_t x = d;
+            int64_t y = cl_len[c];
+            while (y != 0) {
+                int64_t t = x % y;
+                x = y;
+                y = t;
             }
-            d = d / a * cl_len[c];
+            d = d / x * cl_len[c];
         }
         if (d <= limit) {
             wden = d;
-            w2shift = 0;
         } else {
             wden = (int64_t)1 << 20;
-            w2shift = shift > 10 ? shift - 10 : 0; /* (cost >> w2shift) * 2^20 < 2^62 */
+            w2shift = shift > 10 ? shift - 10 : 0;
         }
+        nv = 0;
         for (c = 0; c < ncl; c++) {
+            int64_t sr2 = 0;
+            for (k = 0; k < cl_len[c]; k++) {
+                sr2 += (int64_t)rp[nv] * rp[nv];
+                nv++;
+            }
             w2[c] = (int32_t)(wden / cl_len[c]);
+            const2 += ((4 * sr2) >> w2shift) * w2[c];
         }
     }
 
     /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
+    track_init(&t1);
+    track_init(&t2);
     for (b = 0; b < N; b++) {
-        int64_t c1 = 0;
-        int64_t c2 = 0;
+        int64_t c1 = const1;
+        int64_t c2 = const2;
+        uint32_t off = 0;
         for (c = 0; c < ncl; c++) {
             int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
-            int64_t cc = cluster_cost(pattern, &rp[cl_off[c]], cl_len[c], j0, cl_sr2[c]);
+            int64_t cc = cluster_cost(pattern, &rp[off], cl_len[c], j0);
+            off += cl_len[c];
             c1 += cc;
             if (need2) {
                 c2 += (cc >> w2shift) * w2[c];
             }
         }
-        if (c1 < best1) {
-            best1 = c1;
-            arg1 = b;
-        }
-        work->c1[b] = (uint32_t)((uint64_t)c1 >> shift);
-        sum1 += work->c1[b];
+        track_add(&t1, b, c1);
         if (need2) {
-            if (c2 < best2) {
-                best2 = c2;
-                arg2 = b;
-            }
-            /* c2 <= c1 * D / 2^w2shift: bring it to the scale of c1 */
-            work->c2[b] = (uint32_t)(((uint64_t)c2 / (uint64_t)wden) >> (shift - w2shift));
-            sum2 += work->c2[b];
+            /* back to the scale of c1: c2 / D * 2^w2shift */
+            int64_t c2n = (int64_t)((uint64_t)c2 / (uint64_t)wden) << w2shift;
+            track_add(&t2, b, c2);
+            work->curve[b] = (uint32_t)((uint64_t)(store2 ? c2n : c1) >> shift);
+        } else {
+            work->curve[b] = (uint32_t)((uint64_t)c1 >> shift);
         }
     }
+    track_end(&t1);
+    track_end(&t2);
 
     {
-        /* back to dB^2 per unit weight, as the reference reports */
-        arrest_real_t unit = (arrest_real_t)((double)(1ull << shift) / 65536.0);
+        /* back to dB^2 per unit weight, as the reference reports (costs are in (1/256 dB)^2) */
+        arrest_real_t unit = ARREST_R(1.0) / ARREST_R(65536.0);
         if (need1) {
-            summarise_fast(work->c1, arg1, sum1, cfg->refine, unit / (arrest_real_t)nv, &s1);
+            summarise_fast(&t1, store2 ? NULL : work->curve, shift, cfg->refine,
+                           unit / (arrest_real_t)nv, &s1);
             res->basic_deg = s1.angle_deg;
         }
         if (need2) {
-            summarise_fast(work->c2, arg2, sum2, cfg->refine, unit / (arrest_real_t)ncl, &s2);
+            /* t2 runs on c2 = cost * D / 2^w2shift */
+            arrest_real_t u2 = unit * (arrest_real_t)((int64_t)1 << w2shift) / (arrest_real_t)wden /
+                               (arrest_real_t)ncl;
+            summarise_fast(&t2, NULL, shift, cfg->refine, u2, &s2);
+            if (store2) {
+                /* margin from the stored curve, in c1 scale units: redo with matching figures */
+                curve_summary_t m;
+                track_t tn = t2;
+                tn.best = (int64_t)((uint64_t)t2.best / (uint64_t)wden) << w2shift;
+                tn.sum = (int64_t)((uint64_t)t2.sum / (uint64_t)wden) << w2shift;
+                summarise_fast(&tn, work->curve, shift, 0, ARREST_R(1.0), &m);
+                s2.margin = m.margin;
+            }
             res->cluster_deg = s2.angle_deg;
         }
     }
@@ -561,7 +638,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         res->aoa_deg = s2.angle_deg;
         fill_result(res, &s2);
     } else {
-        arrest_real_t a = lam / mu;
         res->blend = a;
         res->aoa_deg = arrest_aoa_blend_deg(s1.angle_deg, s2.angle_deg, a);
         fill_result(res, (a >= ARREST_R(0.5)) ? &s1 : &s2);
@@ -572,5 +648,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
 arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                  const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
 {
-    return arrest_aoa_estimate_ws(sweep, pattern, cfg, NULL, res);
+    arrest_aoa_work_t work;
+    return arrest_aoa_estimate_ws(sweep, pattern, cfg, &work, res);
 }

@@ -91,9 +91,9 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
     uint32_t i;
     uint32_t j;
     int32_t pairs = 0;
-    double acc = 0.0;
-    double e;
-    double pr = 0.0;
+    arrest_real_t acc = ARREST_R(0.0);
+    arrest_real_t e;
+    arrest_real_t pr = ARREST_R(0.0);
     if (eta != NULL) {
         *eta = ARREST_R(0.0);
     }
@@ -120,11 +120,11 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
     for (i = 0; i < n; i++) {
         for (j = i + 1; j < n; j++) {
             /* eq. (7) with d_i in place of d_ref and P_i in place of P_ref */
-            double lr = log10((double)d_m[j] / (double)d_m[i]);
-            if (fabs(lr) < 1e-9) {
+            arrest_real_t lr = RLOG10(d_m[j] / d_m[i]);
+            if (RFABS(lr) < ARREST_R(1e-6)) {
                 continue; /* same distance: no information about eta */
             }
-            acc += ((double)p_dbm[i] - (double)p_dbm[j]) / (10.0 * lr);
+            acc += (p_dbm[i] - p_dbm[j]) / (ARREST_R(10.0) * lr);
             pairs++;
             if (pairs == INT32_MAX) {
                 return ARREST_ERR_OVERFLOW;
@@ -134,16 +134,16 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
     if (pairs == 0) {
         return ARREST_ERR_CALIB;
     }
-    e = acc / (double)pairs;
-    if (!(e > 0.0)) {
+    e = acc / (arrest_real_t)pairs;
+    if (!(e > ARREST_R(0.0))) {
         return ARREST_ERR_CALIB;
     }
     for (i = 0; i < n; i++) {
-        pr += (double)p_dbm[i] + 10.0 * e * log10((double)d_m[i] / (double)d_ref_m);
+        pr += p_dbm[i] + ARREST_R(10.0) * e * RLOG10(d_m[i] / d_ref_m);
     }
-    *eta = (arrest_real_t)e;
+    *eta = e;
     if (p_ref_dbm != NULL) {
-        *p_ref_dbm = (arrest_real_t)(pr / (double)n);
+        *p_ref_dbm = pr / (arrest_real_t)n;
     }
     return pairs;
 }
@@ -152,7 +152,7 @@ arrest_err_t arrest_distance_power(const arrest_sweep_t *sweep, const arrest_pat
                                    arrest_real_t aoa_deg, arrest_real_t *p_dbm)
 {
     uint32_t k;
-    double acc = 0.0;
+    arrest_real_t acc = ARREST_R(0.0);
     if (sweep == NULL || p_dbm == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -168,13 +168,12 @@ arrest_err_t arrest_distance_power(const arrest_sweep_t *sweep, const arrest_pat
     }
     for (k = 0; k < ARREST_SWEEP_BINS; k++) {
         if (sweep->count[k] > 0) {
-            double r = (double)sweep->sum[k] / (double)sweep->count[k];
+            arrest_real_t r = (arrest_real_t)sweep->sum[k] / (arrest_real_t)sweep->count[k];
             /* the Leader is at offset (aoa - phi_k) from the antenna's boresight at bin k */
-            double g = (double)arrest_pattern_gain(pattern, aoa_deg - arrest_sweep_bin_angle(k));
-            acc += r - g;
+            acc += r - arrest_pattern_gain(pattern, aoa_deg - arrest_sweep_bin_angle(k));
         }
     }
-    *p_dbm = (arrest_real_t)(acc / (double)sweep->n_valid + (double)arrest_pattern_mean(pattern));
+    *p_dbm = acc / (arrest_real_t)sweep->n_valid + arrest_pattern_mean(pattern);
     return ARREST_OK;
 }
 

@@ -186,15 +186,22 @@ arrest_real_t arrest_pattern_gain(const arrest_pattern_t *p, arrest_real_t offse
     return p->g_db[a] + (p->g_db[b] - p->g_db[a]) * f;
 }
 
+static int32_t sum_q(const arrest_pattern_t *p)
+{
+    int32_t acc = 0;
+    uint32_t j;
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        acc += p->g_q[j];
+    }
+    return acc;
+}
+
 arrest_real_t arrest_pattern_mean(const arrest_pattern_t *p)
 {
-    uint32_t j;
-    double acc = 0.0;
     if (p == NULL) {
         return ARREST_R(0.0);
     }
-    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
-        acc += (double)p->g_db[j];
-    }
-    return (arrest_real_t)(acc / (double)ARREST_SWEEP_BINS);
+    /* exact: the integer table holds the gains in 1/256 dB */
+    return (arrest_real_t)sum_q(p) /
+           (arrest_real_t)(ARREST_PATTERN_Q * ARREST_SWEEP_BINS);
 }

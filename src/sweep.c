@@ -45,9 +45,10 @@ arrest_err_t arrest_sweep_bin_of(arrest_real_t angle_deg, uint16_t *bin)
 
 arrest_real_t arrest_sweep_bin_angle(uint32_t bin)
 {
-    uint32_t i = bin % (uint32_t)ARREST_SWEEP_BINS;
-    /* computed in double then rounded once, so that the float build gives the nearest float */
-    return (arrest_real_t)(-180.0 + (double)i * ARREST_SWEEP_STEP_DEG);
+    int32_t i = (int32_t)(bin % (uint32_t)ARREST_SWEEP_BINS);
+    /* (360 i - 180 N) / N: an exact integer numerator and one correctly rounded division, so the
+     * result is the real type's nearest value to the true angle, without double arithmetic */
+    return (arrest_real_t)(360 * i - 180 * ARREST_SWEEP_BINS) / (arrest_real_t)ARREST_SWEEP_BINS;
 }
 
 arrest_err_t arrest_sweep_add_bin(arrest_sweep_t *sweep, uint16_t bin, int16_t rssi_dbm)
@@ -111,7 +112,7 @@ arrest_err_t arrest_sweep_value(const arrest_sweep_t *sweep, uint16_t bin, arres
 arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_dbm)
 {
     uint32_t i;
-    double acc = 0.0;
+    arrest_real_t acc = ARREST_R(0.0);
     if (sweep == NULL || mean_dbm == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -121,10 +122,10 @@ arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_
     }
     for (i = 0; i < ARREST_SWEEP_BINS; i++) {
         if (sweep->count[i] > 0) {
-            acc += (double)sweep->sum[i] / (double)sweep->count[i];
+            acc += (arrest_real_t)sweep->sum[i] / (arrest_real_t)sweep->count[i];
         }
     }
-    *mean_dbm = (arrest_real_t)(acc / (double)sweep->n_valid);
+    *mean_dbm = acc / (arrest_real_t)sweep->n_valid;
     return ARREST_OK;
 }
 

@@ -79,13 +79,15 @@ arrest_err_t arrest_aoa_cost(const arrest_sweep_t *sweep, const arrest_pattern_t
                              arrest_metric_t metric, int clustered, arrest_real_t *cost);
 
 /**
- * Workspace of the fast estimator: the two cost curves, scaled to 32 bits (for the quality
- * figures and the refinement; the argmin itself is taken on exact 64-bit costs).
+ * Workspace of the fast estimator: the reported method's cost curve scaled to 32 bits (for the
+ * margin's runner-up; the argmin, the other figures and the refinement use exact 64-bit costs
+ * followed as they are computed), the samples in cluster order and the cluster weights.
  * sizeof = 8 * ARREST_SWEEP_BINS (1600 bytes at 200 bins). The tracker carries one.
  */
 typedef struct {
-    uint32_t c1[ARREST_SWEEP_BINS]; /**< basic cost curve >> shift */
-    uint32_t c2[ARREST_SWEEP_BINS]; /**< clustering cost curve >> shift */
+    uint32_t curve[ARREST_SWEEP_BINS];    /**< cost curve >> shift */
+    int16_t rp[ARREST_SWEEP_BINS];        /**< r' of the valid samples in cluster order, 1/128 dB */
+    int32_t w2[ARREST_SWEEP_BINS / 2];    /**< eq. (10) weights as D / |Lambda| */
 } arrest_aoa_work_t;
 
 /**
@@ -96,17 +98,18 @@ typedef struct {
  * cluster is a window of a prefix sum and the cross-correlation is a 64-bit multiply-accumulate
  * over the valid samples, both methods' costs accumulated in the same pass. Same argmin as
  * arrest_aoa_estimate_ref() (test_aoa_fast); figures agree to float precision.
- * The L1 metric has no such split and always takes the reference path.
+ * Stack: about 0.6 KB at 200 bins (the cluster table). The L1 metric has no such split and takes
+ * the reference path (about 5.5 KB of stack: host use).
  *
  * @param[in]  sweep   the sweep
  * @param[in]  pattern the antenna's normalised gain pattern (built by the pattern functions)
  * @param[in]  cfg     method, metric, refinement (NULL: ARREST_AOA_CONFIG_INIT)
- * @param[out] work    caller-owned workspace (NULL: one on the stack, 1.6 KB more stack)
+ * @param[out] work    caller-owned workspace
  * @param[out] res     the estimate and quality figures (all 0 on error, except the sample and
  *                     cluster counts, which are filled whenever sweep is not NULL)
- * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (method or metric), ARREST_ERR_EMPTY
- *         (no valid sample), ARREST_ERR_TOO_FEW (fewer than ARREST_AOA_MIN_VALID),
- *         ARREST_ERR_FLAT (all samples equal)
+ * @return ARREST_OK, ARREST_ERR_NULL (work NULL included), ARREST_ERR_PARAM (method or metric),
+ *         ARREST_ERR_EMPTY (no valid sample), ARREST_ERR_TOO_FEW (fewer than
+ *         ARREST_AOA_MIN_VALID), ARREST_ERR_FLAT (all samples equal)
  */
 arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                     const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
