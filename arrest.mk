@@ -8,7 +8,8 @@
 
 ARREST_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 
-ARREST_SRC_NAMES := types sweep pattern distance aoa speed lqg gains tracker frames rng
+ARREST_SRC_NAMES := types sweep pattern distance aoa speed lqg gains tracker frames rng \
+    hdlc link proto scan ranging move
 ARREST_SRC := $(patsubst %,$(ARREST_DIR)/src/%.c,$(ARREST_SRC_NAMES))
 ARREST_HOST_SRC := $(ARREST_DIR)/src/dare.c
 ARREST_INC := $(ARREST_DIR)/include

@@ -1,0 +1,236 @@
+/*
+ * PRICE on the prototype: the movement translator and the decision cycle (Sections VI-A, VIII-A).
+ *
+ * Decision cycle: every period (6 s on the prototype) the TrackBot
+ *   1. scans: one antenna revolution collecting RSSI (scan_ms, 2 s), the chassis standing still;
+ *   2. decides: arrest_tracker_step() on the closed sweep;
+ *   3. rotates the chassis by the commanded turn (a window of rotate_ms, 2 s);
+ *   4. translates forward (a window of translate_ms, 2 s), stopping at once when the front
+ *      ultrasonic range drops below obstacle_mm (10 cm).
+ * The state update uses delta t = dt_s = 4 s, the time the chassis moves (rotation + translation);
+ * the tracker's configured dt_s must equal it. The phases are anchored to the period's start, so a
+ * late poll shortens a motor pulse rather than shifting later periods.
+ *
+ * Movement translator: a tracker command (turn_deg, v_f_cmd_mps for duration_s) becomes motor
+ * on-times from a calibration:
+ *   - rotation: skid steering at rot_duty (left side backwards for a counter-clockwise turn) for
+ *     |turn| / rot_deg_per_s seconds, at most the rotation window (a 2 s pulse makes ~180 degrees,
+ *     so rot_deg_per_s = 90);
+ *   - translation: the distance v * duration_s driven within the translation window, at the
+ *     speed v * duration_s / window; the duty for that speed comes from the piecewise-linear
+ *     duty -> speed calibration (inverted). Above the fastest calibrated speed the distance is cut
+ *     (ARREST_MOVE_SPEED_LIMITED); below the slowest non-zero calibrated speed, when the table
+ *     does not start at (0, 0), the slowest speed is driven for a shorter time
+ *     (ARREST_MOVE_SHORT_PULSE).
+ *
+ * Options (override with -D):
+ *   ARREST_MOVE_CAL_MAX      points of the duty -> speed calibration table (default 8)
+ *   ARREST_CYCLE_SCAN_MS     default scan window, ms (2000)
+ *   ARREST_CYCLE_ROTATE_MS   default rotation window, ms (2000)
+ *   ARREST_CYCLE_TRANSLATE_MS default translation window, ms (2000)
+ *   ARREST_MOVE_OBSTACLE_MM  default obstacle distance, mm (100)
+ *
+ * Needs platform callbacks clock_ms, motors_pwm (ultrasonic_mm optional: without it there is no
+ * obstacle stop) and the scan's stepper callbacks.
+ * sizeof(arrest_cycle_t) = 1532 bytes for float, 1720 for double on a 32-bit MCU (it holds the
+ * sweep, 1208 bytes, and the last tracker result). Stack (Cortex-M3, -Os): arrest_cycle_poll()
+ * needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
+ */
+#ifndef ARREST_MOVE_H
+#define ARREST_MOVE_H
+
+#include <stdint.h>
+
+#include "arrest/platform.h"
+#include "arrest/proto.h"
+#include "arrest/scan.h"
+#include "arrest/sweep.h"
+#include "arrest/tracker.h"
+#include "arrest/types.h"
+
+#ifndef ARREST_MOVE_CAL_MAX
+#define ARREST_MOVE_CAL_MAX 8
+#endif
+#ifndef ARREST_CYCLE_SCAN_MS
+#define ARREST_CYCLE_SCAN_MS 2000
+#endif
+#ifndef ARREST_CYCLE_ROTATE_MS
+#define ARREST_CYCLE_ROTATE_MS 2000
+#endif
+#ifndef ARREST_CYCLE_TRANSLATE_MS
+#define ARREST_CYCLE_TRANSLATE_MS 2000
+#endif
+#ifndef ARREST_MOVE_OBSTACLE_MM
+#define ARREST_MOVE_OBSTACLE_MM 100
+#endif
+
+#if ARREST_MOVE_CAL_MAX < 2 || ARREST_MOVE_CAL_MAX > 64
+#error "ARREST_MOVE_CAL_MAX must be within 2..64"
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Decision cycle timing. */
+typedef struct {
+    uint32_t scan_ms;      /**< RSSI scan (one antenna revolution), 1..600000 */
+    uint32_t rotate_ms;    /**< chassis rotation window */
+    uint32_t translate_ms; /**< chassis translation window, >= 1 */
+    arrest_real_t dt_s;    /**< delta t of the state update, s, > 0 (4 on the prototype) */
+} arrest_cycle_config_t;
+
+#define ARREST_CYCLE_CONFIG_INIT                                                                  \
+    { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0) }
+
+/** Motor calibration of the chassis. */
+typedef struct {
+    arrest_real_t rot_deg_per_s; /**< chassis rotation rate at rot_duty, deg/s, > 0 (90) */
+    int16_t rot_duty;            /**< duty of a rotation, permille, 1..1000 (1000) */
+    uint16_t obstacle_mm;        /**< stop when the front range is below this, mm (100) */
+    uint8_t n_points;            /**< points in the forward table, 2..ARREST_MOVE_CAL_MAX (2) */
+    uint8_t reserved[3];
+    /** forward table: duties, permille, strictly increasing, 0..1000 ({0, 1000}) */
+    int16_t fwd_duty[ARREST_MOVE_CAL_MAX];
+    /** forward table: speed at each duty, m/s, >= 0, strictly increasing ({0, 0.30}) */
+    arrest_real_t fwd_speed_mps[ARREST_MOVE_CAL_MAX];
+} arrest_move_calib_t;
+
+/** Plan flags. */
+#define ARREST_MOVE_TURN_LIMITED 0x01u  /**< the turn did not fit the rotation window: cut */
+#define ARREST_MOVE_SPEED_LIMITED 0x02u /**< the distance needs more than the top speed: cut */
+#define ARREST_MOVE_SHORT_PULSE 0x04u   /**< below the slowest calibrated speed: a shorter pulse */
+
+/** Motor on-times for one period. */
+typedef struct {
+    uint32_t rot_on_ms;     /**< rotation pulse, ms (0: no rotation) */
+    uint32_t fwd_on_ms;     /**< forward pulse, ms (0: no translation) */
+    int16_t rot_duty;       /**< permille */
+    int16_t fwd_duty;       /**< permille */
+    int8_t rot_dir;         /**< ARREST_DIR_CCW, ARREST_DIR_CW, 0 */
+    uint8_t reserved[3];
+    arrest_real_t turn_deg; /**< the turn this plan makes, degrees, counter-clockwise positive */
+    arrest_real_t dist_m;   /**< the distance this plan drives, m */
+    uint32_t flags;         /**< ARREST_MOVE_* */
+} arrest_move_plan_t;
+
+/**
+ * @brief The prototype's calibration (the defaults in the field comments).
+ * @return ARREST_OK, ARREST_ERR_NULL
+ */
+arrest_err_t arrest_move_calib_default(arrest_move_calib_t *cal);
+
+/**
+ * @brief Check a calibration.
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE, ARREST_ERR_PARAM (a rule of the field
+ *         comments broken)
+ */
+arrest_err_t arrest_move_calib_check(const arrest_move_calib_t *cal);
+
+/**
+ * @brief Forward speed at a duty: piecewise-linear in the table; 0 below the first duty, the top
+ *        speed above the last.
+ * @return the speed, m/s (0 for NULL)
+ */
+arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty);
+
+/**
+ * @brief Plan the motor on-times of one command.
+ * @param[in]  cal        the calibration (checked)
+ * @param[in]  cyc        the cycle timing (its windows bound the pulses)
+ * @param[in]  turn_deg   chassis turn, degrees, counter-clockwise positive, finite
+ * @param[in]  v_mps      forward speed the tracker asks for (<= 0: no translation)
+ * @param[in]  duration_s for this long (the tracker's delta t), s, >= 0
+ * @param[out] plan       the plan (a stop plan on error)
+ * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_NONFINITE; ARREST_ERR_PARAM (calibration, or a
+ *         zero translation window)
+ */
+arrest_err_t arrest_move_plan(const arrest_move_calib_t *cal, const arrest_cycle_config_t *cyc,
+                              arrest_real_t turn_deg, arrest_real_t v_mps, arrest_real_t duration_s,
+                              arrest_move_plan_t *plan);
+
+/**
+ * @brief arrest_move_plan() of a tracker command: res->turn_deg, res->v_f_cmd_mps for
+ *        res->duration_s.
+ * @return as arrest_move_plan()
+ */
+arrest_err_t arrest_move_plan_command(const arrest_move_calib_t *cal,
+                                      const arrest_cycle_config_t *cyc,
+                                      const arrest_tracker_result_t *res, arrest_move_plan_t *plan);
+
+/** Decision cycle phases. */
+typedef enum {
+    ARREST_CYCLE_IDLE = 0,
+    ARREST_CYCLE_SCAN = 1,
+    ARREST_CYCLE_ROTATE = 2,
+    ARREST_CYCLE_TRANSLATE = 3
+} arrest_cycle_phase_t;
+
+/** The decision cycle. Caller-owned; initialise with arrest_cycle_init(). */
+typedef struct {
+    arrest_cycle_config_t cfg;
+    arrest_move_calib_t cal;
+    const arrest_platform_t *plat;
+    arrest_tracker_t *trk;
+    arrest_proto_send_t send;      /**< optional: SWEEP_START / SWEEP_STOP to the radio MCU */
+    void *send_user;
+    arrest_scan_t scan;
+    arrest_sweep_t sweep;          /**< the sweep of the current / last scan */
+    arrest_tracker_result_t res;   /**< the last decision */
+    arrest_move_plan_t plan;       /**< its motor plan */
+    uint32_t t_period_ms;          /**< start of the current period */
+    uint32_t t_motor_ms;           /**< when the motors were switched on */
+    uint32_t rot_driven_ms;        /**< rotation actually driven in this period */
+    uint32_t fwd_driven_ms;        /**< translation actually driven in this period */
+    uint32_t periods;              /**< decisions made */
+    uint32_t obstacle_stops;       /**< translations stopped by the ultrasonic sensor */
+    arrest_real_t v_f_mps;         /**< speed over the last period: the next step's v_F[n] */
+    uint8_t phase;                 /**< arrest_cycle_phase_t */
+    uint8_t motors_on;
+    uint8_t obstacle;              /**< the last translation met an obstacle */
+    uint8_t reserved;
+} arrest_cycle_t;
+
+/**
+ * @brief Initialise the decision cycle.
+ * @param[out] c    the cycle (zeroed on error)
+ * @param[in]  cfg  timing (NULL: ARREST_CYCLE_CONFIG_INIT), copied
+ * @param[in]  cal  motor calibration (NULL: arrest_move_calib_default()), copied
+ * @param[in]  ant  the antenna (its platform is the cycle's: clock_ms, motors_pwm, stepper)
+ * @param[in]  trk  an initialised tracker whose dt_s equals cfg->dt_s; must outlive the cycle
+ * @param[in]  send optional sender of SWEEP_START / SWEEP_STOP (NULL: none)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE, ARREST_ERR_PARAM (timing, calibration,
+ *         dt_s differs from the tracker's)
+ */
+arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *cfg,
+                               const arrest_move_calib_t *cal, arrest_antenna_t *ant,
+                               arrest_tracker_t *trk, arrest_proto_send_t send, void *send_user);
+
+/**
+ * @brief Begin the first period now (scan).
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_STATE (running)
+ */
+arrest_err_t arrest_cycle_start(arrest_cycle_t *c);
+
+/**
+ * @brief Run the cycle: steps, phase changes, motor pulses, obstacle checks. Call it at least
+ *        once per antenna step slot (scan_ms / ARREST_SWEEP_BINS).
+ * @return 1 when a decision was made during this call (c->res and c->plan are new); ARREST_OK;
+ *         ARREST_ERR_NULL
+ */
+arrest_err_t arrest_cycle_poll(arrest_cycle_t *c);
+
+/**
+ * @brief An RSSI record from the radio MCU (binned during the scan phase only).
+ * @return as arrest_scan_record()
+ */
+arrest_err_t arrest_cycle_rssi(arrest_cycle_t *c, const arrest_msg_rssi_t *rec);
+
+/** @brief Stop: motors off, scan aborted, phase idle. @return ARREST_OK, ARREST_ERR_NULL */
+arrest_err_t arrest_cycle_stop(arrest_cycle_t *c);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ARREST_MOVE_H */

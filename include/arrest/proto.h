@@ -1,0 +1,168 @@
+/*
+ * Messages between the radio MCU (OpenMote: beacons, RSSI, TDoA exchange) and the controller MCU
+ * (mbed: stepper, tracker, motors), carried as link payloads (arrest/link.h).
+ *
+ * Encoding: byte 0 is the protocol version (ARREST_PROTO_VERSION), byte 1 the message id, then the
+ * fields in the order of the structs below, little-endian, without padding; signed fields in two's
+ * complement. Every message has a fixed length (arrest_proto_size()); a decoder rejects any other
+ * length, any other version and unknown ids. docs/firmware.md has the table of ids, fields,
+ * offsets and sizes.
+ *
+ * Version 1 is the first. A change of any layout takes a new version number; both ends must
+ * speak the same version. A receiver that refuses a message for its version finds the peer's
+ * version in byte 0 (report it, e.g. in a STATUS message).
+ */
+#ifndef ARREST_PROTO_H
+#define ARREST_PROTO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "arrest/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Protocol version written into, and required from, every message. */
+#define ARREST_PROTO_VERSION 1u
+/** Header bytes (version, id). */
+#define ARREST_PROTO_HDR 2u
+/** Longest encoded message, bytes (fits an HDLC payload: ARREST_HDLC_MAX_PAYLOAD >= this). */
+#define ARREST_PROTO_MAX 14u
+
+/** Message ids. */
+typedef enum {
+    ARREST_MSG_SWEEP_START = 0x01,  /**< controller -> radio: an RSSI sweep begins */
+    ARREST_MSG_SWEEP_STOP = 0x02,   /**< controller -> radio: the sweep ended */
+    ARREST_MSG_RSSI = 0x03,         /**< radio -> controller: one received beacon */
+    ARREST_MSG_RADIO_CFG = 0x04,    /**< controller -> radio: channel and transmit power */
+    ARREST_MSG_RANGE_REQ = 0x05,    /**< controller -> radio: run one TDoA exchange */
+    ARREST_MSG_RANGE_RESULT = 0x06, /**< radio -> controller: its outcome */
+    ARREST_MSG_STATUS = 0x07        /**< either way: state and last error of a module */
+} arrest_msg_id_t;
+
+/** SWEEP_START (7 payload bytes). */
+typedef struct {
+    uint16_t sweep_id;    /**< the radio tags this sweep's RSSI records with it */
+    uint16_t duration_ms; /**< planned duration of the revolution */
+    uint16_t steps;       /**< antenna steps in the revolution (ARREST_SWEEP_BINS) */
+    int8_t dir;           /**< ARREST_DIR_CCW (+1) or ARREST_DIR_CW (-1) */
+} arrest_msg_sweep_start_t;
+
+/** SWEEP_STOP (3 payload bytes). */
+typedef struct {
+    uint16_t sweep_id;
+    uint8_t reason; /**< ARREST_SWEEP_STOP_DONE or ARREST_SWEEP_STOP_ABORT */
+} arrest_msg_sweep_stop_t;
+
+#define ARREST_SWEEP_STOP_DONE 0u
+#define ARREST_SWEEP_STOP_ABORT 1u
+
+/** RSSI flag: `index` is the antenna step (bin) the radio knows; else a sample counter and the
+ *  controller bins the record by the step it is at. */
+#define ARREST_RSSI_INDEX_IS_STEP 0x01u
+
+/** RSSI record (12 payload bytes). */
+typedef struct {
+    uint16_t sweep_id;     /**< from SWEEP_START (0: untagged, binned by the current sweep) */
+    uint16_t index;        /**< sample counter, or antenna step with ARREST_RSSI_INDEX_IS_STEP */
+    uint8_t flags;         /**< ARREST_RSSI_* */
+    int16_t rssi_dbm;      /**< RSSI as the radio reports it, dBm */
+    uint8_t lqi;           /**< 802.15.4 link quality indicator, 0..255 */
+    uint32_t timestamp_ms; /**< radio MCU clock at reception */
+} arrest_msg_rssi_t;
+
+/** RADIO_CFG (2 payload bytes). */
+typedef struct {
+    uint8_t channel;   /**< 802.15.4 channel, 11..26 (26 tracking, 25 ranging on the prototype) */
+    int8_t power_dbm;  /**< transmit power, dBm */
+} arrest_msg_radio_cfg_t;
+
+/** RANGE_REQ (5 payload bytes). */
+typedef struct {
+    uint16_t req_id;      /**< echoed in the result */
+    uint8_t orientation;  /**< index of the antenna orientation (0 .. orientations-1) */
+    uint16_t timeout_ms;  /**< how long the radio waits for RF and ping after GO, ms (0: its
+                               default) */
+} arrest_msg_range_req_t;
+
+/** RANGE_RESULT status. */
+#define ARREST_RANGE_OK 0u       /**< tdoa_us is valid */
+#define ARREST_RANGE_NO_RDY 1u   /**< the RangeMote never answered REQ (retries exhausted) */
+#define ARREST_RANGE_NO_PING 2u  /**< RF packet or ultrasound ping missing after GO */
+#define ARREST_RANGE_BAD 3u      /**< ultrasound before RF, or TDoA beyond the timeout */
+#define ARREST_RANGE_BUSY 4u     /**< an exchange was already running */
+#define ARREST_RANGE_STATUS_MAX 4u
+
+/** RANGE_RESULT (8 payload bytes). */
+typedef struct {
+    uint16_t req_id;
+    uint8_t orientation;
+    uint8_t status;   /**< ARREST_RANGE_* */
+    uint32_t tdoa_us; /**< ultrasound arrival minus RF arrival, us (0 unless status is OK) */
+} arrest_msg_range_result_t;
+
+/** STATUS (10 payload bytes). */
+typedef struct {
+    uint8_t source;  /**< module: ARREST_STATUS_SRC_* */
+    uint8_t state;   /**< the module's state machine state */
+    int32_t err;     /**< last arrest_err_t (0 if none) */
+    uint32_t value;  /**< a module-defined figure (a counter, the protocol version...) */
+} arrest_msg_status_t;
+
+#define ARREST_STATUS_SRC_LINK 1u
+#define ARREST_STATUS_SRC_SCAN 2u
+#define ARREST_STATUS_SRC_RANGING 3u
+#define ARREST_STATUS_SRC_MOVE 4u
+#define ARREST_STATUS_SRC_APP 5u
+
+/** One message: id plus the fields of that id. */
+typedef struct {
+    uint8_t id; /**< arrest_msg_id_t */
+    union {
+        arrest_msg_sweep_start_t sweep_start;
+        arrest_msg_sweep_stop_t sweep_stop;
+        arrest_msg_rssi_t rssi;
+        arrest_msg_radio_cfg_t radio_cfg;
+        arrest_msg_range_req_t range_req;
+        arrest_msg_range_result_t range_result;
+        arrest_msg_status_t status;
+    } u;
+} arrest_msg_t;
+
+/** A way to send a message to the other MCU (a port: arrest_proto_encode + arrest_link_send).
+ *  Returning an error (e.g. ARREST_ERR_STATE while the link is busy) makes the caller try again
+ *  on its next poll. */
+typedef arrest_err_t (*arrest_proto_send_t)(void *user, const arrest_msg_t *msg);
+
+/**
+ * @brief Encoded length of a message id, header included.
+ * @return the length in bytes, or 0 for an unknown id
+ */
+size_t arrest_proto_size(uint8_t id);
+
+/**
+ * @brief Encode a message.
+ * @param[in]  msg the message
+ * @param[out] buf the bytes (nothing written on error)
+ * @param[in]  cap size of buf
+ * @return the length (> 0); ARREST_ERR_NULL; ARREST_ERR_PARAM (unknown id); ARREST_ERR_RANGE (a
+ *         field outside its documented values: dir, reason, channel, status); ARREST_ERR_NOSPACE
+ */
+arrest_err_t arrest_proto_encode(const arrest_msg_t *msg, uint8_t *buf, size_t cap);
+
+/**
+ * @brief Decode a message.
+ * @param[in]  buf len bytes
+ * @param[out] msg the message (zeroed on error)
+ * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_CORRUPT (shorter than a header, other version,
+ *         unknown id, length not that of the id, or a field outside its documented values)
+ */
+arrest_err_t arrest_proto_decode(const uint8_t *buf, size_t len, arrest_msg_t *msg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ARREST_PROTO_H */

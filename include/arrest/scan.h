@@ -1,0 +1,171 @@
+/*
+ * RSSI scan sequencing (Section VI-A): the antenna platform turns once through the
+ * ARREST_SWEEP_BINS stepper steps (360 / ARREST_SWEEP_BINS degrees each; 1.8 degrees on the
+ * prototype's Nema 17) while the radio MCU reports the RSSI of each beacon it receives; each
+ * record is binned by the step the antenna is at into an arrest_sweep_t for the tracker.
+ * Consecutive revolutions alternate between counter-clockwise and clockwise, which keeps the
+ * wires to the platform from twisting and cancels the stepper's drift.
+ *
+ * arrest_antenna_t tracks where the antenna points (its bin) and its net rotation since start-up
+ * ("twist"), and is shared with the ranging sweep (arrest/ranging.h), which turns the same
+ * platform: each revolution, of either module, turns the way that unwinds the twist.
+ *
+ * A revolution of duration T (2 s on the prototype) has ARREST_SWEEP_BINS dwell slots of
+ * T / ARREST_SWEEP_BINS: slot k lasts from t0 + k T / N to t0 + (k + 1) T / N with the antenna at
+ * start + dir * k; one step ends each slot, the N-th brings the antenna back to where it started
+ * and closes the sweep. Every bin is visited once. arrest_scan_poll() must be called at least once
+ * per slot (every 10 ms on the prototype) for records to land in the right bin; a late call
+ * makes all the steps that are due at once.
+ *
+ * Options (override with -D):
+ *   ARREST_SCAN_DURATION_MS  default duration of one revolution, ms (default 2000, Section VI-A)
+ *
+ * Needs platform callbacks clock_ms, stepper_dir, stepper_step.
+ * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 40 bytes (32-bit MCU).
+ * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
+ */
+#ifndef ARREST_SCAN_H
+#define ARREST_SCAN_H
+
+#include <stdint.h>
+
+#include "arrest/platform.h"
+#include "arrest/proto.h"
+#include "arrest/sweep.h"
+#include "arrest/types.h"
+
+#ifndef ARREST_SCAN_DURATION_MS
+#define ARREST_SCAN_DURATION_MS 2000
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Where the antenna points. Caller-owned; initialise with arrest_antenna_init(). */
+typedef struct {
+    const arrest_platform_t *plat;
+    int32_t twist;   /**< net steps since init, counter-clockwise positive */
+    uint32_t steps;  /**< steps made in all */
+    uint16_t bin;    /**< current orientation, sweep bin 0..ARREST_SWEEP_BINS-1 */
+    int8_t dir;      /**< direction last given to the driver (0 before the first step) */
+    uint8_t reserved;
+} arrest_antenna_t;
+
+/**
+ * @brief Initialise the antenna tracker.
+ * @param[out] ant      the tracker (zeroed on error)
+ * @param[in]  plat     platform with stepper_dir and stepper_step; must outlive ant
+ * @param[in]  home_bin the bin the antenna points at now (ARREST_SWEEP_BINS / 2: 0 degrees,
+ *                      straight ahead in R_F)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_RANGE (home_bin)
+ */
+arrest_err_t arrest_antenna_init(arrest_antenna_t *ant, const arrest_platform_t *plat,
+                                 uint16_t home_bin);
+
+/**
+ * @brief Turn the antenna by n steps in one direction (sets DIR only when it changes).
+ * @param[in] dir ARREST_DIR_CCW (bin up) or ARREST_DIR_CW (bin down)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (dir)
+ */
+arrest_err_t arrest_antenna_step(arrest_antenna_t *ant, int dir, uint32_t n);
+
+/**
+ * @brief The direction the next revolution should turn: the one that unwinds the twist;
+ *        `preferred` when there is none.
+ * @return ARREST_DIR_CW or ARREST_DIR_CCW
+ */
+int arrest_antenna_next_dir(const arrest_antenna_t *ant, int preferred);
+
+/** Scan configuration. */
+typedef struct {
+    uint32_t duration_ms; /**< one revolution, ms, 1..600000 (default ARREST_SCAN_DURATION_MS) */
+    int8_t first_dir;     /**< direction of the first revolution (default ARREST_DIR_CCW) */
+} arrest_scan_config_t;
+
+#define ARREST_SCAN_CONFIG_INIT { ARREST_SCAN_DURATION_MS, ARREST_DIR_CCW }
+
+/** Scan states. */
+typedef enum {
+    ARREST_SCAN_IDLE = 0,    /**< never started, or aborted */
+    ARREST_SCAN_RUNNING = 1, /**< turning; records are binned */
+    ARREST_SCAN_DONE = 2     /**< the sweep is closed and ready for arrest_tracker_step() */
+} arrest_scan_state_t;
+
+/** A scan. Caller-owned; initialise with arrest_scan_init(). */
+typedef struct {
+    arrest_scan_config_t cfg;
+    arrest_antenna_t *ant;
+    arrest_sweep_t *sweep;   /**< the sweep being filled (caller-owned) */
+    uint32_t t0_ms;          /**< start of the revolution */
+    uint32_t revolutions;    /**< revolutions completed */
+    uint32_t records;        /**< records binned in this sweep */
+    uint32_t rejected;       /**< records refused in this sweep (wrong state, id, range) */
+    uint16_t slot;           /**< current dwell slot, 0..ARREST_SWEEP_BINS (N = closed) */
+    uint16_t sweep_id;       /**< id of the current / last sweep, 1..65535 (SWEEP_START, RSSI) */
+    int8_t dir;              /**< direction of the current revolution */
+    uint8_t state;           /**< arrest_scan_state_t */
+    uint16_t reserved;
+} arrest_scan_t;
+
+/**
+ * @brief Initialise a scan.
+ * @param[out] scan the scan (zeroed on error)
+ * @param[in]  cfg  configuration (NULL: ARREST_SCAN_CONFIG_INIT), copied
+ * @param[in]  ant  the antenna (its platform needs clock_ms too); must outlive the scan
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (duration, first_dir)
+ */
+arrest_err_t arrest_scan_init(arrest_scan_t *scan, const arrest_scan_config_t *cfg,
+                              arrest_antenna_t *ant);
+
+/**
+ * @brief Start a revolution now: empty the sweep, choose the direction (arrest_antenna_next_dir),
+ *        take a new sweep id.
+ * @param[in,out] sweep the sweep to fill; must stay valid until the scan is done or aborted
+ * @param[out]    start the SWEEP_START message for the radio MCU (may be NULL)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_STATE (a revolution is running)
+ */
+arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arrest_msg_t *start);
+
+/**
+ * @brief Make the steps that are due.
+ * @return 1 when this call closed the sweep (state becomes ARREST_SCAN_DONE); ARREST_OK (0)
+ *         otherwise; ARREST_ERR_NULL
+ */
+arrest_err_t arrest_scan_poll(arrest_scan_t *scan);
+
+/**
+ * @brief Bin one RSSI sample at the antenna's current orientation.
+ * @return as arrest_sweep_add_bin(); ARREST_ERR_STATE when no revolution is running.
+ *         Refused samples are counted in scan->rejected.
+ */
+arrest_err_t arrest_scan_rssi(arrest_scan_t *scan, int16_t rssi_dbm);
+
+/**
+ * @brief Bin one RSSI record: at rec->index when it carries ARREST_RSSI_INDEX_IS_STEP, else at the
+ *        antenna's current orientation.
+ *        A record tagged with another sweep's id (a late one) is refused; id 0 means untagged.
+ * @return as arrest_scan_rssi(); ARREST_ERR_STATE also for a record of another sweep id;
+ *         ARREST_ERR_RANGE for a step index >= ARREST_SWEEP_BINS
+ */
+arrest_err_t arrest_scan_record(arrest_scan_t *scan, const arrest_msg_rssi_t *rec);
+
+/**
+ * @brief Stop a running revolution where it is (the antenna stays; the next revolution starts
+ *        from there and unwinds). The partial sweep is left as it is.
+ * @param[out] stop the SWEEP_STOP message (reason abort) for the radio MCU (may be NULL)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_STATE (not running)
+ */
+arrest_err_t arrest_scan_abort(arrest_scan_t *scan, arrest_msg_t *stop);
+
+/**
+ * @brief The SWEEP_STOP message (reason done) of the last closed sweep.
+ * @return ARREST_OK, ARREST_ERR_NULL
+ */
+arrest_err_t arrest_scan_stop_msg(const arrest_scan_t *scan, arrest_msg_t *stop);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ARREST_SCAN_H */

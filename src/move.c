@@ -1,0 +1,460 @@
+/*
+ * PRICE: movement translator (command -> motor on-times) and the decision cycle of Section VIII-A.
+ */
+#include "arrest/move.h"
+
+#include <string.h>
+
+#include "mathx.h"
+
+#define CYCLE_MAX_SCAN_MS 600000u
+
+arrest_err_t arrest_move_calib_default(arrest_move_calib_t *cal)
+{
+    if (cal == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(cal, 0, sizeof(*cal));
+    /* Section VI-A: one 2 s pulse turns the chassis by about 180 degrees */
+    cal->rot_deg_per_s = ARREST_R(90.0);
+    cal->rot_duty = ARREST_DUTY_FULL;
+    cal->obstacle_mm = ARREST_MOVE_OBSTACLE_MM;
+    /* top speed 30 cm/s (Section VI-A), assumed linear in the duty until measured */
+    cal->n_points = 2;
+    cal->fwd_duty[0] = 0;
+    cal->fwd_speed_mps[0] = ARREST_R(0.0);
+    cal->fwd_duty[1] = ARREST_DUTY_FULL;
+    cal->fwd_speed_mps[1] = ARREST_R(0.30);
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_move_calib_check(const arrest_move_calib_t *cal)
+{
+    uint32_t i;
+    if (cal == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (!arrest_isfinite(cal->rot_deg_per_s)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (cal->n_points < 2u || cal->n_points > ARREST_MOVE_CAL_MAX ||
+        !(cal->rot_deg_per_s > ARREST_R(0.0)) || cal->rot_duty < 1 ||
+        cal->rot_duty > ARREST_DUTY_FULL) {
+        return ARREST_ERR_PARAM;
+    }
+    for (i = 0; i < cal->n_points; i++) {
+        if (!arrest_isfinite(cal->fwd_speed_mps[i])) {
+            return ARREST_ERR_NONFINITE;
+        }
+        if (cal->fwd_duty[i] < 0 || cal->fwd_duty[i] > ARREST_DUTY_FULL ||
+            cal->fwd_speed_mps[i] < ARREST_R(0.0)) {
+            return ARREST_ERR_PARAM;
+        }
+        if (i > 0 && (cal->fwd_duty[i] <= cal->fwd_duty[i - 1] ||
+                      !(cal->fwd_speed_mps[i] > cal->fwd_speed_mps[i - 1]))) {
+            return ARREST_ERR_PARAM;
+        }
+    }
+    return ARREST_OK;
+}
+
+arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty)
+{
+    uint32_t i;
+    uint32_t n;
+    if (cal == NULL || cal->n_points < 2u || cal->n_points > ARREST_MOVE_CAL_MAX) {
+        return ARREST_R(0.0);
+    }
+    n = cal->n_points;
+    if (duty < cal->fwd_duty[0]) {
+        return ARREST_R(0.0); /* below the first point the motors do not turn the wheels */
+    }
+    if (duty >= cal->fwd_duty[n - 1u]) {
+        return cal->fwd_speed_mps[n - 1u];
+    }
+    for (i = 1; i < n; i++) {
+        if (duty < cal->fwd_duty[i]) {
+            arrest_real_t d0 = (arrest_real_t)cal->fwd_duty[i - 1u];
+            arrest_real_t d1 = (arrest_real_t)cal->fwd_duty[i];
+            arrest_real_t f = ((arrest_real_t)duty - d0) / (d1 - d0);
+            return cal->fwd_speed_mps[i - 1u] +
+                   f * (cal->fwd_speed_mps[i] - cal->fwd_speed_mps[i - 1u]);
+        }
+    }
+    return cal->fwd_speed_mps[n - 1u];
+}
+
+/* The inverse of arrest_move_speed on the table, rounded to a whole permille (v within the
+ * table's speeds). */
+static int16_t duty_for_speed(const arrest_move_calib_t *cal, arrest_real_t v)
+{
+    uint32_t n = cal->n_points;
+    uint32_t i;
+    for (i = 1; i < n; i++) {
+        if (v <= cal->fwd_speed_mps[i]) {
+            arrest_real_t v0 = cal->fwd_speed_mps[i - 1u];
+            arrest_real_t v1 = cal->fwd_speed_mps[i];
+            arrest_real_t d0 = (arrest_real_t)cal->fwd_duty[i - 1u];
+            arrest_real_t d1 = (arrest_real_t)cal->fwd_duty[i];
+            arrest_real_t d = d0 + (v - v0) / (v1 - v0) * (d1 - d0);
+            return (int16_t)RFLOOR(d + ARREST_R(0.5));
+        }
+    }
+    return cal->fwd_duty[n - 1u];
+}
+
+/* ms of a duration in seconds, rounded, capped at cap (x >= 0). */
+static uint32_t to_ms(arrest_real_t s, uint32_t cap)
+{
+    arrest_real_t ms = s * ARREST_R(1000.0);
+    if (!(ms < (arrest_real_t)cap)) {
+        return cap;
+    }
+    return (uint32_t)(ms + ARREST_R(0.5));
+}
+
+static void stop_plan(arrest_move_plan_t *plan)
+{
+    memset(plan, 0, sizeof(*plan));
+}
+
+arrest_err_t arrest_move_plan(const arrest_move_calib_t *cal, const arrest_cycle_config_t *cyc,
+                              arrest_real_t turn_deg, arrest_real_t v_mps, arrest_real_t duration_s,
+                              arrest_move_plan_t *plan)
+{
+    arrest_err_t err;
+    arrest_real_t a;
+    arrest_real_t dist;
+    arrest_real_t win_s;
+    uint32_t n;
+    if (plan == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    stop_plan(plan);
+    if (cal == NULL || cyc == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    err = arrest_move_calib_check(cal);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (!arrest_isfinite(turn_deg) || !arrest_isfinite(v_mps) || !arrest_isfinite(duration_s)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (cyc->translate_ms == 0u) {
+        return ARREST_ERR_PARAM;
+    }
+    n = cal->n_points;
+
+    /* rotation: on-time = |turn| / rate, within the window */
+    a = RFABS(turn_deg);
+    if (a > ARREST_R(0.0)) {
+        arrest_real_t need_ms = a / cal->rot_deg_per_s * ARREST_R(1000.0);
+        plan->rot_on_ms = to_ms(a / cal->rot_deg_per_s, cyc->rotate_ms);
+        if (need_ms > (arrest_real_t)cyc->rotate_ms + ARREST_R(0.5)) {
+            plan->flags |= ARREST_MOVE_TURN_LIMITED;
+        }
+        if (plan->rot_on_ms > 0u) {
+            plan->rot_dir = (int8_t)((turn_deg > ARREST_R(0.0)) ? ARREST_DIR_CCW : ARREST_DIR_CW);
+            plan->rot_duty = cal->rot_duty;
+            plan->turn_deg = (arrest_real_t)plan->rot_dir * cal->rot_deg_per_s *
+                             ((arrest_real_t)plan->rot_on_ms * ARREST_R(0.001));
+        }
+    }
+
+    /* translation: the distance of the command, within the window */
+    dist = (v_mps > ARREST_R(0.0) && duration_s > ARREST_R(0.0)) ? v_mps * duration_s
+                                                                  : ARREST_R(0.0);
+    win_s = (arrest_real_t)cyc->translate_ms * ARREST_R(0.001);
+    if (dist > ARREST_R(0.0)) {
+        arrest_real_t v_need = dist / win_s;
+        arrest_real_t v_top = cal->fwd_speed_mps[n - 1u];
+        arrest_real_t v_low = cal->fwd_speed_mps[0];
+        if (v_need >= v_top) {
+            if (v_need > v_top * ARREST_R(1.0001)) {
+                plan->flags |= ARREST_MOVE_SPEED_LIMITED;
+            }
+            plan->fwd_duty = cal->fwd_duty[n - 1u];
+            plan->fwd_on_ms = cyc->translate_ms;
+        } else if (v_low > ARREST_R(0.0) && v_need < v_low) {
+            /* slower than the motors go: the slowest speed, for a shorter time */
+            plan->flags |= ARREST_MOVE_SHORT_PULSE;
+            plan->fwd_duty = cal->fwd_duty[0];
+            plan->fwd_on_ms = to_ms(dist / v_low, cyc->translate_ms);
+        } else {
+            plan->fwd_duty = duty_for_speed(cal, v_need);
+            plan->fwd_on_ms = cyc->translate_ms;
+        }
+        plan->dist_m = arrest_move_speed(cal, plan->fwd_duty) *
+                       ((arrest_real_t)plan->fwd_on_ms * ARREST_R(0.001));
+        if (plan->dist_m <= ARREST_R(0.0)) {
+            plan->fwd_duty = 0; /* rounded into the dead zone: no translation */
+            plan->fwd_on_ms = 0;
+            plan->dist_m = ARREST_R(0.0);
+        }
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_move_plan_command(const arrest_move_calib_t *cal,
+                                      const arrest_cycle_config_t *cyc,
+                                      const arrest_tracker_result_t *res, arrest_move_plan_t *plan)
+{
+    if (res == NULL) {
+        if (plan != NULL) {
+            stop_plan(plan);
+        }
+        return ARREST_ERR_NULL;
+    }
+    return arrest_move_plan(cal, cyc, res->turn_deg, res->v_f_cmd_mps, res->duration_s, plan);
+}
+
+/* ---------------------------------------------------------------- decision cycle */
+
+static uint32_t cyc_now(const arrest_cycle_t *c)
+{
+    return c->plat->clock_ms(c->plat->user);
+}
+
+static void motors(arrest_cycle_t *c, int16_t left, int16_t right)
+{
+    c->plat->motors_pwm(c->plat->user, left, right);
+    c->motors_on = (uint8_t)((left != 0 || right != 0) ? 1 : 0);
+}
+
+arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *cfg,
+                               const arrest_move_calib_t *cal, arrest_antenna_t *ant,
+                               arrest_tracker_t *trk, arrest_proto_send_t send, void *send_user)
+{
+    static const arrest_cycle_config_t def = ARREST_CYCLE_CONFIG_INIT;
+    arrest_scan_config_t scfg = ARREST_SCAN_CONFIG_INIT;
+    arrest_err_t err;
+    if (c == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(c, 0, sizeof(*c));
+    if (ant == NULL || trk == NULL ||
+        arrest_platform_missing(ant->plat, ARREST_PLAT_CLOCK | ARREST_PLAT_MOTORS |
+                                               ARREST_PLAT_STEPPER) != 0u) {
+        return ARREST_ERR_NULL;
+    }
+    if (cfg == NULL) {
+        cfg = &def;
+    }
+    if (!arrest_isfinite(cfg->dt_s)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (cfg->scan_ms == 0u || cfg->scan_ms > CYCLE_MAX_SCAN_MS || cfg->translate_ms == 0u ||
+        !(cfg->dt_s > ARREST_R(0.0))) {
+        return ARREST_ERR_PARAM;
+    }
+    /* the gains and the speed observations assume this delta t */
+    if (RFABS(trk->cfg.dt_s - cfg->dt_s) > ARREST_R(1e-5) * cfg->dt_s) {
+        return ARREST_ERR_PARAM;
+    }
+    if (cal == NULL) {
+        (void)arrest_move_calib_default(&c->cal);
+    } else {
+        err = arrest_move_calib_check(cal);
+        if (err != ARREST_OK) {
+            return err;
+        }
+        c->cal = *cal;
+    }
+    scfg.duration_ms = cfg->scan_ms;
+    err = arrest_scan_init(&c->scan, &scfg, ant);
+    if (err != ARREST_OK) {
+        memset(c, 0, sizeof(*c));
+        return err;
+    }
+    c->cfg = *cfg;
+    c->plat = ant->plat;
+    c->trk = trk;
+    c->send = send;
+    c->send_user = send_user;
+    c->phase = (uint8_t)ARREST_CYCLE_IDLE;
+    (void)arrest_sweep_init(&c->sweep);
+    return ARREST_OK;
+}
+
+static void begin_scan(arrest_cycle_t *c)
+{
+    arrest_msg_t m;
+    c->phase = (uint8_t)ARREST_CYCLE_SCAN;
+    (void)arrest_scan_start(&c->scan, &c->sweep, &m);
+    if (c->send != NULL) {
+        (void)c->send(c->send_user, &m); /* best effort: untagged records are binned anyway */
+    }
+}
+
+arrest_err_t arrest_cycle_start(arrest_cycle_t *c)
+{
+    if (c == NULL || c->plat == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (c->phase != (uint8_t)ARREST_CYCLE_IDLE) {
+        return ARREST_ERR_STATE;
+    }
+    c->t_period_ms = cyc_now(c);
+    c->v_f_mps = ARREST_R(0.0);
+    c->obstacle = 0;
+    begin_scan(c);
+    return ARREST_OK;
+}
+
+/* The scan closed: step the tracker with what the last period actually did, plan the motion. */
+static void decide(arrest_cycle_t *c)
+{
+    if (c->periods > 0) {
+        /* the turn the chassis made (the pulse is whole milliseconds, a late poll lengthens it,
+         * the window may have cut it): the tracker's prior starts from there */
+        arrest_real_t turn_made = (arrest_real_t)c->plan.rot_dir * c->cal.rot_deg_per_s *
+                                  ((arrest_real_t)c->rot_driven_ms * ARREST_R(0.001));
+        (void)arrest_tracker_set_turn(c->trk, turn_made);
+    }
+    (void)arrest_tracker_step(c->trk, &c->sweep, c->v_f_mps, c->obstacle, &c->res);
+    (void)arrest_move_plan_command(&c->cal, &c->cfg, &c->res, &c->plan);
+    c->periods++;
+    c->rot_driven_ms = 0;
+    c->fwd_driven_ms = 0;
+    c->obstacle = 0;
+}
+
+static int obstacle_ahead(arrest_cycle_t *c)
+{
+    uint16_t mm = 0;
+    if (c->plat->ultrasonic_mm == NULL) {
+        return 0;
+    }
+    /* no reading (no echo) means nothing within the sensor's reach */
+    return c->plat->ultrasonic_mm(c->plat->user, &mm) == ARREST_OK && mm < c->cal.obstacle_mm;
+}
+
+/* Motors off; book the time they actually ran. */
+static void end_pulse(arrest_cycle_t *c, uint32_t now, uint32_t *driven)
+{
+    if (c->motors_on) {
+        motors(c, 0, 0);
+        *driven = (uint32_t)(now - c->t_motor_ms);
+    }
+}
+
+/* 1 once t has come (wrap-safe). */
+static int reached(uint32_t now, uint32_t t)
+{
+    return (uint32_t)(now - t) < 0x80000000u;
+}
+
+static void start_rotation(arrest_cycle_t *c, uint32_t now)
+{
+    int16_t d = c->plan.rot_duty;
+    if (c->plan.rot_on_ms == 0u) {
+        return;
+    }
+    c->t_motor_ms = now;
+    /* skid steering: counter-clockwise = left side backwards, right side forwards */
+    if (c->plan.rot_dir == ARREST_DIR_CCW) {
+        motors(c, (int16_t)-d, d);
+    } else {
+        motors(c, d, (int16_t)-d);
+    }
+}
+
+static void start_translation(arrest_cycle_t *c, uint32_t now)
+{
+    if (c->plan.fwd_on_ms == 0u) {
+        return;
+    }
+    if (obstacle_ahead(c)) {
+        c->obstacle = 1;
+        c->obstacle_stops++;
+        return;
+    }
+    c->t_motor_ms = now;
+    motors(c, c->plan.fwd_duty, c->plan.fwd_duty);
+}
+
+arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
+{
+    arrest_err_t ret = ARREST_OK;
+    uint32_t now;
+    uint32_t t_tr;
+    uint32_t t_end;
+    if (c == NULL || c->plat == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    now = cyc_now(c);
+    t_tr = c->t_period_ms + c->cfg.scan_ms + c->cfg.rotate_ms;
+    t_end = t_tr + c->cfg.translate_ms;
+
+    if (c->phase == (uint8_t)ARREST_CYCLE_SCAN && arrest_scan_poll(&c->scan) == 1) {
+        if (c->send != NULL) {
+            arrest_msg_t m;
+            (void)arrest_scan_stop_msg(&c->scan, &m);
+            (void)c->send(c->send_user, &m);
+        }
+        decide(c);
+        ret = 1;
+        c->phase = (uint8_t)ARREST_CYCLE_ROTATE;
+        if (!reached(now, t_tr)) {
+            start_rotation(c, now);
+        }
+    }
+    if (c->phase == (uint8_t)ARREST_CYCLE_ROTATE) {
+        if (c->motors_on &&
+            (reached(now, c->t_motor_ms + c->plan.rot_on_ms) || reached(now, t_tr))) {
+            end_pulse(c, now, &c->rot_driven_ms);
+        }
+        if (reached(now, t_tr)) {
+            c->phase = (uint8_t)ARREST_CYCLE_TRANSLATE;
+            if (!reached(now, t_end)) {
+                start_translation(c, now);
+            }
+        }
+    }
+    if (c->phase == (uint8_t)ARREST_CYCLE_TRANSLATE) {
+        if (c->motors_on) {
+            if (reached(now, c->t_motor_ms + c->plan.fwd_on_ms) || reached(now, t_end)) {
+                end_pulse(c, now, &c->fwd_driven_ms);
+            } else if (obstacle_ahead(c)) {
+                /* Section VI-A: stop at once when something is closer than 10 cm */
+                end_pulse(c, now, &c->fwd_driven_ms);
+                c->obstacle = 1;
+                c->obstacle_stops++;
+            }
+        }
+        if (reached(now, t_end)) {
+            /* v_F[n] of the next step: the distance actually driven over delta t */
+            c->v_f_mps = arrest_move_speed(&c->cal, c->plan.fwd_duty) *
+                         ((arrest_real_t)c->fwd_driven_ms * ARREST_R(0.001)) / c->cfg.dt_s;
+            c->t_period_ms = t_end;
+            begin_scan(c);
+        }
+    }
+    return ret;
+}
+
+arrest_err_t arrest_cycle_rssi(arrest_cycle_t *c, const arrest_msg_rssi_t *rec)
+{
+    if (c == NULL || c->plat == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    return arrest_scan_record(&c->scan, rec);
+}
+
+arrest_err_t arrest_cycle_stop(arrest_cycle_t *c)
+{
+    if (c == NULL || c->plat == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    motors(c, 0, 0);
+    if (c->scan.state == (uint8_t)ARREST_SCAN_RUNNING) {
+        arrest_msg_t m;
+        (void)arrest_scan_abort(&c->scan, &m);
+        if (c->send != NULL) {
+            (void)c->send(c->send_user, &m);
+        }
+    }
+    c->phase = (uint8_t)ARREST_CYCLE_IDLE;
+    return ARREST_OK;
+}

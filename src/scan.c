@@ -1,0 +1,239 @@
+/*
+ * RSSI scan sequencing: stepping the antenna through the bins, alternating directions.
+ */
+#include "arrest/scan.h"
+
+#include <string.h>
+
+#define SCAN_MAX_DURATION_MS 600000u
+
+arrest_err_t arrest_antenna_init(arrest_antenna_t *ant, const arrest_platform_t *plat,
+                                 uint16_t home_bin)
+{
+    if (ant == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(ant, 0, sizeof(*ant));
+    if (arrest_platform_missing(plat, ARREST_PLAT_STEPPER) != 0u) {
+        return ARREST_ERR_NULL;
+    }
+    if (home_bin >= ARREST_SWEEP_BINS) {
+        return ARREST_ERR_RANGE;
+    }
+    ant->plat = plat;
+    ant->bin = home_bin;
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_antenna_step(arrest_antenna_t *ant, int dir, uint32_t n)
+{
+    uint32_t i;
+    if (ant == NULL || ant->plat == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (dir != ARREST_DIR_CCW && dir != ARREST_DIR_CW) {
+        return ARREST_ERR_PARAM;
+    }
+    if (n == 0) {
+        return ARREST_OK;
+    }
+    if (ant->dir != dir) {
+        ant->plat->stepper_dir(ant->plat->user, dir);
+        ant->dir = (int8_t)dir;
+    }
+    for (i = 0; i < n; i++) {
+        ant->plat->stepper_step(ant->plat->user);
+        if (dir == ARREST_DIR_CCW) {
+            ant->bin = (uint16_t)((ant->bin + 1u) % (uint32_t)ARREST_SWEEP_BINS);
+            ant->twist++;
+        } else {
+            ant->bin = (uint16_t)((ant->bin + (uint32_t)ARREST_SWEEP_BINS - 1u) %
+                                  (uint32_t)ARREST_SWEEP_BINS);
+            ant->twist--;
+        }
+        ant->steps++;
+    }
+    return ARREST_OK;
+}
+
+int arrest_antenna_next_dir(const arrest_antenna_t *ant, int preferred)
+{
+    if (ant != NULL && ant->twist > 0) {
+        return ARREST_DIR_CW;
+    }
+    if (ant != NULL && ant->twist < 0) {
+        return ARREST_DIR_CCW;
+    }
+    return (preferred == ARREST_DIR_CW) ? ARREST_DIR_CW : ARREST_DIR_CCW;
+}
+
+arrest_err_t arrest_scan_init(arrest_scan_t *scan, const arrest_scan_config_t *cfg,
+                              arrest_antenna_t *ant)
+{
+    static const arrest_scan_config_t def = ARREST_SCAN_CONFIG_INIT;
+    if (scan == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(scan, 0, sizeof(*scan));
+    if (ant == NULL || ant->plat == NULL ||
+        arrest_platform_missing(ant->plat, ARREST_PLAT_CLOCK | ARREST_PLAT_STEPPER) != 0u) {
+        return ARREST_ERR_NULL;
+    }
+    if (cfg == NULL) {
+        cfg = &def;
+    }
+    if (cfg->duration_ms == 0u || cfg->duration_ms > SCAN_MAX_DURATION_MS ||
+        (cfg->first_dir != ARREST_DIR_CCW && cfg->first_dir != ARREST_DIR_CW)) {
+        return ARREST_ERR_PARAM;
+    }
+    scan->cfg = *cfg;
+    scan->ant = ant;
+    scan->state = (uint8_t)ARREST_SCAN_IDLE;
+    return ARREST_OK;
+}
+
+static uint32_t now_ms(const arrest_scan_t *s)
+{
+    return s->ant->plat->clock_ms(s->ant->plat->user);
+}
+
+arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arrest_msg_t *start)
+{
+    if (start != NULL) {
+        memset(start, 0, sizeof(*start));
+    }
+    if (scan == NULL || scan->ant == NULL || sweep == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state == (uint8_t)ARREST_SCAN_RUNNING) {
+        return ARREST_ERR_STATE;
+    }
+    (void)arrest_sweep_init(sweep);
+    scan->sweep = sweep;
+    scan->dir = (int8_t)arrest_antenna_next_dir(scan->ant, scan->cfg.first_dir);
+    scan->slot = 0;
+    scan->records = 0;
+    scan->rejected = 0;
+    scan->sweep_id++;
+    if (scan->sweep_id == 0u) {
+        scan->sweep_id = 1; /* 0 marks untagged records */
+    }
+    scan->t0_ms = now_ms(scan);
+    scan->state = (uint8_t)ARREST_SCAN_RUNNING;
+    if (start != NULL) {
+        start->id = (uint8_t)ARREST_MSG_SWEEP_START;
+        start->u.sweep_start.sweep_id = scan->sweep_id;
+        start->u.sweep_start.duration_ms =
+            (uint16_t)(scan->cfg.duration_ms > 0xFFFFu ? 0xFFFFu : scan->cfg.duration_ms);
+        start->u.sweep_start.steps = (uint16_t)ARREST_SWEEP_BINS;
+        start->u.sweep_start.dir = scan->dir;
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
+{
+    uint32_t elapsed;
+    uint32_t due;
+    if (scan == NULL || scan->ant == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state != (uint8_t)ARREST_SCAN_RUNNING) {
+        return ARREST_OK;
+    }
+    elapsed = (uint32_t)(now_ms(scan) - scan->t0_ms);
+    if (elapsed >= scan->cfg.duration_ms) {
+        due = ARREST_SWEEP_BINS;
+    } else {
+        /* slot index now: floor(elapsed * N / T); elapsed < T <= 600000, N <= 1024: no overflow */
+        due = elapsed * (uint32_t)ARREST_SWEEP_BINS / scan->cfg.duration_ms;
+    }
+    if (due > scan->slot) {
+        (void)arrest_antenna_step(scan->ant, scan->dir, due - scan->slot);
+        scan->slot = (uint16_t)due;
+    }
+    if (scan->slot >= ARREST_SWEEP_BINS) {
+        scan->state = (uint8_t)ARREST_SCAN_DONE;
+        scan->revolutions++;
+        return 1;
+    }
+    return ARREST_OK;
+}
+
+static arrest_err_t add_at(arrest_scan_t *scan, uint16_t bin, int16_t rssi_dbm)
+{
+    arrest_err_t err = arrest_sweep_add_bin(scan->sweep, bin, rssi_dbm);
+    if (err == ARREST_OK) {
+        scan->records++;
+    } else {
+        scan->rejected++;
+    }
+    return err;
+}
+
+arrest_err_t arrest_scan_rssi(arrest_scan_t *scan, int16_t rssi_dbm)
+{
+    if (scan == NULL || scan->ant == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state != (uint8_t)ARREST_SCAN_RUNNING) {
+        scan->rejected++;
+        return ARREST_ERR_STATE;
+    }
+    return add_at(scan, scan->ant->bin, rssi_dbm);
+}
+
+arrest_err_t arrest_scan_record(arrest_scan_t *scan, const arrest_msg_rssi_t *rec)
+{
+    if (scan == NULL || scan->ant == NULL || rec == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state != (uint8_t)ARREST_SCAN_RUNNING ||
+        (rec->sweep_id != 0u && rec->sweep_id != scan->sweep_id)) {
+        scan->rejected++;
+        return ARREST_ERR_STATE;
+    }
+    if (rec->flags & ARREST_RSSI_INDEX_IS_STEP) {
+        if (rec->index >= ARREST_SWEEP_BINS) {
+            scan->rejected++;
+            return ARREST_ERR_RANGE;
+        }
+        return add_at(scan, rec->index, rec->rssi_dbm);
+    }
+    return add_at(scan, scan->ant->bin, rec->rssi_dbm);
+}
+
+arrest_err_t arrest_scan_abort(arrest_scan_t *scan, arrest_msg_t *stop)
+{
+    if (stop != NULL) {
+        memset(stop, 0, sizeof(*stop));
+    }
+    if (scan == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state != (uint8_t)ARREST_SCAN_RUNNING) {
+        return ARREST_ERR_STATE;
+    }
+    scan->state = (uint8_t)ARREST_SCAN_IDLE;
+    if (stop != NULL) {
+        stop->id = (uint8_t)ARREST_MSG_SWEEP_STOP;
+        stop->u.sweep_stop.sweep_id = scan->sweep_id;
+        stop->u.sweep_stop.reason = ARREST_SWEEP_STOP_ABORT;
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_scan_stop_msg(const arrest_scan_t *scan, arrest_msg_t *stop)
+{
+    if (stop == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(stop, 0, sizeof(*stop));
+    if (scan == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    stop->id = (uint8_t)ARREST_MSG_SWEEP_STOP;
+    stop->u.sweep_stop.sweep_id = scan->sweep_id;
+    stop->u.sweep_stop.reason = ARREST_SWEEP_STOP_DONE;
+    return ARREST_OK;
+}
