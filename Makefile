@@ -61,6 +61,7 @@ deps:
 include mk/gains.mk
 include mk/synth.mk
 include mk/firmware.mk
+include mk/middleware.mk
 include mk/tools.mk
 include mk/tests.mk
 

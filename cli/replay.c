@@ -19,6 +19,7 @@
 #include "arrest/dare.h"
 #include "csv.h"
 #include "patternfile.h"
+#include "publish.h" /* publishing (issue 5) */
 #include "replay_out.h"
 #include "stats.h"
 
@@ -79,13 +80,14 @@ static void help(void)
 "  --progress          progress on stderr (default when stderr is a terminal)\n"
 "  --plot-sweep N      draw sweep N (polar: RSSI against the fitted, shifted pattern) with\n"
 "                      gnuplot to --plot-out FILE (.svg or .png; default sweep-N.svg) and stop\n"
-"  -h, --help          this help;  -V, --version  version\n"
-"\n"
+"  -h, --help          this help;  -V, --version  version\n",
+           PROG, (double)g.dt_s, (double)g.v_l_max_mps, arrest_gains_builtin_design());
+    publish_help(stdout); /* publishing (issue 5) */
+    printf("\n"
 "Output columns: %s\n"
 "  (+ %s with ground truth)\n"
 "Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error.\n",
-           PROG, (double)g.dt_s, (double)g.v_l_max_mps,
-           arrest_gains_builtin_design(), replay_columns(), replay_truth_columns());
+           replay_columns(), replay_truth_columns());
     exit(0);
 }
 
@@ -111,6 +113,7 @@ typedef struct {
     int progress;
     long plot_sweep;
     const char *plot_out;
+    publish_opts_t pub; /* publishing (issue 5) */
 } opts_t;
 
 static double parse_num_opt(const char *name, const char *arg, double lo, int lo_open)
@@ -144,11 +147,14 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
         { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
         { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
+        PUBLISH_REPLAY_LONG_OPTIONS, /* publishing (issue 5) */
         { NULL, 0, NULL, 0 }
     };
     static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
+    char why[300];
     int c;
     memset(o, 0, sizeof(*o));
+    publish_opts_init(&o->pub, 0); /* publishing (issue 5) */
     o->aoa = aoa;
     o->strategy = ARREST_STRATEGY_PRAGMATIC;
     o->plot_sweep = -1;
@@ -226,6 +232,17 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PLOTOUT: o->plot_out = optarg; break;
         case '?':
         default:
+            /* ---- publishing (issue 5): options of cli/publish.h ---- */
+            if (c != '?') {
+                int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
+                if (prc < 0) {
+                    usage_error("%s", why);
+                }
+                if (prc == 0) {
+                    break;
+                }
+            }
+            /* ---- end publishing ---- */
             if (optopt != 0) {
                 usage_error("option '-%c' is unknown or needs an argument", optopt);
             }
@@ -253,6 +270,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     }
     if (o->plot_out != NULL && o->plot_sweep < 0) {
         usage_error("--plot-out needs --plot-sweep");
+    }
+    if (publish_opts_check(&o->pub, why, sizeof(why)) != 0) { /* publishing (issue 5) */
+        usage_error("%s", why);
     }
 }
 
@@ -491,6 +511,7 @@ int main(int argc, char **argv)
     static acc_t acc;
     static arrest_tracker_t trk;
     static stats_t st_d, st_a, st_v;
+    static publisher_t pub; /* publishing (issue 5) */
     arrest_tracker_config_t cfg;
     replay_out_t out;
     cols_t c;
@@ -588,6 +609,13 @@ int main(int argc, char **argv)
     if (e != ARREST_OK) {
         usage_error("invalid controller configuration: %s", arrest_strerror(e));
     }
+
+    /* ---- publishing (issue 5): open the middlewares, wait for readers ---- */
+    if (o.plot_sweep < 0 &&
+        publish_open(&pub, &o.pub, (int32_t)cfg.aoa.method, (int32_t)cfg.strategy, PROG) != 0) {
+        return 1;
+    }
+    /* ---- end publishing ---- */
 
     stats_init(&st_d, "distance", "m", 0.001, 1.0);
     stats_init(&st_a, "angle", "deg", 0.01, 40.0);
@@ -751,6 +779,10 @@ reopen:
                     if (replay_out_row(&out, &row) != 0) {
                         goto write_error;
                     }
+                    /* publishing (issue 5): the row just printed, and its sweep */
+                    publish_row(&pub, &row, &acc.sw, acc.t_first + loop_t_offset,
+                                acc.have_vf ? acc.vf : NAN, acc.have_turn ? acc.turn : NAN,
+                                acc.obstacle);
                     sweeps_out++;
                     if (o.truth && has_truth) {
                         if (acc.n_d) {
@@ -885,6 +917,10 @@ done:
         }
     }
     csv_close(&r);
+    /* publishing (issue 5): wait for acknowledgements (bounded), linger, close */
+    if (publish_close(&pub) != 0 && status == 0) {
+        status = 1;
+    }
     if (stop_requested && status == 0) {
         return 130;
     }
@@ -893,5 +929,6 @@ done:
 write_error:
     fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
     csv_close(&r);
+    publish_close(&pub); /* publishing (issue 5) */
     return 1;
 }

@@ -6,9 +6,9 @@ $(O)/cli/%.o: cli/%.c $(wildcard cli/*.h) $(wildcard include/arrest/*.h) $(GEN)/
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(BIN)/arrest-replay: $(O)/cli/replay.o $(CLI_COMMON) $(HOST_OBJ) $(LIB)
+$(BIN)/arrest-replay: $(O)/cli/replay.o $(CLI_COMMON) $(MW_REPLAY_OBJ) $(HOST_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) -o $@
+	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@
 
 TOOLS += $(BIN)/arrest-replay
 tools: $(TOOLS)
@@ -26,3 +26,28 @@ tools: $(BIN)/arrest-sizes
 .PHONY: sizes
 sizes: $(BIN)/arrest-sizes
 	@$(BIN)/arrest-sizes
+
+# End-to-end tests on the shipped traces (expected outputs, LOS accuracy, AoA methods on sparse
+# sampling); part of test-cli.
+test-cli: test-traces
+.PHONY: test-traces expected demo
+test-traces: tools
+	@sh test/cli/test_traces.sh $(BIN)
+
+# Regenerate test/expected/ from this build (review the diff before committing it).
+expected: tools
+	@set -e; for env in open hallway office home; do for kind in track sparse; do \
+	    $(BIN)/arrest-replay --calib traces/$$env-calib.csv traces/$$env-$$kind.csv \
+	        > test/expected/$$env-$$kind.csv 2>/dev/null; done; done; \
+	echo "expected: rewrote test/expected/*.csv with $(BIN)/arrest-replay"
+
+# The README's first quick-start command: install, build, replay a shipped trace with the summary.
+DEMO_ENV ?= open
+demo: deps
+	@$(MAKE) --no-print-directory tools >/dev/null
+	@echo "== arrest-replay --truth on traces/$(DEMO_ENV)-track.csv (synthetic; see traces/README.md)"
+	$(BIN)/arrest-replay --calib traces/$(DEMO_ENV)-calib.csv --truth traces/$(DEMO_ENV)-track.csv \
+	    > $(O)/demo-$(DEMO_ENV).csv
+	@echo "== per-sweep estimates written to $(O)/demo-$(DEMO_ENV).csv (first rows:)"
+	@head -4 $(O)/demo-$(DEMO_ENV).csv | cut -d, -f1-11
+	@echo "== harder environments: make demo DEMO_ENV=office | hallway | home"

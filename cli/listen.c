@@ -1,0 +1,483 @@
+/*
+ * arrest-listen: subscribe to what arrest-replay --publish sends (Cyclone DDS or LCM, or an LCM
+ * event log) and print it: the Estimate messages as the same CSV (or JSON Lines) arrest-replay
+ * writes on stdout, byte for byte for the same build type; with --sweeps the Sweep messages as a
+ * trace that arrest-replay can replay. docs/publishing.md.
+ * Exit codes: 0 count reached (or the log/--timeout ended after at least one message), 1 timeout
+ * before the count, no message, or a runtime error, 2 usage error, 130 interrupted.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "arrest/arrest.h"
+#include "csv.h"
+#include "publish.h"
+#include "replay_out.h"
+
+#define PROG "arrest-listen"
+#define MAX_ROBOTS 1024
+
+static void usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "%s: ", PROG);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nTry '%s --help' for more information.\n", PROG);
+    exit(2);
+}
+
+static void help(void)
+{
+    printf("Usage: %s --dds|--lcm|--lcm-log-read FILE [OPTIONS]\n"
+"Receive what arrest-replay --publish sends and print it on stdout: Estimate messages as the same\n"
+"CSV columns (or JSON Lines) arrest-replay writes, Sweep messages (--sweeps) as a trace.\n"
+"Run it on loopback or in a private network namespace only (test/cli/netns.sh).\n"
+"This build: middleware %s.\n"
+"\n"
+"Source (one of):\n"
+"  --dds               subscribe over Cyclone DDS\n"
+"  --lcm               subscribe over LCM\n"
+"  --lcm-log-read FILE decode an LCM event log (lcm-logger's, or arrest-replay --lcm-log's)\n"
+"Selection:\n"
+"  --sweeps            the Sweep topic/channel instead of Estimate: print a trace\n"
+"                      (t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle[,truth]) that\n"
+"                      arrest-replay replays to the same estimates\n"
+"  --robot-id ID       only this robot's messages (default: all; give it when several robots\n"
+"                      publish, the output has no robot column)\n"
+"  --count N           stop after N messages (exit 0)\n"
+"  --timeout S         give up S seconds after start (exit 1 if --count was not reached, or no\n"
+"                      message came; default: wait for ever)\n"
+"DDS:\n"
+"  --dds-domain N      domain (default %d)\n"
+"  --dds-topic NAME    Estimate topic (default %s)\n"
+"  --dds-sweep-topic NAME  Sweep topic (default %s)\n"
+"  --dds-depth N       reader history keep-last N (default 0: keep all)\n"
+"  --dds-transient-local  also receive the history of a transient-local writer (late joining)\n"
+"LCM:\n"
+"  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's own,\n"
+"                      udpm://239.255.76.67:7667?ttl=0)\n"
+"  --lcm-channel NAME  Estimate channel (default %s)\n"
+"  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
+"Output:\n"
+"  --format F          csv (default) | jsonl; the CSV header comes with the first message (it\n"
+"                      has the error columns when the publisher's trace had ground truth)\n"
+"  -h, --help          this help;  -V, --version  version\n"
+"\n"
+"At exit, stderr gets one line per robot: messages received and losses (gaps in sweep ids; LCM\n"
+"may drop datagrams, reliable DDS should not).\n"
+"Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
+"before the count or no message, or a runtime error, 2 usage error, 130 interrupted.\n",
+           PROG, publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
+           PUBLISH_DDS_SWEEP_TOPIC_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT,
+           PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+    exit(0);
+}
+
+typedef struct {
+    publish_opts_t mw;
+    const char *log_read;
+    int jsonl;
+    long count;
+    double timeout;
+    int have_timeout;
+} opts_t;
+
+static void parse_opts(int argc, char **argv, opts_t *o)
+{
+    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT };
+    static const struct option lo[] = {
+        { "dds", no_argument, NULL, O_DDS },
+        { "lcm", no_argument, NULL, O_LCM },
+        { "lcm-log-read", required_argument, NULL, O_LOGREAD },
+        { "sweeps", no_argument, NULL, PUBLISH_OPT_SWEEPS },
+        { "robot-id", required_argument, NULL, PUBLISH_OPT_ROBOT },
+        { "count", required_argument, NULL, O_COUNT },
+        { "timeout", required_argument, NULL, O_TIMEOUT },
+        { "format", required_argument, NULL, O_FORMAT },
+        { "dds-domain", required_argument, NULL, PUBLISH_OPT_DDS_DOMAIN },
+        { "dds-topic", required_argument, NULL, PUBLISH_OPT_DDS_TOPIC },
+        { "dds-sweep-topic", required_argument, NULL, PUBLISH_OPT_DDS_SWEEP_TOPIC },
+        { "dds-depth", required_argument, NULL, PUBLISH_OPT_DDS_DEPTH },
+        { "dds-transient-local", no_argument, NULL, PUBLISH_OPT_DDS_TL },
+        { "lcm-url", required_argument, NULL, PUBLISH_OPT_LCM_URL },
+        { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL },
+        { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL },
+        { "help", no_argument, NULL, 'h' },
+        { "version", no_argument, NULL, 'V' },
+        { NULL, 0, NULL, 0 }
+    };
+    char why[300];
+    int c, sources;
+    memset(o, 0, sizeof(*o));
+    publish_opts_init(&o->mw, 1);
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help();
+            break;
+        case 'V':
+            printf("%s (libarrest) %s, %s arrest_real_t, middleware: %s\n", PROG, ARREST_VERSION,
+                   ARREST_REAL_IS_DOUBLE ? "double" : "float", publish_compiled());
+            exit(0);
+        case O_DDS: o->mw.dds = 1; break;
+        case O_LCM: o->mw.lcm = 1; break;
+        case O_LOGREAD: o->log_read = optarg; break;
+        case O_COUNT:
+            if (csv_parse_long(optarg, 1, 2000000000L, &o->count) != 0) {
+                usage_error("--count: '%s' is not an integer >= 1", optarg);
+            }
+            break;
+        case O_TIMEOUT:
+            if (csv_parse_double(optarg, &o->timeout) != 0 || !(o->timeout > 0)) {
+                usage_error("--timeout: '%s' is not a number > 0", optarg);
+            }
+            o->have_timeout = 1;
+            break;
+        case O_FORMAT:
+            if (strcmp(optarg, "csv") == 0) {
+                o->jsonl = 0;
+            } else if (strcmp(optarg, "jsonl") == 0) {
+                o->jsonl = 1;
+            } else {
+                usage_error("--format: '%s' is not csv or jsonl", optarg);
+            }
+            break;
+        case '?':
+        default: {
+            int rc = c == '?' ? 1 : publish_opt(&o->mw, c, optarg, why, sizeof(why));
+            if (rc == 0) {
+                break;
+            }
+            if (rc < 0) {
+                usage_error("%s", why);
+            }
+            if (optopt != 0) {
+                usage_error("option '-%c' is unknown or needs an argument", optopt);
+            }
+            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
+        }
+        }
+    }
+    if (optind != argc) {
+        usage_error("unexpected argument '%s'", argv[optind]);
+    }
+    sources = o->mw.dds + o->mw.lcm + (o->log_read != NULL);
+    if (sources != 1) {
+        usage_error(sources ? "give only one of --dds, --lcm, --lcm-log-read"
+                            : "no source: give --dds, --lcm or --lcm-log-read FILE");
+    }
+    if (o->mw.sweeps && o->jsonl) {
+        usage_error("--sweeps writes a CSV trace; --format jsonl is for estimates");
+    }
+    if (o->mw.dds && !publish_dds_available()) {
+        usage_error("--dds: this build has no Cyclone DDS; install %s and rebuild (make tools)",
+                    PUBLISH_DDS_PACKAGES);
+    }
+    if ((o->mw.lcm || o->log_read != NULL) && !publish_lcm_available()) {
+        usage_error("%s: this build has no LCM; install %s and rebuild (make tools)",
+                    o->mw.lcm ? "--lcm" : "--lcm-log-read", PUBLISH_LCM_PACKAGES);
+    }
+}
+
+/* ---- per-robot bookkeeping: messages, and losses seen as gaps in the sweep ids ---- */
+
+typedef struct {
+    int32_t id;
+    unsigned long got;
+    int64_t first, last;
+    unsigned long lost, disorder;
+} robot_t;
+
+static robot_t robots[MAX_ROBOTS];
+static int n_robots;
+static int too_many_robots;
+
+static void track(int32_t id, int64_t sweep)
+{
+    robot_t *r = NULL;
+    int i;
+    for (i = 0; i < n_robots; i++) {
+        if (robots[i].id == id) {
+            r = &robots[i];
+            break;
+        }
+    }
+    if (r == NULL) {
+        if (n_robots == MAX_ROBOTS) {
+            too_many_robots = 1;
+            return;
+        }
+        r = &robots[n_robots++];
+        memset(r, 0, sizeof(*r));
+        r->id = id;
+        r->first = sweep;
+        r->last = sweep;
+        r->got = 1;
+        return;
+    }
+    r->got++;
+    if (sweep > r->last) {
+        r->lost += (unsigned long)(sweep - r->last - 1);
+        r->last = sweep;
+    } else {
+        r->disorder++; /* duplicate, reordered, or the publisher restarted */
+    }
+}
+
+static void report(const char *what)
+{
+    int i;
+    for (i = 0; i < n_robots; i++) {
+        const robot_t *r = &robots[i];
+        fprintf(stderr, "%s: robot %ld: %lu %s received (sweeps %lld..%lld), %lu lost (gaps in "
+                "sweep ids), %lu out of order\n", PROG, (long)r->id, r->got, what,
+                (long long)r->first, (long long)r->last, r->lost, r->disorder);
+    }
+    if (too_many_robots) {
+        fprintf(stderr, "%s: more than %d robots: losses of the others not counted\n", PROG,
+                MAX_ROBOTS);
+    }
+}
+
+/* ---- sinks ---- */
+
+typedef struct {
+    const opts_t *o;
+    replay_out_t out;
+    int header_done;
+    long n;
+    int write_error;
+} listen_t;
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+static int on_estimate(const publish_estimate_t *m, void *user)
+{
+    listen_t *l = user;
+    arrest_tracker_result_t res;
+    replay_row_t row;
+    if (l->o->mw.robot_id >= 0 && m->robot_id != l->o->mw.robot_id) {
+        return 0;
+    }
+    track(m->robot_id, m->sweep_id);
+    publish_estimate_to_row(m, &res, &row);
+    if (!l->header_done) {
+        /* the publisher's trace decides whether there are error columns */
+        replay_out_init(&l->out, stdout, l->o->jsonl, row.has_truth, 1);
+        if (replay_out_header(&l->out) != 0) {
+            l->write_error = 1;
+            return 1;
+        }
+        l->header_done = 1;
+    }
+    if (!l->out.truth) {
+        row.has_truth = 0;
+    }
+    if (replay_out_row(&l->out, &row) != 0) {
+        l->write_error = 1;
+        return 1;
+    }
+    l->n++;
+    return l->o->count > 0 && l->n >= l->o->count;
+}
+
+static int put_opt(char *dst, size_t n, double v)
+{
+    return isnan(v) ? snprintf(dst, n, "%s", "") : snprintf(dst, n, "%.17g", v);
+}
+
+/* One Sweep as trace rows: count[k] rows per valid bin whose RSSI values sum to rssi_sum_dbm[k],
+ * so that replaying them rebuilds the same sweep. The first row carries the sweep's first time,
+ * the others its last; the ground truth (a sweep mean) is on the first row only. */
+static int on_sweep(const publish_sweep_t *m, void *user)
+{
+    listen_t *l = user;
+    int truth = 0;
+    int32_t k;
+    int first = 1;
+    char vf[40], turn[40];
+    if (l->o->mw.robot_id >= 0 && m->robot_id != l->o->mw.robot_id) {
+        return 0;
+    }
+    track(m->robot_id, m->sweep_id);
+    if (!l->header_done) {
+        l->out.truth = m->has_truth != 0;
+        if (printf("# arrest-trace 1 recorded by arrest-listen --sweeps\n"
+                   "t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle%s\n",
+                   l->out.truth ? ",true_d_m,true_aoa_deg,true_v_l_mps" : "") < 0) {
+            l->write_error = 1;
+            return 1;
+        }
+        l->header_done = 1;
+    }
+    truth = l->out.truth;
+    put_opt(vf, sizeof(vf), m->v_f_mps);
+    put_opt(turn, sizeof(turn), m->turn_deg);
+    for (k = 0; k < m->n_bins && k < PUBLISH_BINS; k++) {
+        int32_t c = m->count[k], j;
+        int32_t q, rem;
+        double angle = m->first_bin_deg + (double)k * m->bin_step_deg;
+        if (c <= 0) {
+            continue;
+        }
+        q = m->rssi_sum_dbm[k] / c;
+        rem = m->rssi_sum_dbm[k] % c;
+        if (rem < 0) {
+            q -= 1;
+            rem += c;
+        }
+        for (j = 0; j < c; j++) {
+            char td[40] = "", ta[40] = "", tv[40] = "";
+            int rc;
+            if (truth && first) {
+                put_opt(td, sizeof(td), m->truth_d_m);
+                put_opt(ta, sizeof(ta), m->truth_aoa_deg);
+                put_opt(tv, sizeof(tv), m->truth_v_l_mps);
+            }
+            rc = printf("%.17g,%lld,%.17g,%ld,%s,%s,%d", first ? m->t_first_s : m->t_s,
+                        (long long)m->sweep_id, angle, (long)(j < rem ? q + 1 : q), vf, turn,
+                        m->obstacle ? 1 : 0);
+            if (rc >= 0 && truth) {
+                rc = printf(",%s,%s,%s", td, ta, tv);
+            }
+            if (rc < 0 || putchar('\n') == EOF) {
+                l->write_error = 1;
+                return 1;
+            }
+            first = 0;
+        }
+    }
+    if (fflush(stdout) != 0) {
+        l->write_error = 1;
+        return 1;
+    }
+    l->n++;
+    return l->o->count > 0 && l->n >= l->o->count;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    static listen_t l;
+    publish_sink_t sink;
+    void *sub = NULL;
+    char err[600];
+    int stop = 0;
+    int failed = 0; /* a runtime error: no header for an empty result */
+    int status;
+    double end;
+
+    parse_opts(argc, argv, &o);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE) */
+    l.o = &o;
+    replay_out_init(&l.out, stdout, o.jsonl, 0, 1);
+    sink.on_estimate = on_estimate;
+    sink.on_sweep = on_sweep;
+    sink.user = &l;
+
+    if (o.log_read != NULL) {
+        long got = publish_lcm_log_read(o.log_read, &o.mw, &sink, err, sizeof(err));
+        if (got < 0) {
+            fprintf(stderr, "%s: %s\n", PROG, err);
+            status = 1;
+            failed = 1;
+        } else {
+            status = o.count > 0 && l.n < o.count ? 1 : 0;
+        }
+        goto finish;
+    }
+
+    sub = o.mw.dds ? publish_dds_sub_open(&o.mw, err, sizeof(err))
+                   : publish_lcm_sub_open(&o.mw, err, sizeof(err));
+    if (sub == NULL) {
+        fprintf(stderr, "%s: %s: %s\n", PROG, o.mw.dds ? "DDS" : "LCM", err);
+        return 1;
+    }
+    if (o.mw.dds) {
+        fprintf(stderr, "%s: listening on DDS domain %ld, topic %s (reliable, %s%s)\n", PROG,
+                o.mw.dds_domain, o.mw.sweeps ? o.mw.dds_sweep_topic : o.mw.dds_topic,
+                o.mw.dds_depth > 0 ? "keep-last" : "keep-all",
+                o.mw.dds_transient_local ? ", transient-local" : "");
+    } else {
+        fprintf(stderr, "%s: listening on LCM %s, channel %s\n", PROG,
+                o.mw.lcm_url != NULL ? o.mw.lcm_url : "(default URL)",
+                o.mw.sweeps ? o.mw.lcm_sweep_channel : o.mw.lcm_channel);
+    }
+
+    /* poll in short slices so that a signal or the deadline is noticed promptly */
+    end = o.have_timeout ? now_s() + o.timeout : INFINITY;
+    status = -1;
+    while (!stop && !stop_requested) {
+        double left = end - now_s();
+        double slice = left < 0.2 ? left : 0.2;
+        long got;
+        if (left <= 0) {
+            status = o.count > 0 || l.n == 0 ? 1 : 0;
+            break;
+        }
+        got = o.mw.dds ? publish_dds_sub_poll(sub, slice, &sink, &stop, err, sizeof(err))
+                       : publish_lcm_sub_poll(sub, slice, &sink, &stop, err, sizeof(err));
+        if (got < 0) {
+            fprintf(stderr, "%s: %s: %s\n", PROG, o.mw.dds ? "DDS" : "LCM", err);
+            status = 1;
+            failed = 1;
+            break;
+        }
+    }
+    if (status < 0) {
+        status = stop ? 0 : 130; /* the count was reached, or a signal */
+    }
+    if (status == 1 && !l.write_error && o.have_timeout && now_s() >= end) {
+        fprintf(stderr, "%s: timeout after %g s: %ld message%s%s\n", PROG, o.timeout, l.n,
+                l.n == 1 ? "" : "s", o.count > 0 ? " (fewer than --count)" : "");
+    }
+
+finish:
+    if (l.write_error) {
+        fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+        status = 1;
+    } else {
+        if (!l.header_done && !o.mw.sweeps && !failed && replay_out_header(&l.out) != 0) {
+            fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+            status = 1;
+        }
+        if (replay_out_finish(&l.out) != 0) {
+            fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+            status = 1;
+        }
+    }
+    report(o.mw.sweeps ? "sweeps" : "estimates");
+    if (sub != NULL) {
+        if (o.mw.dds) {
+            publish_dds_sub_close(sub);
+        } else {
+            publish_lcm_sub_close(sub);
+        }
+    }
+    return status;
+}

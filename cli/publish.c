@@ -1,0 +1,468 @@
+/*
+ * Publishing options, the middleware-neutral messages and the publisher that hands each row
+ * arrest-replay prints to every enabled middleware (publish.h, docs/publishing.md).
+ * No middleware header is included here: publish_dds.c and publish_lcm.c own those.
+ */
+#include "publish.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "csv.h"
+
+void publish_opts_init(publish_opts_t *o, int listener)
+{
+    memset(o, 0, sizeof(*o));
+    o->robot_id = listener ? -1 : 0;
+    o->dds_domain = PUBLISH_DDS_DOMAIN_DEFAULT;
+    o->dds_topic = PUBLISH_DDS_TOPIC_DEFAULT;
+    o->dds_sweep_topic = PUBLISH_DDS_SWEEP_TOPIC_DEFAULT;
+    o->dds_depth = listener ? 0 : PUBLISH_DDS_DEPTH_DEFAULT;
+    o->wait_timeout = PUBLISH_WAIT_TIMEOUT_DEFAULT;
+    o->lcm_channel = PUBLISH_LCM_CHANNEL_DEFAULT;
+    o->lcm_sweep_channel = PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT;
+}
+
+static int num_arg(const char *name, const char *arg, double lo, double hi, double *v, char *why,
+                   size_t n)
+{
+    if (csv_parse_double(arg, v) != 0) {
+        snprintf(why, n, "--%s: '%s' is not a finite number", name, arg);
+        return -1;
+    }
+    if (*v < lo || *v > hi) {
+        snprintf(why, n, "--%s: %s must be within [%g, %g]", name, arg, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+static int int_arg(const char *name, const char *arg, long lo, long hi, long *v, char *why,
+                   size_t n)
+{
+    if (csv_parse_long(arg, lo, hi, v) != 0) {
+        snprintf(why, n, "--%s: '%s' is not an integer in [%ld, %ld]", name, arg, lo, hi);
+        return -1;
+    }
+    return 0;
+}
+
+/* DDS topic names: letters, digits and '_' (no '/', which DDS forbids); LCM channels any
+ * printable text without spaces. */
+static int name_arg(const char *name, const char *arg, int dds, char *why, size_t n)
+{
+    const char *s;
+    if (arg[0] == '\0' || strlen(arg) > 200) {
+        snprintf(why, n, "--%s: the name must have 1 to 200 characters", name);
+        return -1;
+    }
+    for (s = arg; *s != '\0'; s++) {
+        int c = (unsigned char)*s;
+        int alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+        int okc = dds ? (alnum || c == '_') : (c > ' ' && c < 127);
+        if (!okc) {
+            snprintf(why, n, "--%s: '%s': %s", name, arg,
+                     dds ? "a DDS topic name takes letters, digits and '_' only"
+                         : "an LCM channel takes printable characters without spaces");
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int publish_list(publish_opts_t *o, const char *arg, char *why, size_t n)
+{
+    char buf[64];
+    char *tok, *save = NULL;
+    if (strlen(arg) >= sizeof(buf)) {
+        snprintf(why, n, "--publish: '%s' is not a list of dds, lcm", arg);
+        return -1;
+    }
+    strcpy(buf, arg);
+    for (tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+        if (strcmp(tok, "dds") == 0) {
+            o->dds = 1;
+        } else if (strcmp(tok, "lcm") == 0) {
+            o->lcm = 1;
+        } else {
+            snprintf(why, n, "--publish: '%s' is not dds or lcm", tok);
+            return -1;
+        }
+    }
+    if (!o->dds && !o->lcm) {
+        snprintf(why, n, "--publish: '%s' names no middleware (dds, lcm)", arg);
+        return -1;
+    }
+    return 0;
+}
+
+int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t n)
+{
+    double v;
+    switch (code) {
+    case PUBLISH_OPT_PUBLISH: return publish_list(o, arg, why, n);
+    case PUBLISH_OPT_SWEEPS: o->sweeps = 1; return 0;
+    case PUBLISH_OPT_ROBOT: return int_arg("robot-id", arg, 0, 2147483647L, &o->robot_id, why, n);
+    case PUBLISH_OPT_DDS_DOMAIN:
+        return int_arg("dds-domain", arg, 0, PUBLISH_DDS_DOMAIN_MAX, &o->dds_domain, why, n);
+    case PUBLISH_OPT_DDS_TOPIC:
+        o->dds_topic = arg;
+        return name_arg("dds-topic", arg, 1, why, n);
+    case PUBLISH_OPT_DDS_SWEEP_TOPIC:
+        o->dds_sweep_topic = arg;
+        return name_arg("dds-sweep-topic", arg, 1, why, n);
+    case PUBLISH_OPT_DDS_DEPTH:
+        return int_arg("dds-depth", arg, 0, 1000000L, &o->dds_depth, why, n);
+    case PUBLISH_OPT_DDS_TL: o->dds_transient_local = 1; return 0;
+    case PUBLISH_OPT_WAIT_READERS:
+        return int_arg("wait-readers", arg, 0, 1000000L, &o->wait_readers, why, n);
+    case PUBLISH_OPT_WAIT_TIMEOUT:
+        if (num_arg("wait-timeout", arg, 0.0, 86400.0, &v, why, n) != 0) {
+            return -1;
+        }
+        o->wait_timeout = v;
+        return 0;
+    case PUBLISH_OPT_LINGER:
+        if (num_arg("linger", arg, 0.0, 86400.0, &v, why, n) != 0) {
+            return -1;
+        }
+        o->linger = v;
+        return 0;
+    case PUBLISH_OPT_LCM_URL:
+        if (arg[0] == '\0') {
+            snprintf(why, n, "--lcm-url: empty URL");
+            return -1;
+        }
+        o->lcm_url = arg;
+        return 0;
+    case PUBLISH_OPT_LCM_CHANNEL:
+        o->lcm_channel = arg;
+        return name_arg("lcm-channel", arg, 0, why, n);
+    case PUBLISH_OPT_LCM_SWEEP_CHANNEL:
+        o->lcm_sweep_channel = arg;
+        return name_arg("lcm-sweep-channel", arg, 0, why, n);
+    case PUBLISH_OPT_LCM_LOG:
+        if (arg[0] == '\0') {
+            snprintf(why, n, "--lcm-log: empty file name");
+            return -1;
+        }
+        o->lcm_log = arg;
+        return 0;
+    default:
+        return 1;
+    }
+}
+
+int publish_opts_check(const publish_opts_t *o, char *why, size_t n)
+{
+    if (o->dds && !publish_dds_available()) {
+        snprintf(why, n, "DDS: this build has no Cyclone DDS; install %s and rebuild (make tools)",
+                 PUBLISH_DDS_PACKAGES);
+        return -1;
+    }
+    if ((o->lcm || o->lcm_log != NULL) && !publish_lcm_available()) {
+        snprintf(why, n, "LCM: this build has no LCM; install %s and rebuild (make tools)",
+                 PUBLISH_LCM_PACKAGES);
+        return -1;
+    }
+    if (o->sweeps && !o->dds && !o->lcm && o->lcm_log == NULL) {
+        snprintf(why, n, "--publish-sweeps needs --publish dds|lcm or --lcm-log FILE");
+        return -1;
+    }
+    if (o->dds && o->sweeps && strcmp(o->dds_topic, o->dds_sweep_topic) == 0) {
+        snprintf(why, n, "--dds-topic and --dds-sweep-topic must differ (two types)");
+        return -1;
+    }
+    if ((o->lcm || o->lcm_log != NULL) && o->sweeps &&
+        strcmp(o->lcm_channel, o->lcm_sweep_channel) == 0) {
+        snprintf(why, n, "--lcm-channel and --lcm-sweep-channel must differ (two types)");
+        return -1;
+    }
+    if (o->sweeps && ARREST_SWEEP_BINS != PUBLISH_BINS) {
+        snprintf(why, n, "--publish-sweeps: the Sweep message has %d bins, this build %d",
+                 PUBLISH_BINS, ARREST_SWEEP_BINS);
+        return -1;
+    }
+    return 0;
+}
+
+const char *publish_compiled(void)
+{
+    int d = publish_dds_available(), l = publish_lcm_available();
+    return d && l ? "dds lcm" : d ? "dds" : l ? "lcm" : "none";
+}
+
+void publish_help(FILE *fp)
+{
+    fprintf(fp,
+"Publishing (docs/publishing.md; this build: %s). Run it on loopback or in a private network\n"
+"namespace only (test/cli/netns.sh): DDS and LCM at their defaults multicast on the real network.\n"
+"  --publish M[,M]     publish every row over M = dds | lcm (repeatable); stdout is unchanged\n"
+"  --publish-sweeps    also publish each closed sweep (the tracker's input)\n"
+"  --robot-id ID       robot id in every message, the DDS key (default 0)\n"
+"  --dds-domain N      DDS domain (default %d)\n"
+"  --dds-topic NAME    Estimate topic (default %s)\n"
+"  --dds-sweep-topic NAME  Sweep topic (default %s)\n"
+"  --dds-depth N       reliable, keep-last N per robot (default %d); 0: keep all (a lagging\n"
+"                      reader then slows the replay down instead of missing samples)\n"
+"  --dds-transient-local  keep the last N samples for late-joining readers (with --linger)\n"
+"  --wait-readers N    before sending, wait for N matched DDS readers (default 0), then 0.25 s\n"
+"  --wait-timeout S    bound of that wait and of the final wait for acknowledgements (default %g)\n"
+"  --linger S          keep the writers alive S seconds after the last row (default 0)\n"
+"  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's own,\n"
+"                      udpm://239.255.76.67:7667?ttl=0)\n"
+"  --lcm-channel NAME  Estimate channel (default %s)\n"
+"  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
+"  --lcm-log FILE      also write the messages to an LCM event log (lcm-logplayer plays it)\n",
+            publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
+            PUBLISH_DDS_SWEEP_TOPIC_DEFAULT, PUBLISH_DDS_DEPTH_DEFAULT,
+            PUBLISH_WAIT_TIMEOUT_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+}
+
+/* ---- conversions ---- */
+
+static int64_t to_ns(double t_s)
+{
+    double ns = floor(t_s * 1e9 + 0.5);
+    if (!(ns > -9.2e18 && ns < 9.2e18)) {
+        return 0;
+    }
+    return (int64_t)ns;
+}
+
+void publish_estimate_from_row(publish_estimate_t *m, const replay_row_t *row, int32_t robot_id,
+                               int32_t method, int32_t strategy)
+{
+    const arrest_tracker_result_t *r = row->res;
+    memset(m, 0, sizeof(*m));
+    m->robot_id = robot_id;
+    m->sweep_id = (int64_t)row->sweep;
+    m->t_s = row->t_s;
+    m->t_ns = to_ns(row->t_s);
+    m->period = (int32_t)r->period;
+    m->d_obs_m = (double)r->d_obs_m;
+    m->aoa_obs_deg = (double)r->aoa_obs_deg;
+    m->p_mean_dbm = (double)r->p_mean_dbm;
+    m->d_e_m = (double)r->d_e_m;
+    m->v_rel_obs_mps = (double)r->speed.v_rel_mps;
+    m->d_prior_m = (double)r->x_prior[0];
+    m->v_rel_prior_mps = (double)r->x_prior[1];
+    m->theta_prior_deg = (double)r->x_prior[2];
+    m->d_post_m = (double)r->x_post[0];
+    m->v_rel_post_mps = (double)r->x_post[1];
+    m->theta_post_deg = (double)r->x_post[2];
+    m->v_l_est_mps = (double)r->v_l_est_mps;
+    m->v_rel_next_mps = (double)r->v_rel_est_mps;
+    m->turn_deg = (double)r->turn_deg;
+    m->v_f_cmd_mps = (double)r->v_f_cmd_mps;
+    m->duration_s = (double)r->duration_s;
+    m->n_valid = (int32_t)r->aoa.n_valid;
+    m->n_clusters = (int32_t)r->aoa.n_clusters;
+    m->mean_cluster_deg = (double)r->aoa.mean_cluster_deg;
+    m->mean_gap_deg = (double)r->aoa.mean_gap_deg;
+    m->contrast = (double)r->aoa.contrast;
+    m->margin = (double)r->aoa.margin;
+    m->aoa_basic_deg = (double)r->aoa.basic_deg;
+    m->aoa_cluster_deg = (double)r->aoa.cluster_deg;
+    m->blend = (double)r->aoa.blend;
+    m->cost_min = (double)r->aoa.cost_min;
+    m->cost_mean = (double)r->aoa.cost_mean;
+    m->flags = (int32_t)r->flags;
+    m->obs_err = (int32_t)r->obs_err;
+    m->method = method;
+    m->strategy = strategy;
+    m->has_truth = row->has_truth ? 1 : 0;
+    m->truth_d_m = row->has_truth ? row->truth_d : NAN;
+    m->truth_aoa_deg = row->has_truth ? row->truth_aoa : NAN;
+    m->truth_v_l_mps = row->has_truth ? row->truth_vl : NAN;
+    m->err_d_m = row->has_truth ? row->err_d : NAN;
+    m->err_aoa_deg = row->has_truth ? row->err_aoa : NAN;
+    m->err_v_l_mps = row->has_truth ? row->err_vl : NAN;
+}
+
+void publish_estimate_to_row(const publish_estimate_t *m, arrest_tracker_result_t *res,
+                             replay_row_t *row)
+{
+    memset(res, 0, sizeof(*res));
+    memset(row, 0, sizeof(*row));
+    res->period = (uint32_t)m->period;
+    res->flags = (uint32_t)m->flags;
+    res->obs_err = (arrest_err_t)m->obs_err;
+    res->aoa.aoa_deg = (arrest_real_t)m->aoa_obs_deg;
+    res->aoa.basic_deg = (arrest_real_t)m->aoa_basic_deg;
+    res->aoa.cluster_deg = (arrest_real_t)m->aoa_cluster_deg;
+    res->aoa.blend = (arrest_real_t)m->blend;
+    res->aoa.n_valid = (uint16_t)m->n_valid;
+    res->aoa.n_clusters = (uint16_t)m->n_clusters;
+    res->aoa.mean_cluster_deg = (arrest_real_t)m->mean_cluster_deg;
+    res->aoa.mean_gap_deg = (arrest_real_t)m->mean_gap_deg;
+    res->aoa.cost_min = (arrest_real_t)m->cost_min;
+    res->aoa.cost_mean = (arrest_real_t)m->cost_mean;
+    res->aoa.contrast = (arrest_real_t)m->contrast;
+    res->aoa.margin = (arrest_real_t)m->margin;
+    res->p_mean_dbm = (arrest_real_t)m->p_mean_dbm;
+    res->d_obs_m = (arrest_real_t)m->d_obs_m;
+    res->aoa_obs_deg = (arrest_real_t)m->aoa_obs_deg;
+    res->d_e_m = (arrest_real_t)m->d_e_m;
+    res->speed.v_rel_mps = (arrest_real_t)m->v_rel_obs_mps;
+    res->speed.v_l_next_mps = (arrest_real_t)m->v_l_est_mps;
+    res->x_prior[0] = (arrest_real_t)m->d_prior_m;
+    res->x_prior[1] = (arrest_real_t)m->v_rel_prior_mps;
+    res->x_prior[2] = (arrest_real_t)m->theta_prior_deg;
+    res->x_post[0] = (arrest_real_t)m->d_post_m;
+    res->x_post[1] = (arrest_real_t)m->v_rel_post_mps;
+    res->x_post[2] = (arrest_real_t)m->theta_post_deg;
+    res->v_l_est_mps = (arrest_real_t)m->v_l_est_mps;
+    res->v_rel_est_mps = (arrest_real_t)m->v_rel_next_mps;
+    res->turn_deg = (arrest_real_t)m->turn_deg;
+    res->v_f_cmd_mps = (arrest_real_t)m->v_f_cmd_mps;
+    res->duration_s = (arrest_real_t)m->duration_s;
+    row->sweep = (long)m->sweep_id;
+    row->t_s = m->t_s;
+    row->res = res;
+    row->has_truth = m->has_truth != 0;
+    /* replay_out_row() recomputes the errors from these, exactly as arrest-replay did */
+    row->truth_d = m->has_truth ? m->truth_d_m : NAN;
+    row->truth_aoa = m->has_truth ? m->truth_aoa_deg : NAN;
+    row->truth_vl = m->has_truth ? m->truth_v_l_mps : NAN;
+}
+
+void publish_sweep_from(publish_sweep_t *m, const replay_row_t *row, const arrest_sweep_t *sw,
+                        int32_t robot_id, double t_first_s, double v_f_mps, double turn_deg,
+                        int obstacle)
+{
+    uint32_t k;
+    memset(m, 0, sizeof(*m));
+    m->robot_id = robot_id;
+    m->sweep_id = (int64_t)row->sweep;
+    m->t_s = row->t_s;
+    m->t_ns = to_ns(row->t_s);
+    m->t_first_s = t_first_s;
+    m->n_bins = PUBLISH_BINS;
+    m->first_bin_deg = (double)arrest_sweep_bin_angle(0);
+    m->bin_step_deg = ARREST_SWEEP_STEP_DEG;
+    m->n_valid = (int32_t)sw->n_valid;
+    m->n_samples = (int32_t)sw->n_samples;
+    for (k = 0; k < PUBLISH_BINS; k++) {
+        if (k < ARREST_SWEEP_BINS && sw->count[k] > 0) {
+            m->count[k] = (int32_t)sw->count[k];
+            m->rssi_sum_dbm[k] = sw->sum[k];
+            m->rssi_dbm[k] = (double)sw->sum[k] / (double)sw->count[k];
+        } else {
+            m->rssi_dbm[k] = NAN;
+        }
+    }
+    m->v_f_mps = v_f_mps;
+    m->turn_deg = turn_deg;
+    m->obstacle = obstacle ? 1 : 0;
+    m->has_truth = row->has_truth ? 1 : 0;
+    m->truth_d_m = row->has_truth ? row->truth_d : NAN;
+    m->truth_aoa_deg = row->has_truth ? row->truth_aoa : NAN;
+    m->truth_v_l_mps = row->has_truth ? row->truth_vl : NAN;
+}
+
+/* ---- the publisher ---- */
+
+int publish_open(publisher_t *p, const publish_opts_t *o, int32_t method, int32_t strategy,
+                 const char *prog)
+{
+    char err[512];
+    memset(p, 0, sizeof(*p));
+    p->opt = *o;
+    p->prog = prog;
+    /* Baseline always correlates with the basic method (arrest/tracker.h) */
+    p->method = strategy == ARREST_STRATEGY_BASELINE ? (int32_t)ARREST_AOA_BASIC : method;
+    p->strategy = strategy;
+    if (!o->dds && !o->lcm && o->lcm_log == NULL) {
+        return 0;
+    }
+    p->open = 1;
+    if (o->dds) {
+        p->dds = publish_dds_open(o, err, sizeof(err));
+        if (p->dds == NULL) {
+            fprintf(stderr, "%s: DDS: %s\n", prog, err);
+            publish_close(p);
+            return -1;
+        }
+    }
+    if (o->lcm || o->lcm_log != NULL) {
+        p->lcm = publish_lcm_open(o, err, sizeof(err));
+        if (p->lcm == NULL) {
+            fprintf(stderr, "%s: LCM: %s\n", prog, err);
+            publish_close(p);
+            return -1;
+        }
+    }
+    if (p->dds != NULL && o->wait_readers > 0) {
+        long got = publish_dds_wait_readers(p->dds, o->wait_readers, o->wait_timeout);
+        if (got < o->wait_readers) {
+            fprintf(stderr, "%s: DDS: warning: %ld of %ld readers matched (--wait-timeout %g s); "
+                    "publishing anyway\n", prog, got, o->wait_readers, o->wait_timeout);
+        }
+    }
+    return 0;
+}
+
+void publish_row(publisher_t *p, const replay_row_t *row, const arrest_sweep_t *sw,
+                 double t_first_s, double v_f_mps, double turn_deg, int obstacle)
+{
+    static publish_sweep_t ms;
+    publish_estimate_t me;
+    char err[512];
+    int32_t id = (int32_t)p->opt.robot_id;
+    if (!p->open) {
+        return;
+    }
+    if (p->opt.sweeps) {
+        publish_sweep_from(&ms, row, sw, id, t_first_s, v_f_mps, turn_deg, obstacle);
+    }
+    publish_estimate_from_row(&me, row, id, p->method, p->strategy);
+    /* A middleware that fails once is dropped: a blocked DDS writer would stall every row. */
+    if (p->dds != NULL) {
+        if ((p->opt.sweeps && publish_dds_sweep(p->dds, &ms, err, sizeof(err)) != 0) ||
+            publish_dds_estimate(p->dds, &me, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: DDS: sweep %ld: %s; stopped publishing over DDS\n", p->prog,
+                    row->sweep, err);
+            publish_dds_close(p->dds, 0.0, 0.0, err, sizeof(err));
+            p->dds = NULL;
+            p->failed = 1;
+        }
+    }
+    if (p->lcm != NULL) {
+        if ((p->opt.sweeps && publish_lcm_sweep(p->lcm, &ms, err, sizeof(err)) != 0) ||
+            publish_lcm_estimate(p->lcm, &me, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: LCM: sweep %ld: %s; stopped publishing over LCM\n", p->prog,
+                    row->sweep, err);
+            publish_lcm_close(p->lcm, err, sizeof(err));
+            p->lcm = NULL;
+            p->failed = 1;
+        }
+    }
+    p->sent++;
+}
+
+int publish_close(publisher_t *p)
+{
+    char err[512];
+    int rc = p->failed ? -1 : 0;
+    if (!p->open) {
+        return 0;
+    }
+    if (p->dds != NULL) {
+        if (publish_dds_close(p->dds, p->opt.wait_timeout, p->opt.linger, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: DDS: %s\n", p->prog, err);
+            rc = -1;
+        }
+        p->dds = NULL;
+    }
+    if (p->lcm != NULL) {
+        if (publish_lcm_close(p->lcm, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: LCM: %s\n", p->prog, err);
+            rc = -1;
+        }
+        p->lcm = NULL;
+    }
+    p->open = 0;
+    return rc;
+}
