@@ -22,6 +22,7 @@
 #include "publish.h" /* publishing (issue 5) */
 #include "replay_out.h"
 #include "stats.h"
+#include "trace.h"
 
 #define PROG "arrest-replay"
 #define REPLAY_PI 3.14159265358979323846
@@ -280,141 +281,65 @@ static void parse_opts(int argc, char **argv, opts_t *o)
 
 static int load_calibration(const char *path, double *eta, double *pref, int *pairs, int *nsweeps)
 {
-    static csv_reader_t r;
+    static trace_reader_t tr;
+    static trace_sweep_t sw;
     static arrest_real_t dist[CALIB_MAX_SWEEPS];
     static arrest_real_t pw[CALIB_MAX_SWEEPS];
-    static arrest_sweep_t sw;
-    int isw, ia, ir, id;
-    long cur = -1;
-    double dsum = 0.0;
-    unsigned long dn = 0;
     uint32_t n = 0;
-    int rc;
+    int rc = 0;
     arrest_real_t e_out;
     arrest_real_t p_out;
     arrest_err_t e;
 
-    if (csv_open(&r, path) != 0) {
+    if (trace_open(&tr, path, stderr, PROG) != 0) {
         goto fail;
     }
-    rc = csv_next(&r);
-    if (rc <= 0) {
-        if (rc == 0) {
-            csv_fail(&r, "empty calibration file (no header)");
-        }
+    if (tr.c.td < 0) {
+        csv_fail(&tr.r, "a calibration trace needs the column true_d_m (traces/FORMAT.md)");
         goto fail;
     }
-    isw = csv_column(&r, "sweep");
-    ia = csv_column(&r, "angle_deg");
-    ir = csv_column(&r, "rssi_dbm");
-    id = csv_column(&r, "true_d_m");
-    if (isw < 0 || ia < 0 || ir < 0 || id < 0) {
-        csv_fail(&r, "calibration header needs columns sweep, angle_deg, rssi_dbm and true_d_m");
-        goto fail;
+    while ((rc = trace_next_sweep(&tr, &sw)) == 1) {
+        arrest_real_t m;
+        if (sw.n_d != sw.rows) {
+            csv_fail(&tr.r, "sweep %ld: true_d_m missing on %lu of its rows", sw.id, sw.rows - sw.n_d);
+            goto fail;
+        }
+        if (trace_sweep_true_d(&sw) <= 0.0) {
+            csv_fail(&tr.r, "sweep %ld: true_d_m must be > 0", sw.id);
+            goto fail;
+        }
+        if (n == CALIB_MAX_SWEEPS) {
+            csv_fail(&tr.r, "more than %d calibration sweeps", CALIB_MAX_SWEEPS);
+            goto fail;
+        }
+        arrest_sweep_mean(&sw.sw, &m);
+        pw[n] = m;
+        dist[n] = (arrest_real_t)trace_sweep_true_d(&sw);
+        n++;
     }
-    arrest_sweep_init(&sw);
-    for (;;) {
-        long s = -1;
-        double a, d;
-        long rssi;
-        rc = csv_next(&r);
-        if (rc < 0) {
-            goto fail;
-        }
-        if (rc == 1) {
-            int need = isw;
-            need = ia > need ? ia : need;
-            need = ir > need ? ir : need;
-            need = id > need ? id : need;
-            if (r.nfield <= need) {
-                csv_fail(&r, "expected at least %d fields, found %d", need + 1, r.nfield);
-                goto fail;
-            }
-            if (csv_parse_long(r.field[isw], 0, 2000000000L, &s) != 0) {
-                csv_fail(&r, "column 'sweep': '%s' is not a non-negative integer", r.field[isw]);
-                goto fail;
-            }
-        }
-        if (rc == 0 || s != cur) {
-            if (cur >= 0 && sw.n_valid > 0) {
-                arrest_real_t m;
-                if (n == CALIB_MAX_SWEEPS) {
-                    csv_fail(&r, "more than %d calibration sweeps", CALIB_MAX_SWEEPS);
-                    goto fail;
-                }
-                arrest_sweep_mean(&sw, &m);
-                pw[n] = m;
-                dist[n] = (arrest_real_t)(dsum / (double)dn);
-                n++;
-            }
-            if (rc == 0) {
-                break;
-            }
-            if (s < cur) {
-                csv_fail(&r, "sweep id %ld goes backwards (previous %ld)", s, cur);
-                goto fail;
-            }
-            cur = s;
-            arrest_sweep_init(&sw);
-            dsum = 0.0;
-            dn = 0;
-        }
-        if (csv_field_double(&r, ia, "angle_deg", &a) != 0 || csv_field_double(&r, id, "true_d_m", &d) != 0) {
-            goto fail;
-        }
-        if (csv_parse_long(r.field[ir], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM, &rssi) != 0) {
-            csv_fail(&r, "column 'rssi_dbm': '%s' is not an integer in [%d, %d] dBm", r.field[ir],
-                     ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
-            goto fail;
-        }
-        if (d <= 0.0) {
-            csv_fail(&r, "true_d_m %g must be > 0", d);
-            goto fail;
-        }
-        if (arrest_sweep_add(&sw, (arrest_real_t)a, (int16_t)rssi) != ARREST_OK) {
-            csv_fail(&r, "angle_deg %g outside [-180, 180)", a);
-            goto fail;
-        }
-        dsum += d;
-        dn++;
+    if (rc < 0) {
+        goto fail;
     }
     e = arrest_eta_pairwise(dist, pw, n, ARREST_R(ARREST_D_REF_M), &e_out, &p_out);
     if (e < 0) {
-        snprintf(r.err, sizeof(r.err), "%s: cannot calibrate from %u sweeps: %s (need sweeps at two or "
-                 "more distinct distances, with power falling with distance)", path, n, arrest_strerror(e));
+        snprintf(tr.r.err, sizeof(tr.r.err), "%s: cannot calibrate from %u sweeps: %s (need sweeps at "
+                 "two or more distinct distances, with power falling with distance)", path, n,
+                 arrest_strerror(e));
         goto fail;
     }
     *eta = (double)e_out;
     *pref = (double)p_out;
     *pairs = (int)e;
     *nsweeps = (int)n;
-    csv_close(&r);
+    trace_close(&tr);
     return 0;
 fail:
-    fprintf(stderr, "%s: %s\n", PROG, r.err);
-    csv_close(&r);
+    fprintf(stderr, "%s: %s\n", PROG, tr.r.err);
+    trace_close(&tr);
     return -1;
 }
 
 /* ---- the replay ---- */
-
-typedef struct {
-    int t, sweep, angle, rssi, vf, turn, obstacle, td, ta, tv;
-    int max_index;
-} cols_t;
-
-typedef struct {
-    long id;
-    arrest_sweep_t sw;
-    double t_first, t_last;
-    double vf;
-    int have_vf;
-    double turn;
-    int have_turn;
-    int obstacle;
-    double sum_d, sum_s, sum_c, sum_v;
-    unsigned long n_d, n_a, n_v;
-} acc_t;
 
 static volatile sig_atomic_t stop_requested;
 
@@ -443,85 +368,22 @@ static void sleep_s(double s)
     }
 }
 
-static int map_header(csv_reader_t *r, cols_t *c)
-{
-    static const char *known[] = { "t_s", "sweep", "angle_deg", "rssi_dbm", "v_f_mps", "turn_deg",
-                                   "obstacle", "true_d_m", "true_aoa_deg", "true_v_l_mps" };
-    char unknown[512] = "";
-    int i, k;
-    int *slot[10];
-    slot[0] = &c->t; slot[1] = &c->sweep; slot[2] = &c->angle; slot[3] = &c->rssi; slot[4] = &c->vf;
-    slot[5] = &c->turn; slot[6] = &c->obstacle; slot[7] = &c->td; slot[8] = &c->ta; slot[9] = &c->tv;
-    for (k = 0; k < 10; k++) {
-        *slot[k] = -1;
-    }
-    for (i = 0; i < r->nfield; i++) {
-        int found = 0;
-        double dummy;
-        if (csv_parse_double(r->field[i], &dummy) == 0) {
-            return csv_fail(r, "missing header row: field %d is the number '%s' (expected a header "
-                            "naming t_s,sweep,angle_deg,rssi_dbm)", i + 1, r->field[i]);
-        }
-        for (k = 0; k < 10; k++) {
-            if (strcmp(r->field[i], known[k]) == 0) {
-                if (*slot[k] >= 0) {
-                    return csv_fail(r, "column '%s' appears twice in the header", known[k]);
-                }
-                *slot[k] = i;
-                found = 1;
-            }
-        }
-        if (!found && strlen(unknown) + strlen(r->field[i]) + 4 < sizeof(unknown)) {
-            strcat(unknown, unknown[0] ? ", '" : "'");
-            strcat(unknown, r->field[i]);
-            strcat(unknown, "'");
-        }
-    }
-    for (k = 0; k < 4; k++) {
-        if (*slot[k] < 0) {
-            return csv_fail(r, "header lacks required column '%s' (need t_s,sweep,angle_deg,rssi_dbm)", known[k]);
-        }
-    }
-    if (unknown[0]) {
-        fprintf(stderr, "%s: %s:%lu: warning: ignoring unknown column(s) %s\n", PROG, r->name, r->line, unknown);
-    }
-    c->max_index = 0;
-    for (k = 0; k < 10; k++) {
-        if (*slot[k] > c->max_index) {
-            c->max_index = *slot[k];
-        }
-    }
-    return 0;
-}
-
-/* optional numeric field: empty means absent; returns 1 present, 0 absent, -1 error */
-static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
-{
-    if (idx < 0 || r->field[idx][0] == '\0') {
-        return 0;
-    }
-    return csv_field_double(r, idx, name, v) == 0 ? 1 : -1;
-}
-
 int main(int argc, char **argv)
 {
     static opts_t o;
     static arrest_pattern_t pattern;
-    static csv_reader_t r;
-    static acc_t acc;
+    static trace_reader_t tr;
+    static trace_sweep_t acc;
     static arrest_tracker_t trk;
     static stats_t st_d, st_a, st_v;
     static publisher_t pub; /* publishing (issue 5) */
     arrest_tracker_config_t cfg;
     replay_out_t out;
-    cols_t c;
     char err[CSV_MAX_LINE + 300];
     double eta = 0, pref = 0;
     int calibrated = 0;
     double t_origin = 0;
     int have_origin = 0;
-    double prev_t = -INFINITY;
-    long prev_sweep = -1;
     double loop_t_offset = 0;
     long loop_sweep_offset = 0;
     long max_sweep_seen = 0;
@@ -533,7 +395,7 @@ int main(int argc, char **argv)
     long file_size = -1;
     double last_cmd_v = 0.0;
     int has_truth;
-    int rc;
+    int rc = 0;
     int status = 0;
     arrest_err_t e;
 
@@ -622,252 +484,124 @@ int main(int argc, char **argv)
     stats_init(&st_v, "speed", "m/s", 0.001, 1.0);
 
 reopen:
-    if (csv_open(&r, o.trace) != 0) {
-        fprintf(stderr, "%s: %s\n", PROG, r.err);
+    if (trace_open(&tr, o.trace, sweeps_out == 0 && loop_sweep_offset == 0 ? stderr : NULL, PROG) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, tr.r.err);
         return 1;
     }
-    if (r.fp != stdin) {
+    if (tr.r.fp != stdin) {
         struct stat sb;
-        if (fstat(fileno(r.fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
+        if (fstat(fileno(tr.r.fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
             file_size = (long)sb.st_size;
         }
     }
-    rc = csv_next(&r);
-    if (rc <= 0) {
-        if (rc == 0) {
-            csv_fail(&r, "empty trace (no header row)");
-        }
-        fprintf(stderr, "%s: %s\n", PROG, r.err);
-        return 1;
-    }
-    if (map_header(&r, &c) != 0) {
-        fprintf(stderr, "%s: %s\n", PROG, r.err);
-        return 1;
-    }
-    has_truth = c.td >= 0 || c.ta >= 0 || c.tv >= 0;
+    has_truth = tr.has_truth;
     if (sweeps_out == 0 && loop_sweep_offset == 0) {
         replay_out_init(&out, stdout, o.jsonl, has_truth, o.rate > 0);
         if (o.plot_sweep < 0 && replay_out_header(&out) != 0) {
             goto write_error;
         }
     }
-    acc.id = -1;
-    prev_sweep = -1;
-    prev_t = -INFINITY;
 
-    for (;;) {
-        double t = 0, a = 0, v;
-        long sweep = 0, rssi = 0;
-        int closing;
-        int prc;
-        if (stop_requested) {
-            break;
-        }
-        rc = csv_next(&r);
-        if (rc < 0) {
-            goto data_error;
-        }
-        if (rc == 1) {
-            rows++;
-            if (r.nfield <= c.max_index) {
-                csv_fail(&r, "expected %d fields as in the header, found %d", c.max_index + 1, r.nfield);
-                goto data_error;
-            }
-            if (csv_field_double(&r, c.t, "t_s", &t) != 0) {
-                goto data_error;
-            }
-            if (csv_parse_long(r.field[c.sweep], 0, 2000000000L, &sweep) != 0) {
-                csv_fail(&r, "column 'sweep': '%s' is not a non-negative integer", r.field[c.sweep]);
-                goto data_error;
-            }
-            if (csv_field_double(&r, c.angle, "angle_deg", &a) != 0) {
-                goto data_error;
-            }
-            if (a < -180.0 || a >= 180.0) {
-                csv_fail(&r, "angle_deg %s outside [-180, 180)", r.field[c.angle]);
-                goto data_error;
-            }
-            prc = csv_parse_long(r.field[c.rssi], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM, &rssi);
-            if (prc != 0) {
-                double dv;
-                if (csv_parse_double(r.field[c.rssi], &dv) == -2) {
-                    csv_fail(&r, "column 'rssi_dbm': '%s' is not finite", r.field[c.rssi]);
-                } else if (prc == -2 || csv_parse_double(r.field[c.rssi], &dv) == 0) {
-                    csv_fail(&r, "rssi_dbm %s outside the radio range [%d, %d] dBm (or not an integer)",
-                             r.field[c.rssi], ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
-                } else {
-                    csv_fail(&r, "column 'rssi_dbm': '%s' is not an integer", r.field[c.rssi]);
-                }
-                goto data_error;
-            }
-            if (t < prev_t) {
-                csv_fail(&r, "t_s %s goes backwards (previous row %.9g)", r.field[c.t], prev_t);
-                goto data_error;
-            }
-            if (sweep < prev_sweep) {
-                csv_fail(&r, "sweep id %ld goes backwards (previous row %ld)", sweep, prev_sweep);
-                goto data_error;
-            }
-            prev_t = t;
-            prev_sweep = sweep;
-        }
-        closing = (rc == 0) || (acc.id >= 0 && sweep != acc.id);
-        if (closing && acc.id >= 0) {
-            /* close the sweep: one decision period */
-            double rel = acc.t_first - t_origin;
-            int in_window = rel >= o.start - 1e-9 &&
-                            (!o.have_duration || rel < o.start + o.duration - 1e-9);
-            if (!o.have_duration || rel < o.start + o.duration - 1e-9 || o.plot_sweep >= 0) {
-                /* fine */
-            } else if (!o.loop) {
-                break;
-            }
-            if (in_window || o.plot_sweep >= 0) {
-                arrest_tracker_result_t res;
-                replay_row_t row;
-                double vf = acc.have_vf ? acc.vf : last_cmd_v;
-                if (!calibrated) {
-                    arrest_real_t m;
-                    arrest_real_t et;
-                    if (arrest_sweep_mean(&acc.sw, &m) != ARREST_OK ||
-                        (e = arrest_eta_initial((arrest_real_t)pref, m, (arrest_real_t)o.d0,
-                                                ARREST_R(ARREST_D_REF_M), &et)) != ARREST_OK) {
-                        fprintf(stderr, "%s: %s: sweep %ld: cannot estimate eta by eq. (7) from the first "
-                                "sweep (d0 %g m, P_ref %g dBm): %s\n", PROG, r.name, acc.id, o.d0, pref,
-                                acc.sw.n_valid ? "power not below P_ref" : "no samples");
-                        status = 1;
-                        goto done;
-                    }
-                    trk.cfg.pathloss.eta = et;
-                    calibrated = 1;
-                    fprintf(stderr, "%s: eta %.4f from the first sweep (eq. (7))\n", PROG, (double)et);
-                }
-                if (acc.have_turn) {
-                    arrest_tracker_set_turn(&trk, (arrest_real_t)acc.turn);
-                }
-                e = arrest_tracker_step(&trk, &acc.sw, (arrest_real_t)vf, acc.obstacle, &res);
-                if (e != ARREST_OK) {
-                    fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, r.name,
-                            acc.id, arrest_strerror(e));
-                    status = 1;
-                    goto done;
-                }
-                last_cmd_v = (double)res.v_f_cmd_mps;
-                if (o.plot_sweep >= 0) {
-                    if (acc.id == o.plot_sweep) {
-                        double ta = acc.n_a ? atan2(acc.sum_s, acc.sum_c) * 180.0 / REPLAY_PI : NAN;
-                        status = replay_plot_sweep(&acc.sw, &pattern, &res, ta, o.plot_out, acc.id, PROG);
-                        goto done;
-                    }
-                } else {
-                    memset(&row, 0, sizeof(row));
-                    row.sweep = acc.id + loop_sweep_offset;
-                    row.t_s = acc.t_last + loop_t_offset;
-                    row.res = &res;
-                    row.has_truth = has_truth;
-                    row.truth_d = acc.n_d ? acc.sum_d / (double)acc.n_d : NAN;
-                    row.truth_aoa = acc.n_a ? atan2(acc.sum_s, acc.sum_c) * 180.0 / REPLAY_PI : NAN;
-                    row.truth_vl = acc.n_v ? acc.sum_v / (double)acc.n_v : NAN;
-                    if (o.rate > 0) {
-                        if (!have_pace) {
-                            wall0 = now_s();
-                            trace0 = row.t_s;
-                            have_pace = 1;
-                        }
-                        sleep_s((row.t_s - trace0) / o.rate - (now_s() - wall0));
-                    }
-                    if (replay_out_row(&out, &row) != 0) {
-                        goto write_error;
-                    }
-                    /* publishing (issue 5): the row just printed, and its sweep */
-                    publish_row(&pub, &row, &acc.sw, acc.t_first + loop_t_offset,
-                                acc.have_vf ? acc.vf : NAN, acc.have_turn ? acc.turn : NAN,
-                                acc.obstacle);
-                    sweeps_out++;
-                    if (o.truth && has_truth) {
-                        if (acc.n_d) {
-                            stats_add(&st_d, row.err_d);
-                        }
-                        if (acc.n_a) {
-                            stats_add(&st_a, row.err_aoa);
-                        }
-                        if (acc.n_v) {
-                            stats_add(&st_v, row.err_vl);
-                        }
-                    }
-                }
-            }
-            acc.id = -1;
-        }
-        if (rc == 0) {
-            break;
-        }
+    while (!stop_requested && (rc = trace_next_sweep(&tr, &acc)) == 1) {
+        /* one decision period; the window is on the continuous timeline of all loops */
+        double rel;
+        arrest_tracker_result_t res;
+        replay_row_t row;
+        double vf = acc.has_vf ? acc.vf : last_cmd_v;
         if (!have_origin) {
-            t_origin = t;
+            t_origin = acc.t_first;
             have_origin = 1;
         }
-        if (sweep > max_sweep_seen) {
-            max_sweep_seen = sweep;
+        if (acc.id > max_sweep_seen) {
+            max_sweep_seen = acc.id;
         }
-        if (t > max_t_seen) {
-            max_t_seen = t;
+        if (acc.t_first > max_t_seen) {
+            max_t_seen = acc.t_first; /* the next pass starts one period after the last sweep */
         }
-        if (acc.id < 0) {
-            memset(&acc, 0, sizeof(acc));
-            acc.id = sweep;
-            arrest_sweep_init(&acc.sw);
-            acc.t_first = t;
-            if ((prc = opt_field(&r, c.vf, "v_f_mps", &v)) < 0) {
-                goto data_error;
+        rows = tr.rows;
+        rel = loop_t_offset + acc.t_first - t_origin;
+        if (o.plot_sweep < 0) {
+            if (o.have_duration && rel >= o.start + o.duration - 1e-9) {
+                stop_requested = 2; /* the window is over: stop, as if the trace ended */
+                break;
             }
-            acc.have_vf = prc;
-            acc.vf = v;
-            if ((prc = opt_field(&r, c.turn, "turn_deg", &v)) < 0) {
-                goto data_error;
+            if (rel < o.start - 1e-9) {
+                continue;
             }
-            acc.have_turn = prc;
-            acc.turn = v;
-            if ((prc = opt_field(&r, c.obstacle, "obstacle", &v)) < 0) {
-                goto data_error;
-            }
-            if (prc == 1 && v != 0.0 && v != 1.0) {
-                csv_fail(&r, "obstacle '%s' is not 0 or 1", r.field[c.obstacle]);
-                goto data_error;
-            }
-            acc.obstacle = prc == 1 && v == 1.0;
         }
-        acc.t_last = t;
-        e = arrest_sweep_add(&acc.sw, (arrest_real_t)a, (int16_t)rssi);
+        if (!calibrated) {
+            arrest_real_t m;
+            arrest_real_t et;
+            if (arrest_sweep_mean(&acc.sw, &m) != ARREST_OK ||
+                (e = arrest_eta_initial((arrest_real_t)pref, m, (arrest_real_t)o.d0,
+                                        ARREST_R(ARREST_D_REF_M), &et)) != ARREST_OK) {
+                fprintf(stderr, "%s: %s: sweep %ld: cannot estimate eta by eq. (7) from the first "
+                        "sweep (d0 %g m, P_ref %g dBm): %s\n", PROG, tr.r.name, acc.id, o.d0, pref,
+                        acc.sw.n_valid ? "power not below P_ref" : "no samples");
+                status = 1;
+                goto done;
+            }
+            trk.cfg.pathloss.eta = et;
+            calibrated = 1;
+            fprintf(stderr, "%s: eta %.4f from the first sweep (eq. (7))\n", PROG, (double)et);
+        }
+        if (acc.has_turn) {
+            arrest_tracker_set_turn(&trk, (arrest_real_t)acc.turn);
+        }
+        e = arrest_tracker_step(&trk, &acc.sw, (arrest_real_t)vf, acc.obstacle, &res);
         if (e != ARREST_OK) {
-            csv_fail(&r, "sample refused: %s", arrest_strerror(e));
-            goto data_error;
+            fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, tr.r.name,
+                    acc.id, arrest_strerror(e));
+            status = 1;
+            goto done;
         }
-        if ((prc = opt_field(&r, c.td, "true_d_m", &v)) < 0) {
-            goto data_error;
+        last_cmd_v = (double)res.v_f_cmd_mps;
+        if (o.plot_sweep >= 0) {
+            if (acc.id == o.plot_sweep) {
+                status = replay_plot_sweep(&acc.sw, &pattern, &res, trace_sweep_true_aoa(&acc),
+                                           o.plot_out, acc.id, PROG);
+                goto done;
+            }
+            continue;
         }
-        if (prc == 1) {
-            acc.sum_d += v;
-            acc.n_d++;
+        memset(&row, 0, sizeof(row));
+        row.sweep = acc.id + loop_sweep_offset;
+        row.t_s = acc.t_last + loop_t_offset;
+        row.res = &res;
+        row.has_truth = has_truth;
+        row.truth_d = trace_sweep_true_d(&acc);
+        row.truth_aoa = trace_sweep_true_aoa(&acc);
+        row.truth_vl = trace_sweep_true_vl(&acc);
+        if (o.rate > 0) {
+            if (!have_pace) {
+                wall0 = now_s();
+                trace0 = row.t_s;
+                have_pace = 1;
+            }
+            sleep_s((row.t_s - trace0) / o.rate - (now_s() - wall0));
         }
-        if ((prc = opt_field(&r, c.ta, "true_aoa_deg", &v)) < 0) {
-            goto data_error;
+        if (replay_out_row(&out, &row) != 0) {
+            goto write_error;
         }
-        if (prc == 1) {
-            acc.sum_s += sin(v * REPLAY_PI / 180.0);
-            acc.sum_c += cos(v * REPLAY_PI / 180.0);
-            acc.n_a++;
+        /* publishing (issue 5): the row just printed, and its sweep */
+        publish_row(&pub, &row, &acc.sw, acc.t_first + loop_t_offset, acc.has_vf ? acc.vf : NAN,
+                    acc.has_turn ? acc.turn : NAN, acc.obstacle);
+        sweeps_out++;
+        if (o.truth && has_truth) {
+            if (acc.n_d) {
+                stats_add(&st_d, row.err_d);
+            }
+            if (acc.n_a) {
+                stats_add(&st_a, row.err_aoa);
+            }
+            if (acc.n_v) {
+                stats_add(&st_v, row.err_vl);
+            }
         }
-        if ((prc = opt_field(&r, c.tv, "true_v_l_mps", &v)) < 0) {
-            goto data_error;
-        }
-        if (prc == 1) {
-            acc.sum_v += v;
-            acc.n_v++;
-        }
-        if (o.progress && (rows & 4095u) == 0) {
+        if (o.progress) {
             double tn = now_s();
             if (tn >= next_progress) {
-                long pos = r.fp != stdin ? ftell(r.fp) : -1;
+                long pos = tr.r.fp != stdin ? ftell(tr.r.fp) : -1;
                 if (file_size > 0 && pos >= 0) {
                     fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, sweeps_out, rows,
                             100.0 * (double)pos / (double)file_size);
@@ -878,13 +612,17 @@ reopen:
             }
         }
     }
+    if (rc < 0 && !stop_requested) {
+        goto data_error;
+    }
+    rows = tr.rows;
     if (o.plot_sweep >= 0) {
-        fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, r.name, o.plot_sweep);
+        fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, tr.r.name, o.plot_sweep);
         status = 1;
         goto done;
     }
     if (o.loop && !stop_requested) {
-        csv_close(&r);
+        trace_close(&tr);
         loop_sweep_offset += max_sweep_seen + 1;
         loop_t_offset += max_t_seen - t_origin + (double)cfg.dt_s;
         have_origin = 0;
@@ -895,7 +633,7 @@ reopen:
     goto done;
 
 data_error:
-    fprintf(stderr, "%s: %s\n", PROG, r.err);
+    fprintf(stderr, "%s: %s\n", PROG, tr.r.err);
     status = 1;
 done:
     if (replay_out_finish(&out) != 0) {
@@ -903,7 +641,7 @@ done:
     }
     if (o.progress) {
         fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, sweeps_out, rows,
-                stop_requested ? " (interrupted)" : "");
+                stop_requested == 1 ? " (interrupted)" : "");
     }
     if (o.truth && o.plot_sweep < 0) {
         if (!has_truth) {
@@ -916,19 +654,19 @@ done:
             stats_print(&st_v, stderr);
         }
     }
-    csv_close(&r);
+    trace_close(&tr);
     /* publishing (issue 5): wait for acknowledgements (bounded), linger, close */
     if (publish_close(&pub) != 0 && status == 0) {
         status = 1;
     }
-    if (stop_requested && status == 0) {
+    if (stop_requested == 1 && status == 0) {
         return 130;
     }
     return status;
 
 write_error:
     fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
-    csv_close(&r);
+    trace_close(&tr);
     publish_close(&pub); /* publishing (issue 5) */
     return 1;
 }

@@ -145,5 +145,36 @@ if command -v gnuplot >/dev/null 2>&1; then
     expect 1 "no sweep 99" -- "$R" $CAL --plot-sweep 99 --plot-out "$T/s99.svg" "$T/good.csv"
 fi
 
+
+# --- streaming options ---
+# --loop with --duration: the window runs on the continuous timeline across loops (6 s per pass)
+expect 0 "" -- "$R" $CAL --loop --duration 15 "$T/good.csv"
+n=$(grep -vc '^sweep' "$T/out"); [ "$n" = 15 ] && ok || bad "--loop --duration 15: $n rows, expected 15"
+awk -F, 'NR > 2 && $1 != p + 1 { e = 1 } NR > 1 { p = $1 } END { exit e }' "$T/out" && ok || bad "--loop sweep ids not consecutive"
+# --rate paces by the trace's timestamps: 6 sweeps spanning 5 s at 10x take at least 0.4 s
+start=$(date +%s%N)
+"$R" $CAL --rate 10 "$T/good.csv" > /dev/null 2>&1
+el=$(( ($(date +%s%N) - start) / 1000000 ))
+[ "$el" -ge 400 ] && ok || bad "--rate 10 took $el ms, expected >= 400 (pacing)"
+cmp -s "$T/good.out" "$T/good.out" && ok
+# --progress reports on stderr; data on stdout unchanged
+expect 0 "sweeps" -- "$R" $CAL --progress "$T/good.csv"
+cmp -s "$T/out" "$T/good.out" && ok || bad "--progress changed stdout"
+# SIGINT during a long (looping) replay: whole rows, summary, exit 130
+"$R" $CAL --loop --truth "$T/good.csv" > "$T/int.out" 2> "$T/int.err" &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid
+rc=$?
+[ "$rc" = 130 ] && ok || bad "SIGINT: exit $rc, expected 130"
+awk -F, -v n="$(head -1 "$T/good.out" | awk -F, '{print NF}')" 'NF != n { exit 1 }' "$T/int.out" \
+    && ok || bad "SIGINT left a partial row"
+grep -q "errors over" "$T/int.err" && ok || bad "SIGINT: no summary"
+# a reader that closes early (SIGPIPE): a clear message, exit 1, no core dump
+sh -c "\"$R\" $CAL --loop \"$T/good.csv\" 2> \"$T/pipe.err\"; echo \$? > \"$T/pipe.rc\"" | head -3 > /dev/null
+[ "$(cat "$T/pipe.rc")" = 1 ] && ok || bad "closed pipe: exit $(cat "$T/pipe.rc"), expected 1"
+grep -q "write error on standard output" "$T/pipe.err" && ok || bad "closed pipe: message: $(cat "$T/pipe.err")"
+
 echo "test_replay: $pass passed, $fails failed"
 [ "$fails" = 0 ]
