@@ -63,6 +63,7 @@ include mk/synth.mk
 include mk/firmware.mk
 include mk/middleware.mk
 include mk/tools.mk
+include mk/bench.mk
 include mk/tests.mk
 
 install: $(LIB)

@@ -434,6 +434,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     uint32_t c;
     uint32_t shift;
     uint32_t w2shift = 0;
+    uint32_t shift2 = 0;
     int64_t wden = 1;
     int64_t const1 = 0; /* 4 sum R^2 */
     int64_t const2 = 0; /* sum over clusters of w2 * 4 sum R^2 */
@@ -573,6 +574,10 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             w2[c] = (int32_t)(wden / cl_len[c]);
             const2 += ((4 * sr2) >> w2shift) * w2[c];
         }
+        shift2 = shift - w2shift;
+        while (((int64_t)1 << (shift2 - shift + w2shift)) < wden) {
+            shift2++;
+        }
     }
 
     /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
@@ -593,13 +598,11 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
         track_add(&t1, b, c1);
         if (need2) {
-            /* back to the scale of c1: c2 / D * 2^w2shift */
-            int64_t c2n = (int64_t)((uint64_t)c2 / (uint64_t)wden) << w2shift;
             track_add(&t2, b, c2);
-            work->curve[b] = (uint32_t)((uint64_t)(store2 ? c2n : c1) >> shift);
-        } else {
-            work->curve[b] = (uint32_t)((uint64_t)c1 >> shift);
         }
+        /* c2 <= cost * D / 2^w2shift < 2^(32 + shift + log2 D - w2shift): shift2 brings it to
+         * 32 bits like shift does for c1 */
+        work->curve[b] = store2 ? (uint32_t)((uint64_t)c2 >> shift2) : (uint32_t)((uint64_t)c1 >> shift);
     }
     track_end(&t1);
     track_end(&t2);
@@ -616,16 +619,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             /* t2 runs on c2 = cost * D / 2^w2shift */
             arrest_real_t u2 = unit * (arrest_real_t)((int64_t)1 << w2shift) / (arrest_real_t)wden /
                                (arrest_real_t)ncl;
-            summarise_fast(&t2, NULL, shift, cfg->refine, u2, &s2);
-            if (store2) {
-                /* margin from the stored curve, in c1 scale units: redo with matching figures */
-                curve_summary_t m;
-                track_t tn = t2;
-                tn.best = (int64_t)((uint64_t)t2.best / (uint64_t)wden) << w2shift;
-                tn.sum = (int64_t)((uint64_t)t2.sum / (uint64_t)wden) << w2shift;
-                summarise_fast(&tn, work->curve, shift, 0, ARREST_R(1.0), &m);
-                s2.margin = m.margin;
-            }
+            summarise_fast(&t2, store2 ? work->curve : NULL, shift2, cfg->refine, u2, &s2);
             res->cluster_deg = s2.angle_deg;
         }
     }
