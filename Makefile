@@ -62,6 +62,7 @@ include mk/gains.mk
 include mk/synth.mk
 include mk/firmware.mk
 include mk/middleware.mk
+include mk/record.mk
 include mk/tools.mk
 include mk/bench.mk
 include mk/tests.mk
