@@ -7,6 +7,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -166,6 +167,57 @@ int csv_column(const csv_reader_t *r, const char *name)
     return -1;
 }
 
+/* Exact fast path (Clinger): a decimal with at most 15 significant digits and at most 22 digits
+ * after the point is m / 10^k with m < 2^53 and 10^k exact, so one correctly rounded division
+ * gives the same double as strtod. Returns 1 when it applied. */
+static int fast_decimal(const char *s, double *out)
+{
+    static const double pow10[23] = { 1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                      1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+    const char *q = s;
+    uint64_t m = 0;
+    int digits = 0;
+    int frac = 0;
+    int neg = 0;
+    if (*q == '-' || *q == '+') {
+        neg = *q == '-';
+        q++;
+    }
+    while (*q >= '0' && *q <= '9') {
+        if (m != 0 || *q != '0') {
+            digits++;
+        }
+        m = m * 10u + (uint64_t)(*q - '0');
+        q++;
+        if (digits > 15) {
+            return 0;
+        }
+    }
+    if (*q == '.') {
+        q++;
+        while (*q >= '0' && *q <= '9') {
+            if (m != 0 || *q != '0') {
+                digits++;
+            }
+            m = m * 10u + (uint64_t)(*q - '0');
+            frac++;
+            q++;
+            if (digits > 15 || frac > 22) {
+                return 0;
+            }
+        }
+    }
+    if (*q != '\0') {
+        return 0; /* exponent or junk: leave it to strtod */
+    }
+    *out = (double)m / pow10[frac];
+    if (neg) {
+        *out = -*out;
+    }
+    return 1;
+}
+
 int csv_parse_double(const char *s, double *out)
 {
     char *end;
@@ -184,6 +236,9 @@ int csv_parse_double(const char *s, double *out)
     }
     if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
         return -1;
+    }
+    if (fast_decimal(s, out)) {
+        return 0;
     }
     errno = 0;
     v = strtod(s, &end);

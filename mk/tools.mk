@@ -52,3 +52,12 @@ demo: deps
 	@echo "== per-sweep estimates written to $(O)/demo-$(DEMO_ENV).csv (first rows:)"
 	@head -4 $(O)/demo-$(DEMO_ENV).csv | cut -d, -f1-11
 	@echo "== harder environments: make demo DEMO_ENV=office | hallway | home"
+
+# the CSV number parser's fast path is exact (same double as strtod)
+$(O)/test/csv_parse_check: test/cli/csv_parse_check.c $(O)/cli/csv.o
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $^ -lm -o $@
+test-cli: test-csv-parse
+.PHONY: test-csv-parse
+test-csv-parse: $(O)/test/csv_parse_check
+	@$<
