@@ -60,6 +60,7 @@ deps:
 # Each fragment owns one area; unit-test lists (UNIT_TESTS) must be complete before tests.mk.
 include mk/gains.mk
 include mk/synth.mk
+include mk/emulate.mk
 include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk

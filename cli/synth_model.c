@@ -716,3 +716,198 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
     }
     return 0;
 }
+
+/* ---- one sweep at a time, for closed-loop tools (synth_model.h, synth_channel_t) ------------- */
+
+/* Streams of synth_channel_t, distinct from synth_run's ST_* so that the two never share draws. */
+enum { ST_CH_NLOS = 101, ST_CH_SHADOW = 102, ST_CH_PHASE = 103, ST_CH_LOSS = 104 };
+
+typedef struct {
+    const char *name;
+    double eta, sigma, sweep_sigma, sweep_corr;
+    int n_rays;
+    synth_ray_t rays[SYNTH_MAX_RAYS];
+    double nlos_db, nlos_enter, nlos_exit;
+    double ge_p_gb, ge_p_bg, ge_loss_good, ge_loss_bad;
+} channel_preset_t;
+
+/* The channel settings of arrest-synth's presets (cli/arrest-synth.c, docs/channel-model.md,
+ * "Environment presets"); every other channel option keeps arrest-synth's default. */
+static const channel_preset_t channel_presets[] = {
+    { "open", 2.0, 2.0, 0.7, 0.8, 2, { { -12.0, 140.0, 1 }, { -15.0, -90.0, 0 } },
+      0.0, 0.0, 1.0, 0.005, 0.12, 0.01, 0.6 },
+    { "hallway", 1.8, 2.5, 1.2, 0.9, 3,
+      { { -5.0, 180.0, 0 }, { -8.0, 25.0, 1 }, { -8.0, -25.0, 1 } },
+      10.0, 0.01, 0.2, 0.01, 0.08, 0.02, 0.8 },
+    { "office", 3.0, 3.0, 2.0, 0.9, 3,
+      { { -4.0, 70.0, 0 }, { -6.0, -110.0, 1 }, { -9.0, 160.0, 0 } },
+      12.0, 0.04, 0.12, 0.03, 0.06, 0.05, 0.95 },
+    { "home", 2.5, 2.5, 1.5, 0.9, 2, { { -6.0, 100.0, 0 }, { -8.0, -150.0, 1 } },
+      8.0, 0.02, 0.25, 0.015, 0.07, 0.03, 0.85 },
+};
+
+int synth_channel_preset(const char *name, synth_config_t *cfg)
+{
+    size_t i;
+    memset(cfg, 0, sizeof(*cfg));
+    for (i = 0; i < sizeof(channel_presets) / sizeof(channel_presets[0]); i++) {
+        const channel_preset_t *p = &channel_presets[i];
+        int r;
+        if (strcmp(p->name, name) != 0) {
+            continue;
+        }
+        /* arrest-synth's defaults for the options the presets do not set */
+        cfg->p_ref_dbm = -40.0;
+        cfg->d_min_m = 0.1;
+        cfg->sens_dbm = -97;
+        cfg->sat_dbm = -10;
+        cfg->soft_db = 0.0;
+        cfg->eta = p->eta;
+        cfg->sigma_db = p->sigma;
+        cfg->sweep_sigma_db = p->sweep_sigma;
+        cfg->sweep_corr = p->sweep_corr;
+        cfg->n_rays = p->n_rays;
+        for (r = 0; r < p->n_rays; r++) {
+            cfg->rays[r] = p->rays[r];
+        }
+        cfg->nlos_db = p->nlos_db;
+        cfg->nlos_enter = p->nlos_enter;
+        cfg->nlos_exit = p->nlos_exit;
+        cfg->ge_p_gb = p->ge_p_gb;
+        cfg->ge_p_bg = p->ge_p_bg;
+        cfg->ge_loss_good = p->ge_loss_good;
+        cfg->ge_loss_bad = p->ge_loss_bad;
+        return 0;
+    }
+    return -1;
+}
+
+void synth_channel_init(synth_channel_t *ch, const synth_config_t *cfg, const synth_pattern_t *pat,
+                        uint64_t seed)
+{
+    memset(ch, 0, sizeof(*ch));
+    ch->cfg = cfg;
+    ch->pat = pat;
+    synth_rng_seed(&ch->r_nlos, seed, ST_CH_NLOS);
+    synth_rng_seed(&ch->r_shadow, seed, ST_CH_SHADOW);
+    synth_rng_seed(&ch->r_phase, seed, ST_CH_PHASE);
+    synth_rng_seed(&ch->r_loss, seed, ST_CH_LOSS);
+}
+
+int synth_channel_step_of_bin(const synth_channel_t *ch, int bin)
+{
+    int cw = (ch->k & 1) != 0;
+    return cw ? (NBINS - bin) % NBINS : bin;
+}
+
+int synth_channel_sweep(synth_channel_t *ch, const double *d_m, const double *beta_deg, int *rssi,
+                        unsigned char *valid)
+{
+    const synth_config_t *cfg = ch->cfg;
+    const synth_pattern_t *pat = ch->pat;
+    int cw = (ch->k & 1) != 0;
+    int n_valid = 0;
+    int i;
+    int j;
+
+    /* per-sweep state: NLOS chain, AR(1) shadowing, per-sweep ray phases (step 2, 3) */
+    {
+        double u = synth_rng_uniform(&ch->r_nlos);
+        double n = synth_rng_normal(&ch->r_shadow);
+        if (ch->k > 0) {
+            if (!ch->nlos && u < cfg->nlos_enter) {
+                ch->nlos = 1;
+            } else if (ch->nlos && u < cfg->nlos_exit) {
+                ch->nlos = 0;
+            }
+            ch->shadow_sweep = cfg->sweep_corr * ch->shadow_sweep +
+                               sqrt(1.0 - cfg->sweep_corr * cfg->sweep_corr) *
+                                   cfg->sweep_sigma_db * n;
+        } else {
+            ch->shadow_sweep = cfg->sweep_sigma_db * n;
+        }
+        for (i = 0; i < cfg->n_rays; i++) {
+            if (!cfg->rays[i].per_sample) {
+                phasor_t ph = random_phasor(&ch->r_phase);
+                ch->ray_re[i] = ph.re;
+                ch->ray_im[i] = ph.im;
+            }
+        }
+    }
+
+    for (j = 0; j < NBINS; j++) {
+        int bin = cw ? (NBINS - j) % NBINS : j;
+        double phi = -180.0 + (double)bin * (360.0 / (double)NBINS);
+        double de = d_m[bin] < cfg->d_min_m ? cfg->d_min_m : d_m[bin];
+        /* channel-model.md step 1: path loss of the sweep average minus the pattern's mean gain */
+        double plos = cfg->p_ref_dbm - 10.0 * cfg->eta * log10(de) - pat->mean_db;
+        double beta = beta_deg[bin];
+        double nsh;
+        double u_soft;
+        double u_ge;
+        double pw;
+        double r;
+        int lost = 0;
+        /* step 5: one Gilbert-Elliott transition per antenna step */
+        {
+            double u = synth_rng_uniform(&ch->r_loss);
+            if (!ch->ge_started) {
+                ch->ge_bad = u < synth_ge_stationary_bad(cfg);
+                ch->ge_started = 1;
+                u = synth_rng_uniform(&ch->r_loss);
+            }
+            if (!ch->ge_bad && u < cfg->ge_p_gb) {
+                ch->ge_bad = 1;
+            } else if (ch->ge_bad && u < cfg->ge_p_bg) {
+                ch->ge_bad = 0;
+            }
+        }
+        nsh = synth_rng_normal(&ch->r_shadow);
+        u_soft = synth_rng_uniform(&ch->r_loss);
+        u_ge = synth_rng_uniform(&ch->r_loss);
+        /* step 2: direct ray with the gain at its offset, rays added coherently */
+        if (cfg->n_rays == 0) {
+            pw = plos - (ch->nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi);
+        } else {
+            double re = pow(10.0, (plos - (ch->nlos ? cfg->nlos_db : 0.0) +
+                                   synth_pattern_gain(pat, beta - phi)) / 20.0);
+            double im = 0.0;
+            double pp;
+            for (i = 0; i < cfg->n_rays; i++) {
+                double a;
+                if (cfg->rays[i].per_sample) {
+                    phasor_t ph = random_phasor(&ch->r_phase);
+                    ch->ray_re[i] = ph.re;
+                    ch->ray_im[i] = ph.im;
+                }
+                a = pow(10.0, (plos + cfg->rays[i].rel_db +
+                               synth_pattern_gain(pat, beta + cfg->rays[i].angle_deg - phi)) /
+                                  20.0);
+                re += a * ch->ray_re[i];
+                im += a * ch->ray_im[i];
+            }
+            pp = re * re + im * im;
+            pw = pp > 1e-30 ? 10.0 * log10(pp) : -300.0;
+        }
+        /* steps 3-5: shadowing, integer RSSI, sensitivity, loss, saturation */
+        pw += ch->shadow_sweep + cfg->sigma_db * nsh;
+        r = floor(pw + 0.5);
+        if (r < (double)cfg->sens_dbm) {
+            lost = 1;
+        } else if (cfg->soft_db > 0.0 && r < (double)cfg->sens_dbm + cfg->soft_db &&
+                   u_soft < ((double)cfg->sens_dbm + cfg->soft_db - r) / cfg->soft_db) {
+            lost = 1;
+        }
+        if (u_ge < (ch->ge_bad ? cfg->ge_loss_bad : cfg->ge_loss_good)) {
+            lost = 1;
+        }
+        if (r > (double)cfg->sat_dbm) {
+            r = (double)cfg->sat_dbm;
+        }
+        valid[bin] = (unsigned char)!lost;
+        rssi[bin] = lost ? 0 : (int)r;
+        n_valid += !lost;
+    }
+    ch->k++;
+    return n_valid;
+}

@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "synth_pattern.h"
+#include "synth_rng.h"
 
 #define SYNTH_MAX_RAYS 8
 #define SYNTH_MAX_CALIB 64
@@ -112,6 +113,73 @@ long synth_total_sweeps(const synth_config_t *cfg);
  */
 int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *out, char *err,
               size_t errlen);
+
+/* ---- one sweep at a time, for closed-loop tools (arrest-emulate, issue 7) ------------------- */
+
+/**
+ * The channel of docs/channel-model.md ("Received power of one sample", steps 1-5) as a generator
+ * of whole sweeps for a geometry the caller supplies, period by period: the closed-loop emulator
+ * moves the robots itself and asks for the sweep of each period. Per sweep: the NLOS chain, the
+ * AR(1) per-sweep shadowing and the per-sweep ray phases advance once; per antenna step: one
+ * Gilbert-Elliott transition and exactly one beacon (200 beacons per 200-step revolution), the
+ * power of eq. (6) plus the pattern, coherent rays, per-sample shadowing, integer rounding,
+ * sensitivity (soft edge), loss and saturation. Even sweeps turn counter-clockwise, odd ones
+ * clockwise. The caller gives the geometry of each bin (a snapshot, or the robots' positions at
+ * the time each bin is visited: synth_channel_step_of_bin()).
+ *
+ * Every process draws from its own stream (streams 101-104 of the seed, distinct from synth_run's),
+ * and the number of draws per sweep is fixed whatever the geometry and the outcome, so two callers
+ * with the same seed see the same channel randomness even if their geometries differ.
+ * synth_run() does not use this generator; the traces it writes are unchanged by it.
+ */
+typedef struct {
+    const synth_config_t *cfg; /**< channel fields used: p_ref_dbm ... ge_loss_bad */
+    const synth_pattern_t *pat;
+    synth_rng_t r_nlos;
+    synth_rng_t r_shadow;
+    synth_rng_t r_phase;
+    synth_rng_t r_loss;
+    long k;              /**< sweeps generated so far */
+    int nlos;            /**< 1 while in an NLOS stretch */
+    int ge_bad;          /**< Gilbert-Elliott state */
+    int ge_started;
+    double shadow_sweep; /**< the AR(1) per-sweep shadowing, dB */
+    double ray_re[SYNTH_MAX_RAYS];
+    double ray_im[SYNTH_MAX_RAYS];
+} synth_channel_t;
+
+/**
+ * @brief The channel fields of a synth_config_t (P_ref, eta, d_min, shadowing, rays, NLOS, radio,
+ *        Gilbert-Elliott) from arrest-synth's defaults and environment preset NAME ("open",
+ *        "hallway", "office", "home"), the same values as `arrest-synth --env NAME` (the test of
+ *        arrest-emulate compares them with the shipped traces' generator lines). Motion, timing and
+ *        calibration fields are left zero.
+ * @return 0, or -1 for an unknown name (cfg zeroed)
+ */
+int synth_channel_preset(const char *name, synth_config_t *cfg);
+
+/** @brief Start a channel on seed `seed`; cfg and pat must outlive it. */
+void synth_channel_init(synth_channel_t *ch, const synth_config_t *cfg, const synth_pattern_t *pat,
+                        uint64_t seed);
+
+/**
+ * @brief Antenna step (0 .. ARREST_SWEEP_BINS-1, in time order) at which the next sweep visits
+ *        bin `bin`: even sweeps turn counter-clockwise (step = bin), odd ones clockwise. A caller
+ *        whose robots move during the revolution uses it to place each bin's geometry in time.
+ */
+int synth_channel_step_of_bin(const synth_channel_t *ch, int bin);
+
+/**
+ * @brief The next sweep, for the geometry the caller gives per bin.
+ * @param[in]  d_m       ARREST_SWEEP_BINS Leader distances, m, by bin (the same value in every
+ *                       entry for a static snapshot)
+ * @param[in]  beta_deg  ARREST_SWEEP_BINS Leader bearings in R_F, CCW degrees, by bin
+ * @param[out] rssi      ARREST_SWEEP_BINS integer RSSI values, dBm, by bin (0 where lost)
+ * @param[out] valid     ARREST_SWEEP_BINS flags: 1 received, 0 lost
+ * @return the number of bins received
+ */
+int synth_channel_sweep(synth_channel_t *ch, const double *d_m, const double *beta_deg, int *rssi,
+                        unsigned char *valid);
 
 /** The column header row (without the line end). */
 #define SYNTH_HEADER                                                                               \

@@ -1,0 +1,1285 @@
+/*
+ * arrest-emulate: the closed-loop Leader / TrackBot emulation of Section VII of the paper
+ * (docs/emulation.md). For each setting (v_L^max, v_F^max, controlled errors) and each strategy,
+ * `--runs` independent Leader paths of `--periods` periods; the TrackBot runs the library's tracker
+ * on sweeps synthesised for the true geometry (Section VII-A interpolation of calibration samples,
+ * or arrest-synth's channel model) or on observations with controlled errors (Section X-B).
+ *
+ * Output: one JSON object (JSON Lines) or CSV row per setting and strategy on stdout; optionally
+ * every period (--steps) and the quantiles of the distance and of the errors (--cdf).
+ * Exit status: 0 success, 1 runtime error (unreadable or unusable file: FILE:LINE: message),
+ * 2 usage error.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "arrest/arrest.h"
+#include "arrest/dare.h"
+#include "csv.h"
+#include "emulate_sim.h"
+#include "patternfile.h"
+#include "synth_model.h"
+#include "synth_pattern.h"
+
+#define PROG "arrest-emulate"
+#define MAX_VALUES 10000
+
+#if defined(__GNUC__)
+static void usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
+#endif
+
+/* One line on stderr, the hint, exit 2 (STYLE.md, CLI conventions). */
+static void usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, PROG ": ");
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nTry '" PROG " --help' for more information.\n");
+    exit(2);
+}
+
+static const char *const strategy_names[] = { "optimistic", "pragmatic", "baseline" };
+static const char *const env_names[] = { "open", "hallway", "office", "home" };
+
+/* ---- options --------------------------------------------------------------------------------- */
+
+/* A value or a range LO:HI:STEP, expanded. */
+typedef struct {
+    const char *text;
+    double v[MAX_VALUES];
+    int n;
+} range_t;
+
+typedef struct {
+    int strategies[3];
+    int n_strategies;
+    emu_source_t source;
+    int ctrl;
+    const char *env;
+    const char *calib;
+    const char *pattern;
+    double extra_var;
+    int sens_dbm;
+    int sat_dbm;
+    range_t vl;
+    range_t ratio;
+    range_t vf;
+    int have_vf;
+    int have_ratio;
+    range_t cd;
+    range_t ca;
+    double ctrl_sd;
+    int have_ctrl_sd;
+    double dt;
+    double d_th;
+    long periods;
+    long runs;
+    uint64_t seed;
+    double init_dist;
+    int leader_static;
+    double l_min_frac;
+    double l_turn_p;
+    double l_max_turn;
+    double l_rev_p;
+    int csv;
+    const char *steps;
+    const char *cdf;
+    int timing;
+    int scan_concurrent;
+    int print_channel;
+    int pool;
+} opts_t;
+
+static double parse_num(const char *opt, const char *arg)
+{
+    double v;
+    if (csv_parse_double(arg, &v) != 0) {
+        usage_error("--%s: '%s' is not a finite number", opt, arg);
+    }
+    return v;
+}
+
+static double num_in(const char *opt, const char *arg, double lo, int lo_open, double hi)
+{
+    double v = parse_num(opt, arg);
+    if ((lo_open ? !(v > lo) : !(v >= lo)) || v > hi) {
+        usage_error("--%s: %s is out of range (must be %s %g and <= %g)", opt, arg,
+                    lo_open ? ">" : ">=", lo, hi);
+    }
+    return v;
+}
+
+static long int_in(const char *opt, const char *arg, long lo, long hi)
+{
+    long v;
+    int rc = csv_parse_long(arg, lo, hi, &v);
+    if (rc == -1) {
+        usage_error("--%s: '%s' is not an integer", opt, arg);
+    }
+    if (rc == -2) {
+        usage_error("--%s: %s is out of range [%ld, %ld]", opt, arg, lo, hi);
+    }
+    return v;
+}
+
+/* V or LO:HI:STEP (STEP > 0, HI >= LO); every value must satisfy v > lo (lo_open) or v >= lo. */
+static void parse_range(const char *opt, const char *arg, range_t *r, double lo, int lo_open,
+                        double hi)
+{
+    const char *c1 = strchr(arg, ':');
+    r->text = arg;
+    r->n = 0;
+    if (c1 == NULL) {
+        r->v[0] = num_in(opt, arg, lo, lo_open, hi);
+        r->n = 1;
+        return;
+    }
+    {
+        char buf[3][64];
+        const char *c2 = strchr(c1 + 1, ':');
+        double a;
+        double b;
+        double st;
+        double count;
+        long i;
+        long m;
+        size_t l0 = (size_t)(c1 - arg);
+        size_t l1;
+        size_t l2;
+        if (c2 == NULL || strchr(c2 + 1, ':') != NULL) {
+            usage_error("--%s: '%s' is not a value or a range LO:HI:STEP", opt, arg);
+        }
+        l1 = (size_t)(c2 - c1 - 1);
+        l2 = strlen(c2 + 1);
+        if (l0 == 0 || l1 == 0 || l2 == 0 || l0 >= 64 || l1 >= 64 || l2 >= 64) {
+            usage_error("--%s: '%s' is not a range LO:HI:STEP", opt, arg);
+        }
+        memcpy(buf[0], arg, l0);
+        buf[0][l0] = '\0';
+        memcpy(buf[1], c1 + 1, l1);
+        buf[1][l1] = '\0';
+        memcpy(buf[2], c2 + 1, l2);
+        buf[2][l2] = '\0';
+        if (csv_parse_double(buf[0], &a) != 0 || csv_parse_double(buf[1], &b) != 0 ||
+            csv_parse_double(buf[2], &st) != 0) {
+            usage_error("--%s: '%s' is not a range LO:HI:STEP of finite numbers", opt, arg);
+        }
+        if (!(st > 0.0)) {
+            usage_error("--%s: range '%s': STEP must be > 0", opt, arg);
+        }
+        if (b < a) {
+            usage_error("--%s: range '%s' is empty (HI < LO)", opt, arg);
+        }
+        count = floor((b - a) / st + 1e-9) + 1.0;
+        if (count > (double)MAX_VALUES) {
+            usage_error("--%s: range '%s' has more than %d values", opt, arg, MAX_VALUES);
+        }
+        m = (long)count;
+        for (i = 0; i < m; i++) {
+            /* by multiplication, rounded to 1e-9: 1:3:0.1 gives 1.7, not 1.7000000002 */
+            double v = a + (double)i * st;
+            v = round(v * 1e9) / 1e9;
+            if ((lo_open ? !(v > lo) : !(v >= lo)) || v > hi) {
+                usage_error("--%s: range '%s' holds %g, out of range (must be %s %g and <= %g)",
+                            opt, arg, v, lo_open ? ">" : ">=", lo, hi);
+            }
+            r->v[r->n++] = v;
+        }
+    }
+}
+
+static void help(void)
+{
+    printf(
+"Usage: " PROG " [OPTION]...\n"
+"Closed-loop Leader/TrackBot emulation of Section VII of the ARREST paper: a Leader on a random\n"
+"path, a TrackBot driven by libarrest's tracker on sweeps synthesised for the true geometry\n"
+"each period. One JSON object per setting and strategy on stdout (JSON Lines), or CSV rows.\n"
+"Same seed => same Leader paths and same channel randomness for every strategy and setting.\n"
+"\n"
+"Strategies and settings (VALUE or a range LO:HI:STEP; every combination is run):\n"
+"  -s, --strategy LIST     optimistic, pragmatic, baseline, or all, comma-separated [all]\n"
+"      --vl-max V|RANGE    v_L^max: the Leader's top speed, m/s, > 0 [1]\n"
+"      --vf-ratio R|RANGE  v_F^max = R x v_L^max, R > 0 [1.8]\n"
+"      --vf-max V|RANGE    v_F^max, m/s, > 0 (instead of --vf-ratio)\n"
+"      --dt S              delta t: decision period and state-update step, s, > 0 [1]\n"
+"                          Gains are solved at start-up for every (dt, v_L^max, v_F^max)\n"
+"                          (arrest_dare_arrest_gains); Pragmatic needs v_F^max > v_L^max and is\n"
+"                          reported as infeasible otherwise.\n"
+"Observations (one of):\n"
+"      --channel C         calib: the Section VII-A interpolation of calibration samples;\n"
+"                          model: arrest-synth's channel model (docs/channel-model.md) [calib]\n"
+"      --env NAME          open, hallway, office, home: the environment of the default\n"
+"                          calibration trace and of the channel model preset [open]\n"
+"      --calib FILE        calibration trace (sweeps at known distances, traces/FORMAT.md):\n"
+"                          the sample pool (calib) and the tracker's eta and P_ref (pairwise,\n"
+"                          Section VII-A) [traces/ENV-calib.csv]\n"
+"      --extra-noise-var DB2  variance of the noise added to each calibration sample, dB^2 [2]\n"
+"      --sensitivity-dbm DBM  calib channel: interpolated samples below are lost [-97]\n"
+"      --saturation-dbm DBM   calib channel: interpolated samples above read as it [-10]\n"
+"      --pattern FILE      antenna gain pattern angle_deg,gain_db, for the tracker and the\n"
+"                          channel model [built-in model: 5 dBi, 70 deg HPBW]\n"
+"      --scan MODE         concurrent: the sweep used at t_n was taken over the last period\n"
+"                          while both robots moved (Section IV: the TrackBot scans for the next\n"
+"                          decision while it executes the current one); snapshot: every sample\n"
+"                          of the sweep sees the geometry at t_n [snapshot]\n"
+"      --ctrl-dist-err M|RANGE  controlled-error mode (Section X-B) instead of sweeps: mean\n"
+"                          distance error d - d^m, m (> 0: the distance is under-estimated) [0]\n"
+"      --ctrl-dist-sd M    standard deviation of the distance error, m, >= 0 [|mean|]\n"
+"      --ctrl-angle-err DEG|RANGE  controlled-error mode: mean absolute angle error, deg,\n"
+"                          in [0, 180]; errors ~ N(0, (DEG sqrt(pi/2))^2) [0]\n"
+"Leader path and runs:\n"
+"      --periods N         periods per run [1000]\n"
+"      --runs N            independent runs (seeds SEED, SEED+1, ...) per setting [1]\n"
+"      --seed N            first seed, unsigned integer [1]\n"
+"      --init-dist-m M     initial distance, m, > 0 (random bearing) [3]\n"
+"      --leader-static     the Leader never moves (gains still use --vl-max)\n"
+"      --leader-turn-prob P     per-period probability of a random turn [0.3]\n"
+"      --leader-max-turn-deg DEG  turns uniform in [-DEG, DEG], [0, 180] [90]\n"
+"      --leader-reverse-prob P  per-period probability of a full reversal [0.05]\n"
+"      --leader-speed-min-frac F  speeds uniform in [F, 1] x v_L^max, redrawn at each turn [0.5]\n"
+"Output:\n"
+"      --d-th M            D_th of P(d <= D_th), m, > 0 [5]\n"
+"      --format F          json (JSON Lines) | csv [json]\n"
+"      --pool              one row per strategy, pooled over every setting of the sweep (the\n"
+"                          setting fields are null; infeasible settings are left out)\n"
+"      --steps FILE        every period as CSV: truth, estimates, errors, commands\n"
+"      --cdf FILE          quantiles 0, 0.5, ..., 100 %% of the distance and the absolute errors\n"
+"      --time              elapsed time and periods per second on stderr\n"
+"      --print-channel     print the channel model's parameters for --env, in arrest-synth's\n"
+"                          option syntax, and exit\n"
+"  -h, --help              this help\n"
+"  -V, --version           version\n"
+"\n"
+"Summary fields: P(d <= D_th) over all periods; distance mean, P50/P90/P99/max and mean final\n"
+"distance; absolute errors of the posterior distance, the posterior bearing and v_L^e against the\n"
+"truth (P50/P90/P99/max, fractions within 1 m (and 1.5 m), 40 deg, 1 m/s); the fractions of\n"
+"periods without a usable observation and with the speed command limited to v_F^max.\n"
+"docs/emulation.md.\n"
+"Exit status: 0 success, 1 runtime error (FILE:LINE: message), 2 usage error.\n");
+    exit(0);
+}
+
+static void parse_strategies(const char *arg, opts_t *o)
+{
+    char buf[128];
+    char *tok;
+    char *save = NULL;
+    if (strlen(arg) >= sizeof(buf)) {
+        usage_error("--strategy: '%s' is too long", arg);
+    }
+    strcpy(buf, arg);
+    o->n_strategies = 0;
+    for (tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+        int k;
+        int found = -1;
+        if (strcmp(tok, "all") == 0) {
+            for (k = 0; k < 3; k++) {
+                o->strategies[k] = k;
+            }
+            o->n_strategies = 3;
+            continue;
+        }
+        for (k = 0; k < 3; k++) {
+            if (strcmp(tok, strategy_names[k]) == 0) {
+                found = k;
+            }
+        }
+        if (found < 0) {
+            usage_error("--strategy: '%s' is not optimistic, pragmatic, baseline or all", tok);
+        }
+        for (k = 0; k < o->n_strategies; k++) {
+            if (o->strategies[k] == found) {
+                found = -1;
+            }
+        }
+        if (found >= 0) {
+            if (o->n_strategies == 3) {
+                usage_error("--strategy: '%s' lists a strategy twice", arg);
+            }
+            o->strategies[o->n_strategies++] = found;
+        }
+    }
+    if (o->n_strategies == 0) {
+        usage_error("--strategy: '%s' names no strategy", arg);
+    }
+}
+
+static void parse_opts(int argc, char **argv, opts_t *o)
+{
+    enum {
+        O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
+        O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
+        O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
+        O_POOL
+    };
+    static const struct option lo[] = {
+        { "strategy", required_argument, NULL, 's' },
+        { "vl-max", required_argument, NULL, O_VL },
+        { "vf-ratio", required_argument, NULL, O_RATIO },
+        { "vf-max", required_argument, NULL, O_VF },
+        { "dt", required_argument, NULL, O_DT },
+        { "channel", required_argument, NULL, O_CHANNEL },
+        { "env", required_argument, NULL, O_ENV },
+        { "calib", required_argument, NULL, O_CALIB },
+        { "extra-noise-var", required_argument, NULL, O_EXTRA },
+        { "sensitivity-dbm", required_argument, NULL, O_SENS },
+        { "saturation-dbm", required_argument, NULL, O_SAT },
+        { "pattern", required_argument, NULL, O_PATTERN },
+        { "ctrl-dist-err", required_argument, NULL, O_CD },
+        { "ctrl-dist-sd", required_argument, NULL, O_CDSD },
+        { "ctrl-angle-err", required_argument, NULL, O_CA },
+        { "periods", required_argument, NULL, O_PERIODS },
+        { "runs", required_argument, NULL, O_RUNS },
+        { "seed", required_argument, NULL, O_SEED },
+        { "init-dist-m", required_argument, NULL, O_INIT },
+        { "leader-static", no_argument, NULL, O_LSTATIC },
+        { "leader-turn-prob", required_argument, NULL, O_LTURN },
+        { "leader-max-turn-deg", required_argument, NULL, O_LMAXTURN },
+        { "leader-reverse-prob", required_argument, NULL, O_LREV },
+        { "leader-speed-min-frac", required_argument, NULL, O_LMIN },
+        { "d-th", required_argument, NULL, O_DTH },
+        { "format", required_argument, NULL, O_FORMAT },
+        { "steps", required_argument, NULL, O_STEPS },
+        { "cdf", required_argument, NULL, O_CDF },
+        { "time", no_argument, NULL, O_TIME },
+        { "scan", required_argument, NULL, O_SCAN },
+        { "print-channel", no_argument, NULL, O_PRINTCH },
+        { "pool", no_argument, NULL, O_POOL },
+        { "help", no_argument, NULL, 'h' },
+        { "version", no_argument, NULL, 'V' },
+        { NULL, 0, NULL, 0 }
+    };
+    const char *channel = "calib";
+    const char *cd = NULL;
+    const char *ca = NULL;
+    const char *vl = "1";
+    const char *ratio = "1.8";
+    const char *vf = NULL;
+    int c;
+    int i;
+    int have_env = 0;
+
+    memset(o, 0, sizeof(*o));
+    o->n_strategies = 3;
+    for (i = 0; i < 3; i++) {
+        o->strategies[i] = i;
+    }
+    o->env = "open";
+    o->extra_var = 2.0;
+    o->sens_dbm = -97;
+    o->sat_dbm = -10;
+    o->dt = 1.0;
+    o->d_th = 5.0;
+    o->periods = 1000;
+    o->runs = 1;
+    o->seed = 1;
+    o->init_dist = 3.0;
+    o->l_min_frac = 0.5;
+    o->l_turn_p = 0.3;
+    o->l_max_turn = 90.0;
+    o->l_rev_p = 0.05;
+    o->scan_concurrent = 0;
+
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "s:hV", lo, NULL)) != -1) {
+        switch (c) {
+        case 'h':
+            help();
+            break;
+        case 'V':
+            printf(PROG " (libarrest) %s, %s arrest_real_t, %d bins\n", ARREST_VERSION,
+                   ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+            exit(0);
+        case 's':
+            parse_strategies(optarg, o);
+            break;
+        case O_VL: vl = optarg; break;
+        case O_RATIO: ratio = optarg; o->have_ratio = 1; break;
+        case O_VF: vf = optarg; o->have_vf = 1; break;
+        case O_DT: o->dt = num_in("dt", optarg, 0.0, 1, 3600.0); break;
+        case O_CHANNEL: channel = optarg; break;
+        case O_ENV: o->env = optarg; have_env = 1; break;
+        case O_CALIB: o->calib = optarg; break;
+        case O_EXTRA: o->extra_var = num_in("extra-noise-var", optarg, 0.0, 0, 1000.0); break;
+        case O_SENS:
+            o->sens_dbm = (int)int_in("sensitivity-dbm", optarg, ARREST_RSSI_MIN_DBM,
+                                      ARREST_RSSI_MAX_DBM);
+            break;
+        case O_SAT:
+            o->sat_dbm = (int)int_in("saturation-dbm", optarg, ARREST_RSSI_MIN_DBM,
+                                     ARREST_RSSI_MAX_DBM);
+            break;
+        case O_PATTERN: o->pattern = optarg; break;
+        case O_CD: cd = optarg; break;
+        case O_CDSD:
+            o->ctrl_sd = num_in("ctrl-dist-sd", optarg, 0.0, 0, 1000.0);
+            o->have_ctrl_sd = 1;
+            break;
+        case O_CA: ca = optarg; break;
+        case O_PERIODS: o->periods = int_in("periods", optarg, 1, 10000000L); break;
+        case O_RUNS: o->runs = int_in("runs", optarg, 1, 100000L); break;
+        case O_SEED: {
+            long s = int_in("seed", optarg, 0, 2000000000L);
+            o->seed = (uint64_t)s;
+            break;
+        }
+        case O_INIT: o->init_dist = num_in("init-dist-m", optarg, 0.0, 1, 10000.0); break;
+        case O_LSTATIC: o->leader_static = 1; break;
+        case O_LTURN: o->l_turn_p = num_in("leader-turn-prob", optarg, 0.0, 0, 1.0); break;
+        case O_LMAXTURN:
+            o->l_max_turn = num_in("leader-max-turn-deg", optarg, 0.0, 0, 180.0);
+            break;
+        case O_LREV: o->l_rev_p = num_in("leader-reverse-prob", optarg, 0.0, 0, 1.0); break;
+        case O_LMIN: o->l_min_frac = num_in("leader-speed-min-frac", optarg, 0.0, 0, 1.0); break;
+        case O_DTH: o->d_th = num_in("d-th", optarg, 0.0, 1, 1e6); break;
+        case O_FORMAT:
+            if (strcmp(optarg, "json") == 0) {
+                o->csv = 0;
+            } else if (strcmp(optarg, "csv") == 0) {
+                o->csv = 1;
+            } else {
+                usage_error("--format: '%s' is not json or csv", optarg);
+            }
+            break;
+        case O_STEPS: o->steps = optarg; break;
+        case O_CDF: o->cdf = optarg; break;
+        case O_TIME: o->timing = 1; break;
+        case O_PRINTCH: o->print_channel = 1; break;
+        case O_POOL: o->pool = 1; break;
+        case O_SCAN:
+            if (strcmp(optarg, "concurrent") == 0) {
+                o->scan_concurrent = 1;
+            } else if (strcmp(optarg, "snapshot") == 0) {
+                o->scan_concurrent = 0;
+            } else {
+                usage_error("--scan: '%s' is not concurrent or snapshot", optarg);
+            }
+            break;
+        case '?':
+        default:
+            if (optopt != 0 && optopt < 256) {
+                usage_error("option '-%c' is unknown or needs an argument", optopt);
+            }
+            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
+        }
+    }
+    if (optind < argc) {
+        usage_error("unexpected argument '%s'", argv[optind]);
+    }
+    {
+        int ok = 0;
+        for (i = 0; i < 4; i++) {
+            ok |= strcmp(o->env, env_names[i]) == 0;
+        }
+        if (!ok) {
+            usage_error("--env: unknown environment '%s' (open, hallway, office, home)", o->env);
+        }
+    }
+    if (strcmp(channel, "calib") == 0) {
+        o->source = EMU_SRC_CALIB;
+    } else if (strcmp(channel, "model") == 0) {
+        o->source = EMU_SRC_MODEL;
+    } else {
+        usage_error("--channel: '%s' is not calib or model", channel);
+    }
+    (void)have_env;
+    if (o->have_vf && o->have_ratio) {
+        usage_error("--vf-max and --vf-ratio exclude each other");
+    }
+    parse_range("vl-max", vl, &o->vl, 0.0, 1, 1000.0);
+    if (o->have_vf) {
+        parse_range("vf-max", vf, &o->vf, 0.0, 1, 1000.0);
+    } else {
+        parse_range("vf-ratio", ratio, &o->ratio, 0.0, 1, 1000.0);
+    }
+    if (o->l_turn_p + o->l_rev_p > 1.0) {
+        usage_error("--leader-turn-prob plus --leader-reverse-prob exceeds 1");
+    }
+    if (o->sat_dbm < o->sens_dbm) {
+        usage_error("--saturation-dbm must not be below --sensitivity-dbm");
+    }
+    if (cd != NULL || ca != NULL || o->have_ctrl_sd) {
+        o->ctrl = 1;
+        parse_range("ctrl-dist-err", cd != NULL ? cd : "0", &o->cd, -1000.0, 0, 1000.0);
+        parse_range("ctrl-angle-err", ca != NULL ? ca : "0", &o->ca, 0.0, 0, 180.0);
+    } else {
+        o->cd.n = 1;
+        o->ca.n = 1;
+    }
+    if (o->calib == NULL) {
+        static char path[64];
+        snprintf(path, sizeof(path), "traces/%s-calib.csv", o->env);
+        o->calib = path;
+    }
+}
+
+/* ---- statistics ------------------------------------------------------------------------------ */
+
+typedef struct {
+    double *v;
+    size_t n;
+    size_t cap;
+} vec_t;
+
+static void vec_push(vec_t *a, double x)
+{
+    if (a->n == a->cap) {
+        size_t nc = a->cap ? 2 * a->cap : 4096;
+        double *q = realloc(a->v, nc * sizeof(double));
+        if (q == NULL) {
+            fprintf(stderr, PROG ": out of memory\n");
+            exit(1);
+        }
+        a->v = q;
+        a->cap = nc;
+    }
+    a->v[a->n++] = x;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a;
+    double y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Nearest-rank percentile of a sorted vector: the ceil(p/100 n)-th smallest (p = 0: the minimum) */
+static double pct(const vec_t *a, double p)
+{
+    size_t k;
+    if (a->n == 0) {
+        return NAN;
+    }
+    k = (size_t)ceil(p / 100.0 * (double)a->n);
+    k = k < 1 ? 1 : (k > a->n ? a->n : k);
+    return a->v[k - 1];
+}
+
+static double mean(const vec_t *a)
+{
+    double s = 0.0;
+    size_t i;
+    if (a->n == 0) {
+        return NAN;
+    }
+    for (i = 0; i < a->n; i++) {
+        s += a->v[i];
+    }
+    return s / (double)a->n;
+}
+
+static double frac_le(const vec_t *a, double th)
+{
+    size_t i;
+    size_t k = 0;
+    if (a->n == 0) {
+        return NAN;
+    }
+    for (i = 0; i < a->n; i++) {
+        k += a->v[i] <= th;
+    }
+    return (double)k / (double)a->n;
+}
+
+/* Everything gathered over the runs of one setting and strategy. */
+typedef struct {
+    vec_t dist;
+    vec_t ed;
+    vec_t ea;
+    vec_t ev;
+    double end_sum;
+    long n_runs;
+    long predict_only;
+    long clamp_high;
+    long steps;
+    /* for --steps */
+    FILE *steps_fp;
+    const char *strategy;
+    double vl;
+    double vf;
+    double cd;
+    double ca;
+    int ctrl;
+    long run;
+    uint64_t seed;
+    int speed_estimated;
+    double last_d;
+} acc_t;
+
+static void vec_append(vec_t *a, const vec_t *b)
+{
+    size_t i;
+    for (i = 0; i < b->n; i++) {
+        vec_push(a, b->v[i]);
+    }
+}
+
+/* --pool: add one setting's statistics to the strategy's pooled ones */
+static void acc_merge(acc_t *p, const acc_t *a)
+{
+    vec_append(&p->dist, &a->dist);
+    vec_append(&p->ed, &a->ed);
+    vec_append(&p->ea, &a->ea);
+    vec_append(&p->ev, &a->ev);
+    p->end_sum += a->end_sum;
+    p->n_runs += a->n_runs;
+    p->predict_only += a->predict_only;
+    p->clamp_high += a->clamp_high;
+    p->steps += a->steps;
+}
+
+static void acc_reset(acc_t *a)
+{
+    a->dist.n = a->ed.n = a->ea.n = a->ev.n = 0;
+    a->end_sum = 0.0;
+    a->n_runs = 0;
+    a->predict_only = 0;
+    a->clamp_high = 0;
+    a->steps = 0;
+}
+
+/* A line built piece by piece (no unsequenced buffer juggling in one printf). */
+typedef struct {
+    char s[8192];
+    size_t n;
+    int fields; /* CSV fields so far: a comma goes before every one but the first */
+} sb_t;
+
+static void sb_vadd(sb_t *b, const char *fmt, va_list ap)
+{
+    if (b->n + 1 < sizeof(b->s)) {
+        int k = vsnprintf(b->s + b->n, sizeof(b->s) - b->n, fmt, ap);
+        if (k > 0) {
+            b->n += (size_t)k;
+            if (b->n >= sizeof(b->s)) {
+                b->n = sizeof(b->s) - 1;
+            }
+        }
+    }
+}
+
+#if defined(__GNUC__)
+static void sb_add(sb_t *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sb_field(sb_t *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+#endif
+
+static void sb_add(sb_t *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    sb_vadd(b, fmt, ap);
+    va_end(ap);
+}
+
+/* one CSV field */
+static void sb_field(sb_t *b, const char *fmt, ...)
+{
+    va_list ap;
+    if (b->fields++ > 0) {
+        sb_add(b, ",");
+    }
+    va_start(ap, fmt);
+    sb_vadd(b, fmt, ap);
+    va_end(ap);
+}
+
+/* a number: %.6g; NaN is an empty CSV field */
+static void sb_fnum(sb_t *b, double x)
+{
+    if (isnan(x)) {
+        sb_field(b, "%s", "");
+    } else {
+        sb_field(b, "%.6g", x);
+    }
+}
+
+/* a JSON member "key":number (null for NaN), with the comma unless it opens the object */
+static void sb_jnum(sb_t *b, const char *key, double x)
+{
+    if (b->n > 0 && b->s[b->n - 1] != '{') {
+        sb_add(b, ",");
+    }
+    if (isnan(x)) {
+        sb_add(b, "\"%s\":null", key);
+    } else {
+        sb_add(b, "\"%s\":%.6g", key, x);
+    }
+}
+
+static int sb_write(const sb_t *b, FILE *fp)
+{
+    return fwrite(b->s, 1, b->n, fp) == b->n ? 0 : -1;
+}
+
+static int on_step(const emu_step_t *st, void *user)
+{
+    acc_t *a = user;
+    a->steps++;
+    vec_push(&a->dist, st->true_d_m);
+    a->last_d = st->true_d_m;
+    if (st->flags & ARREST_TRK_PREDICT_ONLY) {
+        a->predict_only++;
+    }
+    if (st->flags & ARREST_TRK_CLAMP_HIGH) {
+        a->clamp_high++;
+    }
+    if (st->have_est) {
+        vec_push(&a->ed, fabs(st->err_d_m));
+        vec_push(&a->ea, fabs(st->err_aoa_deg));
+        if (a->speed_estimated) {
+            vec_push(&a->ev, fabs(st->err_v_l_mps));
+        }
+    }
+    if (a->steps_fp != NULL) {
+        static sb_t b;
+        int have = st->have_est;
+        int obs = !(st->flags & ARREST_TRK_PREDICT_ONLY) && have;
+        int spd = have && a->speed_estimated;
+        b.n = 0;
+        b.fields = 0;
+        sb_field(&b, "%s", a->strategy);
+        sb_fnum(&b, a->vl);
+        sb_fnum(&b, a->vf);
+        sb_fnum(&b, a->ctrl ? a->cd : NAN);
+        sb_fnum(&b, a->ctrl ? a->ca : NAN);
+        sb_field(&b, "%ld", a->run);
+        sb_field(&b, "%llu", (unsigned long long)a->seed);
+        sb_field(&b, "%ld", st->period);
+        sb_fnum(&b, st->t_s);
+        sb_field(&b, "%.4f", st->leader_x);
+        sb_field(&b, "%.4f", st->leader_y);
+        sb_field(&b, "%.3f", st->leader_heading_deg);
+        sb_field(&b, "%.4f", st->leader_speed_mps);
+        sb_field(&b, "%.4f", st->trackbot_x);
+        sb_field(&b, "%.4f", st->trackbot_y);
+        sb_field(&b, "%.3f", st->trackbot_heading_deg);
+        sb_field(&b, "%.4f", st->true_d_m);
+        sb_field(&b, "%.3f", st->true_aoa_deg);
+        sb_field(&b, "%.4f", st->true_v_l_mps);
+        sb_field(&b, "%d", st->n_valid);
+        sb_fnum(&b, obs ? st->d_obs_m : NAN);
+        sb_fnum(&b, obs ? st->aoa_obs_deg : NAN);
+        sb_fnum(&b, have ? st->d_est_m : NAN);
+        sb_fnum(&b, have ? st->aoa_est_deg : NAN);
+        sb_fnum(&b, spd ? st->v_l_est_mps : NAN);
+        sb_fnum(&b, have ? st->err_d_m : NAN);
+        sb_fnum(&b, have ? st->err_aoa_deg : NAN);
+        sb_fnum(&b, spd ? st->err_v_l_mps : NAN);
+        sb_field(&b, "%.3f", st->turn_deg);
+        sb_field(&b, "%.4f", st->v_f_cmd_mps);
+        sb_field(&b, "%u", (unsigned)st->flags);
+        sb_add(&b, "\n");
+        if (sb_write(&b, a->steps_fp) != 0 || ferror(a->steps_fp)) {
+            return 2;
+        }
+    }
+    return 0;
+}
+
+static const char steps_header[] =
+    "strategy,vl_max_mps,vf_max_mps,ctrl_dist_err_m,ctrl_angle_err_deg,run,seed,period,t_s,"
+    "leader_x_m,leader_y_m,leader_heading_deg,leader_speed_mps,trackbot_x_m,trackbot_y_m,"
+    "trackbot_heading_deg,true_d_m,true_aoa_deg,true_v_l_mps,n_valid,d_obs_m,aoa_obs_deg,d_est_m,"
+    "aoa_est_deg,v_l_est_mps,err_d_m,err_aoa_deg,err_v_l_mps,turn_deg,v_f_cmd_mps,flags";
+
+static const char summary_header[] =
+    "strategy,source,env,scan,vl_max_mps,vf_max_mps,vf_ratio,dt_s,d_th_m,ctrl_dist_err_m,"
+    "ctrl_angle_err_deg,runs,periods,seed,feasible,steps,p_within_dth,d_mean_m,d_p50_m,d_p90_m,"
+    "d_p99_m,d_max_m,d_end_mean_m,derr_mean_m,derr_p50_m,derr_p90_m,derr_p99_m,derr_max_m,"
+    "derr_within_1m,derr_within_1_5m,aerr_mean_deg,aerr_p50_deg,aerr_p90_deg,aerr_p99_deg,"
+    "aerr_max_deg,aerr_within_40deg,verr_mean_mps,verr_p50_mps,verr_p90_mps,verr_p99_mps,"
+    "verr_max_mps,verr_within_1mps,predict_only_frac,clamp_high_frac,note";
+
+typedef struct {
+    const char *name;
+    double mean, p50, p90, p99, max;
+} qs_t;
+
+static void quant(vec_t *a, qs_t *q)
+{
+    if (a->n > 0) {
+        qsort(a->v, a->n, sizeof(double), cmp_double);
+    }
+    q->mean = mean(a);
+    q->p50 = pct(a, 50);
+    q->p90 = pct(a, 90);
+    q->p99 = pct(a, 99);
+    q->max = pct(a, 100);
+}
+
+/* A JSON object {"n":..,"mean":..,...} of one error quantity. */
+static void json_block(sb_t *b, const char *key, const qs_t *q, size_t n, const char *wk1,
+                       double w1, const char *wk2, double w2)
+{
+    sb_add(b, ",\"%s\":{\"n\":%lu", key, (unsigned long)n);
+    sb_jnum(b, "mean", q->mean);
+    sb_jnum(b, "p50", q->p50);
+    sb_jnum(b, "p90", q->p90);
+    sb_jnum(b, "p99", q->p99);
+    sb_jnum(b, "max", q->max);
+    if (wk1 != NULL) {
+        sb_jnum(b, wk1, w1);
+    }
+    if (wk2 != NULL) {
+        sb_jnum(b, wk2, w2);
+    }
+    sb_add(b, "}");
+}
+
+/* ---- main ------------------------------------------------------------------------------------ */
+
+typedef struct {
+    const opts_t *o;
+    const char *strategy;
+    double vl, vf, ratio, cd, ca;
+    int feasible;
+    char reason[320];
+} row_t;
+
+/* The summary row of one setting and strategy; its sorted vectors also give the CDF rows. */
+static int write_row(FILE *fp, const row_t *rw, acc_t *a, FILE *cdf)
+{
+    static sb_t b;
+    const opts_t *o = rw->o;
+    qs_t qd;
+    qs_t qed;
+    qs_t qea;
+    qs_t qev;
+    double p_within = NAN;
+    double end_mean = NAN;
+    double ed1 = NAN;
+    double ed15 = NAN;
+    double ea40 = NAN;
+    double ev1 = NAN;
+    double po = NAN;
+    double ch = NAN;
+    const char *src = o->ctrl ? "ctrl" : (o->source == EMU_SRC_CALIB ? "calib" : "model");
+    qd.mean = qd.p50 = qd.p90 = qd.p99 = qd.max = NAN;
+    qed = qea = qev = qd;
+    if (rw->feasible) {
+        p_within = frac_le(&a->dist, o->d_th);
+        end_mean = a->end_sum / (double)a->n_runs;
+        ed1 = frac_le(&a->ed, 1.0);
+        ed15 = frac_le(&a->ed, 1.5);
+        ea40 = frac_le(&a->ea, 40.0);
+        ev1 = frac_le(&a->ev, 1.0);
+        po = (double)a->predict_only / (double)a->steps;
+        ch = (double)a->clamp_high / (double)a->steps;
+        quant(&a->dist, &qd);
+        quant(&a->ed, &qed);
+        quant(&a->ea, &qea);
+        quant(&a->ev, &qev);
+    }
+    b.n = 0;
+    b.fields = 0;
+    if (!o->csv) {
+        sb_add(&b, "{\"strategy\":\"%s\",\"source\":\"%s\",\"env\":", rw->strategy, src);
+        if (o->ctrl) {
+            sb_add(&b, "null");
+        } else {
+            sb_add(&b, "\"%s\"", o->env);
+        }
+        sb_add(&b, ",\"scan\":\"%s\"", o->scan_concurrent ? "concurrent" : "snapshot");
+        sb_jnum(&b, "vl_max_mps", rw->vl);
+        sb_jnum(&b, "vf_max_mps", rw->vf);
+        sb_jnum(&b, "vf_ratio", rw->ratio);
+        sb_jnum(&b, "dt_s", o->dt);
+        sb_jnum(&b, "d_th_m", o->d_th);
+        sb_jnum(&b, "ctrl_dist_err_m", rw->cd);
+        sb_jnum(&b, "ctrl_angle_err_deg", rw->ca);
+        sb_add(&b, ",\"runs\":%ld,\"periods\":%ld,\"seed\":%llu,\"feasible\":%s", o->runs,
+               o->periods, (unsigned long long)o->seed, rw->feasible ? "true" : "false");
+        if (!rw->feasible) {
+            sb_add(&b, ",\"reason\":\"%s\"}\n", rw->reason);
+        } else {
+            sb_add(&b, ",\"steps\":%ld", a->steps);
+            sb_jnum(&b, "p_within_dth", p_within);
+            sb_add(&b, ",\"distance_m\":{");
+            sb_jnum(&b, "mean", qd.mean);
+            sb_jnum(&b, "p50", qd.p50);
+            sb_jnum(&b, "p90", qd.p90);
+            sb_jnum(&b, "p99", qd.p99);
+            sb_jnum(&b, "max", qd.max);
+            sb_jnum(&b, "end_mean", end_mean);
+            sb_add(&b, "}");
+            json_block(&b, "dist_err_m", &qed, a->ed.n, "within_1m", ed1, "within_1.5m", ed15);
+            json_block(&b, "angle_err_deg", &qea, a->ea.n, "within_40deg", ea40, NULL, 0.0);
+            json_block(&b, "speed_err_mps", &qev, a->ev.n, "within_1mps", ev1, NULL, 0.0);
+            sb_jnum(&b, "predict_only_frac", po);
+            sb_jnum(&b, "clamp_high_frac", ch);
+            sb_add(&b, "}\n");
+        }
+    } else {
+        double row[30];
+        int i;
+        sb_field(&b, "%s", rw->strategy);
+        sb_field(&b, "%s", src);
+        sb_field(&b, "%s", o->ctrl ? "" : o->env);
+        sb_field(&b, "%s", o->scan_concurrent ? "concurrent" : "snapshot");
+        sb_fnum(&b, rw->vl);
+        sb_fnum(&b, rw->vf);
+        sb_fnum(&b, rw->ratio);
+        sb_fnum(&b, o->dt);
+        sb_fnum(&b, o->d_th);
+        sb_fnum(&b, rw->cd);
+        sb_fnum(&b, rw->ca);
+        sb_field(&b, "%ld", o->runs);
+        sb_field(&b, "%ld", o->periods);
+        sb_field(&b, "%llu", (unsigned long long)o->seed);
+        sb_field(&b, "%d", rw->feasible);
+        row[0] = rw->feasible ? (double)a->steps : NAN;
+        row[1] = p_within;
+        row[2] = qd.mean;
+        row[3] = qd.p50;
+        row[4] = qd.p90;
+        row[5] = qd.p99;
+        row[6] = qd.max;
+        row[7] = end_mean;
+        row[8] = qed.mean;
+        row[9] = qed.p50;
+        row[10] = qed.p90;
+        row[11] = qed.p99;
+        row[12] = qed.max;
+        row[13] = ed1;
+        row[14] = ed15;
+        row[15] = qea.mean;
+        row[16] = qea.p50;
+        row[17] = qea.p90;
+        row[18] = qea.p99;
+        row[19] = qea.max;
+        row[20] = ea40;
+        row[21] = qev.mean;
+        row[22] = qev.p50;
+        row[23] = qev.p90;
+        row[24] = qev.p99;
+        row[25] = qev.max;
+        row[26] = ev1;
+        row[27] = po;
+        row[28] = ch;
+        for (i = 0; i < 29; i++) {
+            sb_fnum(&b, row[i]);
+        }
+        sb_field(&b, "%s\n", rw->feasible ? "" : rw->reason);
+    }
+    if (sb_write(&b, fp) != 0) {
+        return -1;
+    }
+    if (cdf != NULL && rw->feasible) {
+        int i;
+        for (i = 0; i <= 200; i++) {
+            double q = 0.5 * (double)i;
+            b.n = 0;
+            b.fields = 0;
+            sb_field(&b, "%s", rw->strategy);
+            sb_fnum(&b, rw->vl);
+            sb_fnum(&b, rw->vf);
+            sb_fnum(&b, rw->cd);
+            sb_fnum(&b, rw->ca);
+            sb_fnum(&b, q);
+            sb_fnum(&b, pct(&a->dist, q));
+            sb_fnum(&b, pct(&a->ed, q));
+            sb_fnum(&b, pct(&a->ea, q));
+            sb_fnum(&b, pct(&a->ev, q));
+            sb_add(&b, "\n");
+            if (sb_write(&b, cdf) != 0) {
+                return -2;
+            }
+        }
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    static arrest_pattern_t pattern;
+    static synth_pattern_t spat;
+    static emu_calib_t calib;
+    static synth_config_t chan;
+    static acc_t acc;
+    static acc_t pooled[3];
+    int pooled_any[3] = { 0, 0, 0 };
+    static emu_setup_t s;
+    char err[CSV_MAX_LINE + 512];
+    FILE *steps_fp = NULL;
+    FILE *cdf_fp = NULL;
+    int have_calib = 0;
+    int iv;
+    int ir;
+    int icd;
+    int ica;
+    int is;
+    long total_periods = 0;
+    struct timespec t0;
+    struct timespec t1;
+
+    parse_opts(argc, argv, &o);
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (o.print_channel) {
+        int i;
+        if (synth_channel_preset(o.env, &chan) != 0) {
+            usage_error("--env: unknown environment '%s'", o.env);
+        }
+        printf("--p-ref-dbm %g --eta %g --d-min-m %g --sigma-db %g --sweep-sigma-db %g "
+               "--sweep-corr %g --rays ",
+               chan.p_ref_dbm, chan.eta, chan.d_min_m, chan.sigma_db, chan.sweep_sigma_db,
+               chan.sweep_corr);
+        for (i = 0; i < chan.n_rays; i++) {
+            printf("%s%g:%g:%s", i ? "," : "", chan.rays[i].rel_db, chan.rays[i].angle_deg,
+                   chan.rays[i].per_sample ? "sample" : "sweep");
+        }
+        printf("%s --nlos-db %g --nlos-enter %g --nlos-exit %g --sensitivity-dbm %d --soft-db %g "
+               "--saturation-dbm %d --ge-p-gb %g --ge-p-bg %g --ge-loss-good %g --ge-loss-bad %g\n",
+               chan.n_rays ? "" : "none", chan.nlos_db, chan.nlos_enter, chan.nlos_exit,
+               chan.sens_dbm, chan.soft_db, chan.sat_dbm, chan.ge_p_gb, chan.ge_p_bg,
+               chan.ge_loss_good, chan.ge_loss_bad);
+        return 0;
+    }
+
+    if (o.pattern != NULL) {
+        if (patternfile_load(o.pattern, &pattern, err, sizeof(err)) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            return 1;
+        }
+    } else {
+        arrest_pattern_model(&pattern);
+    }
+    if (!o.ctrl) {
+        if (emu_calib_load(&calib, o.calib, &pattern, err, sizeof(err)) != 0) {
+            fprintf(stderr, PROG ": %s\n", err);
+            return 1;
+        }
+        have_calib = 1;
+        if (!calib.aoa_from_truth) {
+            fprintf(stderr,
+                    PROG ": %s: no true_aoa_deg column: each calibration sweep's Leader bearing "
+                    "is estimated by the basic correlation\n",
+                    o.calib);
+        }
+    }
+    if (!o.ctrl && o.source == EMU_SRC_MODEL) {
+        if (synth_channel_preset(o.env, &chan) != 0) {
+            usage_error("--env: unknown environment '%s'", o.env); /* checked already */
+        }
+        if (o.pattern != NULL) {
+            if (synth_pattern_load(&spat, o.pattern, err, sizeof(err)) != 0) {
+                fprintf(stderr, PROG ": %s\n", err);
+                return 1;
+            }
+        } else if (synth_pattern_model(&spat) != 0) {
+            fprintf(stderr, PROG ": out of memory\n");
+            return 1;
+        }
+    }
+    if (o.steps != NULL) {
+        steps_fp = fopen(o.steps, "w");
+        if (steps_fp == NULL) {
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o.steps, strerror(errno));
+            return 1;
+        }
+        fprintf(steps_fp, "%s\n", steps_header);
+    }
+    if (o.cdf != NULL) {
+        cdf_fp = fopen(o.cdf, "w");
+        if (cdf_fp == NULL) {
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o.cdf, strerror(errno));
+            return 1;
+        }
+        fprintf(cdf_fp, "strategy,vl_max_mps,vf_max_mps,ctrl_dist_err_m,ctrl_angle_err_deg,"
+                        "percent,distance_m,abs_err_d_m,abs_err_aoa_deg,abs_err_v_l_mps\n");
+    }
+    if (o.csv) {
+        printf("%s\n", summary_header);
+    }
+
+    /* the fixed part of the setup */
+    s.dt_s = o.dt;
+    s.periods = o.periods;
+    s.scan_concurrent = o.scan_concurrent;
+    s.init_dist_m = o.init_dist;
+    s.leader_static = o.leader_static;
+    s.leader_speed_min_frac = o.l_min_frac;
+    s.leader_turn_prob = o.l_turn_p;
+    s.leader_max_turn_deg = o.l_max_turn;
+    s.leader_reverse_prob = o.l_rev_p;
+    s.source = o.ctrl ? EMU_SRC_CTRL : o.source;
+    s.calib = &calib;
+    s.extra_noise_var_db2 = o.extra_var;
+    s.sens_dbm = o.sens_dbm;
+    s.sat_dbm = o.sat_dbm;
+    s.chan = &chan;
+    s.spat = &spat;
+    s.pattern = &pattern;
+    acc.steps_fp = steps_fp;
+    acc.ctrl = o.ctrl;
+
+    for (iv = 0; iv < o.vl.n; iv++) {
+        int nr = o.have_vf ? o.vf.n : o.ratio.n;
+        for (ir = 0; ir < nr; ir++) {
+            double vl = o.vl.v[iv];
+            double vf = o.have_vf ? o.vf.v[ir] : round(o.ratio.v[ir] * vl * 1e9) / 1e9;
+            double ratio = o.have_vf ? vf / vl : o.ratio.v[ir];
+            for (icd = 0; icd < o.cd.n; icd++) {
+                for (ica = 0; ica < o.ca.n; ica++) {
+                    for (is = 0; is < o.n_strategies; is++) {
+                        int strat = o.strategies[is];
+                        row_t rw;
+                        long run;
+                        arrest_tracker_config_t *tc = &s.tcfg;
+                        memset(&rw, 0, sizeof(rw));
+                        rw.o = &o;
+                        rw.strategy = strategy_names[strat];
+                        rw.vl = vl;
+                        rw.vf = vf;
+                        rw.ratio = ratio;
+                        rw.cd = o.ctrl ? o.cd.v[icd] : NAN;
+                        rw.ca = o.ctrl ? o.ca.v[ica] : NAN;
+                        rw.feasible = 1;
+
+                        arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
+                        tc->dt_s = (arrest_real_t)o.dt;
+                        tc->v_f_max_mps = (arrest_real_t)vf;
+                        if (have_calib) {
+                            tc->pathloss.eta = (arrest_real_t)calib.eta;
+                            tc->pathloss.p_ref_dbm = (arrest_real_t)calib.p_ref_dbm;
+                        }
+                        if (strat != ARREST_STRATEGY_BASELINE) {
+                            static arrest_dare_lqg_t design;
+                            double K[3][3];
+                            double L[3][3];
+                            int i;
+                            int j;
+                            arrest_err_t e = arrest_dare_arrest_gains(
+                                strat == ARREST_STRATEGY_OPTIMISTIC ? ARREST_DARE_OPTIMISTIC
+                                                                    : ARREST_DARE_PRAGMATIC,
+                                o.dt, vl, vf, K, L, &design);
+                            if (e != ARREST_OK) {
+                                char why[256];
+                                size_t q;
+                                arrest_dare_format(&design.fault, why, sizeof(why));
+                                for (q = 0; why[q] != '\0'; q++) {
+                                    if (why[q] == '"' || why[q] == ',' || why[q] == '\\') {
+                                        why[q] = ';'; /* keep the JSON string and the CSV field */
+                                    }
+                                }
+                                snprintf(rw.reason, sizeof(rw.reason), "no gains: %s", why);
+                                rw.feasible = 0;
+                            }
+                            for (i = 0; i < 3; i++) {
+                                for (j = 0; j < 3; j++) {
+                                    tc->gains.K[i][j] = (arrest_real_t)K[i][j];
+                                    tc->gains.L[i][j] = (arrest_real_t)L[i][j];
+                                }
+                            }
+                            tc->gains.dt_s = (arrest_real_t)o.dt;
+                            tc->gains.v_l_max_mps = (arrest_real_t)vl;
+                            tc->gains.v_f_max_mps = (arrest_real_t)vf;
+                            tc->gains.strategy = (arrest_strategy_t)strat;
+                        }
+                        s.strategy = (arrest_strategy_t)strat;
+                        s.vl_max_mps = vl;
+                        s.vf_max_mps = vf;
+                        s.ctrl_dist_err_m = o.ctrl ? rw.cd : 0.0;
+                        s.ctrl_dist_sd_m =
+                            o.ctrl ? (o.have_ctrl_sd ? o.ctrl_sd : fabs(rw.cd)) : 0.0;
+                        s.ctrl_angle_err_deg = o.ctrl ? rw.ca : 0.0;
+
+                        acc_reset(&acc);
+                        acc.strategy = rw.strategy;
+                        acc.vl = vl;
+                        acc.vf = vf;
+                        acc.cd = rw.cd;
+                        acc.ca = rw.ca;
+                        acc.speed_estimated = strat != ARREST_STRATEGY_BASELINE;
+                        for (run = 0; rw.feasible && run < o.runs; run++) {
+                            int rc;
+                            acc.run = run;
+                            acc.seed = o.seed + (uint64_t)run;
+                            rc = emu_run(&s, acc.seed, on_step, &acc, err, sizeof(err));
+                            if (rc == 2) {
+                                fprintf(stderr, PROG ": %s: write error\n", o.steps);
+                                return 1;
+                            }
+                            if (rc != 0) {
+                                fprintf(stderr, PROG ": %s\n", err);
+                                return 1;
+                            }
+                            acc.end_sum += acc.last_d;
+                            acc.n_runs++;
+                        }
+                        total_periods += acc.steps;
+                        if (o.pool) {
+                            if (rw.feasible) {
+                                acc_merge(&pooled[strat], &acc);
+                                pooled_any[strat] = 1;
+                            }
+                        } else if (write_row(stdout, &rw, &acc, cdf_fp) != 0) {
+                            fprintf(stderr, PROG ": write error\n");
+                            return 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (o.pool) {
+        for (is = 0; is < o.n_strategies; is++) {
+            int strat = o.strategies[is];
+            row_t rw;
+            memset(&rw, 0, sizeof(rw));
+            rw.o = &o;
+            rw.strategy = strategy_names[strat];
+            rw.vl = rw.vf = rw.ratio = rw.cd = rw.ca = NAN;
+            rw.feasible = pooled_any[strat];
+            if (!rw.feasible) {
+                snprintf(rw.reason, sizeof(rw.reason), "no feasible setting to pool");
+            }
+            if (write_row(stdout, &rw, &pooled[strat], cdf_fp) != 0) {
+                fprintf(stderr, PROG ": write error\n");
+                return 1;
+            }
+            free(pooled[strat].dist.v);
+            free(pooled[strat].ed.v);
+            free(pooled[strat].ea.v);
+            free(pooled[strat].ev.v);
+        }
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    if (o.timing) {
+        double el = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        fprintf(stderr, PROG ": %ld periods in %.3f s (%.0f periods/s)\n", total_periods, el,
+                el > 0 ? (double)total_periods / el : 0.0);
+    }
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, PROG ": write error on standard output\n");
+        return 1;
+    }
+    if (steps_fp != NULL && (fclose(steps_fp) != 0)) {
+        fprintf(stderr, PROG ": %s: write error\n", o.steps);
+        return 1;
+    }
+    if (cdf_fp != NULL && (fclose(cdf_fp) != 0)) {
+        fprintf(stderr, PROG ": %s: write error\n", o.cdf);
+        return 1;
+    }
+    if (have_calib) {
+        emu_calib_free(&calib);
+    }
+    if (spat.n > 0) {
+        synth_pattern_free(&spat);
+    }
+    free(acc.dist.v);
+    free(acc.ed.v);
+    free(acc.ea.v);
+    free(acc.ev.v);
+    return 0;
+}

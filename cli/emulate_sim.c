@@ -1,0 +1,296 @@
+/*
+ * arrest-emulate: one closed-loop run (docs/emulation.md, "The loop").
+ */
+#include <math.h>
+#include <string.h>
+
+#include "emulate_sim.h"
+#include "synth_rng.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+#define NB ARREST_SWEEP_BINS
+
+/* Random streams of one run (seed = the run's seed). The channel model uses synth_channel_t's own
+ * streams 101-104 of the same seed. */
+enum { ST_LEADER = 1, ST_INIT = 2, ST_PICK = 3, ST_NOISE = 4, ST_CTRL = 5 };
+
+typedef struct {
+    double x, y;   /* position in R_G, m */
+    double h_deg;  /* heading in R_G */
+    double v;      /* speed over the current period, m/s */
+} agent_t;
+
+/* The Leader's heading and speed for the period that starts now (k >= 1): three uniforms every
+ * period, whatever is decided, so the path depends on the seed only. */
+static void plan_leader(const emu_setup_t *s, agent_t *l, synth_rng_t *rng)
+{
+    double u1 = synth_rng_uniform(rng);
+    double u2 = synth_rng_uniform(rng);
+    double u3 = synth_rng_uniform(rng);
+    if (s->leader_static) {
+        l->v = 0.0;
+        return;
+    }
+    if (u1 < s->leader_reverse_prob) {
+        l->h_deg = synth_wrap_deg(l->h_deg + 180.0);
+    } else if (u1 < s->leader_reverse_prob + s->leader_turn_prob) {
+        l->h_deg = synth_wrap_deg(l->h_deg + (2.0 * u2 - 1.0) * s->leader_max_turn_deg);
+        l->v = s->vl_max_mps * (s->leader_speed_min_frac + u3 * (1.0 - s->leader_speed_min_frac));
+    }
+}
+
+/* The Leader in the TrackBot's frame R_F (inverse of eq. (1)): distance and bearing. */
+static void relative(const agent_t *f, const agent_t *l, double *d, double *beta_deg,
+                     double *ux, double *uy)
+{
+    double c = cos(f->h_deg * DEG);
+    double sn = sin(f->h_deg * DEG);
+    double dx = l->x - f->x;
+    double dy = l->y - f->y;
+    double xr = c * dx + sn * dy;
+    double yr = -sn * dx + c * dy;
+    *d = sqrt(xr * xr + yr * yr);
+    *beta_deg = synth_wrap_deg(atan2(yr, xr) / DEG);
+    *ux = *d > 0.0 ? dx / *d : 0.0;
+    *uy = *d > 0.0 ? dy / *d : 0.0;
+}
+
+/* Antenna step (time order) at which sweep n visits bin `bin`: even sweeps counter-clockwise,
+ * odd ones clockwise, as arrest-synth and the prototype (synth_channel_step_of_bin()). */
+static int step_of_bin(long n, int bin)
+{
+    return (n & 1) != 0 ? (NB - bin) % NB : bin;
+}
+
+/* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
+ * random calibration sample (or lost slot) at the nearest measured distance and relative angle of
+ * that bin's configuration. Two draws per bin, always, in bin order. */
+static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const double *beta_deg,
+                             synth_rng_t *pick, synth_rng_t *noise, int *rssi, unsigned char *valid)
+{
+    const emu_calib_t *c = s->calib;
+    double sigma = sqrt(s->extra_noise_var_db2);
+    int i;
+    int k;
+    for (k = 0; k < NB; k++) {
+        double d = d_m[k];
+        double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) when they meet */
+        double phi = -180.0 + (double)k * (360.0 / (double)NB);
+        double w = synth_wrap_deg(beta_deg[k] - phi);
+        long b = lround((w + 180.0) / (360.0 / (double)NB));
+        double u = synth_rng_uniform(pick);
+        double z = synth_rng_normal(noise);
+        int di = 0;
+        int cell;
+        long total;
+        long idx;
+        double r;
+        for (i = 1; i < c->n_dist; i++) {
+            if (fabs(c->dist_m[i] - d) < fabs(c->dist_m[di] - d)) {
+                di = i;
+            }
+        }
+        cell = di * NB + (int)(((b % NB) + NB) % NB);
+        total = (long)c->count[cell] + (long)c->lost[cell];
+        idx = (long)(u * (double)total);
+        valid[k] = 0;
+        rssi[k] = 0;
+        if (total == 0 || idx >= c->count[cell]) {
+            continue; /* a lost slot: the beacon is not received */
+        }
+        r = floor((double)c->val[c->first[cell] + idx] - 10.0 * c->eta * log10(de / c->dist_m[di]) +
+                  sigma * z + 0.5);
+        if (r < (double)s->sens_dbm) {
+            continue;
+        }
+        if (r > (double)s->sat_dbm) {
+            r = (double)s->sat_dbm;
+        }
+        valid[k] = 1;
+        rssi[k] = (int)r;
+    }
+}
+
+int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, char *err,
+            size_t errlen)
+{
+    static arrest_tracker_t trk;
+    static synth_channel_t ch;
+    static arrest_sweep_t sw;
+    synth_rng_t r_leader;
+    synth_rng_t r_init;
+    synth_rng_t r_pick;
+    synth_rng_t r_noise;
+    synth_rng_t r_ctrl;
+    agent_t l;
+    agent_t f;
+    agent_t l0; /* the last period's start: positions, heading and speed of both robots */
+    agent_t f0;
+    double v_prev = 0.0;
+    long n;
+    arrest_err_t e;
+    /* the normal of the angle error with E|e| = ctrl_angle_err: sigma = mean * sqrt(pi / 2) */
+    double ang_sigma = s->ctrl_angle_err_deg * sqrt(PI / 2.0);
+
+    e = arrest_tracker_init(&trk, &s->tcfg, s->pattern);
+    if (e != ARREST_OK) {
+        snprintf(err, errlen, "the tracker refused its configuration: %s", arrest_strerror(e));
+        return -1;
+    }
+    synth_rng_seed(&r_leader, seed, ST_LEADER);
+    synth_rng_seed(&r_init, seed, ST_INIT);
+    synth_rng_seed(&r_pick, seed, ST_PICK);
+    synth_rng_seed(&r_noise, seed, ST_NOISE);
+    synth_rng_seed(&r_ctrl, seed, ST_CTRL);
+    if (s->source == EMU_SRC_MODEL) {
+        synth_channel_init(&ch, s->chan, s->spat, seed);
+    }
+
+    /* start: TrackBot at the origin heading along x; the Leader init_dist_m away at a random
+     * bearing, with a random heading and a random speed */
+    {
+        double u_b = synth_rng_uniform(&r_init);
+        double u_h = synth_rng_uniform(&r_init);
+        double u_v = synth_rng_uniform(&r_init);
+        double b = (-180.0 + 360.0 * u_b) * DEG;
+        memset(&f, 0, sizeof(f));
+        memset(&l, 0, sizeof(l));
+        memset(&f0, 0, sizeof(f0));
+        memset(&l0, 0, sizeof(l0));
+        l.x = s->init_dist_m * cos(b);
+        l.y = s->init_dist_m * sin(b);
+        l.h_deg = -180.0 + 360.0 * u_h;
+        l.v = s->leader_static ? 0.0
+                               : s->vl_max_mps * (s->leader_speed_min_frac +
+                                                  u_v * (1.0 - s->leader_speed_min_frac));
+    }
+
+    for (n = 0; n < s->periods; n++) {
+        emu_step_t st;
+        arrest_tracker_result_t res;
+        double d;
+        double beta;
+        double ux;
+        double uy;
+        int rc;
+
+        /* 1. the Leader decides its motion for this period (it does not depend on the TrackBot) */
+        if (n > 0) {
+            plan_leader(s, &l, &r_leader);
+        }
+        /* 2. the scan: the sweep (or the external observation) of the configuration at t_n */
+        relative(&f, &l, &d, &beta, &ux, &uy);
+        memset(&st, 0, sizeof(st));
+        st.period = n;
+        st.t_s = (double)n * s->dt_s;
+        st.leader_x = l.x;
+        st.leader_y = l.y;
+        st.leader_heading_deg = l.h_deg;
+        st.leader_speed_mps = l.v;
+        st.trackbot_x = f.x;
+        st.trackbot_y = f.y;
+        st.trackbot_heading_deg = f.h_deg;
+        st.true_d_m = d;
+        st.true_aoa_deg = beta;
+        st.true_v_l_mps = l.v * (cos(l.h_deg * DEG) * ux + sin(l.h_deg * DEG) * uy);
+        if (s->source == EMU_SRC_CTRL) {
+            /* Section X-B: d^m = d - e_d, e_d ~ N(mean, sd^2); theta^m = theta + e_a,
+             * e_a ~ N(0, sigma^2) with E|e_a| = the chosen mean absolute angle error */
+            double zd = synth_rng_normal(&r_ctrl);
+            double za = synth_rng_normal(&r_ctrl);
+            double dm = d - (s->ctrl_dist_err_m + s->ctrl_dist_sd_m * zd);
+            double am = synth_wrap_deg(beta + ang_sigma * za);
+            if (dm < 0.01) {
+                dm = 0.01; /* a distance observation is positive */
+            }
+            /* wrapped again in the library's real type: 179.99999999 would round to 180.0f,
+             * which the library (rightly) refuses as outside [-180, 180) */
+            arrest_real_t amr = arrest_wrap_deg((arrest_real_t)am);
+            if (amr >= ARREST_R(180.0)) {
+                amr = ARREST_R(-180.0);
+            }
+            st.n_valid = -1;
+            e = arrest_tracker_step_obs(&trk, (arrest_real_t)dm, amr, (arrest_real_t)v_prev, 0,
+                                        &res);
+        } else {
+            int rssi[NB];
+            unsigned char valid[NB];
+            double dk[NB];
+            double bk[NB];
+            int k;
+            for (k = 0; k < NB; k++) {
+                if (s->scan_concurrent && n > 0) {
+                    /* bin k was visited at step j of the revolution that took the last period,
+                     * while both robots moved along their straight segments */
+                    double tau = ((double)step_of_bin(n, k) + 0.5) / (double)NB * s->dt_s;
+                    agent_t fa = f0;
+                    agent_t la = l0;
+                    double ux1;
+                    double uy1;
+                    fa.x += f0.v * tau * cos(f0.h_deg * DEG);
+                    fa.y += f0.v * tau * sin(f0.h_deg * DEG);
+                    la.x += l0.v * tau * cos(l0.h_deg * DEG);
+                    la.y += l0.v * tau * sin(l0.h_deg * DEG);
+                    relative(&fa, &la, &dk[k], &bk[k], &ux1, &uy1);
+                } else {
+                    dk[k] = d;
+                    bk[k] = beta;
+                }
+            }
+            if (s->source == EMU_SRC_CALIB) {
+                sweep_from_calib(s, dk, bk, &r_pick, &r_noise, rssi, valid);
+            } else {
+                synth_channel_sweep(&ch, dk, bk, rssi, valid);
+            }
+            arrest_sweep_init(&sw);
+            for (k = 0; k < NB; k++) {
+                if (valid[k]) {
+                    int v = rssi[k];
+                    v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
+                    v = v > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v;
+                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
+                }
+            }
+            st.n_valid = sw.n_valid;
+            e = arrest_tracker_step(&trk, &sw, (arrest_real_t)v_prev, 0, &res);
+        }
+        if (e != ARREST_OK) {
+            snprintf(err, errlen, "tracker step failed at period %ld: %s", n, arrest_strerror(e));
+            return -1;
+        }
+        st.flags = res.flags;
+        st.d_obs_m = (double)res.d_obs_m;
+        st.aoa_obs_deg = (double)res.aoa_obs_deg;
+        st.have_est = (res.flags & ARREST_TRK_NO_STATE) == 0;
+        st.d_est_m = (double)res.x_post[0];
+        st.aoa_est_deg = (double)res.x_post[2];
+        st.v_l_est_mps = (double)res.v_l_est_mps;
+        st.err_d_m = st.d_est_m - d;
+        st.err_aoa_deg = synth_wrap_deg(st.aoa_est_deg - beta);
+        st.err_v_l_mps = st.v_l_est_mps - st.true_v_l_mps;
+        st.turn_deg = (double)res.turn_deg;
+        st.v_f_cmd_mps = (double)res.v_f_cmd_mps;
+        rc = fn(&st, user);
+        if (rc != 0) {
+            return rc;
+        }
+
+        /* 3. PRICE: turn, then drive at the command (at most v_F^max) for the period, while the
+         * Leader moves on its own straight segment */
+        {
+            double v = st.v_f_cmd_mps;
+            v = v < 0.0 ? 0.0 : (v > s->vf_max_mps ? s->vf_max_mps : v);
+            f.h_deg = synth_wrap_deg(f.h_deg + st.turn_deg);
+            f.v = v;
+            f0 = f;
+            l0 = l;
+            f.x += v * s->dt_s * cos(f.h_deg * DEG);
+            f.y += v * s->dt_s * sin(f.h_deg * DEG);
+            l.x += l.v * s->dt_s * cos(l.h_deg * DEG);
+            l.y += l.v * s->dt_s * sin(l.h_deg * DEG);
+            v_prev = v;
+        }
+    }
+    return 0;
+}

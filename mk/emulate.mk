@@ -1,0 +1,33 @@
+# mk/emulate.mk: arrest-emulate, the closed-loop emulation of Section VII (issue 7).
+#
+#   make tools          also builds $(O)/bin/arrest-emulate
+#   make test-emulate   end-to-end tests (test/cli/test_emulate.sh)
+#   make reproduce      the studies behind the paper's emulation claims (scripts/reproduce.sh):
+#                       rewrites docs/reproduction.md and docs/figures/
+#
+# Included after mk/synth.mk and before mk/tools.mk and mk/tests.mk, so the binary has its own
+# variable and joins `tools` as an extra prerequisite. It compiles its sources directly (like
+# mk/synth.mk) instead of using tools.mk's object rule, so that it does not depend on the order
+# of the fragments.
+
+EMU_BIN := $(O)/bin/arrest-emulate
+EMU_SRC := cli/emulate.c $(wildcard cli/emulate_*.c) cli/csv.c cli/patternfile.c \
+    cli/synth_model.c cli/synth_pattern.c cli/synth_rng.c
+EMU_HDR := $(wildcard cli/emulate_*.h) cli/csv.h cli/patternfile.h $(wildcard cli/synth_*.h)
+
+$(EMU_BIN): $(EMU_SRC) $(EMU_HDR) $(HOST_OBJ) $(LIB) $(wildcard include/arrest/*.h) mk/emulate.mk
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $(EMU_SRC) $(HOST_OBJ) $(LIB) $(LDLIBS) -o $@
+
+tools: $(EMU_BIN)
+
+.PHONY: test-emulate reproduce
+test-emulate: $(EMU_BIN)
+	EMU=$(EMU_BIN) sh test/cli/test_emulate.sh
+
+# Both cores by default; JOBS=1 for one.
+JOBS ?= 2
+reproduce: $(EMU_BIN)
+	EMU=$(EMU_BIN) JOBS=$(JOBS) PYTHON=$(PYTHON) sh scripts/reproduce.sh
+
+TEST_TARGETS += test-emulate
