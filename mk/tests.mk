@@ -41,6 +41,7 @@ check-install: $(LIB)
 variants:
 	$(MAKE) O=build unit check-symbols check-install
 	$(MAKE) O=build/double REAL=double unit check-symbols check-install
+	$(MAKE) O=build/double REAL=double MIDDLEWARE=0 test-replay-double
 	$(MAKE) O=build/clang CC=clang lib check-symbols
 	$(MAKE) O=build/clang-double CC=clang REAL=double lib
 	$(MAKE) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
@@ -51,3 +52,10 @@ TEST_TARGETS += test-cli
 test: deps
 	$(MAKE) variants
 	$(MAKE) $(TEST_TARGETS)
+
+# The double build through the replay's end-to-end tests too (expected outputs are the float
+# build's; the comparison tolerates 1e-3 + 1e-5 |x|).
+.PHONY: test-replay-double
+test-replay-double: $(O)/bin/arrest-replay $(O)/bin/arrest-synth
+	@sh test/cli/test_replay.sh $(O)/bin
+	@sh test/cli/test_traces.sh $(O)/bin
