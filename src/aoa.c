@@ -580,10 +580,53 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     }
 
-    /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
     track_init(&t1);
     track_init(&t2);
-    for (b = 0; b < N; b++) {
+    if (!need2) {
+        /* Basic curve only (a dense sweep, lambda_a > mu_a): the cross-correlation runs over the
+         * pattern's band above its floor, the floor's share being floor * sum(R). The samples are
+         * laid out by bin (0 where missing) in the workspace; sum G^2 comes per cluster from the
+         * prefix sums as below. Same exact integers as the cluster loop. */
+        int64_t sum_r = 0;
+        for (k = 0; k < N; k++) {
+            rp[k] = 0;
+        }
+        for (c = 0; c < ncl; c++) {
+            for (k = 0; k < cl_len[c]; k++) {
+                int32_t r = q7_of(sweep, (cl_start[c] + k) % N) - qmax;
+                rp[(cl_start[c] + k) % N] = (int16_t)r;
+                sum_r += r;
+            }
+        }
+        for (b = 0; b < N; b++) {
+            int64_t e = 0;
+            int64_t x = (int64_t)pattern->floor_q * sum_r;
+            int32_t len = pattern->band_len;
+            /* band bin j = band_lo + i meets sample k = b - j + N/2, decreasing with i */
+            int32_t k0 = (int32_t)((b + N + N / 2 - pattern->band_lo) % N);
+            int32_t n1 = (len < k0 + 1) ? len : k0 + 1;
+            x += xcorr_down(pattern->band_h, &rp[k0], n1);
+            if (n1 < len) {
+                x += xcorr_down(pattern->band_h + n1, &rp[N - 1], len - n1);
+            }
+            for (c = 0; c < ncl; c++) {
+                int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
+                int32_t l = cl_len[c];
+                int32_t m1 = (l < j0 + 1) ? l : j0 + 1;
+                e += pattern->g2_prefix[j0 + 1] - pattern->g2_prefix[j0 + 1 - m1];
+                if (m1 < l) {
+                    e += pattern->g2_prefix[N] - pattern->g2_prefix[N - (l - m1)];
+                }
+            }
+            track_add(&t1, b, const1 + e - 4 * x);
+            work->curve[b] = (uint32_t)((uint64_t)(const1 + e - 4 * x) >> shift);
+        }
+        b = N; /* the cluster loop below is skipped */
+    } else {
+        b = 0;
+    }
+    /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
+    for (; b < N; b++) {
         int64_t c1 = const1;
         int64_t c2 = const2;
         uint32_t off = 0;

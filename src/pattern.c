@@ -20,6 +20,41 @@ static void normalise(arrest_pattern_t *p)
     (void)arrest_pattern_prepare(p);
 }
 
+/* The band of bins above the floor: the complement of the longest circular run of bins at the
+ * pattern's minimum. The fast correlation of a dense sweep runs over the band only (the floor's
+ * share is floor * sum(r')); for the model pattern the band is 87 of 200 bins. */
+static void band(arrest_pattern_t *p)
+{
+    uint32_t n = ARREST_SWEEP_BINS;
+    uint32_t j;
+    uint32_t best_len = 0;
+    uint32_t best_end = 0;
+    uint32_t run = 0;
+    int16_t f = p->g_q[0];
+    for (j = 1; j < n; j++) {
+        f = p->g_q[j] < f ? p->g_q[j] : f;
+    }
+    /* two laps find runs that wrap across the end of the array */
+    for (j = 0; j < 2 * n; j++) {
+        run = (p->g_q[j % n] == f) ? run + 1 : 0;
+        if (run > best_len && run <= n) {
+            best_len = run;
+            best_end = j % n;
+        }
+    }
+    p->floor_q = f;
+    if (best_len >= n) {
+        p->band_lo = 0; /* a flat pattern */
+        p->band_len = 0;
+    } else {
+        p->band_lo = (uint16_t)((best_end + 1) % n);
+        p->band_len = (uint16_t)(n - best_len);
+    }
+    for (j = 0; j < p->band_len; j++) {
+        p->band_h[j] = (int16_t)(p->g_q[(p->band_lo + j) % n] - f);
+    }
+}
+
 arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
 {
     uint32_t j;
@@ -55,6 +90,7 @@ arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
         acc += (int64_t)q * q;
     }
     p->g2_prefix[ARREST_SWEEP_BINS] = acc;
+    band(p);
     return ARREST_OK;
 }
 

@@ -115,6 +115,42 @@ static void test_repeated_and_extreme(void **state)
     }
 }
 
+/* patterns whose floor band differs: no plateau at all (the band is the whole circle but one bin),
+ * a single notch, a plateau that wraps across the array's end, and a flat pattern */
+static void test_band_shapes(void **state)
+{
+    trng_t r = { 77 };
+    int shape;
+    (void)state;
+    for (shape = 0; shape < 4; shape++) {
+        arrest_pattern_t p;
+        arrest_real_t g[N];
+        uint32_t j;
+        int t;
+        for (j = 0; j < N; j++) {
+            double x = -180.0 + (double)j * STEP;
+            switch (shape) {
+            case 0: g[j] = (arrest_real_t)(-10.0 + 10.0 * cos(x * 3.14159265358979 / 180.0) + 0.001 * j); break;
+            case 1: g[j] = (arrest_real_t)(j == 37 ? -12.0 : 0.0); break;
+            case 2: g[j] = (arrest_real_t)(fabs(x) < 50.0 ? -fabs(x) / 5.0 : -10.0); break;
+            default: g[j] = ARREST_R(-3.0); break;
+            }
+        }
+        assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_OK);
+        for (t = 0; t < 200; t++) {
+            arrest_sweep_t s;
+            uint8_t keep[N];
+            if (t % 2 == 0) {
+                memset(keep, 1, sizeof(keep));
+            } else {
+                burst_mask(keep, 10.0, 3.0, &r);
+            }
+            synth_sweep(&s, &p, -50.0, -180.0 + 360.0 * trng_uniform(&r), 2.0, keep, &r);
+            compare(&s, &p, 0);
+        }
+    }
+}
+
 static void test_all_patterns_of_few_samples(void **state)
 {
     /* 2 and 3 samples everywhere: tiny clusters, flat sweeps, errors */
@@ -141,6 +177,7 @@ int main(void)
         cmocka_unit_test(test_noise_free_all_bins),
         cmocka_unit_test(test_noisy_sparse_vectors),
         cmocka_unit_test(test_repeated_and_extreme),
+        cmocka_unit_test(test_band_shapes),
         cmocka_unit_test(test_all_patterns_of_few_samples),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
