@@ -65,6 +65,7 @@ include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk
 include mk/tools.mk
+include mk/ports.mk
 include mk/bench.mk
 include mk/tests.mk
 
