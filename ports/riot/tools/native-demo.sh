@@ -31,12 +31,18 @@ CC=${CC:-cc}
 
 echo "native-demo: output in $OUT" >&2
 
-# 1. host tool, ZEP dispatcher, the three applications
+# 1. host tool and the three applications (against the SDK checkout in RIOTBASE)
 mkdir -p "$BUILD"
 $CC -std=c99 -O2 -g -Wall -Wextra -Werror -I"$ROOT/include" \
     "$ROOT/ports/riot/tools/arrest-radio-host.c" "$ROOT/src/hdlc.c" "$ROOT/src/link.c" \
     "$ROOT/src/proto.c" "$ROOT/src/types.c" -lm -o "$BUILD/arrest-radio-host"
-make -s -C "$RIOTBASE/dist/tools/zep_dispatch" >&2
+# RIOT's own ZEP dispatcher is part of the SDK checkout: build it there yourself first
+# (`make -C $RIOTBASE/dist/tools/zep_dispatch`); this script never builds SDK code.
+if [ ! -x "$RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch" ]; then
+    echo "native-demo: $RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch not found;" \
+         "build RIOT's dispatcher in your checkout first: make -C \$RIOTBASE/dist/tools/zep_dispatch" >&2
+    exit 1
+fi
 for app in beacon radio rangemote; do
     make -s -C "$ROOT/ports/riot/$app" RIOTBASE="$RIOTBASE" BOARD=native \
         BINDIRBASE="$BUILD/$app" >"$BUILD/make-$app.log" 2>&1 ||
