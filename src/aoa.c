@@ -186,6 +186,34 @@ static void fill_result(arrest_aoa_result_t *res, const curve_summary_t *s)
 
 static const arrest_aoa_config_t def_cfg = ARREST_AOA_CONFIG_INIT;
 
+static int cfg_valid(const arrest_aoa_config_t *cfg)
+{
+    return (cfg->method == ARREST_AOA_BASIC || cfg->method == ARREST_AOA_CLUSTER ||
+            cfg->method == ARREST_AOA_WEIGHTED) &&
+           (cfg->metric == ARREST_METRIC_L2SQ || cfg->metric == ARREST_METRIC_L1);
+}
+
+/* eq. (11): the method's angle and figures from the two curves' summaries; a = lambda_a / mu_a */
+static void finish(arrest_aoa_result_t *res, const arrest_aoa_config_t *cfg, int need1, int need2,
+                   arrest_real_t a, const curve_summary_t *s1, const curve_summary_t *s2)
+{
+    if (cfg->method == ARREST_AOA_BASIC || (need1 && !need2)) {
+        res->blend = ARREST_R(1.0);
+        res->aoa_deg = s1->angle_deg;
+        fill_result(res, s1);
+    } else if (cfg->method == ARREST_AOA_CLUSTER) {
+        res->blend = ARREST_R(0.0);
+        res->aoa_deg = s2->angle_deg;
+        fill_result(res, s2);
+    } else {
+        res->blend = a;
+        res->aoa_deg = arrest_aoa_blend_deg(s1->angle_deg, s2->angle_deg, a);
+        /* quality figures of the curve that carries more weight */
+        fill_result(res, (a >= ARREST_R(0.5)) ? s1 : s2);
+    }
+}
+
+
 arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                      const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
 {
@@ -212,9 +240,7 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
     if (cfg == NULL) {
         cfg = &def_cfg;
     }
-    if ((cfg->method != ARREST_AOA_BASIC && cfg->method != ARREST_AOA_CLUSTER &&
-         cfg->method != ARREST_AOA_WEIGHTED) ||
-        (cfg->metric != ARREST_METRIC_L2SQ && cfg->metric != ARREST_METRIC_L1)) {
+    if (!cfg_valid(cfg)) {
         return ARREST_ERR_PARAM;
     }
     (void)arrest_sweep_clusters(sweep, &cl);
@@ -240,22 +266,9 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
         summarise(c2, cfg->refine, &s2);
         res->cluster_deg = s2.angle_deg;
     }
-    if (cfg->method == ARREST_AOA_BASIC || (need1 && !need2)) {
-        res->blend = ARREST_R(1.0);
-        res->aoa_deg = s1.angle_deg;
-        fill_result(res, &s1);
-    } else if (cfg->method == ARREST_AOA_CLUSTER) {
-        res->blend = ARREST_R(0.0);
-        res->aoa_deg = s2.angle_deg;
-        fill_result(res, &s2);
-    } else {
-        /* lambda_a <= mu_a, so mu_a > 0 and the ratio is in (0, 1] */
-        arrest_real_t a = cl.mean_cluster_bins / cl.mean_gap_bins;
-        res->blend = a;
-        res->aoa_deg = arrest_aoa_blend_deg(s1.angle_deg, s2.angle_deg, a);
-        /* quality figures of the curve that carries more weight */
-        fill_result(res, (a >= ARREST_R(0.5)) ? &s1 : &s2);
-    }
+    /* when both are needed lambda_a <= mu_a, so mu_a > 0 and the ratio is in (0, 1] */
+    finish(res, cfg, need1, need2,
+           (need1 && need2) ? cl.mean_cluster_bins / cl.mean_gap_bins : ARREST_R(1.0), &s1, &s2);
     return ARREST_OK;
 }
 
@@ -470,9 +483,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     if (work == NULL) {
         return ARREST_ERR_NULL;
     }
-    if ((cfg->method != ARREST_AOA_BASIC && cfg->method != ARREST_AOA_CLUSTER &&
-         cfg->method != ARREST_AOA_WEIGHTED) ||
-        cfg->metric != ARREST_METRIC_L2SQ) {
+    if (!cfg_valid(cfg)) {
         return ARREST_ERR_PARAM;
     }
     rp = work->rp;
@@ -666,19 +677,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             res->cluster_deg = s2.angle_deg;
         }
     }
-    if (cfg->method == ARREST_AOA_BASIC || (need1 && !need2)) {
-        res->blend = ARREST_R(1.0);
-        res->aoa_deg = s1.angle_deg;
-        fill_result(res, &s1);
-    } else if (cfg->method == ARREST_AOA_CLUSTER) {
-        res->blend = ARREST_R(0.0);
-        res->aoa_deg = s2.angle_deg;
-        fill_result(res, &s2);
-    } else {
-        res->blend = a;
-        res->aoa_deg = arrest_aoa_blend_deg(s1.angle_deg, s2.angle_deg, a);
-        fill_result(res, (a >= ARREST_R(0.5)) ? &s1 : &s2);
-    }
+    finish(res, cfg, need1, need2, a, &s1, &s2);
     return ARREST_OK;
 }
 
