@@ -21,10 +21,12 @@
 
 #include "arrest/arrest.h"
 #include "arrest/sweep.h"
+#include "cliutil.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
 
 #define PROG "arrest-synth"
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 
 /* ---- the options ----------------------------------------------------------------------------- */
 
@@ -243,22 +245,6 @@ static const preset_t presets[] = {
 /* ---- helpers --------------------------------------------------------------------------------- */
 
 static const char *val[N_MODEL_OPTS];
-
-#if defined(__GNUC__)
-static void usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-#endif
-
-/* One line on stderr, the hint, exit 2 (STYLE.md, CLI conventions). */
-static void usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\nTry '" PROG " --help' for more information.\n");
-    exit(2);
-}
 
 static int find_opt(const char *name, size_t len)
 {

@@ -21,6 +21,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/dare.h"
+#include "cliutil.h"
 #include "csv.h"
 #include "emulate_sim.h"
 #include "patternfile.h"
@@ -28,23 +29,8 @@
 #include "synth_pattern.h"
 
 #define PROG "arrest-emulate"
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_VALUES 10000
-
-#if defined(__GNUC__)
-static void usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-#endif
-
-/* One line on stderr, the hint, exit 2 (STYLE.md, CLI conventions). */
-static void usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, PROG ": ");
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\nTry '" PROG " --help' for more information.\n");
-    exit(2);
-}
 
 static const char *const strategy_names[] = { "optimistic", "pragmatic", "baseline" };
 static const char *const env_names[] = { "open", "hallway", "office", "home" };

@@ -17,23 +17,15 @@
 #include <time.h>
 
 #include "arrest/arrest.h"
+#include "cliutil.h"
 #include "csv.h"
 #include "publish.h"
 #include "replay_out.h"
 
 #define PROG "arrest-listen"
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_ROBOTS 1024
 
-static void usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, "%s: ", PROG);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\nTry '%s --help' for more information.\n", PROG);
-    exit(2);
-}
 
 static void help(void)
 {

@@ -30,11 +30,14 @@
 #include "arrest/hdlc.h"
 #include "arrest/link.h"
 #include "arrest/proto.h"
+#include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
 #include "replay_out.h"
 
 #define PROG "arrest-record"
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
+#define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
 #define DEFAULT_BAUD 115200L
 /* A record tagged with a sweep id at most this many sweeps behind the current one is late (sent
  * before the new sweep began, delivered after); further behind, the controller restarted. */
@@ -98,22 +101,6 @@ static const baud_t bauds[] = {
 #endif
 };
 
-static void usage_error(const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 1, 2), noreturn))
-#endif
-    ;
-
-static void usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, "%s: ", PROG);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\nTry '%s --help' for more information.\n", PROG);
-    exit(2);
-}
 
 static void help(void)
 {
@@ -161,17 +148,6 @@ static void help(void)
     exit(0);
 }
 
-static double parse_num_opt(const char *name, const char *arg, double lo, int lo_open)
-{
-    double v;
-    if (csv_parse_double(arg, &v) != 0) {
-        usage_error("--%s: '%s' is not a finite number", name, arg);
-    }
-    if (lo_open ? !(v > lo) : !(v >= lo)) {
-        usage_error("--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
-    }
-    return v;
-}
 
 static const baud_t *find_baud(long b)
 {

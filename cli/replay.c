@@ -17,6 +17,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/dare.h"
+#include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
 #include "publish.h" /* publishing (issue 5) */
@@ -26,18 +27,10 @@
 
 #define PROG "arrest-replay"
 #define REPLAY_PI 3.14159265358979323846
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
+#define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
 #define CALIB_MAX_SWEEPS 4096
 
-static void usage_error(const char *fmt, ...)
-{
-    va_list ap;
-    fprintf(stderr, "%s: ", PROG);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fprintf(stderr, "\nTry '%s --help' for more information.\n", PROG);
-    exit(2);
-}
 
 static void help(void)
 {
@@ -117,17 +110,6 @@ typedef struct {
     publish_opts_t pub; /* publishing (issue 5) */
 } opts_t;
 
-static double parse_num_opt(const char *name, const char *arg, double lo, int lo_open)
-{
-    double v;
-    if (csv_parse_double(arg, &v) != 0) {
-        usage_error("--%s: '%s' is not a finite number", name, arg);
-    }
-    if (lo_open ? !(v > lo) : !(v >= lo)) {
-        usage_error("--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
-    }
-    return v;
-}
 
 static void parse_opts(int argc, char **argv, opts_t *o)
 {

@@ -11,7 +11,7 @@
 # of the fragments.
 
 EMU_BIN := $(O)/bin/arrest-emulate
-EMU_SRC := cli/emulate.c $(wildcard cli/emulate_*.c) cli/csv.c cli/patternfile.c \
+EMU_SRC := cli/emulate.c $(wildcard cli/emulate_*.c) cli/csv.c cli/patternfile.c cli/cliutil.c \
     cli/synth_model.c cli/synth_pattern.c cli/synth_rng.c
 EMU_HDR := $(wildcard cli/emulate_*.h) cli/csv.h cli/patternfile.h $(wildcard cli/synth_*.h)
 

@@ -104,7 +104,7 @@ $(O)/cli/listen.o: cli/listen.c $(MW_CLI_DEPS) cli/csv.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(MW_BIN)/arrest-listen: $(O)/cli/listen.o $(O)/cli/replay_out.o $(O)/cli/csv.o $(MW_REPLAY_OBJ) \
+$(MW_BIN)/arrest-listen: $(O)/cli/listen.o $(O)/cli/replay_out.o $(O)/cli/csv.o $(O)/cli/cliutil.o $(MW_REPLAY_OBJ) \
     $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@

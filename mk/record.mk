@@ -14,7 +14,7 @@ REC_BIN := $(O)/bin/arrest-record
 REC_FEED := $(O)/rec/record_feed
 # The tool and the arrest-replay pieces it shares: the per-sweep output (replay_out), the number
 # parsers (csv), gain-pattern files (patternfile).
-REC_SRC := cli/record.c cli/replay_out.c cli/csv.c cli/patternfile.c
+REC_SRC := cli/record.c cli/replay_out.c cli/csv.c cli/patternfile.c cli/cliutil.c
 REC_HDR := cli/replay_out.h cli/csv.h cli/patternfile.h
 
 REC_DEPS := $(LIB) $(wildcard include/arrest/*.h) $(GEN)/arrest_gains_table.h mk/record.mk

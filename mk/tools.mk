@@ -1,6 +1,6 @@
 # mk/tools.mk: host tools in cli/ (arrest-replay ...) and their end-to-end tests.
 BIN := $(O)/bin
-CLI_COMMON := $(O)/cli/csv.o $(O)/cli/stats.o $(O)/cli/patternfile.o $(O)/cli/replay_out.o \
+CLI_COMMON := $(O)/cli/csv.o $(O)/cli/stats.o $(O)/cli/patternfile.o $(O)/cli/replay_out.o $(O)/cli/cliutil.o \
     $(O)/cli/trace.o
 
 $(O)/cli/%.o: cli/%.c $(wildcard cli/*.h) $(wildcard include/arrest/*.h) $(GEN)/arrest_gains_table.h

@@ -1,0 +1,33 @@
+/*
+ * Shared command-line helpers.
+ */
+#include "cliutil.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "csv.h"
+
+void cli_usage_error(const char *prog, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "%s: ", prog);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\nTry '%s --help' for more information.\n", prog);
+    exit(2);
+}
+
+double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open)
+{
+    double v;
+    if (csv_parse_double(arg, &v) != 0) {
+        cli_usage_error(prog, "--%s: '%s' is not a finite number", name, arg);
+    }
+    if (lo_open ? !(v > lo) : !(v >= lo)) {
+        cli_usage_error(prog, "--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
+    }
+    return v;
+}

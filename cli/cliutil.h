@@ -1,0 +1,17 @@
+/*
+ * Small pieces every host tool shares (STYLE.md, CLI conventions).
+ */
+#ifndef ARREST_CLI_CLIUTIL_H
+#define ARREST_CLI_CLIUTIL_H
+
+/* "PROG: message" and "Try 'PROG --help' for more information." on stderr, then exit(2). */
+void cli_usage_error(const char *prog, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3), noreturn))
+#endif
+    ;
+
+/* Parse a finite number option value > lo (lo_open) or >= lo; a usage error otherwise. */
+double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open);
+
+#endif /* ARREST_CLI_CLIUTIL_H */
