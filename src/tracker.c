@@ -117,6 +117,9 @@ static arrest_err_t observe_sweep(arrest_tracker_t *trk, const arrest_sweep_t *s
     if (err != ARREST_OK) {
         return err;
     }
+    if (!(res->d_obs_m <= ARREST_R(ARREST_D_LIMIT_M))) {
+        return ARREST_ERR_RANGE; /* e.g. an absurd calibration: not a distance to act on */
+    }
     res->aoa_obs_deg = res->aoa.aoa_deg;
     return ARREST_OK;
 }
@@ -310,16 +313,18 @@ static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep
     }
     res->period = trk->period;
     res->duration_s = trk->cfg.dt_s;
-    if (!arrest_isfinite(v_f)) {
+    if (!arrest_isfinite(v_f) || RFABS(v_f) > ARREST_R(ARREST_V_LIMIT_MPS)) {
+        /* not a speed: refuse the period rather than let it overflow the state */
         res->flags = ARREST_TRK_PREDICT_ONLY;
-        res->obs_err = ARREST_ERR_NONFINITE;
-        return ARREST_ERR_NONFINITE;
+        res->obs_err = arrest_isfinite(v_f) ? ARREST_ERR_RANGE : ARREST_ERR_NONFINITE;
+        return res->obs_err;
     }
     if (external) {
         res->flags |= ARREST_TRK_EXTERNAL;
         if (!arrest_isfinite(d_m) || !arrest_isfinite(aoa_deg)) {
             obs_err = ARREST_ERR_NONFINITE;
-        } else if (d_m <= ARREST_R(0.0) || aoa_deg < ARREST_R(-180.0) || aoa_deg >= ARREST_R(180.0)) {
+        } else if (d_m <= ARREST_R(0.0) || d_m > ARREST_R(ARREST_D_LIMIT_M) ||
+                   aoa_deg < ARREST_R(-180.0) || aoa_deg >= ARREST_R(180.0)) {
             obs_err = ARREST_ERR_RANGE;
         } else {
             res->d_obs_m = d_m;

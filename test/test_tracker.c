@@ -357,6 +357,19 @@ static void test_bad_sweeps_predict_only(void **state)
                      ARREST_OK);
     assert_int_equal(res.obs_err, ARREST_ERR_RANGE);
     assert_result_finite(&res);
+    /* absurd values: a distance beyond ARREST_D_LIMIT_M is no observation; a speed beyond
+     * ARREST_V_LIMIT_MPS is refused (regression: fuzz_tracker found 1e30 m/s overflowing the
+     * prior to infinity) */
+    assert_int_equal(arrest_tracker_step_obs(&t, ARREST_R(1e30), ARREST_R(0.0), ARREST_R(0.0), 0, &res),
+                     ARREST_OK);
+    assert_int_equal(res.obs_err, ARREST_ERR_RANGE);
+    assert_result_finite(&res);
+    {
+        arrest_tracker_t before = t;
+        assert_int_equal(arrest_tracker_step(&t, NULL, ARREST_R(1e30), 0, &res), ARREST_ERR_RANGE);
+        assert_memory_equal(&before, &t, sizeof(t));
+        assert_int_equal(arrest_tracker_step(&t, NULL, ARREST_R(-1e30), 0, &res), ARREST_ERR_RANGE);
+    }
     /* a NaN own speed is refused and leaves the state untouched */
     {
         arrest_tracker_t before = t;

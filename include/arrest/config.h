@@ -14,6 +14,11 @@
  *                           "margin" quality figure excludes when it looks for a runner-up
  *                           (default ARREST_SWEEP_BINS / 10, i.e. 36 degrees at 200 bins)
  *   ARREST_MPC_MAX_K        largest window of the Multipath Angle Correction trigger (default 8)
+ *   ARREST_V_LIMIT_MPS      largest own speed the tracker accepts, m/s (default 100): beyond it a
+ *                           reported speed is an error, not a speed, and would overflow the state
+ *   ARREST_D_LIMIT_M        largest distance observation the tracker uses, m (default 10000):
+ *                           beyond it (an absurd calibration, a garbage observation) the period is
+ *                           predict-only
  */
 #ifndef ARREST_CONFIG_H
 #define ARREST_CONFIG_H
@@ -46,6 +51,14 @@
 
 #ifndef ARREST_MPC_MAX_K
 #define ARREST_MPC_MAX_K 8
+#endif
+
+#ifndef ARREST_V_LIMIT_MPS
+#define ARREST_V_LIMIT_MPS 100.0
+#endif
+
+#ifndef ARREST_D_LIMIT_M
+#define ARREST_D_LIMIT_M 10000.0
 #endif
 
 #endif /* ARREST_CONFIG_H */

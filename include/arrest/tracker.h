@@ -123,9 +123,11 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
  *                         actually drove: 0 if an obstacle stopped it); the prior uses it
  * @param[in]     obstacle 1 if the TrackBot hit an obstacle during the last period
  * @param[out]    res      the result
- * @return ARREST_OK (including predict-only periods: see res->flags and res->obs_err);
- *         ARREST_ERR_NULL; ARREST_ERR_NONFINITE (v_f_mps): then the state is unchanged and
- *         res holds a stop command
+ * @return ARREST_OK (including predict-only periods: see res->flags and res->obs_err; a distance
+ *         observation above ARREST_D_LIMIT_M makes the period predict-only with ARREST_ERR_RANGE);
+ *         ARREST_ERR_NULL; ARREST_ERR_NONFINITE (v_f_mps not finite) or ARREST_ERR_RANGE
+ *         (|v_f_mps| > ARREST_V_LIMIT_MPS): then the state is unchanged and res holds a stop
+ *         command
  */
 arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
                                  arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res);
@@ -141,8 +143,8 @@ arrest_err_t arrest_tracker_set_turn(arrest_tracker_t *trk, arrest_real_t turn_d
 
 /**
  * @brief One decision period from an external (d, theta) observation (another sensing modality,
- *        Section X-B). An invalid observation (non-finite, d <= 0, angle outside [-180, 180))
- *        makes the period predict-only with res->obs_err set.
+ *        Section X-B). An invalid observation (non-finite, d <= 0 or > ARREST_D_LIMIT_M, angle
+ *        outside [-180, 180)) makes the period predict-only with res->obs_err set.
  * @return as arrest_tracker_step()
  */
 arrest_err_t arrest_tracker_step_obs(arrest_tracker_t *trk, arrest_real_t d_m, arrest_real_t aoa_deg,
