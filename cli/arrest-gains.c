@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "arrest/dare.h"
@@ -769,7 +770,34 @@ static int emit_header(const run_t *run, const char *path, const char *prefix)
     make_guard(guard, sizeof guard, path, prefix);
     if (strcmp(path, "-") == 0) {
         write_header(stdout, run, prefix, guard);
-        return fflush(stdout) == 0 ? 0 : -1;
+        if (fflush(stdout) != 0 || ferror(stdout)) {
+            fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
+            return -1;
+        }
+        return 0;
+    }
+    {
+        /* rename only over a regular file: a device or fifo named as the output (/dev/null,
+         * /dev/stdout ...) is written to directly, never replaced (docs/reliability.md, B4) */
+        struct stat sb;
+        if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+            out = fopen(path, "w");
+            if (out == NULL) {
+                fprintf(stderr, PROG ": %s: %s\n", path, strerror(errno));
+                return -1;
+            }
+            write_header(out, run, prefix, guard);
+            if (fflush(out) != 0 || ferror(out)) {
+                fprintf(stderr, PROG ": %s: write error: %s\n", path, strerror(errno));
+                fclose(out);
+                return -1;
+            }
+            if (fclose(out) != 0) {
+                fprintf(stderr, PROG ": %s: write error: %s\n", path, strerror(errno));
+                return -1;
+            }
+            return 0;
+        }
     }
     snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
     out = fopen(tmp, "w");
@@ -1099,7 +1127,11 @@ int main(int argc, char **argv)
     }
     if (print_pb) {
         print_problem(stdout, &run, &run.job[0]);
-        return fflush(stdout) == 0 ? 0 : EXIT_REFUSED;
+        if (fflush(stdout) != 0 || ferror(stdout)) {
+            fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
+            return EXIT_REFUSED;
+        }
+        return 0;
     }
 
     for (j = 0; j < run.njobs; j++) {

@@ -828,15 +828,20 @@ int main(int argc, char **argv)
             return 1;
         }
     }
+    cli_catch_signals();
     if (synth_run(&cfg, &pat, out, err, sizeof(err)) != 0) {
-        fprintf(stderr, PROG ": %s\n", err);
+        fprintf(stderr, PROG ": %s: %s\n", err, strerror(errno));
         synth_pattern_free(&pat);
         return 1;
     }
     synth_pattern_free(&pat);
     if (out != stdout && fclose(out) != 0) {
-        fprintf(stderr, PROG ": %s: write error\n", output);
+        fprintf(stderr, PROG ": %s: write error: %s\n", output, strerror(errno));
         return 1;
+    }
+    if (cli_interrupted) {
+        fprintf(stderr, PROG ": interrupted; the trace ends after a complete sweep\n");
+        return 130;
     }
     return 0;
 }

@@ -14,4 +14,13 @@ void cli_usage_error(const char *prog, const char *fmt, ...)
 /* Parse a finite number option value > lo (lo_open) or >= lo; a usage error otherwise. */
 double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open);
 
+#include <signal.h>
+
+/* Set by SIGINT/SIGTERM once cli_catch_signals() ran: long loops stop at a row boundary. */
+extern volatile sig_atomic_t cli_interrupted;
+
+/* Ignore SIGPIPE (a closed reader then shows as a write error, EPIPE, reported with a message)
+ * and turn SIGINT/SIGTERM into cli_interrupted. */
+void cli_catch_signals(void);
+
 #endif /* ARREST_CLI_CLIUTIL_H */

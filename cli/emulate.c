@@ -1009,6 +1009,7 @@ int main(int argc, char **argv)
     struct timespec t1;
 
     parse_opts(argc, argv, &o);
+    cli_catch_signals();
     clock_gettime(CLOCK_MONOTONIC, &t0);
     if (o.print_channel) {
         int i;
@@ -1186,7 +1187,7 @@ int main(int argc, char **argv)
                         acc.cd = rw.cd;
                         acc.ca = rw.ca;
                         acc.speed_estimated = strat != ARREST_STRATEGY_BASELINE;
-                        for (run = 0; rw.feasible && run < o.runs; run++) {
+                        for (run = 0; rw.feasible && run < o.runs && !cli_interrupted; run++) {
                             int rc;
                             acc.run = run;
                             acc.seed = o.seed + (uint64_t)run;
@@ -1246,8 +1247,15 @@ int main(int argc, char **argv)
                 el > 0 ? (double)total_periods / el : 0.0);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, PROG ": write error on standard output\n");
+        fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
         return 1;
+    }
+    if (cli_interrupted) {
+        if (steps_fp != NULL) {
+            fclose(steps_fp);
+        }
+        fprintf(stderr, PROG ": interrupted; output ends at a complete row\n");
+        return 130;
     }
     if (steps_fp != NULL && (fclose(steps_fp) != 0)) {
         fprintf(stderr, PROG ": %s: write error\n", o.steps);

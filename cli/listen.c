@@ -8,6 +8,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <stdint.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -219,7 +220,8 @@ static void track(int32_t id, int64_t sweep)
     }
     r->got++;
     if (sweep > r->last) {
-        r->lost += (unsigned long)(sweep - r->last - 1);
+        /* the gap in uint64_t: ids far apart (corrupt messages) must not overflow (reliability B10) */
+        r->lost += (unsigned long)((uint64_t)sweep - (uint64_t)r->last - 1u);
         r->last = sweep;
     } else {
         r->disorder++; /* duplicate, reordered, or the publisher restarted */
@@ -249,6 +251,7 @@ typedef struct {
     int header_done;
     long n;
     int write_error;
+    unsigned long malformed; /* Sweeps refused by sweep_plausible() */
 } listen_t;
 
 static volatile sig_atomic_t stop_requested;
@@ -297,6 +300,32 @@ static int put_opt(char *dst, size_t n, double v)
 /* One Sweep as trace rows: count[k] rows per valid bin whose RSSI values sum to rssi_sum_dbm[k],
  * so that replaying them rebuilds the same sweep. The first row carries the sweep's first time,
  * the others its last; the ground truth (a sweep mean) is on the first row only. */
+/* A Sweep worth printing: the layout of a 360-degree sweep, counts within the bound of
+ * arrest_sweep_t and adding up, RSSI sums whose mean is in the radio's range (reliability B3: a
+ * corrupt count would otherwise print rows without end). */
+static int sweep_plausible(const publish_sweep_t *m)
+{
+    int32_t k;
+    int64_t total = 0;
+    if (m->n_bins != PUBLISH_BINS || !isfinite(m->first_bin_deg) || !isfinite(m->bin_step_deg) ||
+        m->first_bin_deg < -180.0 || m->first_bin_deg >= 180.0 ||
+        fabs(m->bin_step_deg * m->n_bins - 360.0) > 1e-6) {
+        return 0;
+    }
+    for (k = 0; k < m->n_bins; k++) {
+        int32_t c = m->count[k];
+        if (c < 0 || c > 65535) {
+            return 0;
+        }
+        if (c > 0 && ((int64_t)m->rssi_sum_dbm[k] < (int64_t)c * ARREST_RSSI_MIN_DBM ||
+                      (int64_t)m->rssi_sum_dbm[k] > (int64_t)c * ARREST_RSSI_MAX_DBM)) {
+            return 0;
+        }
+        total += c;
+    }
+    return total == m->n_samples;
+}
+
 static int on_sweep(const publish_sweep_t *m, void *user)
 {
     listen_t *l = user;
@@ -305,6 +334,10 @@ static int on_sweep(const publish_sweep_t *m, void *user)
     int first = 1;
     char vf[40], turn[40];
     if (l->o->mw.robot_id >= 0 && m->robot_id != l->o->mw.robot_id) {
+        return 0;
+    }
+    if (!sweep_plausible(m)) {
+        l->malformed++;
         return 0;
     }
     track(m->robot_id, m->sweep_id);
@@ -464,6 +497,9 @@ finish:
         }
     }
     report(o.mw.sweeps ? "sweeps" : "estimates");
+    if (l.malformed > 0) {
+        fprintf(stderr, "%s: %lu malformed Sweep message(s) ignored\n", PROG, l.malformed);
+    }
     if (sub != NULL) {
         if (o.mw.dds) {
             publish_dds_sub_close(sub);

@@ -13,6 +13,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #ifndef ARREST_MW_LCM
 #define ARREST_MW_LCM 0
@@ -276,6 +277,37 @@ void publish_lcm_sub_close(void *sv)
     }
 }
 
+/* liblcm 1.3.1's lcm_eventlog_read_next_event() trusts the event header's data length: a corrupt
+ * log with a length near 2^31 makes it write through a failed allocation (reliability B11). Before
+ * each event, find the next header ourselves (LCM's magic 0xEDA1DA01, big endian: magic, event
+ * number, time stamp, channel length, data length) whose lengths fit in the rest of the file and
+ * in an arrest message, and leave the file positioned on it. Returns 1 when one is found, 0 at
+ * the end of the file. */
+#define LCM_LOG_MAGIC 0xEDA1DA01u
+#define LCM_LOG_MAX_DATA (1L << 20)
+static int next_sane_event(FILE *f, long size)
+{
+    unsigned char h[28];
+    long pos = ftell(f);
+    while (pos >= 0 && pos + 28 <= size) {
+        uint32_t magic;
+        uint32_t chlen;
+        uint32_t dlen;
+        if (fseek(f, pos, SEEK_SET) != 0 || fread(h, 1, sizeof(h), f) != sizeof(h)) {
+            return 0;
+        }
+        magic = (uint32_t)h[0] << 24 | (uint32_t)h[1] << 16 | (uint32_t)h[2] << 8 | h[3];
+        chlen = (uint32_t)h[20] << 24 | (uint32_t)h[21] << 16 | (uint32_t)h[22] << 8 | h[23];
+        dlen = (uint32_t)h[24] << 24 | (uint32_t)h[25] << 16 | (uint32_t)h[26] << 8 | h[27];
+        if (magic == LCM_LOG_MAGIC && chlen <= 256 && dlen <= (uint32_t)LCM_LOG_MAX_DATA &&
+            (long)chlen + (long)dlen <= size - pos - 28) {
+            return fseek(f, pos, SEEK_SET) == 0;
+        }
+        pos++; /* not a usable header: resynchronise byte by byte, as liblcm does */
+    }
+    return 0;
+}
+
 long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publish_sink_t *sink,
                           char *err, size_t n)
 {
@@ -283,6 +315,7 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
     lcm_eventlog_t *log;
     lcm_eventlog_event_t *ev;
     long got = 0, events = 0;
+    long size;
     int stop = 0;
     errno = 0;
     log = lcm_eventlog_create(path, "r");
@@ -290,7 +323,16 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
         snprintf(err, n, "cannot read %s: %s", path, errno ? strerror(errno) : "not an LCM log");
         return -1;
     }
-    while (!stop && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
+    {
+        struct stat sb;
+        size = (fstat(fileno(log->f), &sb) == 0 && S_ISREG(sb.st_mode)) ? (long)sb.st_size : -1;
+        if (size < 0) {
+            snprintf(err, n, "cannot read %s: not a regular file", path);
+            lcm_eventlog_destroy(log);
+            return -1;
+        }
+    }
+    while (!stop && next_sane_event(log->f, size) && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
         int bad = 0;
         events++;
         if (ev->channellen == (int32_t)strlen(ch) && memcmp(ev->channel, ch, strlen(ch)) == 0) {

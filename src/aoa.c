@@ -90,6 +90,12 @@ typedef struct {
     arrest_real_t margin;
 } curve_summary_t;
 
+/* the rounded mean of a flat curve can fall a hair below its minimum (docs/reliability.md, B1) */
+static arrest_real_t clamp01(arrest_real_t x)
+{
+    return x < ARREST_R(0.0) ? ARREST_R(0.0) : (x > ARREST_R(1.0) ? ARREST_R(1.0) : x);
+}
+
 static uint32_t circ_dist(uint32_t a, uint32_t b)
 {
     uint32_t d = (a > b) ? a - b : b - a;
@@ -118,7 +124,7 @@ static void summarise(const arrest_real_t *c, int refine, curve_summary_t *s)
     s->best = best;
     s->cmin = c[best];
     s->cmean = acc / (arrest_real_t)N;
-    s->contrast = (s->cmean > ARREST_R(0.0)) ? (s->cmean - s->cmin) / s->cmean : ARREST_R(0.0);
+    s->contrast = clamp01((s->cmean > ARREST_R(0.0)) ? (s->cmean - s->cmin) / s->cmean : ARREST_R(0.0));
     if (have_runner && s->cmean > s->cmin) {
         arrest_real_t m = (runner - s->cmin) / (s->cmean - s->cmin);
         s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : m;
@@ -393,7 +399,7 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
     s->best = t->arg;
     s->cmin = cmin * unit;
     s->cmean = cmean * unit;
-    s->contrast = (cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0);
+    s->contrast = clamp01((cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0));
     s->margin = ARREST_R(0.0);
     if (stored != NULL) {
         for (b = 0; b < N; b++) {

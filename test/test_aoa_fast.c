@@ -36,6 +36,9 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
         } else {
             assert_near(angdiff((double)a.aoa_deg, (double)b.aoa_deg), 0.0, 0.01);
         }
+        /* regression (reliability B1): a flat cost curve rounded its contrast below 0 */
+        assert_true(a.contrast >= ARREST_R(0.0) && a.contrast <= ARREST_R(1.0));
+        assert_true(b.contrast >= ARREST_R(0.0) && b.contrast <= ARREST_R(1.0));
         assert_near(a.blend, b.blend, 1e-6);
         assert_near(a.cost_min, b.cost_min, 1e-4 * (double)a.cost_mean + 1e-6);
         assert_near(a.cost_mean, b.cost_mean, 1e-4 * (double)a.cost_mean + 1e-6);
