@@ -15,9 +15,9 @@ static void fill_zero(arrest_pattern_t *p)
 
 /* Subtract the maximum, so that the pattern is 0 dB at its peak (g_abs of eq. (8)), then put it on
  * the 1/256 dB grid and build the integer tables of the fast correlation (aoa.c). */
-static void normalise(arrest_pattern_t *p)
+static arrest_err_t normalise(arrest_pattern_t *p)
 {
-    (void)arrest_pattern_prepare(p);
+    return arrest_pattern_prepare(p);
 }
 
 /* The band of bins above the floor: the complement of the longest circular run of bins at the
@@ -91,7 +91,9 @@ arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
     }
     p->g2_prefix[ARREST_SWEEP_BINS] = acc;
     band(p);
-    return ARREST_OK;
+    /* a pattern without directivity gives no angle: refuse it rather than report a bearing
+     * (docs/reliability.md, B1) */
+    return p->band_len == 0 ? ARREST_ERR_FLAT : ARREST_OK;
 }
 
 arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, uint32_t n)
@@ -115,8 +117,7 @@ arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, 
     for (j = 0; j < n; j++) {
         p->g_db[j] = g_db[j];
     }
-    normalise(p);
-    return ARREST_OK;
+    return normalise(p);
 }
 
 arrest_err_t arrest_pattern_resample(arrest_pattern_t *p, const arrest_real_t *angle_deg,
@@ -177,8 +178,7 @@ arrest_err_t arrest_pattern_resample(arrest_pattern_t *p, const arrest_real_t *a
             p->g_db[j] = y0 + (y1 - y0) * (x - x0) / (x1 - x0);
         }
     }
-    normalise(p);
-    return ARREST_OK;
+    return normalise(p);
 }
 
 arrest_real_t arrest_pattern_model_gain(arrest_real_t offset_deg)
@@ -200,8 +200,7 @@ arrest_err_t arrest_pattern_model(arrest_pattern_t *p)
     for (j = 0; j < ARREST_SWEEP_BINS; j++) {
         p->g_db[j] = arrest_pattern_model_gain(arrest_sweep_bin_angle(j));
     }
-    normalise(p);
-    return ARREST_OK;
+    return normalise(p);
 }
 
 arrest_real_t arrest_pattern_gain(const arrest_pattern_t *p, arrest_real_t offset_deg)

@@ -21,7 +21,7 @@ const char *arrest_strerror(arrest_err_t err)
     case ARREST_ERR_TOO_FEW:
         return "ARREST_ERR_TOO_FEW: too few valid samples for the method";
     case ARREST_ERR_FLAT:
-        return "ARREST_ERR_FLAT: all RSSI samples are equal, no angle information";
+        return "ARREST_ERR_FLAT: all values are equal (RSSI samples or pattern gains): no angle information";
     case ARREST_ERR_PARAM:
         return "ARREST_ERR_PARAM: invalid configuration parameter";
     case ARREST_ERR_CALIB:

@@ -139,6 +139,11 @@ static void test_band_shapes(void **state)
             default: g[j] = ARREST_R(-3.0); break;
             }
         }
+        if (shape == 3) {
+            /* a flat pattern is refused: it has no angle information */
+            assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_ERR_FLAT);
+            continue;
+        }
         assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_OK);
         for (t = 0; t < 200; t++) {
             arrest_sweep_t s;

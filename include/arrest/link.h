@@ -19,6 +19,11 @@
  * waiting.
  * The serial line must keep byte order (it does): then every delivered payload is one that was
  * sent, in order, each at most once.
+ * Known limit (docs/reliability.md, B5): the link has no session. A peer that resets starts again
+ * at sequence number 0; if its first payload equals the last one delivered before the reset (same
+ * number, same FCS — e.g. a fixed "booted" status sent as the very first frame of every boot), it
+ * is taken for a retransmission, ACKed and not delivered. Make the first frame after a boot differ
+ * between boots (a boot counter in it), or re-initialise the receiver when the peer resets.
  *
  * Time comes from the platform's clock_ms callback only, so tests drive the link with simulated
  * time. Needs platform callbacks clock_ms and uart_write.

@@ -52,7 +52,8 @@ typedef struct {
  * @brief Normalise g_db (max 0 dB), put it on the 1/256 dB grid, clip at the floor and rebuild the
  *        integer tables. The set/resample/model functions call it; call it yourself only after
  *        writing g_db directly.
- * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE (pattern zeroed)
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_NONFINITE (pattern zeroed), ARREST_ERR_FLAT
+ *         (all gains equal: the tables are built, but the pattern carries no angle information)
  */
 arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p);
 
@@ -62,7 +63,8 @@ arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p);
  * @param[out] p    the pattern (all 0 dB on error)
  * @param[in]  g_db n gains, g_db[j] at offset -180 + j * step from boresight
  * @param[in]  n    must equal ARREST_SWEEP_BINS
- * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (n), ARREST_ERR_NONFINITE
+ * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (n), ARREST_ERR_NONFINITE,
+ *         ARREST_ERR_FLAT (all gains equal: no directivity, no angle of arrival)
  */
 arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, uint32_t n);
 
@@ -75,7 +77,8 @@ arrest_err_t arrest_pattern_set(arrest_pattern_t *p, const arrest_real_t *g_db, 
  * @param[in]  gain_db   n gains, dB (any reference)
  * @param[in]  n         number of points, >= 2
  * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (n < 2 or angles not strictly increasing),
- *         ARREST_ERR_RANGE (angle outside [-180, 180]), ARREST_ERR_NONFINITE
+ *         ARREST_ERR_RANGE (angle outside [-180, 180]), ARREST_ERR_NONFINITE, ARREST_ERR_FLAT
+ *         (no directivity)
  */
 arrest_err_t arrest_pattern_resample(arrest_pattern_t *p, const arrest_real_t *angle_deg,
                                      const arrest_real_t *gain_db, uint32_t n);

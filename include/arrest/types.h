@@ -43,7 +43,7 @@ typedef int32_t arrest_err_t;
 #define ARREST_ERR_EMPTY (-4)
 /** The sweep holds fewer valid samples than the method needs (ARREST_AOA_MIN_VALID). */
 #define ARREST_ERR_TOO_FEW (-5)
-/** All valid samples carry the same RSSI: the sweep holds no angle information. */
+/** All valid samples carry the same RSSI (or all gains of a pattern are equal): no angle information. */
 #define ARREST_ERR_FLAT (-6)
 /** A configuration parameter is invalid (non-positive dt or v_F^max, unknown method...). */
 #define ARREST_ERR_PARAM (-7)
