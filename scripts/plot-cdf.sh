@@ -23,9 +23,12 @@ i=0
 for f in "$@"; do
     if [ ! -r "$f" ]; then echo "$0: $f: cannot read" >&2; exit 1; fi
     for col in err_d_m err_aoa_deg err_v_l_mps; do
-        awk -F, -v col="$col" 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == col) c = k; if (!c) exit 3; next }
-            $c != "" { v = $c < 0 ? -$c : $c; print v }' "$f" | sort -g > "$tmp/$i.$col" || {
-            echo "$0: $f: no column $col (replay a trace with ground truth)" >&2; exit 1; }
+        if ! head -1 "$f" | tr -d '\r' | tr ',' '\n' | grep -qx "$col"; then
+            echo "$0: $f: no column $col (replay a trace with ground truth)" >&2
+            exit 1
+        fi
+        awk -F, -v col="$col" 'NR == 1 { for (k = 1; k <= NF; k++) if ($k == col) c = k; next }
+            $c != "" { v = $c < 0 ? -$c : $c; print v }' "$f" | sort -g > "$tmp/$i.$col"
         n=$(wc -l < "$tmp/$i.$col")
         awk -v n="$n" '{ print $1, NR / n }' "$tmp/$i.$col" > "$tmp/$i.$col.cdf"
     done

@@ -143,6 +143,11 @@ if command -v gnuplot >/dev/null 2>&1; then
     expect 0 "wrote" -- "$R" $CAL --plot-sweep 2 --plot-out "$T/s2.svg" "$T/good.csv"
     grep -q '<svg' "$T/s2.svg" && ok || bad "--plot-sweep wrote no SVG"
     expect 1 "no sweep 99" -- "$R" $CAL --plot-sweep 99 --plot-out "$T/s99.svg" "$T/good.csv"
+    # the error CDFs of a run
+    expect 0 "wrote" -- sh scripts/plot-cdf.sh "$T/cdf.svg" "$T/good.out"
+    grep -q '<svg' "$T/cdf.svg" && ok || bad "plot-cdf.sh wrote no SVG"
+    "$R" $CAL --strategy optimistic "$T/good.csv" | cut -d, -f1-11 > "$T/notruth.csv"
+    expect 1 "no column err_d_m" -- sh scripts/plot-cdf.sh "$T/cdf2.svg" "$T/notruth.csv"
 fi
 
 
