@@ -64,6 +64,7 @@ include mk/emulate.mk
 include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk
+include mk/fuzz.mk
 include mk/tools.mk
 include mk/ports.mk
 include mk/bench.mk
