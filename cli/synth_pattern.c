@@ -205,7 +205,7 @@ int synth_pattern_load(synth_pattern_t *p, const char *path, char *err, size_t e
         p->n++;
     }
     if (ferror(f)) {
-        set_err(err, errlen, path, lineno, "read error");
+        set_err(err, errlen, path, lineno, strerror(errno)); /* e.g. "Is a directory" */
         goto fail;
     }
     if (!have_header) {
