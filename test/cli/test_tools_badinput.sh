@@ -44,10 +44,9 @@ cleanup() {
 trap cleanup EXIT
 
 # Reported bugs (docs/reliability.md) whose cases are expected to fail until fixed.
-#   B9 arrest-synth --pattern and arrest-listen --lcm-log-read on an unreadable file: the message
-#      lacks the reason (a read error is reported as "read error" / "no LCM events")
-# (B4, B6, B7, B8 were found here and are fixed: their cases must pass.)
-KNOWN="synth-pattern-dir synth-pattern-eio listen-eio"
+#   B9 arrest-listen --lcm-log-read on a file whose reads fail: reported as "no LCM events"
+# (B4, B6, B7, B8 and B9's arrest-synth part were found here and are fixed: their cases pass.)
+KNOWN="listen-eio"
 
 pass=0
 fails=0

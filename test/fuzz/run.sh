@@ -43,6 +43,9 @@ if [ -z "$BIN" ] || [ -z "$WORK" ] || [ $# -eq 0 ]; then
 fi
 mkdir -p "$WORK"
 fails=0
+if [ "$KNOWN" = 1 ] && ! ls "$HERE"/known-bugs/*/* >/dev/null 2>&1; then
+    echo "fuzz: no known-bug inputs under test/fuzz/known-bugs/ (no reported bug is open)"
+fi
 # -close_fd_mask=3: the readers' own error messages go nowhere (libFuzzer keeps its reports);
 # -rss_limit_mb: the LCM log reader allocates what an event header declares (docs/reliability.md)
 COMMON="-close_fd_mask=3 -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=4096 -print_final_stats=1"
