@@ -2,7 +2,9 @@
  * Shared helpers of the libFuzzer targets (test/fuzz/fuzz_*.c, docs/reliability.md).
  *
  * The host readers under test take a file path (csv_open, read_problem, lcm_eventlog_create), so
- * each input is written to one scratch file per process and its path handed over. FUZZ_CHECK is
+ * each input is written to one scratch file per process and its path handed over: the file is
+ * unlinked as soon as it is created and named /proc/self/fd/N, so that nothing is left behind
+ * however the process ends (libFuzzer's exits skip atexit handlers). FUZZ_CHECK is
  * the harness's own assertion: a broken invariant aborts, which libFuzzer reports as a crash and
  * saves the input.
  */
@@ -55,30 +57,28 @@ static inline void fuzz_keep_stderr(void)
 static char fuzz_file_path[256];
 static int fuzz_file_fd = -1;
 
-static inline void fuzz_file_cleanup(void)
+/* A scratch file in $TMPDIR (or /tmp), already unlinked; *path gets its /proc/self/fd name. */
+static inline int fuzz_scratch(char *path, size_t size)
 {
-    if (fuzz_file_fd >= 0) {
-        close(fuzz_file_fd);
-        unlink(fuzz_file_path);
-        fuzz_file_fd = -1;
+    const char *dir = getenv("TMPDIR");
+    int fd;
+    snprintf(path, size, "%s/arrest-fuzz-XXXXXX", dir != NULL && dir[0] != '\0' ? dir : "/tmp");
+    fd = mkstemp(path);
+    if (fd < 0) {
+        perror("fuzz: mkstemp");
+        abort();
     }
+    unlink(path);
+    snprintf(path, size, "/proc/self/fd/%d", fd);
+    return fd;
 }
 
-/* Write the input to this process's scratch file (created on the first call in $TMPDIR, or /tmp;
- * removed at exit) and return its path. */
+/* Write the input to this process's scratch file and return its path. */
 static inline const char *fuzz_file(const uint8_t *data, size_t size)
 {
     size_t done = 0;
     if (fuzz_file_fd < 0) {
-        const char *dir = getenv("TMPDIR");
-        snprintf(fuzz_file_path, sizeof(fuzz_file_path), "%s/arrest-fuzz-XXXXXX",
-                 dir != NULL && dir[0] != '\0' ? dir : "/tmp");
-        fuzz_file_fd = mkstemp(fuzz_file_path);
-        if (fuzz_file_fd < 0) {
-            perror("fuzz: mkstemp");
-            abort();
-        }
-        atexit(fuzz_file_cleanup);
+        fuzz_file_fd = fuzz_scratch(fuzz_file_path, sizeof(fuzz_file_path));
     }
     if (ftruncate(fuzz_file_fd, 0) != 0) {
         perror("fuzz: ftruncate");

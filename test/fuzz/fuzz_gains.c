@@ -22,18 +22,12 @@ static char second_path[256];
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
-    const char *dir = getenv("TMPDIR");
-    int fd;
     (void)argc;
     (void)argv;
     fuzz_keep_stderr();
     devnull = fopen("/dev/null", "w");
     FUZZ_CHECK(devnull != NULL);
-    snprintf(second_path, sizeof(second_path), "%s/arrest-fuzz-gains-XXXXXX",
-             dir != NULL && dir[0] != '\0' ? dir : "/tmp");
-    fd = mkstemp(second_path);
-    FUZZ_CHECK(fd >= 0);
-    close(fd);
+    (void)fuzz_scratch(second_path, sizeof(second_path)); /* kept open for the process */
     return 0;
 }
 
