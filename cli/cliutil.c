@@ -51,3 +51,31 @@ void cli_catch_signals(void)
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
 }
+
+arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg)
+{
+    if (strcmp(arg, "basic") == 0) {
+        return ARREST_AOA_BASIC;
+    }
+    if (strcmp(arg, "cluster") == 0) {
+        return ARREST_AOA_CLUSTER;
+    }
+    if (strcmp(arg, "weighted") != 0) {
+        cli_usage_error(prog, "--method: '%s' is not basic, cluster or weighted", arg);
+    }
+    return ARREST_AOA_WEIGHTED;
+}
+
+arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg)
+{
+    if (strcmp(arg, "optimistic") == 0) {
+        return ARREST_STRATEGY_OPTIMISTIC;
+    }
+    if (strcmp(arg, "pragmatic") == 0) {
+        return ARREST_STRATEGY_PRAGMATIC;
+    }
+    if (strcmp(arg, "baseline") != 0) {
+        cli_usage_error(prog, "--strategy: '%s' is not optimistic, pragmatic or baseline", arg);
+    }
+    return ARREST_STRATEGY_BASELINE;
+}

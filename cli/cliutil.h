@@ -16,6 +16,14 @@ double cli_num_opt(const char *prog, const char *name, const char *arg, double l
 
 #include <signal.h>
 
+#include "arrest/aoa.h"
+#include "arrest/speed.h"
+
+/* --method basic|cluster|weighted and --strategy optimistic|pragmatic|baseline; a usage error
+ * otherwise. */
+arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg);
+arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg);
+
 /* Set by SIGINT/SIGTERM once cli_catch_signals() ran: long loops stop at a row boundary. */
 extern volatile sig_atomic_t cli_interrupted;
 

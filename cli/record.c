@@ -239,27 +239,11 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PATTERN: o->pattern = optarg; have_est_opt = 1; break;
         case O_METHOD:
             have_est_opt = 1;
-            if (strcmp(optarg, "basic") == 0) {
-                o->aoa.method = ARREST_AOA_BASIC;
-            } else if (strcmp(optarg, "cluster") == 0) {
-                o->aoa.method = ARREST_AOA_CLUSTER;
-            } else if (strcmp(optarg, "weighted") == 0) {
-                o->aoa.method = ARREST_AOA_WEIGHTED;
-            } else {
-                usage_error("--method: '%s' is not basic, cluster or weighted", optarg);
-            }
+            o->aoa.method = cli_parse_method(PROG, optarg);
             break;
         case O_STRATEGY:
             have_est_opt = 1;
-            if (strcmp(optarg, "optimistic") == 0) {
-                o->strategy = ARREST_STRATEGY_OPTIMISTIC;
-            } else if (strcmp(optarg, "pragmatic") == 0) {
-                o->strategy = ARREST_STRATEGY_PRAGMATIC;
-            } else if (strcmp(optarg, "baseline") == 0) {
-                o->strategy = ARREST_STRATEGY_BASELINE;
-            } else {
-                usage_error("--strategy: '%s' is not optimistic, pragmatic or baseline", optarg);
-            }
+            o->strategy = cli_parse_strategy(PROG, optarg);
             break;
         case O_FORMAT:
             have_format = 1;

@@ -159,15 +159,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PREF: o->pref = parse_num_opt("pref", optarg, -1e9, 0); o->have_pref = 1; break;
         case O_ETA: o->eta = parse_num_opt("eta", optarg, 0.0, 1); o->have_eta = 1; break;
         case O_METHOD:
-            if (strcmp(optarg, "basic") == 0) {
-                o->aoa.method = ARREST_AOA_BASIC;
-            } else if (strcmp(optarg, "cluster") == 0) {
-                o->aoa.method = ARREST_AOA_CLUSTER;
-            } else if (strcmp(optarg, "weighted") == 0) {
-                o->aoa.method = ARREST_AOA_WEIGHTED;
-            } else {
-                usage_error("--method: '%s' is not basic, cluster or weighted", optarg);
-            }
+            o->aoa.method = cli_parse_method(PROG, optarg);
             break;
         case O_METRIC:
             if (strcmp(optarg, "l2") == 0) {
@@ -181,15 +173,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_REFINE: o->aoa.refine = 1; break;
         case O_COMP: o->compensate = 1; break;
         case O_STRATEGY:
-            if (strcmp(optarg, "optimistic") == 0) {
-                o->strategy = ARREST_STRATEGY_OPTIMISTIC;
-            } else if (strcmp(optarg, "pragmatic") == 0) {
-                o->strategy = ARREST_STRATEGY_PRAGMATIC;
-            } else if (strcmp(optarg, "baseline") == 0) {
-                o->strategy = ARREST_STRATEGY_BASELINE;
-            } else {
-                usage_error("--strategy: '%s' is not optimistic, pragmatic or baseline", optarg);
-            }
+            o->strategy = cli_parse_strategy(PROG, optarg);
             break;
         case O_DT: o->dt = parse_num_opt("dt", optarg, 0.0, 1); o->have_dt = 1; break;
         case O_VL: o->vl = parse_num_opt("vl-max", optarg, 0.0, 1); o->have_vl = 1; break;
