@@ -34,7 +34,29 @@ static int32_t noise(void)
     return (int32_t)((lcg >> 16) % 5u) - 2; /* -2..2 dB */
 }
 
-/* keep[k] for a pattern: full; on/off runs; a bursty pattern */
+/* Which bins a pattern keeps: on > 0: runs of `on` valid bins and `off` missing ones; on == 0:
+ * clusters of every length 1, 2, ..., 13 and one of 9 (100 valid samples in 14 clusters, 13
+ * distinct lengths), each followed by a gap of about 7 bins: the most expensive pattern for the
+ * sample path (the most valid samples, 100, for which eq. (11) needs both curves, and the most
+ * groups of equal cluster length that 100 samples allow). */
+static int kept(uint32_t k, int on, int off)
+{
+    static const int lens[14] = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 9 };
+    uint32_t pos = 0;
+    int c;
+    if (on > 0) {
+        return off == 0 || (int)(k % (uint32_t)(on + off)) < on;
+    }
+    for (c = 0; c < 14; c++) {
+        uint32_t gap = (c < 2) ? 8u : 7u; /* 2 * 8 + 12 * 7 = 100 missing bins */
+        if (k < pos + (uint32_t)lens[c]) {
+            return k >= pos;
+        }
+        pos += (uint32_t)lens[c] + gap;
+    }
+    return 0;
+}
+
 static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta, int on, int off)
 {
     uint32_t k;
@@ -42,7 +64,7 @@ static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta
     for (k = 0; k < ARREST_SWEEP_BINS; k++) {
         arrest_real_t g = arrest_pattern_gain(p, (arrest_real_t)beta - arrest_sweep_bin_angle(k));
         int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 + noise();
-        if (off > 0 && (int)(k % (uint32_t)(on + off)) >= on) {
+        if (!kept(k, on, off)) {
             continue;
         }
         arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
@@ -64,6 +86,7 @@ int main(void)
         { "sparse: 4 on / 6 off", 4, 6 },
         { "sparse: 2 on / 3 off", 2, 3 },
         { "sparse: 1 on / 1 off (100 clusters)", 1, 1 },
+        { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0 },
     };
     arrest_tracker_config_t cfg;
     unsigned i;

@@ -11,6 +11,11 @@
 
 #define N ARREST_SWEEP_BINS
 #define NC (ARREST_SWEEP_BINS / 2)
+/* distinct cluster lengths of one sweep: 1 + 2 + ... + 32 = 528 > any sweep of <= 528 bins */
+#define NCLS 32
+#if ARREST_SWEEP_BINS > 528
+#error "NCLS in aoa.c must grow with ARREST_SWEEP_BINS"
+#endif
 
 /* Preconditions shared by the cost curve and the estimate. */
 static arrest_err_t check_sweep(const arrest_sweep_t *sweep, arrest_real_t *max_dbm)
@@ -280,62 +285,58 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
 
 /* ---- the fast exact path ---- */
 
-/* sum_{i<n} r[i] * g[-i]: the cross-correlation of a run of valid samples with the pattern read
- * backwards; unrolled by four (the compiler at -Os would not) */
-static int64_t xcorr_down(const int16_t *r, const int16_t *g, int32_t n)
+#if defined(__GNUC__)
+#define AOA_NOINLINE __attribute__((noinline)) /* its own registers: inlined, it spills */
+#define AOA_INLINE inline __attribute__((always_inline))
+#else
+#define AOA_NOINLINE
+#define AOA_INLINE
+#endif
+
+/* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
+ * multiple of 8 chosen so that they cannot overflow; 0: 64-bit terms throughout). Written as the
+ * plain loop that compilers vectorise where the target has SIMD (SSE2, NEON), unrolled by eight
+ * by hand elsewhere (the compiler at -Os would not unroll). */
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)
+#define AOA_VECTOR_LOOP 1
+#else
+#define AOA_VECTOR_LOOP 0
+#endif
+static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t chunk)
 {
     int64_t x = 0;
-    while (n >= 4) {
-        x += (int32_t)r[0] * g[0];
-        x += (int32_t)r[1] * g[-1];
-        x += (int32_t)r[2] * g[-2];
-        x += (int32_t)r[3] * g[-3];
-        r += 4;
-        g -= 4;
-        n -= 4;
+    uint32_t i;
+    if (chunk == 0) {
+        for (i = 0; i < n; i++) {
+            x += (int64_t)((int32_t)h[i] * r[i]);
+        }
+        return x;
     }
-    while (n-- > 0) {
-        x += (int32_t)*r++ * *g--;
+    while (n > 0) {
+        uint32_t m = n < chunk ? n : chunk;
+        int32_t s = 0;
+#if AOA_VECTOR_LOOP
+        for (i = 0; i < (m & ~7u); i++) {
+            s += (int32_t)h[i] * r[i];
+        }
+#else
+        for (i = 0; i < m; i += 8) {
+            s += (int32_t)h[i] * r[i];
+            s += (int32_t)h[i + 1] * r[i + 1];
+            s += (int32_t)h[i + 2] * r[i + 2];
+            s += (int32_t)h[i + 3] * r[i + 3];
+            s += (int32_t)h[i + 4] * r[i + 4];
+            s += (int32_t)h[i + 5] * r[i + 5];
+            s += (int32_t)h[i + 6] * r[i + 6];
+            s += (int32_t)h[i + 7] * r[i + 7];
+        }
+#endif
+        x += s;
+        h += m;
+        r += m;
+        n -= m;
     }
     return x;
-}
-
-/* Bearing-dependent part of one cluster's cost for bearing bin b, in (1/256 dB)^2:
- * sum_k G_j^2 - 4 R_k G_j over the cluster, j = (b - k + N/2) mod N, from a window of the prefix sum
- * of G^2 and the cross-correlation. Adding 4 sum R^2 gives sum_k (2 R_k - G_j)^2 exactly. */
-static int64_t cluster_cost(const arrest_pattern_t *p, const int16_t *r, int32_t len, int32_t j0)
-{
-    int64_t x;
-    int64_t e;
-    int32_t n1 = (len < j0 + 1) ? len : j0 + 1;
-    /* samples i = 0..n1-1 meet pattern bins j0 down to j0-n1+1; the rest wrap to N-1 down */
-    x = xcorr_down(r, &p->g_q[j0], n1);
-    e = p->g2_prefix[j0 + 1] - p->g2_prefix[j0 + 1 - n1];
-    if (n1 < len) {
-        int32_t n2 = len - n1;
-        x += xcorr_down(r + n1, &p->g_q[N - 1], n2);
-        e += p->g2_prefix[N] - p->g2_prefix[N - n2];
-    }
-    /* R is in 1/128 dB, G in 1/256 dB: (2R - G)^2 = 4R^2 - 4RG + G^2 */
-    return e - 4 * x;
-}
-
-/* Right shift that brings any cost of this sweep below 2^32 (bound: n * (2 Rmax + Gmax)^2). */
-static uint32_t cost_shift(uint32_t n, int32_t rmax, const arrest_pattern_t *p)
-{
-    int32_t gmax = 0;
-    uint32_t j;
-    uint32_t s = 0;
-    uint64_t bound;
-    for (j = 0; j < N; j++) {
-        int32_t g = -p->g_q[j];
-        gmax = g > gmax ? g : gmax;
-    }
-    bound = (uint64_t)n * (uint64_t)(2 * rmax + gmax) * (uint64_t)(2 * rmax + gmax);
-    while ((bound >> s) >= 0xFFFFFFFFull) {
-        s++;
-    }
-    return s;
 }
 
 /* One cost curve followed online: exact argmin, sum, and the minimum's two neighbours (for the
@@ -348,16 +349,20 @@ typedef struct {
     int64_t prev;
     int64_t sum;
     uint32_t arg;
+    uint32_t sum_shift; /* the sum adds c >> sum_shift, so that N costs <= bound cannot overflow */
     int want_right;
 } track_t;
 
-static void track_init(track_t *t)
+static void track_init(track_t *t, uint64_t bound)
 {
     memset(t, 0, sizeof(*t));
     t->best = INT64_MAX;
+    while ((bound >> t->sum_shift) > (uint64_t)INT64_MAX / N) {
+        t->sum_shift++;
+    }
 }
 
-static void track_add(track_t *t, uint32_t b, int64_t c)
+static AOA_INLINE void track_add(track_t *t, uint32_t b, int64_t c)
 {
     if (t->want_right) {
         t->right = c;
@@ -373,7 +378,7 @@ static void track_add(track_t *t, uint32_t b, int64_t c)
         t->want_right = 1;
     }
     t->prev = c;
-    t->sum += c;
+    t->sum += c >> t->sum_shift;
 }
 
 static void track_end(track_t *t)
@@ -395,7 +400,8 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
     uint32_t runner = 0;
     int have_runner = 0;
     arrest_real_t cmin = (arrest_real_t)t->best;
-    arrest_real_t cmean = (arrest_real_t)t->sum / (arrest_real_t)N;
+    arrest_real_t cmean = (arrest_real_t)t->sum * (arrest_real_t)((int64_t)1 << t->sum_shift) /
+                          (arrest_real_t)N;
     s->best = t->arg;
     s->cmin = cmin * unit;
     s->cmean = cmean * unit;
@@ -433,7 +439,105 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
     /* round(128 * sum / count), half away from zero */
     int32_t num = 256 * sweep->sum[i];
     int32_t den = 2 * (int32_t)sweep->count[i];
+    if (den == 2) {
+        return 128 * sweep->sum[i]; /* one sample: no division */
+    }
     return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+}
+
+/* The costs of one bearing from the packed sample records. The records come in groups (clusters of
+ * one length L_m, ascending); T_m, the running sum of (2 r' - g)^2 up to the end of group m, gives
+ * eq. (9)'s cost c1 = T_M and eq. (10)'s c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with
+ * dw[m] = w_m - w_(m+1) >= 0 (w_(M+1) = 0), one multiply per group (skipped when dw is NULL).
+ * A record is (-r') << 16 | offset with r' in 1/128 dB, and gb the pattern row of the bearing, so
+ * e = gb[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31. Unrolled by four with
+ * each group's remainder entered in the middle of the loop (Duff's device): the compiler at -Os
+ * would not unroll, and a remainder loop per group costs more than the group's samples when the
+ * clusters are short. */
+#define AOA_STEP()                                                \
+    do {                                                          \
+        uint32_t r_ = *p++;                                       \
+        int32_t e_ = gb[r_ & 0xFFFFu] + (int32_t)(r_ >> 15);      \
+        t += (int64_t)e_ * e_;                                    \
+    } while (0)
+
+static AOA_NOINLINE void costs_at(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
+                                  const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)
+{
+    const uint32_t *p = rec;
+    int64_t t = 0;
+    uint64_t a2 = 0;
+    uint32_t m;
+    for (m = 0; m < ncls; m++) {
+        uint32_t n = cnt[m]; /* >= 1: a group is never empty */
+        uint32_t it = (n + 3u) / 4u;
+        switch (n & 3u) {
+        case 0:
+            do {
+                AOA_STEP();
+                /* fall through */
+            case 3:
+                AOA_STEP();
+                /* fall through */
+            case 2:
+                AOA_STEP();
+                /* fall through */
+            case 1:
+                AOA_STEP();
+            } while (--it > 0);
+            break;
+        default:
+            break;
+        }
+        if (dw != NULL) {
+            a2 += (uint64_t)t * dw[m];
+        }
+    }
+    *c1 = t;
+    *c2 = (int64_t)a2;
+}
+#undef AOA_STEP
+
+/* smallest right shift that brings every value <= bound below 2^32 */
+static uint32_t shift_for(uint64_t bound)
+{
+    uint32_t s = 0;
+    while ((bound >> s) >= 0xFFFFFFFFull) {
+        s++;
+    }
+    return s;
+}
+
+/* eq. (10)'s weights 1/L for the cluster lengths L of the sweep as integers D / L over a common
+ * denominator D: exact (D = the least common multiple of the lengths) when D * ncl * emax2 stays
+ * below 2^62, so that no weighted cost can overflow (the usual case); otherwise D is the largest
+ * power of two that keeps that bound and each weight is rounded down. */
+static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, uint64_t emax2)
+{
+    uint64_t limit = ((uint64_t)1 << 62) / ((uint64_t)ncl * emax2);
+    if (limit > ((uint64_t)1 << 31)) {
+        limit = (uint64_t)1 << 31; /* the weights are 32-bit */
+    }
+    uint64_t d = 1;
+    uint32_t m;
+    for (m = 0; m < ncls && d <= limit; m++) {
+        uint64_t x = d;
+        uint64_t y = len_of[m];
+        while (y != 0) {
+            uint64_t t = x % y;
+            x = y;
+            y = t;
+        }
+        d = d / x * len_of[m];
+    }
+    if (d <= limit) {
+        return (int64_t)d;
+    }
+    d = 1;
+    while (2 * d <= limit) {
+        d *= 2;
+    }
+    return (int64_t)d;
 }
 
 arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
@@ -442,21 +546,24 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
 {
     uint16_t cl_start[NC]; /* per cluster: first bin */
     uint16_t cl_len[NC];   /* per cluster: length */
-    int16_t *rp;           /* r' of the valid samples in cluster order, 1/128 dB */
-    int32_t *w2;           /* per cluster: D / |Lambda| */
+    uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
+    uint16_t cls_cnt[NCLS]; /* per group: its samples */
+    uint32_t cls_dw[NCLS];  /* per group: eq. (10)'s weight D / length less the next group's */
+    int32_t *q7;
     int32_t qmax = INT32_MIN;
+    int32_t qmin = INT32_MAX;
     int32_t rmax = 0;
+    int32_t gmax = 0;
     uint32_t ncl = 0;
+    uint32_t ncls = 0;
     uint32_t nv;
     uint32_t k;
     uint32_t b;
     uint32_t c;
     uint32_t shift;
-    uint32_t w2shift = 0;
     uint32_t shift2 = 0;
+    uint64_t emax2;
     int64_t wden = 1;
-    int64_t const1 = 0; /* 4 sum R^2 */
-    int64_t const2 = 0; /* sum over clusters of w2 * 4 sum R^2 */
     track_t t1;
     track_t t2;
     curve_summary_t s1;
@@ -492,8 +599,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     if (!cfg_valid(cfg)) {
         return ARREST_ERR_PARAM;
     }
-    rp = work->rp;
-    w2 = work->w2;
 
     /* clusters on the circle, walked from a cluster start (as arrest_sweep_clusters) */
     nv = sweep->n_valid;
@@ -502,17 +607,20 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         while (!(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
             start++;
         }
+        uint32_t i = start;
+        int prev_valid = 0; /* bin start - 1 is missing */
         for (k = 0; k < N; k++) {
-            uint32_t i = (start + k) % N;
-            if (sweep->count[i] == 0) {
-                continue;
+            int valid = sweep->count[i] > 0;
+            if (valid) {
+                if (!prev_valid) {
+                    cl_start[ncl] = (uint16_t)i;
+                    cl_len[ncl] = 0;
+                    ncl++;
+                }
+                cl_len[ncl - 1]++;
             }
-            if (sweep->count[(i + N - 1) % N] == 0) {
-                cl_start[ncl] = (uint16_t)i;
-                cl_len[ncl] = 0;
-                ncl++;
-            }
-            cl_len[ncl - 1]++;
+            prev_valid = valid;
+            i = (i + 1 == N) ? 0 : i + 1;
         }
     } else if (nv == N) {
         cl_start[0] = 0;
@@ -525,9 +633,29 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     mu = (ncl && nv < N) ? (arrest_real_t)(N - nv) / (arrest_real_t)ncl : ARREST_R(0.0);
     res->mean_cluster_deg = lam * step;
     res->mean_gap_deg = mu * step;
-    err = check_sweep(sweep, &dummy);
-    if (err != ARREST_OK) {
-        return err;
+    if (nv == 0) {
+        return ARREST_ERR_EMPTY;
+    }
+    if (nv < ARREST_AOA_MIN_VALID) {
+        return ARREST_ERR_TOO_FEW;
+    }
+    /* the bins' means in 1/128 dB, kept in the curve's space until the costs overwrite them */
+    q7 = (int32_t *)work->curve;
+    for (k = 0; k < N; k++) {
+        if (sweep->count[k] > 0) {
+            int32_t q = q7_of(sweep, k);
+            q7[k] = q;
+            qmax = q > qmax ? q : qmax;
+            qmin = q < qmin ? q : qmin;
+        }
+    }
+    if (qmax == qmin) {
+        /* equal on the 1/128 dB grid: flat unless the means differ by less than that, which
+         * the floating-point check decides, as in the reference */
+        err = check_sweep(sweep, &dummy);
+        if (err != ARREST_OK) {
+            return err;
+        }
     }
 
     /* eq. (11): theta^1 alone when lambda_a > mu_a (this includes a sweep without gaps) */
@@ -539,93 +667,50 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     /* the curve whose figures are reported is stored for its runner-up */
     store2 = need2 && !(need1 && a >= ARREST_R(0.5));
 
-    /* r' = r - max(r) (eq. (8)) in 1/128 dB, in cluster order */
-    for (k = 0; k < N; k++) {
-        if (sweep->count[k] > 0) {
-            int32_t q = q7_of(sweep, k);
-            qmax = q > qmax ? q : qmax;
-        }
-    }
-    nv = 0;
-    for (c = 0; c < ncl; c++) {
-        int64_t sr2 = 0;
-        for (k = 0; k < cl_len[c]; k++) {
-            int32_t r = q7_of(sweep, (cl_start[c] + k) % N) - qmax;
-            rp[nv++] = (int16_t)r;
-            sr2 += (int64_t)r * r;
-            rmax = -r > rmax ? -r : rmax;
-        }
-        const1 += 4 * sr2;
-    }
-    shift = cost_shift(nv, rmax, pattern);
-    if (need2) {
-        /* eq. (10)'s weights 1/|Lambda| as integers D/|Lambda| over a common denominator D: exact
-         * when the least common multiple of the cluster lengths is small enough that every
-         * weighted cost stays below 2^62 (the usual case); otherwise D = 2^20, each weight
-         * rounded down and the costs shifted by w2shift first. */
-        int64_t limit = (int64_t)1 << (62 - 32 - (shift > 29 ? 29 : shift));
-        int64_t d = 1;
-        for (c = 0; c < ncl && d <= limit; c++) {
-            int64_t x = d;
-            int64_t y = cl_len[c];
-            while (y != 0) {
-                int64_t t = x % y;
-                x = y;
-                y = t;
-            }
-            d = d / x * cl_len[c];
-        }
-        if (d <= limit) {
-            wden = d;
-        } else {
-            wden = (int64_t)1 << 20;
-            w2shift = shift > 10 ? shift - 10 : 0;
-        }
-        nv = 0;
-        for (c = 0; c < ncl; c++) {
-            int64_t sr2 = 0;
-            for (k = 0; k < cl_len[c]; k++) {
-                sr2 += (int64_t)rp[nv] * rp[nv];
-                nv++;
-            }
-            w2[c] = (int32_t)(wden / cl_len[c]);
-            const2 += ((4 * sr2) >> w2shift) * w2[c];
-        }
-        shift2 = shift - w2shift;
-        while (((int64_t)1 << (shift2 - shift + w2shift)) < wden) {
-            shift2++;
-        }
-    }
+    /* r' = r - max(r) (eq. (8)) in 1/128 dB: r' >= -rmax; the pattern >= floor_q = -gmax */
+    rmax = qmax - qmin;
+    gmax = -(int32_t)pattern->floor_q;
+    /* |2 r' - g| <= max(2 rmax, gmax): both are <= 0 */
+    emax2 = (uint64_t)(2 * rmax > gmax ? 2 * rmax : gmax);
+    emax2 *= emax2;
+    shift = shift_for((uint64_t)nv * emax2);
 
-    track_init(&t1);
-    track_init(&t2);
-    if (!need2) {
-        /* Basic curve only (a dense sweep, lambda_a > mu_a): the cross-correlation runs over the
-         * pattern's band above its floor, the floor's share being floor * sum(R). The samples are
-         * laid out by bin (0 where missing) in the workspace; sum G^2 comes per cluster from the
-         * prefix sums as below. Same exact integers as the cluster loop. */
+    track_init(&t1, (uint64_t)nv * emax2);
+    track_init(&t2, 0);
+    if (!need2 && 3 * (uint32_t)pattern->band_len + 12 * ncl < 5 * nv) {
+        /* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above
+         * its floor, the floor's share being floor * sum(R). The samples are laid out by bin (0
+         * where missing); sum G^2 comes per cluster from windows of the prefix sum, and
+         * 4 sum R^2 + sum G^2 - 4 sum R G = sum (2R - G)^2, the same exact integers as the sample
+         * path (R in 1/128 dB, G in 1/256 dB). */
+        int16_t *rr = work->s.rr;
         int64_t sum_r = 0;
+        int64_t const1 = 0;
+        uint32_t lenp = ((uint32_t)pattern->band_len + 7u) & ~7u;
+        /* every product h * r' is in [-gmax * rmax, 0]: partial sums of `chunk` terms fit 32 bits */
+        uint64_t maxprod = (uint64_t)gmax * (uint64_t)rmax;
+        uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
+        chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
         for (k = 0; k < N; k++) {
-            rp[k] = 0;
+            int32_t r = (sweep->count[k] > 0) ? q7[k] - qmax : 0;
+            sum_r += r;
+            const1 += 4 * (int64_t)r * r;
         }
-        for (c = 0; c < ncl; c++) {
-            for (k = 0; k < cl_len[c]; k++) {
-                int32_t r = q7_of(sweep, (cl_start[c] + k) % N) - qmax;
-                rp[(cl_start[c] + k) % N] = (int16_t)r;
-                sum_r += r;
-            }
+        for (k = 0; k < N; k++) {
+            uint32_t bin = N - 1 - k;
+            rr[k] = (int16_t)((sweep->count[bin] > 0) ? q7[bin] - qmax : 0);
+        }
+        for (k = N; k < 2 * N + 8; k++) {
+            rr[k] = rr[k - N];
         }
         for (b = 0; b < N; b++) {
             int64_t e = 0;
-            int64_t x = (int64_t)pattern->floor_q * sum_r;
-            int32_t len = pattern->band_len;
-            /* band bin j = band_lo + i meets sample k = b - j + N/2, decreasing with i */
-            int32_t k0 = (int32_t)((b + N + N / 2 - pattern->band_lo) % N);
-            int32_t n1 = (len < k0 + 1) ? len : k0 + 1;
-            x += xcorr_down(pattern->band_h, &rp[k0], n1);
-            if (n1 < len) {
-                x += xcorr_down(pattern->band_h + n1, &rp[N - 1], len - n1);
-            }
+            /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which
+             * is rr[N - 1 - k0 + i] */
+            uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
+            int64_t x = (int64_t)pattern->floor_q * sum_r +
+                        dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
+            int64_t c1;
             for (c = 0; c < ncl; c++) {
                 int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
                 int32_t l = cl_len[c];
@@ -635,34 +720,71 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
                     e += pattern->g2_prefix[N] - pattern->g2_prefix[N - (l - m1)];
                 }
             }
-            track_add(&t1, b, const1 + e - 4 * x);
-            work->curve[b] = (uint32_t)((uint64_t)(const1 + e - 4 * x) >> shift);
+            c1 = const1 + e - 4 * x;
+            track_add(&t1, b, c1);
+            work->curve[b] = (uint32_t)((uint64_t)c1 >> shift);
         }
-        b = N; /* the cluster loop below is skipped */
     } else {
-        b = 0;
-    }
-    /* both costs for every bearing bin in one pass over the clusters (eq. (9), (10)) */
-    for (; b < N; b++) {
-        int64_t c1 = const1;
-        int64_t c2 = const2;
-        uint32_t off = 0;
-        for (c = 0; c < ncl; c++) {
-            int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
-            int64_t cc = cluster_cost(pattern, &rp[off], cl_len[c], j0);
-            off += cl_len[c];
-            c1 += cc;
-            if (need2) {
-                c2 += (cc >> w2shift) * w2[c];
+        /* The sample path: one record per valid sample, grouped by cluster length (ascending),
+         * so that for every bearing the partial sum S_L of each group gives eq. (9)'s cost
+         * sum_L S_L and eq. (10)'s cost D * sum_L S_L / L. */
+        uint32_t *rec = work->s.rec;
+        uint32_t prev = 0;
+        uint32_t nrec = 0;
+        uint32_t m;
+        for (;;) {
+            uint32_t len = 0xFFFFu;
+            uint32_t cnt = 0;
+            for (c = 0; c < ncl; c++) {
+                len = (cl_len[c] > prev && cl_len[c] < len) ? cl_len[c] : len;
+            }
+            if (len == 0xFFFFu) {
+                break;
+            }
+            for (c = 0; c < ncl; c++) {
+                cnt += (cl_len[c] == len) ? len : 0u;
+            }
+            cls_len[ncls] = (uint16_t)len;
+            cls_cnt[ncls] = (uint16_t)cnt;
+            ncls++;
+            prev = len;
+        }
+        for (m = 0; m < ncls; m++) {
+            uint32_t len = cls_len[m];
+            for (c = 0; c < ncl; c++) {
+                if (cl_len[c] != len) {
+                    continue;
+                }
+                for (k = 0; k < len; k++) {
+                    uint32_t bin = (cl_start[c] + k) % N;
+                    uint32_t rneg = (uint32_t)(qmax - q7[bin]);
+                    /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
+                    rec[nrec++] = (rneg << 16) | ((N + N / 2 - bin) % N);
+                }
             }
         }
-        track_add(&t1, b, c1);
         if (need2) {
-            track_add(&t2, b, c2);
+            wden = weight_den(cls_len, ncls, ncl, emax2);
+            for (m = 0; m < ncls; m++) {
+                /* the weights fall with the length, also when rounded down */
+                cls_dw[m] = (uint32_t)(wden / cls_len[m] - (m + 1 < ncls ? wden / cls_len[m + 1] : 0));
+            }
+            /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
+            shift2 = shift_for((uint64_t)ncl * (uint64_t)wden * emax2);
+            track_init(&t2, (uint64_t)ncl * (uint64_t)wden * emax2);
         }
-        /* c2 <= cost * D / 2^w2shift < 2^(32 + shift + log2 D - w2shift): shift2 brings it to
-         * 32 bits like shift does for c1 */
-        work->curve[b] = store2 ? (uint32_t)((uint64_t)c2 >> shift2) : (uint32_t)((uint64_t)c1 >> shift);
+        for (b = 0; b < N; b++) {
+            int64_t c1;
+            int64_t c2;
+            costs_at(&pattern->g_q[b], rec, cls_cnt, need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            if (need1) {
+                track_add(&t1, b, c1);
+            }
+            if (need2) {
+                track_add(&t2, b, c2);
+            }
+            work->curve[b] = store2 ? (uint32_t)((uint64_t)c2 >> shift2) : (uint32_t)((uint64_t)c1 >> shift);
+        }
     }
     track_end(&t1);
     track_end(&t2);
@@ -676,9 +798,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             res->basic_deg = s1.angle_deg;
         }
         if (need2) {
-            /* t2 runs on c2 = cost * D / 2^w2shift */
-            arrest_real_t u2 = unit * (arrest_real_t)((int64_t)1 << w2shift) / (arrest_real_t)wden /
-                               (arrest_real_t)ncl;
+            /* t2 runs on c2 = D * sum_L S_L / L */
+            arrest_real_t u2 = unit / (arrest_real_t)wden / (arrest_real_t)ncl;
             summarise_fast(&t2, store2 ? work->curve : NULL, shift2, cfg->refine, u2, &s2);
             res->cluster_deg = s2.angle_deg;
         }

@@ -53,6 +53,9 @@ static void band(arrest_pattern_t *p)
     for (j = 0; j < p->band_len; j++) {
         p->band_h[j] = (int16_t)(p->g_q[(p->band_lo + j) % n] - f);
     }
+    for (; j < n + 8; j++) {
+        p->band_h[j] = 0; /* the correlation reads whole blocks of 8 */
+    }
 }
 
 arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
@@ -90,6 +93,9 @@ arrest_err_t arrest_pattern_prepare(arrest_pattern_t *p)
         acc += (int64_t)q * q;
     }
     p->g2_prefix[ARREST_SWEEP_BINS] = acc;
+    for (j = 0; j < ARREST_SWEEP_BINS; j++) {
+        p->g_q[ARREST_SWEEP_BINS + j] = p->g_q[j];
+    }
     band(p);
     /* a pattern without directivity gives no angle: refuse it rather than report a bearing
      * (docs/reliability.md, B1) */

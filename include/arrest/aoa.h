@@ -81,25 +81,33 @@ arrest_err_t arrest_aoa_cost(const arrest_sweep_t *sweep, const arrest_pattern_t
 /**
  * Workspace of the fast estimator: the reported method's cost curve scaled to 32 bits (for the
  * margin's runner-up; the argmin, the other figures and the refinement use exact 64-bit costs
- * followed as they are computed), the samples in cluster order and the cluster weights.
- * sizeof = 8 * ARREST_SWEEP_BINS (1600 bytes at 200 bins). The tracker carries one.
+ * followed as they are computed) and the samples, either laid out by bin (the band correlation of
+ * a dense sweep) or as one packed record per valid sample (the sample correlation).
+ * sizeof = 8 * ARREST_SWEEP_BINS + 16 (1616 bytes at 200 bins). The tracker carries one.
  */
 typedef struct {
-    uint32_t curve[ARREST_SWEEP_BINS];    /**< cost curve >> shift */
-    int16_t rp[ARREST_SWEEP_BINS];        /**< r' of the valid samples in cluster order, 1/128 dB */
-    int32_t w2[ARREST_SWEEP_BINS / 2];    /**< eq. (10) weights as D / |Lambda| */
+    uint32_t curve[ARREST_SWEEP_BINS]; /**< cost curve >> shift */
+    union {
+        int16_t rr[2 * ARREST_SWEEP_BINS + 8]; /**< band path: r' by bin, 1/128 dB, 0 where
+                                                    missing, backwards and periodic:
+                                                    rr[t] = r'[(N - 1 - t) mod N] */
+        uint32_t rec[ARREST_SWEEP_BINS]; /**< sample path: (-r' in 1/128 dB) << 16 | pattern
+                                              offset, grouped by cluster length */
+    } s;                                 /**< the samples, in the layout of the path taken */
 } arrest_aoa_work_t;
 
 /**
  * @brief Estimate the angle of arrival of a sweep: the fast exact path.
  *
  * Integer arithmetic throughout the correlation: RSSI in 1/128 dB, the pattern on its 1/256 dB grid,
- * the squared-difference sum split into sum r'^2 + sum g^2 - 2 sum r' g, where the g^2 part of each
- * cluster is a window of a prefix sum and the cross-correlation is a 64-bit multiply-accumulate
- * over the valid samples, both methods' costs accumulated in the same pass. Same argmin as
- * arrest_aoa_estimate_ref() (test_aoa_fast); figures agree to float precision.
- * Stack: about 0.6 KB at 200 bins (the cluster table). The L1 metric has no such split and takes
- * the reference path (about 5.5 KB of stack: host use).
+ * every cost an exact 64-bit sum of squares (2 r' - g)^2 in (1/256 dB)^2. Two layouts, chosen per
+ * sweep by their cost: a dense sweep (basic curve only) correlates over the pattern's band above
+ * its floor (sum r'^2 + sum g^2 - 2 sum r' g, the g^2 part from prefix sums per cluster); any other
+ * sweep sums (2 r' - g)^2 over one packed record per valid sample, the samples grouped by cluster
+ * length so that eq. (9)'s and eq. (10)'s costs come from the same partial sums (eq. (10) weighs
+ * the group of length L by D / L). Same argmin as arrest_aoa_estimate_ref() (test_aoa_fast);
+ * figures agree to float precision. Stack: about 0.6 KB at 200 bins. The L1 metric has no such
+ * form and takes the reference path (about 5.5 KB of stack: host use).
  *
  * @param[in]  sweep   the sweep
  * @param[in]  pattern the antenna's normalised gain pattern (built by the pattern functions)

@@ -8,8 +8,8 @@
  * accuracy, so that the integer correlation of aoa.c is exact; the float reference computes on the
  * same values. Gains below -ARREST_PATTERN_FLOOR_DB are clipped to it.
  *
- * sizeof(arrest_pattern_t) = ARREST_SWEEP_BINS * (sizeof(arrest_real_t) + 2 + 8 + 2) + 16
- * (3216 bytes at 200 float bins). Fill it only through the functions below (or call
+ * sizeof(arrest_pattern_t) = ARREST_SWEEP_BINS * (sizeof(arrest_real_t) + 4 + 8 + 2) + 32
+ * (3632 bytes at 200 float bins). Fill it only through the functions below (or call
  * arrest_pattern_prepare() after editing g_db by hand).
  */
 #ifndef ARREST_PATTERN_H
@@ -38,9 +38,12 @@ extern "C" {
 /** A normalised gain pattern on the sweep bins, with the integer tables of the fast correlation. */
 typedef struct {
     arrest_real_t g_db[ARREST_SWEEP_BINS];    /**< dB, in [-ARREST_PATTERN_FLOOR_DB, 0], max exactly 0 */
-    int16_t g_q[ARREST_SWEEP_BINS];           /**< g_db * ARREST_PATTERN_Q, exactly */
+    int16_t g_q[2 * ARREST_SWEEP_BINS];       /**< g_db * ARREST_PATTERN_Q, exactly; twice over
+                                                   (g_q[j + N] = g_q[j]) so that a correlation
+                                                   reads g_q[b + offset] without a modulo */
     int64_t g2_prefix[ARREST_SWEEP_BINS + 1]; /**< g2_prefix[i] = sum_{j<i} g_q[j]^2 */
-    int16_t band_h[ARREST_SWEEP_BINS];        /**< g_q - floor_q over the band, in band order */
+    int16_t band_h[ARREST_SWEEP_BINS + 8];    /**< g_q - floor_q over the band, in band order,
+                                                   then zeros to a multiple of 8 */
     int16_t floor_q;                          /**< the pattern's lowest value, 1/256 dB */
     uint16_t band_lo;                         /**< first bin of the band (the bins above the floor) */
     uint16_t band_len;                        /**< bins in the band: the complement of the longest
