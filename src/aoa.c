@@ -11,10 +11,19 @@
 
 #define N ARREST_SWEEP_BINS
 #define NC (ARREST_SWEEP_BINS / 2)
-/* distinct cluster lengths of one sweep: 1 + 2 + ... + 32 = 528 > any sweep of <= 528 bins */
+/* distinct cluster lengths of one sweep: NCLS lengths need 1 + 2 + ... + NCLS bins */
+#if ARREST_SWEEP_BINS < 210
+#define NCLS 20
+#elif ARREST_SWEEP_BINS < 528
 #define NCLS 32
-#if ARREST_SWEEP_BINS > 528
+#else
 #error "NCLS in aoa.c must grow with ARREST_SWEEP_BINS"
+#endif
+/* a bin index or a cluster length in the smallest type that holds it (stack: the cluster table) */
+#if ARREST_SWEEP_BINS <= 255
+typedef uint8_t bin_t;
+#else
+typedef uint16_t bin_t;
 #endif
 
 /* Preconditions shared by the cost curve and the estimate. */
@@ -544,8 +553,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
                                     const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
                                     arrest_aoa_result_t *res)
 {
-    uint16_t cl_start[NC]; /* per cluster: first bin */
-    uint16_t cl_len[NC];   /* per cluster: length */
+    bin_t cl_start[NC];     /* per cluster: first bin */
+    bin_t cl_len[NC];       /* per cluster: length */
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
     uint32_t cls_dw[NCLS];  /* per group: eq. (10)'s weight D / length less the next group's */
@@ -613,7 +622,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             int valid = sweep->count[i] > 0;
             if (valid) {
                 if (!prev_valid) {
-                    cl_start[ncl] = (uint16_t)i;
+                    cl_start[ncl] = (bin_t)i;
                     cl_len[ncl] = 0;
                     ncl++;
                 }
@@ -624,7 +633,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     } else if (nv == N) {
         cl_start[0] = 0;
-        cl_len[0] = N;
+        cl_len[0] = (bin_t)N;
         ncl = 1;
     }
     res->n_valid = (uint16_t)nv;

@@ -179,6 +179,63 @@ static void test_all_patterns_of_few_samples(void **state)
     print_message("compared %lu estimates\n", compared);
 }
 
+/* The fast path's arithmetic regimes, each checked against the reference: a pattern 120 dB deep
+ * and sweeps spanning the whole RSSI range, where the band correlation's 32-bit partial sums
+ * would overflow (it takes 64-bit terms), or hold only a block or two (it splits); and clusters of
+ * coprime lengths whose least common multiple (5.4e9) exceeds the 32-bit weights, where eq. (10)'s
+ * weights D / L are rounded down over a power-of-two D. */
+static void test_arithmetic_regimes(void **state)
+{
+    static const int lens[9] = { 23, 19, 17, 16, 13, 11, 9, 7, 5 }; /* 120 samples */
+    arrest_pattern_t p;
+    arrest_real_t g[N];
+    trng_t r = { 2024 };
+    uint32_t j;
+    int t;
+    (void)state;
+    for (j = 0; j < N; j++) {
+        double x = -180.0 + (double)j * STEP;
+        g[j] = (arrest_real_t)(fabs(x) < 60.0 ? -fabs(x) / 2.0 : -120.0);
+    }
+    assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_OK);
+    /* the regimes exist: the deepest gain times the widest sweep overflows 8 32-bit terms */
+    assert_true((double)-p.floor_q * 147.0 * 128.0 > (double)INT32_MAX / 8.0);
+    for (t = 0; t < 300; t++) {
+        arrest_sweep_t s;
+        uint32_t k;
+        int span = (t % 3 == 0) ? 147 : (t % 3 == 1 ? 60 : 25); /* dB */
+        int coprime = t % 2;
+        uint32_t pos = 0;
+        int c = 0;
+        int left = lens[0];
+        int in_gap = 0;
+        arrest_sweep_init(&s);
+        for (k = 0; k < N; k++) {
+            int v = ARREST_RSSI_MAX_DBM - (int)(trng_next(&r) % (uint32_t)(span + 1));
+            if (coprime) {
+                /* clusters of the lengths above separated by gaps of 8 or 9 bins */
+                if (left == 0) {
+                    in_gap = !in_gap;
+                    left = in_gap ? 8 + (int)(pos % 2u) : (c + 1 < 9 ? lens[++c] : 0);
+                    pos++;
+                }
+                left--;
+                if (in_gap || left < 0) {
+                    continue;
+                }
+            }
+            arrest_sweep_add_bin(&s, (uint16_t)k, (int16_t)v);
+        }
+        if (coprime) {
+            arrest_clusters_t cl;
+            assert_int_equal(arrest_sweep_clusters(&s, &cl), ARREST_OK);
+            assert_int_equal(cl.n_clusters, 9);
+            assert_int_equal(cl.n_valid, 120);
+        }
+        compare(&s, &p, t % 5 == 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -187,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_repeated_and_extreme),
         cmocka_unit_test(test_band_shapes),
         cmocka_unit_test(test_all_patterns_of_few_samples),
+        cmocka_unit_test(test_arithmetic_regimes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
