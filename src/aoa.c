@@ -305,8 +305,9 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
 /* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
  * multiple of 8 chosen so that they cannot overflow; 0: 64-bit terms throughout). Written as the
  * plain loop that compilers vectorise where the target has SIMD (SSE2, NEON), unrolled by eight
- * by hand elsewhere (the compiler at -Os would not unroll). */
-#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)
+ * by hand elsewhere (the compiler at -Os would not unroll). Define ARREST_NO_SIMD to take the
+ * portable code everywhere (make test runs the unit tests so, to cover the Cortex-M3's paths). */
+#if (defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)) && !defined(ARREST_NO_SIMD)
 #define AOA_VECTOR_LOOP 1
 #else
 #define AOA_VECTOR_LOOP 0
@@ -390,6 +391,32 @@ static AOA_INLINE void track_add(track_t *t, uint32_t b, int64_t c)
     t->sum += c >> t->sum_shift;
 }
 
+#if defined(__SSE2__) && !defined(ARREST_NO_SIMD)
+/* the same as track_add() for b = 0 .. N-1 and track_end(), from a stored curve */
+static void track_array(track_t *t, const uint64_t *a)
+{
+    uint32_t b;
+    uint32_t arg = 0;
+    uint64_t best = a[0];
+    int64_t sum = 0;
+    for (b = 0; b < N; b++) {
+        sum += (int64_t)(a[b] >> t->sum_shift);
+        if (a[b] < best) {
+            best = a[b];
+            arg = b;
+        }
+    }
+    t->sum = sum;
+    t->best = (int64_t)best;
+    t->arg = arg;
+    t->left = (int64_t)a[(arg + N - 1) % N];
+    t->right = (int64_t)a[(arg + 1) % N];
+    t->first = (int64_t)a[0];
+    t->prev = (int64_t)a[N - 1];
+    t->want_right = 0;
+}
+#endif
+
 static void track_end(track_t *t)
 {
     if (t->arg == 0) {
@@ -416,13 +443,19 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
     s->cmean = cmean * unit;
     s->contrast = clamp01((cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0));
     s->margin = ARREST_R(0.0);
-    if (stored != NULL) {
-        for (b = 0; b < N; b++) {
-            if (circ_dist(b, t->arg) > ARREST_AOA_MARGIN_BINS && (!have_runner || stored[b] < runner)) {
-                runner = stored[b];
-                have_runner = 1;
-            }
+    if (stored != NULL && N > 2 * ARREST_AOA_MARGIN_BINS + 1) {
+        /* the bins more than ARREST_AOA_MARGIN_BINS from the minimum: arg + M + 1 on, N - 2M - 1
+         * of them round the circle */
+        uint32_t from = (t->arg + ARREST_AOA_MARGIN_BINS + 1) % N;
+        uint32_t n = N - 2 * ARREST_AOA_MARGIN_BINS - 1;
+        runner = UINT32_MAX;
+        for (b = from; b < N && n > 0; b++, n--) {
+            runner = stored[b] < runner ? stored[b] : runner;
         }
+        for (b = 0; n > 0; b++, n--) {
+            runner = stored[b] < runner ? stored[b] : runner;
+        }
+        have_runner = 1;
         if (have_runner && cmean > cmin) {
             arrest_real_t r = (arrest_real_t)((uint64_t)runner << shift);
             arrest_real_t m = (r - cmin) / (cmean - cmin);
@@ -507,6 +540,79 @@ static AOA_NOINLINE void costs_at(const int16_t *gb, const uint32_t *rec, const 
 }
 #undef AOA_STEP
 
+#if defined(__SSE2__) && !defined(ARREST_NO_SIMD)
+#include <emmintrin.h>
+#define AOA_SSE2 1
+/* The sample path for all bearings at once on a host with SSE2, the same exact integers: records
+ * in pairs, each pair's two rows of e = g + 2 (-r') (int16: the caller checks 2 rmax < 2^15)
+ * interleaved so that one pmaddwd gives e0^2 + e1^2 for four bearings; the 32-bit lanes are
+ * added for at most `per` pairs (so that they cannot overflow), then into the 64-bit costs:
+ * c1 += the lanes, c2 += w[m] * the lanes (w NULL: c2 stays 0). c1 and c2 (16-byte aligned)
+ * receive the N costs. */
+static void costs_all_sse2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
+                           const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
+                           uint64_t *c2)
+{
+    uint32_t tmp[N] __attribute__((aligned(16)));
+    uint32_t m;
+    uint32_t b;
+    const uint32_t *p = rec;
+    for (b = 0; b < N; b++) {
+        c1[b] = 0;
+        c2[b] = 0;
+        tmp[b] = 0;
+    }
+    for (m = 0; m < ncls; m++) {
+        uint32_t n = cnt[m];
+        uint32_t done = 0;
+        while (n > 0) {
+            uint32_t r0 = p[0];
+            uint32_t r1 = n > 1 ? p[1] : 0;
+            const int16_t *g0 = gq + (r0 & 0xFFFFu);
+            const int16_t *g1 = gq + (r1 & 0xFFFFu);
+            __m128i v0 = _mm_set1_epi16((int16_t)(r0 >> 15));
+            __m128i v1 = _mm_set1_epi16((int16_t)(r1 >> 15));
+            /* a lone last record pairs with a row of zeros */
+            __m128i k1 = n > 1 ? _mm_set1_epi16(-1) : _mm_setzero_si128();
+            for (b = 0; b < N; b += 8) {
+                __m128i e0 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g0 + b)), v0);
+                __m128i e1 = _mm_and_si128(
+                    _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g1 + b)), v1), k1);
+                __m128i lo = _mm_unpacklo_epi16(e0, e1);
+                __m128i hi = _mm_unpackhi_epi16(e0, e1);
+                __m128i *t = (__m128i *)(void *)(tmp + b);
+                t[0] = _mm_add_epi32(t[0], _mm_madd_epi16(lo, lo));
+                t[1] = _mm_add_epi32(t[1], _mm_madd_epi16(hi, hi));
+            }
+            p += n > 1 ? 2 : 1;
+            n -= n > 1 ? 2 : 1;
+            if (++done == per || n == 0) {
+                /* c1 += tmp, c2 += w[m] tmp in 64-bit lanes (tmp < 2^32, w < 2^31) */
+                __m128i wv = _mm_set1_epi32((int32_t)(w != NULL ? w[m] : 0));
+                __m128i z = _mm_setzero_si128();
+                for (b = 0; b < N; b += 4) {
+                    __m128i t = _mm_load_si128((const __m128i *)(const void *)(tmp + b));
+                    __m128i *d1 = (__m128i *)(void *)(c1 + b);
+                    d1[0] = _mm_add_epi64(d1[0], _mm_unpacklo_epi32(t, z));
+                    d1[1] = _mm_add_epi64(d1[1], _mm_unpackhi_epi32(t, z));
+                    if (w != NULL) {
+                        __m128i *d2 = (__m128i *)(void *)(c2 + b);
+                        __m128i p02 = _mm_mul_epu32(t, wv);
+                        __m128i p13 = _mm_mul_epu32(_mm_srli_epi64(t, 32), wv);
+                        d2[0] = _mm_add_epi64(d2[0], _mm_unpacklo_epi64(p02, p13));
+                        d2[1] = _mm_add_epi64(d2[1], _mm_unpackhi_epi64(p02, p13));
+                    }
+                    _mm_store_si128((__m128i *)(void *)(tmp + b), z);
+                }
+                done = 0;
+            }
+        }
+    }
+}
+#else
+#define AOA_SSE2 0
+#endif
+
 /* smallest right shift that brings every value <= bound below 2^32 */
 static uint32_t shift_for(uint64_t bound)
 {
@@ -558,6 +664,9 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
     uint32_t cls_dw[NCLS];  /* per group: eq. (10)'s weight D / length less the next group's */
+#if AOA_SSE2
+    uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
+#endif
     int32_t *q7;
     int32_t qmax = INT32_MIN;
     int32_t qmin = INT32_MAX;
@@ -720,7 +829,11 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             int64_t x = (int64_t)pattern->floor_q * sum_r +
                         dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
             int64_t c1;
-            for (c = 0; c < ncl; c++) {
+            /* a sweep without gaps meets every pattern bin whatever the bearing */
+            if (nv == N) {
+                e = pattern->g2_prefix[N];
+            }
+            for (c = 0; c < ncl && nv < N; c++) {
                 int32_t j0 = (int32_t)((b + N + N / 2 - cl_start[c]) % N);
                 int32_t l = cl_len[c];
                 int32_t m1 = (l < j0 + 1) ? l : j0 + 1;
@@ -777,12 +890,39 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             for (m = 0; m < ncls; m++) {
                 /* the weights fall with the length, also when rounded down */
                 cls_dw[m] = (uint32_t)(wden / cls_len[m] - (m + 1 < ncls ? wden / cls_len[m + 1] : 0));
+#if AOA_SSE2
+                cls_w[m] = (uint32_t)(wden / cls_len[m]);
+#endif
             }
             /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
             shift2 = shift_for((uint64_t)ncl * (uint64_t)wden * emax2);
             track_init(&t2, (uint64_t)ncl * (uint64_t)wden * emax2);
         }
-        for (b = 0; b < N; b++) {
+#if AOA_SSE2
+        if (2 * rmax < 32768) {
+            uint64_t a1[N] __attribute__((aligned(16)));
+            uint64_t a2[N] __attribute__((aligned(16)));
+            /* pairs per 32-bit lane sum: each adds at most 2 emax2 */
+            uint64_t per = (uint64_t)UINT32_MAX / (2 * emax2);
+            costs_all_sse2(pattern->g_q, rec, cls_cnt, need2 ? cls_w : NULL, ncls,
+                           (uint32_t)(per > 0xFFFFu ? 0xFFFFu : per), a1, a2);
+            if (need1) {
+                track_array(&t1, a1);
+            }
+            if (need2) {
+                track_array(&t2, a2);
+            }
+            for (b = 0; b < N; b++) {
+                work->curve[b] = store2 ? (uint32_t)(a2[b] >> shift2) : (uint32_t)(a1[b] >> shift);
+            }
+            b = N; /* done */
+        } else {
+            b = 0;
+        }
+#else
+        b = 0;
+#endif
+        for (; b < N; b++) {
             int64_t c1;
             int64_t c2;
             costs_at(&pattern->g_q[b], rec, cls_cnt, need2 ? cls_dw : NULL, ncls, &c1, &c2);
