@@ -2,16 +2,17 @@
 # bench_publish.sh: sustained publishing rate of arrest-replay over Cyclone DDS (reliable) and
 # LCM to one arrest-listen, against the same replay without publishing (issue 8,
 # `make bench-publish`). Numbers only; no timing assertion. Loss is checked, not assumed: every
-# DDS run must deliver every estimate (the listener's count = the replay's rows, no gap, the same
-# bytes), else the benchmark fails.
+# reliable keep-all DDS run must deliver every estimate (the listener's count = the replay's rows,
+# no gap, the same bytes), else the benchmark fails. Keep-last N (the tool's default is 10) may
+# drop samples for a reader that lags: those losses are counted and printed, as LCM's are.
 #
 # Usage: bench/bench_publish.sh BINDIR WORKDIR LINESTAMP
 #   BINDIR     arrest-replay, arrest-listen, arrest-synth of one build
-#   WORKDIR    the trace (kept between runs) and scratch files
+#   WORKDIR    the trace (kept between runs, publish-N-HZ.csv) and scratch files (publish-run/)
 #   LINESTAMP  bench/linestamp.c built: counts, hashes and time-stamps a stream's lines
 # Variables:
 #   BENCH_RUNS (5)            runs of every mode, interleaved; medians are reported
-#   BENCH_PUB_SWEEPS (50000)  sweeps of the generated trace
+#   BENCH_PUB_SWEEPS (100000) sweeps of the generated trace
 #   BENCH_PUB_BEACON_HZ (4)   beacons per 1 s sweep: few samples make the estimator cheap, so that
 #                             publishing dominates; 200 gives full sweeps
 #   BENCH_PUB_DEPTHS ("0 10") DDS writer histories: 0 = keep-all, N = keep-last N (default 10)
@@ -23,7 +24,8 @@
 # replay printed its first row): discovery, --wait-readers (match + 0.25 s) and start-up are
 # outside it, the final acknowledgement wait is inside for DDS. The baseline is the same replay,
 # CSV on stdout only, timed the same way (its own last row). All outputs go through the same
-# line counter (a pipe). "wall" is the replay process from start to exit.
+# line counter (a pipe). "wall" is the replay process from start to exit. Ratios: of the medians,
+# and "paired", the median of the per-run ratios (the modes of one run ran back to back).
 #
 # NETWORK SAFETY: runs only inside a private network namespace with only loopback
 # (test/cli/netns.sh); started outside one, it re-executes itself through netns.sh.
@@ -58,7 +60,7 @@ case " $mw " in *" dds "*) ;; *)
 esac
 case " $mw " in *" lcm "*) has_lcm=1 ;; *) has_lcm=0 ;; esac
 RUNS=${BENCH_RUNS:-5}
-N=${BENCH_PUB_SWEEPS:-50000}
+N=${BENCH_PUB_SWEEPS:-100000}
 HZ=${BENCH_PUB_BEACON_HZ:-4}
 DEPTHS=${BENCH_PUB_DEPTHS:-0 10}
 [ "${BENCH_PUB_LCM:-1}" = 1 ] || has_lcm=0
@@ -70,13 +72,13 @@ TMO=$((N / 500 + 60))
 mkdir -p "$W"
 TRACE="$W/publish-$N-$HZ.csv"
 if [ ! -s "$TRACE" ]; then
-    echo "bench-publish: generating $N sweeps at $HZ beacons/s (arrest-synth --seed 9)"
+    echo "bench-publish: generating $N sweeps of $HZ beacons (arrest-synth --beacon-hz $HZ --seed 9)"
     "$S" --sweeps "$N" --beacon-hz "$HZ" --seed 9 > "$TRACE.tmp" && mv "$TRACE.tmp" "$TRACE" || {
         echo "bench-publish: arrest-synth failed" >&2
         exit 1
     }
 fi
-T="$W/run"
+T="$W/publish-run"
 rm -rf "$T"
 mkdir -p "$T"
 PIDS=""
@@ -129,22 +131,41 @@ run_dds() { # run_dds DEPTH
         --wait-readers 1 --wait-timeout 30 "$TRACE" > "$T/tx.fifo" 2> "$T/tx.err"
     rc=$?
     e=$(now)
+    # the replay waited for the acknowledgements: the listener has its count now, unless
+    # samples were lost (keep-last); then SIGINT after 3 s (it reports what it got and lost)
+    i=0
+    while kill -0 "$lp" 2>/dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
+    kill -INT "$lp" 2>/dev/null
     wait "$lp"
     lrc=$?
     PIDS=""
     eval "wait \$LSP_tx \$LSP_rx"
     rows=$(($(field tx 1) - 1))
     got=$(($(field rx 1) - 1))
+    [ "$got" -ge 0 ] || got=0
     what="DDS depth $1 run $run"
     [ "$rc" = 0 ] || bad "$what: replay exited $rc: $(tail -2 "$T/tx.err")"
-    [ "$lrc" = 0 ] || bad "$what: listener exited $lrc: $(tail -2 "$T/rx.err")"
     [ "$rows" = "$N" ] || bad "$what: replay wrote $rows rows for $N sweeps"
-    [ "$got" = "$N" ] || bad "$what: listener printed $got estimates of $N"
-    grep -q "robot $ROB: $N estimates received (sweeps 0..$((N - 1))), 0 lost" "$T/rx.err" ||
-        bad "$what: listener's loss report: $(grep robot "$T/rx.err" | tail -1)"
-    [ "$(field rx 2)" = "$(field tx 2)" ] || bad "$what: received bytes differ from the replay's stdout"
     [ "$(field tx 2)" = "$(cat "$T/base.hash")" ] || bad "$what: replay's stdout differs from the baseline's"
-    echo "$(rate "$got" "$(field tx 3)" "$(field rx 4)") $(((e - s) / 1000000))" >> "$T/dds$1.res"
+    if [ "$1" = 0 ] || [ "$got" = "$N" ]; then
+        # keep-all must deliver everything; keep-last, when complete, must be exact too
+        [ "$lrc" = 0 ] || bad "$what: listener exited $lrc: $(tail -2 "$T/rx.err")"
+        [ "$got" = "$N" ] || bad "$what: listener printed $got estimates of $N"
+        grep -q "robot $ROB: $N estimates received (sweeps 0..$((N - 1))), 0 lost" "$T/rx.err" ||
+            bad "$what: listener's loss report: $(grep robot "$T/rx.err" | tail -1)"
+        [ "$(field rx 2)" = "$(field tx 2)" ] || bad "$what: received bytes differ from the replay's stdout"
+    else
+        # keep-last N may replace samples a lagging reader has not acknowledged: counted, and the
+        # listener's own gap count must agree
+        line=$(grep "robot $ROB:" "$T/rx.err")
+        first=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\1/p')
+        last=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\2/p')
+        lost=$(echo "$line" | sed -n 's/.*), \([0-9]*\) lost.*/\1/p')
+        [ -n "$lost" ] && [ $((lost + first + N - 1 - last)) = $((N - got)) ] ||
+            bad "$what: listener printed $got of $N but reports: $(grep robot "$T/rx.err" | tail -1)"
+    fi
+    echo "$(rate "$got" "$(field tx 3)" "$(field rx 4)") $(((e - s) / 1000000)) $((N - got))" \
+        >> "$T/dds$1.res"
 }
 run_lcm() {
     stamp rx
@@ -196,6 +217,9 @@ load1=$(cut -d' ' -f1-3 /proc/loadavg)
 med() { sort -n | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)]; else print 0 }'; }
 col() { cut -d' ' -f"$2" "$T/$1.res"; }
 list() { col "$1" 1 | tr '\n' ' ' | sed 's/ $//'; }
+# paired MODE: median over runs of (MODE's rate / the baseline's rate of the same run)
+paired() { col "$1" 1 > "$T/p1"; col base 1 > "$T/p2"
+    paste -d' ' "$T/p1" "$T/p2" | awk '{ print ($2 > 0) ? $1 / $2 : 0 }' | med; }
 base=$(col base 1 | med)
 basew=$(col base 2 | med)
 printf "  %-44s %8s estimates/s   (wall %d ms; runs: %s)\n" "CSV on stdout only, no publishing (baseline)" \
@@ -205,23 +229,29 @@ for d in $DEPTHS; do
     w=$(col "dds$d" 2 | med)
     if [ "$d" = 0 ]; then q="keep-all (--dds-depth 0)"; else q="keep-last $d"; fi
     [ "$d" = 10 ] && q="$q (default)"
-    printf "  %-44s %8s estimates/s = %.2fx baseline (wall %d ms; runs: %s)\n" "DDS reliable, $q" \
-        "$m" "$(awk -v a="$m" -v b="$base" 'BEGIN { print (b > 0) ? a / b : 0 }')" "$w" \
-        "$(list "dds$d")"
+    printf "  %-44s %8s estimates/s = %.2fx baseline (paired %.2fx; wall %d ms; runs: %s)\n" \
+        "DDS reliable, $q" "$m" "$(awk -v a="$m" -v b="$base" 'BEGIN { print (b > 0) ? a / b : 0 }')" \
+        "$(paired "dds$d")" "$w" "$(list "dds$d")"
+    if [ "$d" != 0 ]; then
+        echo "      lost per run (of $N): $(col "dds$d" 3 | tr '\n' ' ')(keep-last: a lagging reader" \
+             "can miss samples; counted, not failed)"
+    fi
 done
 if [ $has_lcm = 1 ]; then
     m=$(col lcm 1 | med)
     w=$(col lcm 2 | med)
-    printf "  %-44s %8s estimates/s = %.2fx baseline (wall %d ms; runs: %s)\n" \
+    printf "  %-44s %8s estimates/s = %.2fx baseline (paired %.2fx; wall %d ms; runs: %s)\n" \
         "LCM udpm, 4 MiB receive buffer (received)" "$m" \
-        "$(awk -v a="$m" -v b="$base" 'BEGIN { print (b > 0) ? a / b : 0 }')" "$w" "$(list lcm)"
+        "$(awk -v a="$m" -v b="$base" 'BEGIN { print (b > 0) ? a / b : 0 }')" "$(paired lcm)" "$w" \
+        "$(list lcm)"
     echo "      LCM lost per run (of $N): $(col lcm 3 | tr '\n' ' ')(UDP, no acknowledgement: counted, not failed)"
 fi
 if [ $fails = 0 ]; then
-    echo "  DDS delivery checked in every run: listener count = $N = replay rows, 0 lost, received" \
-         "bytes = replay stdout = baseline stdout (FNV-1a)"
+    echo "  checked in every run: replay rows = $N, its stdout = the baseline's; DDS keep-all (and" \
+         "keep-last when complete): listener count = $N, 0 lost, received bytes = replay stdout (FNV-1a)"
 fi
-echo "bench-publish: load $load1 at end (median of $RUNS; rate = estimates / first row printed by the" \
-     "replay .. last row printed by the listener; wall includes start-up, discovery, --wait-readers)"
+echo "bench-publish: load $load1 at end. Medians of $RUNS runs; rate = estimates / (last row printed" \
+     "by the listener - first row printed by the replay); ratio = median / baseline median, paired =" \
+     "median of the per-run ratios; wall = replay start to exit (start-up, discovery, --wait-readers)"
 [ $fails = 0 ] || exit 1
 exit 0

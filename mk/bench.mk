@@ -4,9 +4,29 @@
 #   make bench-host     estimator throughput on this machine (fast path vs reference, medians)
 #   make bench-target   instructions per decision period on a Cortex-M3 (QEMU -icount)
 #   make bench-replay   arrest-replay end to end on a generated trace of BENCH_SWEEPS sweeps
+#   make bench-publish  estimates/s published over DDS (reliable) and LCM to one arrest-listen,
+#                       inside a private network namespace, against the replay without publishing
+#                       (bench/bench_publish.sh; BENCH_PUB_SWEEPS, BENCH_PUB_BEACON_HZ,
+#                       BENCH_PUB_DEPTHS, BENCH_PUB_LCM, BENCH_PUB_DOMAIN, BENCH_PUB_ROBOT)
+#   make bench-footprint  Cortex-M3 flash of the estimator (CANE+CAST) and of the whole library,
+#                       RAM per tracker, worst-case stack of arrest_tracker_step, heap
+#                       (bench/footprint.sh; FP_STRICT=1 fails when a target is missed)
 BENCH_RUNS ?= 5
 BENCH_SWEEPS ?= 100000
 BENCH_O := $(O)/bench
+BENCH_PUB_SWEEPS ?= 100000
+BENCH_PUB_BEACON_HZ ?= 4
+BENCH_PUB_DEPTHS ?= 0 10
+BENCH_PUB_LCM ?= 1
+BENCH_PUB_DOMAIN ?= 0
+BENCH_PUB_ROBOT ?= 3
+# the estimator's modules (what they need is added by symbol closure) and the firmware ones
+FP_SEED ?= sweep pattern distance aoa speed lqg gains tracker
+FP_FIRMWARE ?= hdlc link proto scan ranging move platform
+FP_TEXT_TARGET ?= 16384
+FP_RAM_TARGET ?= 2048
+FP_STACK_TARGET ?= 1024
+FP_STRICT ?= 0
 
 $(BENCH_O)/bench_host: bench/bench_host.c $(LIB)
 	@mkdir -p $(dir $@)
@@ -20,7 +40,11 @@ $(BENCH_ELF): bench/target_bench.c test/target/startup.c $(TARGET_LD) $(CROSS_LI
 	    -nostartfiles -T $(TARGET_LD) --specs=nano.specs --specs=rdimon.specs -u _printf_float \
 	    -Wl,--gc-sections -o $@
 
-.PHONY: bench bench-host bench-target bench-replay bench-machine
+$(BENCH_O)/linestamp: bench/linestamp.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c99 -D_POSIX_C_SOURCE=200809L -O2 -Wall -Wextra $< -o $@
+
+.PHONY: bench bench-host bench-target bench-replay bench-machine bench-publish bench-footprint
 bench-machine:
 	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -42,4 +66,23 @@ bench-replay: tools
 	    printf "bench-replay: %d sweeps, %d rows: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s\n", \
 	    n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6 }'
 
-bench: bench-machine bench-host bench-target bench-replay
+# Every DDS/LCM process runs inside one private network namespace (the script re-executes
+# itself through test/cli/netns.sh): never on the machine's network.
+bench-publish: bench-machine tools $(BENCH_O)/linestamp
+	@BENCH_RUNS=$(BENCH_RUNS) BENCH_PUB_SWEEPS=$(BENCH_PUB_SWEEPS) \
+	    BENCH_PUB_BEACON_HZ=$(BENCH_PUB_BEACON_HZ) BENCH_PUB_DEPTHS="$(BENCH_PUB_DEPTHS)" \
+	    BENCH_PUB_LCM=$(BENCH_PUB_LCM) BENCH_PUB_DOMAIN=$(BENCH_PUB_DOMAIN) \
+	    BENCH_PUB_ROBOT=$(BENCH_PUB_ROBOT) \
+	    sh bench/bench_publish.sh $(BIN) $(BENCH_O) $(BENCH_O)/linestamp
+
+# Compiles the library again into $(BENCH_O)/footprint with the flags of `make cross`, adding
+# -fstack-usage -fcallgraph-info=su, and checks that the code is the same as `make cross`'s.
+bench-footprint: $(GEN)/arrest_gains_table.h $(LIB) $(CROSS_LIB)
+	@CROSS_CC="$(CROSS_CC)" FP_CFLAGS="$(CROSS_CFLAGS)" FP_LDARCH="$(CROSS_ARCH)" \
+	    FP_CROSS_OBJDIR="$(CROSS_O)/obj" \
+	    FP_SRCDIR="$(ARREST_DIR)/src" FP_MODULES="$(ARREST_SRC_NAMES)" FP_SEED="$(FP_SEED)" \
+	    FP_FIRMWARE="$(FP_FIRMWARE)" FP_HOST_LIB="$(LIB)" FP_TEXT_TARGET=$(FP_TEXT_TARGET) \
+	    FP_RAM_TARGET=$(FP_RAM_TARGET) FP_STACK_TARGET=$(FP_STACK_TARGET) FP_STRICT=$(FP_STRICT) \
+	    sh bench/footprint.sh $(BENCH_O)/footprint
+
+bench: bench-machine bench-host bench-target bench-replay bench-publish bench-footprint

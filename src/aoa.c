@@ -492,52 +492,63 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
  * eq. (9)'s cost c1 = T_M and eq. (10)'s c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with
  * dw[m] = w_m - w_(m+1) >= 0 (w_(M+1) = 0), one multiply per group (skipped when dw is NULL).
  * A record is (-r') << 16 | offset with r' in 1/128 dB, and gb the pattern row of the bearing, so
- * e = gb[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31. Unrolled by four with
+ * e = gb[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31 (the L1 metric sums
+ * |e| instead, in 1/256 dB). Unrolled by four with
  * each group's remainder entered in the middle of the loop (Duff's device): the compiler at -Os
  * would not unroll, and a remainder loop per group costs more than the group's samples when the
  * clusters are short. */
-#define AOA_STEP()                                                \
+#define AOA_STEP(TERM)                                            \
     do {                                                          \
         uint32_t r_ = *p++;                                       \
         int32_t e_ = gb[r_ & 0xFFFFu] + (int32_t)(r_ >> 15);      \
-        t += (int64_t)e_ * e_;                                    \
+        t += TERM(e_);                                            \
     } while (0)
+#define AOA_SQ(e) ((int64_t)(e) * (e))
+#define AOA_ABS(e) ((int64_t)((e) < 0 ? -(e) : (e)))
 
-static AOA_NOINLINE void costs_at(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
-                                  const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)
-{
-    const uint32_t *p = rec;
-    int64_t t = 0;
-    uint64_t a2 = 0;
-    uint32_t m;
-    for (m = 0; m < ncls; m++) {
-        uint32_t n = cnt[m]; /* >= 1: a group is never empty */
-        uint32_t it = (n + 3u) / 4u;
-        switch (n & 3u) {
-        case 0:
-            do {
-                AOA_STEP();
-                /* fall through */
-            case 3:
-                AOA_STEP();
-                /* fall through */
-            case 2:
-                AOA_STEP();
-                /* fall through */
-            case 1:
-                AOA_STEP();
-            } while (--it > 0);
-            break;
-        default:
-            break;
-        }
-        if (dw != NULL) {
-            a2 += (uint64_t)t * dw[m];
-        }
+/* the function for one per-sample distance D(e): costs_at for e^2, costs_at_l1 for |e| */
+#define AOA_COSTS_AT(NAME, TERM)                                                                  \
+    static AOA_NOINLINE void NAME(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,     \
+                                  const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)    \
+    {                                                                                             \
+        const uint32_t *p = rec;                                                                  \
+        int64_t t = 0;                                                                            \
+        uint64_t a2 = 0;                                                                          \
+        uint32_t m;                                                                               \
+        for (m = 0; m < ncls; m++) {                                                              \
+            uint32_t n = cnt[m]; /* >= 1: a group is never empty */                               \
+            uint32_t it = (n + 3u) / 4u;                                                          \
+            switch (n & 3u) {                                                                     \
+            case 0:                                                                               \
+                do {                                                                              \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 3:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 2:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 1:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                } while (--it > 0);                                                               \
+                break;                                                                            \
+            default:                                                                              \
+                break;                                                                            \
+            }                                                                                     \
+            if (dw != NULL) {                                                                     \
+                a2 += (uint64_t)t * dw[m];                                                        \
+            }                                                                                     \
+        }                                                                                         \
+        *c1 = t;                                                                                  \
+        *c2 = (int64_t)a2;                                                                        \
     }
-    *c1 = t;
-    *c2 = (int64_t)a2;
-}
+
+AOA_COSTS_AT(costs_at, AOA_SQ)
+AOA_COSTS_AT(costs_at_l1, AOA_ABS)
+#undef AOA_COSTS_AT
+#undef AOA_SQ
+#undef AOA_ABS
 #undef AOA_STEP
 
 #if defined(__SSE2__) && !defined(ARREST_NO_SIMD)
@@ -694,6 +705,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     int need1;
     int need2;
     int store2;
+    int l1;
     arrest_err_t err;
 
     if (res == NULL) {
@@ -708,9 +720,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     if (cfg == NULL) {
         cfg = &def_cfg;
     }
-    if (cfg->metric == ARREST_METRIC_L1) {
-        return arrest_aoa_estimate_ref(sweep, pattern, cfg, res);
-    }
+    l1 = cfg->metric == ARREST_METRIC_L1;
     if (work == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -789,13 +799,14 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     rmax = qmax - qmin;
     gmax = -(int32_t)pattern->floor_q;
     /* |2 r' - g| <= max(2 rmax, gmax): both are <= 0 */
+    /* emax2: the largest term, e^2 (L2) or |e| (L1) */
     emax2 = (uint64_t)(2 * rmax > gmax ? 2 * rmax : gmax);
-    emax2 *= emax2;
+    emax2 = l1 ? emax2 : emax2 * emax2;
     shift = shift_for((uint64_t)nv * emax2);
 
     track_init(&t1, (uint64_t)nv * emax2);
     track_init(&t2, 0);
-    if (!need2 && 3 * (uint32_t)pattern->band_len + 12 * ncl < 5 * nv) {
+    if (!l1 && !need2 && 3 * (uint32_t)pattern->band_len + 12 * ncl < 5 * nv) {
         /* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above
          * its floor, the floor's share being floor * sum(R). The samples are laid out by bin (0
          * where missing); sum G^2 comes per cluster from windows of the prefix sum, and
@@ -899,7 +910,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             track_init(&t2, (uint64_t)ncl * (uint64_t)wden * emax2);
         }
 #if AOA_SSE2
-        if (2 * rmax < 32768) {
+        if (!l1 && 2 * rmax < 32768) {
             uint64_t a1[N] __attribute__((aligned(16)));
             uint64_t a2[N] __attribute__((aligned(16)));
             /* pairs per 32-bit lane sum: each adds at most 2 emax2 */
@@ -925,7 +936,11 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         for (; b < N; b++) {
             int64_t c1;
             int64_t c2;
-            costs_at(&pattern->g_q[b], rec, cls_cnt, need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            if (l1) {
+                costs_at_l1(&pattern->g_q[b], rec, cls_cnt, need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            } else {
+                costs_at(&pattern->g_q[b], rec, cls_cnt, need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            }
             if (need1) {
                 track_add(&t1, b, c1);
             }
@@ -939,8 +954,9 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     track_end(&t2);
 
     {
-        /* back to dB^2 per unit weight, as the reference reports (costs are in (1/256 dB)^2) */
-        arrest_real_t unit = ARREST_R(1.0) / ARREST_R(65536.0);
+        /* back to dB^2 (dB for L1) per unit weight, as the reference reports (costs are in
+         * (1/256 dB)^2, 1/256 dB) */
+        arrest_real_t unit = ARREST_R(1.0) / (l1 ? ARREST_R(256.0) : ARREST_R(65536.0));
         if (need1) {
             summarise_fast(&t1, store2 ? NULL : work->curve, shift, cfg->refine,
                            unit / (arrest_real_t)nv, &s1);

@@ -1,22 +1,60 @@
 /* The fast exact AoA path against the floating-point reference: the same argmin (so the same
- * estimate, bit for bit) on every vector, quality figures within float precision. */
+ * estimate, bit for bit) on every vector, quality figures within float precision. One stated
+ * exception: with the L1 metric and bins whose means are not on the fast path's 1/128 dB grid
+ * (repeated hits averaging to, say, -50.333 dB), the fast path minimises the cost of the rounded
+ * means; L1 costs tie often, so its bin may differ, but only for a bin whose reference cost is
+ * within 1/64 dB of the minimum (each rounding moves |2 r' - g| by at most 1/128 dB). */
 #include "testutil.h"
 
 static const arrest_aoa_method_t methods[3] = { ARREST_AOA_BASIC, ARREST_AOA_CLUSTER,
                                                 ARREST_AOA_WEIGHTED };
 static unsigned long compared;
+static unsigned long l1_rounded;
+static unsigned long l1_other_bin;
+
+/* every valid bin's mean is on the 1/128 dB grid */
+static int on_grid(const arrest_sweep_t *s)
+{
+    uint32_t k;
+    for (k = 0; k < N; k++) {
+        if (s->count[k] > 0 && (128 * (int32_t)s->sum[k]) % (int32_t)s->count[k] != 0) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* the L1 exception above: the fast bin's reference cost is within 1/64 dB of the minimum */
+static void check_l1_near(const arrest_sweep_t *s, const arrest_pattern_t *p, int clustered,
+                          arrest_real_t fast_deg, arrest_real_t ref_deg)
+{
+    arrest_real_t c[N];
+    arrest_real_t lo;
+    uint32_t bf = (uint32_t)lround(((double)fast_deg + 180.0) / STEP) % N;
+    uint32_t k;
+    assert_int_equal(arrest_aoa_cost(s, p, ARREST_METRIC_L1, clustered, c), ARREST_OK);
+    lo = c[0];
+    for (k = 1; k < N; k++) {
+        lo = c[k] < lo ? c[k] : lo;
+    }
+    assert_true((double)c[bf] <= (double)lo + 1.0 / 64.0 + 1e-5);
+    if (fast_deg != ref_deg) {
+        l1_other_bin++;
+    }
+}
 
 static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refine)
 {
     int m;
-    for (m = 0; m < 3; m++) {
+    for (m = 0; m < 6; m++) {
         arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
         arrest_aoa_result_t a;
         arrest_aoa_result_t b;
         arrest_aoa_work_t w;
         arrest_err_t ea;
         arrest_err_t eb;
-        cfg.method = methods[m];
+        cfg.method = methods[m % 3];
+        cfg.metric = m < 3 ? ARREST_METRIC_L2SQ : ARREST_METRIC_L1;
         cfg.refine = (uint8_t)refine;
         ea = arrest_aoa_estimate_ref(s, p, &cfg, &a);
         eb = arrest_aoa_estimate_ws(s, p, &cfg, &w, &b);
@@ -26,6 +64,21 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
         assert_near(a.mean_cluster_deg, b.mean_cluster_deg, 1e-4);
         assert_near(a.mean_gap_deg, b.mean_gap_deg, 1e-4);
         if (ea != ARREST_OK) {
+            continue;
+        }
+        if (cfg.metric == ARREST_METRIC_L1 && !on_grid(s)) {
+            l1_rounded++;
+            if (!refine) {
+                if (cfg.method != ARREST_AOA_CLUSTER) {
+                    check_l1_near(s, p, 0, b.basic_deg, a.basic_deg);
+                }
+                if (cfg.method != ARREST_AOA_BASIC && b.blend < ARREST_R(1.0)) {
+                    check_l1_near(s, p, 1, b.cluster_deg, a.cluster_deg);
+                }
+            }
+            assert_near(a.cost_min, b.cost_min, 1.0 / 64.0 + 1e-4 * (double)a.cost_mean);
+            assert_near(a.cost_mean, b.cost_mean, 1.0 / 64.0 + 1e-4 * (double)a.cost_mean);
+            compared++;
             continue;
         }
         if (!refine) {
@@ -176,7 +229,8 @@ static void test_all_patterns_of_few_samples(void **state)
             compare(&s, &p, 0);
         }
     }
-    print_message("compared %lu estimates\n", compared);
+    print_message("compared %lu estimates; L1 on off-grid means: %lu, of which %lu in another "
+                  "bin within 1/64 dB of the minimum\n", compared, l1_rounded, l1_other_bin);
 }
 
 /* The fast path's arithmetic regimes, each checked against the reference: a pattern 120 dB deep

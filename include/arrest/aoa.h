@@ -105,9 +105,12 @@ typedef struct {
  * its floor (sum r'^2 + sum g^2 - 2 sum r' g, the g^2 part from prefix sums per cluster); any other
  * sweep sums (2 r' - g)^2 over one packed record per valid sample, the samples grouped by cluster
  * length so that eq. (9)'s and eq. (10)'s costs come from the same partial sums (eq. (10) weighs
- * the group of length L by D / L). Same argmin as arrest_aoa_estimate_ref() (test_aoa_fast);
- * figures agree to float precision. Stack: about 0.6 KB at 200 bins. The L1 metric has no such
- * form and takes the reference path (about 5.5 KB of stack: host use).
+ * the group of length L by D / L); the L1 metric sums |2 r' - g| over the same records. Same
+ * argmin as arrest_aoa_estimate_ref() (test_aoa_fast); figures agree to float precision. One
+ * exception, L1 only: when a bin's mean (repeated hits) is not on the 1/128 dB grid, the estimate
+ * minimises the cost of the rounded means, and may then be another bin whose reference cost is
+ * within 1/64 dB of the minimum (L1 costs often tie). Stack: 776 bytes at 200 bins (Cortex-M3,
+ * -Os); on hosts with SSE2, 4 KB more for the sample layout's all-bearings-at-once arrays.
  *
  * @param[in]  sweep   the sweep
  * @param[in]  pattern the antenna's normalised gain pattern (built by the pattern functions)
