@@ -108,8 +108,9 @@ int main(int argc, char **argv)
         }
         qsort(f, (size_t)i, sizeof(double), cmpd);
         qsort(r, (size_t)i, sizeof(double), cmpd);
-        printf("  %-28s fast %10.0f sweeps/s   reference %9.0f sweeps/s   ratio %.1fx\n",
-               w ? "sparse (clusters < gaps)" : "full 200-bin", f[i / 2], r[i / 2], f[i / 2] / r[i / 2]);
+        printf("  %-28s fast %10.0f sweeps/s   reference %9.0f sweeps/s   ratio %.1fx   target >= 300000: %s\n",
+               w ? "sparse (clusters < gaps)" : "full 200-bin", f[i / 2], r[i / 2], f[i / 2] / r[i / 2],
+               f[i / 2] >= 300000.0 ? "met" : "NOT met");
     }
     return sink == 12345.678 ? 1 : 0;
 }

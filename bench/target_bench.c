@@ -91,6 +91,7 @@ int main(void)
     arrest_tracker_config_t cfg;
     unsigned i;
     int mismatches = 0;
+    unsigned long worst = 0;
     SYST_RVR = 0x00FFFFFFu;
     SYST_CVR = 0;
     SYST_CSR = 5u;
@@ -114,6 +115,7 @@ int main(void)
         tic();
         arrest_tracker_step(&trk, &sw, res.v_f_cmd_mps, 0, &res);
         t_period = toc();
+        worst = t_period > worst ? t_period : worst;
         tic();
         arrest_aoa_estimate_ws(&sw, &pat, &acfg, &trk.aoa_work, &fast);
         t_fast = toc();
@@ -130,6 +132,7 @@ int main(void)
                t_period, t_fast, t_ref, (double)t_ref / (double)t_fast,
                fast.aoa_deg == ref.aoa_deg ? "yes" : "NO");
     }
-    printf("bench-target: instructions; target <= 250000 per period (about 2.6 ms at 96 MHz)\n");
+    printf("bench-target: instructions; target <= 250000 per period (about 2.6 ms at 96 MHz): %s "
+           "(largest %lu)\n", worst <= 250000ul ? "met" : "NOT met", worst);
     return mismatches;
 }
