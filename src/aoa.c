@@ -400,10 +400,18 @@ static void track_array(track_t *t, const uint64_t *a)
     uint64_t best = a[0];
     int64_t sum = 0;
     for (b = 0; b < N; b++) {
-        sum += (int64_t)(a[b] >> t->sum_shift);
         if (a[b] < best) {
             best = a[b];
             arg = b;
+        }
+    }
+    if (t->sum_shift == 0) {
+        for (b = 0; b < N; b++) {
+            sum += (int64_t)a[b];
+        }
+    } else {
+        for (b = 0; b < N; b++) {
+            sum += (int64_t)(a[b] >> t->sum_shift);
         }
     }
     t->sum = sum;
@@ -556,8 +564,9 @@ AOA_COSTS_AT(costs_at_l1, AOA_ABS)
 #define AOA_SSE2 1
 /* The sample path for all bearings at once on a host with SSE2, the same exact integers: records
  * in pairs, each pair's two rows of e = g + 2 (-r') (int16: the caller checks 2 rmax < 2^15)
- * interleaved so that one pmaddwd gives e0^2 + e1^2 for four bearings; the 32-bit lanes are
- * added for at most `per` pairs (so that they cannot overflow), then into the 64-bit costs:
+ * interleaved so that one pmaddwd gives e0^2 + e1^2 for four bearings (two pairs per pass where
+ * they allow); the 32-bit lanes (unsigned, < 2^32) are added for at most `per` pairs (so that
+ * they cannot overflow), then into the 64-bit costs:
  * c1 += the lanes, c2 += w[m] * the lanes (w NULL: c2 stays 0). c1 and c2 (16-byte aligned)
  * receive the N costs. */
 static void costs_all_sse2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
@@ -577,27 +586,56 @@ static void costs_all_sse2(const int16_t *gq, const uint32_t *rec, const uint16_
         uint32_t n = cnt[m];
         uint32_t done = 0;
         while (n > 0) {
-            uint32_t r0 = p[0];
-            uint32_t r1 = n > 1 ? p[1] : 0;
-            const int16_t *g0 = gq + (r0 & 0xFFFFu);
-            const int16_t *g1 = gq + (r1 & 0xFFFFu);
-            __m128i v0 = _mm_set1_epi16((int16_t)(r0 >> 15));
-            __m128i v1 = _mm_set1_epi16((int16_t)(r1 >> 15));
-            /* a lone last record pairs with a row of zeros */
-            __m128i k1 = n > 1 ? _mm_set1_epi16(-1) : _mm_setzero_si128();
-            for (b = 0; b < N; b += 8) {
-                __m128i e0 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g0 + b)), v0);
-                __m128i e1 = _mm_and_si128(
-                    _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g1 + b)), v1), k1);
-                __m128i lo = _mm_unpacklo_epi16(e0, e1);
-                __m128i hi = _mm_unpackhi_epi16(e0, e1);
-                __m128i *t = (__m128i *)(void *)(tmp + b);
-                t[0] = _mm_add_epi32(t[0], _mm_madd_epi16(lo, lo));
-                t[1] = _mm_add_epi32(t[1], _mm_madd_epi16(hi, hi));
+            if (n >= 4 && done + 2 <= per) {
+                /* two pairs in one pass: one read-modify-write of the lane sums */
+                const int16_t *g0 = gq + (p[0] & 0xFFFFu);
+                const int16_t *g1 = gq + (p[1] & 0xFFFFu);
+                const int16_t *g2 = gq + (p[2] & 0xFFFFu);
+                const int16_t *g3 = gq + (p[3] & 0xFFFFu);
+                __m128i v0 = _mm_set1_epi16((int16_t)(p[0] >> 15));
+                __m128i v1 = _mm_set1_epi16((int16_t)(p[1] >> 15));
+                __m128i v2 = _mm_set1_epi16((int16_t)(p[2] >> 15));
+                __m128i v3 = _mm_set1_epi16((int16_t)(p[3] >> 15));
+                for (b = 0; b < N; b += 8) {
+                    __m128i e0 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g0 + b)), v0);
+                    __m128i e1 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g1 + b)), v1);
+                    __m128i e2 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g2 + b)), v2);
+                    __m128i e3 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g3 + b)), v3);
+                    __m128i lo = _mm_unpacklo_epi16(e0, e1);
+                    __m128i hi = _mm_unpackhi_epi16(e0, e1);
+                    __m128i lo2 = _mm_unpacklo_epi16(e2, e3);
+                    __m128i hi2 = _mm_unpackhi_epi16(e2, e3);
+                    __m128i *t = (__m128i *)(void *)(tmp + b);
+                    t[0] = _mm_add_epi32(t[0], _mm_add_epi32(_mm_madd_epi16(lo, lo), _mm_madd_epi16(lo2, lo2)));
+                    t[1] = _mm_add_epi32(t[1], _mm_add_epi32(_mm_madd_epi16(hi, hi), _mm_madd_epi16(hi2, hi2)));
+                }
+                p += 4;
+                n -= 4;
+                done += 2;
+            } else {
+                uint32_t r0 = p[0];
+                uint32_t r1 = n > 1 ? p[1] : 0;
+                const int16_t *g0 = gq + (r0 & 0xFFFFu);
+                const int16_t *g1 = gq + (r1 & 0xFFFFu);
+                __m128i v0 = _mm_set1_epi16((int16_t)(r0 >> 15));
+                __m128i v1 = _mm_set1_epi16((int16_t)(r1 >> 15));
+                /* a lone last record pairs with a row of zeros */
+                __m128i k1 = n > 1 ? _mm_set1_epi16(-1) : _mm_setzero_si128();
+                for (b = 0; b < N; b += 8) {
+                    __m128i e0 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g0 + b)), v0);
+                    __m128i e1 = _mm_and_si128(
+                        _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g1 + b)), v1), k1);
+                    __m128i lo = _mm_unpacklo_epi16(e0, e1);
+                    __m128i hi = _mm_unpackhi_epi16(e0, e1);
+                    __m128i *t = (__m128i *)(void *)(tmp + b);
+                    t[0] = _mm_add_epi32(t[0], _mm_madd_epi16(lo, lo));
+                    t[1] = _mm_add_epi32(t[1], _mm_madd_epi16(hi, hi));
+                }
+                p += n > 1 ? 2 : 1;
+                n -= n > 1 ? 2 : 1;
+                done += 1;
             }
-            p += n > 1 ? 2 : 1;
-            n -= n > 1 ? 2 : 1;
-            if (++done == per || n == 0) {
+            if (done == per || n == 0) {
                 /* c1 += tmp, c2 += w[m] tmp in 64-bit lanes (tmp < 2^32, w < 2^31) */
                 __m128i wv = _mm_set1_epi32((int32_t)(w != NULL ? w[m] : 0));
                 __m128i z = _mm_setzero_si128();
@@ -647,10 +685,10 @@ static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, u
     uint64_t d = 1;
     uint32_t m;
     for (m = 0; m < ncls && d <= limit; m++) {
-        uint64_t x = d;
-        uint64_t y = len_of[m];
+        uint32_t x = (uint32_t)d; /* d <= limit <= 2^31 here */
+        uint32_t y = len_of[m];
         while (y != 0) {
-            uint64_t t = x % y;
+            uint32_t t = x % y;
             x = y;
             y = t;
         }
@@ -888,11 +926,13 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
                 if (cl_len[c] != len) {
                     continue;
                 }
+                uint32_t bin = cl_start[c];
                 for (k = 0; k < len; k++) {
-                    uint32_t bin = (cl_start[c] + k) % N;
                     uint32_t rneg = (uint32_t)(qmax - q7[bin]);
                     /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
-                    rec[nrec++] = (rneg << 16) | ((N + N / 2 - bin) % N);
+                    uint32_t off = (bin <= N / 2) ? N / 2 - bin : N + N / 2 - bin;
+                    rec[nrec++] = (rneg << 16) | off;
+                    bin = (bin + 1 == N) ? 0 : bin + 1;
                 }
             }
         }
