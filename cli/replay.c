@@ -567,7 +567,7 @@ reopen:
         if (o.progress) {
             double tn = now_s();
             if (tn >= next_progress) {
-                long pos = tr.r.fp != stdin ? ftell(tr.r.fp) : -1;
+                long pos = tr.r.fp != stdin ? csv_tell(&tr.r) : -1;
                 if (file_size > 0 && pos >= 0) {
                     fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, sweeps_out, rows,
                             100.0 * (double)pos / (double)file_size);

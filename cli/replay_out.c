@@ -3,6 +3,8 @@
  */
 #include "replay_out.h"
 
+#include "csv.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -11,8 +13,10 @@
 /* Enough digits to round-trip the library's real type. */
 #if ARREST_REAL_IS_DOUBLE
 #define RF "%.17g"
+#define RF_PREC 17
 #else
 #define RF "%.9g"
+#define RF_PREC 9
 #endif
 
 static const char cols[] =
@@ -37,6 +41,17 @@ void replay_out_init(replay_out_t *o, FILE *fp, int jsonl, int truth, int flush_
     o->jsonl = jsonl;
     o->truth = truth;
     o->flush_each = flush_each;
+}
+
+static int put_n(replay_out_t *o, const char *s, size_t n)
+{
+    if (fwrite(s, 1, n, o->fp) != n) {
+        return -1;
+    }
+    if (o->flush_each && fflush(o->fp) != 0) {
+        return -1;
+    }
+    return 0;
 }
 
 static int put(replay_out_t *o, const char *s)
@@ -77,6 +92,71 @@ static int fmt_opt(char *dst, size_t n, int jsonl, double v)
     return snprintf(dst, n, "%.9g", v);
 }
 
+/* The CSV row, the bytes of snprintf "%ld,%.9g,%u," RF ... ",%u,%d" (+ ",%s,%s,%s" of fmt_opt with
+ * ground truth) without printf: csv_format_g and csv_format_long give printf's digits exactly
+ * (test-csv-parse checks them against snprintf on millions of values). */
+static char *put_g(char *d, double v, int prec)
+{
+    return d + csv_format_g(d, v, prec);
+}
+
+static char *put_opt(char *d, double v)
+{
+    return isnan(v) ? d : put_g(d, v, 9);
+}
+
+static size_t csv_row(char *b, const replay_row_t *row, int truth)
+{
+    const arrest_tracker_result_t *r = row->res;
+    char *d = b;
+    d += csv_format_long(d, row->sweep);
+    *d++ = ',';
+    d = put_g(d, row->t_s, 9);
+    *d++ = ',';
+    d += csv_format_long(d, (long)(unsigned)r->aoa.n_valid);
+    *d++ = ',';
+    d = put_g(d, (double)r->d_obs_m, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->aoa_obs_deg, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->x_post[0], RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->x_post[2], RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->x_post[1], RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->v_l_est_mps, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->turn_deg, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->v_f_cmd_mps, RF_PREC);
+    *d++ = ',';
+    d += csv_format_long(d, (long)(unsigned)r->aoa.n_clusters);
+    *d++ = ',';
+    d = put_g(d, (double)r->aoa.mean_cluster_deg, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->aoa.mean_gap_deg, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->aoa.contrast, RF_PREC);
+    *d++ = ',';
+    d = put_g(d, (double)r->aoa.margin, RF_PREC);
+    *d++ = ',';
+    d += csv_format_long(d, (long)(unsigned)r->flags);
+    *d++ = ',';
+    d += csv_format_long(d, (long)(int)r->obs_err);
+    if (truth) {
+        *d++ = ',';
+        d = put_opt(d, row->err_d);
+        *d++ = ',';
+        d = put_opt(d, row->err_aoa);
+        *d++ = ',';
+        d = put_opt(d, row->err_vl);
+    }
+    *d++ = '\n';
+    *d = '\0';
+    return (size_t)(d - b);
+}
+
 int replay_out_row(replay_out_t *o, replay_row_t *row)
 {
     const arrest_tracker_result_t *r = row->res;
@@ -85,40 +165,28 @@ int replay_out_row(replay_out_t *o, replay_row_t *row)
     row->err_d = isnan(row->truth_d) ? NAN : (double)r->x_post[0] - row->truth_d;
     row->err_aoa = isnan(row->truth_aoa) ? NAN : wrap180((double)r->x_post[2] - row->truth_aoa);
     row->err_vl = isnan(row->truth_vl) ? NAN : (double)r->v_l_est_mps - row->truth_vl;
+    if (!o->jsonl) {
+        return put_n(o, o->buf, csv_row(o->buf, row, o->truth));
+    }
     fmt_opt(ed, sizeof(ed), o->jsonl, row->err_d);
     fmt_opt(ea, sizeof(ea), o->jsonl, row->err_aoa);
     fmt_opt(ev, sizeof(ev), o->jsonl, row->err_vl);
-    if (o->jsonl) {
-        len = snprintf(o->buf, sizeof(o->buf),
-                       "{\"sweep\":%ld,\"t_s\":%.9g,\"n_valid\":%u,\"d_obs_m\":" RF ",\"aoa_obs_deg\":" RF
-                       ",\"d_est_m\":" RF ",\"aoa_est_deg\":" RF ",\"v_rel_est_mps\":" RF
-                       ",\"v_l_est_mps\":" RF ",\"turn_deg\":" RF ",\"v_f_cmd_mps\":" RF
-                       ",\"n_clusters\":%u,\"mean_cluster_deg\":" RF ",\"mean_gap_deg\":" RF
-                       ",\"contrast\":" RF ",\"margin\":" RF ",\"flags\":%u,\"obs_err\":%d",
-                       row->sweep, row->t_s, (unsigned)r->aoa.n_valid, r->d_obs_m, r->aoa_obs_deg,
-                       r->x_post[0], r->x_post[2], r->x_post[1], r->v_l_est_mps, r->turn_deg,
-                       r->v_f_cmd_mps, (unsigned)r->aoa.n_clusters, r->aoa.mean_cluster_deg,
-                       r->aoa.mean_gap_deg, r->aoa.contrast, r->aoa.margin, (unsigned)r->flags,
-                       (int)r->obs_err);
-        if (o->truth) {
-            len += snprintf(o->buf + len, sizeof(o->buf) - (size_t)len,
-                            ",\"err_d_m\":%s,\"err_aoa_deg\":%s,\"err_v_l_mps\":%s", ed, ea, ev);
-        }
-        snprintf(o->buf + len, sizeof(o->buf) - (size_t)len, "}\n");
-    } else {
-        len = snprintf(o->buf, sizeof(o->buf),
-                       "%ld,%.9g,%u," RF "," RF "," RF "," RF "," RF "," RF "," RF "," RF ",%u," RF "," RF
-                       "," RF "," RF ",%u,%d",
-                       row->sweep, row->t_s, (unsigned)r->aoa.n_valid, r->d_obs_m, r->aoa_obs_deg,
-                       r->x_post[0], r->x_post[2], r->x_post[1], r->v_l_est_mps, r->turn_deg,
-                       r->v_f_cmd_mps, (unsigned)r->aoa.n_clusters, r->aoa.mean_cluster_deg,
-                       r->aoa.mean_gap_deg, r->aoa.contrast, r->aoa.margin, (unsigned)r->flags,
-                       (int)r->obs_err);
-        if (o->truth) {
-            len += snprintf(o->buf + len, sizeof(o->buf) - (size_t)len, ",%s,%s,%s", ed, ea, ev);
-        }
-        snprintf(o->buf + len, sizeof(o->buf) - (size_t)len, "\n");
+    len = snprintf(o->buf, sizeof(o->buf),
+                   "{\"sweep\":%ld,\"t_s\":%.9g,\"n_valid\":%u,\"d_obs_m\":" RF ",\"aoa_obs_deg\":" RF
+                   ",\"d_est_m\":" RF ",\"aoa_est_deg\":" RF ",\"v_rel_est_mps\":" RF
+                   ",\"v_l_est_mps\":" RF ",\"turn_deg\":" RF ",\"v_f_cmd_mps\":" RF
+                   ",\"n_clusters\":%u,\"mean_cluster_deg\":" RF ",\"mean_gap_deg\":" RF
+                   ",\"contrast\":" RF ",\"margin\":" RF ",\"flags\":%u,\"obs_err\":%d",
+                   row->sweep, row->t_s, (unsigned)r->aoa.n_valid, r->d_obs_m, r->aoa_obs_deg,
+                   r->x_post[0], r->x_post[2], r->x_post[1], r->v_l_est_mps, r->turn_deg,
+                   r->v_f_cmd_mps, (unsigned)r->aoa.n_clusters, r->aoa.mean_cluster_deg,
+                   r->aoa.mean_gap_deg, r->aoa.contrast, r->aoa.margin, (unsigned)r->flags,
+                   (int)r->obs_err);
+    if (o->truth) {
+        len += snprintf(o->buf + len, sizeof(o->buf) - (size_t)len,
+                        ",\"err_d_m\":%s,\"err_aoa_deg\":%s,\"err_v_l_mps\":%s", ed, ea, ev);
     }
+    snprintf(o->buf + len, sizeof(o->buf) - (size_t)len, "}\n");
     return put(o, o->buf);
 }
 

@@ -4,9 +4,14 @@
 #include "trace.h"
 
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #define TRACE_PI 3.14159265358979323846
+
+/* kind of a row's field: the known column k is kind k + 1; 0 any other field */
+enum { K_OTHER = 0, K_T, K_SWEEP, K_ANGLE, K_RSSI, K_VF, K_TURN, K_OBSTACLE, K_TD, K_TA, K_TV, K_MANY };
 
 static const char *known[10] = { "t_s", "sweep", "angle_deg", "rssi_dbm", "v_f_mps", "turn_deg",
                                  "obstacle", "true_d_m", "true_aoa_deg", "true_v_l_mps" };
@@ -66,13 +71,20 @@ static int map_header(trace_reader_t *t, FILE *warn, const char *prog)
         }
     }
     t->has_truth = t->c.td >= 0 || t->c.ta >= 0 || t->c.tv >= 0;
+    memset(t->kind, K_OTHER, sizeof(t->kind));
+    t->kind[CSV_MAX_FIELDS] = K_MANY;
+    for (k = 0; k < 10; k++) {
+        if (*slot(&t->c, k) >= 0) {
+            t->kind[*slot(&t->c, k)] = (unsigned char)(k + 1);
+        }
+    }
     return 0;
 }
 
 int trace_open(trace_reader_t *t, const char *path, FILE *warn, const char *prog)
 {
     int rc;
-    memset(t, 0, sizeof(*t));
+    memset(t, 0, offsetof(trace_reader_t, r)); /* csv_open clears r */
     t->prev_t = -INFINITY;
     t->prev_sweep = -1;
     if (csv_open(&t->r, path) != 0) {
@@ -103,6 +115,287 @@ static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
     return csv_field_double(r, idx, name, v) == 0 ? 1 : -1;
 }
 
+/* ---- the fast path of trace_next_row ----
+ * A row is read straight from the line in the read block (not copied, not split). Every field is
+ * scanned once: a number as the exact fast path of csv_parse_double takes it, or an integer; the
+ * per-sweep fields and the slowly changing truth are compared with the same field of the row
+ * before (a row mostly repeats them) and then not parsed again. Anything unusual (blanks, an
+ * exponent, 16 digits, an empty required field, a failed check, ...) returns to the general path,
+ * which reads the line again from the start and gives its result or its message. The line ends
+ * with '\n' (or "\r\n"), a byte that ends every number, so the scanners need no bound. (Plain
+ * digit loops: the lengths repeat from row to row, so their branches predict well and the next
+ * field's address is known early; word-at-a-time digit scanning measured slower, its field ends
+ * being a chain of dependent computations.) */
+
+static const double pow10d[16] = { 1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                   1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15 };
+
+#if defined(__GNUC__)
+#define TRACE_INLINE inline __attribute__((always_inline))
+#else
+#define TRACE_INLINE inline
+#endif
+
+/* csv_scan_decimal for a field of the line: the same acceptance and the same double whenever the
+ * number has at most 15 digits in all; with more, csv_scan_decimal itself decides. */
+static TRACE_INLINE const char *scan_number(const char *s, const char *end, double *out)
+{
+    const char *q = s;
+    uint64_t m = 0;
+    long nd;
+    long frac = 0;
+    int neg = 0;
+    double v;
+    if (*q == '-' || *q == '+') {
+        neg = *q == '-';
+        q++;
+    }
+    if (!((unsigned)(*q - '0') < 10u || (*q == '.' && (unsigned)(q[1] - '0') < 10u))) {
+        return NULL;
+    }
+    {
+        const char *d = q;
+        m = 0;
+        while ((unsigned)(*q - '0') < 10u) {
+            m = m * 10u + (uint64_t)(*q - '0');
+            q++;
+        }
+        nd = q - d;
+    }
+    if (*q == '.') {
+        const char *f = ++q;
+        while ((unsigned)(*q - '0') < 10u) {
+            m = m * 10u + (uint64_t)(*q - '0');
+            q++;
+        }
+        frac = q - f;
+        nd += frac;
+    }
+    if (nd > 15) {
+        return csv_scan_decimal(s, end, out); /* leading zeros do not count there */
+    }
+    v = (double)m / pow10d[frac];
+    *out = neg ? -v : v;
+    return q;
+}
+
+/* an unsigned integer of at most `most` digits (<= 10); NULL if none */
+static TRACE_INLINE const char *scan_uint(const char *q, int most, uint64_t *out)
+{
+    const char *f = q;
+    uint64_t u = 0;
+    while ((unsigned)(*q - '0') < 10u && q - f < most) {
+        u = u * 10u + (uint64_t)(*q - '0');
+        q++;
+    }
+    if (q == f) {
+        return NULL;
+    }
+    *out = u; /* (a digit after `most` of them fails as the field's end) */
+    return q;
+}
+
+/* 1 when the field at q (the line ends at e) is exactly the text kept in m; reads up to 16 bytes
+ * from q (the read block has CSV_READ_SLACK bytes after it). */
+static TRACE_INLINE int memo_hit(const trace_field_memo_t *m, const char *q, const char *e)
+{
+    uint64_t a, b;
+    if (m->len == 0) {
+        return 0;
+    }
+    memcpy(&a, q, sizeof(a));
+    memcpy(&b, q + 8, sizeof(b));
+    if ((((a ^ m->w[0]) & m->mask[0]) | ((b ^ m->w[1]) & m->mask[1])) != 0) {
+        return 0;
+    }
+    q += m->len;
+    return q == e || *q == ',';
+}
+
+static inline void memo_keep(trace_field_memo_t *m, const char *f, const char *q, double v, long l)
+{
+    size_t n = (size_t)(q - f);
+    if (n == 0 || n > 15) {
+        m->len = 0;
+        return;
+    }
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    /* the first n bytes from f (the read block has CSV_READ_SLACK bytes after it) */
+    m->mask[0] = n >= 8 ? ~0ull : (1ull << (8 * n)) - 1u;
+    m->mask[1] = n <= 8 ? 0u : (1ull << (8 * (n - 8))) - 1u;
+    memcpy(&m->w[0], f, 8);
+    memcpy(&m->w[1], f + 8, 8);
+    m->w[0] &= m->mask[0];
+    m->w[1] &= m->mask[1];
+#else
+    {
+        unsigned char b[32];
+        size_t j;
+        for (j = 0; j < 16; j++) {
+            b[j] = j < n ? (unsigned char)f[j] : 0u;
+            b[16 + j] = j < n ? 0xFFu : 0u;
+        }
+        memcpy(m->w, b, 16);
+        memcpy(m->mask, b + 16, 16);
+    }
+#endif
+    m->len = n;
+    m->v = v;
+    m->l = l;
+}
+
+/* an optional number field, compared with the row before first: 1 present, 0 empty, -1 not a
+ * number the fast path takes */
+static TRACE_INLINE int opt_number(trace_field_memo_t *m, const char **qp, const char *e, double *v)
+{
+    const char *q = *qp;
+    const char *f = q;
+    if (memo_hit(m, q, e)) {
+        *v = m->v;
+        *qp = q + m->len;
+        return 1;
+    }
+    if (q == e || *q == ',') {
+        return 0;
+    }
+    q = scan_number(q, e, v);
+    if (q == NULL) {
+        return -1;
+    }
+    memo_keep(m, f, q, *v, 0);
+    *qp = q;
+    return 1;
+}
+
+/* Returns 1 with *row and the reader's state what the general path would have made of the line;
+ * 0 (nothing changed but *row) when the general path must read it. */
+static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row)
+{
+    const char *e = p + n - 1; /* the '\n' */
+    const char *q = p;
+    double obstacle = 0.0;
+    int i;
+    if (n < 2 || *e != '\n' || t->r.at_start) {
+        return 0; /* no end of line (last line, overlong), empty line, first line */
+    }
+    if (e[-1] == '\r') {
+        e--;
+    }
+    if (e == p || (size_t)(e - p) > CSV_MAX_LINE || *p == ' ' || *p == '\t' || *p == '#') {
+        return 0; /* blank, overlong, comment, or a first field to trim */
+    }
+    for (i = 0;; i++) {
+        int h;
+        switch (t->kind[i]) {
+        case K_OTHER:
+            while (q < e && *q != ',') {
+                if (*q == '\0') {
+                    return 0;
+                }
+                q++;
+            }
+            break;
+        case K_T:
+            q = scan_number(q, e, &row->t_s);
+            if (q == NULL) {
+                return 0;
+            }
+            break;
+        case K_ANGLE:
+            q = scan_number(q, e, &row->angle_deg);
+            if (q == NULL) {
+                return 0;
+            }
+            break;
+        case K_SWEEP: {
+            trace_field_memo_t *m = &t->memo[K_SWEEP];
+            if (memo_hit(m, q, e)) {
+                row->sweep = m->l;
+                q += m->len;
+            } else {
+                const char *f = q;
+                uint64_t u;
+                q = scan_uint(q, 10, &u);
+                if (q == NULL || u > 2000000000u) {
+                    return 0;
+                }
+                row->sweep = (long)u;
+                memo_keep(m, f, q, 0.0, row->sweep);
+            }
+            break;
+        }
+        case K_RSSI: {
+            uint64_t u;
+            int neg = *q == '-';
+            q = scan_uint(q + neg, 6, &u);
+            if (q == NULL) {
+                return 0;
+            }
+            row->rssi_dbm = neg ? -(long)u : (long)u;
+            if (row->rssi_dbm < ARREST_RSSI_MIN_DBM || row->rssi_dbm > ARREST_RSSI_MAX_DBM) {
+                return 0;
+            }
+            break;
+        }
+        case K_TA:
+            if (q != e && *q != ',') {
+                q = scan_number(q, e, &row->true_aoa);
+                if (q == NULL) {
+                    return 0;
+                }
+                row->has_aoa = 1;
+            }
+            break;
+        case K_VF:
+            if ((h = opt_number(&t->memo[K_VF], &q, e, &row->vf)) < 0) {
+                return 0;
+            }
+            row->has_vf = h;
+            break;
+        case K_TURN:
+            if ((h = opt_number(&t->memo[K_TURN], &q, e, &row->turn)) < 0) {
+                return 0;
+            }
+            row->has_turn = h;
+            break;
+        case K_OBSTACLE:
+            if ((h = opt_number(&t->memo[K_OBSTACLE], &q, e, &obstacle)) < 0) {
+                return 0;
+            }
+            row->has_obstacle = h;
+            break;
+        case K_TD:
+            if ((h = opt_number(&t->memo[K_TD], &q, e, &row->true_d)) < 0) {
+                return 0;
+            }
+            row->has_d = h;
+            break;
+        case K_TV:
+            if ((h = opt_number(&t->memo[K_TV], &q, e, &row->true_vl)) < 0) {
+                return 0;
+            }
+            row->has_vl = h;
+            break;
+        default: /* K_MANY: a field after the most a row may have */
+            return 0;
+        }
+        if (*q != ',') {
+            break; /* the end of the line, or something a field cannot end with */
+        }
+        q++;
+    }
+    if (q != e || i < t->c.max_index || row->angle_deg < -180.0 || row->angle_deg >= 180.0 ||
+        row->t_s < t->prev_t || row->sweep < t->prev_sweep ||
+        (row->has_obstacle && obstacle != 0.0 && obstacle != 1.0)) {
+        return 0;
+    }
+    row->obstacle = row->has_obstacle && obstacle == 1.0;
+    t->rows++;
+    t->prev_t = row->t_s;
+    t->prev_sweep = row->sweep;
+    return 1;
+}
+
 int trace_next_row(trace_reader_t *t, trace_row_t *row)
 {
     csv_reader_t *r = &t->r;
@@ -110,11 +403,27 @@ int trace_next_row(trace_reader_t *t, trace_row_t *row)
     int rc;
     int prc;
     double v;
-    memset(row, 0, sizeof(*row));
-    rc = csv_next(r);
-    if (rc <= 0) {
-        return rc;
+    static const trace_row_t zero_row;
+    *row = zero_row; /* (memset here is a slow `rep stos` on x86) */
+    for (;;) {
+        const char *line;
+        size_t n;
+        rc = csv_next_raw(r, &line, &n);
+        if (rc <= 0) {
+            return rc;
+        }
+        if (fast_row(t, line, n, row)) {
+            return 1;
+        }
+        rc = csv_cook(r, line, n);
+        if (rc < 0) {
+            return -1;
+        }
+        if (rc == 1) {
+            break;
+        }
     }
+    *row = zero_row; /* fast_row may have filled some of it */
     t->rows++;
     if (r->nfield <= c->max_index) {
         return csv_fail(r, "expected %d fields as in the header, found %d", c->max_index + 1, r->nfield);

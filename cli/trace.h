@@ -7,6 +7,7 @@
 #ifndef ARREST_CLI_TRACE_H
 #define ARREST_CLI_TRACE_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "arrest/arrest.h"
@@ -42,9 +43,19 @@ typedef struct {
     unsigned long n_d, n_a, n_v;
 } trace_sweep_t;
 
+/** A field's text and value as last parsed (trace.c: a row repeats most of its sweep's fields). */
 typedef struct {
-    csv_reader_t r;
+    uint64_t w[2];    /* the bytes, zero-padded */
+    uint64_t mask[2]; /* 0xFF over the first len bytes */
+    size_t len;       /* 1..15; 0: nothing kept */
+    double v;
+    long l;
+} trace_field_memo_t;
+
+typedef struct {
     trace_cols_t c;
+    trace_field_memo_t memo[11];        /* by kind of field (trace.c) */
+    unsigned char kind[CSV_MAX_FIELDS + 1]; /* what field i of a row is (trace.c), from the header */
     double prev_t;
     long prev_sweep;
     int has_truth;          /* any of true_d_m, true_aoa_deg, true_v_l_mps */
@@ -52,6 +63,7 @@ typedef struct {
     trace_row_t pending;    /* first row of the next sweep, read ahead */
     int have_pending;
     int eof;
+    csv_reader_t r;         /* last: it ends with the read block */
 } trace_reader_t;
 
 /* Open PATH ("-" = stdin) and read its header. Unknown columns are reported once on `warn` (NULL:

@@ -31,7 +31,8 @@ arrest_err_t arrest_sweep_bin_of(arrest_real_t angle_deg, uint16_t *bin)
     {
         /* nearest bin; the +0.5 makes exact bin angles robust to rounding of the step */
         arrest_real_t x = (angle_deg + ARREST_R(180.0)) / ARREST_R(ARREST_SWEEP_STEP_DEG);
-        int32_t i = (int32_t)RFLOOR(x + ARREST_R(0.5));
+        /* x + 0.5 > 0: the conversion's truncation is the floor (no libm call per sample) */
+        int32_t i = (int32_t)(x + ARREST_R(0.5));
         if (i >= ARREST_SWEEP_BINS) {
             i -= ARREST_SWEEP_BINS;
         }

@@ -3,7 +3,8 @@
  * exception: with the L1 metric and bins whose means are not on the fast path's 1/128 dB grid
  * (repeated hits averaging to, say, -50.333 dB), the fast path minimises the cost of the rounded
  * means; L1 costs tie often, so its bin may differ, but only for a bin whose reference cost is
- * within 1/64 dB of the minimum (each rounding moves |2 r' - g| by at most 1/128 dB). */
+ * within 1/64 dB of the minimum (each rounding moves |2 r' - g| by at most 1/128 dB). And exact ties
+ * (same_or_tie below) may be broken differently by the reference's rounding. */
 #include "testutil.h"
 
 static const arrest_aoa_method_t methods[3] = { ARREST_AOA_BASIC, ARREST_AOA_CLUSTER,
@@ -22,6 +23,29 @@ static int on_grid(const arrest_sweep_t *s)
         }
     }
     return 1;
+}
+
+static unsigned long ties;
+
+/* The bins are the same, or the two bins tie exactly: the fast path's exact integers pick the first
+ * of tied bins, the reference's double sums (weights 1/|Lambda| rounded) can make either look
+ * smaller by an ulp. Only the double build meets this (the float build's curve rounds the noise
+ * away), on L1 costs of full sweeps. A tie here: reference costs equal to 1e-12 relative. */
+static int same_or_tie(const arrest_sweep_t *s, const arrest_pattern_t *p, arrest_metric_t metric,
+                       int clustered, arrest_real_t ref_deg, arrest_real_t fast_deg)
+{
+    arrest_real_t c[N];
+    uint32_t br = (uint32_t)lround(((double)ref_deg + 180.0) / STEP) % N;
+    uint32_t bf = (uint32_t)lround(((double)fast_deg + 180.0) / STEP) % N;
+    double tol;
+    if (ref_deg == fast_deg) {
+        return 1;
+    }
+    assert_int_equal(arrest_aoa_cost(s, p, metric, clustered, c), ARREST_OK);
+    tol = 1e-12 * fabs((double)c[br]) + 1e-15;
+    assert_true(fabs((double)c[bf] - (double)c[br]) <= tol);
+    ties++;
+    return 0;
 }
 
 /* the L1 exception above: the fast bin's reference cost is within 1/64 dB of the minimum */
@@ -53,6 +77,7 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
         arrest_aoa_work_t w;
         arrest_err_t ea;
         arrest_err_t eb;
+        int same = 1;
         cfg.method = methods[m % 3];
         cfg.metric = m < 3 ? ARREST_METRIC_L2SQ : ARREST_METRIC_L1;
         cfg.refine = (uint8_t)refine;
@@ -82,10 +107,12 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
             continue;
         }
         if (!refine) {
-            /* the same bins, hence bit-identical angles */
-            assert_true(a.basic_deg == b.basic_deg);
-            assert_true(a.cluster_deg == b.cluster_deg);
-            assert_true(a.aoa_deg == b.aoa_deg);
+            /* the same bins, hence bit-identical angles (or an exact tie, see same_or_tie) */
+            same = same_or_tie(s, p, cfg.metric, 0, a.basic_deg, b.basic_deg);
+            same &= same_or_tie(s, p, cfg.metric, 1, a.cluster_deg, b.cluster_deg);
+            if (same) {
+                assert_true(a.aoa_deg == b.aoa_deg);
+            }
         } else {
             assert_near(angdiff((double)a.aoa_deg, (double)b.aoa_deg), 0.0, 0.01);
         }
@@ -96,7 +123,10 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
         assert_near(a.cost_min, b.cost_min, 1e-4 * (double)a.cost_mean + 1e-6);
         assert_near(a.cost_mean, b.cost_mean, 1e-4 * (double)a.cost_mean + 1e-6);
         assert_near(a.contrast, b.contrast, 1e-4);
-        assert_near(a.margin, b.margin, 1e-3);
+        if (same) {
+            /* (the runner-up is taken away from the minimum: another of tied bins moves it) */
+            assert_near(a.margin, b.margin, 1e-3);
+        }
         compared++;
     }
 }
@@ -229,8 +259,9 @@ static void test_all_patterns_of_few_samples(void **state)
             compare(&s, &p, 0);
         }
     }
-    print_message("compared %lu estimates; L1 on off-grid means: %lu, of which %lu in another "
-                  "bin within 1/64 dB of the minimum\n", compared, l1_rounded, l1_other_bin);
+    print_message("compared %lu estimates; exact ties broken otherwise by the reference: %lu; L1 "
+                  "on off-grid means: %lu, of which %lu in another bin within 1/64 dB of the "
+                  "minimum\n", compared, ties, l1_rounded, l1_other_bin);
 }
 
 /* The fast path's arithmetic regimes, each checked against the reference: a pattern 120 dB deep

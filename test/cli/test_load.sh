@@ -8,7 +8,8 @@
 # arrest-listen each. Checked:
 #   - memory stays flat: VmRSS of arrest-replay and of both listeners, sampled every
 #     LOAD_SAMPLE_S seconds, grows by less than LOAD_RSS_GROWTH_KB (default 8192) between the
-#     first sample taken after 10 % of the run and the end;
+#     first sample taken after 10 % of the run (never the first sample of the process, which
+#     can be taken before its buffers are touched) and the end;
 #   - reliable DDS delivers every sample: the listener's count equals the replay's rows, no gap;
 #   - LCM losses, if any, are counted and reported by arrest-listen: received + lost = sent.
 # Prints throughput, RSS samples and the loss figures (docs/reliability.md records them).
@@ -44,7 +45,7 @@ if [ $has_dds = 0 ] && [ $has_lcm = 0 ]; then
     exit 1
 fi
 N=${LOAD_SWEEPS:-1000000}
-DT=${LOAD_SAMPLE_S:-$( [ "$N" -le 100000 ] && echo 0.1 || echo 1)}
+DT=${LOAD_SAMPLE_S:-$( [ "$N" -le 100000 ] && echo 0.05 || echo 1)}
 GROWTH=${LOAD_RSS_GROWTH_KB:-8192}
 T=$(mktemp -d /tmp/arrest-load-test.XXXXXX)
 PIDS=""
@@ -62,6 +63,9 @@ echo "test_load: $N sweeps, middleware: $mw, /tmp has $((avail / 1024)) MB free"
      "(nothing large is written)"
 
 rss() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
+# the replay's RSS once the pipeline's subshell has become arrest-replay ("-" before: the
+# shell's RSS would be a meaningless baseline)
+rss_of() { if [ "$(cat "/proc/$1/comm" 2>/dev/null)" = "$2" ]; then rss "$1"; else echo -; fi; }
 U='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 now() { awk '{ print $1 }' /proc/uptime; }
 # Every output is counted through a FIFO (wc -l), never stored. Listeners first.
@@ -109,8 +113,8 @@ echo "test_load: replay pid $rp, DDS listener ${dp:--}, LCM listener ${lp:--}"
 # RSS samples: "elapsed replay dds lcm" (kB), until the replay ends
 : > "$T/rss.txt"
 while kill -0 "$rp" 2>/dev/null; do
-    echo "$(awk -v s="$start" '{ printf "%.1f", $1 - s }' /proc/uptime) $(rss "$rp")" \
-         "$( [ -n "$dp" ] && rss "$dp")" "$( [ -n "$lp" ] && rss "$lp")" >> "$T/rss.txt"
+    echo "$(awk -v s="$start" '{ printf "%.1f", $1 - s }' /proc/uptime) $(rss_of "$rp" arrest-replay)" \
+         "$( [ -n "$dp" ] && rss_of "$dp" arrest-listen)" "$( [ -n "$lp" ] && rss_of "$lp" arrest-listen)" >> "$T/rss.txt"
     sleep "$DT"
 done
 wait "$rp"
@@ -143,9 +147,9 @@ sed 's/^/    /' "$T/rss.txt" | awk 'NR <= 3 || NR % 10 == 0 { print } END { prin
 # growth after the first 10 % of the samples, per process (column)
 for col in 2 3 4; do
     name=$(echo "x replay dds-listener lcm-listener" | cut -d' ' -f$col)
-    res=$(awk -v c=$col 'NF >= c && $c != "" { v[n++] = $c } END {
+    res=$(awk -v c=$col 'NF >= c && $c != "" && $c != "-" { v[n++] = $c } END {
               if (n < 3) { print "few"; exit }
-              s = int(n / 10); lo = v[s]; hi = lo
+              s = int(n / 10); s = s < 1 ? 1 : s; lo = v[s]; hi = lo
               for (i = s; i < n; i++) { if (v[i] > hi) hi = v[i] }
               print lo, hi, hi - lo }' "$T/rss.txt")
     case "$res" in

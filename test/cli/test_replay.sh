@@ -87,6 +87,46 @@ awk -F, 'BEGIN{OFS=","} /^#/ {print; next} { print $0, (NR == 2 ? "colour" : "re
 expect 0 "warning: ignoring unknown column(s) 'colour'" -- "$R" $CAL "$T/extra.csv"
 [ "$(grep -c warning "$T/err")" = 1 ] && ok || bad "unknown column warned more than once"
 
+# Other notations of the same numbers (a sign, leading and trailing zeros, blanks, an exponent,
+# more than 15 digits), comment and blank lines among the rows: the reader's fast path leaves such
+# rows to the general one, and the numbers, hence the output, do not change
+awk -F, 'BEGIN { OFS = "," } /^#/ || NR == 2 { print; next } {
+    k = NR % 9
+    if (k == 0) { $1 = "+" $1 }
+    if (k == 1) { $3 = $3 "0000" }
+    if (k == 2) { $7 = " " $7 "\t" }
+    if (k == 3) { $7 = "5.0e0" }
+    if (k == 4) { $2 = "000" $2 }
+    if (k == 5) { $8 = "40.000000000000000000" }
+    if (k == 6) { $9 = "0.00000000000000000000" }
+    if (k == 7) { print "# a comment"; print "" }
+    if (k == 8) { $6 = "0." }
+    print }' "$T/good.csv" > "$T/notation.csv"
+expect 0 "" -- "$R" $CAL "$T/notation.csv"
+cmp -s "$T/out" "$T/good.out" && ok || bad "other notations of the same numbers change the output"
+# A trace longer than the reader's block (256 KiB): as a file, on stdin and with CRLF the same
+# rows; an overlong line or a NUL byte on the line that crosses the first block's end is reported
+# with its line number, as anywhere else
+awk 'NR <= 2 { print; next } { h[n++] = $0 } END {
+    for (r = 0; r < 20; r++) for (i = 0; i < n; i++) {
+        split(h[i], f, ","); s = f[2] + 6 * r; t = f[1] + 6 * r
+        printf "%.3f,%d", t, s; for (j = 3; j <= 9; j++) printf ",%s", f[j]; print "" } }' \
+    "$T/good.csv" > "$T/big.csv"
+expect 0 "" -- "$R" $CAL "$T/big.csv"
+cp "$T/out" "$T/big.out"
+n=$(grep -vc '^sweep' "$T/big.out"); [ "$n" = 120 ] && ok || bad "big trace: $n rows, expected 120"
+expect 0 "" -- sh -c "cat \"$T/big.csv\" | \"$R\" $CAL -"
+cmp -s "$T/out" "$T/big.out" && ok || bad "big trace: stdin output differs from file output"
+sed 's/$/\r/' "$T/big.csv" > "$T/bigcrlf.csv"
+expect 0 "" -- "$R" $CAL "$T/bigcrlf.csv"
+cmp -s "$T/out" "$T/big.out" && ok || bad "big trace: CRLF output differs"
+bl=$(awk '{ c += length($0) + 1; if (c > 262144) { print NR; exit } }' "$T/big.csv")
+awk -v l="$bl" 'NR == l { printf "%s,", $0; for (i = 0; i < 5000; i++) printf "x"; print ""; next } { print }' \
+    "$T/big.csv" > "$T/biglong.csv"
+expect 1 "biglong.csv:$bl: line longer than 4096 bytes" -- "$R" $CAL "$T/biglong.csv"
+awk -v l="$bl" 'NR == l { printf "%s%c\n", $0, 0; next } { print }' "$T/big.csv" > "$T/bignul.csv"
+expect 1 "bignul.csv:$bl: truncated last line" -- "$R" $CAL "$T/bignul.csv"
+
 # --- bad input: FILE:LINE: message, exit 1 ---
 : > "$T/empty.csv"
 expect 1 "empty.csv: empty trace" -- "$R" $CAL "$T/empty.csv"
