@@ -3,7 +3,8 @@
 #   make bench          all of the below, printed with the machine's description
 #   make bench-host     estimator throughput on this machine (fast path vs reference, medians)
 #   make bench-target   instructions per decision period on a Cortex-M3 (QEMU -icount)
-#   make bench-replay   arrest-replay end to end on a generated trace of BENCH_SWEEPS sweeps
+#   make bench-replay   arrest-replay end to end on a generated trace of BENCH_SWEEPS sweeps,
+#                       against the previous version (BENCH_BASE_REV) timed alternately
 #   make bench-publish  estimates/s published over DDS (reliable) and LCM to one arrest-listen,
 #                       inside a private network namespace, against the replay without publishing
 #                       (bench/bench_publish.sh; BENCH_PUB_SWEEPS, BENCH_PUB_BEACON_HZ,
@@ -54,17 +55,10 @@ bench-host: $(BENCH_O)/bench_host
 bench-target: $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
 
+# the previous version timed alternately by bench-replay (session 1's last commit; "" = none)
+BENCH_BASE_REV ?= f56e077
 bench-replay: tools
-	@if [ ! -s $(BENCH_O)/replay-$(BENCH_SWEEPS).csv ]; then mkdir -p $(BENCH_O); \
-	    echo "bench-replay: generating $(BENCH_SWEEPS) sweeps (arrest-synth, open environment)"; \
-	    $(BIN)/arrest-synth --env open --sweeps $(BENCH_SWEEPS) --seed 7 > $(BENCH_O)/replay-$(BENCH_SWEEPS).csv; fi
-	@rows=$$(wc -l < $(BENCH_O)/replay-$(BENCH_SWEEPS).csv); \
-	for i in $$(seq $(BENCH_RUNS)); do \
-	    s=$$(date +%s%N); $(BIN)/arrest-replay --eta 2 --pref -40 $(BENCH_O)/replay-$(BENCH_SWEEPS).csv > /dev/null; \
-	    e=$$(date +%s%N); echo $$(( (e - s) / 1000000 )); done | sort -n | \
-	awk -v n=$(BENCH_SWEEPS) -v rows=$$rows '{ t[NR] = $$1 } END { m = t[int((NR + 1) / 2)]; \
-	    printf "bench-replay: %d sweeps, %d rows: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s\n", \
-	    n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6 }'
+	@sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) "$(BENCH_BASE_REV)"
 
 # Every DDS/LCM process runs inside one private network namespace (the script re-executes
 # itself through test/cli/netns.sh): never on the machine's network.

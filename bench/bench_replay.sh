@@ -1,0 +1,72 @@
+#!/bin/sh
+# bench_replay.sh: arrest-replay end to end (issue 8, target 4): a synthetic trace of SWEEPS sweeps
+# read from a file, CSV written to /dev/null, RUNS timed runs; the previous version (the tools of
+# git revision BASE_REV, built once from `git archive` into OUT/base-REV) is timed alternately in
+# the same run, so that the ratio means something on a shared machine. Prints medians, sweeps/s,
+# rows/s, the ratio and the verdict against 20,000 sweeps/s, and the peak RSS of one run.
+#
+# Usage: bench/bench_replay.sh BINDIR OUTDIR SWEEPS RUNS [BASE_REV]   (BASE_REV "" = no baseline)
+set -eu
+BIN=$1
+OUT=$2
+N=$3
+RUNS=$4
+REV=${5:-}
+TRACE=$OUT/replay-$N.csv
+mkdir -p "$OUT"
+if [ ! -s "$TRACE" ]; then
+    echo "bench-replay: generating $N sweeps (arrest-synth, open environment, synthetic)"
+    "$BIN/arrest-synth" --env open --sweeps "$N" --seed 7 > "$TRACE.tmp"
+    mv "$TRACE.tmp" "$TRACE"
+fi
+rows=$(wc -l < "$TRACE")
+BASE=""
+if [ -n "$REV" ]; then
+    top=$(git rev-parse --show-toplevel 2>/dev/null || true)
+    if [ -n "$top" ] && git -C "$top" rev-parse --verify -q "$REV^{commit}" > /dev/null; then
+        dir=$OUT/base-$REV
+        if [ ! -x "$dir/build/bin/arrest-replay" ]; then
+            echo "bench-replay: building the baseline arrest-replay of $REV (log: $dir.log)"
+            rm -rf "$dir"
+            mkdir -p "$dir"
+            git -C "$top" archive "$REV" | tar -x -C "$dir"
+            if ! make -C "$dir" O=build MIDDLEWARE=0 build/bin/arrest-replay > "$dir.log" 2>&1; then
+                echo "bench-replay: the baseline did not build (see $dir.log); no ratio"
+            fi
+        fi
+        [ -x "$dir/build/bin/arrest-replay" ] && BASE=$dir/build/bin/arrest-replay
+    else
+        echo "bench-replay: no git revision $REV here; no baseline"
+    fi
+fi
+ms() { s=$(date +%s%N); "$@" > /dev/null; e=$(date +%s%N); echo $(( (e - s) / 1000000 )); }
+: > "$OUT/replay-times.txt"
+i=0
+while [ $i -lt "$RUNS" ]; do
+    t_new=$(ms "$BIN/arrest-replay" --eta 2 --pref -40 "$TRACE")
+    t_base=-
+    if [ -n "$BASE" ]; then
+        t_base=$(ms "$BASE" --eta 2 --pref -40 "$TRACE")
+    fi
+    echo "$t_new $t_base" >> "$OUT/replay-times.txt"
+    i=$((i + 1))
+done
+rss=-
+if [ -x /usr/bin/time ]; then
+    rss=$( { /usr/bin/time -f '%M' "$BIN/arrest-replay" --eta 2 --pref -40 "$TRACE" > /dev/null; } 2>&1 | tail -1)
+fi
+awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" '
+    function median(a, k,   i, j, t) {
+        for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+        return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2 }
+    { nw[NR] = $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
+    END {
+        m = median(nw, NR)
+        printf "bench-replay: %d sweeps, %d rows (synthetic), CSV to /dev/null: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s; peak RSS %s kB; target >= 20000 sweeps/s: %s\n", \
+            n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6, rss, (n / (m / 1000.0) >= 20000) ? "met" : "NOT met"
+        if (nb > 0) {
+            mb = median(bs, nb)
+            printf "bench-replay: previous version (%s), alternating: median %d ms = %.0f sweeps/s; ratio %.2fx (median of per-run ratios %.2fx)\n", \
+                rev, mb, n / (mb / 1000.0), mb / m, median(rt, nb)
+        }
+    }' "$OUT/replay-times.txt"
