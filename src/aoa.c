@@ -399,11 +399,11 @@ static void track_array(track_t *t, const uint64_t *a)
     uint32_t arg = 0;
     uint64_t best = a[0];
     int64_t sum = 0;
-    for (b = 0; b < N; b++) {
-        if (a[b] < best) {
-            best = a[b];
-            arg = b;
-        }
+    for (b = 1; b < N; b++) {
+        best = a[b] < best ? a[b] : best; /* no branch to mispredict */
+    }
+    while (a[arg] != best) {
+        arg++; /* the first minimum */
     }
     if (t->sum_shift == 0) {
         for (b = 0; b < N; b++) {
@@ -768,16 +768,33 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
 
     /* clusters on the circle, walked from a cluster start (as arrest_sweep_clusters) */
     nv = sweep->n_valid;
-    if (nv > 0 && nv < N) {
+    /* the bins' means in 1/128 dB, kept in the curve's space until the costs overwrite them */
+    q7 = (int32_t *)work->curve;
+    if (nv == N) {
+        for (k = 0; k < N; k++) {
+            int32_t q = q7_of(sweep, k);
+            q7[k] = q;
+            qmax = q > qmax ? q : qmax;
+            qmin = q < qmin ? q : qmin;
+        }
+        cl_start[0] = 0;
+        cl_len[0] = (bin_t)N;
+        ncl = 1;
+    } else if (nv > 0) {
         uint32_t start = 0;
+        uint32_t i;
+        int prev_valid = 0; /* bin start - 1 is missing */
         while (!(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
             start++;
         }
-        uint32_t i = start;
-        int prev_valid = 0; /* bin start - 1 is missing */
+        i = start;
         for (k = 0; k < N; k++) {
             int valid = sweep->count[i] > 0;
             if (valid) {
+                int32_t q = q7_of(sweep, i);
+                q7[i] = q;
+                qmax = q > qmax ? q : qmax;
+                qmin = q < qmin ? q : qmin;
                 if (!prev_valid) {
                     cl_start[ncl] = (bin_t)i;
                     cl_len[ncl] = 0;
@@ -788,10 +805,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             prev_valid = valid;
             i = (i + 1 == N) ? 0 : i + 1;
         }
-    } else if (nv == N) {
-        cl_start[0] = 0;
-        cl_len[0] = (bin_t)N;
-        ncl = 1;
     }
     res->n_valid = (uint16_t)nv;
     res->n_clusters = (uint16_t)ncl;
@@ -804,16 +817,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     }
     if (nv < ARREST_AOA_MIN_VALID) {
         return ARREST_ERR_TOO_FEW;
-    }
-    /* the bins' means in 1/128 dB, kept in the curve's space until the costs overwrite them */
-    q7 = (int32_t *)work->curve;
-    for (k = 0; k < N; k++) {
-        if (sweep->count[k] > 0) {
-            int32_t q = q7_of(sweep, k);
-            q7[k] = q;
-            qmax = q > qmax ? q : qmax;
-            qmin = q < qmin ? q : qmin;
-        }
     }
     if (qmax == qmin) {
         /* equal on the 1/128 dB grid: flat unless the means differ by less than that, which
