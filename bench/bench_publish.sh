@@ -35,23 +35,21 @@ W=${2:?usage: bench_publish.sh BINDIR WORKDIR LINESTAMP}
 LS=${3:?usage: bench_publish.sh BINDIR WORKDIR LINESTAMP}
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
-if [ "${ARREST_NETNS:-}" != 1 ]; then
-    exec sh "$ROOT/test/cli/netns.sh" sh "$0" "$@"
-fi
-others=$(ip -o link show | awk -F': ' '{ print $2 }' | grep -v '^lo$')
-if [ -n "$others" ]; then
-    echo "bench-publish: refusing to run: interfaces other than lo are visible: $others" >&2
-    exit 1
-fi
+NETNS_DIR=$ROOT/test/cli
+. "$NETNS_DIR/netns_lib.sh"
+netns_enter bench-publish "$0" "$@"
 R="$BIN/arrest-replay"
 L="$BIN/arrest-listen"
 S="$BIN/arrest-synth"
-for b in "$R" "$L" "$S" "$LS"; do
-    if [ ! -x "$b" ]; then
-        echo "bench-publish: $b not built" >&2
-        exit 1
-    fi
-done
+need_tools bench-publish "" "$R" "$L" "$S" "$LS"
+# a listener that has not reached its count within 3 s gets SIGINT (it then reports what it
+# received and lost); returns its exit status
+stop_listener() {
+    _i=0
+    while kill -0 "$1" 2>/dev/null && [ $_i -lt 30 ]; do sleep 0.1; _i=$((_i + 1)); done
+    kill -INT "$1" 2>/dev/null
+    wait "$1"
+}
 mw=$("$L" --version | sed -n 's/.*middleware: //p')
 case " $mw " in *" dds "*) ;; *)
     echo "bench-publish: skipped: this build has no DDS (middleware: ${mw:-none}; install" \
@@ -133,10 +131,7 @@ run_dds() { # run_dds DEPTH
     e=$(now)
     # the replay waited for the acknowledgements: the listener has its count now, unless
     # samples were lost (keep-last); then SIGINT after 3 s (it reports what it got and lost)
-    i=0
-    while kill -0 "$lp" 2>/dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
-    kill -INT "$lp" 2>/dev/null
-    wait "$lp"
+    stop_listener "$lp"
     lrc=$?
     PIDS=""
     eval "wait \$LSP_tx \$LSP_rx"
@@ -179,10 +174,7 @@ run_lcm() {
     rc=$?
     e=$(now)
     # the count is reached unless datagrams were lost: then SIGINT after 3 s
-    i=0
-    while kill -0 "$lp" 2>/dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
-    kill -INT "$lp" 2>/dev/null
-    wait "$lp"
+    stop_listener "$lp"
     PIDS=""
     eval "wait \$LSP_tx \$LSP_rx"
     [ "$rc" = 0 ] || bad "LCM run $run: replay exited $rc: $(tail -2 "$T/tx.err")"

@@ -20,23 +20,13 @@
 set -u
 BIN=${1:?usage: test_load.sh BINDIR}
 HERE=$(cd "$(dirname "$0")" && pwd)
-if [ "${ARREST_NETNS:-}" != 1 ]; then
-    exec sh "$HERE/netns.sh" sh "$0" "$@"
-fi
-others=$(ip -o link show | awk -F': ' '{ print $2 }' | grep -v '^lo$')
-if [ -n "$others" ]; then
-    echo "test_load: refusing to run: interfaces other than lo are visible: $others" >&2
-    exit 1
-fi
+NETNS_DIR=$HERE
+. "$NETNS_DIR/netns_lib.sh"
+netns_enter test_load "$0" "$@"
 R="$BIN/arrest-replay"
 S="$BIN/arrest-synth"
 L="$BIN/arrest-listen"
-for b in "$R" "$S" "$L"; do
-    if [ ! -x "$b" ]; then
-        echo "test_load: $b not built (make tools)" >&2
-        exit 1
-    fi
-done
+need_tools test_load "make tools" "$R" "$S" "$L"
 mw=$("$L" --version | sed -n 's/.*middleware: //p')
 case " $mw " in *" dds "*) has_dds=1 ;; *) has_dds=0 ;; esac
 case " $mw " in *" lcm "*) has_lcm=1 ;; *) has_lcm=0 ;; esac

@@ -10,23 +10,13 @@
 set -u
 BIN=${1:?usage: test_publish.sh BINDIR}
 HERE=$(cd "$(dirname "$0")" && pwd)
-if [ "${ARREST_NETNS:-}" != 1 ]; then
-    exec sh "$HERE/netns.sh" sh "$0" "$@"
-fi
-others=$(ip -o link show | awk -F': ' '{ print $2 }' | grep -v '^lo$')
-if [ -n "$others" ]; then
-    echo "test_publish: refusing to run: interfaces other than lo are visible: $others" >&2
-    exit 1
-fi
+NETNS_DIR=$HERE
+. "$NETNS_DIR/netns_lib.sh"
+netns_enter test_publish "$0" "$@"
 
 R="$BIN/arrest-replay"
 L="$BIN/arrest-listen"
-for b in "$R" "$L"; do
-    if [ ! -x "$b" ]; then
-        echo "test_publish: $b not built (make tools)" >&2
-        exit 1
-    fi
-done
+need_tools test_publish "make tools" "$R" "$L"
 T=$(mktemp -d /tmp/arrest-publish-test.XXXXXX)
 fails=0
 pass=0
@@ -169,16 +159,29 @@ fi
 if [ $has_dds = 1 ]; then
     expect 2 "letters, digits" -- "$R" $CAL --publish dds --dds-topic arrest/Estimate "$T/small.csv"
 
-    # 1. every estimate of the 10000-sweep replay, as fast as possible, reliable keep-last 10 (the
-    #    default) after waiting for the reader: count, order and values bit-exact
-    bg dl $TO "$L" --dds --count 10000 --timeout 60
+    # 1. the 10000-sweep replay as fast as possible, reliable keep-last 10 (the default) after
+    #    waiting for the reader: keep-last may drop samples a lagging reader has not acknowledged
+    #    (make bench-publish saw it at full rate), so what is asserted is what keep-last promises:
+    #    every row received is bit-exact and in order, and the loss report counts the gaps
+    bg dl $TO "$L" --dds --count 10000 --timeout 15
     bg dp $TO "$R" $CAL --publish dds --wait-readers 1 --wait-timeout 20 "$T/big.csv"
     join dp 0
-    join dl 0
+    eval "wait \$PID_dl"
     same "DDS: replay stdout while publishing" "$T/dp.out" "$T/big.ref"
-    same "DDS: arrest-listen CSV against arrest-replay CSV" "$T/dl.out" "$T/big.ref"
-    grep -q "10000 estimates received (sweeps 0..9999), 0 lost" "$T/dl.err" && ok \
-        || bad "DDS loss report: $(cat "$T/dl.err")"
+    awk -F, 'NR == FNR { ref[$0] = 1; next }
+             FNR == 1 { if (!($0 in ref)) { print "header differs"; exit 1 } next }
+             !($0 in ref) { print "row not in the replay output: " $0; exit 1 }
+             $1 + 0 <= last && FNR > 2 { print "out of order: " $1; exit 1 }
+             { last = $1 + 0 }' "$T/big.ref" "$T/dl.out" > "$T/dl.chk" && ok \
+        || bad "DDS keep-last rows: $(cat "$T/dl.chk")"
+    got=$(($(wc -l < "$T/dl.out") - 1))
+    if [ "$got" = 10000 ]; then
+        grep -q "10000 estimates received (sweeps 0..9999), 0 lost" "$T/dl.err" && ok \
+            || bad "DDS loss report: $(cat "$T/dl.err")"
+    else
+        echo "test_publish: keep-last 10 at full rate: $got of 10000 received ($(grep -o '[0-9]* lost' "$T/dl.err" | head -1) in gaps)"
+        grep -q "$got estimates received" "$T/dl.err" && ok || bad "DDS loss report: $(cat "$T/dl.err")"
+    fi
     # ... and with a keep-all writer (--dds-depth 0: strict delivery, writes block instead)
     bg dl $TO "$L" --dds --count 10000 --timeout 60
     bg dp $TO "$R" $CAL --publish dds --dds-depth 0 --wait-readers 1 --wait-timeout 20 "$T/big.csv"
@@ -188,7 +191,7 @@ if [ $has_dds = 1 ]; then
 
     # 2. JSON Lines
     bg dj $TO "$L" --dds --format jsonl --count 100 --timeout 30
-    expect 0 "" -- $TO "$R" $CAL --publish dds --wait-readers 1 "$T/small.csv"
+    expect 0 "" -- $TO "$R" $CAL --publish dds --dds-depth 0 --wait-readers 1 "$T/small.csv"
     join dj 0
     same "DDS: --format jsonl" "$T/dj.out" "$T/small.jref"
 
@@ -224,7 +227,7 @@ if [ $has_dds = 1 ]; then
     bg d0 $TO "$L" --dds --count 100 --timeout 30
     bg d7 $TO "$L" --dds --dds-domain 7 --timeout 3
     ready d7
-    expect 0 "" -- $TO "$R" $CAL --publish dds --wait-readers 1 --linger 1 "$T/small.csv"
+    expect 0 "" -- $TO "$R" $CAL --publish dds --dds-depth 0 --wait-readers 1 --linger 1 "$T/small.csv"
     join d0 0
     join d7 1
     same "DDS: domain 0 listener" "$T/d0.out" "$T/small.ref"
@@ -241,7 +244,7 @@ if [ $has_dds = 1 ]; then
 
     # 7. the Sweep topic: recorded sweeps replay to the same estimates
     bg ds $TO "$L" --dds --sweeps --count 3000 --timeout 30
-    expect 0 "" -- $TO "$R" $CAL --publish dds --publish-sweeps --wait-readers 1 "$T/mid.csv"
+    expect 0 "" -- $TO "$R" $CAL --publish dds --publish-sweeps --dds-depth 0 --wait-readers 1 "$T/mid.csv"
     join ds 0
     "$R" $CAL "$T/ds.out" 2>"$T/ds.replayerr" | cut -d, -f1-18 >"$T/ds.re"
     cut -d, -f1-18 "$T/mid.ref" >"$T/mid.cut"
@@ -336,7 +339,7 @@ if [ $has_dds = 1 ] && [ $has_lcm = 1 ]; then
     bg cd2 $TO "$L" --dds --count 100 --timeout 30
     bg cl2 $TO "$L" --lcm --lcm-url "$U" --count 100 --timeout 30
     ready cl2
-    expect 0 "" -- $TO "$R" $CAL --publish dds --publish lcm --lcm-url "$U" --wait-readers 1 "$T/small.csv"
+    expect 0 "" -- $TO "$R" $CAL --publish dds --publish lcm --lcm-url "$U" --dds-depth 0 --wait-readers 1 "$T/small.csv"
     join cd2 0
     join cl2 0
     same "--publish dds --publish lcm: DDS" "$T/cd2.out" "$T/small.ref"
