@@ -391,7 +391,7 @@ static AOA_INLINE void track_add(track_t *t, uint32_t b, int64_t c)
     t->sum += c >> t->sum_shift;
 }
 
-#if defined(__SSE2__) && !defined(ARREST_NO_SIMD)
+#if defined(__SSE2__) && !defined(ARREST_NO_SIMD) && ARREST_SWEEP_BINS % 8 == 0
 /* the same as track_add() for b = 0 .. N-1 and track_end(), from a stored curve */
 static void track_array(track_t *t, const uint64_t *a)
 {
@@ -559,7 +559,7 @@ AOA_COSTS_AT(costs_at_l1, AOA_ABS)
 #undef AOA_ABS
 #undef AOA_STEP
 
-#if defined(__SSE2__) && !defined(ARREST_NO_SIMD)
+#if defined(__SSE2__) && !defined(ARREST_NO_SIMD) && ARREST_SWEEP_BINS % 8 == 0
 #include <emmintrin.h>
 #define AOA_SSE2 1
 /* The sample path for all bearings at once on a host with SSE2, the same exact integers: records
