@@ -1,7 +1,9 @@
 /*
  * Angle of arrival by pattern correlation: eq. (8) normalisation, eq. (9) basic, eq. (10)
- * clustering, eq. (11) weighted average. This is the straightforward floating-point
- * implementation, the reference any faster path is compared against.
+ * clustering, eq. (11) weighted average. First the straightforward floating-point implementation,
+ * the reference the fast path is compared against (arrest_aoa_estimate_ref, arrest_aoa_cost);
+ * then the fast exact integer path (arrest_aoa_estimate_ws) with its two layouts, band and
+ * samples, and the SSE2 variant of the sample layout (docs/model.md, "Angle of arrival").
  */
 #include "arrest/aoa.h"
 
@@ -900,8 +902,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     } else {
         /* The sample path: one record per valid sample, grouped by cluster length (ascending),
-         * so that for every bearing the partial sum S_L of each group gives eq. (9)'s cost
-         * sum_L S_L and eq. (10)'s cost D * sum_L S_L / L. */
+         * so that for every bearing the partial sums S_m of the groups give eq. (9)'s cost
+         * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at, costs_all_sse2). */
         uint32_t *rec = work->s.rec;
         uint32_t prev = 0;
         uint32_t nrec = 0;
@@ -1006,7 +1008,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             res->basic_deg = s1.angle_deg;
         }
         if (need2) {
-            /* t2 runs on c2 = D * sum_L S_L / L */
+            /* t2 runs on c2 = D * sum_m S_m / L_m */
             arrest_real_t u2 = unit / (arrest_real_t)wden / (arrest_real_t)ncl;
             summarise_fast(&t2, store2 ? work->curve : NULL, shift2, cfg->refine, u2, &s2);
             res->cluster_deg = s2.angle_deg;
