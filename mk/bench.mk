@@ -49,15 +49,15 @@ $(BENCH_O)/linestamp: bench/linestamp.c
 bench-machine:
 	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
 
-bench-host: $(BENCH_O)/bench_host
-	@$< $(BENCH_RUNS)
+bench-host: bench-machine $(BENCH_O)/bench_host
+	@$(BENCH_O)/bench_host $(BENCH_RUNS)
 
-bench-target: $(BENCH_ELF)
+bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
 
 # the previous version timed alternately by bench-replay (session 1's last commit; "" = none)
 BENCH_BASE_REV ?= f56e077
-bench-replay: tools
+bench-replay: bench-machine tools
 	@sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) "$(BENCH_BASE_REV)"
 
 # Every DDS/LCM process runs inside one private network namespace (the script re-executes
@@ -71,7 +71,7 @@ bench-publish: bench-machine tools $(BENCH_O)/linestamp
 
 # Compiles the library again into $(BENCH_O)/footprint with the flags of `make cross`, adding
 # -fstack-usage -fcallgraph-info=su, and checks that the code is the same as `make cross`'s.
-bench-footprint: $(GEN)/arrest_gains_table.h $(LIB) $(CROSS_LIB)
+bench-footprint: bench-machine $(GEN)/arrest_gains_table.h $(LIB) $(CROSS_LIB)
 	@CROSS_CC="$(CROSS_CC)" FP_CFLAGS="$(CROSS_CFLAGS)" FP_LDARCH="$(CROSS_ARCH)" \
 	    FP_CROSS_OBJDIR="$(CROSS_O)/obj" \
 	    FP_SRCDIR="$(ARREST_DIR)/src" FP_MODULES="$(ARREST_SRC_NAMES)" FP_SEED="$(FP_SEED)" \
