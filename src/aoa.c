@@ -399,22 +399,28 @@ static void track_array(track_t *t, const uint64_t *a)
 {
     uint32_t b;
     uint32_t arg = 0;
-    uint64_t best = a[0];
+    uint64_t m[4];
+    uint64_t best;
     int64_t sum = 0;
-    for (b = 1; b < N; b++) {
-        best = a[b] < best ? a[b] : best; /* no branch to mispredict */
+    uint32_t sh = t->sum_shift;
+    /* four independent minima and one pass (N is a multiple of 8 here): no branch to mispredict,
+     * no chain of dependent compares */
+    m[0] = a[0];
+    m[1] = a[1];
+    m[2] = a[2];
+    m[3] = a[3];
+    for (b = 0; b < N; b += 4) {
+        m[0] = a[b] < m[0] ? a[b] : m[0];
+        m[1] = a[b + 1] < m[1] ? a[b + 1] : m[1];
+        m[2] = a[b + 2] < m[2] ? a[b + 2] : m[2];
+        m[3] = a[b + 3] < m[3] ? a[b + 3] : m[3];
+        sum += (int64_t)((a[b] >> sh) + (a[b + 1] >> sh) + (a[b + 2] >> sh) + (a[b + 3] >> sh));
     }
+    best = m[0] < m[1] ? m[0] : m[1];
+    best = m[2] < best ? m[2] : best;
+    best = m[3] < best ? m[3] : best;
     while (a[arg] != best) {
         arg++; /* the first minimum */
-    }
-    if (t->sum_shift == 0) {
-        for (b = 0; b < N; b++) {
-            sum += (int64_t)a[b];
-        }
-    } else {
-        for (b = 0; b < N; b++) {
-            sum += (int64_t)(a[b] >> t->sum_shift);
-        }
     }
     t->sum = sum;
     t->best = (int64_t)best;
