@@ -44,6 +44,7 @@ variants:
 	$(MAKE) O=build/double REAL=double MIDDLEWARE=0 test-replay-double
 	$(MAKE) O=build/clang CC=clang lib check-symbols
 	$(MAKE) O=build/nosimd EXTRA_CFLAGS=-DARREST_NO_SIMD unit
+	$(MAKE) O=build/double REAL=double cross
 	$(MAKE) O=build/clang-double CC=clang REAL=double lib
 	$(MAKE) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
 

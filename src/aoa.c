@@ -118,6 +118,32 @@ static uint32_t circ_dist(uint32_t a, uint32_t b)
     return (d > N / 2) ? N - d : d;
 }
 
+/* A curve's contrast, margin and (refined) angle from its minimum at bin best, its mean, its
+ * runner-up (when have_runner) and the minimum's two neighbours cm, cp, all in the curve's own
+ * unit; shared by the reference and the fast path. */
+static void figures(curve_summary_t *s, uint32_t best, arrest_real_t cmin, arrest_real_t cmean,
+                    int have_runner, arrest_real_t runner, int refine, arrest_real_t cm,
+                    arrest_real_t cp)
+{
+    s->best = best;
+    s->contrast = clamp01((cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0));
+    s->margin = ARREST_R(0.0);
+    if (have_runner && cmean > cmin) {
+        s->margin = clamp01((runner - cmin) / (cmean - cmin));
+    }
+    s->angle_deg = arrest_sweep_bin_angle(best);
+    if (refine) {
+        /* vertex of the parabola through the minimum and its two neighbours (on the circle) */
+        arrest_real_t den = cm - ARREST_R(2.0) * cmin + cp;
+        if (den > ARREST_R(0.0)) {
+            arrest_real_t off = ARREST_R(0.5) * (cm - cp) / den;
+            off = off > ARREST_R(0.5) ? ARREST_R(0.5) : off;
+            off = off < ARREST_R(-0.5) ? ARREST_R(-0.5) : off;
+            s->angle_deg = arrest_wrap_deg(s->angle_deg + off * ARREST_R(ARREST_SWEEP_STEP_DEG));
+        }
+    }
+}
+
 static void summarise(const arrest_real_t *c, int refine, curve_summary_t *s)
 {
     uint32_t b;
@@ -137,34 +163,10 @@ static void summarise(const arrest_real_t *c, int refine, curve_summary_t *s)
             have_runner = 1;
         }
     }
-    s->best = best;
     s->cmin = c[best];
     s->cmean = acc / (arrest_real_t)N;
-    s->contrast = clamp01((s->cmean > ARREST_R(0.0)) ? (s->cmean - s->cmin) / s->cmean : ARREST_R(0.0));
-    if (have_runner && s->cmean > s->cmin) {
-        arrest_real_t m = (runner - s->cmin) / (s->cmean - s->cmin);
-        s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : m;
-    } else {
-        s->margin = ARREST_R(0.0);
-    }
-    s->angle_deg = arrest_sweep_bin_angle(best);
-    if (refine) {
-        /* vertex of the parabola through the minimum and its two neighbours (on the circle) */
-        arrest_real_t cm = c[(best + N - 1) % N];
-        arrest_real_t c0 = c[best];
-        arrest_real_t cp = c[(best + 1) % N];
-        arrest_real_t den = cm - ARREST_R(2.0) * c0 + cp;
-        if (den > ARREST_R(0.0)) {
-            arrest_real_t off = ARREST_R(0.5) * (cm - cp) / den;
-            if (off > ARREST_R(0.5)) {
-                off = ARREST_R(0.5);
-            }
-            if (off < ARREST_R(-0.5)) {
-                off = ARREST_R(-0.5);
-            }
-            s->angle_deg = arrest_wrap_deg(s->angle_deg + off * ARREST_R(ARREST_SWEEP_STEP_DEG));
-        }
-    }
+    figures(s, best, s->cmin, s->cmean, have_runner, runner, refine, c[(best + N - 1) % N],
+            c[(best + 1) % N]);
 }
 
 arrest_err_t arrest_aoa_cost(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
@@ -298,10 +300,8 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
 
 #if defined(__GNUC__)
 #define AOA_NOINLINE __attribute__((noinline)) /* its own registers: inlined, it spills */
-#define AOA_INLINE inline __attribute__((always_inline))
 #else
 #define AOA_NOINLINE
-#define AOA_INLINE
 #endif
 
 /* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
@@ -374,7 +374,7 @@ static void track_init(track_t *t, uint64_t bound)
     }
 }
 
-static AOA_INLINE void track_add(track_t *t, uint32_t b, int64_t c)
+static void track_add(track_t *t, uint32_t b, int64_t c)
 {
     if (t->want_right) {
         t->right = c;
@@ -449,47 +449,26 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
                            arrest_real_t unit, curve_summary_t *s)
 {
     uint32_t b;
-    uint32_t runner = 0;
-    int have_runner = 0;
+    uint32_t runner = UINT32_MAX;
     arrest_real_t cmin = (arrest_real_t)t->best;
     arrest_real_t cmean = (arrest_real_t)t->sum * (arrest_real_t)((int64_t)1 << t->sum_shift) /
                           (arrest_real_t)N;
-    s->best = t->arg;
-    s->cmin = cmin * unit;
-    s->cmean = cmean * unit;
-    s->contrast = clamp01((cmean > ARREST_R(0.0)) ? (cmean - cmin) / cmean : ARREST_R(0.0));
-    s->margin = ARREST_R(0.0);
-    if (stored != NULL && N > 2 * ARREST_AOA_MARGIN_BINS + 1) {
+    int have_runner = stored != NULL && N > 2 * ARREST_AOA_MARGIN_BINS + 1;
+    if (have_runner) {
         /* the bins more than ARREST_AOA_MARGIN_BINS from the minimum: arg + M + 1 on, N - 2M - 1
          * of them round the circle */
-        uint32_t from = (t->arg + ARREST_AOA_MARGIN_BINS + 1) % N;
         uint32_t n = N - 2 * ARREST_AOA_MARGIN_BINS - 1;
-        runner = UINT32_MAX;
-        for (b = from; b < N && n > 0; b++, n--) {
+        for (b = (t->arg + ARREST_AOA_MARGIN_BINS + 1) % N; b < N && n > 0; b++, n--) {
             runner = stored[b] < runner ? stored[b] : runner;
         }
         for (b = 0; n > 0; b++, n--) {
             runner = stored[b] < runner ? stored[b] : runner;
         }
-        have_runner = 1;
-        if (have_runner && cmean > cmin) {
-            arrest_real_t r = (arrest_real_t)((uint64_t)runner << shift);
-            arrest_real_t m = (r - cmin) / (cmean - cmin);
-            s->margin = (m > ARREST_R(1.0)) ? ARREST_R(1.0) : (m < ARREST_R(0.0) ? ARREST_R(0.0) : m);
-        }
     }
-    s->angle_deg = arrest_sweep_bin_angle(t->arg);
-    if (refine) {
-        arrest_real_t cm = (arrest_real_t)t->left;
-        arrest_real_t cp = (arrest_real_t)t->right;
-        arrest_real_t den = cm - ARREST_R(2.0) * cmin + cp;
-        if (den > ARREST_R(0.0)) {
-            arrest_real_t off = ARREST_R(0.5) * (cm - cp) / den;
-            off = off > ARREST_R(0.5) ? ARREST_R(0.5) : off;
-            off = off < ARREST_R(-0.5) ? ARREST_R(-0.5) : off;
-            s->angle_deg = arrest_wrap_deg(s->angle_deg + off * ARREST_R(ARREST_SWEEP_STEP_DEG));
-        }
-    }
+    figures(s, t->arg, cmin, cmean, have_runner, (arrest_real_t)((uint64_t)runner << shift), refine,
+            (arrest_real_t)t->left, (arrest_real_t)t->right);
+    s->cmin = cmin * unit;
+    s->cmean = cmean * unit;
 }
 
 static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
@@ -561,8 +540,28 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
     }
 
 AOA_COSTS_AT(costs_at, AOA_SQ)
-AOA_COSTS_AT(costs_at_l1, AOA_ABS)
 #undef AOA_COSTS_AT
+
+/* the same for the L1 metric, |e| per term, not unrolled (a non-default option: small code) */
+static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
+                        const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)
+{
+    const uint32_t *p = rec;
+    int64_t t = 0;
+    uint64_t a2 = 0;
+    uint32_t m;
+    for (m = 0; m < ncls; m++) {
+        uint32_t n = cnt[m];
+        while (n-- > 0) {
+            AOA_STEP(AOA_ABS);
+        }
+        if (dw != NULL) {
+            a2 += (uint64_t)t * dw[m];
+        }
+    }
+    *c1 = t;
+    *c2 = (int64_t)a2;
+}
 #undef AOA_SQ
 #undef AOA_ABS
 #undef AOA_STEP

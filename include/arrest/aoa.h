@@ -109,7 +109,7 @@ typedef struct {
  * argmin as arrest_aoa_estimate_ref() (test_aoa_fast); figures agree to float precision. One
  * exception, L1 only: when a bin's mean (repeated hits) is not on the 1/128 dB grid, the estimate
  * minimises the cost of the rounded means, and may then be another bin whose reference cost is
- * within 1/64 dB of the minimum (L1 costs often tie). Stack: 784 bytes at 200 bins (Cortex-M3,
+ * within 1/64 dB of the minimum (L1 costs often tie). Stack: 696 bytes at 200 bins (Cortex-M3,
  * -Os); on hosts with SSE2, 4 KB more for the sample layout's all-bearings-at-once arrays.
  *
  * @param[in]  sweep   the sweep
