@@ -112,7 +112,10 @@ elif [ "$(id -u)" != 0 ]; then
     AS_NOBODY=" " # not root: chmod 000 already denies
 fi
 "$R" $CAL --lcm-log est.lcm "$TRACE" > /dev/null 2>&1 || echo "setup: --lcm-log failed" >&2
-"$R" $CAL --lcm-log long.lcm "$ROOT/traces/open-track.csv" > /dev/null 2>&1
+# a log whose listing (about 3 MB) is far larger than a pipe's buffer, so that the SIGPIPE case
+# below cannot finish writing before the reader has gone (80 sweeps made it a race)
+"$S" --sweeps 20000 --beacon-hz 4 --seed 9 2>/dev/null |
+    "$R" --eta 2 --pref -40 --lcm-log long.lcm - > /dev/null 2>&1
 
 # bad_file_inputs ID PATTERN-EIO -- command...: the file is appended as the last argument
 bad_file_inputs() {
