@@ -331,6 +331,16 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
             lcm_eventlog_destroy(log);
             return -1;
         }
+        /* a file that says it is empty may still fail to read (an I/O error, /proc/self/mem):
+         * try one byte, so that the error is reported as such (reliability B9) */
+        if (size == 0) {
+            errno = 0;
+            if (fgetc(log->f) == EOF && ferror(log->f)) {
+                snprintf(err, n, "cannot read %s: %s", path, strerror(errno ? errno : EIO));
+                lcm_eventlog_destroy(log);
+                return -1;
+            }
+        }
     }
     while (!stop && next_sane_event(log->f, size) && (ev = lcm_eventlog_read_next_event(log)) != NULL) {
         int bad = 0;
@@ -370,6 +380,11 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
             return -1;
         }
         lcm_eventlog_free_event(ev);
+    }
+    if (ferror(log->f)) {
+        snprintf(err, n, "cannot read %s: %s", path, strerror(errno ? errno : EIO));
+        lcm_eventlog_destroy(log);
+        return -1;
     }
     lcm_eventlog_destroy(log);
     if (events == 0) {

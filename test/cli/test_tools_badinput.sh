@@ -43,10 +43,9 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# Reported bugs (docs/reliability.md) whose cases are expected to fail until fixed.
-#   B9 arrest-listen --lcm-log-read on a file whose reads fail: reported as "no LCM events"
-# (B4, B6, B7, B8 and B9's arrest-synth part were found here and are fixed: their cases pass.)
-KNOWN="listen-eio"
+# Reported bugs (docs/reliability.md) whose cases are expected to fail until fixed: none now.
+# (B4, B6, B7, B8 and B9 were found here and are fixed: their cases pass.)
+KNOWN=""
 
 pass=0
 fails=0
