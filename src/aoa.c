@@ -210,6 +210,23 @@ static void fill_result(arrest_aoa_result_t *res, const curve_summary_t *s)
 
 static const arrest_aoa_config_t def_cfg = ARREST_AOA_CONFIG_INIT;
 
+/* The estimators' common start: res cleared, NULL arguments refused, the default configuration */
+static arrest_err_t begin(arrest_aoa_result_t *res, const arrest_sweep_t *sweep,
+                          const arrest_pattern_t *pattern, const arrest_aoa_config_t **cfg)
+{
+    if (res == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(res, 0, sizeof(*res));
+    if (sweep == NULL || pattern == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (*cfg == NULL) {
+        *cfg = &def_cfg;
+    }
+    return ARREST_OK;
+}
+
 static int cfg_valid(const arrest_aoa_config_t *cfg)
 {
     return (cfg->method == ARREST_AOA_BASIC || cfg->method == ARREST_AOA_CLUSTER ||
@@ -252,17 +269,11 @@ arrest_err_t arrest_aoa_estimate_ref(const arrest_sweep_t *sweep, const arrest_p
     int need1;
     int need2;
 
-    if (res == NULL) {
-        return ARREST_ERR_NULL;
-    }
-    memset(res, 0, sizeof(*res));
     memset(&s1, 0, sizeof(s1));
     memset(&s2, 0, sizeof(s2));
-    if (sweep == NULL || pattern == NULL) {
-        return ARREST_ERR_NULL;
-    }
-    if (cfg == NULL) {
-        cfg = &def_cfg;
+    err = begin(res, sweep, pattern, &cfg);
+    if (err != ARREST_OK) {
+        return err;
     }
     if (!cfg_valid(cfg)) {
         return ARREST_ERR_PARAM;
@@ -753,17 +764,11 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     int l1;
     arrest_err_t err;
 
-    if (res == NULL) {
-        return ARREST_ERR_NULL;
-    }
-    memset(res, 0, sizeof(*res));
     memset(&s1, 0, sizeof(s1));
     memset(&s2, 0, sizeof(s2));
-    if (sweep == NULL || pattern == NULL) {
-        return ARREST_ERR_NULL;
-    }
-    if (cfg == NULL) {
-        cfg = &def_cfg;
+    err = begin(res, sweep, pattern, &cfg);
+    if (err != ARREST_OK) {
+        return err;
     }
     l1 = cfg->metric == ARREST_METRIC_L1;
     if (work == NULL) {
