@@ -796,10 +796,10 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         uint32_t start = 0;
         uint32_t i;
         int prev_valid = 0; /* bin start - 1 is missing */
-        while (!(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
+        while (start < N && !(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
             start++;
         }
-        i = start;
+        i = start < N ? start : 0; /* (no cluster start: n_valid disagrees with the counts) */
         for (k = 0; k < N; k++) {
             int valid = sweep->count[i] > 0;
             if (valid) {
