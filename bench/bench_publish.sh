@@ -42,14 +42,6 @@ R="$BIN/arrest-replay"
 L="$BIN/arrest-listen"
 S="$BIN/arrest-synth"
 need_tools bench-publish "" "$R" "$L" "$S" "$LS"
-# a listener that has not reached its count within 3 s gets SIGINT (it then reports what it
-# received and lost); returns its exit status
-stop_listener() {
-    _i=0
-    while kill -0 "$1" 2>/dev/null && [ $_i -lt 30 ]; do sleep 0.1; _i=$((_i + 1)); done
-    kill -INT "$1" 2>/dev/null
-    wait "$1"
-}
 mw=$("$L" --version | sed -n 's/.*middleware: //p')
 case " $mw " in *" dds "*) ;; *)
     echo "bench-publish: skipped: this build has no DDS (middleware: ${mw:-none}; install" \

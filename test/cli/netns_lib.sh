@@ -7,6 +7,8 @@
 #                                      (exit 1) if an interface other than lo is visible
 #   need_tools NAME HINT PATH...       exit 1 with "NAME: PATH not built (HINT)" for the first
 #                                      PATH that is not an executable file
+#   stop_listener PID                  give a listener 3 s to reach its count, then SIGINT (it
+#                                      reports what it received and lost); its exit status
 netns_enter() {
     _ne_name=$1
     shift
@@ -30,4 +32,14 @@ need_tools() {
             exit 1
         fi
     done
+}
+
+stop_listener() {
+    _sl_i=0
+    while kill -0 "$1" 2>/dev/null && [ $_sl_i -lt 30 ]; do
+        sleep 0.1
+        _sl_i=$((_sl_i + 1))
+    done
+    kill -INT "$1" 2>/dev/null
+    wait "$1"
 }

@@ -56,6 +56,26 @@ rss() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 # the replay's RSS once the pipeline's subshell has become arrest-replay ("-" before: the
 # shell's RSS would be a meaningless baseline)
 rss_of() { if [ "$(cat "/proc/$1/comm" 2>/dev/null)" = "$2" ]; then rss "$1"; else echo -; fi; }
+# lcm_tally LABEL LINES ERR N: an LCM listener's rows (LINES: wc -l of its CSV, header
+# included) and its loss report (ERR) must add up to the N sweeps sent: what arrived, plus the
+# gaps it saw, plus the sweeps before its first and after its last (lost too, reported here)
+lcm_tally() {
+    got=$(($(cat "$2" 2>/dev/null || echo 1) - 1))
+    line=$(grep 'robot 0' "$3")
+    lost=$(echo "$line" | sed -n 's/.*), \([0-9]*\) lost.*/\1/p')
+    first=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\1/p')
+    last=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\2/p')
+    echo "test_load: $1, $4 sweeps: $got estimates; $line"
+    if [ -z "$lost" ]; then
+        bad "$1: no loss report: $(tail -3 "$3")"
+    else
+        missed=$((first + ($4 - 1 - last)))
+        echo "test_load: $1: received $got + counted lost $lost + before/after $missed" \
+             "= $((got + lost + missed)) of $4" \
+             "(loss $(awk -v n="$4" -v g="$got" 'BEGIN { printf "%.4f", 100 * (n - g) / n }') %)"
+        [ $((got + lost + missed)) = "$4" ] && ok || bad "$1: counts do not add up"
+    fi
+}
 U='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 now() { awk '{ print $1 }' /proc/uptime; }
 # Every output is counted through a FIFO (wc -l), never stored. Listeners first.
@@ -125,10 +145,7 @@ if [ -n "$dp" ]; then
     [ "$drc" = 0 ] && ok || bad "DDS listener exited $drc: $(tail -2 "$T/dds.err")"
 fi
 if [ -n "$lp" ]; then
-    i=0
-    while kill -0 "$lp" 2>/dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
-    kill -INT "$lp" 2>/dev/null
-    wait "$lp"
+    stop_listener "$lp"
 fi
 PIDS=""
 sleep 0.2 # the wc readers of the FIFOs
@@ -161,24 +178,7 @@ if [ $has_dds = 1 ]; then
         bad "DDS loss report: $(tail -2 "$T/dds.err")"
 fi
 if [ $has_lcm = 1 ]; then
-    got=$(cat "$T/lcm.lines" 2>/dev/null || echo 0)
-    got=$((got - 1))
-    line=$(grep 'robot 0' "$T/lcm.err")
-    lost=$(echo "$line" | sed -n 's/.*), \([0-9]*\) lost.*/\1/p')
-    first=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\1/p')
-    last=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\2/p')
-    echo "test_load: LCM: $got estimates; $line"
-    if [ -z "$lost" ]; then
-        bad "LCM listener printed no loss report: $(tail -3 "$T/lcm.err")"
-    else
-        # what arrived plus the gaps it saw covers every sweep it could have seen; the ones before
-        # its first and after its last are lost too (reported here, not by the listener)
-        missed=$((first + (N - 1 - last)))
-        echo "test_load: LCM: received $got + counted lost $lost + before/after $missed" \
-             "= $((got + lost + missed)) of $N" \
-             "(loss $(awk -v n="$N" -v g="$got" 'BEGIN { printf "%.4f", 100 * (n - g) / n }') %)"
-        [ $((got + lost + missed)) = "$N" ] && ok || bad "LCM counts do not add up"
-    fi
+    lcm_tally "LCM" "$T/lcm.lines" "$T/lcm.err" "$N"
 fi
 # LCM again with a small receive buffer (64 KiB), so that the kernel drops datagrams: the losses
 # must be counted and reported, and add up with what arrived
@@ -198,26 +198,10 @@ if [ $has_lcm = 1 ]; then
     done
     "$S" --sweeps "$N2" --beacon-hz 4 --seed 9 2> /dev/null |
         "$R" --eta 2 --pref -40 --publish lcm --lcm-url "$U2" - > /dev/null 2> "$T/replay2.err"
-    i=0
-    while kill -0 "$lp" 2>/dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
-    kill -INT "$lp" 2>/dev/null
-    wait "$lp"
+    stop_listener "$lp"
     PIDS=""
     sleep 0.2
-    got=$(($(cat "$T/lcm2.lines" 2>/dev/null || echo 1) - 1))
-    line=$(grep 'robot 0' "$T/lcm2.err")
-    lost=$(echo "$line" | sed -n 's/.*), \([0-9]*\) lost.*/\1/p')
-    first=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\1/p')
-    last=$(echo "$line" | sed -n 's/.*(sweeps \([0-9]*\)\.\.\([0-9]*\)).*/\2/p')
-    echo "test_load: LCM, 64 KiB receive buffer, $N2 sweeps: $got estimates; $line"
-    if [ -z "$lost" ]; then
-        bad "LCM (small buffer): no loss report: $(tail -3 "$T/lcm2.err")"
-    else
-        missed=$((first + (N2 - 1 - last)))
-        echo "test_load: LCM, small buffer: received $got + counted lost $lost + before/after" \
-             "$missed = $((got + lost + missed)) of $N2"
-        [ $((got + lost + missed)) = "$N2" ] && ok || bad "LCM (small buffer): counts do not add up"
-    fi
+    lcm_tally "LCM, 64 KiB receive buffer" "$T/lcm2.lines" "$T/lcm2.err" "$N2"
 fi
 echo "test_load: $pass passed, $fails failed"
 [ "$fails" = 0 ]
