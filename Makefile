@@ -29,11 +29,17 @@ REALDEF := -DARREST_USE_DOUBLE
 else
 REALDEF :=
 endif
+# Which committed gain table src/cast/gains.c compiles in (src/cast/gains_<design>.h).
+ifeq ($(GAINS_DESIGN),prototype)
+GAINSDEF := -DARREST_GAINS_PROTOTYPE
+else
+GAINSDEF :=
+endif
 SAN ?=
-CFLAGS_LIB := $(STRICT) $(OPT) $(REALDEF) $(SAN) -I$(ARREST_INC) -I$(GEN) $(EXTRA_CFLAGS)
+CFLAGS_LIB := $(STRICT) $(OPT) $(REALDEF) $(GAINSDEF) $(SAN) -I$(ARREST_INC) $(EXTRA_CFLAGS)
 # Tools and tests: C99 + POSIX, same warnings minus -pedantic's objections to POSIX headers.
 CFLAGS_TOOL := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Werror -Wshadow $(OPT) $(REALDEF) \
-    $(SAN) -I$(ARREST_INC) -I$(GEN) -Icli $(EXTRA_CFLAGS)
+    $(SAN) -I$(ARREST_INC) -I$(GEN) -Icli/common -Icli/publish -Isim $(EXTRA_CFLAGS)
 LDLIBS := -lm
 
 LIB := $(O)/libarrest.a
@@ -45,7 +51,7 @@ all: lib tools
 
 lib: $(LIB)
 
-$(O)/obj/%.o: src/%.c $(wildcard include/arrest/*.h) $(wildcard src/*.h) $(GEN)/arrest_gains_table.h
+$(O)/obj/%.o: src/%.c $(wildcard include/arrest/*.h) $(wildcard src/*/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_LIB) -c $< -o $@
 
@@ -74,7 +80,6 @@ install: $(LIB)
 	install -d $(DESTDIR)$(PREFIX)/include/arrest $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 644 $(filter-out include/arrest/dare.h,$(wildcard include/arrest/*.h)) \
 	    $(DESTDIR)$(PREFIX)/include/arrest/
-	install -m 644 $(GEN)/arrest_gains_table.h $(DESTDIR)$(PREFIX)/include/arrest/
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@CFLAGS@|$(REALDEF)|' arrest.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/arrest.pc

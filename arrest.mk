@@ -1,22 +1,38 @@
-# arrest.mk: the one list of libarrest's sources. Included by the top-level Makefile and by the
-# ports (RIOT external module; mbed's CMake reads the same list through
-# `make -s -f arrest.mk arrest-print-src`).
+# arrest.mk: libarrest's source lists, one per layer. Included by the top-level Makefile and by
+# the ports (RIOT external module; mbed's CMake reads them through
+# `make -s -f arrest.mk arrest-print-src` or `arrest-print-fw-src`).
 #
-#   ARREST_DIR       directory of this file (set automatically)
-#   ARREST_SRC       portable library sources: firmware and host
-#   ARREST_HOST_SRC  host-only sources (Riccati solver): never linked into firmware images
-#   ARREST_INC       include directory
+#   ARREST_DIR        directory of this file (set automatically)
+#   ARREST_CORE_SRC   src/core: types, error strings, rng (libc/libm only)
+#   ARREST_CANE_SRC   src/cane: sweep, pattern, distance, angle of arrival (uses core)
+#   ARREST_CAST_SRC   src/cast: speed, LQG, compiled-in gains, tracker (uses core, cane)
+#   ARREST_FW_SRC     src/firmware: HDLC, link, protocol, frames, scan, ranging, cycle
+#                     (uses core, cane, cast and the platform callbacks)
+#   ARREST_HOST_SRC   src/host: the offline Riccati solver (uses core); never in a firmware image
+#   ARREST_SRC        the portable library: core + cane + cast + firmware
+#   ARREST_INC        include directory
+#
+# A firmware image that runs no estimator (the RIOT radio and beacon applications) needs only
+# ARREST_CORE_SRC and ARREST_FW_SRC's link modules; the linker drops what is not referenced.
 
 ARREST_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 
-ARREST_SRC_NAMES := types sweep pattern distance aoa speed lqg gains tracker frames rng \
-    hdlc link proto scan ranging move
-ARREST_SRC := $(patsubst %,$(ARREST_DIR)/src/%.c,$(ARREST_SRC_NAMES))
-ARREST_HOST_SRC := $(ARREST_DIR)/src/dare.c
+ARREST_CORE_NAMES := types rng
+ARREST_CANE_NAMES := sweep pattern distance aoa
+ARREST_CAST_NAMES := speed lqg gains tracker
+ARREST_FW_NAMES := frames hdlc link proto scan ranging move
+ARREST_HOST_NAMES := dare
+
+ARREST_CORE_SRC := $(patsubst %,$(ARREST_DIR)/src/core/%.c,$(ARREST_CORE_NAMES))
+ARREST_CANE_SRC := $(patsubst %,$(ARREST_DIR)/src/cane/%.c,$(ARREST_CANE_NAMES))
+ARREST_CAST_SRC := $(patsubst %,$(ARREST_DIR)/src/cast/%.c,$(ARREST_CAST_NAMES))
+ARREST_FW_SRC := $(patsubst %,$(ARREST_DIR)/src/firmware/%.c,$(ARREST_FW_NAMES))
+ARREST_HOST_SRC := $(patsubst %,$(ARREST_DIR)/src/host/%.c,$(ARREST_HOST_NAMES))
+ARREST_SRC := $(ARREST_CORE_SRC) $(ARREST_CANE_SRC) $(ARREST_CAST_SRC) $(ARREST_FW_SRC)
 ARREST_INC := $(ARREST_DIR)/include
 
 # Not the default goal of a makefile that includes this one first.
-.PHONY: arrest-print-src
+.PHONY: arrest-print-src arrest-print-fw-src
 ifeq ($(.DEFAULT_GOAL),)
 arrest-print-src:
 	@echo $(ARREST_SRC)
@@ -25,3 +41,5 @@ else
 arrest-print-src:
 	@echo $(ARREST_SRC)
 endif
+arrest-print-fw-src:
+	@echo $(ARREST_CORE_SRC) $(ARREST_FW_SRC)

@@ -81,12 +81,16 @@ wrap() { fold -s -w 96 | sed "2,\$s/^/${1:-            }/"; }
 rm -rf "$O"
 mkdir -p "$O/obj"
 : > "$O/missed"
+# a module's source and cross object: src/<layer>/<module>.c, <objdir>/<layer>/<module>.o
+src_of() { for f in "$FP_SRCDIR"/*/"$1".c; do echo "$f"; return; done; }
+cross_obj_of() { for f in "$FP_CROSS_OBJDIR"/*/"$1".o; do echo "$f"; return; done; }
 # ---- compile every module as `make cross` does, plus stack usage and call graph
 for m in $FP_MODULES; do
     # shellcheck disable=SC2086
-    $CROSS_CC $FP_CFLAGS -fstack-usage -fcallgraph-info=su -c "$FP_SRCDIR/$m.c" \
+    src=$(src_of "$m")
+    $CROSS_CC $FP_CFLAGS -fstack-usage -fcallgraph-info=su -c "$src" \
         -o "$O/obj/$m.o" 2> "$O/obj/$m.err" || {
-        echo "bench-footprint: compiling $FP_SRCDIR/$m.c failed:" >&2
+        echo "bench-footprint: compiling $src failed:" >&2
         cat "$O/obj/$m.err" >&2
         exit 1
     }
@@ -102,9 +106,10 @@ same_code=""
 if [ -n "${FP_CROSS_OBJDIR:-}" ]; then
     n_same=0 n_cmp=0 differ=""
     for m in $FP_MODULES; do
-        [ -f "$FP_CROSS_OBJDIR/$m.o" ] || continue
+        co=$(cross_obj_of "$m")
+        [ -f "$co" ] || continue
         n_cmp=$((n_cmp + 1))
-        "$OBJDUMP" -d "$FP_CROSS_OBJDIR/$m.o" | tail -n +3 > "$O/cmp-a.txt"
+        "$OBJDUMP" -d "$co" | tail -n +3 > "$O/cmp-a.txt"
         "$OBJDUMP" -d "$O/obj/$m.o" | tail -n +3 > "$O/cmp-b.txt"
         if cmp -s "$O/cmp-a.txt" "$O/cmp-b.txt"; then n_same=$((n_same + 1)); else differ="$differ $m"; fi
     done

@@ -71,10 +71,10 @@ bench-publish: bench-machine tools $(BENCH_O)/linestamp
 
 # Compiles the library again into $(BENCH_O)/footprint with the flags of `make cross`, adding
 # -fstack-usage -fcallgraph-info=su, and checks that the code is the same as `make cross`'s.
-bench-footprint: bench-machine $(GEN)/arrest_gains_table.h $(LIB) $(CROSS_LIB)
+bench-footprint: bench-machine $(GAINS_TABLES) $(LIB) $(CROSS_LIB)
 	@CROSS_CC="$(CROSS_CC)" FP_CFLAGS="$(CROSS_CFLAGS)" FP_LDARCH="$(CROSS_ARCH)" \
 	    FP_CROSS_OBJDIR="$(CROSS_O)/obj" \
-	    FP_SRCDIR="$(ARREST_DIR)/src" FP_MODULES="$(ARREST_SRC_NAMES)" FP_SEED="$(FP_SEED)" \
+	    FP_SRCDIR="$(ARREST_DIR)/src" FP_MODULES="$(ARREST_CORE_NAMES) $(ARREST_CANE_NAMES) $(ARREST_CAST_NAMES) $(ARREST_FW_NAMES)" FP_SEED="$(FP_SEED)" \
 	    FP_FIRMWARE="$(FP_FIRMWARE)" FP_HOST_LIB="$(LIB)" FP_TEXT_TARGET=$(FP_TEXT_TARGET) \
 	    FP_RAM_TARGET=$(FP_RAM_TARGET) FP_STACK_TARGET=$(FP_STACK_TARGET) FP_STRICT=$(FP_STRICT) \
 	    sh bench/footprint.sh $(BENCH_O)/footprint

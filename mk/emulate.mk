@@ -11,9 +11,9 @@
 # of the fragments.
 
 EMU_BIN := $(O)/bin/arrest-emulate
-EMU_SRC := cli/emulate.c $(wildcard cli/emulate_*.c) cli/csv.c cli/patternfile.c cli/cliutil.c \
-    cli/synth_model.c cli/synth_pattern.c cli/synth_rng.c
-EMU_HDR := $(wildcard cli/emulate_*.h) cli/csv.h cli/patternfile.h $(wildcard cli/synth_*.h)
+EMU_SRC := $(wildcard cli/emulate/*.c) cli/common/csv.c cli/common/patternfile.c \
+    cli/common/cliutil.c $(wildcard sim/*.c)
+EMU_HDR := $(wildcard cli/emulate/*.h) cli/common/csv.h cli/common/patternfile.h $(wildcard sim/*.h)
 
 $(EMU_BIN): $(EMU_SRC) $(EMU_HDR) $(HOST_OBJ) $(LIB) $(wildcard include/arrest/*.h) mk/emulate.mk
 	@mkdir -p $(dir $@)

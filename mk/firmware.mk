@@ -25,7 +25,7 @@ CROSS_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
 CROSS_OPT ?= -Os -g
 # The strict flags of the host library build (-Werror included), for the target.
 CROSS_CFLAGS := $(STRICT) $(CROSS_ARCH) $(CROSS_OPT) -ffunction-sections -fdata-sections \
-    $(REALDEF) -I$(ARREST_INC) -I$(GEN) $(CROSS_EXTRA_CFLAGS)
+    $(REALDEF) $(GAINSDEF) -I$(ARREST_INC) $(CROSS_EXTRA_CFLAGS)
 CROSS_LIB := $(CROSS_O)/libarrest.a
 CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 
@@ -43,8 +43,7 @@ CROSS_FORBIDDEN = $(FORBIDDEN_SYMS) _malloc_r _free_r _calloc_r _realloc_r _sbrk
     __assert_func _printf_r _vfprintf_r iprintf siprintf _puts_r fputc _write _impure_ptr \
     stdout stderr
 
-$(CROSS_O)/obj/%.o: src/%.c $(wildcard include/arrest/*.h) $(wildcard src/*.h) \
-    $(GEN)/arrest_gains_table.h
+$(CROSS_O)/obj/%.o: src/%.c $(wildcard include/arrest/*.h) $(wildcard src/*/*.h)
 	@mkdir -p $(dir $@)
 	$(CROSS_CC) $(CROSS_CFLAGS) -c $< -o $@
 

@@ -48,16 +48,16 @@ FUZZ_TARGETS ?= trace pattern calib gains link tracker $(if $(filter 1,$(FUZZ_LC
 FUZZ_BINS = $(patsubst %,$(FUZZ_O)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 
 # ---- rules of the fuzz binaries: used by the recursive make (O = $(FUZZ_O)) ----
-FUZZ_HDR := test/fuzz/fuzz_common.h $(wildcard include/arrest/*.h) $(wildcard cli/*.h)
+FUZZ_HDR := test/fuzz/fuzz_common.h $(wildcard include/arrest/*.h) $(wildcard cli/*/*.h sim/*.h)
 FUZZ_CFLAGS = $(CFLAGS_TOOL) -Itest/fuzz
 FUZZ_LD = $(CC) $(FUZZ_CFLAGS) $(FUZZ_LINK)
-# The tools' helper modules (every cli/*.c without a main, but the middleware back ends, which
-# mk/middleware.mk compiles with their own flags), as an archive: a target links what it uses,
-# and a helper added to cli/ later needs no change here. Objects: tools.mk's $(O)/cli/%.o rule.
-FUZZ_CLI_MODS := $(filter-out cli/publish_dds.c cli/publish_lcm.c, \
-    $(shell grep -L '^int main' cli/*.c))
+# The tools' helper modules (every cli/*/*.c and sim/*.c without a main, but the middleware back
+# ends, which mk/middleware.mk compiles with their own flags), as an archive: a target links what
+# it uses, and a helper added later needs no change here. Objects: tools.mk's object rules.
+FUZZ_CLI_MODS := $(filter-out cli/publish/publish_dds.c cli/publish/publish_lcm.c, \
+    $(shell grep -L '^int main' cli/*/*.c sim/*.c))
 FUZZ_CLI_LIB := $(O)/fuzz/libarrest-cli.a
-$(FUZZ_CLI_LIB): $(patsubst cli/%.c,$(O)/cli/%.o,$(FUZZ_CLI_MODS))
+$(FUZZ_CLI_LIB): $(patsubst %.c,$(O)/%.o,$(FUZZ_CLI_MODS))
 	@mkdir -p $(dir $@)
 	rm -f $@
 	$(AR) rcs $@ $^
@@ -70,14 +70,14 @@ $(O)/fuzz/fuzz_pattern: test/fuzz/fuzz_pattern.c $(FUZZ_HDR) $(FUZZ_CLI_LIB) $(L
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(FUZZ_CLI_LIB) $(LIB) $(LDLIBS) -o $@
 
-# includes cli/replay.c (load_calibration is static there)
-$(O)/fuzz/fuzz_calib: test/fuzz/fuzz_calib.c cli/replay.c $(FUZZ_HDR) $(FUZZ_CLI_LIB) $(HOST_OBJ) \
+# includes cli/replay/replay.c (load_calibration is static there)
+$(O)/fuzz/fuzz_calib: test/fuzz/fuzz_calib.c cli/replay/replay.c $(FUZZ_HDR) $(FUZZ_CLI_LIB) $(HOST_OBJ) \
     $(LIB)
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(FUZZ_CLI_LIB) $(HOST_OBJ) $(LIB) $(LDLIBS) -o $@
 
-# includes cli/arrest-gains.c (read_problem is static there)
-$(O)/fuzz/fuzz_gains: test/fuzz/fuzz_gains.c cli/arrest-gains.c $(FUZZ_HDR) $(FUZZ_CLI_LIB) \
+# includes cli/gains/arrest-gains.c (read_problem is static there)
+$(O)/fuzz/fuzz_gains: test/fuzz/fuzz_gains.c cli/gains/arrest-gains.c $(FUZZ_HDR) $(FUZZ_CLI_LIB) \
     $(HOST_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(FUZZ_CLI_LIB) $(HOST_OBJ) $(LIB) $(LDLIBS) -o $@
@@ -90,11 +90,11 @@ $(O)/fuzz/fuzz_tracker: test/fuzz/fuzz_tracker.c $(FUZZ_HDR) $(LIB)
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(LIB) $(LDLIBS) -o $@
 
-# includes cli/listen.c; the LCM back end and its generated types come from mk/middleware.mk's
+# includes cli/publish/listen.c; the LCM back end and its generated types come from mk/middleware.mk's
 # rules (MW_LCM=1), the DDS stub likewise (MW_DDS=0)
-FUZZ_LCM_OBJ := $(O)/cli/publish_lcm.o $(O)/cli/publish_dds-stub.o \
+FUZZ_LCM_OBJ := $(O)/cli/publish/publish_lcm.o $(O)/cli/publish/publish_dds-stub.o \
     $(O)/mw/lcm_arrest_msg_estimate_t.o $(O)/mw/lcm_arrest_msg_sweep_t.o
-$(O)/fuzz/fuzz_lcmlog: test/fuzz/fuzz_lcmlog.c cli/listen.c $(FUZZ_HDR) $(FUZZ_LCM_OBJ) \
+$(O)/fuzz/fuzz_lcmlog: test/fuzz/fuzz_lcmlog.c cli/publish/listen.c $(FUZZ_HDR) $(FUZZ_LCM_OBJ) \
     $(FUZZ_CLI_LIB) $(LIB)
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(FUZZ_LCM_OBJ) $(FUZZ_CLI_LIB) $(LIB) $(LDLIBS) $$(pkg-config --libs lcm) -o $@

@@ -38,16 +38,16 @@ endif
 
 # Generated code is compiled without the tools' -Werror: it is not ours to fix.
 MW_GEN_CFLAGS = -std=c99 -D_POSIX_C_SOURCE=200809L $(OPT) $(SAN) $(EXTRA_CFLAGS)
-MW_CLI_DEPS = cli/publish.h cli/replay_out.h $(wildcard include/arrest/*.h) \
-    $(GEN)/arrest_gains_table.h
+MW_CLI_DEPS = cli/publish/publish.h cli/common/replay_out.h $(wildcard include/arrest/*.h) \
+    $(GAINS_TABLES)
 
-MW_REPLAY_OBJ := $(O)/cli/publish.o
+MW_REPLAY_OBJ := $(O)/cli/publish/publish.o
 MW_LDLIBS :=
 
 ifeq ($(MW_DDS),1)
 MW_DDS_CFLAGS := $(shell pkg-config --cflags CycloneDDS)
 MW_LDLIBS += $(shell pkg-config --libs CycloneDDS)
-MW_REPLAY_OBJ += $(O)/cli/publish_dds.o $(O)/mw/dds_arrest.o
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_dds.o $(O)/mw/dds_arrest.o
 
 $(MW_GEN_DDS)/arrest.c $(MW_GEN_DDS)/arrest.h &: $(MW_IDL)
 	@mkdir -p $(MW_GEN_DDS)
@@ -57,13 +57,13 @@ $(O)/mw/dds_arrest.o: $(MW_GEN_DDS)/arrest.c $(MW_GEN_DDS)/arrest.h
 	@mkdir -p $(dir $@)
 	$(CC) $(MW_GEN_CFLAGS) $(MW_DDS_CFLAGS) -I$(MW_GEN_DDS) -c $< -o $@
 
-$(O)/cli/publish_dds.o: cli/publish_dds.c $(MW_CLI_DEPS) $(MW_GEN_DDS)/arrest.h
+$(O)/cli/publish/publish_dds.o: cli/publish/publish_dds.c $(MW_CLI_DEPS) $(MW_GEN_DDS)/arrest.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -DARREST_MW_DDS=1 $(MW_DDS_CFLAGS) -I$(MW_GEN_DDS) -c $< -o $@
 else
-MW_REPLAY_OBJ += $(O)/cli/publish_dds-stub.o
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_dds-stub.o
 
-$(O)/cli/publish_dds-stub.o: cli/publish_dds.c $(MW_CLI_DEPS)
+$(O)/cli/publish/publish_dds-stub.o: cli/publish/publish_dds.c $(MW_CLI_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -DARREST_MW_DDS=0 -c $< -o $@
 endif
@@ -73,7 +73,7 @@ MW_LCM_CFLAGS := $(shell pkg-config --cflags lcm)
 MW_LDLIBS += $(shell pkg-config --libs lcm)
 MW_LCM_C := $(patsubst %,$(MW_GEN_LCM)/arrest_msg_%_t.c,$(MW_LCM_TYPES))
 MW_LCM_H := $(MW_LCM_C:.c=.h)
-MW_REPLAY_OBJ += $(O)/cli/publish_lcm.o $(patsubst %,$(O)/mw/lcm_arrest_msg_%_t.o,$(MW_LCM_TYPES))
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_lcm.o $(patsubst %,$(O)/mw/lcm_arrest_msg_%_t.o,$(MW_LCM_TYPES))
 
 # one .lcm file, one struct: msg/arrest_<type>.lcm -> arrest_msg_<type>_t.{c,h}
 $(MW_GEN_LCM)/arrest_msg_%_t.c $(MW_GEN_LCM)/arrest_msg_%_t.h: msg/arrest_%.lcm
@@ -84,27 +84,27 @@ $(O)/mw/lcm_%.o: $(MW_GEN_LCM)/%.c $(MW_LCM_H)
 	@mkdir -p $(dir $@)
 	$(CC) $(MW_GEN_CFLAGS) $(MW_LCM_CFLAGS) -I$(MW_GEN_LCM) -c $< -o $@
 
-$(O)/cli/publish_lcm.o: cli/publish_lcm.c $(MW_CLI_DEPS) $(MW_LCM_H)
+$(O)/cli/publish/publish_lcm.o: cli/publish/publish_lcm.c $(MW_CLI_DEPS) $(MW_LCM_H)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -DARREST_MW_LCM=1 $(MW_LCM_CFLAGS) -I$(MW_GEN_LCM) -c $< -o $@
 else
-MW_REPLAY_OBJ += $(O)/cli/publish_lcm-stub.o
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_lcm-stub.o
 
-$(O)/cli/publish_lcm-stub.o: cli/publish_lcm.c $(MW_CLI_DEPS)
+$(O)/cli/publish/publish_lcm-stub.o: cli/publish/publish_lcm.c $(MW_CLI_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -DARREST_MW_LCM=0 -c $< -o $@
 endif
 
 # Common publisher code and arrest-listen (own rules: tools.mk's pattern rule comes later).
-$(O)/cli/publish.o: cli/publish.c $(MW_CLI_DEPS) cli/csv.h
+$(O)/cli/publish/publish.o: cli/publish/publish.c $(MW_CLI_DEPS) cli/common/csv.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(O)/cli/listen.o: cli/listen.c $(MW_CLI_DEPS) cli/csv.h
+$(O)/cli/publish/listen.o: cli/publish/listen.c $(MW_CLI_DEPS) cli/common/csv.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(MW_BIN)/arrest-listen: $(O)/cli/listen.o $(O)/cli/replay_out.o $(O)/cli/csv.o $(O)/cli/cliutil.o $(MW_REPLAY_OBJ) \
+$(MW_BIN)/arrest-listen: $(O)/cli/publish/listen.o $(O)/cli/common/replay_out.o $(O)/cli/common/csv.o $(O)/cli/common/cliutil.o $(MW_REPLAY_OBJ) \
     $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@

@@ -8,8 +8,8 @@
 # prerequisite (make merges the prerequisites of one target).
 
 SYNTH_BIN := $(O)/bin/arrest-synth
-SYNTH_SRC := cli/arrest-synth.c $(wildcard cli/synth_*.c) cli/cliutil.c cli/csv.c
-SYNTH_HDR := $(wildcard cli/synth_*.h)
+SYNTH_SRC := $(wildcard cli/synth/*.c) $(wildcard sim/synth_*.c) cli/common/cliutil.c cli/common/csv.c
+SYNTH_HDR := $(wildcard cli/synth/*.h sim/synth_*.h)
 
 $(SYNTH_BIN): $(SYNTH_SRC) $(SYNTH_HDR) $(LIB) $(wildcard include/arrest/*.h) mk/synth.mk
 	@mkdir -p $(dir $@)

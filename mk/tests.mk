@@ -61,3 +61,9 @@ test: deps
 test-replay-double: $(O)/bin/arrest-replay $(O)/bin/arrest-synth
 	@sh test/cli/test_replay.sh $(O)/bin
 	@sh test/cli/test_traces.sh $(O)/bin
+
+# The layers point down (test/check_layers.sh, docs/architecture.md).
+.PHONY: check-layers
+check-layers:
+	@sh test/check_layers.sh
+TEST_TARGETS += check-layers

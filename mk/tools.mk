@@ -1,13 +1,17 @@
-# mk/tools.mk: host tools in cli/ (arrest-replay ...) and their end-to-end tests.
+# mk/tools.mk: host tools in cli/<tool>/ over cli/common/ (arrest-replay ...) and their end-to-end tests.
 BIN := $(O)/bin
-CLI_COMMON := $(O)/cli/csv.o $(O)/cli/stats.o $(O)/cli/patternfile.o $(O)/cli/replay_out.o $(O)/cli/cliutil.o \
-    $(O)/cli/trace.o
+CLI_COMMON := $(O)/cli/common/csv.o $(O)/cli/common/stats.o $(O)/cli/common/patternfile.o $(O)/cli/common/replay_out.o $(O)/cli/common/cliutil.o \
+    $(O)/cli/common/trace.o
 
-$(O)/cli/%.o: cli/%.c $(wildcard cli/*.h) $(wildcard include/arrest/*.h) $(GEN)/arrest_gains_table.h
+$(O)/cli/%.o: cli/%.c $(wildcard cli/*/*.h sim/*.h) $(wildcard include/arrest/*.h) $(GAINS_TABLES)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(BIN)/arrest-replay: $(O)/cli/replay.o $(CLI_COMMON) $(MW_REPLAY_OBJ) $(HOST_OBJ) $(LIB)
+$(O)/sim/%.o: sim/%.c $(wildcard sim/*.h) $(wildcard include/arrest/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) -c $< -o $@
+
+$(BIN)/arrest-replay: $(O)/cli/replay/replay.o $(CLI_COMMON) $(MW_REPLAY_OBJ) $(HOST_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@
 
@@ -17,7 +21,7 @@ tools: $(TOOLS)
 test-cli: tools
 	@sh test/cli/test_replay.sh $(BIN)
 
-$(BIN)/arrest-sizes: $(O)/cli/sizes.o $(LIB)
+$(BIN)/arrest-sizes: $(O)/cli/sizes/sizes.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) -o $@
 
@@ -54,7 +58,7 @@ demo: deps
 	@echo "== harder environments: make demo DEMO_ENV=office | hallway | home"
 
 # the CSV number parser's fast path is exact (same double as strtod)
-$(O)/test/csv_parse_check: test/cli/csv_parse_check.c $(O)/cli/csv.o
+$(O)/test/csv_parse_check: test/cli/csv_parse_check.c $(O)/cli/common/csv.o
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ -lm -o $@
 test-cli: test-csv-parse

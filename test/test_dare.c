@@ -20,7 +20,11 @@
 #include <cmocka.h>
 
 #include "arrest/dare.h"
-#include "arrest_gains_table.h"
+#if defined(ARREST_GAINS_PROTOTYPE)
+#include "../src/cast/gains_prototype.h"
+#else
+#include "../src/cast/gains_emulation.h"
+#endif
 
 #define VEC_ARREST "test/vectors/dare_arrest.txt"
 #define VEC_RANDOM "test/vectors/dare_random.txt"
@@ -839,7 +843,7 @@ static void test_format(void **state)
 }
 
 /* ---------------------------------------------------------------------------------------- */
-/* The generated table the library compiles in (build/gen/arrest_gains_table.h)             */
+/* The committed table the library compiles in (src/cast/gains_<design>.h)                 */
 
 static void test_generated_table(void **state)
 {

@@ -9,6 +9,8 @@
  * 1/|Lambda(k)| (eq. (10)), and D(x) = x^2 (default: the text's "L2 distance") or |x|.
  * The paper's shift theta in g_(k+theta) is -beta when g is indexed by orientation relative to the
  * source; we return the bearing directly.
+ *
+ * Layer: CANE (uses core).
  */
 #ifndef ARREST_AOA_H
 #define ARREST_AOA_H

@@ -1,5 +1,7 @@
 /*
  * libarrest: everything in one include.
+ *
+ * Layer: api (the umbrella header of every portable layer; applications only, never src/).
  */
 #ifndef ARREST_ARREST_H
 #define ARREST_ARREST_H

@@ -19,6 +19,8 @@
  *   ARREST_D_LIMIT_M        largest distance observation the tracker uses, m (default 10000):
  *                           beyond it (an absurd calibration, a garbage observation) the period is
  *                           predict-only
+ *
+ * Layer: core (uses libc/libm only).
  */
 #ifndef ARREST_CONFIG_H
 #define ARREST_CONFIG_H

@@ -23,6 +23,8 @@
  * sizeof(arrest_dare_lqg_t) = 2280 (x86-64).
  *
  * Method, tolerances and checks are documented in docs/gains.md.
+ *
+ * Layer: host (uses core; host tools only, never firmware).
  */
 #ifndef ARREST_DARE_H
 #define ARREST_DARE_H

@@ -5,6 +5,8 @@
  * Powers are in dBm, distances in metres. P_ref is the *average received power over a sweep* at
  * d_ref (the text's "average received power at reference distance"), which is also what eq. (6)
  * is applied to: the plain distance observation uses the sweep mean, so no antenna gain enters.
+ *
+ * Layer: CANE (uses core).
  */
 #ifndef ARREST_DISTANCE_H
 #define ARREST_DISTANCE_H

@@ -2,6 +2,8 @@
  * Frames of reference (Section III, eq. (1)): the global frame R_G and the TrackBot's local frame
  * R_F[n] (origin at the TrackBot, x axis along its forward direction, counter-clockwise angles).
  * For tools, emulation and tests; the tracker itself works only in R_F.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_FRAMES_H
 #define ARREST_FRAMES_H

@@ -2,6 +2,8 @@
  * LQG gains: the steady-state Kalman gain K (a-posteriori form) and the LQR gain L of eq. (4).
  * They are solved offline (cli/arrest-gains, docs/gains.md) and compiled in; the firmware never
  * solves a Riccati equation. Host tools may fill an arrest_gains_t from the dare module at start-up.
+ *
+ * Layer: CAST (uses core, CANE).
  */
 #ifndef ARREST_GAINS_H
 #define ARREST_GAINS_H

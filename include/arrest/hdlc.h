@@ -23,6 +23,8 @@
  *
  * sizeof(arrest_hdlc_decoder_t) = ARREST_HDLC_MAX_FRAME + 40 bytes (104 at the default).
  * Stack (Cortex-M3, -Os): at most 48 bytes (arrest_hdlc_encode), plus what a put callback uses.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_HDLC_H
 #define ARREST_HDLC_H

@@ -35,6 +35,8 @@
  * sizeof(arrest_link_t) = 3 * ARREST_HDLC_MAX_FRAME + 144 bytes on a 32-bit MCU (336 at the
  * default).
  * Stack (Cortex-M3, -Os): arrest_link_input() 112 bytes, plus what the callbacks use.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_LINK_H
 #define ARREST_LINK_H

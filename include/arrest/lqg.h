@@ -9,6 +9,8 @@
  *   arrest_lqg_rotate()   turn = theta^, theta^ = 0        (the rotation tweak of Section IV-A)
  *   arrest_lqg_control()  U = -L S^
  * sizeof(arrest_lqg_t) = 8 * sizeof(arrest_real_t) (32 bytes for float).
+ *
+ * Layer: CAST (uses core, CANE).
  */
 #ifndef ARREST_LQG_H
 #define ARREST_LQG_H

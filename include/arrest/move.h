@@ -35,6 +35,8 @@
  * sizeof(arrest_cycle_t) = 1532 bytes for float, 1720 for double on a 32-bit MCU (it holds the
  * sweep, 1208 bytes, and the last tracker result). Stack (Cortex-M3, -Os): arrest_cycle_poll()
  * needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_MOVE_H
 #define ARREST_MOVE_H

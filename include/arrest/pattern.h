@@ -11,6 +11,8 @@
  * sizeof(arrest_pattern_t) = ARREST_SWEEP_BINS * (sizeof(arrest_real_t) + 4 + 8 + 2) + 32
  * (3632 bytes at 200 float bins). Fill it only through the functions below (or call
  * arrest_pattern_prepare() after editing g_db by hand).
+ *
+ * Layer: CANE (uses core).
  */
 #ifndef ARREST_PATTERN_H
 #define ARREST_PATTERN_H

@@ -13,6 +13,8 @@
  * permille of full scale, signed (+1000 = full forward); ranges in millimetres.
  *
  * sizeof(arrest_platform_t) = 11 pointers (44 bytes on a 32-bit MCU).
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_PLATFORM_H
 #define ARREST_PLATFORM_H

@@ -11,6 +11,8 @@
  * Version 1 is the first. A change of any layout takes a new version number; both ends must
  * speak the same version. A receiver that refuses a message for its version finds the peer's
  * version in byte 0 (report it, e.g. in a STATUS message).
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_PROTO_H
 #define ARREST_PROTO_H

@@ -37,6 +37,8 @@
  * sizeof(arrest_ranging_exchange_t) = 56 bytes; sizeof(arrest_ranging_sweep_t) =
  * 7 * ARREST_RANGING_MAX_ORIENT + 76 bytes (216 for float, 256 for double, 32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 80 bytes (arrest_ranging_sweep_poll), plus the callbacks.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_RANGING_H
 #define ARREST_RANGING_H

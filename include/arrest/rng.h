@@ -2,6 +2,8 @@
  * A small seedable random generator (xorshift32, Marsaglia 2003) for the library's own
  * randomised decisions (Multipath Angle Correction), so that runs are reproducible bit for bit.
  * sizeof(arrest_rng_t) = 4.
+ *
+ * Layer: core (uses libc/libm only).
  */
 #ifndef ARREST_RNG_H
 #define ARREST_RNG_H

@@ -23,6 +23,8 @@
  * Needs platform callbacks clock_ms, stepper_dir, stepper_step.
  * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 40 bytes (32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
+ *
+ * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
 #ifndef ARREST_SCAN_H
 #define ARREST_SCAN_H

@@ -5,6 +5,8 @@
  * (eq. (5): d[n+1] = d[n] - dt * v_rel[n] - dt * u_2[n]); theta is the Leader's bearing in R_F in
  * radians, counter-clockwise positive; v_L^m is the Leader's speed component along the line of sight,
  * positive when it moves away from the TrackBot.
+ *
+ * Layer: CAST (uses core, CANE).
  */
 #ifndef ARREST_SPEED_H
 #define ARREST_SPEED_H

@@ -5,6 +5,8 @@
  * of eq. (9) is (count[k] > 0). Repeated hits of one bin are averaged.
  *
  * sizeof(arrest_sweep_t) = 6 * ARREST_SWEEP_BINS + 8 bytes (1208 at 200 bins).
+ *
+ * Layer: CANE (uses core).
  */
 #ifndef ARREST_SWEEP_H
 #define ARREST_SWEEP_H

@@ -6,6 +6,8 @@
  * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 1864 bytes for float, of
  * which 1616 are the AoA workspace.
  * The pattern is held by pointer and must outlive the tracker.
+ *
+ * Layer: CAST (uses core, CANE).
  */
 #ifndef ARREST_TRACKER_H
 #define ARREST_TRACKER_H

@@ -1,5 +1,7 @@
 /*
  * libarrest basic types: the real type, error codes, angle helpers.
+ *
+ * Layer: core (uses libc/libm only).
  */
 #ifndef ARREST_TYPES_H
 #define ARREST_TYPES_H

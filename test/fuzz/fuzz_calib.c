@@ -1,5 +1,5 @@
 /*
- * Fuzz target: arrest-replay's calibration loader, load_calibration() of cli/replay.c (static
+ * Fuzz target: arrest-replay's calibration loader, load_calibration() of cli/replay/replay.c (static
  * there: this file includes replay.c with its main renamed, so the function under test is the
  * shipped one, unedited). Trace reader -> per-sweep mean power and true_d_m -> pairwise eta
  * (arrest_eta_pairwise, Section VII-A).
@@ -9,11 +9,11 @@
  * arrest-replay does next: a refusal there would be reported as a usage error, exit 2, for what
  * is a data problem).
  *
- * The publishing back ends are not linked: the stubs below stand in for cli/publish.c, which
+ * The publishing back ends are not linked: the stubs below stand in for cli/publish/publish.c, which
  * load_calibration() never calls.
  */
 #define main replay_main
-#include "../../cli/replay.c"
+#include "../../cli/replay/replay.c"
 #undef main
 
 #include "fuzz_common.h"

@@ -1,5 +1,5 @@
 /*
- * Fuzz target: arrest-gains' problem-file reader, read_problem() of cli/arrest-gains.c (static
+ * Fuzz target: arrest-gains' problem-file reader, read_problem() of cli/gains/arrest-gains.c (static
  * there: this file includes arrest-gains.c with its main renamed, so the reader is the shipped
  * one), then the solver (arrest_dare_lqg, src/dare.c) on what it read and the tool's output
  * writers (report, JSON, C header, --print-problem) on the result.
@@ -10,7 +10,7 @@
  * problem reads back as the same matrices, bit for bit.
  */
 #define main gains_main
-#include "../../cli/arrest-gains.c"
+#include "../../cli/gains/arrest-gains.c"
 #undef main
 
 #include <math.h>

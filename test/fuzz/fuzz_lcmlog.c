@@ -1,8 +1,8 @@
 /*
  * Fuzz target: arrest-listen --lcm-log-read FILE, the LCM event-log reader of the tools:
- * publish_lcm_log_read() (cli/publish_lcm.c: lcm_eventlog_* of liblcm, then the lcm-gen
+ * publish_lcm_log_read() (cli/publish/publish_lcm.c: lcm_eventlog_* of liblcm, then the lcm-gen
  * decoders of msg/arrest_estimate.lcm and msg/arrest_sweep.lcm) with arrest-listen's own sinks
- * (on_estimate, on_sweep, track, report of cli/listen.c, which this file includes with its main
+ * (on_estimate, on_sweep, track, report of cli/publish/listen.c, which this file includes with its main
  * renamed), on both channels.
  *
  * Invariants: the reader returns the number of messages handed over (each reached a sink, or was
@@ -12,7 +12,7 @@
  * are regression inputs.
  */
 #define main listen_main
-#include "../../cli/listen.c"
+#include "../../cli/publish/listen.c"
 #undef main
 
 #include "fuzz_common.h"
@@ -30,7 +30,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 
 /* Sweeps of more than 65535 rows are legal (up to 200 x 65535) but slow to print: skipped, for
  * speed only, and counted as handed over. (B3, fixed: on_sweep printed count[k] rows whatever
- * the count; it now refuses implausible Sweeps, sweep_plausible() in cli/listen.c.) */
+ * the count; it now refuses implausible Sweeps, sweep_plausible() in cli/publish/listen.c.) */
 static int guard_sweep(const publish_sweep_t *m, void *user)
 {
     int32_t k;

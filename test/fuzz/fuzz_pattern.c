@@ -1,5 +1,5 @@
 /*
- * Fuzz target: the gain-pattern reader (cli/patternfile.c: angle_deg,gain_db files resampled onto
+ * Fuzz target: the gain-pattern reader (cli/common/patternfile.c: angle_deg,gain_db files resampled onto
  * the sweep bins), then the fast and the reference AoA estimators with the pattern it built.
  *
  * Invariants: a loaded pattern is normalised (max exactly 0 dB, every gain finite and within

@@ -1,5 +1,5 @@
 /*
- * Fuzz target: the trace reader (cli/trace.c over cli/csv.c) read to the end with
+ * Fuzz target: the trace reader (cli/common/trace.c over cli/common/csv.c) read to the end with
  * trace_next_sweep(), each sweep then stepped through the tracker as arrest-replay does.
  *
  * Invariants: the reader returns 1/0/-1 only; an error leaves a "FILE:LINE: ..." or "FILE: ..."

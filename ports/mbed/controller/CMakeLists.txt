@@ -6,9 +6,10 @@
 #   cmake --build <build>
 #
 # MBED_PATH: an mbed-os checkout kept outside this repository (see ../README.md).
-# libarrest's sources come from the repository's arrest.mk (the one source list); its gain table
-# is generated into the build directory by the repository's make with GAINS_DESIGN=prototype
-# (dt = 4 s: the only design the decision cycle accepts).
+# libarrest's sources come from the repository's arrest.mk (its per-layer lists: core, cane,
+# cast, firmware; never src/host/); the committed gain table of the prototype design
+# (src/cast/gains_prototype.h, dt = 4 s: the only design the decision cycle accepts) is compiled
+# in, so the build runs no host program.
 #
 # Options:
 #   ARREST_PATTERN_HEADER  a header with a measured antenna pattern (arrest_pattern_angle_deg[],
@@ -46,7 +47,8 @@ add_subdirectory(${MBED_PATH} ${CMAKE_CURRENT_BINARY_DIR}/mbed-os)
 get_filename_component(ARREST_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 find_program(ARREST_MAKE NAMES make gmake REQUIRED)
 
-# The source list: arrest.mk's ARREST_SRC, printed by its arrest-print-src target.
+# The source list: arrest.mk's ARREST_SRC (core + cane + cast + firmware), printed by its
+# arrest-print-src target.
 execute_process(
     COMMAND ${ARREST_MAKE} -s --no-print-directory -f ${ARREST_ROOT}/arrest.mk arrest-print-src
     WORKING_DIRECTORY ${ARREST_ROOT}
@@ -60,26 +62,14 @@ separate_arguments(ARREST_SRC UNIX_COMMAND "${ARREST_SRC_LIST}")
 # re-read the list whenever arrest.mk changes
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ARREST_ROOT}/arrest.mk)
 
-# The gain table: the repository's mk/gains.mk with GEN and HOSTBIN redirected here. Always run:
-# the repository's make decides whether the table is stale.
-set(ARREST_GEN ${CMAKE_CURRENT_BINARY_DIR}/arrest-gen)
-set(ARREST_HOSTBIN ${CMAKE_CURRENT_BINARY_DIR}/arrest-host)
-add_custom_target(arrest-gains-table
-    COMMAND ${ARREST_MAKE} --no-print-directory -C ${ARREST_ROOT} GAINS_DESIGN=prototype
-            GEN=${ARREST_GEN} HOSTBIN=${ARREST_HOSTBIN} ${ARREST_GEN}/arrest_gains_table.h
-    BYPRODUCTS ${ARREST_GEN}/arrest_gains_table.h ${ARREST_GEN}/gains-design.txt
-    COMMENT "libarrest gain table (GAINS_DESIGN=prototype)"
-    VERBATIM)
-
 # ---------------------------------------------------------------- the application
 
 # The library's C sources are compiled as part of the executable: mbed-os is an INTERFACE
 # library whose sources and CPU flags reach every target that links it, so a separate static
 # library would compile mbed-os a second time.
 add_executable(${APP_TARGET} main.cpp ${ARREST_SRC})
-add_dependencies(${APP_TARGET} arrest-gains-table)
-target_include_directories(${APP_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARREST_ROOT}/include
-                                                 ${ARREST_GEN})
+target_include_directories(${APP_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARREST_ROOT}/include)
+target_compile_definitions(${APP_TARGET} PRIVATE ARREST_GAINS_PROTOTYPE)
 if(ARREST_PATTERN_HEADER)
     target_compile_definitions(${APP_TARGET}
         PRIVATE ARREST_CONTROLLER_PATTERN_HEADER="${ARREST_PATTERN_HEADER}")

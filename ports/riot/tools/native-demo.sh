@@ -34,8 +34,8 @@ echo "native-demo: output in $OUT" >&2
 # 1. host tool and the three applications (against the SDK checkout in RIOTBASE)
 mkdir -p "$BUILD"
 $CC -std=c99 -O2 -g -Wall -Wextra -Werror -I"$ROOT/include" \
-    "$ROOT/ports/riot/tools/arrest-radio-host.c" "$ROOT/src/hdlc.c" "$ROOT/src/link.c" \
-    "$ROOT/src/proto.c" "$ROOT/src/types.c" -lm -o "$BUILD/arrest-radio-host"
+    "$ROOT/ports/riot/tools/arrest-radio-host.c" "$ROOT/src/firmware/hdlc.c" "$ROOT/src/firmware/link.c" \
+    "$ROOT/src/firmware/proto.c" "$ROOT/src/core/types.c" -lm -o "$BUILD/arrest-radio-host"
 # RIOT's own ZEP dispatcher is part of the SDK checkout: build it there yourself first
 # (`make -C $RIOTBASE/dist/tools/zep_dispatch`); this script never builds SDK code.
 if [ ! -x "$RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch" ]; then

@@ -761,6 +761,7 @@ int main(int argc, char **argv)
 
     check_echoable();
     build_config(&cfg);
+    cfg.stop = &cli_interrupted;
 
     if (strcmp(val[O_PATTERN], "model") == 0) {
         if (synth_pattern_model(&pat) != 0) {

@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "emulate_sim.h"
-#include "cliutil.h"
 #include "synth_rng.h"
 
 #define PI 3.14159265358979323846
@@ -167,7 +166,7 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
                                                   u_v * (1.0 - s->leader_speed_min_frac));
     }
 
-    for (n = 0; n < s->periods && !cli_interrupted; n++) {
+    for (n = 0; n < s->periods && !(s->stop && *s->stop); n++) {
         emu_step_t st;
         arrest_tracker_result_t res;
         double d;

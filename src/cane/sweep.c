@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 arrest_err_t arrest_sweep_init(arrest_sweep_t *sweep)
 {

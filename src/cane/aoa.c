@@ -9,7 +9,7 @@
 
 #include <string.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 #define N ARREST_SWEEP_BINS
 #define NC (ARREST_SWEEP_BINS / 2)

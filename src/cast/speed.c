@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 static arrest_err_t check(arrest_real_t a, arrest_real_t b, arrest_real_t c, arrest_real_t d,
                           arrest_real_t dt, arrest_speed_obs_t *out)

@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 #define CYCLE_MAX_SCAN_MS 600000u
 

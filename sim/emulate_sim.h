@@ -12,6 +12,7 @@
 #define ARREST_CLI_EMULATE_SIM_H
 
 #include <stddef.h>
+#include <signal.h>
 #include <stdint.h>
 
 #include "arrest/arrest.h"
@@ -95,6 +96,8 @@ typedef struct {
     /* the tracker */
     arrest_tracker_config_t tcfg;
     const arrest_pattern_t *pattern;
+    /** set to nonzero (e.g. by a signal handler) to stop early; NULL: never */
+    const volatile sig_atomic_t *stop;
 } emu_setup_t;
 
 /** What one period did: the truth at the scan, the tracker's view, the command. */

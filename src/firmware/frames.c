@@ -5,7 +5,7 @@
 
 #include <stddef.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 void arrest_frame_to_global(const arrest_pose_t *f, arrest_real_t x_rel, arrest_real_t y_rel,
                             arrest_real_t *x, arrest_real_t *y)

@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy)
 {

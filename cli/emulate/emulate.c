@@ -1191,6 +1191,7 @@ int main(int argc, char **argv)
                             int rc;
                             acc.run = run;
                             acc.seed = o.seed + (uint64_t)run;
+                            s.stop = &cli_interrupted;
                             rc = emu_run(&s, acc.seed, on_step, &acc, err, sizeof(err));
                             if (rc == 2) {
                                 fprintf(stderr, PROG ": %s: write error\n", o.steps);

@@ -1,12 +1,18 @@
 /*
- * The compiled-in gain table, generated at build time into build/gen/arrest_gains_table.h by
- * cli/arrest-gains (mk/gains.mk). No number here is typed by hand.
+ * Layer: CAST (uses core). The compiled-in gain tables: src/cast/gains_<design>.h, written by
+ * arrest-gains (`make gains-tables`) and checked by `make check-gains-tables` to be exactly what
+ * the tool writes; no number here is typed by hand and no firmware build runs the solver.
+ * ARREST_GAINS_PROTOTYPE selects the prototype design (dt = 4 s), else the emulation design.
  */
 #include "arrest/gains.h"
 
 #include <string.h>
 
-#include "arrest_gains_table.h"
+#if defined(ARREST_GAINS_PROTOTYPE)
+#include "gains_prototype.h"
+#else
+#include "gains_emulation.h"
+#endif
 
 static const arrest_real_t k_opt[3][3] = ARREST_GAINS_OPTIMISTIC_K;
 static const arrest_real_t l_opt[3][3] = ARREST_GAINS_OPTIMISTIC_L;

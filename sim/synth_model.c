@@ -3,7 +3,6 @@
  * The equations are those of docs/channel-model.md; the section numbers below refer to it.
  */
 #include "synth_model.h"
-#include "cliutil.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -495,7 +494,7 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
         }
     }
 
-    for (k = 0; k < total && !cli_interrupted; k++) {
+    for (k = 0; k < total && !(cfg->stop && *cfg->stop); k++) {
         int64_t t_k = (int64_t)k * cfg->dt_us;
         double turn = 0.0;
         double v_prev = 0.0;

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "arrest/sweep.h"
-#include "mathx.h"
+#include "../core/mathx.h"
 
 static void fill_zero(arrest_pattern_t *p)
 {

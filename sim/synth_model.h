@@ -9,6 +9,7 @@
 #define SYNTH_MODEL_H
 
 #include <stdint.h>
+#include <signal.h>
 #include <stdio.h>
 
 #include "synth_pattern.h"
@@ -92,6 +93,8 @@ typedef struct {
     double calib_d_m[SYNTH_MAX_CALIB];
     int n_calib; /**< 0: tracking mode */
     long calib_sweeps;
+    /** set to nonzero (e.g. by a signal handler) to stop early; NULL: never */
+    const volatile sig_atomic_t *stop;
 } synth_config_t;
 
 /** Margin kept between an agent and the area's edge, m. */

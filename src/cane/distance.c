@@ -3,7 +3,7 @@
  */
 #include "arrest/distance.h"
 
-#include "mathx.h"
+#include "../core/mathx.h"
 
 static arrest_err_t check_pl(const arrest_pathloss_t *pl)
 {
