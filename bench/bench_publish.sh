@@ -1,6 +1,6 @@
 #!/bin/sh
 # bench_publish.sh: sustained publishing rate of arrest-replay over Cyclone DDS (reliable) and
-# LCM to one arrest-listen, against the same replay without publishing (issue 8,
+# LCM to one arrest-listen, against the same replay without publishing (
 # `make bench-publish`). Numbers only; no timing assertion. Loss is checked, not assumed: every
 # reliable keep-all DDS run must deliver every estimate (the listener's count = the replay's rows,
 # no gap, the same bytes), else the benchmark fails. Keep-last N (the tool's default is 10) may

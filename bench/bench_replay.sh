@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench_replay.sh: arrest-replay end to end (issue 8, target 4): a synthetic trace of SWEEPS sweeps
+# bench_replay.sh: arrest-replay end to end (target 4): a synthetic trace of SWEEPS sweeps
 # read from a file, CSV written to /dev/null, RUNS timed runs; the previous version (the tools of
 # git revision BASE_REV, built once from `git archive` into OUT/base-REV) is timed alternately in
 # the same run, so that the ratio means something on a shared machine. Prints medians, sweeps/s,

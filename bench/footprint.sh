@@ -1,5 +1,5 @@
 #!/bin/sh
-# footprint.sh: flash, RAM, stack and heap footprint of libarrest on the Cortex-M3 (issue 8,
+# footprint.sh: flash, RAM, stack and heap footprint of libarrest on the Cortex-M3 (
 # `make bench-footprint`). Measures, does not assert: prints each figure against its target and
 # exits 0 unless something could not be measured (FP_STRICT=1: also exit 1 when a target is missed).
 #

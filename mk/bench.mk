@@ -1,4 +1,4 @@
-# mk/bench.mk: benchmarks (issue 8). Never part of make test; numbers go to docs/performance.md.
+# mk/bench.mk: benchmarks. Never part of make test; numbers go to docs/performance.md.
 #
 #   make bench          all of the below, printed with the machine's description
 #   make bench-host     estimator throughput on this machine (fast path vs reference, medians)
@@ -55,7 +55,7 @@ bench-host: bench-machine $(BENCH_O)/bench_host
 bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
 
-# the previous version timed alternately by bench-replay (session 1's last commit; "" = none)
+# the previous version timed alternately by bench-replay (a git revision; "" = none)
 BENCH_BASE_REV ?= f56e077
 bench-replay: bench-machine tools
 	@sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) "$(BENCH_BASE_REV)"

@@ -1,4 +1,4 @@
-# mk/emulate.mk: arrest-emulate, the closed-loop emulation of Section VII (issue 7).
+# mk/emulate.mk: arrest-emulate, the closed-loop emulation of Section VII.
 #
 #   make tools          also builds $(O)/bin/arrest-emulate
 #   make test-emulate   end-to-end tests (test/cli/test_emulate.sh)

@@ -1,4 +1,4 @@
-# mk/firmware.mk: firmware modules tests, cross build, on-target test (issue 6).
+# mk/firmware.mk: firmware modules tests, cross build, on-target test.
 # Included before mk/tests.mk. docs/firmware.md describes all of it.
 #
 #   make cross               the library for Cortex-M3 (all of ARREST_SRC) into $(CROSS_O):

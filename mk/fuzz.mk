@@ -1,4 +1,4 @@
-# mk/fuzz.mk: reliability (issue 9, docs/reliability.md): libFuzzer targets, sensor and link
+# mk/fuzz.mk: reliability (docs/reliability.md): libFuzzer targets, sensor and link
 # fault tests, the soak run, the tools on bad input, the load test.
 #
 #   make fuzz            build the fuzz targets (clang, libFuzzer + ASan + UBSan) and run each for

@@ -1,4 +1,4 @@
-# mk/middleware.mk: publishing over Cyclone DDS and LCM (issue 5, docs/publishing.md).
+# mk/middleware.mk: publishing over Cyclone DDS and LCM (docs/publishing.md).
 #
 # Include it before mk/tools.mk: the arrest-replay link line there uses MW_REPLAY_OBJ and
 # MW_LDLIBS, which must be set by then.

@@ -1,4 +1,4 @@
-# mk/ports.mk: the RIOT and mbed ports (issue 6). Include it after mk/tools.mk (it needs BIN)
+# mk/ports.mk: the RIOT and mbed ports. Include it after mk/tools.mk (it needs BIN)
 # and before mk/tests.mk (it adds to TEST_TARGETS).
 #
 # Needs no SDK:

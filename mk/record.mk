@@ -1,5 +1,5 @@
 # mk/record.mk: arrest-record, the host bridge from the radio MCU's serial stream to a trace
-# (issue 6, docs/record.md), and its end-to-end test.
+# (docs/record.md), and its end-to-end test.
 #
 #   make tools          also builds $(O)/bin/arrest-record
 #   make $(O)/bin/arrest-record   just the tool

@@ -1,4 +1,4 @@
-# mk/synth.mk: arrest-synth and the shipped traces (issue 4).
+# mk/synth.mk: arrest-synth and the shipped traces.
 #
 #   make tools         also builds $(O)/bin/arrest-synth
 #   make traces        regenerates every shipped trace under traces/ (scripts/make-traces.sh)

@@ -10,7 +10,7 @@ set -eu
 
 # Build and unit tests
 PKGS="build-essential pkg-config libcmocka-dev clang"
-# libFuzzer and the sanitizer runtimes for clang (fuzz targets, issue 9)
+# libFuzzer and the sanitizer runtimes for clang (fuzz targets)
 PKGS="$PKGS libclang-rt-14-dev"
 # Reference numerics for test vectors (python3-scipy) and plots (gnuplot-nox)
 PKGS="$PKGS python3 python3-numpy python3-scipy gnuplot-nox"

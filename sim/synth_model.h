@@ -117,7 +117,7 @@ long synth_total_sweeps(const synth_config_t *cfg);
 int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *out, char *err,
               size_t errlen);
 
-/* ---- one sweep at a time, for closed-loop tools (arrest-emulate, issue 7) ------------------- */
+/* ---- one sweep at a time, for closed-loop tools (arrest-emulate) ------------------- */
 
 /**
  * The channel of docs/channel-model.md ("Received power of one sample", steps 1-5) as a generator

@@ -1,5 +1,5 @@
 /*
- * Reliability under faults (issue 9, docs/reliability.md).
+ * Reliability under faults (docs/reliability.md).
  *
  * Sensor faults: sweeps with 0-100 % of their samples missing (at random and in bursts), stuck
  * RSSI, RSSI at the radio's floor and at saturation, clipped main lobes, interference, a Leader

@@ -20,7 +20,7 @@
 #include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
-#include "publish.h" /* publishing (issue 5) */
+#include "publish.h" /* publishing */
 #include "replay_out.h"
 #include "stats.h"
 #include "trace.h"
@@ -76,7 +76,7 @@ static void help(void)
 "                      gnuplot to --plot-out FILE (.svg or .png; default sweep-N.svg) and stop\n"
 "  -h, --help          this help;  -V, --version  version\n",
            PROG, (double)g.dt_s, (double)g.v_l_max_mps, arrest_gains_builtin_design());
-    publish_help(stdout); /* publishing (issue 5) */
+    publish_help(stdout); /* publishing */
     printf("\n"
 "Output columns: %s\n"
 "  (+ %s with ground truth)\n"
@@ -107,7 +107,7 @@ typedef struct {
     int progress;
     long plot_sweep;
     const char *plot_out;
-    publish_opts_t pub; /* publishing (issue 5) */
+    publish_opts_t pub; /* publishing */
 } opts_t;
 
 
@@ -130,14 +130,14 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
         { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
         { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
-        PUBLISH_REPLAY_LONG_OPTIONS, /* publishing (issue 5) */
+        PUBLISH_REPLAY_LONG_OPTIONS, /* publishing */
         { NULL, 0, NULL, 0 }
     };
     static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
     char why[300];
     int c;
     memset(o, 0, sizeof(*o));
-    publish_opts_init(&o->pub, 0); /* publishing (issue 5) */
+    publish_opts_init(&o->pub, 0); /* publishing */
     o->aoa = aoa;
     o->strategy = ARREST_STRATEGY_PRAGMATIC;
     o->plot_sweep = -1;
@@ -199,7 +199,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PLOTOUT: o->plot_out = optarg; break;
         case '?':
         default:
-            /* ---- publishing (issue 5): options of cli/publish.h ---- */
+            /* ---- publishing: options of cli/publish.h ---- */
             if (c != '?') {
                 int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
                 if (prc < 0) {
@@ -238,7 +238,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     if (o->plot_out != NULL && o->plot_sweep < 0) {
         usage_error("--plot-out needs --plot-sweep");
     }
-    if (publish_opts_check(&o->pub, why, sizeof(why)) != 0) { /* publishing (issue 5) */
+    if (publish_opts_check(&o->pub, why, sizeof(why)) != 0) { /* publishing */
         usage_error("%s", why);
     }
 }
@@ -342,7 +342,7 @@ int main(int argc, char **argv)
     static trace_sweep_t acc;
     static arrest_tracker_t trk;
     static stats_t st_d, st_a, st_v;
-    static publisher_t pub; /* publishing (issue 5) */
+    static publisher_t pub; /* publishing */
     arrest_tracker_config_t cfg;
     replay_out_t out;
     char err[CSV_MAX_LINE + 300];
@@ -438,7 +438,7 @@ int main(int argc, char **argv)
         usage_error("invalid controller configuration: %s", arrest_strerror(e));
     }
 
-    /* ---- publishing (issue 5): open the middlewares, wait for readers ---- */
+    /* ---- publishing: open the middlewares, wait for readers ---- */
     if (o.plot_sweep < 0 &&
         publish_open(&pub, &o.pub, (int32_t)cfg.aoa.method, (int32_t)cfg.strategy, PROG) != 0) {
         return 1;
@@ -549,7 +549,7 @@ reopen:
         if (replay_out_row(&out, &row) != 0) {
             goto write_error;
         }
-        /* publishing (issue 5): the row just printed, and its sweep */
+        /* publishing: the row just printed, and its sweep */
         publish_row(&pub, &row, &acc.sw, acc.t_first + loop_t_offset, acc.has_vf ? acc.vf : NAN,
                     acc.has_turn ? acc.turn : NAN, acc.obstacle);
         sweeps_out++;
@@ -621,7 +621,7 @@ done:
         }
     }
     trace_close(&tr);
-    /* publishing (issue 5): wait for acknowledgements (bounded), linger, close */
+    /* publishing: wait for acknowledgements (bounded), linger, close */
     if (publish_close(&pub) != 0 && status == 0) {
         status = 1;
     }
@@ -633,6 +633,6 @@ done:
 write_error:
     fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
     trace_close(&tr);
-    publish_close(&pub); /* publishing (issue 5) */
+    publish_close(&pub); /* publishing */
     return 1;
 }

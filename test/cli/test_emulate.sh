@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_emulate.sh: end-to-end tests of arrest-emulate (issue 7, docs/emulation.md).
+# test_emulate.sh: end-to-end tests of arrest-emulate (docs/emulation.md).
 #
 # Usage: test/cli/test_emulate.sh [EMU]     run from the repository root
 #   EMU (argument or environment variable) is the tool, default build/bin/arrest-emulate;

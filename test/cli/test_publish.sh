@@ -1,5 +1,5 @@
 #!/bin/sh
-# End-to-end tests of publishing: arrest-replay --publish dds|lcm and arrest-listen (issue 5).
+# End-to-end tests of publishing: arrest-replay --publish dds|lcm and arrest-listen.
 # Usage: test/cli/test_publish.sh BINDIR
 #
 # NETWORK SAFETY: every DDS or LCM process below runs inside one private network namespace that

@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_synth.sh: end-to-end tests of arrest-synth and of the shipped traces (issue 4).
+# test_synth.sh: end-to-end tests of arrest-synth and of the shipped traces.
 #
 # Usage: test/cli/test_synth.sh [SYNTH]     run from the repository root
 #   SYNTH (argument or environment variable) is the tool, default build/bin/arrest-synth;

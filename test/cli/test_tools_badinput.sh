@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_tools_badinput.sh: every host tool on bad input and bad output (issue 9,
+# test_tools_badinput.sh: every host tool on bad input and bad output (
 # docs/reliability.md): a file that does not exist, a directory given as a file, a file that
 # cannot be read (permission denied, an I/O error), stdout and output files on a full device
 # (/dev/full) and on a full file system, a reader that closes the pipe early (SIGPIPE), SIGINT
