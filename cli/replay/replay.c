@@ -334,305 +334,384 @@ static void sleep_s(double s)
     }
 }
 
-int main(int argc, char **argv)
-{
-    static opts_t o;
-    static arrest_pattern_t pattern;
-    static trace_reader_t tr;
-    static trace_sweep_t acc;
-    static arrest_tracker_t trk;
-    static stats_t st_d, st_a, st_v;
-    static publisher_t pub; /* publishing */
+/* Everything one replay holds: the inputs, the tracker, the output and the running counters. */
+typedef struct {
+    opts_t o;
+    arrest_pattern_t pattern;
+    trace_reader_t tr;
+    trace_sweep_t acc;
+    arrest_tracker_t trk;
     arrest_tracker_config_t cfg;
+    stats_t st_d, st_a, st_v;
+    publisher_t pub;
     replay_out_t out;
     char err[CSV_MAX_LINE + 300];
-    double eta = 0, pref = 0;
-    int calibrated = 0;
-    double t_origin = 0;
-    int have_origin = 0;
-    double loop_t_offset = 0;
-    long loop_sweep_offset = 0;
-    long max_sweep_seen = 0;
-    double max_t_seen = 0;
-    double wall0 = 0, trace0 = 0;
-    int have_pace = 0;
-    double next_progress = 0;
-    unsigned long rows = 0, sweeps_out = 0;
-    long file_size = -1;
-    double last_cmd_v = 0.0;
+    double eta, pref;
+    int calibrated;
+    double t_origin;        /* trace time of this pass's first sweep */
+    int have_origin;
+    double loop_t_offset;   /* --loop: the continuous timeline over passes */
+    long loop_sweep_offset;
+    long max_sweep_seen;
+    double max_t_seen;
+    double wall0, trace0;   /* --rate pacing */
+    int have_pace;
+    double next_progress;
+    unsigned long rows, sweeps_out;
+    long file_size;
+    double last_cmd_v;
     int has_truth;
-    int rc = 0;
-    int status = 0;
-    arrest_err_t e;
+    int status;
+} replay_t;
 
-    parse_opts(argc, argv, &o);
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE), reported once */
+/* What a pass over the trace, or one sweep of it, ends with. */
+enum { R_NEXT, R_STOP, R_AGAIN, R_DONE, R_WRITE_ERROR, R_FATAL };
 
-    if (o.pattern != NULL) {
-        if (patternfile_load(o.pattern, &pattern, err, sizeof(err)) != 0) {
-            fprintf(stderr, "%s: %s\n", PROG, err);
+/* Pattern and path-loss calibration (file, --eta/--pref, or eq. (7) on the first sweep). */
+static int load_inputs(replay_t *r)
+{
+    if (r->o.pattern != NULL) {
+        if (patternfile_load(r->o.pattern, &r->pattern, r->err, sizeof(r->err)) != 0) {
+            fprintf(stderr, "%s: %s\n", PROG, r->err);
             return 1;
         }
     } else {
-        arrest_pattern_model(&pattern);
+        arrest_pattern_model(&r->pattern);
     }
-
-    if (o.calib != NULL) {
+    if (r->o.calib != NULL) {
         int pairs, ns;
-        if (load_calibration(o.calib, &eta, &pref, &pairs, &ns) != 0) {
+        if (load_calibration(r->o.calib, &r->eta, &r->pref, &pairs, &ns) != 0) {
             return 1;
         }
         fprintf(stderr, "%s: calibration %s: eta %.4f, P_ref %.2f dBm (%d sweeps, %d pairs)\n", PROG,
-                o.calib, eta, pref, ns, pairs);
-        calibrated = 1;
-    } else if (o.have_eta) {
-        eta = o.eta;
-        pref = o.pref;
-        calibrated = 1;
+                r->o.calib, r->eta, r->pref, ns, pairs);
+        r->calibrated = 1;
+    } else if (r->o.have_eta) {
+        r->eta = r->o.eta;
+        r->pref = r->o.pref;
+        r->calibrated = 1;
     } else {
-        pref = o.pref; /* eta from the first sweep, eq. (7) */
+        r->pref = r->o.pref; /* eta from the first sweep, eq. (7) */
     }
+    return 0;
+}
 
-    /* controller configuration; gains compiled in, or solved now for the given design */
-    arrest_tracker_config_default(&cfg, o.strategy);
-    cfg.aoa = o.aoa;
-    cfg.compensate_distance = (uint8_t)o.compensate;
-    cfg.mpc_enable = (uint8_t)o.mpc;
-    cfg.seed = (uint32_t)o.seed;
-    if (o.have_dt || o.have_vl || o.have_vf) {
-        double dt = o.have_dt ? o.dt : (double)cfg.dt_s;
-        double vl = o.have_vl ? o.vl : (double)cfg.gains.v_l_max_mps;
-        double vf = o.have_vf ? o.vf : 1.8 * vl;
-        cfg.dt_s = (arrest_real_t)dt;
-        cfg.v_f_max_mps = (arrest_real_t)vf;
-        if (o.strategy != ARREST_STRATEGY_BASELINE) {
-            double K[3][3], L[3][3];
-            static arrest_dare_lqg_t design;
-            int i, j;
-            e = arrest_dare_arrest_gains(o.strategy == ARREST_STRATEGY_OPTIMISTIC ? ARREST_DARE_OPTIMISTIC
-                                                                                 : ARREST_DARE_PRAGMATIC,
-                                         dt, vl, vf, K, L, &design);
-            if (e != ARREST_OK) {
-                char why[512];
-                arrest_dare_format(&design.fault, why, sizeof(why));
-                usage_error("cannot design gains for dt %g, v_L^max %g, v_F^max %g: %s", dt, vl, vf, why);
-            }
-            for (i = 0; i < 3; i++) {
-                for (j = 0; j < 3; j++) {
-                    cfg.gains.K[i][j] = (arrest_real_t)K[i][j];
-                    cfg.gains.L[i][j] = (arrest_real_t)L[i][j];
-                }
-            }
-            cfg.gains.dt_s = (arrest_real_t)dt;
-            cfg.gains.v_l_max_mps = (arrest_real_t)vl;
-            cfg.gains.v_f_max_mps = (arrest_real_t)vf;
+/* Gains solved now for --dt/--vl-max/--vf-max (the compiled-in ones are for the shipped design). */
+static void design_gains(arrest_tracker_config_t *cfg, const opts_t *o)
+{
+    double dt = o->have_dt ? o->dt : (double)cfg->dt_s;
+    double vl = o->have_vl ? o->vl : (double)cfg->gains.v_l_max_mps;
+    double vf = o->have_vf ? o->vf : 1.8 * vl;
+    double K[3][3], L[3][3];
+    static arrest_dare_lqg_t design;
+    arrest_err_t e;
+    int i, j;
+    cfg->dt_s = (arrest_real_t)dt;
+    cfg->v_f_max_mps = (arrest_real_t)vf;
+    if (o->strategy == ARREST_STRATEGY_BASELINE) {
+        return;
+    }
+    e = arrest_dare_arrest_gains(o->strategy == ARREST_STRATEGY_OPTIMISTIC ? ARREST_DARE_OPTIMISTIC
+                                                                          : ARREST_DARE_PRAGMATIC,
+                                 dt, vl, vf, K, L, &design);
+    if (e != ARREST_OK) {
+        char why[512];
+        arrest_dare_format(&design.fault, why, sizeof(why));
+        usage_error("cannot design gains for dt %g, v_L^max %g, v_F^max %g: %s", dt, vl, vf, why);
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            cfg->gains.K[i][j] = (arrest_real_t)K[i][j];
+            cfg->gains.L[i][j] = (arrest_real_t)L[i][j];
         }
     }
-    cfg.pathloss.p_ref_dbm = (arrest_real_t)pref;
-    cfg.pathloss.eta = (arrest_real_t)(calibrated ? eta : 2.0);
-    cfg.pathloss.d_ref_m = ARREST_R(ARREST_D_REF_M);
-    e = arrest_tracker_init(&trk, &cfg, &pattern);
+    cfg->gains.dt_s = (arrest_real_t)dt;
+    cfg->gains.v_l_max_mps = (arrest_real_t)vl;
+    cfg->gains.v_f_max_mps = (arrest_real_t)vf;
+}
+
+/* The controller configuration; exits with a usage error when the library refuses it. */
+static void setup_tracker(replay_t *r)
+{
+    arrest_tracker_config_t *cfg = &r->cfg;
+    arrest_err_t e;
+    arrest_tracker_config_default(cfg, r->o.strategy);
+    cfg->aoa = r->o.aoa;
+    cfg->compensate_distance = (uint8_t)r->o.compensate;
+    cfg->mpc_enable = (uint8_t)r->o.mpc;
+    cfg->seed = (uint32_t)r->o.seed;
+    if (r->o.have_dt || r->o.have_vl || r->o.have_vf) {
+        design_gains(cfg, &r->o);
+    }
+    cfg->pathloss.p_ref_dbm = (arrest_real_t)r->pref;
+    cfg->pathloss.eta = (arrest_real_t)(r->calibrated ? r->eta : 2.0);
+    cfg->pathloss.d_ref_m = ARREST_R(ARREST_D_REF_M);
+    e = arrest_tracker_init(&r->trk, cfg, &r->pattern);
     if (e != ARREST_OK) {
         usage_error("invalid controller configuration: %s", arrest_strerror(e));
     }
+}
 
-    /* ---- publishing: open the middlewares, wait for readers ---- */
-    if (o.plot_sweep < 0 &&
-        publish_open(&pub, &o.pub, (int32_t)cfg.aoa.method, (int32_t)cfg.strategy, PROG) != 0) {
+/* eta by eq. (7) from the first sweep, when no calibration was given. */
+static int calibrate_first(replay_t *r)
+{
+    arrest_real_t m;
+    arrest_real_t et;
+    if (arrest_sweep_mean(&r->acc.sw, &m) != ARREST_OK ||
+        arrest_eta_initial((arrest_real_t)r->pref, m, (arrest_real_t)r->o.d0,
+                           ARREST_R(ARREST_D_REF_M), &et) != ARREST_OK) {
+        fprintf(stderr, "%s: %s: sweep %ld: cannot estimate eta by eq. (7) from the first "
+                "sweep (d0 %g m, P_ref %g dBm): %s\n", PROG, r->tr.r.name, r->acc.id, r->o.d0,
+                r->pref, r->acc.sw.n_valid ? "power not below P_ref" : "no samples");
         return 1;
     }
-    /* ---- end publishing ---- */
+    r->trk.cfg.pathloss.eta = et;
+    r->calibrated = 1;
+    fprintf(stderr, "%s: eta %.4f from the first sweep (eq. (7))\n", PROG, (double)et);
+    return 0;
+}
 
-    stats_init(&st_d, "distance", "m", 0.001, 1.0);
-    stats_init(&st_a, "angle", "deg", 0.01, 40.0);
-    stats_init(&st_v, "speed", "m/s", 0.001, 1.0);
-
-reopen:
-    if (trace_open(&tr, o.trace, sweeps_out == 0 && loop_sweep_offset == 0 ? stderr : NULL, PROG) != 0) {
-        fprintf(stderr, "%s: %s\n", PROG, tr.r.err);
-        return 1;
+static void show_progress(replay_t *r)
+{
+    double tn = now_s();
+    if (tn >= r->next_progress) {
+        long pos = r->tr.r.fp != stdin ? csv_tell(&r->tr.r) : -1;
+        if (r->file_size > 0 && pos >= 0) {
+            fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, r->sweeps_out, r->rows,
+                    100.0 * (double)pos / (double)r->file_size);
+        } else {
+            fprintf(stderr, "\r%s: %lu sweeps, %lu rows   ", PROG, r->sweeps_out, r->rows);
+        }
+        r->next_progress = tn + 0.5;
     }
-    if (tr.r.fp != stdin) {
+}
+
+/* The output row of one period: print it (paced with --rate), publish it, score it. */
+static int emit_row(replay_t *r, const arrest_tracker_result_t *res)
+{
+    trace_sweep_t *acc = &r->acc;
+    replay_row_t row;
+    memset(&row, 0, sizeof(row));
+    row.sweep = acc->id + r->loop_sweep_offset;
+    row.t_s = acc->t_last + r->loop_t_offset;
+    row.res = res;
+    row.has_truth = r->has_truth;
+    row.truth_d = trace_sweep_true_d(acc);
+    row.truth_aoa = trace_sweep_true_aoa(acc);
+    row.truth_vl = trace_sweep_true_vl(acc);
+    if (r->o.rate > 0) {
+        if (!r->have_pace) {
+            r->wall0 = now_s();
+            r->trace0 = row.t_s;
+            r->have_pace = 1;
+        }
+        sleep_s((row.t_s - r->trace0) / r->o.rate - (now_s() - r->wall0));
+    }
+    if (replay_out_row(&r->out, &row) != 0) {
+        return R_WRITE_ERROR;
+    }
+    /* publishing: the row just printed, and its sweep */
+    publish_row(&r->pub, &row, &acc->sw, acc->t_first + r->loop_t_offset,
+                acc->has_vf ? acc->vf : NAN, acc->has_turn ? acc->turn : NAN, acc->obstacle);
+    r->sweeps_out++;
+    if (r->o.truth && r->has_truth) {
+        if (acc->n_d) {
+            stats_add(&r->st_d, row.err_d);
+        }
+        if (acc->n_a) {
+            stats_add(&r->st_a, row.err_aoa);
+        }
+        if (acc->n_v) {
+            stats_add(&r->st_v, row.err_vl);
+        }
+    }
+    if (r->o.progress) {
+        show_progress(r);
+    }
+    return R_NEXT;
+}
+
+/* One decision period; the window is on the continuous timeline of all loops. */
+static int replay_sweep(replay_t *r)
+{
+    trace_sweep_t *acc = &r->acc;
+    arrest_tracker_result_t res;
+    double vf = acc->has_vf ? acc->vf : r->last_cmd_v;
+    double rel;
+    arrest_err_t e;
+    if (!r->have_origin) {
+        r->t_origin = acc->t_first;
+        r->have_origin = 1;
+    }
+    if (acc->id > r->max_sweep_seen) {
+        r->max_sweep_seen = acc->id;
+    }
+    if (acc->t_first > r->max_t_seen) {
+        r->max_t_seen = acc->t_first; /* the next pass starts one period after the last sweep */
+    }
+    r->rows = r->tr.rows;
+    rel = r->loop_t_offset + acc->t_first - r->t_origin;
+    if (r->o.plot_sweep < 0) {
+        if (r->o.have_duration && rel >= r->o.start + r->o.duration - 1e-9) {
+            stop_requested = 2; /* the window is over: stop, as if the trace ended */
+            return R_STOP;
+        }
+        if (rel < r->o.start - 1e-9) {
+            return R_NEXT;
+        }
+    }
+    if (!r->calibrated && calibrate_first(r) != 0) {
+        r->status = 1;
+        return R_DONE;
+    }
+    if (acc->has_turn) {
+        arrest_tracker_set_turn(&r->trk, (arrest_real_t)acc->turn);
+    }
+    e = arrest_tracker_step(&r->trk, &acc->sw, (arrest_real_t)vf, acc->obstacle, &res);
+    if (e != ARREST_OK) {
+        fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, r->tr.r.name,
+                acc->id, arrest_strerror(e));
+        r->status = 1;
+        return R_DONE;
+    }
+    r->last_cmd_v = (double)res.v_f_cmd_mps;
+    if (r->o.plot_sweep >= 0) {
+        if (acc->id == r->o.plot_sweep) {
+            r->status = replay_plot_sweep(&acc->sw, &r->pattern, &res, trace_sweep_true_aoa(acc),
+                                          r->o.plot_out, acc->id, PROG);
+            return R_DONE;
+        }
+        return R_NEXT;
+    }
+    return emit_row(r, &res);
+}
+
+/* One pass over the trace: R_AGAIN when --loop asks for another, else R_DONE (r->status),
+ * R_WRITE_ERROR or R_FATAL (the trace cannot be opened). */
+static int replay_pass(replay_t *r)
+{
+    int first = r->sweeps_out == 0 && r->loop_sweep_offset == 0;
+    int rc = 0;
+    int k = R_NEXT;
+    if (trace_open(&r->tr, r->o.trace, first ? stderr : NULL, PROG) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, r->tr.r.err);
+        return R_FATAL;
+    }
+    if (r->tr.r.fp != stdin) {
         struct stat sb;
-        if (fstat(fileno(tr.r.fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
-            file_size = (long)sb.st_size;
+        if (fstat(fileno(r->tr.r.fp), &sb) == 0 && S_ISREG(sb.st_mode)) {
+            r->file_size = (long)sb.st_size;
         }
     }
-    has_truth = tr.has_truth;
-    if (sweeps_out == 0 && loop_sweep_offset == 0) {
-        replay_out_init(&out, stdout, o.jsonl, has_truth, o.rate > 0);
-        if (o.plot_sweep < 0 && replay_out_header(&out) != 0) {
-            goto write_error;
+    r->has_truth = r->tr.has_truth;
+    if (first) {
+        replay_out_init(&r->out, stdout, r->o.jsonl, r->has_truth, r->o.rate > 0);
+        if (r->o.plot_sweep < 0 && replay_out_header(&r->out) != 0) {
+            return R_WRITE_ERROR;
         }
     }
+    while (!stop_requested && (rc = trace_next_sweep(&r->tr, &r->acc)) == 1) {
+        k = replay_sweep(r);
+        if (k != R_NEXT) {
+            break;
+        }
+    }
+    if (k == R_DONE || k == R_WRITE_ERROR) {
+        return k;
+    }
+    if (k == R_NEXT && rc < 0 && !stop_requested) {
+        fprintf(stderr, "%s: %s\n", PROG, r->tr.r.err);
+        r->status = 1;
+        return R_DONE;
+    }
+    r->rows = r->tr.rows;
+    if (r->o.plot_sweep >= 0) {
+        fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, r->tr.r.name, r->o.plot_sweep);
+        r->status = 1;
+        return R_DONE;
+    }
+    if (r->o.loop && !stop_requested) {
+        trace_close(&r->tr);
+        r->loop_sweep_offset += r->max_sweep_seen + 1;
+        r->loop_t_offset += r->max_t_seen - r->t_origin + (double)r->cfg.dt_s;
+        r->have_origin = 0;
+        r->max_sweep_seen = 0;
+        r->max_t_seen = 0;
+        return R_AGAIN;
+    }
+    return R_DONE;
+}
 
-    while (!stop_requested && (rc = trace_next_sweep(&tr, &acc)) == 1) {
-        /* one decision period; the window is on the continuous timeline of all loops */
-        double rel;
-        arrest_tracker_result_t res;
-        replay_row_t row;
-        double vf = acc.has_vf ? acc.vf : last_cmd_v;
-        if (!have_origin) {
-            t_origin = acc.t_first;
-            have_origin = 1;
-        }
-        if (acc.id > max_sweep_seen) {
-            max_sweep_seen = acc.id;
-        }
-        if (acc.t_first > max_t_seen) {
-            max_t_seen = acc.t_first; /* the next pass starts one period after the last sweep */
-        }
-        rows = tr.rows;
-        rel = loop_t_offset + acc.t_first - t_origin;
-        if (o.plot_sweep < 0) {
-            if (o.have_duration && rel >= o.start + o.duration - 1e-9) {
-                stop_requested = 2; /* the window is over: stop, as if the trace ended */
-                break;
-            }
-            if (rel < o.start - 1e-9) {
-                continue;
-            }
-        }
-        if (!calibrated) {
-            arrest_real_t m;
-            arrest_real_t et;
-            if (arrest_sweep_mean(&acc.sw, &m) != ARREST_OK ||
-                (e = arrest_eta_initial((arrest_real_t)pref, m, (arrest_real_t)o.d0,
-                                        ARREST_R(ARREST_D_REF_M), &et)) != ARREST_OK) {
-                fprintf(stderr, "%s: %s: sweep %ld: cannot estimate eta by eq. (7) from the first "
-                        "sweep (d0 %g m, P_ref %g dBm): %s\n", PROG, tr.r.name, acc.id, o.d0, pref,
-                        acc.sw.n_valid ? "power not below P_ref" : "no samples");
-                status = 1;
-                goto done;
-            }
-            trk.cfg.pathloss.eta = et;
-            calibrated = 1;
-            fprintf(stderr, "%s: eta %.4f from the first sweep (eq. (7))\n", PROG, (double)et);
-        }
-        if (acc.has_turn) {
-            arrest_tracker_set_turn(&trk, (arrest_real_t)acc.turn);
-        }
-        e = arrest_tracker_step(&trk, &acc.sw, (arrest_real_t)vf, acc.obstacle, &res);
-        if (e != ARREST_OK) {
-            fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, tr.r.name,
-                    acc.id, arrest_strerror(e));
-            status = 1;
-            goto done;
-        }
-        last_cmd_v = (double)res.v_f_cmd_mps;
-        if (o.plot_sweep >= 0) {
-            if (acc.id == o.plot_sweep) {
-                status = replay_plot_sweep(&acc.sw, &pattern, &res, trace_sweep_true_aoa(&acc),
-                                           o.plot_out, acc.id, PROG);
-                goto done;
-            }
-            continue;
-        }
-        memset(&row, 0, sizeof(row));
-        row.sweep = acc.id + loop_sweep_offset;
-        row.t_s = acc.t_last + loop_t_offset;
-        row.res = &res;
-        row.has_truth = has_truth;
-        row.truth_d = trace_sweep_true_d(&acc);
-        row.truth_aoa = trace_sweep_true_aoa(&acc);
-        row.truth_vl = trace_sweep_true_vl(&acc);
-        if (o.rate > 0) {
-            if (!have_pace) {
-                wall0 = now_s();
-                trace0 = row.t_s;
-                have_pace = 1;
-            }
-            sleep_s((row.t_s - trace0) / o.rate - (now_s() - wall0));
-        }
-        if (replay_out_row(&out, &row) != 0) {
-            goto write_error;
-        }
-        /* publishing: the row just printed, and its sweep */
-        publish_row(&pub, &row, &acc.sw, acc.t_first + loop_t_offset, acc.has_vf ? acc.vf : NAN,
-                    acc.has_turn ? acc.turn : NAN, acc.obstacle);
-        sweeps_out++;
-        if (o.truth && has_truth) {
-            if (acc.n_d) {
-                stats_add(&st_d, row.err_d);
-            }
-            if (acc.n_a) {
-                stats_add(&st_a, row.err_aoa);
-            }
-            if (acc.n_v) {
-                stats_add(&st_v, row.err_vl);
-            }
-        }
-        if (o.progress) {
-            double tn = now_s();
-            if (tn >= next_progress) {
-                long pos = tr.r.fp != stdin ? csv_tell(&tr.r) : -1;
-                if (file_size > 0 && pos >= 0) {
-                    fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, sweeps_out, rows,
-                            100.0 * (double)pos / (double)file_size);
-                } else {
-                    fprintf(stderr, "\r%s: %lu sweeps, %lu rows   ", PROG, sweeps_out, rows);
-                }
-                next_progress = tn + 0.5;
-            }
-        }
-    }
-    if (rc < 0 && !stop_requested) {
-        goto data_error;
-    }
-    rows = tr.rows;
-    if (o.plot_sweep >= 0) {
-        fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, tr.r.name, o.plot_sweep);
-        status = 1;
-        goto done;
-    }
-    if (o.loop && !stop_requested) {
-        trace_close(&tr);
-        loop_sweep_offset += max_sweep_seen + 1;
-        loop_t_offset += max_t_seen - t_origin + (double)cfg.dt_s;
-        have_origin = 0;
-        max_sweep_seen = 0;
-        max_t_seen = 0;
-        goto reopen;
-    }
-    goto done;
+static int write_error(replay_t *r)
+{
+    fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+    trace_close(&r->tr);
+    publish_close(&r->pub);
+    return 1;
+}
 
-data_error:
-    fprintf(stderr, "%s: %s\n", PROG, tr.r.err);
-    status = 1;
-done:
-    if (replay_out_finish(&out) != 0) {
-        goto write_error;
+/* The end: flush, the --truth summary, close the publishers; the exit status. */
+static int finish(replay_t *r)
+{
+    if (replay_out_finish(&r->out) != 0) {
+        return write_error(r);
     }
-    if (o.progress) {
-        fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, sweeps_out, rows,
+    if (r->o.progress) {
+        fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, r->sweeps_out, r->rows,
                 stop_requested == 1 ? " (interrupted)" : "");
     }
-    if (o.truth && o.plot_sweep < 0) {
-        if (!has_truth) {
+    if (r->o.truth && r->o.plot_sweep < 0) {
+        if (!r->has_truth) {
             fprintf(stderr, "%s: --truth: the trace has no ground-truth columns\n", PROG);
         } else {
             fprintf(stderr, "%s: errors over %lu sweeps (absolute; percentiles to 0.001 m, 0.01 deg, "
-                    "0.001 m/s):\n", PROG, sweeps_out);
-            stats_print(&st_d, stderr);
-            stats_print(&st_a, stderr);
-            stats_print(&st_v, stderr);
+                    "0.001 m/s):\n", PROG, r->sweeps_out);
+            stats_print(&r->st_d, stderr);
+            stats_print(&r->st_a, stderr);
+            stats_print(&r->st_v, stderr);
         }
     }
-    trace_close(&tr);
+    trace_close(&r->tr);
     /* publishing: wait for acknowledgements (bounded), linger, close */
-    if (publish_close(&pub) != 0 && status == 0) {
-        status = 1;
+    if (publish_close(&r->pub) != 0 && r->status == 0) {
+        r->status = 1;
     }
-    if (stop_requested == 1 && status == 0) {
+    if (stop_requested == 1 && r->status == 0) {
         return 130;
     }
-    return status;
+    return r->status;
+}
 
-write_error:
-    fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
-    trace_close(&tr);
-    publish_close(&pub); /* publishing */
-    return 1;
+int main(int argc, char **argv)
+{
+    static replay_t r;
+    int k;
+
+    r.file_size = -1;
+    parse_opts(argc, argv, &r.o);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE), reported once */
+    if (load_inputs(&r) != 0) {
+        return 1;
+    }
+    setup_tracker(&r);
+    if (r.o.plot_sweep < 0 &&
+        publish_open(&r.pub, &r.o.pub, (int32_t)r.cfg.aoa.method, (int32_t)r.cfg.strategy,
+                     PROG) != 0) {
+        return 1;
+    }
+    stats_init(&r.st_d, "distance", "m", 0.001, 1.0);
+    stats_init(&r.st_a, "angle", "deg", 0.01, 40.0);
+    stats_init(&r.st_v, "speed", "m/s", 0.001, 1.0);
+    do {
+        k = replay_pass(&r);
+    } while (k == R_AGAIN);
+    if (k == R_FATAL) {
+        return 1;
+    }
+    if (k == R_WRITE_ERROR) {
+        return write_error(&r);
+    }
+    return finish(&r);
 }
