@@ -984,234 +984,271 @@ static int write_row(FILE *fp, const row_t *rw, acc_t *a, FILE *cdf)
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    static opts_t o;
-    static arrest_pattern_t pattern;
-    static synth_pattern_t spat;
-    static emu_calib_t calib;
-    static synth_config_t chan;
-    static acc_t acc;
-    static acc_t pooled[3];
-    int pooled_any[3] = { 0, 0, 0 };
-    static emu_setup_t s;
+/* Everything one arrest-emulate run holds. */
+typedef struct {
+    opts_t o;
+    arrest_pattern_t pattern;
+    synth_pattern_t spat;
+    emu_calib_t calib;
+    synth_config_t chan;
+    acc_t acc;
+    acc_t pooled[3];
+    int pooled_any[3];
+    emu_setup_t s;
     char err[CSV_MAX_LINE + 512];
-    FILE *steps_fp = NULL;
-    FILE *cdf_fp = NULL;
-    int have_calib = 0;
-    int iv;
-    int ir;
-    int icd;
-    int ica;
-    int is;
-    long total_periods = 0;
-    struct timespec t0;
-    struct timespec t1;
+    FILE *steps_fp;
+    FILE *cdf_fp;
+    int have_calib;
+    long total_periods;
+} emu_t;
 
-    parse_opts(argc, argv, &o);
-    cli_catch_signals();
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    if (o.print_channel) {
-        int i;
-        if (synth_channel_preset(o.env, &chan) != 0) {
-            usage_error("--env: unknown environment '%s'", o.env);
-        }
-        printf("--p-ref-dbm %g --eta %g --d-min-m %g --sigma-db %g --sweep-sigma-db %g "
-               "--sweep-corr %g --rays ",
-               chan.p_ref_dbm, chan.eta, chan.d_min_m, chan.sigma_db, chan.sweep_sigma_db,
-               chan.sweep_corr);
-        for (i = 0; i < chan.n_rays; i++) {
-            printf("%s%g:%g:%s", i ? "," : "", chan.rays[i].rel_db, chan.rays[i].angle_deg,
-                   chan.rays[i].per_sample ? "sample" : "sweep");
-        }
-        printf("%s --nlos-db %g --nlos-enter %g --nlos-exit %g --sensitivity-dbm %d --soft-db %g "
-               "--saturation-dbm %d --ge-p-gb %g --ge-p-bg %g --ge-loss-good %g --ge-loss-bad %g\n",
-               chan.n_rays ? "" : "none", chan.nlos_db, chan.nlos_enter, chan.nlos_exit,
-               chan.sens_dbm, chan.soft_db, chan.sat_dbm, chan.ge_p_gb, chan.ge_p_bg,
-               chan.ge_loss_good, chan.ge_loss_bad);
-        return 0;
+/* --print-channel: the preset's channel settings as options */
+static int print_channel(const opts_t *o)
+{
+    static synth_config_t chan;
+    int i;
+    if (synth_channel_preset(o->env, &chan) != 0) {
+        usage_error("--env: unknown environment '%s'", o->env);
     }
+    printf("--p-ref-dbm %g --eta %g --d-min-m %g --sigma-db %g --sweep-sigma-db %g "
+           "--sweep-corr %g --rays ",
+           chan.p_ref_dbm, chan.eta, chan.d_min_m, chan.sigma_db, chan.sweep_sigma_db,
+           chan.sweep_corr);
+    for (i = 0; i < chan.n_rays; i++) {
+        printf("%s%g:%g:%s", i ? "," : "", chan.rays[i].rel_db, chan.rays[i].angle_deg,
+               chan.rays[i].per_sample ? "sample" : "sweep");
+    }
+    printf("%s --nlos-db %g --nlos-enter %g --nlos-exit %g --sensitivity-dbm %d --soft-db %g "
+           "--saturation-dbm %d --ge-p-gb %g --ge-p-bg %g --ge-loss-good %g --ge-loss-bad %g\n",
+           chan.n_rays ? "" : "none", chan.nlos_db, chan.nlos_enter, chan.nlos_exit,
+           chan.sens_dbm, chan.soft_db, chan.sat_dbm, chan.ge_p_gb, chan.ge_p_bg,
+           chan.ge_loss_good, chan.ge_loss_bad);
+    return 0;
+}
 
-    if (o.pattern != NULL) {
-        if (patternfile_load(o.pattern, &pattern, err, sizeof(err)) != 0) {
-            fprintf(stderr, PROG ": %s\n", err);
+/* The tracker's pattern, the calibration trace and the channel model's pattern. */
+static int load_inputs(emu_t *e)
+{
+    const opts_t *o = &e->o;
+    if (o->pattern != NULL) {
+        if (patternfile_load(o->pattern, &e->pattern, e->err, sizeof(e->err)) != 0) {
+            fprintf(stderr, PROG ": %s\n", e->err);
             return 1;
         }
     } else {
-        arrest_pattern_model(&pattern);
+        arrest_pattern_model(&e->pattern);
     }
-    if (!o.ctrl) {
-        if (emu_calib_load(&calib, o.calib, &pattern, err, sizeof(err)) != 0) {
-            fprintf(stderr, PROG ": %s\n", err);
+    if (!o->ctrl) {
+        if (emu_calib_load(&e->calib, o->calib, &e->pattern, e->err, sizeof(e->err)) != 0) {
+            fprintf(stderr, PROG ": %s\n", e->err);
             return 1;
         }
-        have_calib = 1;
-        if (!calib.aoa_from_truth) {
+        e->have_calib = 1;
+        if (!e->calib.aoa_from_truth) {
             fprintf(stderr,
                     PROG ": %s: no true_aoa_deg column: each calibration sweep's Leader bearing "
                     "is estimated by the basic correlation\n",
-                    o.calib);
+                    o->calib);
         }
     }
-    if (!o.ctrl && o.source == EMU_SRC_MODEL) {
-        if (synth_channel_preset(o.env, &chan) != 0) {
-            usage_error("--env: unknown environment '%s'", o.env); /* checked already */
+    if (!o->ctrl && o->source == EMU_SRC_MODEL) {
+        if (synth_channel_preset(o->env, &e->chan) != 0) {
+            usage_error("--env: unknown environment '%s'", o->env); /* checked already */
         }
-        if (o.pattern != NULL) {
-            if (synth_pattern_load(&spat, o.pattern, err, sizeof(err)) != 0) {
-                fprintf(stderr, PROG ": %s\n", err);
+        if (o->pattern != NULL) {
+            if (synth_pattern_load(&e->spat, o->pattern, e->err, sizeof(e->err)) != 0) {
+                fprintf(stderr, PROG ": %s\n", e->err);
                 return 1;
             }
-        } else if (synth_pattern_model(&spat) != 0) {
+        } else if (synth_pattern_model(&e->spat) != 0) {
             fprintf(stderr, PROG ": out of memory\n");
             return 1;
         }
     }
-    if (o.steps != NULL) {
-        steps_fp = fopen(o.steps, "w");
-        if (steps_fp == NULL) {
-            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o.steps, strerror(errno));
+    return 0;
+}
+
+/* --steps and --cdf files, with their headers; the summary header. */
+static int open_outputs(emu_t *e)
+{
+    const opts_t *o = &e->o;
+    if (o->steps != NULL) {
+        e->steps_fp = fopen(o->steps, "w");
+        if (e->steps_fp == NULL) {
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o->steps, strerror(errno));
             return 1;
         }
-        fprintf(steps_fp, "%s\n", steps_header);
+        fprintf(e->steps_fp, "%s\n", steps_header);
     }
-    if (o.cdf != NULL) {
-        cdf_fp = fopen(o.cdf, "w");
-        if (cdf_fp == NULL) {
-            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o.cdf, strerror(errno));
+    if (o->cdf != NULL) {
+        e->cdf_fp = fopen(o->cdf, "w");
+        if (e->cdf_fp == NULL) {
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", o->cdf, strerror(errno));
             return 1;
         }
-        fprintf(cdf_fp, "strategy,vl_max_mps,vf_max_mps,ctrl_dist_err_m,ctrl_angle_err_deg,"
-                        "percent,distance_m,abs_err_d_m,abs_err_aoa_deg,abs_err_v_l_mps\n");
+        fprintf(e->cdf_fp, "strategy,vl_max_mps,vf_max_mps,ctrl_dist_err_m,ctrl_angle_err_deg,"
+                           "percent,distance_m,abs_err_d_m,abs_err_aoa_deg,abs_err_v_l_mps\n");
     }
-    if (o.csv) {
+    if (o->csv) {
         printf("%s\n", summary_header);
     }
+    return 0;
+}
 
-    /* the fixed part of the setup */
-    s.dt_s = o.dt;
-    s.periods = o.periods;
-    s.scan_concurrent = o.scan_concurrent;
-    s.init_dist_m = o.init_dist;
-    s.leader_static = o.leader_static;
-    s.leader_speed_min_frac = o.l_min_frac;
-    s.leader_turn_prob = o.l_turn_p;
-    s.leader_max_turn_deg = o.l_max_turn;
-    s.leader_reverse_prob = o.l_rev_p;
-    s.source = o.ctrl ? EMU_SRC_CTRL : o.source;
-    s.calib = &calib;
-    s.extra_noise_var_db2 = o.extra_var;
-    s.sens_dbm = o.sens_dbm;
-    s.sat_dbm = o.sat_dbm;
-    s.chan = &chan;
-    s.spat = &spat;
-    s.pattern = &pattern;
-    acc.steps_fp = steps_fp;
-    acc.ctrl = o.ctrl;
+/* The part of the emulation setup that no setting changes. */
+static void setup_fixed(emu_t *e)
+{
+    const opts_t *o = &e->o;
+    emu_setup_t *s = &e->s;
+    s->dt_s = o->dt;
+    s->periods = o->periods;
+    s->scan_concurrent = o->scan_concurrent;
+    s->init_dist_m = o->init_dist;
+    s->leader_static = o->leader_static;
+    s->leader_speed_min_frac = o->l_min_frac;
+    s->leader_turn_prob = o->l_turn_p;
+    s->leader_max_turn_deg = o->l_max_turn;
+    s->leader_reverse_prob = o->l_rev_p;
+    s->source = o->ctrl ? EMU_SRC_CTRL : o->source;
+    s->calib = &e->calib;
+    s->extra_noise_var_db2 = o->extra_var;
+    s->sens_dbm = o->sens_dbm;
+    s->sat_dbm = o->sat_dbm;
+    s->chan = &e->chan;
+    s->spat = &e->spat;
+    s->pattern = &e->pattern;
+    s->stop = &cli_interrupted;
+    e->acc.steps_fp = e->steps_fp;
+    e->acc.ctrl = o->ctrl;
+}
 
-    for (iv = 0; iv < o.vl.n; iv++) {
-        int nr = o.have_vf ? o.vf.n : o.ratio.n;
+/* LQG gains of one setting, solved now; an infeasible design marks the row instead. */
+static void setting_gains(arrest_tracker_config_t *tc, int strat, double dt, double vl, double vf,
+                          row_t *rw)
+{
+    static arrest_dare_lqg_t design;
+    double K[3][3];
+    double L[3][3];
+    int i;
+    int j;
+    arrest_err_t e = arrest_dare_arrest_gains(strat == ARREST_STRATEGY_OPTIMISTIC
+                                                  ? ARREST_DARE_OPTIMISTIC
+                                                  : ARREST_DARE_PRAGMATIC,
+                                              dt, vl, vf, K, L, &design);
+    if (e != ARREST_OK) {
+        char why[256];
+        size_t q;
+        arrest_dare_format(&design.fault, why, sizeof(why));
+        for (q = 0; why[q] != '\0'; q++) {
+            if (why[q] == '"' || why[q] == ',' || why[q] == '\\') {
+                why[q] = ';'; /* keep the JSON string and the CSV field */
+            }
+        }
+        snprintf(rw->reason, sizeof(rw->reason), "no gains: %s", why);
+        rw->feasible = 0;
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            tc->gains.K[i][j] = (arrest_real_t)K[i][j];
+            tc->gains.L[i][j] = (arrest_real_t)L[i][j];
+        }
+    }
+    tc->gains.dt_s = (arrest_real_t)dt;
+    tc->gains.v_l_max_mps = (arrest_real_t)vl;
+    tc->gains.v_f_max_mps = (arrest_real_t)vf;
+    tc->gains.strategy = (arrest_strategy_t)strat;
+}
+
+/* The tracker configuration and the setup of one setting (strategy, speeds, controller errors). */
+static void setting_config(emu_t *e, row_t *rw, int strat)
+{
+    const opts_t *o = &e->o;
+    arrest_tracker_config_t *tc = &e->s.tcfg;
+    arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
+    tc->dt_s = (arrest_real_t)o->dt;
+    tc->v_f_max_mps = (arrest_real_t)rw->vf;
+    if (e->have_calib) {
+        tc->pathloss.eta = (arrest_real_t)e->calib.eta;
+        tc->pathloss.p_ref_dbm = (arrest_real_t)e->calib.p_ref_dbm;
+    }
+    if (strat != ARREST_STRATEGY_BASELINE) {
+        setting_gains(tc, strat, o->dt, rw->vl, rw->vf, rw);
+    }
+    e->s.strategy = (arrest_strategy_t)strat;
+    e->s.vl_max_mps = rw->vl;
+    e->s.vf_max_mps = rw->vf;
+    e->s.ctrl_dist_err_m = o->ctrl ? rw->cd : 0.0;
+    e->s.ctrl_dist_sd_m = o->ctrl ? (o->have_ctrl_sd ? o->ctrl_sd : fabs(rw->cd)) : 0.0;
+    e->s.ctrl_angle_err_deg = o->ctrl ? rw->ca : 0.0;
+}
+
+/* Every run of one setting; its summary row (or its share of the pooled one). */
+static int run_setting(emu_t *e, row_t *rw, int strat)
+{
+    const opts_t *o = &e->o;
+    acc_t *acc = &e->acc;
+    long run;
+    setting_config(e, rw, strat);
+    acc_reset(acc);
+    acc->strategy = rw->strategy;
+    acc->vl = rw->vl;
+    acc->vf = rw->vf;
+    acc->cd = rw->cd;
+    acc->ca = rw->ca;
+    acc->speed_estimated = strat != ARREST_STRATEGY_BASELINE;
+    for (run = 0; rw->feasible && run < o->runs && !cli_interrupted; run++) {
+        int rc;
+        acc->run = run;
+        acc->seed = o->seed + (uint64_t)run;
+        rc = emu_run(&e->s, acc->seed, on_step, acc, e->err, sizeof(e->err));
+        if (rc == 2) {
+            fprintf(stderr, PROG ": %s: write error\n", o->steps);
+            return 1;
+        }
+        if (rc != 0) {
+            fprintf(stderr, PROG ": %s\n", e->err);
+            return 1;
+        }
+        acc->end_sum += acc->last_d;
+        acc->n_runs++;
+    }
+    e->total_periods += acc->steps;
+    if (o->pool) {
+        if (rw->feasible) {
+            acc_merge(&e->pooled[strat], acc);
+            e->pooled_any[strat] = 1;
+        }
+    } else if (write_row(stdout, rw, acc, e->cdf_fp) != 0) {
+        fprintf(stderr, PROG ": write error\n");
+        return 1;
+    }
+    return 0;
+}
+
+/* The grid of settings: v_L^max x (v_F^max or ratio) x controller errors x strategies. */
+static int run_grid(emu_t *e)
+{
+    const opts_t *o = &e->o;
+    int iv, ir, icd, ica, is;
+    for (iv = 0; iv < o->vl.n; iv++) {
+        int nr = o->have_vf ? o->vf.n : o->ratio.n;
         for (ir = 0; ir < nr; ir++) {
-            double vl = o.vl.v[iv];
-            double vf = o.have_vf ? o.vf.v[ir] : round(o.ratio.v[ir] * vl * 1e9) / 1e9;
-            double ratio = o.have_vf ? vf / vl : o.ratio.v[ir];
-            for (icd = 0; icd < o.cd.n; icd++) {
-                for (ica = 0; ica < o.ca.n; ica++) {
-                    for (is = 0; is < o.n_strategies; is++) {
-                        int strat = o.strategies[is];
+            double vl = o->vl.v[iv];
+            double vf = o->have_vf ? o->vf.v[ir] : round(o->ratio.v[ir] * vl * 1e9) / 1e9;
+            for (icd = 0; icd < o->cd.n; icd++) {
+                for (ica = 0; ica < o->ca.n; ica++) {
+                    for (is = 0; is < o->n_strategies; is++) {
                         row_t rw;
-                        long run;
-                        arrest_tracker_config_t *tc = &s.tcfg;
                         memset(&rw, 0, sizeof(rw));
-                        rw.o = &o;
-                        rw.strategy = strategy_names[strat];
+                        rw.o = o;
+                        rw.strategy = strategy_names[o->strategies[is]];
                         rw.vl = vl;
                         rw.vf = vf;
-                        rw.ratio = ratio;
-                        rw.cd = o.ctrl ? o.cd.v[icd] : NAN;
-                        rw.ca = o.ctrl ? o.ca.v[ica] : NAN;
+                        rw.ratio = o->have_vf ? vf / vl : o->ratio.v[ir];
+                        rw.cd = o->ctrl ? o->cd.v[icd] : NAN;
+                        rw.ca = o->ctrl ? o->ca.v[ica] : NAN;
                         rw.feasible = 1;
-
-                        arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
-                        tc->dt_s = (arrest_real_t)o.dt;
-                        tc->v_f_max_mps = (arrest_real_t)vf;
-                        if (have_calib) {
-                            tc->pathloss.eta = (arrest_real_t)calib.eta;
-                            tc->pathloss.p_ref_dbm = (arrest_real_t)calib.p_ref_dbm;
-                        }
-                        if (strat != ARREST_STRATEGY_BASELINE) {
-                            static arrest_dare_lqg_t design;
-                            double K[3][3];
-                            double L[3][3];
-                            int i;
-                            int j;
-                            arrest_err_t e = arrest_dare_arrest_gains(
-                                strat == ARREST_STRATEGY_OPTIMISTIC ? ARREST_DARE_OPTIMISTIC
-                                                                    : ARREST_DARE_PRAGMATIC,
-                                o.dt, vl, vf, K, L, &design);
-                            if (e != ARREST_OK) {
-                                char why[256];
-                                size_t q;
-                                arrest_dare_format(&design.fault, why, sizeof(why));
-                                for (q = 0; why[q] != '\0'; q++) {
-                                    if (why[q] == '"' || why[q] == ',' || why[q] == '\\') {
-                                        why[q] = ';'; /* keep the JSON string and the CSV field */
-                                    }
-                                }
-                                snprintf(rw.reason, sizeof(rw.reason), "no gains: %s", why);
-                                rw.feasible = 0;
-                            }
-                            for (i = 0; i < 3; i++) {
-                                for (j = 0; j < 3; j++) {
-                                    tc->gains.K[i][j] = (arrest_real_t)K[i][j];
-                                    tc->gains.L[i][j] = (arrest_real_t)L[i][j];
-                                }
-                            }
-                            tc->gains.dt_s = (arrest_real_t)o.dt;
-                            tc->gains.v_l_max_mps = (arrest_real_t)vl;
-                            tc->gains.v_f_max_mps = (arrest_real_t)vf;
-                            tc->gains.strategy = (arrest_strategy_t)strat;
-                        }
-                        s.strategy = (arrest_strategy_t)strat;
-                        s.vl_max_mps = vl;
-                        s.vf_max_mps = vf;
-                        s.ctrl_dist_err_m = o.ctrl ? rw.cd : 0.0;
-                        s.ctrl_dist_sd_m =
-                            o.ctrl ? (o.have_ctrl_sd ? o.ctrl_sd : fabs(rw.cd)) : 0.0;
-                        s.ctrl_angle_err_deg = o.ctrl ? rw.ca : 0.0;
-
-                        acc_reset(&acc);
-                        acc.strategy = rw.strategy;
-                        acc.vl = vl;
-                        acc.vf = vf;
-                        acc.cd = rw.cd;
-                        acc.ca = rw.ca;
-                        acc.speed_estimated = strat != ARREST_STRATEGY_BASELINE;
-                        for (run = 0; rw.feasible && run < o.runs && !cli_interrupted; run++) {
-                            int rc;
-                            acc.run = run;
-                            acc.seed = o.seed + (uint64_t)run;
-                            s.stop = &cli_interrupted;
-                            rc = emu_run(&s, acc.seed, on_step, &acc, err, sizeof(err));
-                            if (rc == 2) {
-                                fprintf(stderr, PROG ": %s: write error\n", o.steps);
-                                return 1;
-                            }
-                            if (rc != 0) {
-                                fprintf(stderr, PROG ": %s\n", err);
-                                return 1;
-                            }
-                            acc.end_sum += acc.last_d;
-                            acc.n_runs++;
-                        }
-                        total_periods += acc.steps;
-                        if (o.pool) {
-                            if (rw.feasible) {
-                                acc_merge(&pooled[strat], &acc);
-                                pooled_any[strat] = 1;
-                            }
-                        } else if (write_row(stdout, &rw, &acc, cdf_fp) != 0) {
-                            fprintf(stderr, PROG ": write error\n");
+                        if (run_setting(e, &rw, o->strategies[is]) != 0) {
                             return 1;
                         }
                     }
@@ -1219,62 +1256,99 @@ int main(int argc, char **argv)
             }
         }
     }
-    if (o.pool) {
-        for (is = 0; is < o.n_strategies; is++) {
-            int strat = o.strategies[is];
-            row_t rw;
-            memset(&rw, 0, sizeof(rw));
-            rw.o = &o;
-            rw.strategy = strategy_names[strat];
-            rw.vl = rw.vf = rw.ratio = rw.cd = rw.ca = NAN;
-            rw.feasible = pooled_any[strat];
-            if (!rw.feasible) {
-                snprintf(rw.reason, sizeof(rw.reason), "no feasible setting to pool");
-            }
-            if (write_row(stdout, &rw, &pooled[strat], cdf_fp) != 0) {
-                fprintf(stderr, PROG ": write error\n");
-                return 1;
-            }
-            free(pooled[strat].dist.v);
-            free(pooled[strat].ed.v);
-            free(pooled[strat].ea.v);
-            free(pooled[strat].ev.v);
+    return 0;
+}
+
+/* --pool: one row per strategy over every feasible setting. */
+static int write_pooled(emu_t *e)
+{
+    int is;
+    for (is = 0; is < e->o.n_strategies; is++) {
+        int strat = e->o.strategies[is];
+        row_t rw;
+        memset(&rw, 0, sizeof(rw));
+        rw.o = &e->o;
+        rw.strategy = strategy_names[strat];
+        rw.vl = rw.vf = rw.ratio = rw.cd = rw.ca = NAN;
+        rw.feasible = e->pooled_any[strat];
+        if (!rw.feasible) {
+            snprintf(rw.reason, sizeof(rw.reason), "no feasible setting to pool");
         }
+        if (write_row(stdout, &rw, &e->pooled[strat], e->cdf_fp) != 0) {
+            fprintf(stderr, PROG ": write error\n");
+            return 1;
+        }
+        free(e->pooled[strat].dist.v);
+        free(e->pooled[strat].ed.v);
+        free(e->pooled[strat].ea.v);
+        free(e->pooled[strat].ev.v);
     }
+    return 0;
+}
+
+/* --timing, flush and close the outputs, free; the exit status. */
+static int finish(emu_t *e, const struct timespec *t0)
+{
+    const opts_t *o = &e->o;
+    struct timespec t1;
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    if (o.timing) {
-        double el = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-        fprintf(stderr, PROG ": %ld periods in %.3f s (%.0f periods/s)\n", total_periods, el,
-                el > 0 ? (double)total_periods / el : 0.0);
+    if (o->timing) {
+        double el = (double)(t1.tv_sec - t0->tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
+        fprintf(stderr, PROG ": %ld periods in %.3f s (%.0f periods/s)\n", e->total_periods, el,
+                el > 0 ? (double)e->total_periods / el : 0.0);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
         return 1;
     }
     if (cli_interrupted) {
-        if (steps_fp != NULL) {
-            fclose(steps_fp);
+        if (e->steps_fp != NULL) {
+            fclose(e->steps_fp);
         }
         fprintf(stderr, PROG ": interrupted; output ends at a complete row\n");
         return 130;
     }
-    if (steps_fp != NULL && (fclose(steps_fp) != 0)) {
-        fprintf(stderr, PROG ": %s: write error\n", o.steps);
+    if (e->steps_fp != NULL && (fclose(e->steps_fp) != 0)) {
+        fprintf(stderr, PROG ": %s: write error\n", o->steps);
         return 1;
     }
-    if (cdf_fp != NULL && (fclose(cdf_fp) != 0)) {
-        fprintf(stderr, PROG ": %s: write error\n", o.cdf);
+    if (e->cdf_fp != NULL && (fclose(e->cdf_fp) != 0)) {
+        fprintf(stderr, PROG ": %s: write error\n", o->cdf);
         return 1;
     }
-    if (have_calib) {
-        emu_calib_free(&calib);
+    if (e->have_calib) {
+        emu_calib_free(&e->calib);
     }
-    if (spat.n > 0) {
-        synth_pattern_free(&spat);
+    if (e->spat.n > 0) {
+        synth_pattern_free(&e->spat);
     }
-    free(acc.dist.v);
-    free(acc.ed.v);
-    free(acc.ea.v);
-    free(acc.ev.v);
+    free(e->acc.dist.v);
+    free(e->acc.ed.v);
+    free(e->acc.ea.v);
+    free(e->acc.ev.v);
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static emu_t e;
+    struct timespec t0;
+
+    parse_opts(argc, argv, &e.o);
+    cli_catch_signals();
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (e.o.print_channel) {
+        return print_channel(&e.o);
+    }
+    if (load_inputs(&e) != 0 || open_outputs(&e) != 0) {
+        return 1;
+    }
+    setup_fixed(&e);
+    if (run_grid(&e) != 0) {
+        return 1;
+    }
+    if (e.o.pool && write_pooled(&e) != 0) {
+        return 1;
+    }
+    return finish(&e, &t0);
 }
