@@ -74,6 +74,7 @@ include mk/fuzz.mk
 include mk/tools.mk
 include mk/ports.mk
 include mk/bench.mk
+include mk/dds.mk
 include mk/tests.mk
 
 install: $(LIB)

@@ -20,6 +20,8 @@ MW_BIN := $(O)/bin
 MW_GEN_DDS := $(O)/gen-dds
 MW_GEN_LCM := $(O)/gen-lcm
 MW_IDL := msg/arrest.idl
+# ROS 2 mode (--ros2): the DDS form of ros2/arrest_msgs (docs/publishing.md)
+MW_IDL_ROS2 := msg/arrest_msgs.idl
 MW_LCM_TYPES := estimate sweep
 
 ifeq ($(MIDDLEWARE),0)
@@ -47,19 +49,25 @@ MW_LDLIBS :=
 ifeq ($(MW_DDS),1)
 MW_DDS_CFLAGS := $(shell pkg-config --cflags CycloneDDS)
 MW_LDLIBS += $(shell pkg-config --libs CycloneDDS)
-MW_REPLAY_OBJ += $(O)/cli/publish/publish_dds.o $(O)/mw/dds_arrest.o
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_dds.o $(O)/mw/dds_arrest.o $(O)/mw/dds_arrest_msgs.o
+# DDS Security plugins: Debian keeps them in a private directory beside libddsc
+MW_DDS_SECLIB := $(firstword $(wildcard $(shell pkg-config --variable=libdir \
+    CycloneDDS)/libddsc0debian))
 
-$(MW_GEN_DDS)/arrest.c $(MW_GEN_DDS)/arrest.h &: $(MW_IDL)
+# idlc -o DIR msg/NAME.idl -> DIR/NAME.{c,h}
+$(MW_GEN_DDS)/%.c $(MW_GEN_DDS)/%.h &: msg/%.idl
 	@mkdir -p $(MW_GEN_DDS)
-	idlc -o $(MW_GEN_DDS) $(MW_IDL)
+	idlc -o $(MW_GEN_DDS) $<
 
-$(O)/mw/dds_arrest.o: $(MW_GEN_DDS)/arrest.c $(MW_GEN_DDS)/arrest.h
+$(O)/mw/dds_%.o: $(MW_GEN_DDS)/%.c $(MW_GEN_DDS)/%.h
 	@mkdir -p $(dir $@)
 	$(CC) $(MW_GEN_CFLAGS) $(MW_DDS_CFLAGS) -I$(MW_GEN_DDS) -c $< -o $@
 
-$(O)/cli/publish/publish_dds.o: cli/publish/publish_dds.c $(MW_CLI_DEPS) $(MW_GEN_DDS)/arrest.h
+$(O)/cli/publish/publish_dds.o: cli/publish/publish_dds.c $(MW_CLI_DEPS) $(MW_GEN_DDS)/arrest.h \
+    $(MW_GEN_DDS)/arrest_msgs.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TOOL) -DARREST_MW_DDS=1 $(MW_DDS_CFLAGS) -I$(MW_GEN_DDS) -c $< -o $@
+	$(CC) $(CFLAGS_TOOL) -DARREST_MW_DDS=1 -DARREST_DDS_SECURITY_LIBDIR='"$(MW_DDS_SECLIB)"' \
+	    $(MW_DDS_CFLAGS) -I$(MW_GEN_DDS) -c $< -o $@
 else
 MW_REPLAY_OBJ += $(O)/cli/publish/publish_dds-stub.o
 

@@ -54,8 +54,11 @@ static void help(void)
 "  --dds-topic NAME    Estimate topic (default %s)\n"
 "  --dds-sweep-topic NAME  Sweep topic (default %s)\n"
 "  --dds-depth N       reader history keep-last N (default 0: keep all)\n"
-"  --dds-transient-local  also receive the history of a transient-local writer (late joining)\n"
-"LCM:\n"
+"  --dds-transient-local  also receive the history of a transient-local writer (late joining)\n",
+           PROG, publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
+           PUBLISH_DDS_SWEEP_TOPIC_DEFAULT);
+    publish_help_dds_mode(stdout);
+    printf("LCM:\n"
 "  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's own,\n"
 "                      udpm://239.255.76.67:7667?ttl=0)\n"
 "  --lcm-channel NAME  Estimate channel (default %s)\n"
@@ -69,9 +72,7 @@ static void help(void)
 "may drop datagrams, reliable DDS should not).\n"
 "Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
 "before the count or no message, or a runtime error, 2 usage error, 130 interrupted.\n",
-           PROG, publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
-           PUBLISH_DDS_SWEEP_TOPIC_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT,
-           PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+           PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
     exit(0);
 }
 
@@ -104,6 +105,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "lcm-url", required_argument, NULL, PUBLISH_OPT_LCM_URL },
         { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL },
         { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL },
+        PUBLISH_DDS_MODE_LONG_OPTIONS,
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -168,6 +170,14 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     if (sources != 1) {
         usage_error(sources ? "give only one of --dds, --lcm, --lcm-log-read"
                             : "no source: give --dds, --lcm or --lcm-log-read FILE");
+    }
+    if (o->mw.ros2 && (o->mw.given & PUBLISH_GIVEN_TOPIC)) {
+        usage_error("--ros2 names its topics itself: give --ros2-namespace, not --dds-topic or "
+                    "--dds-sweep-topic");
+    }
+    if ((o->mw.qos_sensor || o->mw.dds_security != NULL) && !o->mw.dds) {
+        usage_error("%s is a DDS option: give --dds (or --ros2)",
+                    o->mw.qos_sensor ? "--qos" : "--dds-security");
     }
     if (o->mw.sweeps && o->jsonl) {
         usage_error("--sweeps writes a CSV trace; --format jsonl is for estimates");
@@ -444,10 +454,13 @@ int main(int argc, char **argv)
         return 1;
     }
     if (o.mw.dds) {
-        fprintf(stderr, "%s: listening on DDS domain %ld, topic %s (reliable, %s%s)\n", PROG,
-                o.mw.dds_domain, o.mw.sweeps ? o.mw.dds_sweep_topic : o.mw.dds_topic,
-                o.mw.dds_depth > 0 ? "keep-last" : "keep-all",
-                o.mw.dds_transient_local ? ", transient-local" : "");
+        char topic[PUBLISH_TOPIC_MAX];
+        fprintf(stderr, "%s: listening on DDS domain %ld, topic %s (%s, %s%s%s)\n", PROG,
+                o.mw.dds_domain, publish_dds_topic(&o.mw, o.mw.sweeps, topic),
+                o.mw.qos_sensor ? "best effort" : "reliable",
+                o.mw.dds_depth > 0 || o.mw.qos_sensor ? "keep-last" : "keep-all",
+                o.mw.dds_transient_local ? ", transient-local" : "",
+                o.mw.dds_security != NULL ? ", DDS Security" : "");
     } else {
         fprintf(stderr, "%s: listening on LCM %s, channel %s\n", PROG,
                 o.mw.lcm_url != NULL ? o.mw.lcm_url : "(default URL)",

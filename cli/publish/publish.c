@@ -71,6 +71,55 @@ static int name_arg(const char *name, const char *arg, int dds, char *why, size_
     return 0;
 }
 
+/* ROS 2 namespace: names of letters, digits and '_' (not starting with a digit) joined by '/',
+ * an optional leading '/', no empty name, no trailing '/' (ROS 2's rules for a namespace). */
+static int ros2_ns_arg(publish_opts_t *o, const char *arg, char *why, size_t n)
+{
+    const char *s = arg[0] == '/' ? arg + 1 : arg;
+    int start = 1;
+    if (*s == '\0' || strlen(s) > PUBLISH_ROS2_NS_MAX) {
+        snprintf(why, n, "--ros2-namespace: '%s': 1 to %d characters", arg, PUBLISH_ROS2_NS_MAX);
+        return -1;
+    }
+    o->ros2_ns = s;
+    for (; *s != '\0'; s++) {
+        int c = (unsigned char)*s;
+        int alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+        int ok = c == '/' ? !start && s[1] != '\0' : alpha || (!start && c >= '0' && c <= '9');
+        if (!ok) {
+            snprintf(why, n, "--ros2-namespace: '%s': names of letters, digits and '_' (not "
+                     "starting with a digit) separated by single '/'", arg);
+            return -1;
+        }
+        start = c == '/';
+    }
+    o->ros2 = 1;
+    o->dds = 1;
+    return 0;
+}
+
+static int qos_arg(publish_opts_t *o, const char *arg, char *why, size_t n)
+{
+    if (strcmp(arg, "sensor") == 0 || strcmp(arg, "default") == 0) {
+        o->qos_sensor = arg[0] == 's';
+        return 0;
+    }
+    snprintf(why, n, "--qos: '%s' is not default or sensor", arg);
+    return -1;
+}
+
+const char *publish_dds_topic(const publish_opts_t *o, int sweep, char *buf)
+{
+    if (!o->ros2) {
+        snprintf(buf, PUBLISH_TOPIC_MAX, "%s", sweep ? o->dds_sweep_topic : o->dds_topic);
+    } else {
+        snprintf(buf, PUBLISH_TOPIC_MAX, "rt/%s%s%s", o->ros2_ns != NULL ? o->ros2_ns : "",
+                 o->ros2_ns != NULL ? "/" : "", sweep ? PUBLISH_ROS2_SWEEP_TOPIC
+                                                      : PUBLISH_ROS2_TOPIC);
+    }
+    return buf;
+}
+
 static int publish_list(publish_opts_t *o, const char *arg, char *why, size_t n)
 {
     char buf[64];
@@ -106,13 +155,26 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
     case PUBLISH_OPT_ROBOT: return int_arg("robot-id", arg, 0, 2147483647L, &o->robot_id, why, n);
     case PUBLISH_OPT_DDS_DOMAIN:
         return int_arg("dds-domain", arg, 0, PUBLISH_DDS_DOMAIN_MAX, &o->dds_domain, why, n);
+    case PUBLISH_OPT_ROS2: o->ros2 = 1; o->dds = 1; return 0;
+    case PUBLISH_OPT_ROS2_NS: return ros2_ns_arg(o, arg, why, n);
+    case PUBLISH_OPT_QOS: return qos_arg(o, arg, why, n);
+    case PUBLISH_OPT_DDS_SECURITY:
+        if (arg[0] == '\0') {
+            snprintf(why, n, "--dds-security: empty directory name");
+            return -1;
+        }
+        o->dds_security = arg;
+        return 0;
     case PUBLISH_OPT_DDS_TOPIC:
+        o->given |= PUBLISH_GIVEN_TOPIC;
         o->dds_topic = arg;
         return name_arg("dds-topic", arg, 1, why, n);
     case PUBLISH_OPT_DDS_SWEEP_TOPIC:
+        o->given |= PUBLISH_GIVEN_TOPIC;
         o->dds_sweep_topic = arg;
         return name_arg("dds-sweep-topic", arg, 1, why, n);
     case PUBLISH_OPT_DDS_DEPTH:
+        o->given |= PUBLISH_GIVEN_DEPTH;
         return int_arg("dds-depth", arg, 0, 1000000L, &o->dds_depth, why, n);
     case PUBLISH_OPT_DDS_TL: o->dds_transient_local = 1; return 0;
     case PUBLISH_OPT_WAIT_READERS:
@@ -170,6 +232,16 @@ int publish_opts_check(const publish_opts_t *o, char *why, size_t n)
         snprintf(why, n, "--publish-sweeps needs --publish dds|lcm or --lcm-log FILE");
         return -1;
     }
+    if (o->ros2 && (o->given & PUBLISH_GIVEN_TOPIC)) {
+        snprintf(why, n, "--ros2 names its topics itself: give --ros2-namespace, not --dds-topic "
+                 "or --dds-sweep-topic");
+        return -1;
+    }
+    if ((o->qos_sensor || o->dds_security != NULL) && !o->dds) {
+        snprintf(why, n, "%s is a DDS option: give --publish dds (or --ros2)",
+                 o->qos_sensor ? "--qos" : "--dds-security");
+        return -1;
+    }
     if (o->dds && o->sweeps && strcmp(o->dds_topic, o->dds_sweep_topic) == 0) {
         snprintf(why, n, "--dds-topic and --dds-sweep-topic must differ (two types)");
         return -1;
@@ -218,6 +290,22 @@ void publish_help(FILE *fp)
             publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
             PUBLISH_DDS_SWEEP_TOPIC_DEFAULT, PUBLISH_DDS_DEPTH_DEFAULT,
             PUBLISH_WAIT_TIMEOUT_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+    publish_help_dds_mode(fp);
+}
+
+void publish_help_dds_mode(FILE *fp)
+{
+    fprintf(fp,
+"  --ros2              ROS 2 mode (implies DDS): topics rt/[NS/]arrest/estimate and\n"
+"                      rt/[NS/]arrest/sweep, types arrest_msgs::msg::dds_::Estimate_ / Sweep_\n"
+"                      (ros2/arrest_msgs), unkeyed: robot_id is a field, every robot shares one\n"
+"                      topic; ROS 2's default QoS (reliable, volatile, keep-last 10)\n"
+"  --ros2-namespace NS  node namespace: rt/NS/arrest/... (implies --ros2)\n"
+"  --qos P             default | sensor (ROS 2's sensor-data profile: best effort, keep-last\n"
+"                      %d unless --dds-depth; a reliable reader does not match it)\n"
+"  --dds-security DIR  DDS Security (authentication, access control, encryption) with the\n"
+"                      files of DIR as scripts/dds-pki.sh makes them (docs/security.md)\n",
+            PUBLISH_SENSOR_DEPTH);
 }
 
 /* ---- conversions ---- */

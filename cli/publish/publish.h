@@ -31,6 +31,13 @@
 #define PUBLISH_LCM_CHANNEL_DEFAULT "ARREST_ESTIMATE"
 #define PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT "ARREST_SWEEP"
 #define PUBLISH_WAIT_TIMEOUT_DEFAULT 10.0
+/* ROS 2 mode (--ros2): topics rt/[NS/]arrest/estimate and rt/[NS/]arrest/sweep, types of
+ * msg/arrest_msgs.idl (ros2/arrest_msgs). --qos sensor: ROS 2's sensor-data profile. */
+#define PUBLISH_ROS2_TOPIC "arrest/estimate"
+#define PUBLISH_ROS2_SWEEP_TOPIC "arrest/sweep"
+#define PUBLISH_ROS2_NS_MAX 120
+#define PUBLISH_SENSOR_DEPTH 5
+#define PUBLISH_TOPIC_MAX 256
 /* Bins of the Sweep message: fixed by the message definitions (SWEEP_BINS in msg/). */
 #define PUBLISH_BINS 200
 /* Package names the error messages of a build without the middleware point at. */
@@ -113,7 +120,15 @@ typedef struct {
     const char *lcm_channel;       /* --lcm-channel (Estimate) */
     const char *lcm_sweep_channel; /* --lcm-sweep-channel */
     const char *lcm_log;           /* --lcm-log FILE (publisher: write an LCM event log) */
+    int ros2;                      /* --ros2: ROS 2 topics and types (implies DDS) */
+    const char *ros2_ns;           /* --ros2-namespace NS (NULL: none) */
+    int qos_sensor;                /* --qos sensor: best effort, keep-last 5 unless --dds-depth */
+    const char *dds_security;      /* --dds-security DIR (docs/security.md), NULL: none */
+    unsigned given;                /* PUBLISH_GIVEN_* bits: options given explicitly */
 } publish_opts_t;
+
+#define PUBLISH_GIVEN_TOPIC 1u
+#define PUBLISH_GIVEN_DEPTH 2u
 
 /* getopt_long codes of the shared options (kept clear of the tools' own codes). */
 enum {
@@ -133,8 +148,20 @@ enum {
     PUBLISH_OPT_LCM_CHANNEL,
     PUBLISH_OPT_LCM_SWEEP_CHANNEL,
     PUBLISH_OPT_LCM_LOG,
-    PUBLISH_OPT_LAST = PUBLISH_OPT_LCM_LOG
+    PUBLISH_OPT_ROS2,
+    PUBLISH_OPT_ROS2_NS,
+    PUBLISH_OPT_QOS,
+    PUBLISH_OPT_DDS_SECURITY,
+    PUBLISH_OPT_LAST = PUBLISH_OPT_DDS_SECURITY
 };
+
+/* struct option entries of the DDS options arrest-replay and arrest-listen share beyond the
+ * topic options: ROS 2 mode, QoS profile, DDS Security. */
+#define PUBLISH_DDS_MODE_LONG_OPTIONS \
+    { "ros2", no_argument, NULL, PUBLISH_OPT_ROS2 }, \
+    { "ros2-namespace", required_argument, NULL, PUBLISH_OPT_ROS2_NS }, \
+    { "qos", required_argument, NULL, PUBLISH_OPT_QOS }, \
+    { "dds-security", required_argument, NULL, PUBLISH_OPT_DDS_SECURITY }
 
 /* struct option entries of arrest-replay's publishing options, for its getopt_long table. */
 #define PUBLISH_REPLAY_LONG_OPTIONS \
@@ -152,7 +179,8 @@ enum {
     { "lcm-url", required_argument, NULL, PUBLISH_OPT_LCM_URL }, \
     { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL }, \
     { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL }, \
-    { "lcm-log", required_argument, NULL, PUBLISH_OPT_LCM_LOG }
+    { "lcm-log", required_argument, NULL, PUBLISH_OPT_LCM_LOG }, \
+    PUBLISH_DDS_MODE_LONG_OPTIONS
 
 /** Defaults; listener != 0 gives the subscriber's (robot id -1 = all, depth 0 = keep all). */
 void publish_opts_init(publish_opts_t *o, int listener);
@@ -168,6 +196,16 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
  * why naming the packages to install (the caller exits 2, a usage error).
  */
 int publish_opts_check(const publish_opts_t *o, char *why, size_t n);
+
+/**
+ * The DDS topic name of the Estimate (sweep = 0) or Sweep (sweep = 1) topic: --dds-topic /
+ * --dds-sweep-topic, or in ROS 2 mode rt/[NS/]arrest/estimate|sweep. buf has
+ * PUBLISH_TOPIC_MAX bytes.
+ */
+const char *publish_dds_topic(const publish_opts_t *o, int sweep, char *buf);
+
+/** Help lines of the ROS 2, QoS and DDS Security options (both tools). */
+void publish_help_dds_mode(FILE *fp);
 
 /** arrest-replay's help section for the publishing options. */
 void publish_help(FILE *fp);

@@ -7,6 +7,10 @@
  * volatile or, with --dds-transient-local, transient-local; readers reliable and keep-all unless
  * given a depth. Samples written before a reader matched are not delivered to it (volatile), so
  * the publisher can wait for readers first; before exiting it waits for acknowledgements.
+ * --qos sensor: best effort, keep-last 5 unless --dds-depth.
+ * --ros2: the unkeyed types of msg/arrest_msgs.idl (same fields, same names) on rt/... topics.
+ * --dds-security DIR: the participant gets the OMG DDS Security plugins and DIR's files as QoS
+ * properties (docs/security.md).
  */
 #include "publish.h"
 
@@ -22,10 +26,18 @@
 #if ARREST_MW_DDS
 
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <dds/dds.h>
 
-#include "arrest.h" /* generated from msg/arrest.idl */
+#include "arrest.h"      /* generated from msg/arrest.idl */
+#include "arrest_msgs.h" /* generated from msg/arrest_msgs.idl (ROS 2 mode) */
+
+/* Directory of Cyclone's DDS Security plugins (Debian keeps them in a private directory);
+ * empty: the plugins' plain names, found on the loader's search path. */
+#ifndef ARREST_DDS_SECURITY_LIBDIR
+#define ARREST_DDS_SECURITY_LIBDIR ""
+#endif
 
 /* A write blocks this long at most when the readers' acknowledgements lag (the writer's
  * history of unacknowledged samples is full); then it fails. */
@@ -38,16 +50,26 @@
 /* Samples taken from the reader per call. */
 #define TAKE_MAX 64
 
+typedef arrest_msgs_msg_dds__Estimate_ ros2_estimate_t;
+typedef arrest_msgs_msg_dds__Sweep_ ros2_sweep_t;
+
 typedef struct {
     dds_entity_t pp, wr_est, wr_sw;
+    int ros2;
 } dds_pub_t;
 
 typedef struct {
     dds_entity_t pp, rd, ws;
-    int sweeps;
+    int sweeps, ros2;
     int warned; /* incompatible QoS reported */
-    arrest_msg_Estimate est[TAKE_MAX];
-    arrest_msg_Sweep sw[TAKE_MAX];
+    union {
+        arrest_msg_Estimate dds[TAKE_MAX];
+        ros2_estimate_t ros2[TAKE_MAX];
+    } est;
+    union {
+        arrest_msg_Sweep dds[TAKE_MAX];
+        ros2_sweep_t ros2[TAKE_MAX];
+    } sw;
     void *ptr[TAKE_MAX];
     dds_sample_info_t info[TAKE_MAX];
 } dds_sub_t;
@@ -86,12 +108,26 @@ static int fail(char *err, size_t n, const char *what, dds_return_t rc)
     return -1;
 }
 
+/* keep-last depth, 0 = keep all: --dds-depth, else 5 for --qos sensor, else the default */
+static long depth_of(const publish_opts_t *o)
+{
+    if (o->qos_sensor && !(o->given & PUBLISH_GIVEN_DEPTH)) {
+        return PUBLISH_SENSOR_DEPTH;
+    }
+    return o->dds_depth;
+}
+
 static dds_qos_t *make_qos(const publish_opts_t *o, int writer)
 {
     dds_qos_t *q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MAX_BLOCKING);
-    if (o->dds_depth > 0) {
-        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, (int32_t)o->dds_depth);
+    long depth = depth_of(o);
+    if (o->qos_sensor) {
+        dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+    } else {
+        dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MAX_BLOCKING);
+    }
+    if (depth > 0) {
+        dds_qset_history(q, DDS_HISTORY_KEEP_LAST, (int32_t)depth);
     } else {
         dds_qset_history(q, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
     }
@@ -100,9 +136,9 @@ static dds_qos_t *make_qos(const publish_opts_t *o, int writer)
     if (writer && o->dds_transient_local) {
         /* Cyclone keeps for late joiners what the durability-service history says (default
          * keep-last 1), not the writer's history: make it the same. */
-        int keep_last = o->dds_depth > 0;
+        int keep_last = depth > 0;
         dds_qset_durability_service(q, 0, keep_last ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL,
-                                    keep_last ? (int32_t)o->dds_depth : DDS_LENGTH_UNLIMITED,
+                                    keep_last ? (int32_t)depth : DDS_LENGTH_UNLIMITED,
                                     DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                                     DDS_LENGTH_UNLIMITED);
     }
@@ -114,33 +150,125 @@ int publish_dds_available(void)
     return 1;
 }
 
+/* The files of a --dds-security directory (scripts/dds-pki.sh) and the QoS property each one
+ * is given as. */
+static const char *const sec_files[][2] = {
+    { "dds.sec.auth.identity_ca", "identity_ca.pem" },
+    { "dds.sec.auth.identity_certificate", "identity.pem" },
+    { "dds.sec.auth.private_key", "identity_key.pem" },
+    { "dds.sec.access.permissions_ca", "permissions_ca.pem" },
+    { "dds.sec.access.governance", "governance.p7s" },
+    { "dds.sec.access.permissions", "permissions.p7s" },
+};
+
+/* The three plugins: property prefix, library, init and finalize functions. */
+static const char *const sec_plugins[][4] = {
+    { "dds.sec.auth", "dds_security_auth", "init_authentication", "finalize_authentication" },
+    { "dds.sec.crypto", "dds_security_crypto", "init_crypto", "finalize_crypto" },
+    { "dds.sec.access", "dds_security_ac", "init_access_control", "finalize_access_control" },
+};
+
+/* Set the DDS Security properties of a participant from DIR; -1 with err naming the file that
+ * is missing. */
+static int security_qos(dds_qos_t *q, const char *dir, char *err, size_t n)
+{
+    char path[4096], val[4200], cwd[2048] = "";
+    size_t i;
+    /* the plugins take file: URIs; make a relative DIR absolute */
+    if (dir[0] != '/' && getcwd(cwd, sizeof(cwd)) == NULL) {
+        snprintf(err, n, "--dds-security: cannot get the working directory: %s", strerror(errno));
+        return -1;
+    }
+    for (i = 0; i < sizeof(sec_files) / sizeof(sec_files[0]); i++) {
+        snprintf(path, sizeof(path), "%s%s%s/%s", cwd, cwd[0] != '\0' ? "/" : "", dir,
+                 sec_files[i][1]);
+        if (access(path, R_OK) != 0) {
+            snprintf(err, n, "--dds-security: %s/%s: %s (scripts/dds-pki.sh makes the files)",
+                     dir, sec_files[i][1], strerror(errno));
+            return -1;
+        }
+        snprintf(val, sizeof(val), "file:%s", path);
+        dds_qset_prop(q, sec_files[i][0], val);
+    }
+    for (i = 0; i < sizeof(sec_plugins) / sizeof(sec_plugins[0]); i++) {
+        char name[128];
+        if (ARREST_DDS_SECURITY_LIBDIR[0] != '\0') {
+            snprintf(val, sizeof(val), "%s/lib%s.so", ARREST_DDS_SECURITY_LIBDIR,
+                     sec_plugins[i][1]);
+        } else {
+            snprintf(val, sizeof(val), "%s", sec_plugins[i][1]);
+        }
+        snprintf(name, sizeof(name), "%s.library.path", sec_plugins[i][0]);
+        dds_qset_prop(q, name, val);
+        snprintf(name, sizeof(name), "%s.library.init", sec_plugins[i][0]);
+        dds_qset_prop(q, name, sec_plugins[i][2]);
+        snprintf(name, sizeof(name), "%s.library.finalize", sec_plugins[i][0]);
+        dds_qset_prop(q, name, sec_plugins[i][3]);
+    }
+    return 0;
+}
+
+static dds_entity_t make_participant(const publish_opts_t *o, char *err, size_t n)
+{
+    dds_qos_t *q = NULL;
+    dds_entity_t pp;
+    if (o->dds_security != NULL) {
+        q = dds_create_qos();
+        if (security_qos(q, o->dds_security, err, n) != 0) {
+            dds_delete_qos(q);
+            return DDS_RETCODE_BAD_PARAMETER;
+        }
+    }
+    pp = dds_create_participant((dds_domainid_t)o->dds_domain, q, NULL);
+    if (q != NULL) {
+        dds_delete_qos(q);
+    }
+    if (pp < 0) {
+        fail(err, n, o->dds_security != NULL ? "cannot create a participant with DDS Security "
+             "(see the Cyclone DDS log above)" : "cannot create a participant", pp);
+    }
+    return pp;
+}
+
+static dds_entity_t make_topic(dds_entity_t pp, const publish_opts_t *o, int sweep, char *name)
+{
+    const dds_topic_descriptor_t *d;
+    if (o->ros2) {
+        d = sweep ? &arrest_msgs_msg_dds__Sweep__desc : &arrest_msgs_msg_dds__Estimate__desc;
+    } else {
+        d = sweep ? &arrest_msg_Sweep_desc : &arrest_msg_Estimate_desc;
+    }
+    return dds_create_topic(pp, d, publish_dds_topic(o, sweep, name), NULL, NULL);
+}
+
 void *publish_dds_open(const publish_opts_t *o, char *err, size_t n)
 {
     dds_pub_t *h = calloc(1, sizeof(*h));
     dds_entity_t tp;
     dds_qos_t *q;
+    char name[PUBLISH_TOPIC_MAX];
     if (h == NULL) {
         snprintf(err, n, "out of memory");
         return NULL;
     }
-    h->pp = dds_create_participant((dds_domainid_t)o->dds_domain, NULL, NULL);
+    h->ros2 = o->ros2;
+    h->pp = make_participant(o, err, n);
     if (h->pp < 0) {
-        fail(err, n, "cannot create a participant", h->pp);
         free(h);
         return NULL;
     }
     q = make_qos(o, 1);
-    tp = dds_create_topic(h->pp, &arrest_msg_Estimate_desc, o->dds_topic, NULL, NULL);
+    tp = make_topic(h->pp, o, 0, name);
     h->wr_est = tp < 0 ? tp : dds_create_writer(h->pp, tp, q, NULL);
     if (h->wr_est < 0) {
-        fail(err, n, o->dds_topic, h->wr_est);
+        fail(err, n, name, h->wr_est);
         goto bad;
     }
     if (o->sweeps) {
-        tp = dds_create_topic(h->pp, &arrest_msg_Sweep_desc, o->dds_sweep_topic, NULL, NULL);
+        tp = make_topic(h->pp, o, 1, name);
         h->wr_sw = tp < 0 ? tp : dds_create_writer(h->pp, tp, q, NULL);
         if (h->wr_sw < 0) {
-            fail(err, n, o->dds_sweep_topic, h->wr_sw);
+            fail(err, n, name, h->wr_sw);
             goto bad;
         }
     }
@@ -185,28 +313,45 @@ long publish_dds_wait_readers(void *hv, long readers, double timeout_s)
 int publish_dds_estimate(void *hv, const publish_estimate_t *m, char *err, size_t n)
 {
     dds_pub_t *h = hv;
-    arrest_msg_Estimate d;
     dds_return_t rc;
-    memset(&d, 0, sizeof(d));
 #define CP(f) d.f = m->f;
-    PUBLISH_ESTIMATE_FIELDS(CP)
+    if (h->ros2) {
+        ros2_estimate_t d;
+        memset(&d, 0, sizeof(d));
+        PUBLISH_ESTIMATE_FIELDS(CP)
+        rc = dds_write(h->wr_est, &d);
+    } else {
+        arrest_msg_Estimate d;
+        memset(&d, 0, sizeof(d));
+        PUBLISH_ESTIMATE_FIELDS(CP)
+        rc = dds_write(h->wr_est, &d);
+    }
 #undef CP
-    rc = dds_write(h->wr_est, &d);
     return rc < 0 ? fail(err, n, "write Estimate", rc) : 0;
 }
 
 int publish_dds_sweep(void *hv, const publish_sweep_t *m, char *err, size_t n)
 {
-    static arrest_msg_Sweep d;
+    static arrest_msg_Sweep dk;
+    static ros2_sweep_t dr;
     dds_pub_t *h = hv;
     dds_return_t rc;
-#define CP(f) d.f = m->f;
-    PUBLISH_SWEEP_FIELDS(CP)
+#define CP(f) d->f = m->f;
+#define CP_SWEEP                                                        \
+    PUBLISH_SWEEP_FIELDS(CP)                                            \
+    memcpy(d->count, m->count, sizeof(d->count));                       \
+    memcpy(d->rssi_sum_dbm, m->rssi_sum_dbm, sizeof(d->rssi_sum_dbm));  \
+    memcpy(d->rssi_dbm, m->rssi_dbm, sizeof(d->rssi_dbm));              \
+    rc = dds_write(h->wr_sw, d);
+    if (h->ros2) {
+        ros2_sweep_t *d = &dr;
+        CP_SWEEP
+    } else {
+        arrest_msg_Sweep *d = &dk;
+        CP_SWEEP
+    }
+#undef CP_SWEEP
 #undef CP
-    memcpy(d.count, m->count, sizeof(d.count));
-    memcpy(d.rssi_sum_dbm, m->rssi_sum_dbm, sizeof(d.rssi_sum_dbm));
-    memcpy(d.rssi_dbm, m->rssi_dbm, sizeof(d.rssi_dbm));
-    rc = dds_write(h->wr_sw, &d);
     return rc < 0 ? fail(err, n, "write Sweep", rc) : 0;
 }
 
@@ -244,24 +389,24 @@ void *publish_dds_sub_open(const publish_opts_t *o, char *err, size_t n)
     dds_entity_t tp, cond;
     dds_qos_t *q;
     dds_return_t rc = DDS_RETCODE_OK;
+    char name[PUBLISH_TOPIC_MAX];
     if (s == NULL) {
         snprintf(err, n, "out of memory");
         return NULL;
     }
     s->sweeps = o->sweeps;
-    s->pp = dds_create_participant((dds_domainid_t)o->dds_domain, NULL, NULL);
+    s->ros2 = o->ros2;
+    s->pp = make_participant(o, err, n);
     if (s->pp < 0) {
-        fail(err, n, "cannot create a participant", s->pp);
         free(s);
         return NULL;
     }
-    tp = dds_create_topic(s->pp, o->sweeps ? &arrest_msg_Sweep_desc : &arrest_msg_Estimate_desc,
-                          o->sweeps ? o->dds_sweep_topic : o->dds_topic, NULL, NULL);
+    tp = make_topic(s->pp, o, o->sweeps, name);
     q = make_qos(o, 0);
     s->rd = tp < 0 ? tp : dds_create_reader(s->pp, tp, q, NULL);
     dds_delete_qos(q);
     if (s->rd < 0) {
-        fail(err, n, o->sweeps ? o->dds_sweep_topic : o->dds_topic, s->rd);
+        fail(err, n, name, s->rd);
         goto bad;
     }
     s->ws = dds_create_waitset(s->pp);
@@ -275,6 +420,41 @@ bad:
     dds_delete(s->pp);
     free(s);
     return NULL;
+}
+
+/* Sample i of the last take, converted to the neutral message, to the sink. */
+static int hand_sweep(dds_sub_t *s, int i, const publish_sink_t *sink)
+{
+    static publish_sweep_t m;
+#define CP(f) m.f = d->f;
+#define CP_SWEEP                                                      \
+    PUBLISH_SWEEP_FIELDS(CP)                                          \
+    memcpy(m.count, d->count, sizeof(m.count));                       \
+    memcpy(m.rssi_sum_dbm, d->rssi_sum_dbm, sizeof(m.rssi_sum_dbm));  \
+    memcpy(m.rssi_dbm, d->rssi_dbm, sizeof(m.rssi_dbm));
+    if (s->ros2) {
+        const ros2_sweep_t *d = &s->sw.ros2[i];
+        CP_SWEEP
+    } else {
+        const arrest_msg_Sweep *d = &s->sw.dds[i];
+        CP_SWEEP
+    }
+    return sink->on_sweep(&m, sink->user);
+}
+
+static int hand_estimate(dds_sub_t *s, int i, const publish_sink_t *sink)
+{
+    publish_estimate_t m;
+    if (s->ros2) {
+        const ros2_estimate_t *d = &s->est.ros2[i];
+        PUBLISH_ESTIMATE_FIELDS(CP)
+    } else {
+        const arrest_msg_Estimate *d = &s->est.dds[i];
+        PUBLISH_ESTIMATE_FIELDS(CP)
+    }
+#undef CP_SWEEP
+#undef CP
+    return sink->on_estimate(&m, sink->user);
 }
 
 long publish_dds_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink, int *stop,
@@ -299,7 +479,8 @@ long publish_dds_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink
     for (;;) {
         int i, k;
         for (i = 0; i < TAKE_MAX; i++) {
-            s->ptr[i] = s->sweeps ? (void *)&s->sw[i] : (void *)&s->est[i];
+            s->ptr[i] = s->sweeps ? (s->ros2 ? (void *)&s->sw.ros2[i] : (void *)&s->sw.dds[i])
+                                  : (s->ros2 ? (void *)&s->est.ros2[i] : (void *)&s->est.dds[i]);
         }
         k = dds_take(s->rd, s->ptr, s->info, TAKE_MAX, TAKE_MAX);
         if (k < 0) {
@@ -310,24 +491,7 @@ long publish_dds_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink
                 continue; /* a writer went away: no data */
             }
             got++;
-            if (s->sweeps) {
-                static publish_sweep_t m;
-                const arrest_msg_Sweep *d = &s->sw[i];
-#define CP(f) m.f = d->f;
-                PUBLISH_SWEEP_FIELDS(CP)
-#undef CP
-                memcpy(m.count, d->count, sizeof(m.count));
-                memcpy(m.rssi_sum_dbm, d->rssi_sum_dbm, sizeof(m.rssi_sum_dbm));
-                memcpy(m.rssi_dbm, d->rssi_dbm, sizeof(m.rssi_dbm));
-                *stop = sink->on_sweep(&m, sink->user);
-            } else {
-                publish_estimate_t m;
-                const arrest_msg_Estimate *d = &s->est[i];
-#define CP(f) m.f = d->f;
-                PUBLISH_ESTIMATE_FIELDS(CP)
-#undef CP
-                *stop = sink->on_estimate(&m, sink->user);
-            }
+            *stop = s->sweeps ? hand_sweep(s, i, sink) : hand_estimate(s, i, sink);
         }
         if (k < TAKE_MAX || *stop) {
             return got;
