@@ -299,14 +299,183 @@ static void parse_strategies(const char *arg, opts_t *o)
     }
 }
 
+enum {
+    O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
+    O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
+    O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
+    O_POOL
+};
+
+/* Option arguments read after every option is known (ranges, choices that depend on others). */
+typedef struct {
+    const char *channel, *cd, *ca, *vl, *ratio, *vf;
+} raw_opts_t;
+
+static void opts_defaults(opts_t *o, raw_opts_t *raw)
+{
+    int i;
+    memset(o, 0, sizeof(*o));
+    o->n_strategies = 3;
+    for (i = 0; i < 3; i++) {
+        o->strategies[i] = i;
+    }
+    o->env = "open";
+    o->extra_var = 2.0;
+    o->sens_dbm = -97;
+    o->sat_dbm = -10;
+    o->dt = 1.0;
+    o->d_th = 5.0;
+    o->periods = 1000;
+    o->runs = 1;
+    o->seed = 1;
+    o->init_dist = 3.0;
+    o->l_min_frac = 0.5;
+    o->l_turn_p = 0.3;
+    o->l_max_turn = 90.0;
+    o->l_rev_p = 0.05;
+    o->scan_concurrent = 0;
+
+    raw->channel = "calib";
+    raw->cd = NULL;
+    raw->ca = NULL;
+    raw->vl = "1";
+    raw->ratio = "1.8";
+    raw->vf = NULL;
+}
+
+/* One option of getopt_long. */
+static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
+{
+    switch (c) {
+    case 'h':
+        help();
+        break;
+    case 'V':
+        printf(PROG " (libarrest) %s, %s arrest_real_t, %d bins\n", ARREST_VERSION,
+               ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+        exit(0);
+    case 's':
+        parse_strategies(arg, o);
+        break;
+    case O_VL: raw->vl = arg; break;
+    case O_RATIO: raw->ratio = arg; o->have_ratio = 1; break;
+    case O_VF: raw->vf = arg; o->have_vf = 1; break;
+    case O_DT: o->dt = num_in("dt", arg, 0.0, 1, 3600.0); break;
+    case O_CHANNEL: raw->channel = arg; break;
+    case O_ENV: o->env = arg; break;
+    case O_CALIB: o->calib = arg; break;
+    case O_EXTRA: o->extra_var = num_in("extra-noise-var", arg, 0.0, 0, 1000.0); break;
+    case O_SENS:
+        o->sens_dbm = (int)int_in("sensitivity-dbm", arg, ARREST_RSSI_MIN_DBM,
+                                  ARREST_RSSI_MAX_DBM);
+        break;
+    case O_SAT:
+        o->sat_dbm = (int)int_in("saturation-dbm", arg, ARREST_RSSI_MIN_DBM,
+                                 ARREST_RSSI_MAX_DBM);
+        break;
+    case O_PATTERN: o->pattern = arg; break;
+    case O_CD: raw->cd = arg; break;
+    case O_CDSD:
+        o->ctrl_sd = num_in("ctrl-dist-sd", arg, 0.0, 0, 1000.0);
+        o->have_ctrl_sd = 1;
+        break;
+    case O_CA: raw->ca = arg; break;
+    case O_PERIODS: o->periods = int_in("periods", arg, 1, 10000000L); break;
+    case O_RUNS: o->runs = int_in("runs", arg, 1, 100000L); break;
+    case O_SEED: {
+        long s = int_in("seed", arg, 0, 2000000000L);
+        o->seed = (uint64_t)s;
+        break;
+    }
+    case O_INIT: o->init_dist = num_in("init-dist-m", arg, 0.0, 1, 10000.0); break;
+    case O_LSTATIC: o->leader_static = 1; break;
+    case O_LTURN: o->l_turn_p = num_in("leader-turn-prob", arg, 0.0, 0, 1.0); break;
+    case O_LMAXTURN:
+        o->l_max_turn = num_in("leader-max-turn-deg", arg, 0.0, 0, 180.0);
+        break;
+    case O_LREV: o->l_rev_p = num_in("leader-reverse-prob", arg, 0.0, 0, 1.0); break;
+    case O_LMIN: o->l_min_frac = num_in("leader-speed-min-frac", arg, 0.0, 0, 1.0); break;
+    case O_DTH: o->d_th = num_in("d-th", arg, 0.0, 1, 1e6); break;
+    case O_FORMAT:
+        if (strcmp(arg, "json") == 0) {
+            o->csv = 0;
+        } else if (strcmp(arg, "csv") == 0) {
+            o->csv = 1;
+        } else {
+            usage_error("--format: '%s' is not json or csv", arg);
+        }
+        break;
+    case O_STEPS: o->steps = arg; break;
+    case O_CDF: o->cdf = arg; break;
+    case O_TIME: o->timing = 1; break;
+    case O_PRINTCH: o->print_channel = 1; break;
+    case O_POOL: o->pool = 1; break;
+    case O_SCAN:
+        if (strcmp(arg, "concurrent") == 0) {
+            o->scan_concurrent = 1;
+        } else if (strcmp(arg, "snapshot") == 0) {
+            o->scan_concurrent = 0;
+        } else {
+            usage_error("--scan: '%s' is not concurrent or snapshot", arg);
+        }
+        break;
+    default:
+        usage_error("option '%s' is unknown or needs an argument", arg != NULL ? arg : "?");
+    }
+}
+
+/* The checks and conversions that need every option. */
+static void opts_finish(opts_t *o, const raw_opts_t *raw)
+{
+    int i;
+    {
+        int ok = 0;
+        for (i = 0; i < 4; i++) {
+            ok |= strcmp(o->env, env_names[i]) == 0;
+        }
+        if (!ok) {
+            usage_error("--env: unknown environment '%s' (open, hallway, office, home)", o->env);
+        }
+    }
+    if (strcmp(raw->channel, "calib") == 0) {
+        o->source = EMU_SRC_CALIB;
+    } else if (strcmp(raw->channel, "model") == 0) {
+        o->source = EMU_SRC_MODEL;
+    } else {
+        usage_error("--channel: '%s' is not calib or model", raw->channel);
+    }
+    if (o->have_vf && o->have_ratio) {
+        usage_error("--vf-max and --vf-ratio exclude each other");
+    }
+    parse_range("vl-max", raw->vl, &o->vl, 0.0, 1, 1000.0);
+    if (o->have_vf) {
+        parse_range("vf-max", raw->vf, &o->vf, 0.0, 1, 1000.0);
+    } else {
+        parse_range("vf-ratio", raw->ratio, &o->ratio, 0.0, 1, 1000.0);
+    }
+    if (o->l_turn_p + o->l_rev_p > 1.0) {
+        usage_error("--leader-turn-prob plus --leader-reverse-prob exceeds 1");
+    }
+    if (o->sat_dbm < o->sens_dbm) {
+        usage_error("--saturation-dbm must not be below --sensitivity-dbm");
+    }
+    if (raw->cd != NULL || raw->ca != NULL || o->have_ctrl_sd) {
+        o->ctrl = 1;
+        parse_range("ctrl-dist-err", raw->cd != NULL ? raw->cd : "0", &o->cd, -1000.0, 0, 1000.0);
+        parse_range("ctrl-angle-err", raw->ca != NULL ? raw->ca : "0", &o->ca, 0.0, 0, 180.0);
+    } else {
+        o->cd.n = 1;
+        o->ca.n = 1;
+    }
+    if (o->calib == NULL) {
+        static char path[64];
+        snprintf(path, sizeof(path), "traces/%s-calib.csv", o->env);
+        o->calib = path;
+    }
+}
+
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    enum {
-        O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
-        O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
-        O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
-        O_POOL
-    };
     static const struct option lo[] = {
         { "strategy", required_argument, NULL, 's' },
         { "vl-max", required_argument, NULL, O_VL },
@@ -344,168 +513,24 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
     };
-    const char *channel = "calib";
-    const char *cd = NULL;
-    const char *ca = NULL;
-    const char *vl = "1";
-    const char *ratio = "1.8";
-    const char *vf = NULL;
+    raw_opts_t raw;
     int c;
-    int i;
-    int have_env = 0;
 
-    memset(o, 0, sizeof(*o));
-    o->n_strategies = 3;
-    for (i = 0; i < 3; i++) {
-        o->strategies[i] = i;
-    }
-    o->env = "open";
-    o->extra_var = 2.0;
-    o->sens_dbm = -97;
-    o->sat_dbm = -10;
-    o->dt = 1.0;
-    o->d_th = 5.0;
-    o->periods = 1000;
-    o->runs = 1;
-    o->seed = 1;
-    o->init_dist = 3.0;
-    o->l_min_frac = 0.5;
-    o->l_turn_p = 0.3;
-    o->l_max_turn = 90.0;
-    o->l_rev_p = 0.05;
-    o->scan_concurrent = 0;
-
+    opts_defaults(o, &raw);
     opterr = 0;
     while ((c = getopt_long(argc, argv, "s:hV", lo, NULL)) != -1) {
-        switch (c) {
-        case 'h':
-            help();
-            break;
-        case 'V':
-            printf(PROG " (libarrest) %s, %s arrest_real_t, %d bins\n", ARREST_VERSION,
-                   ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
-            exit(0);
-        case 's':
-            parse_strategies(optarg, o);
-            break;
-        case O_VL: vl = optarg; break;
-        case O_RATIO: ratio = optarg; o->have_ratio = 1; break;
-        case O_VF: vf = optarg; o->have_vf = 1; break;
-        case O_DT: o->dt = num_in("dt", optarg, 0.0, 1, 3600.0); break;
-        case O_CHANNEL: channel = optarg; break;
-        case O_ENV: o->env = optarg; have_env = 1; break;
-        case O_CALIB: o->calib = optarg; break;
-        case O_EXTRA: o->extra_var = num_in("extra-noise-var", optarg, 0.0, 0, 1000.0); break;
-        case O_SENS:
-            o->sens_dbm = (int)int_in("sensitivity-dbm", optarg, ARREST_RSSI_MIN_DBM,
-                                      ARREST_RSSI_MAX_DBM);
-            break;
-        case O_SAT:
-            o->sat_dbm = (int)int_in("saturation-dbm", optarg, ARREST_RSSI_MIN_DBM,
-                                     ARREST_RSSI_MAX_DBM);
-            break;
-        case O_PATTERN: o->pattern = optarg; break;
-        case O_CD: cd = optarg; break;
-        case O_CDSD:
-            o->ctrl_sd = num_in("ctrl-dist-sd", optarg, 0.0, 0, 1000.0);
-            o->have_ctrl_sd = 1;
-            break;
-        case O_CA: ca = optarg; break;
-        case O_PERIODS: o->periods = int_in("periods", optarg, 1, 10000000L); break;
-        case O_RUNS: o->runs = int_in("runs", optarg, 1, 100000L); break;
-        case O_SEED: {
-            long s = int_in("seed", optarg, 0, 2000000000L);
-            o->seed = (uint64_t)s;
-            break;
-        }
-        case O_INIT: o->init_dist = num_in("init-dist-m", optarg, 0.0, 1, 10000.0); break;
-        case O_LSTATIC: o->leader_static = 1; break;
-        case O_LTURN: o->l_turn_p = num_in("leader-turn-prob", optarg, 0.0, 0, 1.0); break;
-        case O_LMAXTURN:
-            o->l_max_turn = num_in("leader-max-turn-deg", optarg, 0.0, 0, 180.0);
-            break;
-        case O_LREV: o->l_rev_p = num_in("leader-reverse-prob", optarg, 0.0, 0, 1.0); break;
-        case O_LMIN: o->l_min_frac = num_in("leader-speed-min-frac", optarg, 0.0, 0, 1.0); break;
-        case O_DTH: o->d_th = num_in("d-th", optarg, 0.0, 1, 1e6); break;
-        case O_FORMAT:
-            if (strcmp(optarg, "json") == 0) {
-                o->csv = 0;
-            } else if (strcmp(optarg, "csv") == 0) {
-                o->csv = 1;
-            } else {
-                usage_error("--format: '%s' is not json or csv", optarg);
-            }
-            break;
-        case O_STEPS: o->steps = optarg; break;
-        case O_CDF: o->cdf = optarg; break;
-        case O_TIME: o->timing = 1; break;
-        case O_PRINTCH: o->print_channel = 1; break;
-        case O_POOL: o->pool = 1; break;
-        case O_SCAN:
-            if (strcmp(optarg, "concurrent") == 0) {
-                o->scan_concurrent = 1;
-            } else if (strcmp(optarg, "snapshot") == 0) {
-                o->scan_concurrent = 0;
-            } else {
-                usage_error("--scan: '%s' is not concurrent or snapshot", optarg);
-            }
-            break;
-        case '?':
-        default:
+        if (c == '?') {
             if (optopt != 0 && optopt < 256) {
                 usage_error("option '-%c' is unknown or needs an argument", optopt);
             }
             usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
         }
+        parse_one(c, optarg, o, &raw);
     }
     if (optind < argc) {
         usage_error("unexpected argument '%s'", argv[optind]);
     }
-    {
-        int ok = 0;
-        for (i = 0; i < 4; i++) {
-            ok |= strcmp(o->env, env_names[i]) == 0;
-        }
-        if (!ok) {
-            usage_error("--env: unknown environment '%s' (open, hallway, office, home)", o->env);
-        }
-    }
-    if (strcmp(channel, "calib") == 0) {
-        o->source = EMU_SRC_CALIB;
-    } else if (strcmp(channel, "model") == 0) {
-        o->source = EMU_SRC_MODEL;
-    } else {
-        usage_error("--channel: '%s' is not calib or model", channel);
-    }
-    (void)have_env;
-    if (o->have_vf && o->have_ratio) {
-        usage_error("--vf-max and --vf-ratio exclude each other");
-    }
-    parse_range("vl-max", vl, &o->vl, 0.0, 1, 1000.0);
-    if (o->have_vf) {
-        parse_range("vf-max", vf, &o->vf, 0.0, 1, 1000.0);
-    } else {
-        parse_range("vf-ratio", ratio, &o->ratio, 0.0, 1, 1000.0);
-    }
-    if (o->l_turn_p + o->l_rev_p > 1.0) {
-        usage_error("--leader-turn-prob plus --leader-reverse-prob exceeds 1");
-    }
-    if (o->sat_dbm < o->sens_dbm) {
-        usage_error("--saturation-dbm must not be below --sensitivity-dbm");
-    }
-    if (cd != NULL || ca != NULL || o->have_ctrl_sd) {
-        o->ctrl = 1;
-        parse_range("ctrl-dist-err", cd != NULL ? cd : "0", &o->cd, -1000.0, 0, 1000.0);
-        parse_range("ctrl-angle-err", ca != NULL ? ca : "0", &o->ca, 0.0, 0, 180.0);
-    } else {
-        o->cd.n = 1;
-        o->ca.n = 1;
-    }
-    if (o->calib == NULL) {
-        static char path[64];
-        snprintf(path, sizeof(path), "traces/%s-calib.csv", o->env);
-        o->calib = path;
-    }
+    opts_finish(o, &raw);
 }
 
 /* ---- statistics ------------------------------------------------------------------------------ */
