@@ -857,154 +857,173 @@ typedef struct {
 } row_t;
 
 /* The summary row of one setting and strategy; its sorted vectors also give the CDF rows. */
+/* The figures of one summary row. */
+typedef struct {
+    qs_t qd, qed, qea, qev;
+    double p_within, end_mean, ed1, ed15, ea40, ev1, po, ch;
+} figs_t;
+
+static void row_figures(const row_t *rw, acc_t *a, figs_t *f)
+{
+    const opts_t *o = rw->o;
+    f->p_within = f->end_mean = f->ed1 = f->ed15 = f->ea40 = f->ev1 = f->po = f->ch = NAN;
+    f->qd.mean = f->qd.p50 = f->qd.p90 = f->qd.p99 = f->qd.max = NAN;
+    f->qed = f->qea = f->qev = f->qd;
+    if (!rw->feasible) {
+        return;
+    }
+    f->p_within = frac_le(&a->dist, o->d_th);
+    f->end_mean = a->end_sum / (double)a->n_runs;
+    f->ed1 = frac_le(&a->ed, 1.0);
+    f->ed15 = frac_le(&a->ed, 1.5);
+    f->ea40 = frac_le(&a->ea, 40.0);
+    f->ev1 = frac_le(&a->ev, 1.0);
+    f->po = (double)a->predict_only / (double)a->steps;
+    f->ch = (double)a->clamp_high / (double)a->steps;
+    quant(&a->dist, &f->qd);
+    quant(&a->ed, &f->qed);
+    quant(&a->ea, &f->qea);
+    quant(&a->ev, &f->qev);
+}
+
+/* One JSON Lines object. */
+static void row_json(sb_t *b, const row_t *rw, const acc_t *a, const figs_t *f, const char *src)
+{
+    const opts_t *o = rw->o;
+    sb_add(b, "{\"strategy\":\"%s\",\"source\":\"%s\",\"env\":", rw->strategy, src);
+    if (o->ctrl) {
+        sb_add(b, "null");
+    } else {
+        sb_add(b, "\"%s\"", o->env);
+    }
+    sb_add(b, ",\"scan\":\"%s\"", o->scan_concurrent ? "concurrent" : "snapshot");
+    sb_jnum(b, "vl_max_mps", rw->vl);
+    sb_jnum(b, "vf_max_mps", rw->vf);
+    sb_jnum(b, "vf_ratio", rw->ratio);
+    sb_jnum(b, "dt_s", o->dt);
+    sb_jnum(b, "d_th_m", o->d_th);
+    sb_jnum(b, "ctrl_dist_err_m", rw->cd);
+    sb_jnum(b, "ctrl_angle_err_deg", rw->ca);
+    sb_add(b, ",\"runs\":%ld,\"periods\":%ld,\"seed\":%llu,\"feasible\":%s", o->runs,
+           o->periods, (unsigned long long)o->seed, rw->feasible ? "true" : "false");
+    if (!rw->feasible) {
+        sb_add(b, ",\"reason\":\"%s\"}\n", rw->reason);
+        return;
+    }
+    sb_add(b, ",\"steps\":%ld", a->steps);
+    sb_jnum(b, "p_within_dth", f->p_within);
+    sb_add(b, ",\"distance_m\":{");
+    sb_jnum(b, "mean", f->qd.mean);
+    sb_jnum(b, "p50", f->qd.p50);
+    sb_jnum(b, "p90", f->qd.p90);
+    sb_jnum(b, "p99", f->qd.p99);
+    sb_jnum(b, "max", f->qd.max);
+    sb_jnum(b, "end_mean", f->end_mean);
+    sb_add(b, "}");
+    json_block(b, "dist_err_m", &f->qed, a->ed.n, "within_1m", f->ed1, "within_1.5m", f->ed15);
+    json_block(b, "angle_err_deg", &f->qea, a->ea.n, "within_40deg", f->ea40, NULL, 0.0);
+    json_block(b, "speed_err_mps", &f->qev, a->ev.n, "within_1mps", f->ev1, NULL, 0.0);
+    sb_jnum(b, "predict_only_frac", f->po);
+    sb_jnum(b, "clamp_high_frac", f->ch);
+    sb_add(b, "}\n");
+}
+
+/* One CSV row (columns of summary_header). */
+static void row_csv(sb_t *b, const row_t *rw, const acc_t *a, const figs_t *f, const char *src)
+{
+    const opts_t *o = rw->o;
+    const qs_t *q[4];
+    double head[2];
+    int i, k;
+    sb_field(b, "%s", rw->strategy);
+    sb_field(b, "%s", src);
+    sb_field(b, "%s", o->ctrl ? "" : o->env);
+    sb_field(b, "%s", o->scan_concurrent ? "concurrent" : "snapshot");
+    sb_fnum(b, rw->vl);
+    sb_fnum(b, rw->vf);
+    sb_fnum(b, rw->ratio);
+    sb_fnum(b, o->dt);
+    sb_fnum(b, o->d_th);
+    sb_fnum(b, rw->cd);
+    sb_fnum(b, rw->ca);
+    sb_field(b, "%ld", o->runs);
+    sb_field(b, "%ld", o->periods);
+    sb_field(b, "%llu", (unsigned long long)o->seed);
+    sb_field(b, "%d", rw->feasible);
+    head[0] = rw->feasible ? (double)a->steps : NAN;
+    head[1] = f->p_within;
+    for (i = 0; i < 2; i++) {
+        sb_fnum(b, head[i]);
+    }
+    q[0] = &f->qd;
+    q[1] = &f->qed;
+    q[2] = &f->qea;
+    q[3] = &f->qev;
+    for (k = 0; k < 4; k++) {
+        sb_fnum(b, q[k]->mean);
+        sb_fnum(b, q[k]->p50);
+        sb_fnum(b, q[k]->p90);
+        sb_fnum(b, q[k]->p99);
+        sb_fnum(b, q[k]->max);
+        if (k == 0) {
+            sb_fnum(b, f->end_mean);
+        } else if (k == 1) {
+            sb_fnum(b, f->ed1);
+            sb_fnum(b, f->ed15);
+        } else {
+            sb_fnum(b, k == 2 ? f->ea40 : f->ev1);
+        }
+    }
+    sb_fnum(b, f->po);
+    sb_fnum(b, f->ch);
+    sb_field(b, "%s\n", rw->feasible ? "" : rw->reason);
+}
+
+/* --cdf: the 201 percentiles of this row's distributions. */
+static int write_cdf(sb_t *b, const row_t *rw, const acc_t *a, FILE *cdf)
+{
+    int i;
+    for (i = 0; i <= 200; i++) {
+        double q = 0.5 * (double)i;
+        b->n = 0;
+        b->fields = 0;
+        sb_field(b, "%s", rw->strategy);
+        sb_fnum(b, rw->vl);
+        sb_fnum(b, rw->vf);
+        sb_fnum(b, rw->cd);
+        sb_fnum(b, rw->ca);
+        sb_fnum(b, q);
+        sb_fnum(b, pct(&a->dist, q));
+        sb_fnum(b, pct(&a->ed, q));
+        sb_fnum(b, pct(&a->ea, q));
+        sb_fnum(b, pct(&a->ev, q));
+        sb_add(b, "\n");
+        if (sb_write(b, cdf) != 0) {
+            return -2;
+        }
+    }
+    return 0;
+}
+
 static int write_row(FILE *fp, const row_t *rw, acc_t *a, FILE *cdf)
 {
     static sb_t b;
     const opts_t *o = rw->o;
-    qs_t qd;
-    qs_t qed;
-    qs_t qea;
-    qs_t qev;
-    double p_within = NAN;
-    double end_mean = NAN;
-    double ed1 = NAN;
-    double ed15 = NAN;
-    double ea40 = NAN;
-    double ev1 = NAN;
-    double po = NAN;
-    double ch = NAN;
     const char *src = o->ctrl ? "ctrl" : (o->source == EMU_SRC_CALIB ? "calib" : "model");
-    qd.mean = qd.p50 = qd.p90 = qd.p99 = qd.max = NAN;
-    qed = qea = qev = qd;
-    if (rw->feasible) {
-        p_within = frac_le(&a->dist, o->d_th);
-        end_mean = a->end_sum / (double)a->n_runs;
-        ed1 = frac_le(&a->ed, 1.0);
-        ed15 = frac_le(&a->ed, 1.5);
-        ea40 = frac_le(&a->ea, 40.0);
-        ev1 = frac_le(&a->ev, 1.0);
-        po = (double)a->predict_only / (double)a->steps;
-        ch = (double)a->clamp_high / (double)a->steps;
-        quant(&a->dist, &qd);
-        quant(&a->ed, &qed);
-        quant(&a->ea, &qea);
-        quant(&a->ev, &qev);
-    }
+    figs_t f;
+    row_figures(rw, a, &f);
     b.n = 0;
     b.fields = 0;
     if (!o->csv) {
-        sb_add(&b, "{\"strategy\":\"%s\",\"source\":\"%s\",\"env\":", rw->strategy, src);
-        if (o->ctrl) {
-            sb_add(&b, "null");
-        } else {
-            sb_add(&b, "\"%s\"", o->env);
-        }
-        sb_add(&b, ",\"scan\":\"%s\"", o->scan_concurrent ? "concurrent" : "snapshot");
-        sb_jnum(&b, "vl_max_mps", rw->vl);
-        sb_jnum(&b, "vf_max_mps", rw->vf);
-        sb_jnum(&b, "vf_ratio", rw->ratio);
-        sb_jnum(&b, "dt_s", o->dt);
-        sb_jnum(&b, "d_th_m", o->d_th);
-        sb_jnum(&b, "ctrl_dist_err_m", rw->cd);
-        sb_jnum(&b, "ctrl_angle_err_deg", rw->ca);
-        sb_add(&b, ",\"runs\":%ld,\"periods\":%ld,\"seed\":%llu,\"feasible\":%s", o->runs,
-               o->periods, (unsigned long long)o->seed, rw->feasible ? "true" : "false");
-        if (!rw->feasible) {
-            sb_add(&b, ",\"reason\":\"%s\"}\n", rw->reason);
-        } else {
-            sb_add(&b, ",\"steps\":%ld", a->steps);
-            sb_jnum(&b, "p_within_dth", p_within);
-            sb_add(&b, ",\"distance_m\":{");
-            sb_jnum(&b, "mean", qd.mean);
-            sb_jnum(&b, "p50", qd.p50);
-            sb_jnum(&b, "p90", qd.p90);
-            sb_jnum(&b, "p99", qd.p99);
-            sb_jnum(&b, "max", qd.max);
-            sb_jnum(&b, "end_mean", end_mean);
-            sb_add(&b, "}");
-            json_block(&b, "dist_err_m", &qed, a->ed.n, "within_1m", ed1, "within_1.5m", ed15);
-            json_block(&b, "angle_err_deg", &qea, a->ea.n, "within_40deg", ea40, NULL, 0.0);
-            json_block(&b, "speed_err_mps", &qev, a->ev.n, "within_1mps", ev1, NULL, 0.0);
-            sb_jnum(&b, "predict_only_frac", po);
-            sb_jnum(&b, "clamp_high_frac", ch);
-            sb_add(&b, "}\n");
-        }
+        row_json(&b, rw, a, &f, src);
     } else {
-        double row[30];
-        int i;
-        sb_field(&b, "%s", rw->strategy);
-        sb_field(&b, "%s", src);
-        sb_field(&b, "%s", o->ctrl ? "" : o->env);
-        sb_field(&b, "%s", o->scan_concurrent ? "concurrent" : "snapshot");
-        sb_fnum(&b, rw->vl);
-        sb_fnum(&b, rw->vf);
-        sb_fnum(&b, rw->ratio);
-        sb_fnum(&b, o->dt);
-        sb_fnum(&b, o->d_th);
-        sb_fnum(&b, rw->cd);
-        sb_fnum(&b, rw->ca);
-        sb_field(&b, "%ld", o->runs);
-        sb_field(&b, "%ld", o->periods);
-        sb_field(&b, "%llu", (unsigned long long)o->seed);
-        sb_field(&b, "%d", rw->feasible);
-        row[0] = rw->feasible ? (double)a->steps : NAN;
-        row[1] = p_within;
-        row[2] = qd.mean;
-        row[3] = qd.p50;
-        row[4] = qd.p90;
-        row[5] = qd.p99;
-        row[6] = qd.max;
-        row[7] = end_mean;
-        row[8] = qed.mean;
-        row[9] = qed.p50;
-        row[10] = qed.p90;
-        row[11] = qed.p99;
-        row[12] = qed.max;
-        row[13] = ed1;
-        row[14] = ed15;
-        row[15] = qea.mean;
-        row[16] = qea.p50;
-        row[17] = qea.p90;
-        row[18] = qea.p99;
-        row[19] = qea.max;
-        row[20] = ea40;
-        row[21] = qev.mean;
-        row[22] = qev.p50;
-        row[23] = qev.p90;
-        row[24] = qev.p99;
-        row[25] = qev.max;
-        row[26] = ev1;
-        row[27] = po;
-        row[28] = ch;
-        for (i = 0; i < 29; i++) {
-            sb_fnum(&b, row[i]);
-        }
-        sb_field(&b, "%s\n", rw->feasible ? "" : rw->reason);
+        row_csv(&b, rw, a, &f, src);
     }
     if (sb_write(&b, fp) != 0) {
         return -1;
     }
     if (cdf != NULL && rw->feasible) {
-        int i;
-        for (i = 0; i <= 200; i++) {
-            double q = 0.5 * (double)i;
-            b.n = 0;
-            b.fields = 0;
-            sb_field(&b, "%s", rw->strategy);
-            sb_fnum(&b, rw->vl);
-            sb_fnum(&b, rw->vf);
-            sb_fnum(&b, rw->cd);
-            sb_fnum(&b, rw->ca);
-            sb_fnum(&b, q);
-            sb_fnum(&b, pct(&a->dist, q));
-            sb_fnum(&b, pct(&a->ed, q));
-            sb_fnum(&b, pct(&a->ea, q));
-            sb_fnum(&b, pct(&a->ev, q));
-            sb_add(&b, "\n");
-            if (sb_write(&b, cdf) != 0) {
-                return -2;
-            }
-        }
+        return write_cdf(&b, rw, a, cdf);
     }
     return 0;
 }
