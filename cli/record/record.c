@@ -952,25 +952,20 @@ static int setup_tracker(rec_t *r, const opts_t *o)
     return 0;
 }
 
-int main(int argc, char **argv)
-{
-    static opts_t o;
-    static rec_t r;
-    static uint8_t buf[4096];
-    static const arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+/* The running state of main's loop. */
+typedef struct {
+    double t_start, t_last_report, next_report, t_end;
+    counts_t last;
+    const char *end_reason;
+    int status;
     struct termios saved_tio;
+} run_t;
+
+enum { RUN_GO, RUN_STOP, RUN_WRITE_ERROR };
+
+static void catch_signals(void)
+{
     struct sigaction sa;
-    counts_t last, now_c;
-    double t_start, t_last_report, next_report = 0.0, t_end = 0.0;
-    const char *end_reason = "end of input";
-    int status = 0;
-    int stop = 0;
-
-    t_start = mono_s();
-    parse_opts(argc, argv, &o);
-    r.o = &o;
-    r.fd = -1;
-
     if (pipe(sig_pipe) == 0) {
         fcntl(sig_pipe[0], F_SETFL, O_NONBLOCK);
         fcntl(sig_pipe[1], F_SETFL, O_NONBLOCK);
@@ -981,50 +976,243 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN); /* a closed reader shows as EPIPE on the next write */
+}
 
-    if (o.track && setup_tracker(&r, &o) != 0) {
+/* Input, outputs and the link layer. 0, an exit status, or -1 for a write error. */
+static int start(rec_t *r, const opts_t *o, run_t *u, int argc, char **argv)
+{
+    static const arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+    if (o->track && setup_tracker(r, o) != 0) {
         return 1;
     }
-    if (open_input(&r, &o) != 0) {
+    if (open_input(r, o) != 0) {
         return stop_signal ? 128 + stop_signal : 1;
     }
-    if (r.is_tty && strcmp(o.input, "-") != 0 && setup_tty(&r, o.input, o.baud, &saved_tio) != 0) {
-        close(r.fd);
+    if (r->is_tty && strcmp(o->input, "-") != 0 &&
+        setup_tty(r, o->input, o->baud, &u->saved_tio) != 0) {
+        close(r->fd);
         return 1;
     }
-    if (o.track) {
-        if (open_sink(&r.est, o.output) != 0) {
+    if (o->track) {
+        if (open_sink(&r->est, o->output) != 0) {
             return 1;
         }
-        replay_out_init(&r.out, r.est.fp, o.jsonl, 0, 0);
-        if (o.save != NULL) {
-            if (open_sink(&r.trace, o.save) != 0) {
+        replay_out_init(&r->out, r->est.fp, o->jsonl, 0, 0);
+        if (o->save != NULL) {
+            if (open_sink(&r->trace, o->save) != 0) {
                 return 1;
             }
-            r.have_trace = 1;
+            r->have_trace = 1;
         }
     } else {
-        if (open_sink(&r.trace, o.output) != 0) {
+        if (open_sink(&r->trace, o->output) != 0) {
             return 1;
         }
-        r.have_trace = 1;
+        r->have_trace = 1;
     }
-
-    r.plat.user = &r;
-    r.plat.clock_ms = clock_ms_cb;
-    r.plat.uart_write = uart_write_cb;
-    if (arrest_link_init(&r.link, &lcfg, &r.plat, on_payload, &r) != ARREST_OK) {
+    r->plat.user = r;
+    r->plat.clock_ms = clock_ms_cb;
+    r->plat.uart_write = uart_write_cb;
+    if (arrest_link_init(&r->link, &lcfg, &r->plat, on_payload, r) != ARREST_OK) {
         fprintf(stderr, "%s: cannot initialise the link layer\n", PROG);
         return 1;
     }
-    r.link.cfg.nack_on_error = (uint8_t)r.acking;
-
-    if (r.have_trace && write_trace_header(&r, argc, argv) != 0) {
-        goto write_error;
+    r->link.cfg.nack_on_error = (uint8_t)r->acking;
+    if (r->have_trace && write_trace_header(r, argc, argv) != 0) {
+        return -1;
     }
-    if (o.track && (replay_out_header(&r.out) != 0 || fflush(r.est.fp) != 0)) {
-        sink_fail(&r, &r.est);
-        goto write_error;
+    if (o->track && (replay_out_header(&r->out) != 0 || fflush(r->est.fp) != 0)) {
+        sink_fail(r, &r->est);
+        return -1;
+    }
+    return 0;
+}
+
+/* The periodic --stats-interval report; poll()'s timeout to the next report or --duration. */
+static int next_timeout(rec_t *r, const opts_t *o, run_t *u, double tn)
+{
+    double wake = -1.0;
+    if (o->stats_interval > 0 && tn >= u->next_report) {
+        counts_t now_c;
+        snapshot(r, &now_c);
+        if (!o->quiet) {
+            print_counts("stats", tn - u->t_last_report, &now_c, &u->last, r);
+        }
+        u->last = now_c;
+        u->t_last_report = tn;
+        while (u->next_report <= tn) {
+            u->next_report += o->stats_interval;
+        }
+    }
+    if (o->stats_interval > 0) {
+        wake = u->next_report;
+    }
+    if (o->have_duration && (wake < 0 || u->t_end < wake)) {
+        wake = u->t_end;
+    }
+    if (wake >= 0) {
+        double ms = (wake - tn) * 1000.0 + 1.0;
+        return ms > 1e9 ? 1000000000 : (ms < 0 ? 0 : (int)ms);
+    }
+    return -1;
+}
+
+/* Bytes read into the link layer, one at a time (a frame may end anywhere). */
+static int feed(rec_t *r, const opts_t *o, run_t *u, const uint8_t *buf, ssize_t n)
+{
+    ssize_t i;
+    for (i = 0; i < n; i++) {
+        arrest_link_input(&r->link, &buf[i], 1);
+        if (r->write_errno != 0) {
+            return RUN_WRITE_ERROR;
+        }
+        if (o->max_frames != 0 && r->link.dec.stats.frames >= o->max_frames) {
+            u->end_reason = "--max-frames reached";
+            return flush_outputs(r) != 0 ? RUN_WRITE_ERROR : RUN_STOP;
+        }
+    }
+    return flush_outputs(r) != 0 ? RUN_WRITE_ERROR : RUN_GO;
+}
+
+/* One wait for input (or a timer, or a signal) and what it brings. */
+static int step(rec_t *r, const opts_t *o, run_t *u)
+{
+    static uint8_t buf[4096];
+    struct pollfd pfd[2];
+    double tn;
+    int pr;
+    ssize_t n;
+    if (stop_signal) {
+        return RUN_STOP;
+    }
+    tn = mono_s();
+    if (o->have_duration && tn >= u->t_end) {
+        u->end_reason = "--duration reached";
+        return RUN_STOP;
+    }
+    pfd[0].fd = r->fd;
+    pfd[0].events = POLLIN;
+    pfd[0].revents = 0;
+    pfd[1].fd = sig_pipe[0];
+    pfd[1].events = POLLIN;
+    pfd[1].revents = 0;
+    pr = poll(pfd, sig_pipe[0] >= 0 ? 2 : 1, next_timeout(r, o, u, tn));
+    if (pr < 0) {
+        if (errno == EINTR) {
+            return RUN_GO;
+        }
+        fprintf(stderr, "%s: %s: %s\n", PROG, o->input, strerror(errno));
+        u->status = 1;
+        return RUN_STOP;
+    }
+    if (pr == 0 || pfd[0].revents == 0) {
+        return RUN_GO; /* a timer, or a signal (the flag is checked at the top) */
+    }
+    n = read(r->fd, buf, sizeof(buf));
+    if (n < 0) {
+        if (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK) {
+            return RUN_GO;
+        }
+        if (errno == EIO && r->is_tty) {
+            u->end_reason = "the terminal hung up";
+            return RUN_STOP;
+        }
+        fprintf(stderr, "%s: read error on %s: %s\n", PROG,
+                strcmp(o->input, "-") == 0 ? "standard input" : o->input, strerror(errno));
+        u->status = 1;
+        return RUN_STOP;
+    }
+    if (n == 0) {
+        if (r->is_tty) {
+            u->end_reason = "the terminal hung up";
+        }
+        return RUN_STOP;
+    }
+    return feed(r, o, u, buf, n);
+}
+
+static void restore_tty(rec_t *r, const opts_t *o, run_t *u)
+{
+    if (r->is_tty && strcmp(o->input, "-") != 0) {
+        tcsetattr(r->fd, TCSANOW, &u->saved_tio);
+    }
+}
+
+static int write_error(rec_t *r, const opts_t *o, run_t *u)
+{
+    counts_t now_c;
+    fprintf(stderr, "%s: write error on %s: %s\n", PROG,
+            r->write_name != NULL ? r->write_name : "output",
+            strerror(r->write_errno != 0 ? r->write_errno : EIO));
+    if (!o->quiet) {
+        snapshot(r, &now_c);
+        print_counts("total", mono_s() - u->t_start, &now_c, NULL, r);
+    }
+    restore_tty(r, o, u);
+    return 1;
+}
+
+/* The end: the last sweep, complete or not, makes a period (as at the end of a replay); the
+ * trace's closing comment, the totals; the exit status. */
+static int finish(rec_t *r, const opts_t *o, run_t *u)
+{
+    counts_t now_c;
+    if (track_close(r) != 0) {
+        return write_error(r, o, u);
+    }
+    snapshot(r, &now_c);
+    if (r->have_trace && r->trace.fp != NULL &&
+        fprintf(r->trace.fp, "# arrest-record: %s; records=%llu rows=%llu crc=%llu framing=%llu "
+                "duplicates=%llu lost=%llu malformed=%llu unknown=%llu late=%llu unplaced=%llu\n",
+                stop_signal == SIGINT ? "interrupted" : stop_signal ? "terminated" : u->end_reason,
+                now_c.records, now_c.rows, now_c.crc, now_c.framing, now_c.duplicates, now_c.lost,
+                now_c.malformed, now_c.unknown, now_c.late, now_c.unplaced) < 0) {
+        sink_fail(r, &r->trace);
+        return write_error(r, o, u);
+    }
+    if (close_sink(r, &r->trace) != 0 || close_sink(r, &r->est) != 0) {
+        return write_error(r, o, u);
+    }
+    if (!o->quiet) {
+        if (stop_signal) {
+            fprintf(stderr, "%s: %s\n", PROG, stop_signal == SIGINT ? "interrupted" : "terminated");
+        } else if (u->status == 0) {
+            fprintf(stderr, "%s: %s\n", PROG, u->end_reason);
+        }
+        print_counts("total", mono_s() - u->t_start, &now_c, NULL, r);
+    }
+    restore_tty(r, o, u);
+    if (r->fd > STDIN_FILENO) {
+        close(r->fd);
+    }
+    if (u->status != 0) {
+        return u->status;
+    }
+    if (stop_signal) {
+        return stop_signal == SIGINT ? 130 : 128 + stop_signal;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static opts_t o;
+    static rec_t r;
+    static run_t u;
+    int k;
+
+    u.t_start = mono_s();
+    u.end_reason = "end of input";
+    parse_opts(argc, argv, &o);
+    r.o = &o;
+    r.fd = -1;
+    catch_signals();
+    k = start(&r, &o, &u, argc, argv);
+    if (k < 0) {
+        return write_error(&r, &o, &u);
+    }
+    if (k > 0) {
+        return k;
     }
     if (!o.quiet) {
         fprintf(stderr, "%s: reading %s%s\n", PROG,
@@ -1032,156 +1220,18 @@ int main(int argc, char **argv)
                 !r.is_tty ? "" : r.acking ? " (terminal, acknowledging frames)"
                                           : " (terminal, not acknowledging frames)");
     }
-
-    t_start = mono_s();
-    t_last_report = t_start;
-    memset(&last, 0, sizeof(last));
+    u.t_start = mono_s();
+    u.t_last_report = u.t_start;
     if (o.stats_interval > 0) {
-        next_report = t_start + o.stats_interval;
+        u.next_report = u.t_start + o.stats_interval;
     }
     if (o.have_duration) {
-        t_end = t_start + o.duration;
+        u.t_end = u.t_start + o.duration;
     }
-
-    while (!stop) {
-        struct pollfd pfd[2];
-        double tn, wake = -1.0;
-        int timeout_ms = -1;
-        int pr;
-        ssize_t n;
-        ssize_t i;
-        if (stop_signal) {
-            break;
-        }
-        tn = mono_s();
-        if (o.have_duration && tn >= t_end) {
-            end_reason = "--duration reached";
-            break;
-        }
-        if (o.stats_interval > 0 && tn >= next_report) {
-            snapshot(&r, &now_c);
-            if (!o.quiet) {
-                print_counts("stats", tn - t_last_report, &now_c, &last, &r);
-            }
-            last = now_c;
-            t_last_report = tn;
-            while (next_report <= tn) {
-                next_report += o.stats_interval;
-            }
-        }
-        if (o.stats_interval > 0) {
-            wake = next_report;
-        }
-        if (o.have_duration && (wake < 0 || t_end < wake)) {
-            wake = t_end;
-        }
-        if (wake >= 0) {
-            double ms = (wake - tn) * 1000.0 + 1.0;
-            timeout_ms = ms > 1e9 ? 1000000000 : (ms < 0 ? 0 : (int)ms);
-        }
-        pfd[0].fd = r.fd;
-        pfd[0].events = POLLIN;
-        pfd[0].revents = 0;
-        pfd[1].fd = sig_pipe[0];
-        pfd[1].events = POLLIN;
-        pfd[1].revents = 0;
-        pr = poll(pfd, sig_pipe[0] >= 0 ? 2 : 1, timeout_ms);
-        if (pr < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            fprintf(stderr, "%s: %s: %s\n", PROG, o.input, strerror(errno));
-            status = 1;
-            break;
-        }
-        if (pr == 0 || pfd[0].revents == 0) {
-            continue; /* a timer, or a signal (the flag is checked at the top) */
-        }
-        n = read(r.fd, buf, sizeof(buf));
-        if (n < 0) {
-            if (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK) {
-                continue;
-            }
-            if (errno == EIO && r.is_tty) {
-                end_reason = "the terminal hung up";
-                break;
-            }
-            fprintf(stderr, "%s: read error on %s: %s\n", PROG,
-                    strcmp(o.input, "-") == 0 ? "standard input" : o.input, strerror(errno));
-            status = 1;
-            break;
-        }
-        if (n == 0) {
-            if (r.is_tty) {
-                end_reason = "the terminal hung up";
-            }
-            break;
-        }
-        for (i = 0; i < n; i++) {
-            arrest_link_input(&r.link, &buf[i], 1);
-            if (r.write_errno != 0) {
-                goto write_error;
-            }
-            if (o.max_frames != 0 && r.link.dec.stats.frames >= o.max_frames) {
-                end_reason = "--max-frames reached";
-                stop = 1;
-                break;
-            }
-        }
-        if (flush_outputs(&r) != 0) {
-            goto write_error;
-        }
+    while ((k = step(&r, &o, &u)) == RUN_GO) {
     }
-
-    /* the end: the last sweep, complete or not, makes a period (as at the end of a replay) */
-    if (track_close(&r) != 0) {
-        goto write_error;
+    if (k == RUN_WRITE_ERROR) {
+        return write_error(&r, &o, &u);
     }
-    snapshot(&r, &now_c);
-    if (r.have_trace && r.trace.fp != NULL &&
-        fprintf(r.trace.fp, "# arrest-record: %s; records=%llu rows=%llu crc=%llu framing=%llu "
-                "duplicates=%llu lost=%llu malformed=%llu unknown=%llu late=%llu unplaced=%llu\n",
-                stop_signal == SIGINT ? "interrupted" : stop_signal ? "terminated" : end_reason,
-                now_c.records, now_c.rows, now_c.crc, now_c.framing, now_c.duplicates, now_c.lost,
-                now_c.malformed, now_c.unknown, now_c.late, now_c.unplaced) < 0) {
-        sink_fail(&r, &r.trace);
-        goto write_error;
-    }
-    if (close_sink(&r, &r.trace) != 0 || close_sink(&r, &r.est) != 0) {
-        goto write_error;
-    }
-    if (!o.quiet) {
-        if (stop_signal) {
-            fprintf(stderr, "%s: %s\n", PROG, stop_signal == SIGINT ? "interrupted" : "terminated");
-        } else if (status == 0) {
-            fprintf(stderr, "%s: %s\n", PROG, end_reason);
-        }
-        print_counts("total", mono_s() - t_start, &now_c, NULL, &r);
-    }
-    if (r.is_tty && strcmp(o.input, "-") != 0) {
-        tcsetattr(r.fd, TCSANOW, &saved_tio);
-    }
-    if (r.fd > STDIN_FILENO) {
-        close(r.fd);
-    }
-    if (status != 0) {
-        return status;
-    }
-    if (stop_signal) {
-        return stop_signal == SIGINT ? 130 : 128 + stop_signal;
-    }
-    return 0;
-
-write_error:
-    fprintf(stderr, "%s: write error on %s: %s\n", PROG,
-            r.write_name != NULL ? r.write_name : "output",
-            strerror(r.write_errno != 0 ? r.write_errno : EIO));
-    if (!o.quiet) {
-        snapshot(&r, &now_c);
-        print_counts("total", mono_s() - t_start, &now_c, NULL, &r);
-    }
-    if (r.is_tty && strcmp(o.input, "-") != 0) {
-        tcsetattr(r.fd, TCSANOW, &saved_tio);
-    }
-    return 1;
+    return finish(&r, &o, &u);
 }
