@@ -19,8 +19,8 @@ PKGS="$PKGS cyclonedds-dev cyclonedds-tools liblcm-dev liblcm-bin libglib2.0-dev
 # Firmware cross build and the on-target test under QEMU
 PKGS="$PKGS gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm"
 # The project's Python environment for the PyPI test clients below; DDS Security's demo PKI
-# (openssl) and the capture that checks encryption on lo (tcpdump)
-PKGS="$PKGS python3-venv openssl tcpdump"
+# (openssl)
+PKGS="$PKGS python3-venv openssl"
 
 # PyPI packages of the test venv, pinned: the Cyclone DDS Python binding (an independent DDS
 # implementation for the interoperability and ROS 2 type tests)

@@ -32,6 +32,7 @@
 
 #include "arrest.h"      /* generated from msg/arrest.idl */
 #include "arrest_msgs.h" /* generated from msg/arrest_msgs.idl (ROS 2 mode) */
+#include "csv.h"
 
 /* Directory of Cyclone's DDS Security plugins (Debian keeps them in a private directory);
  * empty: the plugins' plain names, found on the loader's search path. */
@@ -58,10 +59,25 @@ typedef struct {
     int ros2;
 } dds_pub_t;
 
+/* With --dds-security, robot N writes in partition robot_N (its permissions allow no other);
+ * a reader checks each sample's robot_id against its writer's partition: a robot authorised
+ * for its own partition cannot speak for another. Writers' partitions are cached. */
+#define PARTITION_PREFIX "robot_"
+#define WRITER_CACHE 32
+
+typedef struct {
+    dds_instance_handle_t handle;
+    long robot; /* robot id of the writer's partition, -1: none or not robot_N */
+} writer_id_t;
+
 typedef struct {
     dds_entity_t pp, rd, ws;
     int sweeps, ros2;
     int warned; /* incompatible QoS reported */
+    int secure;
+    unsigned long spoofed; /* samples dropped: robot_id not the writer's partition */
+    writer_id_t writers[WRITER_CACHE];
+    unsigned n_writers;
     union {
         arrest_msg_Estimate dds[TAKE_MAX];
         ros2_estimate_t ros2[TAKE_MAX];
@@ -230,6 +246,29 @@ static dds_entity_t make_participant(const publish_opts_t *o, char *err, size_t 
     return pp;
 }
 
+/* The publisher (writer = 1) or subscriber entity of the endpoints: with --dds-security in
+ * partition robot_N (the writer's robot id, or the listener's --robot-id) or, for a listener of
+ * every robot, robot_*; without, the participant itself (default partition). */
+static dds_entity_t make_scope(dds_entity_t pp, const publish_opts_t *o, int writer)
+{
+    char part[64];
+    dds_qos_t *q;
+    dds_entity_t e;
+    if (o->dds_security == NULL) {
+        return pp;
+    }
+    if (o->robot_id >= 0) {
+        snprintf(part, sizeof(part), PARTITION_PREFIX "%ld", o->robot_id);
+    } else {
+        snprintf(part, sizeof(part), PARTITION_PREFIX "*");
+    }
+    q = dds_create_qos();
+    dds_qset_partition1(q, part);
+    e = writer ? dds_create_publisher(pp, q, NULL) : dds_create_subscriber(pp, q, NULL);
+    dds_delete_qos(q);
+    return e;
+}
+
 static dds_entity_t make_topic(dds_entity_t pp, const publish_opts_t *o, int sweep, char *name)
 {
     const dds_topic_descriptor_t *d;
@@ -244,7 +283,7 @@ static dds_entity_t make_topic(dds_entity_t pp, const publish_opts_t *o, int swe
 void *publish_dds_open(const publish_opts_t *o, char *err, size_t n)
 {
     dds_pub_t *h = calloc(1, sizeof(*h));
-    dds_entity_t tp;
+    dds_entity_t tp, scope;
     dds_qos_t *q;
     char name[PUBLISH_TOPIC_MAX];
     if (h == NULL) {
@@ -258,15 +297,16 @@ void *publish_dds_open(const publish_opts_t *o, char *err, size_t n)
         return NULL;
     }
     q = make_qos(o, 1);
+    scope = make_scope(h->pp, o, 1);
     tp = make_topic(h->pp, o, 0, name);
-    h->wr_est = tp < 0 ? tp : dds_create_writer(h->pp, tp, q, NULL);
+    h->wr_est = tp < 0 ? tp : scope < 0 ? scope : dds_create_writer(scope, tp, q, NULL);
     if (h->wr_est < 0) {
         fail(err, n, name, h->wr_est);
         goto bad;
     }
     if (o->sweeps) {
         tp = make_topic(h->pp, o, 1, name);
-        h->wr_sw = tp < 0 ? tp : dds_create_writer(h->pp, tp, q, NULL);
+        h->wr_sw = tp < 0 ? tp : dds_create_writer(scope, tp, q, NULL);
         if (h->wr_sw < 0) {
             fail(err, n, name, h->wr_sw);
             goto bad;
@@ -386,7 +426,7 @@ int publish_dds_close(void *hv, double timeout_s, double linger_s, char *err, si
 void *publish_dds_sub_open(const publish_opts_t *o, char *err, size_t n)
 {
     dds_sub_t *s = calloc(1, sizeof(*s));
-    dds_entity_t tp, cond;
+    dds_entity_t tp, cond, scope;
     dds_qos_t *q;
     dds_return_t rc = DDS_RETCODE_OK;
     char name[PUBLISH_TOPIC_MAX];
@@ -396,14 +436,16 @@ void *publish_dds_sub_open(const publish_opts_t *o, char *err, size_t n)
     }
     s->sweeps = o->sweeps;
     s->ros2 = o->ros2;
+    s->secure = o->dds_security != NULL;
     s->pp = make_participant(o, err, n);
     if (s->pp < 0) {
         free(s);
         return NULL;
     }
+    scope = make_scope(s->pp, o, 0);
     tp = make_topic(s->pp, o, o->sweeps, name);
     q = make_qos(o, 0);
-    s->rd = tp < 0 ? tp : dds_create_reader(s->pp, tp, q, NULL);
+    s->rd = tp < 0 ? tp : scope < 0 ? scope : dds_create_reader(scope, tp, q, NULL);
     dds_delete_qos(q);
     if (s->rd < 0) {
         fail(err, n, name, s->rd);
@@ -420,6 +462,69 @@ bad:
     dds_delete(s->pp);
     free(s);
     return NULL;
+}
+
+/* Robot id of the partition robot_N of a matched writer, -1 if it has none (cached). */
+static long writer_robot(dds_sub_t *s, dds_instance_handle_t h)
+{
+    dds_builtintopic_endpoint_t *ep;
+    unsigned i;
+    long id = -1;
+    for (i = 0; i < s->n_writers; i++) {
+        if (s->writers[i].handle == h) {
+            return s->writers[i].robot;
+        }
+    }
+    ep = dds_get_matched_publication_data(s->rd, h);
+    if (ep != NULL) {
+        uint32_t np = 0;
+        char **ps = NULL;
+        if (dds_qget_partition(ep->qos, &np, &ps) && np == 1 &&
+            strncmp(ps[0], PARTITION_PREFIX, strlen(PARTITION_PREFIX)) == 0) {
+            long v;
+            id = csv_parse_long(ps[0] + strlen(PARTITION_PREFIX), 0, 2147483647L, &v) == 0 ? v
+                                                                                       : -1;
+        }
+        for (i = 0; i < np; i++) {
+            dds_free(ps[i]);
+        }
+        dds_free(ps);
+        dds_builtintopic_free_endpoint(ep);
+    }
+    i = s->n_writers < WRITER_CACHE ? s->n_writers++ : (unsigned)(h % WRITER_CACHE);
+    s->writers[i].handle = h;
+    s->writers[i].robot = id;
+    return id;
+}
+
+static int32_t sample_robot(const dds_sub_t *s, int i)
+{
+    if (s->sweeps) {
+        return s->ros2 ? s->sw.ros2[i].robot_id : s->sw.dds[i].robot_id;
+    }
+    return s->ros2 ? s->est.ros2[i].robot_id : s->est.dds[i].robot_id;
+}
+
+/* With DDS Security: 1 if sample i speaks for another robot than its writer's partition
+ * (reported once, counted). */
+static int spoofed(dds_sub_t *s, int i)
+{
+    int32_t id;
+    long w;
+    if (!s->secure) {
+        return 0;
+    }
+    id = sample_robot(s, i);
+    w = writer_robot(s, s->info[i].publication_handle);
+    if (w == (long)id) {
+        return 0;
+    }
+    if (s->spoofed++ == 0) {
+        fprintf(stderr, "arrest-listen: DDS: warning: dropped a sample with robot_id %ld from a "
+                "writer authorised for %s%ld (counted at exit)\n", (long)id,
+                w < 0 ? "no robot " : "robot ", w);
+    }
+    return 1;
 }
 
 /* Sample i of the last take, converted to the neutral message, to the sink. */
@@ -487,8 +592,8 @@ long publish_dds_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink
             return fail(err, n, "take", k);
         }
         for (i = 0; i < k && !*stop; i++) {
-            if (!s->info[i].valid_data) {
-                continue; /* a writer went away: no data */
+            if (!s->info[i].valid_data || spoofed(s, i)) {
+                continue; /* a writer went away: no data; or a robot spoke for another */
             }
             got++;
             *stop = s->sweeps ? hand_sweep(s, i, sink) : hand_estimate(s, i, sink);
@@ -503,6 +608,10 @@ void publish_dds_sub_close(void *sv)
 {
     dds_sub_t *s = sv;
     if (s != NULL) {
+        if (s->spoofed > 0) {
+            fprintf(stderr, "arrest-listen: DDS: %lu sample(s) dropped: robot_id not the robot "
+                    "its writer is authorised for\n", s->spoofed);
+        }
         dds_delete(s->pp);
         free(s);
     }
