@@ -71,6 +71,7 @@ include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk
 include mk/fuzz.mk
+include mk/netsec.mk
 include mk/tools.mk
 include mk/ports.mk
 include mk/bench.mk

@@ -81,7 +81,8 @@ MW_LCM_CFLAGS := $(shell pkg-config --cflags lcm)
 MW_LDLIBS += $(shell pkg-config --libs lcm)
 MW_LCM_C := $(patsubst %,$(MW_GEN_LCM)/arrest_msg_%_t.c,$(MW_LCM_TYPES))
 MW_LCM_H := $(MW_LCM_C:.c=.h)
-MW_REPLAY_OBJ += $(O)/cli/publish/publish_lcm.o $(patsubst %,$(O)/mw/lcm_arrest_msg_%_t.o,$(MW_LCM_TYPES))
+MW_REPLAY_OBJ += $(O)/cli/publish/publish_lcm.o $(O)/cli/publish/lcm_wire.o $(O)/cli/publish/lcm_sock.o \
+    $(patsubst %,$(O)/mw/lcm_arrest_msg_%_t.o,$(MW_LCM_TYPES))
 
 # one .lcm file, one struct: msg/arrest_<type>.lcm -> arrest_msg_<type>_t.{c,h}
 $(MW_GEN_LCM)/arrest_msg_%_t.c $(MW_GEN_LCM)/arrest_msg_%_t.h: msg/arrest_%.lcm

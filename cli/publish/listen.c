@@ -26,6 +26,8 @@
 #define PROG "arrest-listen"
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_ROBOTS 1024
+/* Largest sweep id a trace may carry (traces/FORMAT.md; what the trace reader accepts). */
+#define LISTEN_MAX_SWEEP_ID 2000000000LL
 
 
 static void help(void)
@@ -261,7 +263,11 @@ typedef struct {
     int header_done;
     long n;
     int write_error;
-    unsigned long malformed; /* Sweeps refused by sweep_plausible() */
+    unsigned long malformed; /* Sweeps refused by sweep_refusal() */
+    unsigned long disordered; /* Sweeps not after the last one written (trace order) */
+    unsigned long refused;   /* Estimates refused by estimate_refusal() */
+    int64_t last_sweep;      /* id and time of the last Sweep written */
+    double last_t_s;
 } listen_t;
 
 static volatile sig_atomic_t stop_requested;
@@ -272,12 +278,41 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
+/* An Estimate worth printing: what arrest-replay can print. Every printed real finite (the
+ * ground truth may be absent, NaN), the counts in their ranges (reliability R9). */
+static const char *estimate_refusal(const publish_estimate_t *m)
+{
+    const double v[] = { m->t_s, m->d_obs_m, m->aoa_obs_deg, m->d_post_m, m->theta_post_deg,
+                         m->v_rel_post_mps, m->v_l_est_mps, m->turn_deg, m->v_f_cmd_mps,
+                         m->mean_cluster_deg, m->mean_gap_deg, m->contrast, m->margin };
+    size_t i;
+    for (i = 0; i < sizeof(v) / sizeof(v[0]); i++) {
+        if (!isfinite(v[i])) {
+            return "a value not finite";
+        }
+    }
+    if (m->has_truth && (isinf(m->truth_d_m) || isinf(m->truth_aoa_deg) ||
+                         isinf(m->truth_v_l_mps))) {
+        return "ground truth infinite";
+    }
+    if (m->n_valid < 0 || m->n_valid > ARREST_SWEEP_BINS || m->n_clusters < 0 ||
+        m->n_clusters > m->n_valid || m->period < 0 || m->sweep_id < 0 ||
+        m->sweep_id > LISTEN_MAX_SWEEP_ID) {
+        return "a count or id out of range";
+    }
+    return NULL;
+}
+
 static int on_estimate(const publish_estimate_t *m, void *user)
 {
     listen_t *l = user;
     arrest_tracker_result_t res;
     replay_row_t row;
     if (l->o->mw.robot_id >= 0 && m->robot_id != l->o->mw.robot_id) {
+        return 0;
+    }
+    if (estimate_refusal(m) != NULL) {
+        l->refused++;
         return 0;
     }
     track(m->robot_id, m->sweep_id);
@@ -310,30 +345,71 @@ static int put_opt(char *dst, size_t n, double v)
 /* One Sweep as trace rows: count[k] rows per valid bin whose RSSI values sum to rssi_sum_dbm[k],
  * so that replaying them rebuilds the same sweep. The first row carries the sweep's first time,
  * the others its last; the ground truth (a sweep mean) is on the first row only. */
-/* A Sweep worth printing: the layout of a 360-degree sweep, counts within the bound of
- * arrest_sweep_t and adding up, RSSI sums whose mean is in the radio's range (reliability B3: a
- * corrupt count would otherwise print rows without end). */
-static int sweep_plausible(const publish_sweep_t *m)
+/* Rows one Sweep message may print: ten seconds of beacons at 2,000 per second, about the
+ * most frames 802.15.4 (250 kbit/s) can carry; a revolution of the paper's antenna takes about
+ * one second (200 beacons). A count beyond it would make one datagram print millions of rows
+ * (reliability R2). */
+#define LISTEN_MAX_SWEEP_SAMPLES 20000
+
+static int opt_real(double v, double lo, double hi) /* NaN (absent) or finite in [lo, hi) */
+{
+    return isnan(v) || (v >= lo && v < hi);
+}
+
+/* A Sweep worth printing as trace rows that arrest-replay reads back (traces/FORMAT.md): the
+ * layout of a 360-degree sweep of ARREST_SWEEP_BINS bins starting at -180 degrees, counts
+ * within the bound of arrest_sweep_t and adding up to at most LISTEN_MAX_SWEEP_SAMPLES, RSSI
+ * sums whose mean is in the radio's range (reliability B3, R2), finite times in order, a sweep
+ * id in the trace's range, the per-sweep columns in their ranges (R4). Returns NULL, or what is
+ * wrong. */
+static const char *sweep_refusal(const publish_sweep_t *m)
 {
     int32_t k;
     int64_t total = 0;
-    if (m->n_bins != PUBLISH_BINS || !isfinite(m->first_bin_deg) || !isfinite(m->bin_step_deg) ||
-        m->first_bin_deg < -180.0 || m->first_bin_deg >= 180.0 ||
-        fabs(m->bin_step_deg * m->n_bins - 360.0) > 1e-6) {
-        return 0;
+    if (m->n_bins != PUBLISH_BINS || m->n_bins != ARREST_SWEEP_BINS ||
+        !(fabs(m->first_bin_deg - (double)arrest_sweep_bin_angle(0)) < 1e-6) ||
+        !(fabs(m->bin_step_deg - ARREST_SWEEP_STEP_DEG) < 1e-9)) {
+        return "bin layout";
     }
     for (k = 0; k < m->n_bins; k++) {
         int32_t c = m->count[k];
         if (c < 0 || c > 65535) {
-            return 0;
+            return "bin count";
         }
         if (c > 0 && ((int64_t)m->rssi_sum_dbm[k] < (int64_t)c * ARREST_RSSI_MIN_DBM ||
                       (int64_t)m->rssi_sum_dbm[k] > (int64_t)c * ARREST_RSSI_MAX_DBM)) {
-            return 0;
+            return "RSSI sum";
         }
         total += c;
     }
-    return total == m->n_samples;
+    if (total != m->n_samples) {
+        return "sample count";
+    }
+    if (total > LISTEN_MAX_SWEEP_SAMPLES) {
+        return "more samples than a sweep can hold";
+    }
+    if (!isfinite(m->t_s) || !isfinite(m->t_first_s) || m->t_first_s > m->t_s ||
+        fabs(m->t_s) > 1e12) {
+        return "times";
+    }
+    if (m->sweep_id < 0 || m->sweep_id > LISTEN_MAX_SWEEP_ID) {
+        return "sweep id";
+    }
+    if (!opt_real(m->v_f_mps, -ARREST_V_LIMIT_MPS, ARREST_V_LIMIT_MPS) ||
+        !opt_real(m->turn_deg, -180.0, 180.0) || m->obstacle < 0 || m->obstacle > 1 ||
+        !opt_real(m->truth_d_m, 0.0, ARREST_D_LIMIT_M) ||
+        !opt_real(m->truth_aoa_deg, -180.0, 180.0) ||
+        !opt_real(m->truth_v_l_mps, -ARREST_V_LIMIT_MPS, ARREST_V_LIMIT_MPS)) {
+        return "per-sweep values";
+    }
+    return NULL;
+}
+
+/* The trace format wants sweep ids and times non-decreasing: a Sweep that comes after a later
+ * one (reordered, duplicated, a restarted publisher) cannot be appended. */
+static int sweep_in_order(const listen_t *l, const publish_sweep_t *m)
+{
+    return !l->header_done || (m->sweep_id > l->last_sweep && m->t_first_s >= l->last_t_s);
 }
 
 static int on_sweep(const publish_sweep_t *m, void *user)
@@ -346,8 +422,12 @@ static int on_sweep(const publish_sweep_t *m, void *user)
     if (l->o->mw.robot_id >= 0 && m->robot_id != l->o->mw.robot_id) {
         return 0;
     }
-    if (!sweep_plausible(m)) {
+    if (sweep_refusal(m) != NULL) {
         l->malformed++;
+        return 0;
+    }
+    if (!sweep_in_order(l, m)) {
+        l->disordered++;
         return 0;
     }
     track(m->robot_id, m->sweep_id);
@@ -402,8 +482,22 @@ static int on_sweep(const publish_sweep_t *m, void *user)
         l->write_error = 1;
         return 1;
     }
+    l->last_sweep = m->sweep_id;
+    l->last_t_s = m->t_s;
     l->n++;
     return l->o->count > 0 && l->n >= l->o->count;
+}
+
+/* What the LCM receiver refused (hostile or corrupt datagrams never reach the decoders). */
+static void report_lcm(const void *sub)
+{
+    publish_lcm_rx_stats_t st;
+    publish_lcm_sub_stats(sub, &st);
+    if (st.refused + st.incomplete + st.truncated + st.undecodable > 0) {
+        fprintf(stderr, "%s: LCM: %lu datagrams: %lu refused (malformed LC02/LC03), %lu fragmented "
+                "message(s) incomplete, %lu too long, %lu not an arrest message on the channel\n",
+                PROG, st.datagrams, st.refused, st.incomplete, st.truncated, st.undecodable);
+    }
 }
 
 static double now_s(void)
@@ -512,6 +606,18 @@ finish:
     report(o.mw.sweeps ? "sweeps" : "estimates");
     if (l.malformed > 0) {
         fprintf(stderr, "%s: %lu malformed Sweep message(s) ignored\n", PROG, l.malformed);
+    }
+    if (l.disordered > 0) {
+        fprintf(stderr, "%s: %lu Sweep message(s) not after the last one written (reordered, "
+                "duplicated or a restarted publisher) ignored: a trace's sweeps are in order\n",
+                PROG, l.disordered);
+    }
+    if (l.refused > 0) {
+        fprintf(stderr, "%s: %lu malformed Estimate message(s) ignored (values not finite or "
+                "out of range)\n", PROG, l.refused);
+    }
+    if (sub != NULL && o.mw.lcm) {
+        report_lcm(sub);
     }
     if (sub != NULL) {
         if (o.mw.dds) {

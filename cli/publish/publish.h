@@ -306,6 +306,23 @@ void *publish_lcm_sub_open(const publish_opts_t *o, char *err, size_t n);
 long publish_lcm_sub_poll(void *s, double timeout_s, const publish_sink_t *sink, int *stop,
                           char *err, size_t n);
 void publish_lcm_sub_close(void *s);
+/** What the LCM subscriber received besides the messages it handed over. */
+typedef struct {
+    unsigned long datagrams;     /* datagrams received */
+    unsigned long refused;       /* refused by the wire format checks (lcm_wire.h) */
+    unsigned long incomplete;    /* fragmented messages abandoned before completion */
+    unsigned long truncated;     /* datagrams longer than 64 KiB */
+    unsigned long other_channel; /* whole messages on other channels (ignored) */
+    unsigned long undecodable;   /* on our channel but not an arrest message (bad fingerprint,
+                                    wrong length) */
+} publish_lcm_rx_stats_t;
+/** The counters of an LCM subscription (all 0 in a build without LCM). */
+void publish_lcm_sub_stats(const void *s, publish_lcm_rx_stats_t *st);
+/** Hand one datagram from sender to an LCM subscription as if received: a whole message on the
+ *  channel goes to sink (*stop set as by publish_lcm_sub_poll). The fuzz target's entry; a
+ *  subscription opened with lcm_url "-" has no socket. */
+void publish_lcm_feed(void *s, uint64_t sender, const uint8_t *d, size_t n,
+                      const publish_sink_t *sink, int *stop);
 /** Decode the events of an LCM log file (lcm-logger's or --lcm-log's) on the Estimate channel
  *  (or, o->sweeps, the Sweep channel). Returns messages handed over, or -1 (err). */
 long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publish_sink_t *sink,

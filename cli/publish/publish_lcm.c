@@ -6,7 +6,8 @@
  * finds lcm; otherwise the stub at the end only says what to install.
  *
  * LCM has no discovery and no acknowledgements: a subscriber must be running before the first
- * message, and udpm may drop datagrams. arrest-listen counts the gaps in sweep ids.
+ * message, and udpm may drop datagrams. arrest-listen counts the gaps in sweep ids. It receives
+ * udpm itself (lcm_sock.c, lcm_wire.c), not through liblcm: see the subscriber below.
  */
 #include "publish.h"
 
@@ -23,16 +24,15 @@
 
 #include <stdlib.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 
 #include "arrest_msg_estimate_t.h" /* generated from msg/arrest_estimate.lcm */
 #include "arrest_msg_sweep_t.h"    /* generated from msg/arrest_sweep.lcm */
-
-/* Messages a subscription may queue between two lcm_handle calls (LCM's default is 30, too few
- * for a replay published as fast as possible). */
-#define LCM_QUEUE 20000
+#include "lcm_sock.h"
+#include "lcm_wire.h"
 
 typedef struct {
     lcm_t *lcm;
@@ -42,13 +42,19 @@ typedef struct {
     unsigned char buf[8192]; /* encoded message: the Sweep is ~3.4 kB */
 } lcm_pub_t;
 
+/* The subscriber does not use liblcm's receive path (reliability R1: liblcm 1.3.1 writes out of
+ * bounds on a crafted fragment): lcm_sock.c receives the datagrams, lcm_wire.c validates and
+ * reassembles them, the generated decoders (bounded) decode the payload. */
 typedef struct {
-    lcm_t *lcm;
-    arrest_msg_estimate_t_subscription_t *sub_est;
-    arrest_msg_sweep_t_subscription_t *sub_sw;
+    int fd;
+    const char *channel;
+    int sweeps;
     const publish_sink_t *sink;
     int *stop;
     long got;
+    publish_lcm_rx_stats_t st;
+    lcmw_rx_t rx;
+    uint8_t dgram[65536];
 } lcm_sub_t;
 
 int publish_lcm_available(void)
@@ -162,23 +168,6 @@ int publish_lcm_close(void *hv, char *err, size_t n)
 
 /* ---- subscriber ---- */
 
-static void on_est(const lcm_recv_buf_t *rbuf, const char *channel, const arrest_msg_estimate_t *d,
-                   void *user)
-{
-    lcm_sub_t *s = user;
-    publish_estimate_t m;
-    (void)rbuf;
-    (void)channel;
-    if (*s->stop) {
-        return;
-    }
-#define CP(f) m.f = d->f;
-    PUBLISH_ESTIMATE_FIELDS(CP)
-#undef CP
-    s->got++;
-    *s->stop = s->sink->on_estimate(&m, s->sink->user);
-}
-
 static void sweep_from_lcm(publish_sweep_t *m, const arrest_msg_sweep_t *d)
 {
 #define CP(f) m->f = d->f;
@@ -189,54 +178,81 @@ static void sweep_from_lcm(publish_sweep_t *m, const arrest_msg_sweep_t *d)
     memcpy(m->rssi_dbm, d->rssi_dbm, sizeof(m->rssi_dbm));
 }
 
-static void on_sw(const lcm_recv_buf_t *rbuf, const char *channel, const arrest_msg_sweep_t *d,
-                  void *user)
+/* One whole message on our channel: decode (the generated decoders check every length and the
+ * type fingerprint) and hand it to the sink. */
+static void deliver(lcm_sub_t *s, const lcmw_msg_t *msg)
 {
-    static publish_sweep_t m;
-    lcm_sub_t *s = user;
-    (void)rbuf;
-    (void)channel;
-    if (*s->stop) {
-        return;
+    int len = (int)msg->size;
+    if (s->sweeps) {
+        static arrest_msg_sweep_t d;
+        static publish_sweep_t m;
+        if (arrest_msg_sweep_t_decode(msg->data, 0, len, &d) != len) {
+            s->st.undecodable++;
+            return;
+        }
+        sweep_from_lcm(&m, &d);
+        arrest_msg_sweep_t_decode_cleanup(&d);
+        s->got++;
+        *s->stop = s->sink->on_sweep(&m, s->sink->user);
+    } else {
+        arrest_msg_estimate_t d;
+        publish_estimate_t m;
+        if (arrest_msg_estimate_t_decode(msg->data, 0, len, &d) != len) {
+            s->st.undecodable++;
+            return;
+        }
+#define CP(f) m.f = d.f;
+        PUBLISH_ESTIMATE_FIELDS(CP)
+#undef CP
+        arrest_msg_estimate_t_decode_cleanup(&d);
+        s->got++;
+        *s->stop = s->sink->on_estimate(&m, s->sink->user);
     }
-    sweep_from_lcm(&m, d);
-    s->got++;
-    *s->stop = s->sink->on_sweep(&m, s->sink->user);
+}
+
+void publish_lcm_feed(void *sv, uint64_t sender, const uint8_t *d, size_t n,
+                      const publish_sink_t *sink, int *stop)
+{
+    lcm_sub_t *s = sv;
+    lcmw_msg_t msg;
+    int rc = lcmw_feed(&s->rx, sender, d, n, &msg);
+    s->sink = sink;
+    s->stop = stop;
+    if (rc == LCMW_MESSAGE) {
+        if (strcmp(msg.channel, s->channel) == 0) {
+            deliver(s, &msg);
+        } else {
+            s->st.other_channel++;
+        }
+    }
 }
 
 void *publish_lcm_sub_open(const publish_opts_t *o, char *err, size_t n)
 {
-    lcm_sub_t *s = calloc(1, sizeof(*s));
+    lcms_url_t u;
+    lcm_sub_t *s;
+    int no_socket = o->lcm_url != NULL && strcmp(o->lcm_url, "-") == 0;
+    if (!no_socket && lcms_url_parse(o->lcm_url, &u, err, n) != 0) {
+        return NULL;
+    }
+    s = calloc(1, sizeof(*s));
     if (s == NULL) {
         snprintf(err, n, "out of memory");
         return NULL;
     }
-    s->lcm = lcm_create(o->lcm_url);
-    if (s->lcm == NULL) {
-        snprintf(err, n, "cannot create an LCM instance for %s",
-                 o->lcm_url != NULL ? o->lcm_url : "the default URL");
+    lcmw_init(&s->rx);
+    s->sweeps = o->sweeps;
+    s->channel = o->sweeps ? o->lcm_sweep_channel : o->lcm_channel;
+    s->fd = -1;
+    if (no_socket) {
+        return s; /* no socket: datagrams come through publish_lcm_feed() (fuzzing) */
+    }
+    s->fd = lcms_open(&u, err, n);
+    if (s->fd < 0) {
         free(s);
         return NULL;
     }
-    if (o->sweeps) {
-        s->sub_sw = arrest_msg_sweep_t_subscribe(s->lcm, o->lcm_sweep_channel, on_sw, s);
-        if (s->sub_sw == NULL) {
-            goto bad;
-        }
-        arrest_msg_sweep_t_subscription_set_queue_capacity(s->sub_sw, LCM_QUEUE);
-    } else {
-        s->sub_est = arrest_msg_estimate_t_subscribe(s->lcm, o->lcm_channel, on_est, s);
-        if (s->sub_est == NULL) {
-            goto bad;
-        }
-        arrest_msg_estimate_t_subscription_set_queue_capacity(s->sub_est, LCM_QUEUE);
-    }
     return s;
-bad:
-    snprintf(err, n, "cannot subscribe to %s", o->sweeps ? o->lcm_sweep_channel : o->lcm_channel);
-    lcm_destroy(s->lcm);
-    free(s);
-    return NULL;
 }
 
 long publish_lcm_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink, int *stop,
@@ -248,31 +264,49 @@ long publish_lcm_sub_poll(void *sv, double timeout_s, const publish_sink_t *sink
     s->sink = sink;
     s->stop = stop;
     s->got = 0;
-    errno = 0;
-    rc = lcm_handle_timeout(s->lcm, ms);
-    /* then drain what is already queued without waiting */
-    while (rc > 0 && !*stop) {
-        rc = lcm_handle_timeout(s->lcm, 0);
-    }
-    if (rc < 0 && errno != EINTR) { /* EINTR: a signal, the caller sees it */
-        snprintf(err, n, "lcm_handle failed");
+    rc = lcms_wait(s->fd, ms);
+    if (rc < 0) {
+        if (errno == EINTR) {
+            return 0; /* a signal: the caller sees it */
+        }
+        snprintf(err, n, "poll: %s", strerror(errno));
         return -1;
     }
+    /* then drain what is already queued without waiting */
+    while (rc > 0 && !*stop) {
+        uint64_t sender = 0;
+        long len = lcms_recv(s->fd, s->dgram, sizeof(s->dgram), &sender, err, n);
+        if (len == LCMS_NONE) {
+            break;
+        }
+        if (len == LCMS_TRUNCATED) {
+            s->st.truncated++;
+            continue;
+        }
+        if (len < 0) {
+            return -1;
+        }
+        publish_lcm_feed(s, sender, s->dgram, (size_t)len, sink, stop);
+    }
     return s->got;
+}
+
+void publish_lcm_sub_stats(const void *sv, publish_lcm_rx_stats_t *st)
+{
+    const lcm_sub_t *s = sv;
+    *st = s->st;
+    st->datagrams = s->rx.datagrams;
+    st->refused = lcmw_refused(&s->rx);
+    st->incomplete = s->rx.dropped;
 }
 
 void publish_lcm_sub_close(void *sv)
 {
     lcm_sub_t *s = sv;
     if (s != NULL) {
-        /* the generated subscription wrappers are freed only by their unsubscribe */
-        if (s->sub_est != NULL) {
-            arrest_msg_estimate_t_unsubscribe(s->lcm, s->sub_est);
+        if (s->fd >= 0) {
+            close(s->fd);
         }
-        if (s->sub_sw != NULL) {
-            arrest_msg_sweep_t_unsubscribe(s->lcm, s->sub_sw);
-        }
-        lcm_destroy(s->lcm);
         free(s);
     }
 }
@@ -458,6 +492,23 @@ long publish_lcm_sub_poll(void *s, double timeout_s, const publish_sink_t *sink,
 void publish_lcm_sub_close(void *s)
 {
     (void)s;
+}
+
+void publish_lcm_feed(void *s, uint64_t sender, const uint8_t *d, size_t n,
+                      const publish_sink_t *sink, int *stop)
+{
+    (void)s;
+    (void)sender;
+    (void)d;
+    (void)n;
+    (void)sink;
+    (void)stop;
+}
+
+void publish_lcm_sub_stats(const void *s, publish_lcm_rx_stats_t *st)
+{
+    (void)s;
+    memset(st, 0, sizeof(*st));
 }
 
 long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publish_sink_t *sink,

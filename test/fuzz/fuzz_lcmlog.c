@@ -70,7 +70,8 @@ static void run(const char *path, int sweeps)
     if (got < 0) {
         FUZZ_CHECK(got == -1 && err[0] != '\0');
     } else if (!ls.write_error) {
-        FUZZ_CHECK(got == ls.n + (long)ls.malformed); /* every message reached a sink */
+        /* every message reached a sink, or was refused as malformed or out of order */
+        FUZZ_CHECK(got == ls.n + (long)(ls.malformed + ls.disordered + ls.refused));
     }
     for (i = 0; i < n_robots; i++) {
         FUZZ_CHECK(robots[i].got >= 1 && robots[i].disorder < robots[i].got);
