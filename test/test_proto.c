@@ -110,7 +110,7 @@ static void test_roundtrip_all(void **state)
     (void)state;
     for (k = 0; k < 200; k++) {
         memset(&m, 0, sizeof(m));
-        m.id = (uint8_t)(1 + k % 7);
+        m.id = (uint8_t)(1 + k % 9);
         switch (m.id) {
         case ARREST_MSG_SWEEP_START:
             m.u.sweep_start.sweep_id = (uint16_t)trng_next(&r);
@@ -145,6 +145,15 @@ static void test_roundtrip_all(void **state)
             m.u.range_result.status = (uint8_t)(trng_next(&r) % (ARREST_RANGE_STATUS_MAX + 1));
             m.u.range_result.tdoa_us = (uint32_t)trng_next(&r);
             break;
+        case ARREST_MSG_TIME_REQ:
+            m.u.time_req.seq = (uint16_t)trng_next(&r);
+            m.u.time_req.t_ctrl_ms = (uint32_t)trng_next(&r);
+            break;
+        case ARREST_MSG_TIME_RESP:
+            m.u.time_resp.seq = (uint16_t)trng_next(&r);
+            m.u.time_resp.t_ctrl_ms = (uint32_t)trng_next(&r);
+            m.u.time_resp.t_radio_ms = (uint32_t)trng_next(&r);
+            break;
         default:
             m.u.status.source = (uint8_t)trng_next(&r);
             m.u.status.state = (uint8_t)trng_next(&r);
@@ -171,13 +180,36 @@ static void test_every_message_fits_a_frame(void **state)
 {
     uint8_t id;
     (void)state;
-    for (id = 1; id <= 7; id++) {
+    for (id = 1; id <= 9; id++) {
         assert_true(arrest_proto_size(id) >= ARREST_PROTO_HDR);
         assert_true(arrest_proto_size(id) <= ARREST_PROTO_MAX);
     }
     assert_true(ARREST_PROTO_MAX <= ARREST_HDLC_MAX_PAYLOAD);
     assert_int_equal(arrest_proto_size(0), 0);
-    assert_int_equal(arrest_proto_size(8), 0);
+    assert_int_equal(arrest_proto_size(10), 0);
+}
+
+/* TIME_RESP bytes written out by hand from the layout table of docs/firmware.md. */
+static void test_time_bytes(void **state)
+{
+    const uint8_t expect[12] = { 0x01, 0x09, 0x34, 0x12, 0x04, 0x03, 0x02, 0x81,
+                                 0xEF, 0xBE, 0xAD, 0xDE };
+    const uint8_t req[8] = { 0x01, 0x08, 0x01, 0x00, 0x10, 0x27, 0x00, 0x00 };
+    uint8_t buf[ARREST_PROTO_MAX];
+    arrest_msg_t m;
+    (void)state;
+    memset(&m, 0, sizeof(m));
+    m.id = ARREST_MSG_TIME_RESP;
+    m.u.time_resp.seq = 0x1234;
+    m.u.time_resp.t_ctrl_ms = 0x81020304u;
+    m.u.time_resp.t_radio_ms = 0xDEADBEEFu;
+    assert_int_equal(arrest_proto_encode(&m, buf, sizeof(buf)), 12);
+    assert_memory_equal(buf, expect, 12);
+    assert_int_equal(arrest_proto_decode(req, sizeof(req), &m), ARREST_OK);
+    assert_int_equal(m.id, ARREST_MSG_TIME_REQ);
+    assert_int_equal(m.u.time_req.seq, 1);
+    assert_int_equal(m.u.time_req.t_ctrl_ms, 10000);
+    assert_int_equal(arrest_proto_decode(req, 7, &m), ARREST_ERR_CORRUPT);
 }
 
 static void test_decode_rejects(void **state)
@@ -236,6 +268,7 @@ static void test_encode_rejects(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_time_bytes),
         cmocka_unit_test(test_layout_rssi),
         cmocka_unit_test(test_layout_status_negative),
         cmocka_unit_test(test_layout_sweep_start_cw),

@@ -29,12 +29,22 @@
  *   ARREST_CYCLE_ROTATE_MS   default rotation window, ms (2000)
  *   ARREST_CYCLE_TRANSLATE_MS default translation window, ms (2000)
  *   ARREST_MOVE_OBSTACLE_MM  default obstacle distance, mm (100)
+ *   ARREST_CYCLE_HEARTBEAT_MS default TIME_REQ probe period, ms (100)
+ *
+ * Record times and link supervision (beyond the paper, docs/firmware.md): every heartbeat_ms the
+ * cycle sends a TIME_REQ probe through `send`; the radio MCU answers with TIME_RESP, which
+ * arrest_cycle_message() feeds to the clock estimator (arrest/clock.h). RSSI records are then
+ * binned at the antenna's angle when the radio heard them (arrest_scan_record_at()), not when
+ * they arrive; without a clock estimate, at the current angle as before. Once the radio has
+ * answered a probe, link_timeout_ms without any message from it stops the motors (duty 0) for
+ * the rest of the period, and no motor pulse starts until it is heard again (link_stops counts
+ * it).
  *
  * Needs platform callbacks clock_ms, motors_pwm (ultrasonic_mm optional: without it there is no
  * obstacle stop) and the scan's stepper callbacks.
- * sizeof(arrest_cycle_t) = 1532 bytes for float, 1720 for double on a 32-bit MCU (it holds the
- * sweep, 1208 bytes, and the last tracker result). Stack (Cortex-M3, -Os): arrest_cycle_poll()
- * needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
+ * sizeof(arrest_cycle_t): docs/firmware.md (it holds the sweep, 1208 bytes, the scan with its
+ * angle history, 452 bytes, and the last tracker result). Stack (Cortex-M3, -Os):
+ * arrest_cycle_poll() needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */
@@ -43,6 +53,7 @@
 
 #include <stdint.h>
 
+#include "arrest/clock.h"
 #include "arrest/platform.h"
 #include "arrest/proto.h"
 #include "arrest/scan.h"
@@ -62,6 +73,9 @@
 #ifndef ARREST_CYCLE_TRANSLATE_MS
 #define ARREST_CYCLE_TRANSLATE_MS 2000
 #endif
+#ifndef ARREST_CYCLE_HEARTBEAT_MS
+#define ARREST_CYCLE_HEARTBEAT_MS 100
+#endif
 #ifndef ARREST_MOVE_OBSTACLE_MM
 #define ARREST_MOVE_OBSTACLE_MM 100
 #endif
@@ -80,10 +94,18 @@ typedef struct {
     uint32_t rotate_ms;    /**< chassis rotation window */
     uint32_t translate_ms; /**< chassis translation window, >= 1 */
     arrest_real_t dt_s;    /**< delta t of the state update, s, > 0 (4 on the prototype) */
+    uint32_t heartbeat_ms; /**< TIME_REQ probe period, ms, 0..1000 (0: no probes, no link
+                                supervision; default ARREST_CYCLE_HEARTBEAT_MS) */
+    uint32_t link_timeout_ms; /**< motors stop after this long without a message from the radio
+                                   MCU, ms (0: never; default 3 heartbeats); armed by the first
+                                   TIME_RESP */
+    uint32_t grace_ms;     /**< wait after the revolution's last step for records still queued
+                                on the link before deciding, ms, < rotate_ms (default 0) */
 } arrest_cycle_config_t;
 
 #define ARREST_CYCLE_CONFIG_INIT                                                                  \
-    { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0) }
+    { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),       \
+      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u }
 
 /** Motor calibration of the chassis. */
 typedef struct {
@@ -190,7 +212,17 @@ typedef struct {
     uint8_t phase;                 /**< arrest_cycle_phase_t */
     uint8_t motors_on;
     uint8_t obstacle;              /**< the last translation met an obstacle */
-    uint8_t reserved;
+    uint8_t link_lost;             /**< 1 while the radio MCU is silent beyond link_timeout_ms */
+    arrest_clock_t clock;          /**< the radio MCU's clock */
+    arrest_msg_t pending;          /**< a SWEEP_START/STOP the link refused: sent again */
+    uint32_t t_heard_ms;           /**< last message from the radio MCU */
+    uint32_t t_probe_ms;           /**< last probe handed to the link */
+    uint32_t t_close_ms;           /**< the scan's last step */
+    uint32_t link_stops;           /**< motor stops for link silence */
+    uint32_t untimed;              /**< records binned by arrival (no clock estimate) */
+    uint8_t have_pending;
+    uint8_t probed;                /**< a probe was sent */
+    uint8_t reserved2[2];
 } arrest_cycle_t;
 
 /**
@@ -223,10 +255,21 @@ arrest_err_t arrest_cycle_start(arrest_cycle_t *c);
 arrest_err_t arrest_cycle_poll(arrest_cycle_t *c);
 
 /**
- * @brief An RSSI record from the radio MCU (binned during the scan phase only).
- * @return as arrest_scan_record()
+ * @brief An RSSI record from the radio MCU, binned during the scan phase only (the revolution and
+ *        its grace_ms): at the angle of its reception time when the clock estimate is valid
+ *        (arrest_scan_record_at()), else at the current angle (arrest_scan_record(), counted in
+ *        untimed). Counts as hearing the radio.
+ * @return as arrest_scan_record_at() / arrest_scan_record(); ARREST_ERR_STATE outside the scan
  */
 arrest_err_t arrest_cycle_rssi(arrest_cycle_t *c, const arrest_msg_rssi_t *rec);
+
+/**
+ * @brief Any message from the radio MCU: RSSI to arrest_cycle_rssi(), TIME_RESP to the clock
+ *        estimator; the others are only heard (the caller handles them).
+ * @return as arrest_cycle_rssi() for RSSI, as arrest_clock_answer() for TIME_RESP, else ARREST_OK;
+ *         ARREST_ERR_NULL
+ */
+arrest_err_t arrest_cycle_message(arrest_cycle_t *c, const arrest_msg_t *msg);
 
 /** @brief Stop: motors off, scan aborted, phase idle. @return ARREST_OK, ARREST_ERR_NULL */
 arrest_err_t arrest_cycle_stop(arrest_cycle_t *c);

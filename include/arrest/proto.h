@@ -41,7 +41,9 @@ typedef enum {
     ARREST_MSG_RADIO_CFG = 0x04,    /**< controller -> radio: channel and transmit power */
     ARREST_MSG_RANGE_REQ = 0x05,    /**< controller -> radio: run one TDoA exchange */
     ARREST_MSG_RANGE_RESULT = 0x06, /**< radio -> controller: its outcome */
-    ARREST_MSG_STATUS = 0x07        /**< either way: state and last error of a module */
+    ARREST_MSG_STATUS = 0x07,       /**< either way: state and last error of a module */
+    ARREST_MSG_TIME_REQ = 0x08,     /**< controller -> radio: clock probe (also the heartbeat) */
+    ARREST_MSG_TIME_RESP = 0x09     /**< radio -> controller: the probe, stamped by the radio */
 } arrest_msg_id_t;
 
 /** SWEEP_START (7 payload bytes). */
@@ -119,6 +121,20 @@ typedef struct {
 #define ARREST_STATUS_SRC_MOVE 4u
 #define ARREST_STATUS_SRC_APP 5u
 
+/** TIME_REQ (6 payload bytes): sent by the controller; arrest/clock.h. */
+typedef struct {
+    uint16_t seq;       /**< the controller's probe counter, echoed */
+    uint32_t t_ctrl_ms; /**< controller clock when the probe was first handed to the link */
+} arrest_msg_time_req_t;
+
+/** TIME_RESP (10 payload bytes): the radio's answer to a TIME_REQ. */
+typedef struct {
+    uint16_t seq;        /**< the request's seq */
+    uint32_t t_ctrl_ms;  /**< the request's t_ctrl_ms, echoed unchanged */
+    uint32_t t_radio_ms; /**< radio MCU clock when the request was delivered to it (the clock
+                              that stamps RSSI records) */
+} arrest_msg_time_resp_t;
+
 /** One message: id plus the fields of that id. */
 typedef struct {
     uint8_t id; /**< arrest_msg_id_t */
@@ -130,6 +146,8 @@ typedef struct {
         arrest_msg_range_req_t range_req;
         arrest_msg_range_result_t range_result;
         arrest_msg_status_t status;
+        arrest_msg_time_req_t time_req;
+        arrest_msg_time_resp_t time_resp;
     } u;
 } arrest_msg_t;
 

@@ -21,7 +21,13 @@
  *   ARREST_SCAN_DURATION_MS  default duration of one revolution, ms (default 2000, Section VI-A)
  *
  * Needs platform callbacks clock_ms, stepper_dir, stepper_step.
- * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 40 bytes (32-bit MCU).
+ * Binning by reception time (arrest_scan_bin_at(), arrest_scan_record_at()): the scan keeps the
+ * time of every step of the revolution (the angle history), so a record heard at controller time
+ * t lands in the bin the antenna pointed at, at t, however late the record arrives over the link.
+ * Records carry the radio MCU's clock; arrest/clock.h converts it to controller time.
+ *
+ * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + 52 bytes
+ * (452 at 200 bins, 32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
@@ -107,7 +113,12 @@ typedef struct {
     uint16_t sweep_id;       /**< id of the current / last sweep, 1..65535 (SWEEP_START, RSSI) */
     int8_t dir;              /**< direction of the current revolution */
     uint8_t state;           /**< arrest_scan_state_t */
-    uint16_t reserved;
+    uint16_t start_bin;      /**< the antenna's bin when the revolution began */
+    uint32_t timed;          /**< records of this sweep binned by their reception time */
+    uint32_t outside;        /**< ... refused: heard before the revolution or after its end */
+    /** angle history: when each step of this revolution was made, ms after t0_ms (saturates at
+     *  65535: revolutions longer than 65.5 s cannot bin by time) */
+    uint16_t step_ms[ARREST_SWEEP_BINS];
 } arrest_scan_t;
 
 /**
@@ -151,6 +162,35 @@ arrest_err_t arrest_scan_rssi(arrest_scan_t *scan, int16_t rssi_dbm);
  *         ARREST_ERR_RANGE for a step index >= ARREST_SWEEP_BINS
  */
 arrest_err_t arrest_scan_record(arrest_scan_t *scan, const arrest_msg_rssi_t *rec);
+
+/**
+ * @brief The bin the antenna pointed at, at controller time t_ms, from the angle history of the
+ *        current (running) or last (done) revolution: the start bin moved by the steps made at or
+ *        before t_ms. (record time) -> bin.
+ * @param[out] bin the bin (0 on error)
+ *        While the revolution runs, a time after now (a clock estimate's error) gives the
+ *        current bin.
+ * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_STATE (no revolution, or aborted; or longer than
+ *         65.5 s); ARREST_ERR_RANGE (t_ms before the revolution began, or after its last step
+ *         when done)
+ */
+arrest_err_t arrest_scan_bin_at(const arrest_scan_t *scan, uint32_t t_ms, uint16_t *bin);
+
+/**
+ * @brief Bin one RSSI record at the bin of its reception time t_ms (controller clock, e.g. from
+ *        arrest_clock_to_local()): arrest_scan_bin_at(). Accepted while the revolution runs and
+ *        after it closed (until the next arrest_scan_start()), so that records still in the
+ *        link's queue at the close land in the sweep they belong to; the caller decides how long
+ *        it waits before using the sweep. Records tagged with a sweep id other than this sweep's
+ *        or the one before (the radio had not yet seen SWEEP_START) are refused; id 0 is
+ *        untagged. A record with ARREST_RSSI_INDEX_IS_STEP goes by its index as in
+ *        arrest_scan_record().
+ * @return as arrest_sweep_add_bin(); ARREST_ERR_STATE (idle, or another sweep's id);
+ *         ARREST_ERR_RANGE (heard outside the revolution: counted in scan->outside). Refused
+ *         records are counted in scan->rejected.
+ */
+arrest_err_t arrest_scan_record_at(arrest_scan_t *scan, const arrest_msg_rssi_t *rec,
+                                   uint32_t t_ms);
 
 /**
  * @brief Stop a running revolution where it is (the antenna stays; the next revolution starts

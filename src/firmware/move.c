@@ -8,6 +8,7 @@
 #include "../core/mathx.h"
 
 #define CYCLE_MAX_SCAN_MS 600000u
+#define CYCLE_MAX_HEARTBEAT_MS 1000u
 
 arrest_err_t arrest_move_calib_default(arrest_move_calib_t *cal)
 {
@@ -245,7 +246,9 @@ arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *c
         return ARREST_ERR_NONFINITE;
     }
     if (cfg->scan_ms == 0u || cfg->scan_ms > CYCLE_MAX_SCAN_MS || cfg->translate_ms == 0u ||
-        !(cfg->dt_s > ARREST_R(0.0))) {
+        !(cfg->dt_s > ARREST_R(0.0)) || cfg->heartbeat_ms > CYCLE_MAX_HEARTBEAT_MS ||
+        cfg->link_timeout_ms > CYCLE_MAX_SCAN_MS ||
+        (cfg->grace_ms > 0u && cfg->grace_ms >= cfg->rotate_ms)) {
         return ARREST_ERR_PARAM;
     }
     /* the gains and the speed observations assume this delta t */
@@ -274,7 +277,62 @@ arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *c
     c->send_user = send_user;
     c->phase = (uint8_t)ARREST_CYCLE_IDLE;
     (void)arrest_sweep_init(&c->sweep);
+    (void)arrest_clock_init(&c->clock, NULL);
     return ARREST_OK;
+}
+
+/* A control message to the radio MCU; one the link refuses (busy) is kept and sent again from
+ * the next poll (a newer one replaces it). */
+static void send_ctl(arrest_cycle_t *c, const arrest_msg_t *m)
+{
+    if (c->send == NULL) {
+        return;
+    }
+    c->have_pending = 0;
+    if (c->send(c->send_user, m) != ARREST_OK) {
+        c->pending = *m;
+        c->have_pending = 1;
+    }
+}
+
+/* The pending control message first, then the heartbeat probe when it is due. */
+static void link_service(arrest_cycle_t *c, uint32_t now)
+{
+    arrest_msg_t m;
+    if (c->send == NULL) {
+        return;
+    }
+    if (c->have_pending) {
+        if (c->send(c->send_user, &c->pending) != ARREST_OK) {
+            return;
+        }
+        c->have_pending = 0;
+    }
+    if (c->cfg.heartbeat_ms == 0u ||
+        (c->probed && (uint32_t)(now - c->t_probe_ms) < c->cfg.heartbeat_ms)) {
+        return;
+    }
+    (void)arrest_clock_probe(&c->clock, now, &m);
+    if (c->send(c->send_user, &m) == ARREST_OK) {
+        c->t_probe_ms = now;
+        c->probed = 1;
+    }
+}
+
+/* Link supervision: 1 while the radio MCU, once heard answering, is silent too long. */
+static int link_silent(arrest_cycle_t *c, uint32_t now)
+{
+    if (c->cfg.heartbeat_ms == 0u || c->cfg.link_timeout_ms == 0u || !c->clock.valid) {
+        return 0;
+    }
+    if ((uint32_t)(now - c->t_heard_ms) > c->cfg.link_timeout_ms) {
+        if (!c->link_lost) {
+            c->link_lost = 1;
+            c->link_stops++;
+        }
+        return 1;
+    }
+    return 0;
 }
 
 static void begin_scan(arrest_cycle_t *c)
@@ -282,9 +340,7 @@ static void begin_scan(arrest_cycle_t *c)
     arrest_msg_t m;
     c->phase = (uint8_t)ARREST_CYCLE_SCAN;
     (void)arrest_scan_start(&c->scan, &c->sweep, &m);
-    if (c->send != NULL) {
-        (void)c->send(c->send_user, &m); /* best effort: untagged records are binned anyway */
-    }
+    send_ctl(c, &m); /* untagged records are binned anyway */
 }
 
 arrest_err_t arrest_cycle_start(arrest_cycle_t *c)
@@ -351,6 +407,9 @@ static void start_rotation(arrest_cycle_t *c, uint32_t now)
     if (c->plan.rot_on_ms == 0u) {
         return;
     }
+    if (c->link_lost) {
+        return;
+    }
     c->t_motor_ms = now;
     /* skid steering: counter-clockwise = left side backwards, right side forwards */
     if (c->plan.rot_dir == ARREST_DIR_CCW) {
@@ -365,6 +424,9 @@ static void start_translation(arrest_cycle_t *c, uint32_t now)
     if (c->plan.fwd_on_ms == 0u) {
         return;
     }
+    if (c->link_lost) {
+        return;
+    }
     if (obstacle_ahead(c)) {
         c->obstacle = 1;
         c->obstacle_stops++;
@@ -374,35 +436,48 @@ static void start_translation(arrest_cycle_t *c, uint32_t now)
     motors(c, c->plan.fwd_duty, c->plan.fwd_duty);
 }
 
+/* Scan phase: steps; at the last one SWEEP_STOP; grace_ms later the decision. 1 on a decision. */
+static int poll_scan(arrest_cycle_t *c, uint32_t now, uint32_t t_tr)
+{
+    if (arrest_scan_poll(&c->scan) == 1) {
+        arrest_msg_t m;
+        (void)arrest_scan_stop_msg(&c->scan, &m);
+        send_ctl(c, &m);
+        c->t_close_ms = now;
+    }
+    if (c->scan.state != (uint8_t)ARREST_SCAN_DONE ||
+        !reached(now, c->t_close_ms + c->cfg.grace_ms)) {
+        return 0;
+    }
+    decide(c);
+    c->phase = (uint8_t)ARREST_CYCLE_ROTATE;
+    if (!reached(now, t_tr)) {
+        start_rotation(c, now);
+    }
+    return 1;
+}
+
 arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
 {
     arrest_err_t ret = ARREST_OK;
     uint32_t now;
     uint32_t t_tr;
     uint32_t t_end;
+    int silent;
     if (c == NULL || c->plat == NULL) {
         return ARREST_ERR_NULL;
     }
     now = cyc_now(c);
     t_tr = c->t_period_ms + c->cfg.scan_ms + c->cfg.rotate_ms;
     t_end = t_tr + c->cfg.translate_ms;
+    silent = link_silent(c, now);
 
-    if (c->phase == (uint8_t)ARREST_CYCLE_SCAN && arrest_scan_poll(&c->scan) == 1) {
-        if (c->send != NULL) {
-            arrest_msg_t m;
-            (void)arrest_scan_stop_msg(&c->scan, &m);
-            (void)c->send(c->send_user, &m);
-        }
-        decide(c);
+    if (c->phase == (uint8_t)ARREST_CYCLE_SCAN && poll_scan(c, now, t_tr)) {
         ret = 1;
-        c->phase = (uint8_t)ARREST_CYCLE_ROTATE;
-        if (!reached(now, t_tr)) {
-            start_rotation(c, now);
-        }
     }
     if (c->phase == (uint8_t)ARREST_CYCLE_ROTATE) {
-        if (c->motors_on &&
-            (reached(now, c->t_motor_ms + c->plan.rot_on_ms) || reached(now, t_tr))) {
+        if (c->motors_on && (silent || reached(now, c->t_motor_ms + c->plan.rot_on_ms) ||
+                             reached(now, t_tr))) {
             end_pulse(c, now, &c->rot_driven_ms);
         }
         if (reached(now, t_tr)) {
@@ -414,7 +489,8 @@ arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
     }
     if (c->phase == (uint8_t)ARREST_CYCLE_TRANSLATE) {
         if (c->motors_on) {
-            if (reached(now, c->t_motor_ms + c->plan.fwd_on_ms) || reached(now, t_end)) {
+            if (silent || reached(now, c->t_motor_ms + c->plan.fwd_on_ms) ||
+                reached(now, t_end)) {
                 end_pulse(c, now, &c->fwd_driven_ms);
             } else if (obstacle_ahead(c)) {
                 /* Section VI-A: stop at once when something is closer than 10 cm */
@@ -431,15 +507,52 @@ arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
             begin_scan(c);
         }
     }
+    if (c->phase != (uint8_t)ARREST_CYCLE_IDLE) {
+        link_service(c, now);
+    }
     return ret;
 }
 
 arrest_err_t arrest_cycle_rssi(arrest_cycle_t *c, const arrest_msg_rssi_t *rec)
 {
-    if (c == NULL || c->plat == NULL) {
+    uint32_t now;
+    uint32_t t_heard;
+    if (c == NULL || c->plat == NULL || rec == NULL) {
         return ARREST_ERR_NULL;
     }
+    now = cyc_now(c);
+    c->t_heard_ms = now;
+    c->link_lost = 0;
+    if (c->phase != (uint8_t)ARREST_CYCLE_SCAN) {
+        c->scan.rejected++;
+        return ARREST_ERR_STATE;
+    }
+    if (!(rec->flags & ARREST_RSSI_INDEX_IS_STEP) &&
+        arrest_clock_to_local(&c->clock, rec->timestamp_ms, now, &t_heard, NULL) == ARREST_OK) {
+        return arrest_scan_record_at(&c->scan, rec, t_heard);
+    }
+    if (!(rec->flags & ARREST_RSSI_INDEX_IS_STEP)) {
+        c->untimed++;
+    }
     return arrest_scan_record(&c->scan, rec);
+}
+
+arrest_err_t arrest_cycle_message(arrest_cycle_t *c, const arrest_msg_t *msg)
+{
+    uint32_t now;
+    if (c == NULL || c->plat == NULL || msg == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (msg->id == (uint8_t)ARREST_MSG_RSSI) {
+        return arrest_cycle_rssi(c, &msg->u.rssi);
+    }
+    now = cyc_now(c);
+    c->t_heard_ms = now;
+    c->link_lost = 0;
+    if (msg->id == (uint8_t)ARREST_MSG_TIME_RESP) {
+        return arrest_clock_answer(&c->clock, &msg->u.time_resp, now);
+    }
+    return ARREST_OK;
 }
 
 arrest_err_t arrest_cycle_stop(arrest_cycle_t *c)

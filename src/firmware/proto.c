@@ -109,6 +109,10 @@ size_t arrest_proto_size(uint8_t id)
         return ARREST_PROTO_HDR + 8u;
     case ARREST_MSG_STATUS:
         return ARREST_PROTO_HDR + 10u;
+    case ARREST_MSG_TIME_REQ:
+        return ARREST_PROTO_HDR + 6u;
+    case ARREST_MSG_TIME_RESP:
+        return ARREST_PROTO_HDR + 10u;
     default:
         return 0;
     }
@@ -186,6 +190,15 @@ arrest_err_t arrest_proto_encode(const arrest_msg_t *msg, uint8_t *buf, size_t c
         put_u8(&w, msg->u.range_result.status);
         put_u32(&w, msg->u.range_result.tdoa_us);
         break;
+    case ARREST_MSG_TIME_REQ:
+        put_u16(&w, msg->u.time_req.seq);
+        put_u32(&w, msg->u.time_req.t_ctrl_ms);
+        break;
+    case ARREST_MSG_TIME_RESP:
+        put_u16(&w, msg->u.time_resp.seq);
+        put_u32(&w, msg->u.time_resp.t_ctrl_ms);
+        put_u32(&w, msg->u.time_resp.t_radio_ms);
+        break;
     default: /* ARREST_MSG_STATUS: the only id left after arrest_proto_size() */
         put_u8(&w, msg->u.status.source);
         put_u8(&w, msg->u.status.state);
@@ -248,6 +261,15 @@ arrest_err_t arrest_proto_decode(const uint8_t *buf, size_t len, arrest_msg_t *m
         msg->u.range_result.orientation = get_u8(&r);
         msg->u.range_result.status = get_u8(&r);
         msg->u.range_result.tdoa_us = get_u32(&r);
+        break;
+    case ARREST_MSG_TIME_REQ:
+        msg->u.time_req.seq = get_u16(&r);
+        msg->u.time_req.t_ctrl_ms = get_u32(&r);
+        break;
+    case ARREST_MSG_TIME_RESP:
+        msg->u.time_resp.seq = get_u16(&r);
+        msg->u.time_resp.t_ctrl_ms = get_u32(&r);
+        msg->u.time_resp.t_radio_ms = get_u32(&r);
         break;
     default: /* ARREST_MSG_STATUS */
         msg->u.status.source = get_u8(&r);

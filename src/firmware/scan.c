@@ -118,6 +118,9 @@ arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arres
     if (scan->sweep_id == 0u) {
         scan->sweep_id = 1; /* 0 marks untagged records */
     }
+    scan->timed = 0;
+    scan->outside = 0;
+    scan->start_bin = scan->ant->bin;
     scan->t0_ms = now_ms(scan);
     scan->state = (uint8_t)ARREST_SCAN_RUNNING;
     if (start != NULL) {
@@ -135,6 +138,7 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
 {
     uint32_t elapsed;
     uint32_t due;
+    uint32_t k;
     if (scan == NULL || scan->ant == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -150,6 +154,9 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
     }
     if (due > scan->slot) {
         (void)arrest_antenna_step(scan->ant, scan->dir, due - scan->slot);
+        for (k = scan->slot; k < due; k++) {
+            scan->step_ms[k] = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
+        }
         scan->slot = (uint16_t)due;
     }
     if (scan->slot >= ARREST_SWEEP_BINS) {
@@ -201,6 +208,85 @@ arrest_err_t arrest_scan_record(arrest_scan_t *scan, const arrest_msg_rssi_t *re
         return add_at(scan, rec->index, rec->rssi_dbm);
     }
     return add_at(scan, scan->ant->bin, rec->rssi_dbm);
+}
+
+arrest_err_t arrest_scan_bin_at(const arrest_scan_t *scan, uint32_t t_ms, uint16_t *bin)
+{
+    uint32_t rel;
+    uint32_t lo = 0;
+    uint32_t hi;
+    uint32_t k;
+    if (bin != NULL) {
+        *bin = 0;
+    }
+    if (scan == NULL || scan->ant == NULL || bin == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state == (uint8_t)ARREST_SCAN_IDLE || scan->cfg.duration_ms > 0xFFFFu) {
+        return ARREST_ERR_STATE;
+    }
+    rel = t_ms - scan->t0_ms;
+    if (rel >= 0x80000000u) {
+        return ARREST_ERR_RANGE; /* before the revolution */
+    }
+    /* running: a time after now (within the clock's error) is the current bin */
+    if (scan->state == (uint8_t)ARREST_SCAN_DONE && rel > scan->step_ms[ARREST_SWEEP_BINS - 1]) {
+        return ARREST_ERR_RANGE; /* after the last step */
+    }
+    /* steps made at or before rel: step_ms[0..slot-1] is non-decreasing */
+    hi = scan->slot;
+    while (lo < hi) {
+        uint32_t mid = (lo + hi) / 2u;
+        if (scan->step_ms[mid] <= rel) {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    k = lo % (uint32_t)ARREST_SWEEP_BINS;
+    if (scan->dir == ARREST_DIR_CCW) {
+        *bin = (uint16_t)((scan->start_bin + k) % (uint32_t)ARREST_SWEEP_BINS);
+    } else {
+        *bin = (uint16_t)((scan->start_bin + (uint32_t)ARREST_SWEEP_BINS - k) %
+                          (uint32_t)ARREST_SWEEP_BINS);
+    }
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_scan_record_at(arrest_scan_t *scan, const arrest_msg_rssi_t *rec,
+                                   uint32_t t_ms)
+{
+    uint16_t bin;
+    arrest_err_t err;
+    if (scan == NULL || scan->ant == NULL || rec == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (scan->state == (uint8_t)ARREST_SCAN_IDLE || scan->sweep == NULL ||
+        (rec->sweep_id != 0u && rec->sweep_id != scan->sweep_id &&
+         (uint16_t)(rec->sweep_id + 1u) != scan->sweep_id)) {
+        scan->rejected++;
+        return ARREST_ERR_STATE;
+    }
+    if (rec->flags & ARREST_RSSI_INDEX_IS_STEP) {
+        if (rec->index >= ARREST_SWEEP_BINS) {
+            scan->rejected++;
+            return ARREST_ERR_RANGE;
+        }
+        return add_at(scan, rec->index, rec->rssi_dbm);
+    }
+    err = arrest_scan_bin_at(scan, t_ms, &bin);
+    if (err != ARREST_OK) {
+        scan->rejected++;
+        if (err == ARREST_ERR_RANGE) {
+            scan->outside++;
+        }
+        return err;
+    }
+    err = add_at(scan, bin, rec->rssi_dbm);
+    if (err == ARREST_OK) {
+        scan->timed++;
+    }
+    return err;
 }
 
 arrest_err_t arrest_scan_abort(arrest_scan_t *scan, arrest_msg_t *stop)
