@@ -429,7 +429,8 @@ static void run_scenario(const scenario_t *sc, uint64_t seed, uint32_t *arrival_
     world_start(w, &plat);
     world_run(w, 60.0);
     print_message("timebin %-10s seed %2u: %u timed (err 0/1/2/>2 bins: %u/%u/%u/%u), %u by "
-                  "arrival before the first estimate, %u refused (%u of them heard in a revolution), queue drops %u, link drops "
+                  "arrival before the first estimate, %u refused (%u of them heard in a "
+                  "revolution), queue drops %u, link drops "
                   "%u+%u, retries %u+%u; arrival binning max error %u bins; clock width %d ms\n",
                   sc->name, (unsigned)seed, (unsigned)w->timed, (unsigned)w->err_hist[0],
                   (unsigned)w->err_hist[1], (unsigned)w->err_hist[2], (unsigned)w->err_hist[3],

@@ -104,7 +104,7 @@ typedef struct {
 } arrest_cycle_config_t;
 
 #define ARREST_CYCLE_CONFIG_INIT                                                                  \
-    { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),       \
+    { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),      \
       ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u }
 
 /** Motor calibration of the chassis. */

@@ -2,7 +2,8 @@
  * Known-answer vectors run on the host and on the Cortex-M3 target: HDLC (CRC, the committed
  * vectors of the independent Python implementation, the stream rules), the message set, the link
  * over a deterministic lossy line, the scan, AoA on a built-in synthetic sweep, distance, the
- * LQG and tracker steps, ranging distance and the movement translator.
+ * LQG and tracker steps, ranging distance, the movement translator, the clock estimator and the
+ * decision cycle with records binned by reception time.
  * C99, no heap, no stdio: the same source builds for both.
  */
 #include "kat.h"
@@ -10,6 +11,7 @@
 #include <string.h>
 
 #include "arrest/arrest.h"
+#include "arrest/clock.h"
 #include "arrest/hdlc.h"
 #include "arrest/link.h"
 #include "arrest/move.h"
@@ -515,6 +517,167 @@ static void kat_ranging_move(kat_sink_t *s)
     s->r(s, "move.dist_m", R(plan.dist_m));
 }
 
+/* ------------------------------------------------------------------ clock, cycle */
+
+/* Deterministic probes: legs of 1..12 ms (every 9th +50 ms), radio clock = 1.00015 * controller
+ * + 987654 ms. */
+static uint32_t kc_radio(uint32_t t_ctrl_ms)
+{
+    return 987654u + t_ctrl_ms + (uint32_t)((uint64_t)t_ctrl_ms * 15u / 100000u);
+}
+
+static void kat_clock(kat_sink_t *s)
+{
+    arrest_clock_t clk;
+    arrest_msg_t m;
+    arrest_msg_time_resp_t resp;
+    uint32_t t = 5000;
+    uint32_t x = 12345;
+    uint32_t i;
+    uint32_t tl = 0;
+    uint32_t err = 0;
+    int32_t lo = 0;
+    int32_t hi = 0;
+    (void)arrest_clock_init(&clk, NULL);
+    for (i = 0; i < 300; i++) {
+        uint32_t d1, d2;
+        x = x * 1103515245u + 12345u;
+        d1 = 1u + (x >> 16) % 12u + ((i % 9u == 4u) ? 50u : 0u);
+        d2 = 1u + (x >> 24) % 12u;
+        (void)arrest_clock_probe(&clk, t, &m);
+        resp.seq = m.u.time_req.seq;
+        resp.t_ctrl_ms = m.u.time_req.t_ctrl_ms;
+        resp.t_radio_ms = kc_radio(t + d1);
+        (void)arrest_clock_answer(&clk, &resp, t + d1 + d2);
+        t += d1 + d2 + 100u;
+    }
+    s->i(s, "clk.offset_err", arrest_clock_offset(&clk, t, &lo, &hi));
+    s->i(s, "clk.lo_ms", lo);
+    s->i(s, "clk.hi_ms", hi);
+    s->i(s, "clk.drift_ppm", clk.drift_ppm_est);
+    s->i(s, "clk.drift_err_ppm", (int32_t)clk.drift_ppm_err);
+    s->i(s, "clk.to_local_err", arrest_clock_to_local(&clk, kc_radio(t - 700u), t, &tl, &err));
+    s->i(s, "clk.to_local_ms", (int32_t)(tl - t));
+    s->i(s, "clk.to_local_bound", (int32_t)err);
+}
+
+typedef struct {
+    uint32_t now;
+    int dir;
+    uint32_t steps;
+    int16_t motor_l;
+    uint32_t motor_events;
+    arrest_msg_time_resp_t resp;
+    int resp_due;
+    uint32_t sends;
+} kcyc_t;
+
+static uint32_t kcy_clock(void *u)
+{
+    return ((kcyc_t *)u)->now;
+}
+
+static void kcy_dir(void *u, int d)
+{
+    ((kcyc_t *)u)->dir = d;
+}
+
+static void kcy_step(void *u)
+{
+    ((kcyc_t *)u)->steps++;
+}
+
+static void kcy_motors(void *u, int16_t l, int16_t r)
+{
+    kcyc_t *k = u;
+    (void)r;
+    k->motor_l = l;
+    k->motor_events++;
+}
+
+static arrest_err_t kcy_send(void *u, const arrest_msg_t *m)
+{
+    kcyc_t *k = u;
+    k->sends++;
+    if (m->id == ARREST_MSG_TIME_REQ) {
+        k->resp.seq = m->u.time_req.seq;
+        k->resp.t_ctrl_ms = m->u.time_req.t_ctrl_ms;
+        k->resp.t_radio_ms = kc_radio(k->now + 2u);
+        k->resp_due = 1;
+    }
+    return ARREST_OK;
+}
+
+/* Two periods of the decision cycle; the radio answers each probe 2 ms after it was sent and
+ * reports a beacon every 9 ms, delivered 40 ms after it was heard (a retransmission's delay);
+ * from 13.4 s it falls silent: a link stop, and no motor pulse in the third period. */
+static void kat_cycle(kat_sink_t *s, const arrest_pattern_t *pat)
+{
+    static arrest_tracker_t trk;
+    static arrest_cycle_t cyc;
+    static kcyc_t k;
+    arrest_tracker_config_t tc;
+    arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
+    arrest_platform_t p;
+    arrest_antenna_t a;
+    arrest_msg_t m;
+    uint32_t h = 0;
+    uint32_t i;
+    memset(&k, 0, sizeof(k));
+    memset(&p, 0, sizeof(p));
+    k.now = 1000;
+    p.user = &k;
+    p.clock_ms = kcy_clock;
+    p.stepper_dir = kcy_dir;
+    p.stepper_step = kcy_step;
+    p.motors_pwm = kcy_motors;
+    (void)arrest_antenna_init(&a, &p, ARREST_SWEEP_BINS / 2);
+    (void)arrest_tracker_config_default(&tc, ARREST_STRATEGY_BASELINE);
+    tc.dt_s = ARREST_R(4.0);
+    tc.v_f_max_mps = ARREST_R(0.10);
+    s->i(s, "cyc.trk_init", arrest_tracker_init(&trk, &tc, pat));
+    cc.grace_ms = 100;
+    s->i(s, "cyc.init", arrest_cycle_init(&cyc, &cc, NULL, &a, &trk, kcy_send, &k));
+    (void)arrest_cycle_start(&cyc);
+    for (; k.now < 1000u + 12000u + 2100u; k.now++) {
+        uint32_t rel = k.now - 1000u;
+        int quiet = rel >= 14000u - 600u; /* the radio falls silent in the third period */
+        (void)arrest_cycle_poll(&cyc);
+        if (k.resp_due && !quiet) {
+            memset(&m, 0, sizeof(m));
+            m.id = ARREST_MSG_TIME_RESP;
+            m.u.time_resp = k.resp;
+            k.resp_due = 0;
+            (void)arrest_cycle_message(&cyc, &m);
+        }
+        if (!quiet && k.now % 9u == 0u && k.now >= 1040u) {
+            uint32_t heard = k.now - 40u;
+            memset(&m, 0, sizeof(m));
+            m.id = ARREST_MSG_RSSI;
+            m.u.rssi.sweep_id = cyc.scan.sweep_id;
+            m.u.rssi.rssi_dbm = (int16_t)(-40 - (int32_t)((heard / 10u) % 37u));
+            m.u.rssi.timestamp_ms = kc_radio(heard);
+            (void)arrest_cycle_message(&cyc, &m);
+        }
+        if (rel == 2100u || rel == 8100u) {
+            for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+                h = h * 33u + (uint32_t)cyc.sweep.sum[i] + cyc.sweep.count[i];
+            }
+        }
+    }
+    s->i(s, "cyc.sweep_hash", (int32_t)h);
+    s->i(s, "cyc.timed", (int32_t)cyc.scan.timed);
+    s->i(s, "cyc.untimed", (int32_t)cyc.untimed);
+    s->i(s, "cyc.periods", (int32_t)cyc.periods);
+    s->i(s, "cyc.steps", (int32_t)k.steps);
+    s->i(s, "cyc.link_stops", (int32_t)cyc.link_stops);
+    s->i(s, "cyc.motor_events", (int32_t)k.motor_events);
+    s->i(s, "cyc.motor_l_end", k.motor_l);
+    s->i(s, "cyc.sends", (int32_t)k.sends);
+    s->r(s, "cyc.turn_deg", R(cyc.res.turn_deg));
+    s->r(s, "cyc.aoa_obs", R(cyc.res.aoa_obs_deg));
+}
+
 void kat_run(kat_sink_t *s)
 {
     static arrest_pattern_t pat;
@@ -530,4 +693,6 @@ void kat_run(kat_sink_t *s)
     kat_lqg(s);
     kat_tracker(s, &pat);
     kat_ranging_move(s);
+    kat_clock(s);
+    kat_cycle(s, &pat);
 }

@@ -203,17 +203,23 @@ void deliver(void *, const uint8_t *payload, uint16_t len)
     case ARREST_MSG_RSSI:
         records_in++;
         led_rssi = !led_rssi;
-        /* binned during the scan phase only; refused (late, other sweep, moving) otherwise */
-        if (ranging_active || arrest_cycle_rssi(&cycle, &m.u.rssi) != ARREST_OK) {
+        /* binned at the angle of their reception time, during the scan phase only; refused
+         * (heard outside the revolution, other sweep, moving) otherwise */
+        if (ranging_active || arrest_cycle_message(&cycle, &m) != ARREST_OK) {
             records_refused++;
         }
         break;
+    case ARREST_MSG_TIME_RESP:
+        (void)arrest_cycle_message(&cycle, &m); /* the radio's clock, and its heartbeat */
+        break;
     case ARREST_MSG_RANGE_RESULT:
+        (void)arrest_cycle_message(&cycle, &m); /* heard */
         if (ranging_active) {
             (void)arrest_ranging_sweep_result(&ranging, &m.u.range_result);
         }
         break;
     case ARREST_MSG_STATUS:
+        (void)arrest_cycle_message(&cycle, &m); /* heard */
         if (m.u.status.source == ARREST_STATUS_SRC_APP) {
             printf("radio MCU started (protocol version %lu)\n",
                    static_cast<unsigned long>(m.u.status.value));
@@ -236,7 +242,7 @@ void report_decision()
     }
     printf("period %lu: %u samples, aoa %.1f deg, d %.2f m, turn %.1f deg, v %.3f m/s"
            " | rotate %lu ms @%d, forward %lu ms @%d, flags 0x%lx | records %lu (refused %lu),"
-           " obstacle stops %lu, link drops %lu\n",
+           " obstacle stops %lu, link drops %lu, link-silence stops %lu, timed %lu\n",
            static_cast<unsigned long>(r.period), static_cast<unsigned>(cycle.sweep.n_valid),
            static_cast<double>(r.aoa_obs_deg), static_cast<double>(r.d_obs_m),
            static_cast<double>(r.turn_deg), static_cast<double>(r.v_f_cmd_mps),
@@ -245,7 +251,8 @@ void report_decision()
            static_cast<unsigned long>(r.flags | (p.flags << 8)),
            static_cast<unsigned long>(records_in), static_cast<unsigned long>(records_refused),
            static_cast<unsigned long>(cycle.obstacle_stops),
-           static_cast<unsigned long>(link_drops));
+           static_cast<unsigned long>(link_drops), static_cast<unsigned long>(cycle.link_stops),
+           static_cast<unsigned long>(cycle.scan.timed));
 }
 
 void report_ranging()
@@ -327,8 +334,12 @@ int main()
     if (err != ARREST_OK) {
         fail("link / antenna", err);
     }
-    /* refuses a tracker whose dt is not the cycle's 4 s: build with GAINS_DESIGN=prototype */
-    err = arrest_cycle_init(&cycle, nullptr, nullptr, &antenna, &tracker, send_msg, nullptr);
+    /* refuses a tracker whose dt is not the cycle's 4 s: build with GAINS_DESIGN=prototype.
+     * TIME_REQ heartbeat every 100 ms, motors stop after 300 ms of radio silence; records still
+     * queued on the link when the revolution ends are binned for another 150 ms */
+    arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
+    cc.grace_ms = MBED_CONF_APP_SCAN_GRACE_MS;
+    err = arrest_cycle_init(&cycle, &cc, nullptr, &antenna, &tracker, send_msg, nullptr);
     if (err != ARREST_OK) {
         fail("decision cycle", err);
     }
@@ -343,7 +354,19 @@ int main()
 
     uint32_t decisions = 0;
     uint32_t t_beat = now_ms();
+#if DEVICE_WATCHDOG
+    /* started only once everything is up: an init failure stays in fail() (motors off, LED) */
+    if (MBED_CONF_APP_WATCHDOG_MS > 0) {
+        Watchdog::get_instance().start(MBED_CONF_APP_WATCHDOG_MS);
+    }
+#endif
     for (;;) {
+#if DEVICE_WATCHDOG
+        /* fed by the loop alone: a hang anywhere below resets the MCU; main() sets duty 0
+         * first. Between reset and that, the pins are inputs with the LPC1768's reset pull-ups:
+         * the L298N enables need external pull-downs (ports/mbed/README.md) */
+        Watchdog::get_instance().kick();
+#endif
         uint8_t buf[64];
         while (radio.readable()) {
             ssize_t n = radio.read(buf, sizeof(buf));

@@ -97,6 +97,10 @@ typedef struct {
     uint16_t counter;
     uint32_t sweep_t0_ms;
     uint32_t sweep_ms;
+    /* the answer to the controller's last TIME_REQ, waiting for the link */
+    arrest_msg_time_resp_t time_resp;
+    uint8_t time_pending;
+    uint32_t time_reqs;
     /* records waiting for the link */
     arrest_msg_rssi_t q[ARREST_RADIO_QUEUE];
     unsigned q_head;
@@ -241,6 +245,16 @@ static void queue_record(radio_t *r, const gnrc_netif_hdr_t *hdr, uint16_t seq)
 
 static void flush_records(radio_t *r)
 {
+    /* a clock probe's answer before any record: its round trip bounds the clock estimate */
+    if (r->time_pending && !arrest_link_busy(&r->link)) {
+        arrest_msg_t m;
+        memset(&m, 0, sizeof(m));
+        m.id = (uint8_t)ARREST_MSG_TIME_RESP;
+        m.u.time_resp = r->time_resp;
+        if (send_msg(r, &m) == ARREST_OK) {
+            r->time_pending = 0;
+        }
+    }
     /* a finished exchange's RANGE_RESULT goes first (arrest_ranging_exchange_poll) */
     while (r->q_len > 0u && !arrest_link_busy(&r->link) &&
            r->xchg.state != (uint8_t)ARREST_XCHG_REPORT) {
@@ -288,6 +302,15 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
             r->sweep_active = 0;
             r->counter = 0;
         }
+        break;
+    case ARREST_MSG_TIME_REQ:
+        /* stamped now, with the clock that stamps the records (arrest/clock.h); a newer probe
+         * replaces an answer not yet sent */
+        r->time_resp.seq = m.u.time_req.seq;
+        r->time_resp.t_ctrl_ms = m.u.time_req.t_ctrl_ms;
+        r->time_resp.t_radio_ms = ztimer_now(ZTIMER_MSEC);
+        r->time_pending = 1;
+        r->time_reqs++;
         break;
     case ARREST_MSG_RADIO_CFG:
     case ARREST_MSG_RANGE_REQ:
