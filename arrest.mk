@@ -18,7 +18,7 @@
 ARREST_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 
 ARREST_CORE_NAMES := types rng
-ARREST_CANE_NAMES := sweep pattern distance aoa
+ARREST_CANE_NAMES := sweep pattern distance aoa aoa_avx2
 ARREST_CAST_NAMES := speed lqg gains tracker
 ARREST_FW_NAMES := frames hdlc link proto clock scan ranging move
 ARREST_HOST_NAMES := dare

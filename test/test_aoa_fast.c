@@ -67,6 +67,29 @@ static void check_l1_near(const arrest_sweep_t *s, const arrest_pattern_t *p, in
     }
 }
 
+static unsigned long path_checked[ARREST_SIMD_AVX512 + 1];
+
+/* Every implementation of the correlations this build and processor have gives the portable
+ * code's result, bit for bit (they compute the same integers); the default one is left in effect. */
+static void same_on_every_path(const arrest_sweep_t *s, const arrest_pattern_t *p,
+                               const arrest_aoa_config_t *cfg, arrest_err_t e0,
+                               const arrest_aoa_result_t *r0)
+{
+    int level;
+    for (level = ARREST_SIMD_PORTABLE; level <= ARREST_SIMD_AVX512; level++) {
+        arrest_aoa_result_t r;
+        arrest_aoa_work_t w;
+        if (arrest_aoa_simd((arrest_simd_t)level) != (arrest_simd_t)level) {
+            continue; /* not in this build or on this processor */
+        }
+        memset(&r, 0xA5, sizeof(r));
+        assert_int_equal(arrest_aoa_estimate_ws(s, p, cfg, &w, &r), e0);
+        assert_memory_equal(&r, r0, sizeof(r));
+        path_checked[level]++;
+    }
+    arrest_aoa_simd(ARREST_SIMD_AUTO);
+}
+
 static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refine)
 {
     int m;
@@ -83,6 +106,7 @@ static void compare(const arrest_sweep_t *s, const arrest_pattern_t *p, int refi
         cfg.refine = (uint8_t)refine;
         ea = arrest_aoa_estimate_ref(s, p, &cfg, &a);
         eb = arrest_aoa_estimate_ws(s, p, &cfg, &w, &b);
+        same_on_every_path(s, p, &cfg, eb, &b);
         assert_int_equal(ea, eb);
         assert_int_equal(a.n_valid, b.n_valid);
         assert_int_equal(a.n_clusters, b.n_clusters);
@@ -262,6 +286,12 @@ static void test_all_patterns_of_few_samples(void **state)
     print_message("compared %lu estimates; exact ties broken otherwise by the reference: %lu; L1 "
                   "on off-grid means: %lu, of which %lu in another bin within 1/64 dB of the "
                   "minimum\n", compared, ties, l1_rounded, l1_other_bin);
+    print_message("bit-identical on every path: portable %lu, SSE2 %lu, AVX2 %lu, AVX-512 %lu "
+                  "(0: not in this build or processor)\n", path_checked[ARREST_SIMD_PORTABLE],
+                  path_checked[ARREST_SIMD_SSE2], path_checked[ARREST_SIMD_AVX2],
+                  path_checked[ARREST_SIMD_AVX512]);
+    /* the default build on an x86-64 host has at least the portable and SSE2 paths */
+    assert_true(path_checked[ARREST_SIMD_PORTABLE] > 0);
 }
 
 /* The fast path's arithmetic regimes, each checked against the reference: a pattern 120 dB deep

@@ -98,6 +98,26 @@ typedef struct {
     } s;                                 /**< the samples, in the layout of the path taken */
 } arrest_aoa_work_t;
 
+/** Implementations of the fast path's correlations (all compute the same integers). */
+typedef enum {
+    ARREST_SIMD_AUTO = 0, /**< the best this build and processor support (the default) */
+    ARREST_SIMD_PORTABLE, /**< portable C, the code of targets without SIMD */
+    ARREST_SIMD_SSE2,     /**< x86-64 SSE2 */
+    ARREST_SIMD_AVX2,     /**< x86-64 AVX2, where the processor has it */
+    ARREST_SIMD_AVX512    /**< x86-64 AVX-512BW, where the processor has it */
+} arrest_simd_t;
+
+/**
+ * @brief Choose the implementation of arrest_aoa_estimate_ws()'s correlations (for tests and
+ * benchmarks; estimates do not depend on it). Process-wide and not thread-safe: call it before
+ * estimating from several threads.
+ *
+ * @param want the implementation wanted; ARREST_SIMD_AUTO restores the default
+ * @return the implementation now in effect: want, or the best one below it that this build and
+ *         processor have (ARREST_SIMD_PORTABLE on targets without x86 SIMD or with ARREST_NO_SIMD)
+ */
+arrest_simd_t arrest_aoa_simd(arrest_simd_t want);
+
 /**
  * @brief Estimate the angle of arrival of a sweep: the fast exact path.
  *

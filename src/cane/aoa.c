@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "../core/mathx.h"
+#include "aoa_simd.h"
 
 #define N ARREST_SWEEP_BINS
 #define NC (ARREST_SWEEP_BINS / 2)
@@ -680,6 +681,37 @@ static void costs_all_sse2(const int16_t *gq, const uint32_t *rec, const uint16_
 #define AOA_SSE2 0
 #endif
 
+#if ARREST_AOA_X86
+static arrest_simd_t simd_want = ARREST_SIMD_AUTO;
+
+/* the implementation in effect: the one asked for, or the best the processor has */
+static arrest_simd_t simd_level(void)
+{
+    arrest_simd_t best = ARREST_SIMD_SSE2;
+    if (__builtin_cpu_supports("avx2")) {
+        best = ARREST_SIMD_AVX2;
+    }
+    return (simd_want == ARREST_SIMD_AUTO || simd_want > best) ? best : simd_want;
+}
+#endif
+
+#if ARREST_AOA_X86
+#define AOA_LEVEL() simd_level()
+#else
+#define AOA_LEVEL() ARREST_SIMD_SSE2 /* SSE2 without the GNU built-ins: compiled in, always taken */
+#endif
+
+arrest_simd_t arrest_aoa_simd(arrest_simd_t want)
+{
+#if ARREST_AOA_X86
+    simd_want = want;
+    return simd_level();
+#else
+    (void)want;
+    return ARREST_SIMD_PORTABLE;
+#endif
+}
+
 /* smallest right shift that brings every value <= bound below 2^32 */
 static uint32_t shift_for(uint64_t bound)
 {
@@ -885,13 +917,25 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         for (k = N; k < 2 * N + 8; k++) {
             rr[k] = rr[k - N];
         }
+#if ARREST_AOA_X86
+        int64_t xs[N]; /* every bearing's dot product at once, where AVX2 is there */
+        int have_xs = chunk > 0 && simd_level() >= ARREST_SIMD_AVX2;
+        if (have_xs) {
+            arrest_aoa_band_avx2(pattern->band_h, lenp, rr,
+                                 (uint32_t)(N + N / 2 - pattern->band_lo) % N,
+                                 chunk, xs);
+        }
+#define AOA_BAND_DOT(b, k0) \
+    (have_xs ? xs[b] : dot_band(pattern->band_h, &rr[N - 1 - (k0)], lenp, chunk))
+#else
+#define AOA_BAND_DOT(b, k0) dot_band(pattern->band_h, &rr[N - 1 - (k0)], lenp, chunk)
+#endif
         for (b = 0; b < N; b++) {
             int64_t e = 0;
             /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which
              * is rr[N - 1 - k0 + i] */
             uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
-            int64_t x = (int64_t)pattern->floor_q * sum_r +
-                        dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
+            int64_t x = (int64_t)pattern->floor_q * sum_r + AOA_BAND_DOT(b, k0);
             int64_t c1;
             /* a sweep without gaps meets every pattern bin whatever the bearing */
             if (nv == N) {
@@ -965,13 +1009,22 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             track_init(&t2, (uint64_t)ncl * (uint64_t)wden * emax2);
         }
 #if AOA_SSE2
-        if (!l1 && 2 * rmax < 32768) {
+        if (!l1 && 2 * rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
             uint64_t a1[N] __attribute__((aligned(16)));
             uint64_t a2[N] __attribute__((aligned(16)));
             /* pairs per 32-bit lane sum: each adds at most 2 emax2 */
             uint64_t per = (uint64_t)UINT32_MAX / (2 * emax2);
-            costs_all_sse2(pattern->g_q, rec, cls_cnt, need2 ? cls_w : NULL, ncls,
-                           (uint32_t)(per > 0xFFFFu ? 0xFFFFu : per), a1, a2);
+            per = per > 0xFFFFu ? 0xFFFFu : per;
+#if ARREST_AOA_X86
+            if (simd_level() >= ARREST_SIMD_AVX2) {
+                arrest_aoa_samples_avx2(pattern->g_q, rec, cls_cnt, need2 ? cls_w : NULL, ncls,
+                                        (uint32_t)per, a1, a2);
+            } else
+#endif
+            {
+                costs_all_sse2(pattern->g_q, rec, cls_cnt, need2 ? cls_w : NULL, ncls,
+                               (uint32_t)per, a1, a2);
+            }
             if (need1) {
                 track_array(&t1, a1);
             }
