@@ -76,6 +76,7 @@ include mk/tools.mk
 include mk/ports.mk
 include mk/bench.mk
 include mk/dds.mk
+include mk/perf.mk
 include mk/tests.mk
 
 install: $(LIB)

@@ -50,7 +50,7 @@ bench-machine:
 	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
 
 bench-host: bench-machine $(BENCH_O)/bench_host
-	@$(BENCH_O)/bench_host $(BENCH_RUNS)
+	@$(BENCH_O)/bench_host $(BENCH_RUNS) "$(PYTHON) bench/aoa_numpy_peer.py" $(BENCH_O)
 
 bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)

@@ -11,8 +11,49 @@
 #   PERIODS (per setting and strategy, default 20 x 500), REPORT_ONLY=1 (redraw the figures and
 #   rewrite the report from the results already in OUT). The emulator is never tuned to the paper:
 #   every setting below is the tool's default (docs/emulation.md) unless the study is about it.
-# Exit status: 0 done; 1 a study or the report failed.
+#
+# Studies that outgrow one machine run in shards, each on any machine, then merge:
+#   scripts/reproduce.sh --shard I/N     run shard I of N (studies I, I + N, I + 2N, ... of the
+#                                        list below) into OUT (default build/reproduce-shard-I-of-N);
+#                                        no figures, no report
+#   scripts/reproduce.sh --merge DIR...  collect the N shards' results into OUT, check that every
+#                                        study is there once with the same RUNS and PERIODS, then
+#                                        draw the figures and write DOC as an unsharded run would
+# The report does not depend on how the studies were split (docs/emulation.md, "Studies on a
+# cluster": GNU parallel and Slurm job arrays).
+# Exit status: 0 done; 1 a study or the report failed; 2 bad usage or shards that do not fit.
 set -eu
+
+SHARD=""
+MERGE=""
+case "${1:-}" in
+    --shard)
+        SHARD=${2:-}
+        si=${SHARD%/*}
+        sn=${SHARD#*/}
+        case "$si/$sn" in
+            */*/* | /* | */ | *[!0-9/]*) si=0 ;;
+        esac
+        if [ $# -ne 2 ] || [ -z "$si" ] || [ -z "$sn" ] || [ "$si" -lt 1 ] || [ "$si" -gt "$sn" ]; then
+            echo "reproduce: --shard I/N with 1 <= I <= N" >&2
+            exit 2
+        fi
+        OUT=${OUT:-build/reproduce-shard-$si-of-$sn}
+        ;;
+    --merge)
+        shift
+        if [ $# -eq 0 ]; then
+            echo "reproduce: --merge DIR..." >&2
+            exit 2
+        fi
+        MERGE="$*"
+        ;;
+    "") ;;
+    *)
+        echo "usage: scripts/reproduce.sh [--shard I/N | --merge DIR...]" >&2
+        exit 2
+        ;;
+esac
 
 EMU=${EMU:-build/bin/arrest-emulate}
 JOBS=${JOBS:-2}
@@ -29,8 +70,11 @@ if [ ! -x "$EMU" ]; then
 fi
 mkdir -p "$OUT" "$FIG"
 start=$(date +%s)
-if [ "${REPORT_ONLY:-0}" != 1 ]; then
-rm -f "$OUT"/*.csv "$OUT"/*.err
+if [ -n "$MERGE" ]; then
+    REPORT_ONLY=1
+fi
+if [ "${REPORT_ONLY:-0}" != 1 ] || [ -n "$MERGE" ]; then
+rm -f "$OUT"/*.csv "$OUT"/*.err "$OUT"/shard
 
 C="--seed 1 --runs $RUNS --periods $PERIODS --format csv"
 CTRL="--seed 1 --runs $((RUNS / 2 > 0 ? RUNS / 2 : 1)) --periods $PERIODS --format csv"
@@ -61,7 +105,18 @@ env-model-hallway $C --channel model --env hallway --vl-max 1 --vf-ratio 1.8
 env-model-office $C --channel model --env office --vl-max 1 --vf-ratio 1.8
 env-model-home $C --channel model --env home --vl-max 1 --vf-ratio 1.8
 EOF
+# the list without this run's directory (OUT must not contain '|'): the same for every shard
+sed "s|$OUT|@OUT@|g" "$OUT/jobs" > "$OUT/jobs.all"
 
+if [ -n "$MERGE" ]; then
+    sh scripts/reproduce_merge.sh "$OUT" "$RUNS" "$PERIODS" $MERGE
+fi
+if [ -n "$SHARD" ]; then
+    awk -v i="$si" -v n="$sn" '(NR - 1) % n == i - 1' "$OUT/jobs" > "$OUT/jobs.shard"
+    mv "$OUT/jobs.shard" "$OUT/jobs"
+fi
+fi
+if [ "${REPORT_ONLY:-0}" != 1 ]; then
 echo "reproduce: $(wc -l < "$OUT/jobs") studies, $RUNS runs x $PERIODS periods per setting and strategy, $JOBS jobs" >&2
 # each job: NAME ARGS -> $OUT/NAME.csv; a failed job leaves $OUT/NAME.err and fails the run
 export EMU OUT
@@ -76,6 +131,13 @@ if ! xargs -P "$JOBS" -L 1 sh -c 'name=$1; shift
     exit 1
 fi
 echo "reproduce: studies took $(( $(date +%s) - start )) s" >&2
+if [ -n "$SHARD" ]; then
+    # what --merge checks: which shard, of how many, of which study list and size
+    printf '%s %s %s %s %s\n' "$si" "$sn" "$RUNS" "$PERIODS" "$(cksum < "$OUT/jobs.all" | cut -d' ' -f1)" \
+        > "$OUT/shard"
+    echo "reproduce: shard $si of $sn in $OUT" >&2
+    exit 0
+fi
 fi
 
 # ---- figures -----------------------------------------------------------------------------------

@@ -7,6 +7,7 @@
  */
 #include "arrest/aoa.h"
 
+#include <stddef.h>
 #include <string.h>
 
 #include "../core/mathx.h"
@@ -455,6 +456,36 @@ static void track_end(track_t *t)
     }
 }
 
+#if ARREST_AOA_X86
+static arrest_simd_t simd_level(void);
+#endif
+
+#if defined(__SSE2__) && !defined(ARREST_NO_SIMD) && ARREST_SWEEP_BINS % 8 == 0
+/* track_array() and, unless curve is NULL, curve[b] = a[b] >> shift */
+static void track_stored(track_t *t, const uint64_t *a, uint32_t shift, uint32_t *curve)
+{
+    uint32_t b;
+#if ARREST_AOA_X86
+    if (simd_level() >= ARREST_SIMD_AVX2) {
+        uint64_t best;
+        memset(t, 0, offsetof(track_t, arg));
+        arrest_aoa_scan_avx2(a, t->sum_shift, shift, curve, &best, &t->arg, &t->sum);
+        t->best = (int64_t)best;
+        t->left = (int64_t)a[(t->arg + N - 1) % N];
+        t->right = (int64_t)a[(t->arg + 1) % N];
+        t->first = (int64_t)a[0];
+        t->prev = (int64_t)a[N - 1];
+        t->want_right = 0;
+        return;
+    }
+#endif
+    track_array(t, a);
+    for (b = 0; b < N && curve != NULL; b++) {
+        curve[b] = (uint32_t)(a[b] >> shift);
+    }
+}
+#endif
+
 /* Quality figures of a tracked curve. `stored` (the curve >> shift) gives the runner-up for the
  * margin; unit converts a cost to dB^2 per unit weight. */
 static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t shift, int refine,
@@ -697,7 +728,11 @@ static arrest_simd_t simd_level(void)
 
 #if ARREST_AOA_X86
 #define AOA_LEVEL() simd_level()
+/* a sweep without gaps whose bins have one sample each: the means with AVX2 */
+#define AOA_MEANS_FAST(sw, q, lo, hi) \
+    (simd_level() >= ARREST_SIMD_AVX2 && arrest_aoa_means_avx2((sw)->sum, (sw)->count, q, lo, hi))
 #else
+#define AOA_MEANS_FAST(sw, q, lo, hi) 0
 #define AOA_LEVEL() ARREST_SIMD_SSE2 /* SSE2 without the GNU built-ins: compiled in, always taken */
 #endif
 
@@ -815,11 +850,13 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     /* the bins' means in 1/128 dB, kept in the curve's space until the costs overwrite them */
     q7 = (int32_t *)work->curve;
     if (nv == N) {
-        for (k = 0; k < N; k++) {
-            int32_t q = q7_of(sweep, k);
-            q7[k] = q;
-            qmax = q > qmax ? q : qmax;
-            qmin = q < qmin ? q : qmin;
+        if (!AOA_MEANS_FAST(sweep, q7, &qmin, &qmax)) {
+            for (k = 0; k < N; k++) {
+                int32_t q = q7_of(sweep, k);
+                q7[k] = q;
+                qmax = q > qmax ? q : qmax;
+                qmin = q < qmin ? q : qmin;
+            }
         }
         cl_start[0] = 0;
         cl_len[0] = (bin_t)N;
@@ -905,37 +942,37 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         uint64_t maxprod = (uint64_t)gmax * (uint64_t)rmax;
         uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
         chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
-        for (k = 0; k < N; k++) {
+        b = 0;
+#if ARREST_AOA_X86
+        if (nv == N && chunk > 0 && rmax < 32768 && simd_level() >= ARREST_SIMD_AVX2) {
+            /* every bearing's cost at once */
+            uint64_t a1[N];
+            arrest_aoa_band_full_avx2(pattern->band_h, lenp, pattern->floor_q,
+                                      pattern->g2_prefix[N], q7, qmax,
+                                      (uint32_t)(N + N / 2 - pattern->band_lo) % N, chunk, rr, a1);
+            track_stored(&t1, a1, shift, work->curve);
+            b = N; /* done */
+        }
+#endif
+        for (k = 0; k < N && b == 0; k++) {
             int32_t r = (sweep->count[k] > 0) ? q7[k] - qmax : 0;
             sum_r += r;
             const1 += 4 * (int64_t)r * r;
         }
-        for (k = 0; k < N; k++) {
+        for (k = 0; k < N && b == 0; k++) {
             uint32_t bin = N - 1 - k;
             rr[k] = (int16_t)((sweep->count[bin] > 0) ? q7[bin] - qmax : 0);
         }
-        for (k = N; k < 2 * N + 8; k++) {
+        for (k = N; k < 2 * N + 8 && b == 0; k++) {
             rr[k] = rr[k - N];
         }
-#if ARREST_AOA_X86
-        int64_t xs[N]; /* every bearing's dot product at once, where AVX2 is there */
-        int have_xs = chunk > 0 && simd_level() >= ARREST_SIMD_AVX2;
-        if (have_xs) {
-            arrest_aoa_band_avx2(pattern->band_h, lenp, rr,
-                                 (uint32_t)(N + N / 2 - pattern->band_lo) % N,
-                                 chunk, xs);
-        }
-#define AOA_BAND_DOT(b, k0) \
-    (have_xs ? xs[b] : dot_band(pattern->band_h, &rr[N - 1 - (k0)], lenp, chunk))
-#else
-#define AOA_BAND_DOT(b, k0) dot_band(pattern->band_h, &rr[N - 1 - (k0)], lenp, chunk)
-#endif
-        for (b = 0; b < N; b++) {
+        for (; b < N; b++) {
             int64_t e = 0;
             /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which
              * is rr[N - 1 - k0 + i] */
             uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
-            int64_t x = (int64_t)pattern->floor_q * sum_r + AOA_BAND_DOT(b, k0);
+            int64_t x = (int64_t)pattern->floor_q * sum_r +
+                        dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
             int64_t c1;
             /* a sweep without gaps meets every pattern bin whatever the bearing */
             if (nv == N) {
@@ -1026,13 +1063,10 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
                                (uint32_t)per, a1, a2);
             }
             if (need1) {
-                track_array(&t1, a1);
+                track_stored(&t1, a1, shift, store2 ? NULL : work->curve);
             }
             if (need2) {
-                track_array(&t2, a2);
-            }
-            for (b = 0; b < N; b++) {
-                work->curve[b] = store2 ? (uint32_t)(a2[b] >> shift2) : (uint32_t)(a1[b] >> shift);
+                track_stored(&t2, a2, shift2, store2 ? work->curve : NULL);
             }
             b = N; /* done */
         } else {

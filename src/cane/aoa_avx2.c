@@ -30,10 +30,11 @@ static AVX2_FN void widen(__m256i acc, __m256i *s)
     s[1] = _mm256_add_epi64(s[1], _mm256_cvtepi32_epi64(_mm256_extracti128_si256(acc, 1)));
 }
 
-/* x[b0 .. b0 + 8 GROUP - 1]: tap pair t of bearing b meets pr[b + lenp - 2 t]; the taps in
+/* x[b0 .. b0 + 8 GROUP - 1] = base - 4 (the dot products): tap pair t of bearing b meets pr[b + lenp - 2 t]; the taps in
  * chunks of cpair pairs, whose 32-bit sums cannot overflow */
 static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t npair,
-                               uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t *x)
+                               uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
+                               uint64_t *x)
 {
     __m256i s[2 * GROUP];
     uint32_t k;
@@ -65,45 +66,165 @@ static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t np
         widen(a4, &s[8]);
     }
     for (k = 0; k < 2 * GROUP; k++) {
-        _mm256_storeu_si256((__m256i *)(void *)(x + b0 + 4 * k), s[k]);
+        __m256i c = _mm256_sub_epi64(_mm256_set1_epi64x((long long)base), _mm256_slli_epi64(s[k], 2));
+        _mm256_storeu_si256((__m256i *)(void *)(x + b0 + 4 * k), c);
     }
 }
 
-/* Bearing b's sum is the circular convolution sum_i h[i] R[(b + c - i) mod N] of the r' by bin,
- * R[bin] = rr[N - 1 - bin]. With Q[j] = R[(j + c - lenp) mod N] it reads Q[b + lenp - i], and
- * with pr[y] = Q[y] | Q[y - 1] << 16 one pmaddwd against the tap pair h[i] | h[i + 1] << 16
- * (i even) adds both taps' products for eight consecutive bearings. */
-AVX2_FN void arrest_aoa_band_avx2(const int16_t *h, uint32_t lenp, const int16_t *rr, uint32_t c,
-                                  uint32_t chunk, int64_t *x)
+/* Bearing b's dot product is the circular convolution sum_i h[i] R[(b + c - i) mod N] of the r'
+ * by bin R. With Q[j] = R[(j + c - lenp) mod N] it reads Q[b + lenp - i], and with
+ * pr[y] = Q[y] | Q[y - 1] << 16 one pmaddwd against the tap pair h[i] | h[i + 1] << 16 (i even)
+ * adds both taps' products for eight consecutive bearings. */
+static AVX2_FN void band_dots(const int16_t *h, uint32_t lenp, const int16_t *rb, uint32_t c,
+                              uint32_t chunk, int64_t base, uint64_t *x)
 {
-    uint16_t q[PLEN];
+    int16_t q[PLEN + N + 8];
     int32_t pr[PLEN];
     int32_t hp[(N + 8) / 2];
-    uint32_t nq = N + lenp;
     uint32_t u = (c + 2 * N - lenp) % N;
     uint32_t j;
     uint32_t b;
-    for (j = 0; j < nq; j++) {
-        q[j] = (uint16_t)rr[N - 1 - u];
-        u = (u + 1 == N) ? 0 : u + 1;
+    /* Q is R rotated by u, periodic; q[0] is a zero so that Q[-1] reads as 0 */
+    q[0] = 0;
+    memcpy(q + 1, rb + u, (N - u) * sizeof(q[0]));
+    for (j = N - u; j < N + lenp; j += N) {
+        memcpy(q + 1 + j, rb, N * sizeof(q[0]));
     }
-    pr[0] = 0;
-    for (j = nq; j < PLEN; j++) {
-        q[j] = 0; /* read by the last group only for bearings past N */
-    }
-    for (j = 1; j < PLEN; j++) {
-        pr[j] = (int32_t)((uint32_t)q[j] | (uint32_t)q[j - 1] << 16);
+    memset(q + 1 + N + lenp, 0, (PLEN + 7 - N - lenp) * sizeof(q[0])); /* past N only */
+    for (j = 0; j < PLEN; j += 8) {
+        __m128i a = _mm_loadu_si128((const __m128i *)(const void *)(q + 1 + j));
+        __m128i d = _mm_loadu_si128((const __m128i *)(const void *)(q + j));
+        _mm_storeu_si128((__m128i *)(void *)(pr + j), _mm_unpacklo_epi16(a, d));
+        _mm_storeu_si128((__m128i *)(void *)(pr + j + 4), _mm_unpackhi_epi16(a, d));
     }
     memcpy(hp, h, lenp * sizeof(h[0]));
     for (b = 0; b + 8 * GROUP <= N; b += 8 * GROUP) {
-        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, x);
+        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, base, x);
     }
     if (b < N) {
         /* the last bearings, through a group that reads past them into the padded arrays */
-        int64_t xt[8 * GROUP];
-        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, xt);
+        uint64_t xt[8 * GROUP];
+        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, base, xt);
         memcpy(x + b, xt, (N - b) * sizeof(x[0]));
     }
+}
+
+/* r' = q7 - qmax by bin as int16 (the caller checks that it fits), sum r', 4 sum r'^2 */
+static AVX2_FN void band_samples(const int32_t *q7, int32_t qmax, int16_t *rb, int64_t *sum_r,
+                                 int64_t *const1)
+{
+    __m256i s = _mm256_setzero_si256();
+    __m256i s2 = _mm256_setzero_si256();
+    __m256i qm = _mm256_set1_epi32(qmax);
+    uint32_t b;
+    int64_t out[4];
+    int64_t out2[4];
+    for (b = 0; b < N; b += 8) {
+        __m256i r = _mm256_sub_epi32(loadu256(q7 + b), qm);
+        __m128i r16 = _mm_packs_epi32(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+        __m128i sq = _mm_madd_epi16(r16, r16); /* pairs of r'^2: < 2^31 */
+        _mm_storeu_si128((__m128i *)(void *)(rb + b), r16);
+        s = _mm256_add_epi64(s, _mm256_cvtepi32_epi64(_mm256_castsi256_si128(r)));
+        s = _mm256_add_epi64(s, _mm256_cvtepi32_epi64(_mm256_extracti128_si256(r, 1)));
+        s2 = _mm256_add_epi64(s2, _mm256_cvtepu32_epi64(sq));
+    }
+    _mm256_storeu_si256((__m256i *)(void *)out, s);
+    _mm256_storeu_si256((__m256i *)(void *)out2, s2);
+    *sum_r = out[0] + out[1] + out[2] + out[3];
+    *const1 = 4 * (out2[0] + out2[1] + out2[2] + out2[3]);
+}
+
+AVX2_FN void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q,
+                                       int64_t g2sum, const int32_t *q7, int32_t qmax, uint32_t c,
+                                       uint32_t chunk, int16_t *rb, uint64_t *a)
+{
+    int64_t sum_r;
+    int64_t const1;
+    band_samples(q7, qmax, rb, &sum_r, &const1);
+    /* 4 sum R^2 + sum G^2 - 4 sum R G with G = floor + h over the band */
+    band_dots(h, lenp, rb, c, chunk, const1 + g2sum - 4 * (int64_t)floor_q * sum_r, a);
+}
+
+AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
+                                  int32_t *qmin, int32_t *qmax)
+{
+    __m256i one = _mm256_set1_epi16(1);
+    __m256i ok = _mm256_set1_epi16(-1);
+    __m256i lo = _mm256_set1_epi32(INT32_MAX);
+    __m256i hi = _mm256_set1_epi32(INT32_MIN);
+    int32_t l[8];
+    int32_t u[8];
+    uint32_t b;
+    uint32_t i;
+    for (b = 0; b + 16 <= N; b += 16) {
+        ok = _mm256_and_si256(ok, _mm256_cmpeq_epi16(loadu256(count + b), one));
+    }
+    for (; b < N; b++) {
+        if (count[b] != 1) {
+            return 0;
+        }
+    }
+    if (_mm256_movemask_epi8(ok) != -1) {
+        return 0;
+    }
+    for (b = 0; b < N; b += 8) {
+        __m256i q = _mm256_slli_epi32(loadu256(sum + b), 7); /* one sample: 128 * sum */
+        _mm256_storeu_si256((__m256i *)(void *)(q7 + b), q);
+        lo = _mm256_min_epi32(lo, q);
+        hi = _mm256_max_epi32(hi, q);
+    }
+    _mm256_storeu_si256((__m256i *)(void *)l, lo);
+    _mm256_storeu_si256((__m256i *)(void *)u, hi);
+    for (i = 1; i < 8; i++) {
+        l[0] = l[i] < l[0] ? l[i] : l[0];
+        u[0] = u[i] > u[0] ? u[i] : u[0];
+    }
+    *qmin = l[0];
+    *qmax = u[0];
+    return 1;
+}
+
+AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
+                                  uint64_t *best, uint32_t *arg, int64_t *sum)
+{
+    __m256i mn = loadu256(a);
+    __m256i s = _mm256_setzero_si256();
+    __m128i c1 = _mm_cvtsi32_si128((int)sh);
+    __m128i c2 = _mm_cvtsi32_si128((int)shift);
+    __m256i even = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    uint64_t m[4];
+    int64_t t[4];
+    uint32_t b;
+    uint32_t i;
+    for (b = 0; b < N; b += 4) {
+        __m256i v = loadu256(a + b);
+        /* costs < 2^63: the signed compare orders them */
+        mn = _mm256_blendv_epi8(mn, v, _mm256_cmpgt_epi64(mn, v));
+        s = _mm256_add_epi64(s, _mm256_srl_epi64(v, c1));
+        if (curve != NULL) {
+            __m256i w = _mm256_permutevar8x32_epi32(_mm256_srl_epi64(v, c2), even);
+            _mm_storeu_si128((__m128i *)(void *)(curve + b), _mm256_castsi256_si128(w));
+        }
+    }
+    _mm256_storeu_si256((__m256i *)(void *)m, mn);
+    _mm256_storeu_si256((__m256i *)(void *)t, s);
+    for (i = 1; i < 4; i++) {
+        m[0] = m[i] < m[0] ? m[i] : m[0];
+    }
+    *best = m[0];
+    *sum = t[0] + t[1] + t[2] + t[3];
+    mn = _mm256_set1_epi64x((long long)m[0]);
+    for (b = 0; b < N; b += 4) {
+        int k = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(loadu256(a + b), mn)));
+        if (k != 0) {
+            break;
+        }
+    }
+    i = b; /* the first minimum is in this block */
+    while (a[i] != m[0]) {
+        i++;
+    }
+    *arg = i;
 }
 
 /* One pass of the sample correlation over the bearings [0, nb16 * 16) in blocks of sixteen and

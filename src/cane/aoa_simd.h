@@ -15,11 +15,24 @@
 #endif
 
 #if ARREST_AOA_X86
-/* The band correlation for every bearing b < N at once: x[b] = sum_{i < lenp} h[i] rr[s_b + i]
- * with s_b = N - 1 - ((b + c) mod N) (rr as in arrest_aoa_work_t, lenp a multiple of 8), in
- * 32-bit partial sums of at most `chunk` terms (a multiple of 8, > 0). */
-void arrest_aoa_band_avx2(const int16_t *h, uint32_t lenp, const int16_t *rr, uint32_t c,
-                          uint32_t chunk, int64_t *x);
+/* The band path's cost curve of a sweep without gaps, every bearing at once, from the bins' means
+ * q7 and their maximum (r' = q7 - qmax must fit int16): a[b] = 4 sum r'^2 + g2sum
+ * - 4 sum_k r'_k G[(b - k + N/2) mod N] with G = floor_q + h over the band (lenp a multiple of 8,
+ * c = (N + N/2 - band_lo) mod N), the dot products in 32-bit partial sums of at most `chunk`
+ * terms (a multiple of 8, > 0). rb (N entries) receives r' by bin. */
+void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q, int64_t g2sum,
+                               const int32_t *q7, int32_t qmax, uint32_t c, uint32_t chunk,
+                               int16_t *rb, uint64_t *a);
+
+/* The bins' means in 1/128 dB of a sweep whose every bin has one sample (q7 = 128 sum), and their
+ * extremes; 0 (nothing written) when a bin has another count. */
+int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7, int32_t *qmin,
+                          int32_t *qmax);
+
+/* A stored curve's first minimum (best, arg), the sum of a[b] >> sh and, unless curve is NULL,
+ * curve[b] = a[b] >> shift (the low 32 bits); every a[b] < 2^63. */
+void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
+                          uint64_t *best, uint32_t *arg, int64_t *sum);
 
 /* The sample correlation for every bearing at once (the contract of aoa.c's costs_all_sse2):
  * c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2), at most `per`
