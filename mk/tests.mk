@@ -8,9 +8,11 @@ UNIT_TESTS += test_types test_sweep test_aoa test_pattern test_frames test_speed
 TEST_BIN := $(patsubst %,$(O)/test/%,$(UNIT_TESTS))
 TEST_LDLIBS := -lcmocka -lm
 
-$(O)/test/%: test/%.c test/testutil.h $(LIB) $(HOST_OBJ)
+# TEST_EXTRA_<name>: further objects a test links (tool code it checks)
+.SECONDEXPANSION:
+$(O)/test/%: test/%.c test/testutil.h $(LIB) $(HOST_OBJ) $$(TEST_EXTRA_$$*)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TOOL) -Itest $< $(HOST_OBJ) $(LIB) $(TEST_LDLIBS) -o $@
+	$(CC) $(CFLAGS_TOOL) -Itest $< $(TEST_EXTRA_$*) $(HOST_OBJ) $(LIB) $(TEST_LDLIBS) -o $@
 
 # Run the unit tests of this variant (O, REAL, CC, SAN).
 unit: $(TEST_BIN)

@@ -20,6 +20,7 @@
 #include <cmocka.h>
 
 #include "arrest/dare.h"
+#include "dare_text.h"
 #if defined(ARREST_GAINS_PROTOTYPE)
 #include "../src/cast/gains_prototype.h"
 #else
@@ -197,7 +198,7 @@ static void expect_fault(const arrest_dare_lqg_problem_t *pb, arrest_err_t err,
     arrest_dare_lqg_t d;
     char msg[200];
     arrest_err_t got = arrest_dare_lqg(pb, NULL, &d);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     if (got != err || d.fault.reason != why || strcmp(d.fault.what, what) != 0) {
         fail_msg("expected %d/%s/%s, got %d/%s/%s: %s", err, arrest_dare_reason_str(why), what,
                  got, arrest_dare_reason_str(d.fault.reason), d.fault.what, msg);
@@ -268,7 +269,7 @@ static void test_vectors_random(void **state)
                                              item(c, "R"), NULL, &x, &rep);
         if (err != ARREST_OK) {
             char msg[200];
-            arrest_dare_format(&rep.fault, msg, sizeof msg);
+            dare_fault_text(&rep.fault, msg, sizeof msg);
             fail_msg("%s: %s", c->words[0], msg);
         }
         close_mat(c->words[0], &x, item(c, "X"), RTOL_REF);
@@ -401,7 +402,7 @@ static void test_refuse_asymmetric(void **state)
     assert_int_equal(arrest_dare_lqg(&pb, NULL, &d), ARREST_ERR_PARAM);
     assert_int_equal(d.fault.row, 0);
     assert_int_equal(d.fault.col, 1);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_string_equal(msg, "Q is not symmetric: Q(1,2) = 0.5 but Q(2,1) = 0");
 
     emulation_problem(&pb, ARREST_DARE_OPTIMISTIC);
@@ -466,7 +467,7 @@ static void test_refuse_pragmatic_sww(void **state)
                          ARREST_ERR_PARAM);
         assert_int_equal(d.fault.reason, ARREST_DARE_PRAGMATIC_SWW);
         assert_true(k[1][1] == 0.0 && l[1][1] == 0.0);
-        assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+        assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
         assert_non_null(strstr(msg, "pragmatic S_WW of eq. (15) is indefinite when "
                                     "v_F^max <= v_L^max"));
     }
@@ -493,7 +494,7 @@ static void test_refuse_structure(void **state)
     expect_fault(&pb, ARREST_ERR_PARAM, ARREST_DARE_NOT_STABILISABLE, "(A, B)");
     assert_int_equal(arrest_dare_lqg(&pb, NULL, &d), ARREST_ERR_PARAM);
     close_rel("|lambda|", d.fault.value[0], 1.0, 1e-12);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_string_equal(msg, "(A, B) is not stabilisable: an uncontrollable mode has |lambda| = 1"
                              " (must be < 1 - 1e-06)");
     /* only theta observed */
@@ -539,7 +540,7 @@ static void test_refuse_nonfinite(void **state)
     assert_string_equal(d.fault.what, "C");
     assert_int_equal(d.fault.row, 0);
     assert_int_equal(d.fault.col, 2);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_string_equal(msg, "C(1,3) is not finite (nan)");
     /* the presets' parameters */
     {
@@ -559,7 +560,7 @@ static void test_refuse_nonfinite(void **state)
         assert_int_equal(arrest_dare_arrest_gains(ARREST_DARE_OPTIMISTIC, 0.0, 1.0, 1.8, k, l,
                                                   &d),
                          ARREST_ERR_PARAM);
-        assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+        assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
         assert_string_equal(msg, "dt = 0 is invalid: it must be finite and > 0");
         assert_int_equal(arrest_dare_arrest_gains((arrest_dare_strategy_t)7, 1.0, 1.0, 1.8, k, l,
                                                   &d),
@@ -582,13 +583,13 @@ static void test_refuse_sizes_and_nulls(void **state)
     pb.sww.cols = 2;
     expect_fault(&pb, ARREST_ERR_RANGE, ARREST_DARE_BAD_SIZE, "S_WW");
     assert_int_equal(arrest_dare_lqg(&pb, NULL, &d), ARREST_ERR_RANGE);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_string_equal(msg, "S_WW is 2x2 but must be 3x3");
     emulation_problem(&pb, ARREST_DARE_OPTIMISTIC);
     pb.a.rows = 9;
     pb.a.cols = 9;
     assert_int_equal(arrest_dare_lqg(&pb, NULL, &d), ARREST_ERR_RANGE);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_string_equal(msg, "A is 9x9: every dimension must be 1..8");
     assert_int_equal(d.x.rows, 0);
 
@@ -640,7 +641,7 @@ static void test_no_convergence(void **state)
     assert_int_equal(d.control.iterations, 2);
     assert_true(d.fault.value[0] > opts.tol);
     assert_true(d.k.v[0][0] == 0.0 && d.x.v[0][0] == 0.0);
-    assert_true(arrest_dare_format(&d.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&d.fault, msg, sizeof msg) > 0);
     assert_non_null(strstr(msg, "control DARE did not converge in 2 doubling steps"));
 
     /* unstabilisable problem forced through (checks skipped): X grows without bound */
@@ -723,7 +724,7 @@ static void test_refuse_inaccurate(void **state)
     assert_int_equal(rep.fault.reason, ARREST_DARE_INACCURATE);
     assert_true(rep.fault.value[0] > ARREST_DARE_RES_MAX);
     assert_true(x.v[0][0] == 0.0 && x.v[1][1] == 0.0);
-    assert_true(arrest_dare_format(&rep.fault, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&rep.fault, msg, sizeof msg) > 0);
     assert_non_null(strstr(msg, "DARE: relative residual "));
     assert_non_null(strstr(msg, " exceeds 1e-08: too ill-conditioned for double precision"));
     opts.res_max = 0.0;
@@ -815,31 +816,31 @@ static void test_format(void **state)
     f.reason = ARREST_DARE_NOT_PSD;
     f.value[0] = -0.000123456789;
     {
-        arrest_err_t len = arrest_dare_format(&f, msg, sizeof msg);
+        arrest_err_t len = dare_fault_text(&f, msg, sizeof msg);
         assert_int_equal(len, (arrest_err_t)strlen(msg));
     }
     assert_string_equal(msg, "Q is not positive semi-definite (smallest eigenvalue -0.000123457)");
     f.value[0] = 123456789.0;
-    assert_true(arrest_dare_format(&f, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&f, msg, sizeof msg) > 0);
     assert_string_equal(msg, "Q is not positive semi-definite (smallest eigenvalue 1.23457e+08)");
     f.value[0] = 9.9999996;
-    assert_true(arrest_dare_format(&f, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&f, msg, sizeof msg) > 0);
     assert_string_equal(msg, "Q is not positive semi-definite (smallest eigenvalue 10)");
     f.value[0] = 1e-300;
-    assert_true(arrest_dare_format(&f, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&f, msg, sizeof msg) > 0);
     assert_string_equal(msg, "Q is not positive semi-definite (smallest eigenvalue 1e-300)");
     f.value[0] = 0.5;
-    assert_int_equal(arrest_dare_format(&f, small, sizeof small), ARREST_ERR_NOSPACE);
+    assert_int_equal(dare_fault_text(&f, small, sizeof small), ARREST_ERR_NOSPACE);
     assert_string_equal(small, "Q is no");
     f.reason = ARREST_DARE_NOT_STABILISING;
     f.what = "filter DARE";
     f.value[0] = 1.0;
-    assert_true(arrest_dare_format(&f, msg, sizeof msg) > 0);
+    assert_true(dare_fault_text(&f, msg, sizeof msg) > 0);
     assert_string_equal(msg, "filter DARE: the solution does not stabilise the closed loop "
                              "(spectral radius 1 >= 1)");
     assert_string_equal(arrest_dare_reason_str(ARREST_DARE_NOT_DETECTABLE), "not detectable");
     assert_string_equal(arrest_dare_reason_str((arrest_dare_reason_t)99), "unknown reason");
-    assert_int_equal(arrest_dare_format(NULL, msg, sizeof msg), ARREST_ERR_NULL);
+    assert_int_equal(dare_fault_text(NULL, msg, sizeof msg), ARREST_ERR_NULL);
 }
 
 /* ---------------------------------------------------------------------------------------- */

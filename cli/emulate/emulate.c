@@ -21,6 +21,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/dare.h"
+#include "dare_text.h"
 #include "cliutil.h"
 #include "csv.h"
 #include "emulate_sim.h"
@@ -1182,7 +1183,7 @@ static void setting_gains(arrest_tracker_config_t *tc, int strat, double dt, dou
     if (e != ARREST_OK) {
         char why[256];
         size_t q;
-        arrest_dare_format(&design.fault, why, sizeof(why));
+        dare_fault_text(&design.fault, why, sizeof(why));
         for (q = 0; why[q] != '\0'; q++) {
             if (why[q] == '"' || why[q] == ',' || why[q] == '\\') {
                 why[q] = ';'; /* keep the JSON string and the CSV field */

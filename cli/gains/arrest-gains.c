@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "arrest/dare.h"
+#include "dare_text.h"
 
 #define PROG "arrest-gains"
 #define VERSION "0.1.0"
@@ -388,7 +389,7 @@ typedef struct {
 static void print_fault(const run_t *run, const pfile_t *pf, const job_t *job)
 {
     char msg[256];
-    arrest_dare_format(&job->sol.fault, msg, sizeof msg);
+    dare_fault_text(&job->sol.fault, msg, sizeof msg);
     if (!run->preset_mode) {
         int i;
         const arrest_dare_fault_t *f = &job->sol.fault;

@@ -17,6 +17,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/dare.h"
+#include "dare_text.h"
 #include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
@@ -416,7 +417,7 @@ static void design_gains(arrest_tracker_config_t *cfg, const opts_t *o)
                                  dt, vl, vf, K, L, &design);
     if (e != ARREST_OK) {
         char why[512];
-        arrest_dare_format(&design.fault, why, sizeof(why));
+        dare_fault_text(&design.fault, why, sizeof(why));
         usage_error("cannot design gains for dt %g, v_L^max %g, v_F^max %g: %s", dt, vl, vf, why);
     }
     for (i = 0; i < 3; i++) {

@@ -117,7 +117,7 @@ typedef enum {
  *   INACCURATE        what = the equation; value = { relative residual, res_max }
  *   SINGULAR          what = the matrix ("B'XB + R", "I + G H", ...)
  *   EIG_FAILED        what = the matrix whose eigenvalues were wanted
- * Rows and columns count from 0 here; arrest_dare_format() prints them counting from 1.
+ * Rows and columns count from 0 here; the tools print them counting from 1.
  */
 typedef struct {
     arrest_dare_reason_t reason; /**< ARREST_DARE_OK when nothing went wrong */
@@ -339,19 +339,6 @@ arrest_err_t arrest_dare_spectral_radius(const arrest_dare_mat_t *m, double *rho
  */
 const char *arrest_dare_reason_str(arrest_dare_reason_t reason);
 
-/**
- * @brief One-line English description of a fault, e.g.
- *        "Q is not symmetric: Q(1,2) = 1 but Q(2,1) = 2".
- *
- * Numbers are printed with 6 significant digits. No stdio is used.
- *
- * @param[in]  fault  the fault
- * @param[out] buf    destination, always NUL-terminated when size > 0
- * @param[in]  size   bytes available in buf (160 is enough for every message)
- * @return the length of the message (excluding the NUL); ARREST_ERR_NULL; ARREST_ERR_NOSPACE if
- *         it was truncated
- */
-arrest_err_t arrest_dare_format(const arrest_dare_fault_t *fault, char *buf, size_t size);
 
 #ifdef __cplusplus
 }
