@@ -21,7 +21,7 @@ ARREST_CORE_NAMES := types rng
 ARREST_CANE_NAMES := sweep pattern distance aoa aoa_avx2
 ARREST_CAST_NAMES := speed lqg gains tracker
 ARREST_FW_NAMES := frames hdlc link proto clock scan ranging move
-ARREST_HOST_NAMES := dare
+ARREST_HOST_NAMES := dare_mat dare_eig dare_check dare_solve dare_design
 
 ARREST_CORE_SRC := $(patsubst %,$(ARREST_DIR)/src/core/%.c,$(ARREST_CORE_NAMES))
 ARREST_CANE_SRC := $(patsubst %,$(ARREST_DIR)/src/cane/%.c,$(ARREST_CANE_NAMES))

@@ -5,7 +5,7 @@
  *
  * The simulation is computed in double precision whatever the library's real type; the library
  * sees its own arrest_real_t at the API. Random numbers come from arrest-synth's xoshiro256**
- * (cli/synth_rng.h), one stream per process, each with a fixed number of draws per period, so that
+ * (sim/synth_rng.h), one stream per process, each with a fixed number of draws per period, so that
  * the same seed gives the same Leader path and the same channel randomness to every strategy.
  */
 #ifndef ARREST_CLI_EMULATE_SIM_H

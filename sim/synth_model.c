@@ -731,7 +731,7 @@ typedef struct {
     double ge_p_gb, ge_p_bg, ge_loss_good, ge_loss_bad;
 } channel_preset_t;
 
-/* The channel settings of arrest-synth's presets (cli/arrest-synth.c, docs/channel-model.md,
+/* The channel settings of arrest-synth's presets (cli/synth/arrest-synth.c, docs/channel-model.md,
  * "Environment presets"); every other channel option keeps arrest-synth's default. */
 static const channel_preset_t channel_presets[] = {
     { "open", 2.0, 2.0, 0.7, 0.8, 2, { { -12.0, 140.0, 1 }, { -15.0, -90.0, 0 } },

@@ -1,5 +1,5 @@
 /*
- * Unit tests of the dare module (src/dare.c): the offline Riccati solver behind arrest-gains.
+ * Unit tests of the dare module (src/host/dare_*.c): the offline Riccati solver behind arrest-gains.
  *
  * Tolerances (stated once, used throughout):
  *   - against scipy (test/vectors/dare_*.txt, /usr/bin/python3 test/vectors/gen_dare_vectors.py):

@@ -1,5 +1,5 @@
 /*
- * arrest-gains: solve the LQG Riccati equations offline (src/dare.c) and print the gains, or emit
+ * arrest-gains: solve the LQG Riccati equations offline (src/host/dare_*.c) and print the gains, or emit
  * the C header that firmware compiles in. See `arrest-gains --help` and docs/gains.md.
  *
  * Exit status: 0 success, 1 refused or unsolvable problem / unreadable file, 2 usage error.

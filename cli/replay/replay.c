@@ -200,7 +200,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PLOTOUT: o->plot_out = optarg; break;
         case '?':
         default:
-            /* ---- publishing: options of cli/publish.h ---- */
+            /* ---- publishing: options of cli/publish/publish.h ---- */
             if (c != '?') {
                 int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
                 if (prc < 0) {

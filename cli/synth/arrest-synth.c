@@ -661,7 +661,7 @@ static void help(void)
 }
 
 /* The generator command: every model option with its value, in the table's order. Kept short
- * enough for the readers' line limit (cli/csv.h: 4096 bytes). */
+ * enough for the readers' line limit (cli/common/csv.h: 4096 bytes). */
 static void build_echo(char *buf, size_t n)
 {
     int i;

@@ -1,7 +1,7 @@
 /*
  * Fuzz target: arrest-gains' problem-file reader, read_problem() of cli/gains/arrest-gains.c (static
  * there: this file includes arrest-gains.c with its main renamed, so the reader is the shipped
- * one), then the solver (arrest_dare_lqg, src/dare.c) on what it read and the tool's output
+ * one), then the solver (arrest_dare_lqg, src/host/dare_*.c) on what it read and the tool's output
  * writers (report, JSON, C header, --print-problem) on the result.
  *
  * Invariants: the reader returns 0 or -1; a problem it accepts has all seven matrices with sizes

@@ -1,5 +1,5 @@
 /*
- * Fuzz target: the tracker (src/tracker.c: AoA, distance, speed observation, LQG, LQR, speed
+ * Fuzz target: the tracker (src/cast/tracker.c: AoA, distance, speed observation, LQG, LQR, speed
  * controller, Multipath Angle Correction) fed arbitrary periods.
  *
  * Input: a configuration header (strategy, AoA method and metric, refinement, compensation,

@@ -74,7 +74,7 @@ def trace_slice(path, sweeps, every=1, limit=7000, keep_comments=True):
 
 
 def fcs16(data):
-    """CRC-16/X.25, bitwise (independent of src/hdlc.c)."""
+    """CRC-16/X.25, bitwise (independent of src/firmware/hdlc.c)."""
     crc = 0xFFFF
     for b in data:
         crc ^= b

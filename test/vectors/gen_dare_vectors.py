@@ -20,7 +20,7 @@ from scipy.linalg import solve_discrete_are
 COMMAND = "/usr/bin/python3 test/vectors/gen_dare_vectors.py"
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# The shipped designs (docs/gains.md; src/dare.c, arrest_dare_design_find): Section VII emulation
+# The shipped designs (docs/gains.md; src/host/dare_*.c, arrest_dare_design_find): Section VII emulation
 # and Section VIII prototype (v_L^max = v_F^max / 1.8).
 DESIGNS = [("emulation", 1.0, 1.0, 1.8), ("prototype", 4.0, 0.10 / 1.8, 0.10)]
 
@@ -41,7 +41,7 @@ def arrest_problem(strategy, dt, vl, vf):
 
 
 def residual(A, B, Q, R, X):
-    """Relative residual as src/dare.c defines it."""
+    """Relative residual as src/host/dare_*.c defines it."""
     S = B.T @ X @ B + R
     Res = A.T @ X @ A - A.T @ X @ B @ np.linalg.solve(S, B.T @ X @ A) + Q - X
     den = max(np.linalg.norm(X), np.linalg.norm(Q))

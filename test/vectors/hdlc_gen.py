@@ -6,7 +6,7 @@ Usage (the command that made the committed file):
 
 `make check-hdlc-vectors` regenerates the file into build/ and compares it with the committed copy.
 
-Independent of src/hdlc.c by construction: the CRC is the bit-serial textbook form of
+Independent of src/firmware/hdlc.c by construction: the CRC is the bit-serial textbook form of
 CRC-16/X.25 (RFC 1662 section C.2 / ITU-T X.25: reflected polynomial 0x8408, init 0xFFFF, final
 xor 0xFFFF, sent least significant byte first); byte stuffing follows RFC 1662 section 4.2 (0x7E
 and 0x7D sent as 0x7D, byte ^ 0x20); the control byte follows HDLC (ISO 13239) with yahdlc's choice
