@@ -935,7 +935,92 @@ static int valid_prefix(const char *p)
     return strlen(p) < 64;
 }
 
-int main(int argc, char **argv)
+/* The command line. */
+typedef struct {
+    const char *preset, *strategy, *problem, *header, *name, *prefix;
+    int have_dt, have_vl, have_vf, json, print_pb;
+    arrest_dare_opts_t opts;
+} gopts_t;
+
+/* opt_fmt: "--OPTION: '%s' is not a number" */
+static void need_real(const char *opt_fmt, const char *arg, double *v, int *have)
+{
+    if (!parse_double(arg, v)) {
+        usage_error(opt_fmt, arg);
+    }
+    *have = 1;
+}
+
+static void bad_option(int opt, char **argv)
+{
+    if (optopt != 0) {
+        char o[2] = { (char)optopt, '\0' };
+        if (opt == ':') {
+            usage_error("option '-%s' needs an argument", o);
+        }
+        usage_error("unknown option '-%s'", o);
+    }
+    if (opt == ':') {
+        usage_error("option '%s' needs an argument", argv[optind - 1]);
+    }
+    usage_error("unknown option '%s'", argv[optind - 1]);
+}
+
+/* One option of getopt_long. */
+static void parse_one(int opt, const char *arg, gopts_t *g, run_t *run, char **argv)
+{
+    switch (opt) {
+    case 'p': g->preset = arg; break;
+    case OPT_DT: need_real("--dt: '%s' is not a number", arg, &run->dt, &g->have_dt); break;
+    case OPT_VL: need_real("--vl-max: '%s' is not a number", arg, &run->vl, &g->have_vl); break;
+    case OPT_VF: need_real("--vf-max: '%s' is not a number", arg, &run->vf, &g->have_vf); break;
+    case OPT_NAME: g->name = arg; break;
+    case 's':
+        g->strategy = arg;
+        if (strcmp(arg, "optimistic") != 0 && strcmp(arg, "pragmatic") != 0 &&
+            strcmp(arg, "both") != 0) {
+            usage_error("--strategy: '%s' is not optimistic, pragmatic or both", arg);
+        }
+        break;
+    case 'f': g->problem = arg; break;
+    case 'j': g->json = 1; break;
+    case 'o': g->header = arg; break;
+    case OPT_PREFIX:
+        if (!valid_prefix(arg)) {
+            usage_error("--prefix: '%s' is not a C identifier (letters, digits, _)", arg);
+        }
+        g->prefix = arg;
+        break;
+    case OPT_PRINT_PROBLEM: g->print_pb = 1; break;
+    case OPT_MAX_ITER: {
+        char *end;
+        long v;
+        errno = 0;
+        v = strtol(arg, &end, 10);
+        if (end == arg || *end != '\0' || errno != 0 || v < 1 || v > 100000) {
+            usage_error("--max-iter: '%s' is not an integer in 1..100000", arg);
+        }
+        g->opts.max_iter = (int)v;
+        break;
+    }
+    case OPT_MAX_RES:
+        if (!parse_double(arg, &g->opts.res_max) || !(g->opts.res_max > 0.0) ||
+            !(g->opts.res_max < 1e300)) {
+            usage_error("--max-residual: '%s' is not a positive number", arg);
+        }
+        break;
+    case 'h':
+        usage(stdout);
+        exit(0);
+    case 'V':
+        printf(PROG " (libarrest) " VERSION "\n");
+        exit(0);
+    default:
+        bad_option(opt, argv);
+    }
+}
+
+static void parse_args(int argc, char **argv, gopts_t *g, run_t *run)
 {
     static const struct option longopts[] = {
         { "preset", required_argument, NULL, 'p' },
@@ -955,178 +1040,140 @@ int main(int argc, char **argv)
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 },
     };
-    static run_t run;
-    static pfile_t pf;
-    const char *preset = NULL, *strategy = NULL, *problem = NULL, *header = NULL, *name = NULL;
-    const char *prefix = "ARREST_GAINS";
-    int have_dt = 0, have_vl = 0, have_vf = 0, json = 0, print_pb = 0, opt, j;
-    arrest_dare_opts_t opts = ARREST_DARE_OPTS_INIT;
-
+    static const arrest_dare_opts_t dopts = ARREST_DARE_OPTS_INIT;
+    int opt;
+    memset(g, 0, sizeof(*g));
+    g->prefix = "ARREST_GAINS";
+    g->opts = dopts;
     opterr = 0;
     while ((opt = getopt_long(argc, argv, ":p:s:f:jo:hV", longopts, NULL)) != -1) {
-        switch (opt) {
-        case 'p':
-            preset = optarg;
-            break;
-        case OPT_DT:
-            if (!parse_double(optarg, &run.dt)) {
-                usage_error("--dt: '%s' is not a number", optarg);
-            }
-            have_dt = 1;
-            break;
-        case OPT_VL:
-            if (!parse_double(optarg, &run.vl)) {
-                usage_error("--vl-max: '%s' is not a number", optarg);
-            }
-            have_vl = 1;
-            break;
-        case OPT_VF:
-            if (!parse_double(optarg, &run.vf)) {
-                usage_error("--vf-max: '%s' is not a number", optarg);
-            }
-            have_vf = 1;
-            break;
-        case OPT_NAME:
-            name = optarg;
-            break;
-        case 's':
-            strategy = optarg;
-            if (strcmp(optarg, "optimistic") != 0 && strcmp(optarg, "pragmatic") != 0 &&
-                strcmp(optarg, "both") != 0) {
-                usage_error("--strategy: '%s' is not optimistic, pragmatic or both", optarg);
-            }
-            break;
-        case 'f':
-            problem = optarg;
-            break;
-        case 'j':
-            json = 1;
-            break;
-        case 'o':
-            header = optarg;
-            break;
-        case OPT_PREFIX:
-            if (!valid_prefix(optarg)) {
-                usage_error("--prefix: '%s' is not a C identifier (letters, digits, _)", optarg);
-            }
-            prefix = optarg;
-            break;
-        case OPT_PRINT_PROBLEM:
-            print_pb = 1;
-            break;
-        case OPT_MAX_ITER: {
-            char *end;
-            long v;
-            errno = 0;
-            v = strtol(optarg, &end, 10);
-            if (end == optarg || *end != '\0' || errno != 0 || v < 1 || v > 100000) {
-                usage_error("--max-iter: '%s' is not an integer in 1..100000", optarg);
-            }
-            opts.max_iter = (int)v;
-            break;
-        }
-        case OPT_MAX_RES:
-            if (!parse_double(optarg, &opts.res_max) || !(opts.res_max > 0.0) ||
-                !(opts.res_max < 1e300)) {
-                usage_error("--max-residual: '%s' is not a positive number", optarg);
-            }
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case 'V':
-            printf(PROG " (libarrest) " VERSION "\n");
-            return 0;
-        case ':':
-            if (optopt != 0) {
-                char o[2] = { (char)optopt, '\0' };
-                usage_error("option '-%s' needs an argument", o);
-            }
-            usage_error("option '%s' needs an argument", argv[optind - 1]);
-            break;
-        default:
-            if (optopt != 0) {
-                char o[2] = { (char)optopt, '\0' };
-                usage_error("unknown option '-%s'", o);
-            }
-            usage_error("unknown option '%s'", argv[optind - 1]);
-            break;
-        }
+        parse_one(opt, optarg, g, run, argv);
     }
     if (optind < argc) {
         usage_error("unexpected argument '%s'", argv[optind]);
     }
-    record_command(&run, argc, argv);
+}
 
-    /* which problem */
-    if (problem != NULL) {
-        if (preset != NULL || have_dt || have_vl || have_vf || strategy != NULL || name != NULL) {
+/* Which problem: a problem file, a shipped design, or the ARREST model at given speeds. */
+static void choose_problem(const gopts_t *g, run_t *run)
+{
+    if (g->problem != NULL) {
+        if (g->preset != NULL || g->have_dt || g->have_vl || g->have_vf || g->strategy != NULL ||
+            g->name != NULL) {
             usage_error("--problem excludes --preset, --dt, --vl-max, --vf-max, --strategy and "
                         "--name%s",
                         "");
         }
-    } else if (preset != NULL) {
+    } else if (g->preset != NULL) {
         arrest_dare_design_t des;
-        if (have_dt || have_vl || have_vf || name != NULL) {
+        if (g->have_dt || g->have_vl || g->have_vf || g->name != NULL) {
             usage_error("--preset excludes --dt, --vl-max, --vf-max and --name%s", "");
         }
-        if (arrest_dare_design_find(preset, &des) != ARREST_OK) {
-            usage_error("--preset: unknown design '%s' (emulation or prototype)", preset);
+        if (arrest_dare_design_find(g->preset, &des) != ARREST_OK) {
+            usage_error("--preset: unknown design '%s' (emulation or prototype)", g->preset);
         }
-        snprintf(run.design, sizeof run.design, "%s", des.name);
-        run.dt = des.dt_s;
-        run.vl = des.vl_max_mps;
-        run.vf = des.vf_max_mps;
-    } else if (have_dt || have_vl || have_vf) {
-        if (!have_dt || !have_vl) {
+        snprintf(run->design, sizeof run->design, "%s", des.name);
+        run->dt = des.dt_s;
+        run->vl = des.vl_max_mps;
+        run->vf = des.vf_max_mps;
+    } else if (g->have_dt || g->have_vl || g->have_vf) {
+        if (!g->have_dt || !g->have_vl) {
             usage_error("the ARREST model needs both --dt and --vl-max%s", "");
         }
-        if (!have_vf) {
-            run.vf = 1.8 * run.vl;
+        if (!g->have_vf) {
+            run->vf = 1.8 * run->vl;
         }
-        snprintf(run.design, sizeof run.design, "%s", name != NULL ? name : "custom");
+        snprintf(run->design, sizeof run->design, "%s", g->name != NULL ? g->name : "custom");
     } else {
         usage_error("no problem: give --preset, --dt and --vl-max, or --problem%s", "");
     }
-    if (print_pb && (json || header != NULL)) {
+    if (g->print_pb && (g->json || g->header != NULL)) {
         usage_error("--print-problem excludes --json and --emit-header%s", "");
     }
+}
 
-    if (problem != NULL) {
-        if (read_problem(problem, &pf) != 0) {
+/* The problems to solve: the file's one, or one per strategy of the ARREST model. */
+static int make_jobs(const gopts_t *g, run_t *run, pfile_t *pf)
+{
+    const char *s = g->strategy != NULL ? g->strategy : "both";
+    int j;
+    if (g->problem != NULL) {
+        if (read_problem(g->problem, pf) != 0) {
             return EXIT_REFUSED;
         }
-        run.preset_mode = 0;
-        snprintf(run.design, sizeof run.design, "%s", pf.design);
-        run.njobs = 1;
-        run.job[0].strategy = NULL;
-        run.job[0].pb = pf.pb;
-    } else {
-        const char *s = strategy != NULL ? strategy : "both";
-        run.preset_mode = 1;
-        run.njobs = 0;
-        if (strcmp(s, "optimistic") == 0 || strcmp(s, "both") == 0) {
-            run.job[run.njobs++].strategy = "optimistic";
-        }
-        if (strcmp(s, "pragmatic") == 0 || strcmp(s, "both") == 0) {
-            run.job[run.njobs++].strategy = "pragmatic";
-        }
-        if (print_pb && run.njobs != 1) {
-            usage_error("--print-problem needs --strategy optimistic or pragmatic%s", "");
-        }
-        for (j = 0; j < run.njobs; j++) {
-            job_t *jb = &run.job[j];
-            arrest_dare_strategy_t st = strcmp(jb->strategy, "optimistic") == 0
-                                            ? ARREST_DARE_OPTIMISTIC
-                                            : ARREST_DARE_PRAGMATIC;
-            if (arrest_dare_arrest_problem(st, run.dt, run.vl, run.vf, &jb->pb, &jb->sol.fault) !=
-                ARREST_OK) {
-                print_fault(&run, &pf, jb);
-                return EXIT_REFUSED;
-            }
+        run->preset_mode = 0;
+        snprintf(run->design, sizeof run->design, "%s", pf->design);
+        run->njobs = 1;
+        run->job[0].strategy = NULL;
+        run->job[0].pb = pf->pb;
+        return 0;
+    }
+    run->preset_mode = 1;
+    run->njobs = 0;
+    if (strcmp(s, "optimistic") == 0 || strcmp(s, "both") == 0) {
+        run->job[run->njobs++].strategy = "optimistic";
+    }
+    if (strcmp(s, "pragmatic") == 0 || strcmp(s, "both") == 0) {
+        run->job[run->njobs++].strategy = "pragmatic";
+    }
+    if (g->print_pb && run->njobs != 1) {
+        usage_error("--print-problem needs --strategy optimistic or pragmatic%s", "");
+    }
+    for (j = 0; j < run->njobs; j++) {
+        job_t *jb = &run->job[j];
+        arrest_dare_strategy_t st = strcmp(jb->strategy, "optimistic") == 0
+                                        ? ARREST_DARE_OPTIMISTIC
+                                        : ARREST_DARE_PRAGMATIC;
+        if (arrest_dare_arrest_problem(st, run->dt, run->vl, run->vf, &jb->pb, &jb->sol.fault) !=
+            ARREST_OK) {
+            print_fault(run, pf, jb);
+            return EXIT_REFUSED;
         }
     }
-    if (print_pb) {
+    return 0;
+}
+
+/* Solve every job; the header, the JSON or the report. */
+static int solve_and_write(const gopts_t *g, run_t *run, pfile_t *pf)
+{
+    int j;
+    for (j = 0; j < run->njobs; j++) {
+        job_t *jb = &run->job[j];
+        if (arrest_dare_lqg(&jb->pb, &g->opts, &jb->sol) != ARREST_OK) {
+            print_fault(run, pf, jb);
+            return EXIT_REFUSED;
+        }
+    }
+    if (g->header != NULL && emit_header(run, g->header, g->prefix) != 0) {
+        return EXIT_REFUSED;
+    }
+    if (g->json) {
+        print_json(stdout, run);
+    } else if (g->header == NULL) {
+        print_report(stdout, run);
+    }
+    if (fflush(stdout) != 0) {
+        fprintf(stderr, PROG ": write error on standard output\n");
+        return EXIT_REFUSED;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static run_t run;
+    static pfile_t pf;
+    gopts_t g;
+    int rc;
+
+    parse_args(argc, argv, &g, &run);
+    record_command(&run, argc, argv);
+    choose_problem(&g, &run);
+    rc = make_jobs(&g, &run, &pf);
+    if (rc != 0) {
+        return rc;
+    }
+    if (g.print_pb) {
         print_problem(stdout, &run, &run.job[0]);
         if (fflush(stdout) != 0 || ferror(stdout)) {
             fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
@@ -1134,26 +1181,5 @@ int main(int argc, char **argv)
         }
         return 0;
     }
-
-    for (j = 0; j < run.njobs; j++) {
-        job_t *jb = &run.job[j];
-        if (arrest_dare_lqg(&jb->pb, &opts, &jb->sol) != ARREST_OK) {
-            print_fault(&run, &pf, jb);
-            return EXIT_REFUSED;
-        }
-    }
-
-    if (header != NULL && emit_header(&run, header, prefix) != 0) {
-        return EXIT_REFUSED;
-    }
-    if (json) {
-        print_json(stdout, &run);
-    } else if (header == NULL) {
-        print_report(stdout, &run);
-    }
-    if (fflush(stdout) != 0) {
-        fprintf(stderr, PROG ": write error on standard output\n");
-        return EXIT_REFUSED;
-    }
-    return 0;
+    return solve_and_write(&g, &run, &pf);
 }
