@@ -675,20 +675,26 @@ static void build_echo(char *buf, size_t n)
     }
 }
 
-int main(int argc, char **argv)
+/* What the command line asks beyond the model values (val[]). */
+typedef struct {
+    const char *env;
+    const char *output;
+    int dump;
+} args_t;
+
+static void print_version(void)
+{
+    printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
+    exit(0);
+}
+
+/* Two passes: the preset first, so that explicit options override it wherever they stand. */
+static void parse_args(int argc, char **argv, args_t *g)
 {
     static struct option longopts[N_OPTS + 1];
-    const char *env = NULL;
-    const char *output = NULL;
-    int dump = 0;
     int i;
     int c;
-    synth_config_t cfg;
-    synth_pattern_t pat;
-    char err[600];
-    char echo[3800];
-    FILE *out = stdout;
-
+    memset(g, 0, sizeof(*g));
     for (i = 0; i < N_OPTS; i++) {
         longopts[i].name = opts[i].name;
         longopts[i].has_arg = opts[i].arg != NULL ? required_argument : no_argument;
@@ -698,18 +704,15 @@ int main(int argc, char **argv)
     for (i = 0; i < N_MODEL_OPTS; i++) {
         val[i] = opts[i].def;
     }
-
-    /* first pass: only the preset, so that explicit options override it wherever they stand */
     opterr = 0;
     while ((c = getopt_long(argc, argv, "+s:n:o:hV", longopts, NULL)) != -1) {
         if (c == 1000 + O_ENV) {
-            env = optarg;
+            g->env = optarg;
         }
     }
-    if (env != NULL) {
-        apply_preset(env);
+    if (g->env != NULL) {
+        apply_preset(g->env);
     }
-
 #ifdef __GLIBC__
     optind = 0; /* glibc: a full re-initialisation */
 #else
@@ -717,52 +720,99 @@ int main(int argc, char **argv)
 #endif
     opterr = 1;
     while ((c = getopt_long(argc, argv, "+s:n:o:hV", longopts, NULL)) != -1) {
-        int o;
-        switch (c) {
-        case 's':
+        int o = c - 1000;
+        if (c == 's') {
             val[O_SEED] = optarg;
-            continue;
-        case 'n':
+        } else if (c == 'n') {
             val[O_SWEEPS] = optarg;
-            continue;
-        case 'o':
-            output = optarg;
-            continue;
-        case 'h':
+        } else if (c == 'o' || o == O_OUTPUT) {
+            g->output = optarg;
+        } else if (c == 'h' || o == O_HELP) {
             help();
-            return 0;
-        case 'V':
-            printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
-            return 0;
-        case '?':
+            exit(0);
+        } else if (c == 'V' || o == O_VERSION) {
+            print_version();
+        } else if (c == '?') {
             fprintf(stderr, "Try '" PROG " --help' for more information.\n");
-            return 2;
-        default:
-            break;
-        }
-        o = c - 1000;
-        if (o >= 0 && o < N_MODEL_OPTS) {
+            exit(2);
+        } else if (o >= 0 && o < N_MODEL_OPTS) {
             val[o] = optarg;
-        } else if (o == O_OUTPUT) {
-            output = optarg;
         } else if (o == O_DUMP_PATTERN) {
-            dump = 1;
-        } else if (o == O_HELP) {
-            help();
-            return 0;
-        } else if (o == O_VERSION) {
-            printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
-            return 0;
+            g->dump = 1;
         }
     }
     if (optind < argc) {
         usage_error("unexpected argument '%s'", argv[optind]);
     }
+}
 
+/* --dump-pattern: the pattern in the trace pattern format. */
+static int dump_pattern(synth_pattern_t *pat, FILE *out)
+{
+    int model = strcmp(val[O_PATTERN], "model") == 0;
+    int rc = fprintf(out,
+                     "# antenna gain pattern (arrest-trace 1 pattern format): %s%s\n"
+                     "# generator=\"" PROG " --dump-pattern --pattern %s\"\n",
+                     model ? "libarrest's built-in model, arrest_pattern_model_gain(), "
+                             "at 1 deg, rounded to 0.001 dB (a model of the data sheet, not a "
+                             "measurement)"
+                           : "normalised to a 0 dB maximum, from ",
+                     model ? "" : val[O_PATTERN], val[O_PATTERN]) < 0;
+    rc = rc || synth_pattern_write(pat, out) != 0;
+    synth_pattern_free(pat);
+    if (rc || fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out) != 0)) {
+        fprintf(stderr, PROG ": write error\n");
+        return 1;
+    }
+    return 0;
+}
+
+/* The trace's comment header: generator line, synthetic label, model summary, units. */
+static int write_header(FILE *out, const args_t *g, const synth_config_t *cfg,
+                        const synth_pattern_t *pat)
+{
+    static char echo[3800];
+    long total = synth_total_sweeps(cfg);
+    double pb = synth_ge_stationary_bad(cfg);
+    int rc;
+    build_echo(echo, sizeof(echo));
+    rc = fprintf(out, "# arrest-trace 1 synthetic generator=\"%s\"\n", echo) < 0;
+    rc = rc || fprintf(out,
+                       "# synthetic data from the channel model of docs/channel-model.md, "
+                       "not a measurement\n") < 0;
+    if (g->env != NULL) {
+        rc = rc || fprintf(out, "# environment preset: %s (expanded in the generator line)\n",
+                           g->env) < 0;
+    }
+    rc = rc || fprintf(out,
+                       "# model: %s, %d steps/rev, %ld sweeps, pattern mean gain over the bins "
+                       "%.3f dB, Gilbert-Elliott stationary bad-state share %.4f, loss %.4f\n",
+                       cfg->n_calib > 0 ? "calibration" : "tracking", ARREST_SWEEP_BINS, total,
+                       pat->mean_db, pb, synth_ge_stationary_loss(cfg)) < 0;
+    rc = rc || fprintf(out,
+                       "# units: t_s s, sweep id, angle_deg deg (antenna orientation in the "
+                       "TrackBot frame, CCW), rssi_dbm dBm, v_f_mps m/s, turn_deg deg CCW, "
+                       "obstacle 0/1, true_d_m m, true_aoa_deg deg CCW, true_v_l_mps m/s "
+                       "(+ = away)\n") < 0;
+    if (rc) {
+        fprintf(stderr, PROG ": write error\n");
+        return 1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    args_t g;
+    synth_config_t cfg;
+    synth_pattern_t pat;
+    char err[600];
+    FILE *out = stdout;
+
+    parse_args(argc, argv, &g);
     check_echoable();
     build_config(&cfg);
     cfg.stop = &cli_interrupted;
-
     if (strcmp(val[O_PATTERN], "model") == 0) {
         if (synth_pattern_model(&pat) != 0) {
             fprintf(stderr, PROG ": out of memory\n");
@@ -772,62 +822,19 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return 1;
     }
-
-    if (output != NULL && strcmp(output, "-") != 0) {
-        out = fopen(output, "w");
+    if (g.output != NULL && strcmp(g.output, "-") != 0) {
+        out = fopen(g.output, "w");
         if (out == NULL) {
-            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", output, strerror(errno));
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", g.output, strerror(errno));
             synth_pattern_free(&pat);
             return 1;
         }
     }
-
-    if (dump) {
-        int rc = fprintf(out,
-                         "# antenna gain pattern (arrest-trace 1 pattern format): %s%s\n"
-                         "# generator=\"" PROG " --dump-pattern --pattern %s\"\n",
-                         strcmp(val[O_PATTERN], "model") == 0
-                             ? "libarrest's built-in model, arrest_pattern_model_gain(), "
-                               "at 1 deg, rounded to 0.001 dB (a model of the data sheet, not a "
-                               "measurement)"
-                             : "normalised to a 0 dB maximum, from ",
-                         strcmp(val[O_PATTERN], "model") == 0 ? "" : val[O_PATTERN],
-                         val[O_PATTERN]) < 0;
-        rc = rc || synth_pattern_write(&pat, out) != 0;
-        synth_pattern_free(&pat);
-        if (rc || fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out) != 0)) {
-            fprintf(stderr, PROG ": write error\n");
-            return 1;
-        }
-        return 0;
+    if (g.dump) {
+        return dump_pattern(&pat, out);
     }
-
-    build_echo(echo, sizeof(echo));
-    {
-        long total = synth_total_sweeps(&cfg);
-        double pb = synth_ge_stationary_bad(&cfg);
-        int rc = fprintf(out, "# arrest-trace 1 synthetic generator=\"%s\"\n", echo) < 0;
-        rc = rc || fprintf(out,
-                           "# synthetic data from the channel model of docs/channel-model.md, "
-                           "not a measurement\n") < 0;
-        if (env != NULL) {
-            rc = rc || fprintf(out, "# environment preset: %s (expanded in the generator line)\n",
-                               env) < 0;
-        }
-        rc = rc || fprintf(out,
-                           "# model: %s, %d steps/rev, %ld sweeps, pattern mean gain over the bins "
-                           "%.3f dB, Gilbert-Elliott stationary bad-state share %.4f, loss %.4f\n",
-                           cfg.n_calib > 0 ? "calibration" : "tracking", ARREST_SWEEP_BINS, total,
-                           pat.mean_db, pb, synth_ge_stationary_loss(&cfg)) < 0;
-        rc = rc || fprintf(out,
-                           "# units: t_s s, sweep id, angle_deg deg (antenna orientation in the "
-                           "TrackBot frame, CCW), rssi_dbm dBm, v_f_mps m/s, turn_deg deg CCW, "
-                           "obstacle 0/1, true_d_m m, true_aoa_deg deg CCW, true_v_l_mps m/s "
-                           "(+ = away)\n") < 0;
-        if (rc) {
-            fprintf(stderr, PROG ": write error\n");
-            return 1;
-        }
+    if (write_header(out, &g, &cfg, &pat) != 0) {
+        return 1;
     }
     cli_catch_signals();
     if (synth_run(&cfg, &pat, out, err, sizeof(err)) != 0) {
@@ -837,7 +844,7 @@ int main(int argc, char **argv)
     }
     synth_pattern_free(&pat);
     if (out != stdout && fclose(out) != 0) {
-        fprintf(stderr, PROG ": %s: write error: %s\n", output, strerror(errno));
+        fprintf(stderr, PROG ": %s: write error: %s\n", g.output, strerror(errno));
         return 1;
     }
     if (cli_interrupted) {
