@@ -28,3 +28,15 @@ test-lcm-hostile: tools
 	@sh test/cli/netns.sh sh test/cli/test_lcm_hostile.sh $(MW_BIN)
 
 TEST_TARGETS += test-lcm-hostile
+
+# Every writer's output read back by arrest-replay, under hostile input too
+# (test/cli/test_writers.sh; record_hostile: CRC-valid frames with far-apart sweep ids).
+$(O)/rec/record_hostile: test/cli/record_hostile.c $(LIB) $(wildcard include/arrest/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $< $(LIB) $(LDLIBS) -o $@
+
+.PHONY: test-writers
+test-writers: tools $(O)/rec/record_hostile
+	@sh test/cli/test_writers.sh $(O)/bin $(O)/rec/record_hostile
+
+TEST_TARGETS += test-writers

@@ -267,6 +267,36 @@ static TRACE_INLINE int opt_number(trace_field_memo_t *m, const char **qp, const
     return 1;
 }
 
+/* The optional columns outside their ranges (traces/FORMAT.md): the first as an index into
+ * range_names (its column in trace_cols_t), or -1. A turn outside [-180, 180) is not a rotation
+ * the tracker can apply (reliability R5); ground truth beyond the tracker's own limits would
+ * overflow the sweep means and the errors (R7). */
+static const char *const range_names[5][2] = {
+    { "turn_deg", "outside [-180, 180)" }, { "v_f_mps", "beyond +-%g m/s" },
+    { "true_d_m", "outside [0, %g] m" }, { "true_aoa_deg", "outside [-180, 180)" },
+    { "true_v_l_mps", "beyond +-%g m/s" }
+};
+
+static int row_range(const trace_row_t *row)
+{
+    if (row->has_turn && !(row->turn >= -180.0 && row->turn < 180.0)) {
+        return 0;
+    }
+    if (row->has_vf && !(fabs(row->vf) <= ARREST_V_LIMIT_MPS)) {
+        return 1;
+    }
+    if (row->has_d && !(row->true_d >= 0.0 && row->true_d <= ARREST_D_LIMIT_M)) {
+        return 2;
+    }
+    if (row->has_aoa && !(row->true_aoa >= -180.0 && row->true_aoa < 180.0)) {
+        return 3;
+    }
+    if (row->has_vl && !(fabs(row->true_vl) <= ARREST_V_LIMIT_MPS)) {
+        return 4;
+    }
+    return -1;
+}
+
 /* Returns 1 with *row and the reader's state what the general path would have made of the line;
  * 0 (nothing changed but *row) when the general path must read it. */
 static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row)
@@ -386,7 +416,7 @@ static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row
     }
     if (q != e || i < t->c.max_index || row->angle_deg < -180.0 || row->angle_deg >= 180.0 ||
         row->t_s < t->prev_t || row->sweep < t->prev_sweep ||
-        (row->has_obstacle && obstacle != 0.0 && obstacle != 1.0)) {
+        (row->has_obstacle && obstacle != 0.0 && obstacle != 1.0) || row_range(row) >= 0) {
         return 0;
     }
     row->obstacle = row->has_obstacle && obstacle == 1.0;
@@ -394,6 +424,21 @@ static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row
     t->prev_t = row->t_s;
     t->prev_sweep = row->sweep;
     return 1;
+}
+
+/* csv_fail for the first optional column out of range (row_range), else 1. */
+static int range_fail(trace_reader_t *t, const trace_row_t *row)
+{
+    const trace_cols_t *c = &t->c;
+    const int col[5] = { c->turn, c->vf, c->td, c->ta, c->tv };
+    const double lim[5] = { 0, ARREST_V_LIMIT_MPS, ARREST_D_LIMIT_M, 0, ARREST_V_LIMIT_MPS };
+    char why[64];
+    int k = row_range(row);
+    if (k < 0) {
+        return 1;
+    }
+    snprintf(why, sizeof(why), range_names[k][1], lim[k]);
+    return csv_fail(&t->r, "%s %s %s", range_names[k][0], t->r.field[col[k]], why);
 }
 
 int trace_next_row(trace_reader_t *t, trace_row_t *row)
@@ -475,7 +520,7 @@ int trace_next_row(trace_reader_t *t, trace_row_t *row)
         }
         row->obstacle = v == 1.0;
     }
-    return 1;
+    return range_fail(t, row);
 }
 
 static int add_row(trace_reader_t *t, trace_sweep_t *s, const trace_row_t *row)

@@ -42,6 +42,13 @@
 /* A record tagged with a sweep id at most this many sweeps behind the current one is late (sent
  * before the new sweep began, delivered after); further behind, the controller restarted. */
 #define LATE_WINDOW 8
+/* A sweep id this far ahead of the current one is taken for a restart of the controller's ids,
+ * not for lost sweeps (at one sweep a second, 17 minutes of silence): CRC-valid frames
+ * alternating two far-apart ids would otherwise push the trace's ids past what a trace may hold
+ * (reliability R4). Counted as id_jumps. */
+#define SWEEP_JUMP_MAX 1024
+/* Largest sweep id of a trace (traces/FORMAT.md; what the trace reader accepts). */
+#define TRACE_SWEEP_MAX 2000000000L
 
 /* ---------------------------------------------------------------- options ---- */
 
@@ -141,7 +148,7 @@ static void help(void)
     }
     printf("\n"
 "Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates lost gaps\n"
-"skipped_steps malformed unknown late unplaced other acks clock_back (docs/record.md).\n"
+"skipped_steps malformed unknown late unplaced other acks clock_back id_jumps (docs/record.md).\n"
 "Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
 "device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
 "(SIGTERM).\n");
@@ -321,6 +328,7 @@ typedef struct {
     unsigned long long other;      /* other messages (STATUS, RANGE_RESULT, ...) */
     unsigned long long acks;       /* ACK / NACK frames seen (the radio acknowledging) */
     unsigned long long clock_back; /* record timestamps that went backwards */
+    unsigned long long id_jumps;   /* sweep ids that jumped too far: taken for restarts */
 } counts_t;
 
 typedef struct {
@@ -340,7 +348,7 @@ typedef struct {
 
     /* own counters (the rest come from the link and its decoder) */
     unsigned long long records, rows, skipped, malformed, unknown, late, unplaced, other,
-        clock_back, lost, gaps;
+        clock_back, lost, gaps, id_jumps;
     int warned_version;
 
     /* link sequence numbers */
@@ -446,6 +454,7 @@ static void snapshot(const rec_t *r, counts_t *c)
     c->unplaced = r->unplaced;
     c->other = r->other + l->rx_other;
     c->clock_back = r->clock_back;
+    c->id_jumps = r->id_jumps;
 }
 
 static void print_counts(const char *what, double secs, const counts_t *c, const counts_t *base,
@@ -459,10 +468,11 @@ static void print_counts(const char *what, double secs, const counts_t *c, const
     fprintf(stderr,
             "%s: %s %.1f s: bytes=%llu frames=%llu records=%llu rows=%llu crc=%llu framing=%llu "
             "noise=%llu duplicates=%llu lost=%llu gaps=%llu skipped_steps=%llu malformed=%llu "
-            "unknown=%llu late=%llu unplaced=%llu other=%llu acks=%llu clock_back=%llu",
+            "unknown=%llu late=%llu unplaced=%llu other=%llu acks=%llu clock_back=%llu "
+            "id_jumps=%llu",
             PROG, what, secs, D(bytes), D(frames), D(records), D(rows), D(crc), D(framing),
             D(noise), D(duplicates), D(lost), D(gaps), D(skipped), D(malformed), D(unknown),
-            D(late), D(unplaced), D(other), D(acks), D(clock_back));
+            D(late), D(unplaced), D(other), D(acks), D(clock_back), D(id_jumps));
 #undef D
     if (r->acking && base == &zero) {
         fprintf(stderr, " acks_sent=%lu nacks_sent=%lu ack_write_errors=%lu",
@@ -569,7 +579,12 @@ static void new_sweep(rec_t *r, uint16_t id16, long advance, int dir, uint16_t s
     if (!r->have_sweep) {
         r->sweep = id16;
     } else {
-        r->sweep += advance;
+        if (advance > SWEEP_JUMP_MAX) {
+            advance = 1;
+            r->id_jumps++;
+        }
+        /* still bounded after ~2 million jumps: the last id is kept (rows stay in order) */
+        r->sweep = r->sweep <= TRACE_SWEEP_MAX - advance ? r->sweep + advance : TRACE_SWEEP_MAX;
     }
     r->have_sweep = 1;
     r->id16 = id16;

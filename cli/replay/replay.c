@@ -565,8 +565,13 @@ static int replay_sweep(replay_t *r)
         r->status = 1;
         return R_DONE;
     }
-    if (acc->has_turn) {
-        arrest_tracker_set_turn(&r->trk, (arrest_real_t)acc->turn);
+    /* the trace reader bounds turn_deg to [-180, 180): a refusal here is a bug, not ignored */
+    if (acc->has_turn && (e = arrest_tracker_set_turn(&r->trk, (arrest_real_t)acc->turn)) !=
+        ARREST_OK) {
+        fprintf(stderr, "%s: %s: sweep %ld: turn_deg %g refused: %s\n", PROG, r->tr.r.name,
+                acc->id, acc->turn, arrest_strerror(e));
+        r->status = 1;
+        return R_DONE;
     }
     e = arrest_tracker_step(&r->trk, &acc->sw, (arrest_real_t)vf, acc->obstacle, &res);
     if (e != ARREST_OK) {

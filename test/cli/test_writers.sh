@@ -1,0 +1,72 @@
+#!/bin/sh
+# test_writers.sh: what the tools write, arrest-replay reads; what a trace may not hold, the
+# trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7).
+# Usage: test/cli/test_writers.sh BINDIR RECORD_HOSTILE
+# (arrest-listen --sweeps under hostile input: test_lcm_hostile.sh, in the private namespace.)
+#
+# Would fail on the code before the fixes (checked by running it against that build):
+# arrest-record wrote sweep id 2,000,027,648 at line 122,075 from record_hostile's stream and
+# arrest-replay refused the trace; turn_deg 1e300 and -1e30 were accepted (exit 0; the first
+# ignored, the second wrapped to an arbitrary turn); two rows of true_d_m 1e308 gave err_d_m -inf.
+set -u
+BIN=${1:?usage: test_writers.sh BINDIR RECORD_HOSTILE}
+HOSTILE=${2:?usage: test_writers.sh BINDIR RECORD_HOSTILE}
+R="$BIN/arrest-replay"
+T=$(mktemp -d /tmp/arrest-writers.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+fails=0
+pass=0
+ok() { pass=$((pass + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+CAL="--eta 2 --pref -40"
+
+# reads NAME FILE: arrest-replay accepts FILE (exit 0, no error)
+reads() {
+    if "$R" $CAL "$2" > "$T/re.out" 2> "$T/re.err"; then ok; else
+        bad "$1: arrest-replay refuses it: $(head -c 300 "$T/re.err")"
+    fi
+}
+# refuses NAME FILE PATTERN: arrest-replay exits 1 naming FILE:LINE and PATTERN
+refuses() {
+    "$R" $CAL "$2" > "$T/re.out" 2> "$T/re.err"
+    rc=$?
+    if [ "$rc" = 1 ] && grep -q "$2:[0-9][0-9]*: .*$3" "$T/re.err"; then ok; else
+        bad "$1: exit $rc, stderr: $(head -c 300 "$T/re.err")"
+    fi
+}
+
+# 1. arrest-record under CRC-valid frames whose sweep ids alternate 1 / 32768 (R4)
+"$HOSTILE" 200000 > "$T/hostile.bin" || bad "record_hostile failed"
+"$BIN/arrest-record" -o "$T/rec.csv" "$T/hostile.bin" 2> "$T/rec.err" || bad "arrest-record failed"
+reads "arrest-record, alternating sweep ids" "$T/rec.csv"
+max=$(awk -F, '!/^#/ && $2 != "sweep" && $2 > m { m = $2 } END { print m + 0 }' "$T/rec.csv")
+[ "$max" -le 200000 ] && ok || bad "arrest-record: sweep ids reach $max from 200000 records"
+grep -q "id_jumps=100000" "$T/rec.err" && ok || bad "id_jumps not counted: $(tail -2 "$T/rec.err")"
+
+# 2. arrest-synth, several seeds and settings: read back
+for args in "--seed 1" "--seed 7 --env office" "--seed 13 --env home --beacon-hz 50" \
+            "--seed 21 --env hallway --sweeps 40"; do
+    # shellcheck disable=SC2086
+    "$BIN/arrest-synth" $args > "$T/syn.csv" 2> "$T/syn.err" || bad "arrest-synth $args failed"
+    reads "arrest-synth $args" "$T/syn.csv"
+done
+
+# 3. a trace's per-sweep columns out of range (R5, R7): FILE:LINE, exit 1
+hdr="t_s,sweep,angle_deg,rssi_dbm,turn_deg,true_d_m"
+sweep_rows() { # sweep_rows ID TURN TRUE_D: one sweep of 200 rows
+    awk -v s="$1" -v tu="$2" -v d="$3" 'BEGIN { for (k = 0; k < 200; k++)
+        printf "%.3f,%d,%.1f,%d,%s,%s\n", s + k / 200, s, -180 + k * 1.8, -50 - k % 7, tu, d }'
+}
+for turn in 1e300 -1e30 180 nan; do
+    { echo "$hdr"; sweep_rows 0 0 2; sweep_rows 1 "$turn" 2; } > "$T/turn.csv"
+    refuses "turn_deg $turn" "$T/turn.csv" "turn_deg"
+done
+{ echo "$hdr"; sweep_rows 0 0 2; sweep_rows 1 -180 2; sweep_rows 2 179.9 2; } > "$T/turn-ok.csv"
+reads "turn_deg -180 and 179.9" "$T/turn-ok.csv"
+printf '%s\n0,0,0,-50,0,1e308\n0.5,0,1.8,-50,0,1e308\n' "$hdr" > "$T/truth.csv"
+refuses "true_d_m 1e308" "$T/truth.csv" "true_d_m"
+{ echo "$hdr"; sweep_rows 0 0 -1; } > "$T/truth-neg.csv"
+refuses "true_d_m -1" "$T/truth-neg.csv" "true_d_m"
+
+echo "test_writers: $pass passed, $fails failed"
+[ "$fails" = 0 ]
