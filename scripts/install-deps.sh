@@ -21,6 +21,8 @@ PKGS="$PKGS gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qem
 # The project's Python environment for the PyPI test clients below; DDS Security's demo PKI
 # (openssl)
 PKGS="$PKGS python3-venv openssl"
+# Fast DDS and its type generator (Java): the interoperability test with another DDS vendor
+PKGS="$PKGS fastddsgen libfastrtps-dev"
 
 # PyPI packages of the test venv, pinned: the Cyclone DDS Python binding (an independent DDS
 # implementation for the interoperability and ROS 2 type tests)
