@@ -3,7 +3,9 @@ network namespace into a pcap file, with a raw AF_PACKET socket (tcpdump cannot 
 privileges inside an unprivileged user namespace). Stops after SECONDS or on SIGTERM/SIGINT.
 
 Usage: python3 lo_capture.py OUT.pcap SECONDS
-Prints "lo_capture: N frames, B bytes" on stderr at the end. Only inside test/cli/netns.sh.
+Prints "lo_capture: N frames, B bytes, D dropped" on stderr at the end (D: frames the kernel
+dropped because the socket's buffer was full, PACKET_STATISTICS; a capture that proves absence
+needs D = 0). Only inside test/cli/netns.sh.
 """
 import os
 import signal
@@ -13,6 +15,8 @@ import sys
 import time
 
 ETH_P_ALL = 0x0003
+SOL_PACKET = 263
+PACKET_STATISTICS = 6
 
 
 def main():
@@ -23,7 +27,9 @@ def main():
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.htons(ETH_P_ALL))
+    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 24)
     s.bind(('lo', 0))
+    s.getsockopt(SOL_PACKET, PACKET_STATISTICS, 8)  # reading resets the counters
     s.settimeout(0.2)
     n = size = 0
     end = time.monotonic() + seconds
@@ -45,7 +51,8 @@ def main():
             f.write(frame)
             n += 1
             size += len(frame)
-    print('lo_capture: %d frames, %d bytes' % (n, size), file=sys.stderr)
+    _, drops = struct.unpack('II', s.getsockopt(SOL_PACKET, PACKET_STATISTICS, 8))
+    print('lo_capture: %d frames, %d bytes, %d dropped' % (n, size, drops), file=sys.stderr)
 
 
 if __name__ == '__main__':

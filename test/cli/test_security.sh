@@ -110,6 +110,8 @@ check "no-certificate listener did not hear the no-certificate injector: $(cat "
     grep -q "robot 3: 20 estimates received" "$T/p.err"
 check "other-CA listener did not hear the other-CA robot: $(cat "$T/o.err")" -- \
     grep -q "robot 7: 20 estimates received" "$T/o.err"
+check "secured capture incomplete: $(tail -1 "$T/secure.cap.err")" -- \
+    grep -q " 0 dropped" "$T/secure.cap.err"
 secure=$(python3 "$HERE/pcap_values.py" "$T/secure.pcap" "$T/r.csv" "$REAL")
 check "capture under DDS Security: $secure published d_est_m values in plaintext" -- \
     [ "${secure%% *}" = 0 ]
@@ -117,13 +119,17 @@ check "capture under DDS Security: $secure published d_est_m values in plaintext
 # ---- control: the same publication without security, same capture and search ----
 capture plain
 "$L" --dds --count 80 --timeout 20 > "$T/c.csv" 2> "$T/c.err" & C=$!
-"$R" $CAL --publish dds --robot-id 1 --wait-readers 1 "$TRACE" > "$T/rc.csv" 2> "$T/rc.err"
+"$R" $CAL --publish dds --robot-id 1 --rate 20 --wait-readers 1 "$TRACE" > "$T/rc.csv" \
+    2> "$T/rc.err"
 wait $C
 kill -TERM $CAP 2> /dev/null; wait $CAP
+check "unsecured capture incomplete: $(tail -1 "$T/plain.cap.err")" -- \
+    grep -q " 0 dropped" "$T/plain.cap.err"
 plain=$(python3 "$HERE/pcap_values.py" "$T/plain.pcap" "$T/rc.csv" "$REAL")
 check "control capture without security: only $plain values found (the search is broken)" -- \
     [ "$plain" = "80 of 80" ]
 
-echo "test_security: secured capture $secure values in plaintext, unsecured $plain"
+echo "test_security: secured capture $secure values in plaintext ($(tail -1 "$T/secure.cap.err" |
+    sed 's/^lo_capture: //')), unsecured $plain ($(tail -1 "$T/plain.cap.err" | sed 's/^lo_capture: //'))"
 echo "test_security: $pass passed, $fails failed"
 [ "$fails" = 0 ]
