@@ -353,20 +353,6 @@ static void drive_trackbot(const synth_config_t *cfg, agent_t *f, const agent_t 
 
 /* ---- the generator ------------------------------------------------------------------------- */
 
-typedef struct {
-    double re; /* unit phasor of a ray's phase */
-    double im;
-} phasor_t;
-
-static phasor_t random_phasor(synth_rng_t *rng)
-{
-    phasor_t ph;
-    double a = 2.0 * PI * synth_rng_uniform(rng);
-    ph.re = cos(a);
-    ph.im = sin(a);
-    return ph;
-}
-
 /* Check, once per sweep, that our double-precision geometry agrees with the library's frames
  * (eq. (1)), so that the trace's conventions are the library's. */
 static int check_frames(const agent_t *f, double fx, double fy, double lx, double ly, double d,
@@ -395,17 +381,13 @@ static int check_frames(const agent_t *f, double fx, double fy, double lx, doubl
     return 0;
 }
 
-int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf, char *err,
-              size_t errlen)
-{
-    static out_t out; /* 64 KiB buffer: static, not on the stack */
+/* The trace generator's state: streams, the two robots, the channel, the bin labels. */
+typedef struct {
+    const synth_config_t *cfg;
     synth_rng_t r_timing;
     synth_rng_t r_leader;
     synth_rng_t r_trackbot;
-    synth_rng_t r_nlos;
-    synth_rng_t r_shadow;
-    synth_rng_t r_phase;
-    synth_rng_t r_loss;
+    synth_channel_t ch;
     char angle_str[NBINS][16];
     size_t angle_len[NBINS];
     double phi_deg[NBINS];
@@ -413,300 +395,229 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
     size_t sweep_len;
     agent_t l;
     agent_t f;
-    long total = synth_total_sweeps(cfg);
-    long k;
-    int nlos = 0;
-    int ge_bad = 0;
-    int ge_started = 0;
-    double shadow_sweep = 0.0;
-    double dt = (double)cfg->dt_us * 1e-6;
-    int64_t nb_us;
-    phasor_t ray_ph[SYNTH_MAX_RAYS];
+    int64_t nb_us; /* the next beacon */
+} gen_t;
+
+/* Bin angles: the printed label comes from the library (arrest_sweep_bin_angle), the physics
+ * uses the exact double value; both must name the same bin. */
+static int gen_labels(gen_t *g, char *err, size_t errlen)
+{
     int i;
-
-    out.f = outf;
-    out.pos = 0;
-    out.failed = 0;
-    memset(&l, 0, sizeof(l));
-    memset(&f, 0, sizeof(f));
-
-    synth_rng_seed(&r_timing, cfg->seed, ST_TIMING);
-    synth_rng_seed(&r_leader, cfg->seed, ST_LEADER);
-    synth_rng_seed(&r_trackbot, cfg->seed, ST_TRACKBOT);
-    synth_rng_seed(&r_nlos, cfg->seed, ST_NLOS);
-    synth_rng_seed(&r_shadow, cfg->seed, ST_SHADOW);
-    synth_rng_seed(&r_phase, cfg->seed, ST_PHASE);
-    synth_rng_seed(&r_loss, cfg->seed, ST_LOSS);
-
-    /* bin angles: the printed label comes from the library (arrest_sweep_bin_angle), the physics
-     * uses the exact double value; both must name the same bin */
     for (i = 0; i < NBINS; i++) {
         double lib = (double)arrest_sweep_bin_angle((uint32_t)i);
         uint16_t b = 0;
         char *e;
-        phi_deg[i] = -180.0 + (double)i * (360.0 / (double)NBINS);
-        if (fabs(lib - phi_deg[i]) > 1e-4 ||
+        g->phi_deg[i] = -180.0 + (double)i * (360.0 / (double)NBINS);
+        if (fabs(lib - g->phi_deg[i]) > 1e-4 ||
             arrest_sweep_bin_of(arrest_sweep_bin_angle((uint32_t)i), &b) != ARREST_OK || b != i) {
             snprintf(err, errlen, "internal error: bin %d angle disagrees with the library", i);
             return -1;
         }
         if (3600 % NBINS == 0) {
-            e = put_fixed(angle_str[i], llround(lib * 10.0), 1);
+            e = put_fixed(g->angle_str[i], llround(lib * 10.0), 1);
         } else {
-            e = put_fixed(angle_str[i], llround(lib * 1000.0), 3);
+            e = put_fixed(g->angle_str[i], llround(lib * 1000.0), 3);
         }
-        angle_len[i] = (size_t)(e - angle_str[i]);
+        g->angle_len[i] = (size_t)(e - g->angle_str[i]);
     }
+    return 0;
+}
 
+/* Initial placement (tracking mode): the pair's midpoint at the area's centre. */
+static void gen_place(gen_t *g)
+{
+    const synth_config_t *cfg = g->cfg;
+    double u_h = synth_rng_uniform(&g->r_leader);
+    double u_v = synth_rng_uniform(&g->r_leader);
+    double u_b = synth_rng_uniform(&g->r_trackbot);
+    double dir = cfg->init_dir_deg * DEG;
+    double bearing = cfg->init_bearing_random ? -180.0 + 360.0 * u_b : cfg->init_bearing_deg;
+    agent_t *f = &g->f;
+    agent_t *l = &g->l;
+    f->x0 = -0.5 * cfg->init_dist_m * cos(dir);
+    f->y0 = -0.5 * cfg->init_dist_m * sin(dir);
+    l->x0 = -f->x0;
+    l->y0 = -f->y0;
+    set_heading(f, cfg->init_dir_deg - bearing);
+    set_heading(l, cfg->leader_heading_random ? -180.0 + 360.0 * u_h : cfg->leader_heading_deg);
+    switch (cfg->leader.mode) {
+    case SYNTH_MOVE_RANDOM:
+        l->v = cfg->leader.speed_min_mps + u_v * (cfg->leader.speed_mps - cfg->leader.speed_min_mps);
+        break;
+    case SYNTH_MOVE_STRAIGHT:
+        l->v = cfg->leader.speed_mps;
+        break;
+    default:
+        l->v = 0.0;
+        break;
+    }
+}
+
+/* The robots at the start of sweep k; the previous period's speed, turn and obstacle flag. */
+static void gen_move(gen_t *g, long k, double *turn, double *v_prev, int *obst_prev)
+{
+    const synth_config_t *cfg = g->cfg;
+    double dt = (double)cfg->dt_us * 1e-6;
+    agent_t *f = &g->f;
+    agent_t *l = &g->l;
+    if (cfg->n_calib > 0) {
+        /* calibration: both static; a new random bearing at each known distance */
+        if (k % cfg->calib_sweeps == 0) {
+            double d = cfg->calib_d_m[k / cfg->calib_sweeps];
+            double u_h = synth_rng_uniform(&g->r_trackbot);
+            double u_b = synth_rng_uniform(&g->r_trackbot);
+            double a;
+            f->x0 = 0.0;
+            f->y0 = 0.0;
+            set_heading(f, -180.0 + 360.0 * u_h);
+            a = (f->h_deg - 180.0 + 360.0 * u_b) * DEG;
+            l->x0 = d * cos(a);
+            l->y0 = d * sin(a);
+        }
+        l->v = 0.0;
+        f->v = f->w = f->s_total = f->v_avg = 0.0;
+        f->obstacle = 0;
+        return;
+    }
+    if (k > 0) {
+        /* end of period k-1 */
+        double x;
+        double y;
+        leader_pos(l, dt, &x, &y);
+        l->x0 = x;
+        l->y0 = y;
+        trackbot_pos(f, dt, &x, &y);
+        f->x0 = x;
+        f->y0 = y;
+        *v_prev = f->v_avg;
+        *obst_prev = f->obstacle;
+        *turn = turn_trackbot(cfg, f, l, &g->r_trackbot);
+    }
+    plan_leader(cfg, l, &g->r_leader, k);
+    drive_trackbot(cfg, f, l, &g->r_trackbot, k);
+}
+
+/* One received beacon as a trace row. */
+static void gen_row(gen_t *g, out_t *out, long k, int bin, int rssi, double d, double beta,
+                    double vlos)
+{
+    char *p;
+    if (out->pos > sizeof(out->buf) - 256) {
+        out_flush(out);
+    }
+    p = out->buf + out->pos;
+    p = put_fixed(p, (g->nb_us + 50) / 100, 4); /* t_s with 0.1 ms resolution */
+    *p++ = ',';
+    p = put_int(p, k);
+    *p++ = ',';
+    memcpy(p, g->angle_str[bin], g->angle_len[bin]);
+    p += g->angle_len[bin];
+    *p++ = ',';
+    p = put_int(p, (long long)rssi);
+    memcpy(p, g->sweep_str, g->sweep_len);
+    p += g->sweep_len;
+    p = put_fixed(p, llround(d * 1000.0), 3);
+    *p++ = ',';
+    p = put_fixed(p, angle_q(beta, 100), 2);
+    *p++ = ',';
+    p = put_fixed(p, llround(vlos * 1000.0), 3);
+    *p++ = '\n';
+    out->pos = (size_t)(p - out->buf);
+}
+
+/* Every beacon heard while the antenna is at step j of sweep k (t_k its start). */
+static void gen_step(gen_t *g, out_t *out, long k, int64_t t_k, int j, int cw)
+{
+    const synth_config_t *cfg = g->cfg;
+    int64_t end_us = t_k + ((int64_t)(j + 1) * cfg->scan_us) / NBINS;
+    int bin = cw ? (NBINS - j) % NBINS : j;
+    synth_channel_ge_step(&g->ch); /* one Gilbert-Elliott transition per antenna step */
+    while (g->nb_us < end_us) {
+        double tau = (double)(g->nb_us - t_k) * 1e-6;
+        double fx, fy, lx, ly, d, beta, dx, dy;
+        int rssi;
+        trackbot_pos(&g->f, tau, &fx, &fy);
+        leader_pos(&g->l, tau, &lx, &ly);
+        relative(&g->f, fx, fy, lx, ly, &d, &beta, &dx, &dy);
+        if (synth_channel_sample(&g->ch, d, beta, g->phi_deg[bin], &rssi)) {
+            double vlos = d > 0.0 ? g->l.v * (g->l.c * dx + g->l.s * dy) / d : 0.0;
+            gen_row(g, out, k, bin, rssi, d, beta, vlos);
+        }
+        g->nb_us += cfg->beacon_us;
+    }
+}
+
+/* Sweep k: motion, per-sweep channel state and columns, then every antenna step. */
+static int gen_sweep(gen_t *g, out_t *out, long k, char *err, size_t errlen)
+{
+    const synth_config_t *cfg = g->cfg;
+    int64_t t_k = (int64_t)k * cfg->dt_us;
+    double turn = 0.0;
+    double v_prev = 0.0;
+    int obst_prev = 0;
+    int cw = ((k & 1) != 0) != (cfg->first_cw != 0);
+    double fx, fy, lx, ly, d, beta, dx, dy;
+    int j;
+    char *p;
+    gen_move(g, k, &turn, &v_prev, &obst_prev);
+    g->ch.k = k;
+    synth_channel_begin_sweep(&g->ch); /* NLOS chain, AR(1) shadowing, per-sweep ray phases */
+    /* per-sweep columns: v_f_mps, turn_deg, obstacle */
+    p = g->sweep_str;
+    *p++ = ',';
+    p = put_fixed(p, llround(v_prev * 1000.0), 3);
+    *p++ = ',';
+    p = put_fixed(p, angle_q(turn, 100), 2);
+    *p++ = ',';
+    *p++ = obst_prev ? '1' : '0';
+    *p++ = ',';
+    g->sweep_len = (size_t)(p - g->sweep_str);
+    if (g->nb_us < t_k) {
+        g->nb_us += (t_k - g->nb_us + cfg->beacon_us - 1) / cfg->beacon_us * cfg->beacon_us;
+    }
+    trackbot_pos(&g->f, 0.0, &fx, &fy);
+    leader_pos(&g->l, 0.0, &lx, &ly);
+    relative(&g->f, fx, fy, lx, ly, &d, &beta, &dx, &dy);
+    if (check_frames(&g->f, fx, fy, lx, ly, d, beta) != 0) {
+        snprintf(err, errlen, "internal error: geometry disagrees with arrest_frame_to_local()");
+        return -1;
+    }
+    for (j = 0; j < NBINS; j++) {
+        gen_step(g, out, k, t_k, j, cw);
+    }
+    return 0;
+}
+
+int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf, char *err,
+              size_t errlen)
+{
+    static out_t out; /* 64 KiB buffer: static, not on the stack */
+    static gen_t g;
+    long total = synth_total_sweeps(cfg);
+    long k;
+
+    memset(&g, 0, sizeof(g));
+    g.cfg = cfg;
+    out.f = outf;
+    out.pos = 0;
+    out.failed = 0;
+    synth_rng_seed(&g.r_timing, cfg->seed, ST_TIMING);
+    synth_rng_seed(&g.r_leader, cfg->seed, ST_LEADER);
+    synth_rng_seed(&g.r_trackbot, cfg->seed, ST_TRACKBOT);
+    synth_channel_init_streams(&g.ch, cfg, pat, cfg->seed, ST_NLOS, ST_SHADOW, ST_PHASE, ST_LOSS);
+    if (gen_labels(&g, err, errlen) != 0) {
+        return -1;
+    }
     /* the first beacon: a random phase within one beacon period */
-    nb_us = (int64_t)(synth_rng_uniform(&r_timing) * (double)cfg->beacon_us);
-
+    g.nb_us = (int64_t)(synth_rng_uniform(&g.r_timing) * (double)cfg->beacon_us);
     if (fputs(SYNTH_HEADER "\n", outf) == EOF) {
         snprintf(err, errlen, "write error");
         return -1;
     }
-
-    /* initial placement (tracking mode): the pair's midpoint at the area's centre */
-    {
-        double u_h = synth_rng_uniform(&r_leader);
-        double u_v = synth_rng_uniform(&r_leader);
-        double u_b = synth_rng_uniform(&r_trackbot);
-        double dir = cfg->init_dir_deg * DEG;
-        double bearing = cfg->init_bearing_random ? -180.0 + 360.0 * u_b : cfg->init_bearing_deg;
-        f.x0 = -0.5 * cfg->init_dist_m * cos(dir);
-        f.y0 = -0.5 * cfg->init_dist_m * sin(dir);
-        l.x0 = -f.x0;
-        l.y0 = -f.y0;
-        set_heading(&f, cfg->init_dir_deg - bearing);
-        set_heading(&l, cfg->leader_heading_random ? -180.0 + 360.0 * u_h
-                                                   : cfg->leader_heading_deg);
-        switch (cfg->leader.mode) {
-        case SYNTH_MOVE_RANDOM:
-            l.v = cfg->leader.speed_min_mps +
-                  u_v * (cfg->leader.speed_mps - cfg->leader.speed_min_mps);
-            break;
-        case SYNTH_MOVE_STRAIGHT:
-            l.v = cfg->leader.speed_mps;
-            break;
-        default:
-            l.v = 0.0;
-            break;
-        }
-    }
-
+    gen_place(&g);
     for (k = 0; k < total && !(cfg->stop && *cfg->stop); k++) {
-        int64_t t_k = (int64_t)k * cfg->dt_us;
-        double turn = 0.0;
-        double v_prev = 0.0;
-        int obst_prev = 0;
-        int cw = ((k & 1) != 0) != (cfg->first_cw != 0);
-        int j;
-        char *p;
-
-        if (cfg->n_calib > 0) {
-            /* calibration: both static; a new random bearing at each known distance */
-            if (k % cfg->calib_sweeps == 0) {
-                double d = cfg->calib_d_m[k / cfg->calib_sweeps];
-                double u_h = synth_rng_uniform(&r_trackbot);
-                double u_b = synth_rng_uniform(&r_trackbot);
-                double a;
-                f.x0 = 0.0;
-                f.y0 = 0.0;
-                set_heading(&f, -180.0 + 360.0 * u_h);
-                a = (f.h_deg - 180.0 + 360.0 * u_b) * DEG;
-                l.x0 = d * cos(a);
-                l.y0 = d * sin(a);
-            }
-            l.v = 0.0;
-            f.v = f.w = f.s_total = f.v_avg = 0.0;
-            f.obstacle = 0;
-        } else {
-            if (k > 0) {
-                /* end of period k-1 */
-                double x;
-                double y;
-                leader_pos(&l, dt, &x, &y);
-                l.x0 = x;
-                l.y0 = y;
-                trackbot_pos(&f, dt, &x, &y);
-                f.x0 = x;
-                f.y0 = y;
-                v_prev = f.v_avg;
-                obst_prev = f.obstacle;
-                turn = turn_trackbot(cfg, &f, &l, &r_trackbot);
-            }
-            plan_leader(cfg, &l, &r_leader, k);
-            drive_trackbot(cfg, &f, &l, &r_trackbot, k);
-        }
-
-        /* per-sweep channel state: NLOS chain, AR(1) shadowing, per-sweep ray phases */
-        {
-            double u = synth_rng_uniform(&r_nlos);
-            double n = synth_rng_normal(&r_shadow);
-            if (k > 0) {
-                if (!nlos && u < cfg->nlos_enter) {
-                    nlos = 1;
-                } else if (nlos && u < cfg->nlos_exit) {
-                    nlos = 0;
-                }
-                shadow_sweep = cfg->sweep_corr * shadow_sweep +
-                               sqrt(1.0 - cfg->sweep_corr * cfg->sweep_corr) *
-                                   cfg->sweep_sigma_db * n;
-            } else {
-                shadow_sweep = cfg->sweep_sigma_db * n;
-            }
-            for (i = 0; i < cfg->n_rays; i++) {
-                if (!cfg->rays[i].per_sample) {
-                    ray_ph[i] = random_phasor(&r_phase);
-                }
-            }
-        }
-
-        /* per-sweep columns: v_f_mps, turn_deg, obstacle */
-        p = sweep_str;
-        *p++ = ',';
-        p = put_fixed(p, llround(v_prev * 1000.0), 3);
-        *p++ = ',';
-        p = put_fixed(p, angle_q(turn, 100), 2);
-        *p++ = ',';
-        *p++ = obst_prev ? '1' : '0';
-        *p++ = ',';
-        sweep_len = (size_t)(p - sweep_str);
-
-        if (nb_us < t_k) {
-            nb_us += (t_k - nb_us + cfg->beacon_us - 1) / cfg->beacon_us * cfg->beacon_us;
-        }
-
-        {
-            double fx;
-            double fy;
-            double lx;
-            double ly;
-            double d;
-            double beta;
-            double dx;
-            double dy;
-            trackbot_pos(&f, 0.0, &fx, &fy);
-            leader_pos(&l, 0.0, &lx, &ly);
-            relative(&f, fx, fy, lx, ly, &d, &beta, &dx, &dy);
-            if (check_frames(&f, fx, fy, lx, ly, d, beta) != 0) {
-                snprintf(err, errlen,
-                         "internal error: geometry disagrees with arrest_frame_to_local()");
-                return -1;
-            }
-        }
-
-        for (j = 0; j < NBINS; j++) {
-            int64_t end_us = t_k + ((int64_t)(j + 1) * cfg->scan_us) / NBINS;
-            int bin = cw ? (NBINS - j) % NBINS : j;
-            /* Gilbert-Elliott chain: one transition per antenna step */
-            {
-                double u = synth_rng_uniform(&r_loss);
-                if (!ge_started) {
-                    ge_bad = u < synth_ge_stationary_bad(cfg);
-                    ge_started = 1;
-                    u = synth_rng_uniform(&r_loss);
-                }
-                if (!ge_bad && u < cfg->ge_p_gb) {
-                    ge_bad = 1;
-                } else if (ge_bad && u < cfg->ge_p_bg) {
-                    ge_bad = 0;
-                }
-            }
-            while (nb_us < end_us) {
-                double tau = (double)(nb_us - t_k) * 1e-6;
-                double fx;
-                double fy;
-                double lx;
-                double ly;
-                double d;
-                double beta;
-                double dx;
-                double dy;
-                double de;
-                double plos;
-                double pw;
-                double nsh = synth_rng_normal(&r_shadow);
-                double u_soft = synth_rng_uniform(&r_loss);
-                double u_ge = synth_rng_uniform(&r_loss);
-                double rssi;
-                int lost = 0;
-
-                trackbot_pos(&f, tau, &fx, &fy);
-                leader_pos(&l, tau, &lx, &ly);
-                relative(&f, fx, fy, lx, ly, &d, &beta, &dx, &dy);
-
-                /* path loss of the sweep average (eq. (6)) minus the pattern's mean gain: the power
-                 * at boresight; each ray then gets the gain at its own arrival offset */
-                de = d < cfg->d_min_m ? cfg->d_min_m : d;
-                plos = cfg->p_ref_dbm - 10.0 * cfg->eta * log10(de) - pat->mean_db;
-                if (cfg->n_rays == 0) {
-                    pw = plos - (nlos ? cfg->nlos_db : 0.0) +
-                         synth_pattern_gain(pat, beta - phi_deg[bin]);
-                } else {
-                    double a0 = pow(10.0, (plos - (nlos ? cfg->nlos_db : 0.0) +
-                                           synth_pattern_gain(pat, beta - phi_deg[bin])) / 20.0);
-                    double re = a0;
-                    double im = 0.0;
-                    double pp;
-                    for (i = 0; i < cfg->n_rays; i++) {
-                        double a;
-                        if (cfg->rays[i].per_sample) {
-                            ray_ph[i] = random_phasor(&r_phase);
-                        }
-                        a = pow(10.0, (plos + cfg->rays[i].rel_db +
-                                       synth_pattern_gain(pat, beta + cfg->rays[i].angle_deg -
-                                                                   phi_deg[bin])) / 20.0);
-                        re += a * ray_ph[i].re;
-                        im += a * ray_ph[i].im;
-                    }
-                    pp = re * re + im * im;
-                    pw = pp > 1e-30 ? 10.0 * log10(pp) : -300.0;
-                }
-                pw += shadow_sweep + cfg->sigma_db * nsh;
-                rssi = floor(pw + 0.5);
-                if (rssi < (double)cfg->sens_dbm) {
-                    lost = 1;
-                } else if (cfg->soft_db > 0.0 && rssi < (double)cfg->sens_dbm + cfg->soft_db &&
-                           u_soft < ((double)cfg->sens_dbm + cfg->soft_db - rssi) / cfg->soft_db) {
-                    lost = 1;
-                }
-                if (u_ge < (ge_bad ? cfg->ge_loss_bad : cfg->ge_loss_good)) {
-                    lost = 1;
-                }
-                if (rssi > (double)cfg->sat_dbm) {
-                    rssi = (double)cfg->sat_dbm;
-                }
-                if (!lost) {
-                    double vlos = 0.0;
-                    if (d > 0.0) {
-                        vlos = l.v * (l.c * dx + l.s * dy) / d;
-                    }
-                    if (out.pos > sizeof(out.buf) - 256) {
-                        out_flush(&out);
-                    }
-                    p = out.buf + out.pos;
-                    /* t_s with 0.1 ms resolution */
-                    p = put_fixed(p, (nb_us + 50) / 100, 4);
-                    *p++ = ',';
-                    p = put_int(p, k);
-                    *p++ = ',';
-                    memcpy(p, angle_str[bin], angle_len[bin]);
-                    p += angle_len[bin];
-                    *p++ = ',';
-                    p = put_int(p, (long long)rssi);
-                    memcpy(p, sweep_str, sweep_len);
-                    p += sweep_len;
-                    p = put_fixed(p, llround(d * 1000.0), 3);
-                    *p++ = ',';
-                    p = put_fixed(p, angle_q(beta, 100), 2);
-                    *p++ = ',';
-                    p = put_fixed(p, llround(vlos * 1000.0), 3);
-                    *p++ = '\n';
-                    out.pos = (size_t)(p - out.buf);
-                }
-                nb_us += cfg->beacon_us;
-            }
+        if (gen_sweep(&g, &out, k, err, errlen) != 0) {
+            return -1;
         }
     }
     out_flush(&out);
@@ -715,199 +626,4 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *outf,
         return -1;
     }
     return 0;
-}
-
-/* ---- one sweep at a time, for closed-loop tools (synth_model.h, synth_channel_t) ------------- */
-
-/* Streams of synth_channel_t, distinct from synth_run's ST_* so that the two never share draws. */
-enum { ST_CH_NLOS = 101, ST_CH_SHADOW = 102, ST_CH_PHASE = 103, ST_CH_LOSS = 104 };
-
-typedef struct {
-    const char *name;
-    double eta, sigma, sweep_sigma, sweep_corr;
-    int n_rays;
-    synth_ray_t rays[SYNTH_MAX_RAYS];
-    double nlos_db, nlos_enter, nlos_exit;
-    double ge_p_gb, ge_p_bg, ge_loss_good, ge_loss_bad;
-} channel_preset_t;
-
-/* The channel settings of arrest-synth's presets (cli/synth/arrest-synth.c, docs/channel-model.md,
- * "Environment presets"); every other channel option keeps arrest-synth's default. */
-static const channel_preset_t channel_presets[] = {
-    { "open", 2.0, 2.0, 0.7, 0.8, 2, { { -12.0, 140.0, 1 }, { -15.0, -90.0, 0 } },
-      0.0, 0.0, 1.0, 0.005, 0.12, 0.01, 0.6 },
-    { "hallway", 1.8, 2.5, 1.2, 0.9, 3,
-      { { -5.0, 180.0, 0 }, { -8.0, 25.0, 1 }, { -8.0, -25.0, 1 } },
-      10.0, 0.01, 0.2, 0.01, 0.08, 0.02, 0.8 },
-    { "office", 3.0, 3.0, 2.0, 0.9, 3,
-      { { -4.0, 70.0, 0 }, { -6.0, -110.0, 1 }, { -9.0, 160.0, 0 } },
-      12.0, 0.04, 0.12, 0.03, 0.06, 0.05, 0.95 },
-    { "home", 2.5, 2.5, 1.5, 0.9, 2, { { -6.0, 100.0, 0 }, { -8.0, -150.0, 1 } },
-      8.0, 0.02, 0.25, 0.015, 0.07, 0.03, 0.85 },
-};
-
-int synth_channel_preset(const char *name, synth_config_t *cfg)
-{
-    size_t i;
-    memset(cfg, 0, sizeof(*cfg));
-    for (i = 0; i < sizeof(channel_presets) / sizeof(channel_presets[0]); i++) {
-        const channel_preset_t *p = &channel_presets[i];
-        int r;
-        if (strcmp(p->name, name) != 0) {
-            continue;
-        }
-        /* arrest-synth's defaults for the options the presets do not set */
-        cfg->p_ref_dbm = -40.0;
-        cfg->d_min_m = 0.1;
-        cfg->sens_dbm = -97;
-        cfg->sat_dbm = -10;
-        cfg->soft_db = 0.0;
-        cfg->eta = p->eta;
-        cfg->sigma_db = p->sigma;
-        cfg->sweep_sigma_db = p->sweep_sigma;
-        cfg->sweep_corr = p->sweep_corr;
-        cfg->n_rays = p->n_rays;
-        for (r = 0; r < p->n_rays; r++) {
-            cfg->rays[r] = p->rays[r];
-        }
-        cfg->nlos_db = p->nlos_db;
-        cfg->nlos_enter = p->nlos_enter;
-        cfg->nlos_exit = p->nlos_exit;
-        cfg->ge_p_gb = p->ge_p_gb;
-        cfg->ge_p_bg = p->ge_p_bg;
-        cfg->ge_loss_good = p->ge_loss_good;
-        cfg->ge_loss_bad = p->ge_loss_bad;
-        return 0;
-    }
-    return -1;
-}
-
-void synth_channel_init(synth_channel_t *ch, const synth_config_t *cfg, const synth_pattern_t *pat,
-                        uint64_t seed)
-{
-    memset(ch, 0, sizeof(*ch));
-    ch->cfg = cfg;
-    ch->pat = pat;
-    synth_rng_seed(&ch->r_nlos, seed, ST_CH_NLOS);
-    synth_rng_seed(&ch->r_shadow, seed, ST_CH_SHADOW);
-    synth_rng_seed(&ch->r_phase, seed, ST_CH_PHASE);
-    synth_rng_seed(&ch->r_loss, seed, ST_CH_LOSS);
-}
-
-int synth_channel_step_of_bin(const synth_channel_t *ch, int bin)
-{
-    int cw = (ch->k & 1) != 0;
-    return cw ? (NBINS - bin) % NBINS : bin;
-}
-
-int synth_channel_sweep(synth_channel_t *ch, const double *d_m, const double *beta_deg, int *rssi,
-                        unsigned char *valid)
-{
-    const synth_config_t *cfg = ch->cfg;
-    const synth_pattern_t *pat = ch->pat;
-    int cw = (ch->k & 1) != 0;
-    int n_valid = 0;
-    int i;
-    int j;
-
-    /* per-sweep state: NLOS chain, AR(1) shadowing, per-sweep ray phases (step 2, 3) */
-    {
-        double u = synth_rng_uniform(&ch->r_nlos);
-        double n = synth_rng_normal(&ch->r_shadow);
-        if (ch->k > 0) {
-            if (!ch->nlos && u < cfg->nlos_enter) {
-                ch->nlos = 1;
-            } else if (ch->nlos && u < cfg->nlos_exit) {
-                ch->nlos = 0;
-            }
-            ch->shadow_sweep = cfg->sweep_corr * ch->shadow_sweep +
-                               sqrt(1.0 - cfg->sweep_corr * cfg->sweep_corr) *
-                                   cfg->sweep_sigma_db * n;
-        } else {
-            ch->shadow_sweep = cfg->sweep_sigma_db * n;
-        }
-        for (i = 0; i < cfg->n_rays; i++) {
-            if (!cfg->rays[i].per_sample) {
-                phasor_t ph = random_phasor(&ch->r_phase);
-                ch->ray_re[i] = ph.re;
-                ch->ray_im[i] = ph.im;
-            }
-        }
-    }
-
-    for (j = 0; j < NBINS; j++) {
-        int bin = cw ? (NBINS - j) % NBINS : j;
-        double phi = -180.0 + (double)bin * (360.0 / (double)NBINS);
-        double de = d_m[bin] < cfg->d_min_m ? cfg->d_min_m : d_m[bin];
-        /* channel-model.md step 1: path loss of the sweep average minus the pattern's mean gain */
-        double plos = cfg->p_ref_dbm - 10.0 * cfg->eta * log10(de) - pat->mean_db;
-        double beta = beta_deg[bin];
-        double nsh;
-        double u_soft;
-        double u_ge;
-        double pw;
-        double r;
-        int lost = 0;
-        /* step 5: one Gilbert-Elliott transition per antenna step */
-        {
-            double u = synth_rng_uniform(&ch->r_loss);
-            if (!ch->ge_started) {
-                ch->ge_bad = u < synth_ge_stationary_bad(cfg);
-                ch->ge_started = 1;
-                u = synth_rng_uniform(&ch->r_loss);
-            }
-            if (!ch->ge_bad && u < cfg->ge_p_gb) {
-                ch->ge_bad = 1;
-            } else if (ch->ge_bad && u < cfg->ge_p_bg) {
-                ch->ge_bad = 0;
-            }
-        }
-        nsh = synth_rng_normal(&ch->r_shadow);
-        u_soft = synth_rng_uniform(&ch->r_loss);
-        u_ge = synth_rng_uniform(&ch->r_loss);
-        /* step 2: direct ray with the gain at its offset, rays added coherently */
-        if (cfg->n_rays == 0) {
-            pw = plos - (ch->nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi);
-        } else {
-            double re = pow(10.0, (plos - (ch->nlos ? cfg->nlos_db : 0.0) +
-                                   synth_pattern_gain(pat, beta - phi)) / 20.0);
-            double im = 0.0;
-            double pp;
-            for (i = 0; i < cfg->n_rays; i++) {
-                double a;
-                if (cfg->rays[i].per_sample) {
-                    phasor_t ph = random_phasor(&ch->r_phase);
-                    ch->ray_re[i] = ph.re;
-                    ch->ray_im[i] = ph.im;
-                }
-                a = pow(10.0, (plos + cfg->rays[i].rel_db +
-                               synth_pattern_gain(pat, beta + cfg->rays[i].angle_deg - phi)) /
-                                  20.0);
-                re += a * ch->ray_re[i];
-                im += a * ch->ray_im[i];
-            }
-            pp = re * re + im * im;
-            pw = pp > 1e-30 ? 10.0 * log10(pp) : -300.0;
-        }
-        /* steps 3-5: shadowing, integer RSSI, sensitivity, loss, saturation */
-        pw += ch->shadow_sweep + cfg->sigma_db * nsh;
-        r = floor(pw + 0.5);
-        if (r < (double)cfg->sens_dbm) {
-            lost = 1;
-        } else if (cfg->soft_db > 0.0 && r < (double)cfg->sens_dbm + cfg->soft_db &&
-                   u_soft < ((double)cfg->sens_dbm + cfg->soft_db - r) / cfg->soft_db) {
-            lost = 1;
-        }
-        if (u_ge < (ch->ge_bad ? cfg->ge_loss_bad : cfg->ge_loss_good)) {
-            lost = 1;
-        }
-        if (r > (double)cfg->sat_dbm) {
-            r = (double)cfg->sat_dbm;
-        }
-        valid[bin] = (unsigned char)!lost;
-        rssi[bin] = lost ? 0 : (int)r;
-        n_valid += !lost;
-    }
-    ch->k++;
-    return n_valid;
 }

@@ -133,7 +133,7 @@ int synth_run(const synth_config_t *cfg, const synth_pattern_t *pat, FILE *out, 
  * Every process draws from its own stream (streams 101-104 of the seed, distinct from synth_run's),
  * and the number of draws per sweep is fixed whatever the geometry and the outcome, so two callers
  * with the same seed see the same channel randomness even if their geometries differ.
- * synth_run() does not use this generator; the traces it writes are unchanged by it.
+ * synth_run() uses the same channel code (sim/channel.c) with streams 4-7 of the seed.
  */
 typedef struct {
     const synth_config_t *cfg; /**< channel fields used: p_ref_dbm ... ge_loss_bad */
@@ -171,6 +171,28 @@ void synth_channel_init(synth_channel_t *ch, const synth_config_t *cfg, const sy
  *        whose robots move during the revolution uses it to place each bin's geometry in time.
  */
 int synth_channel_step_of_bin(const synth_channel_t *ch, int bin);
+
+/**
+ * @brief synth_channel_init() with the caller's stream numbers (synth_run: 4-7).
+ */
+void synth_channel_init_streams(synth_channel_t *ch, const synth_config_t *cfg,
+                                const synth_pattern_t *pat, uint64_t seed, int s_nlos,
+                                int s_shadow, int s_phase, int s_loss);
+
+/** @brief Start a sweep: one NLOS transition, the AR(1) shadowing, the per-sweep ray phases
+ *         (the first sweep, ch->k == 0, starts the shadowing from its stationary law). */
+void synth_channel_begin_sweep(synth_channel_t *ch);
+
+/** @brief One Gilbert-Elliott transition (one per antenna step). */
+void synth_channel_ge_step(synth_channel_t *ch);
+
+/**
+ * @brief One sample at distance d (m), Leader bearing beta and antenna orientation phi (deg):
+ *        exactly three draws plus the per-sample ray phases, whatever the outcome.
+ * @param[out] rssi  the integer RSSI (0 when lost)
+ * @return 1 if received, 0 if lost
+ */
+int synth_channel_sample(synth_channel_t *ch, double d, double beta, double phi, int *rssi);
 
 /**
  * @brief The next sweep, for the geometry the caller gives per bin.
