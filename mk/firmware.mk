@@ -10,7 +10,7 @@
 # Variables: CROSS_PREFIX (arm-none-eabi-), CROSS_O ($(O)/cross), CROSS_FLASH_BUDGET and
 # CROSS_RAM_BUDGET (bytes), QEMU (qemu-system-arm), QEMU_TIMEOUT (s). REAL applies as everywhere.
 
-UNIT_TESTS += test_hdlc test_link test_proto test_clock test_timebin test_scan test_ranging test_move
+UNIT_TESTS += test_hdlc test_link test_proto test_clock test_timebin test_failsafe test_scan test_ranging test_move
 
 CROSS_PREFIX ?= arm-none-eabi-
 CROSS_CC := $(CROSS_PREFIX)gcc

@@ -39,6 +39,10 @@
  * answered a probe, link_timeout_ms without any message from it stops the motors (duty 0) for
  * the rest of the period, and no motor pulse starts until it is heard again (link_stops counts
  * it).
+ * Fail-safe (beyond the paper): a poll more than overrun_ms after the previous one stops a running
+ * pulse (overruns counts it); with ramp_permille_per_ms a pulse ramps its duty up, while a stop or
+ * a change of direction goes through duty 0 at once. The pulse's on-time is booked as driven
+ * (the ramp costs ~ duty / (2 ramp) ms of full-duty motion per pulse).
  *
  * Needs platform callbacks clock_ms, motors_pwm (ultrasonic_mm optional: without it there is no
  * obstacle stop) and the scan's stepper callbacks.
@@ -96,16 +100,21 @@ typedef struct {
     arrest_real_t dt_s;    /**< delta t of the state update, s, > 0 (4 on the prototype) */
     uint32_t heartbeat_ms; /**< TIME_REQ probe period, ms, 0..1000 (0: no probes, no link
                                 supervision; default ARREST_CYCLE_HEARTBEAT_MS) */
-    uint32_t link_timeout_ms; /**< motors stop after this long without a message from the radio
-                                   MCU, ms (0: never; default 3 heartbeats); armed by the first
-                                   TIME_RESP */
+    uint32_t link_timeout_ms; /**< motors stop once this long passed without a message from the
+                                   radio MCU, ms (0: never; default 3 heartbeats, 300 ms: the
+                                   stop comes at most 300 ms after the last message); armed by
+                                   the first TIME_RESP */
     uint32_t grace_ms;     /**< wait after the revolution's last step for records still queued
                                 on the link before deciding, ms, < rotate_ms (default 0) */
+    uint32_t overrun_ms;   /**< a poll later than this after the previous one stops a running
+                                motor pulse (the loop overran), ms (0: never; default 50) */
+    uint32_t ramp_permille_per_ms; /**< motor duty slew: a pulse ramps up at this rate; stops and
+                                        reversals go to 0 at once (0: no ramp; default 0) */
 } arrest_cycle_config_t;
 
 #define ARREST_CYCLE_CONFIG_INIT                                                                  \
     { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),      \
-      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u }
+      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u, 50u, 0u }
 
 /** Motor calibration of the chassis. */
 typedef struct {
@@ -220,9 +229,15 @@ typedef struct {
     uint32_t t_close_ms;           /**< the scan's last step */
     uint32_t link_stops;           /**< motor stops for link silence */
     uint32_t untimed;              /**< records binned by arrival (no clock estimate) */
+    uint32_t overruns;             /**< motor pulses stopped by a late poll */
+    uint32_t t_poll_ms;            /**< the previous poll */
+    uint32_t t_ramp_ms;            /**< the previous duty update of a ramp */
+    int16_t target[2];             /**< commanded duties, left and right, permille */
+    int16_t applied[2];            /**< duties given to the driver (ramped towards target) */
     uint8_t have_pending;
     uint8_t probed;                /**< a probe was sent */
-    uint8_t reserved2[2];
+    uint8_t polled;                /**< t_poll_ms is set */
+    uint8_t reserved2;
 } arrest_cycle_t;
 
 /**

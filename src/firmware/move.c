@@ -217,10 +217,58 @@ static uint32_t cyc_now(const arrest_cycle_t *c)
     return c->plat->clock_ms(c->plat->user);
 }
 
+/* One side's duty one ramp step towards its target: to 0 at once for a stop or a reversal,
+ * then up by at most `up` permille. */
+static int16_t ramp_side(int16_t applied, int16_t target, int32_t up)
+{
+    int32_t a = applied;
+    int32_t t = target;
+    if (t == 0 || (a > 0 && t < 0) || (a < 0 && t > 0)) {
+        a = 0;
+    }
+    if (t > a) {
+        a = (t - a > up) ? a + up : t;
+    } else if (t < a) {
+        a = (a - t > up) ? a - up : t;
+    }
+    return (int16_t)a;
+}
+
+/* The applied duties one step towards the targets; the driver is told only of a change. */
+static void motors_apply(arrest_cycle_t *c, uint32_t now)
+{
+    int32_t up = 2000; /* no ramp: the whole range at once */
+    int16_t l;
+    int16_t r;
+    if (c->cfg.ramp_permille_per_ms > 0u) {
+        uint32_t dt = now - c->t_ramp_ms;
+        uint32_t u = (dt == 0u ? 1u : dt) * c->cfg.ramp_permille_per_ms;
+        up = (u > 2000u || dt > 2000u) ? 2000 : (int32_t)u;
+    }
+    c->t_ramp_ms = now;
+    l = ramp_side(c->applied[0], c->target[0], up);
+    r = ramp_side(c->applied[1], c->target[1], up);
+    if (l != c->applied[0] || r != c->applied[1]) {
+        c->applied[0] = l;
+        c->applied[1] = r;
+        c->plat->motors_pwm(c->plat->user, l, r);
+    }
+}
+
 static void motors(arrest_cycle_t *c, int16_t left, int16_t right)
 {
-    c->plat->motors_pwm(c->plat->user, left, right);
+    c->target[0] = left;
+    c->target[1] = right;
     c->motors_on = (uint8_t)((left != 0 || right != 0) ? 1 : 0);
+    if (left == 0 && right == 0) {
+        /* a stop is always told to the driver, even when it believes the motors stopped */
+        c->applied[0] = 0;
+        c->applied[1] = 0;
+        c->plat->motors_pwm(c->plat->user, 0, 0);
+        return;
+    }
+    c->t_ramp_ms = cyc_now(c); /* a new target: its ramp starts now */
+    motors_apply(c, c->t_ramp_ms);
 }
 
 arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *cfg,
@@ -247,7 +295,8 @@ arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *c
     }
     if (cfg->scan_ms == 0u || cfg->scan_ms > CYCLE_MAX_SCAN_MS || cfg->translate_ms == 0u ||
         !(cfg->dt_s > ARREST_R(0.0)) || cfg->heartbeat_ms > CYCLE_MAX_HEARTBEAT_MS ||
-        cfg->link_timeout_ms > CYCLE_MAX_SCAN_MS ||
+        cfg->link_timeout_ms > CYCLE_MAX_SCAN_MS || cfg->overrun_ms > CYCLE_MAX_SCAN_MS ||
+        cfg->ramp_permille_per_ms > (uint32_t)ARREST_DUTY_FULL ||
         (cfg->grace_ms > 0u && cfg->grace_ms >= cfg->rotate_ms)) {
         return ARREST_ERR_PARAM;
     }
@@ -325,11 +374,25 @@ static int link_silent(arrest_cycle_t *c, uint32_t now)
     if (c->cfg.heartbeat_ms == 0u || c->cfg.link_timeout_ms == 0u || !c->clock.valid) {
         return 0;
     }
-    if ((uint32_t)(now - c->t_heard_ms) > c->cfg.link_timeout_ms) {
+    if ((uint32_t)(now - c->t_heard_ms) >= c->cfg.link_timeout_ms) {
         if (!c->link_lost) {
             c->link_lost = 1;
             c->link_stops++;
         }
+        return 1;
+    }
+    return 0;
+}
+
+/* 1 when this poll came more than overrun_ms after the previous one while a pulse ran. */
+static int overran(arrest_cycle_t *c, uint32_t now)
+{
+    int late = c->polled && c->cfg.overrun_ms > 0u &&
+               (uint32_t)(now - c->t_poll_ms) > c->cfg.overrun_ms;
+    c->t_poll_ms = now;
+    c->polled = 1;
+    if (late && c->motors_on) {
+        c->overruns++;
         return 1;
     }
     return 0;
@@ -470,7 +533,8 @@ arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
     now = cyc_now(c);
     t_tr = c->t_period_ms + c->cfg.scan_ms + c->cfg.rotate_ms;
     t_end = t_tr + c->cfg.translate_ms;
-    silent = link_silent(c, now);
+    silent = overran(c, now); /* first: it notes every poll's time */
+    silent = link_silent(c, now) || silent;
 
     if (c->phase == (uint8_t)ARREST_CYCLE_SCAN && poll_scan(c, now, t_tr)) {
         ret = 1;
@@ -509,6 +573,9 @@ arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
     }
     if (c->phase != (uint8_t)ARREST_CYCLE_IDLE) {
         link_service(c, now);
+    }
+    if (c->motors_on) {
+        motors_apply(c, now);
     }
     return ret;
 }

@@ -18,6 +18,8 @@ include $(CURDIR)/../arrest-riot.mk
 
 FEATURES_REQUIRED += periph_uart
 USEMODULE += tsrb
+# Hardware watchdog where the board has one (the CC2538 does; native does not)
+FEATURES_OPTIONAL += periph_wdt
 
 # UART to the controller MCU (115200 8N1). The OpenMotes have one UART: on the boards it carries
 # the HDLC link and stdio is switched off; on native it is the tty given with -c, and stdio

@@ -41,6 +41,10 @@
 #ifdef ARREST_RADIO_US_PIN
 #include "periph/gpio.h"
 #endif
+#ifdef MODULE_PERIPH_WDT
+#include "periph/wdt.h"
+#endif
+#include "board.h"
 
 #include "arrest/link.h"
 #include "arrest/platform.h"
@@ -74,6 +78,10 @@
  *  carries the HDLC link). */
 #ifndef ARREST_RADIO_REPORT
 #define ARREST_RADIO_REPORT 0
+#endif
+/** Hardware watchdog timeout, ms (boards with periph_wdt: the CC2538 rounds down to 250). */
+#ifndef ARREST_RADIO_WDT_MS
+#define ARREST_RADIO_WDT_MS 250
 #endif
 /** Records stay tagged this long past a sweep's duration when its SWEEP_STOP never comes. */
 #define SWEEP_GRACE_MS 500u
@@ -375,6 +383,21 @@ static void drain_uart(radio_t *r)
     }
 }
 
+/* An init failure: a defined safe state instead of a silent return. The radio MCU drives no
+ * motor; it stops here with its error on stdio (native) and LED0 blinking at 2.5 Hz (boards),
+ * and sends nothing, so the controller's link supervision stops the chassis. The watchdog is not
+ * running yet: no reboot loop. */
+static void halt(const char *why)
+{
+    printf("arrest_radio: halted: %s\n", why);
+    for (;;) {
+#ifdef LED0_TOGGLE
+        LED0_TOGGLE;
+#endif
+        ztimer_sleep(ZTIMER_MSEC, 200);
+    }
+}
+
 static void report(const radio_t *r)
 {
     if (!ARREST_RADIO_REPORT) {
@@ -403,20 +426,17 @@ int main(void)
 
     r->netif = arrest_riot_netif();
     if (r->netif == NULL) {
-        puts("arrest_radio: no 802.15.4 interface");
-        return 1;
+        halt("no 802.15.4 interface");
     }
     {
         uint8_t a[GNRC_NETIF_L2ADDR_MAXLEN];
         if (gnrc_netif_addr_from_str(ARREST_RIOT_RANGEMOTE_ADDR, a) != sizeof(r->rangemote)) {
-            puts("arrest_radio: RANGEMOTE_ADDR is not a short address");
-            return 1;
+            halt("RANGEMOTE_ADDR is not a short address");
         }
         memcpy(r->rangemote, a, sizeof(r->rangemote));
     }
     if (arrest_riot_set_short_addr(r->netif, ARREST_RIOT_TRACKBOT_ADDR) != ARREST_OK) {
-        puts("arrest_radio: cannot set TRACKBOT_ADDR");
-        return 1;
+        halt("cannot set TRACKBOT_ADDR");
     }
 
     r->plat.user = r;
@@ -427,8 +447,7 @@ int main(void)
     r->plat.radio_send = plat_radio_send;
 
     if (plat_radio_channel(r, ARREST_CHANNEL_TRACKING) != ARREST_OK) {
-        puts("arrest_radio: cannot tune to channel 26");
-        return 1;
+        halt("cannot tune to channel 26");
     }
     (void)plat_radio_power(r, ARREST_RADIO_POWER_DBM); /* socket_zep has no transmit power */
 
@@ -437,18 +456,15 @@ int main(void)
         err = arrest_ranging_exchange_init(&r->xchg, NULL, &r->plat, send_msg, r);
     }
     if (err != ARREST_OK) {
-        printf("arrest_radio: init: %s\n", arrest_strerror(err));
-        return 1;
+        halt(arrest_strerror(err));
     }
     if (uart_init(UART_DEV(ARREST_RADIO_UART), ARREST_RADIO_BAUD, uart_rx_cb, NULL) != UART_OK) {
-        puts("arrest_radio: cannot open the UART (native: start with -c <tty>)");
-        return 1;
+        halt("cannot open the UART (native: start with -c <tty>)");
     }
 #ifdef ARREST_RADIO_US_PIN
     if (gpio_init_int(ARREST_RADIO_US_PIN, GPIO_IN, ARREST_RADIO_US_FLANK, ultrasound_cb, NULL) !=
         0) {
-        puts("arrest_radio: cannot arm the ultrasound input");
-        return 1;
+        halt("cannot arm the ultrasound input");
     }
 #endif
 
@@ -471,8 +487,17 @@ int main(void)
     }
 
     t_report = ztimer_now(ZTIMER_MSEC);
+#ifdef MODULE_PERIPH_WDT
+    /* fed by this loop only (it turns at least every ARREST_RADIO_POLL_MS): a hang resets the
+     * MCU; the CC2538's intervals are 1.9, 15.6, 250 and 1000 ms, RIOT picks the one <= max */
+    wdt_setup_reboot(0, ARREST_RADIO_WDT_MS);
+    wdt_start();
+#endif
     for (;;) {
         msg_t m;
+#ifdef MODULE_PERIPH_WDT
+        wdt_kick();
+#endif
         if (ztimer_msg_receive_timeout(ZTIMER_MSEC, &m, ARREST_RADIO_POLL_MS) >= 0) {
             switch (m.type) {
             case GNRC_NETAPI_MSG_TYPE_RCV: {
