@@ -150,6 +150,11 @@ int csv_cook(csv_reader_t *r, const char *line, size_t n)
 {
     char *p;
     size_t len;
+    /* before anything that stops at a NUL (strlen): a NUL would otherwise cut the line short,
+     * reported as a truncated last line or its rest silently dropped (reliability R8) */
+    if (memchr(line, '\0', n) != NULL) {
+        return csv_fail(r, "NUL byte in line");
+    }
     memcpy(r->buf, line, n); /* n < sizeof(r->buf): the bytes fgets would have stored */
     r->buf[n] = '\0';
     len = strlen(r->buf);
@@ -176,9 +181,6 @@ int csv_cook(csv_reader_t *r, const char *line, size_t n)
             (unsigned char)p[2] == 0xBF) {
             p += 3; /* UTF-8 byte-order mark */
         }
-    }
-    if (memchr(p, '\0', len - (size_t)(p - r->buf)) != NULL && strlen(p) < len - (size_t)(p - r->buf)) {
-        return csv_fail(r, "NUL byte in line");
     }
     {
         char *q = p;

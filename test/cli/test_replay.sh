@@ -125,7 +125,8 @@ awk -v l="$bl" 'NR == l { printf "%s,", $0; for (i = 0; i < 5000; i++) printf "x
     "$T/big.csv" > "$T/biglong.csv"
 expect 1 "biglong.csv:$bl: line longer than 4096 bytes" -- "$R" $CAL "$T/biglong.csv"
 awk -v l="$bl" 'NR == l { printf "%s%c\n", $0, 0; next } { print }' "$T/big.csv" > "$T/bignul.csv"
-expect 1 "bignul.csv:$bl: truncated last line" -- "$R" $CAL "$T/bignul.csv"
+# a NUL byte is named as such (it used to read as a truncated last line)
+expect 1 "bignul.csv:$bl: NUL byte in line" -- "$R" $CAL "$T/bignul.csv"
 
 # --- bad input: FILE:LINE: message, exit 1 ---
 : > "$T/empty.csv"

@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_writers.sh: what the tools write, arrest-replay reads; what a trace may not hold, the
-# trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7).
+# trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7, R8).
 # Usage: test/cli/test_writers.sh BINDIR RECORD_HOSTILE
 # (arrest-listen --sweeps under hostile input: test_lcm_hostile.sh, in the private namespace.)
 #
@@ -67,6 +67,16 @@ printf '%s\n0,0,0,-50,0,1e308\n0.5,0,1.8,-50,0,1e308\n' "$hdr" > "$T/truth.csv"
 refuses "true_d_m 1e308" "$T/truth.csv" "true_d_m"
 { echo "$hdr"; sweep_rows 0 0 -1; } > "$T/truth-neg.csv"
 refuses "true_d_m -1" "$T/truth-neg.csv" "true_d_m"
+
+# 4. a NUL byte in a trace or a pattern file is named as such (R8; before: "truncated last line",
+#    and the rest of a pattern line after the NUL silently dropped)
+printf 't_s,sweep,angle_deg,rssi_dbm\n0,0,0,-50\n0.1,0,1.8,-5\0000\n' > "$T/nul.csv"
+refuses "NUL in a trace" "$T/nul.csv" "NUL byte"
+printf 'angle_deg,gain_db\n-180,-20\n0,0\0001\n90,-5\n' > "$T/nulpat.csv"
+"$R" $CAL --pattern "$T/nulpat.csv" "$T/turn-ok.csv" > /dev/null 2> "$T/re.err"
+rc=$?
+[ "$rc" = 1 ] && grep -q "nulpat.csv:3: NUL byte" "$T/re.err" && ok ||
+    bad "NUL in a pattern file: exit $rc, $(head -c 200 "$T/re.err")"
 
 echo "test_writers: $pass passed, $fails failed"
 [ "$fails" = 0 ]
