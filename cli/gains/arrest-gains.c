@@ -16,7 +16,7 @@
 #include "dare_text.h"
 
 #define PROG "arrest-gains"
-#define VERSION "0.1.0"
+#define VERSION ARREST_VERSION
 
 #define EXIT_REFUSED 1
 #define EXIT_USAGE 2

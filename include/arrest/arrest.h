@@ -26,6 +26,6 @@
 #include "arrest/tracker.h"
 #include "arrest/types.h"
 
-#define ARREST_VERSION "0.1.0"
+/* ARREST_VERSION: arrest/types.h */
 
 #endif /* ARREST_ARREST_H */

@@ -11,6 +11,9 @@
 
 #include "arrest/config.h"
 
+/** The library's version, the one every tool reports. */
+#define ARREST_VERSION "0.1.0"
+
 #ifdef __cplusplus
 extern "C" {
 #endif

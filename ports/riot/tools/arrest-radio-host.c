@@ -37,7 +37,7 @@
 #include "arrest/types.h"
 
 #define PROG "arrest-radio-host"
-#define VERSION "0.1.0"
+#define VERSION ARREST_VERSION
 
 #define EXIT_RUNTIME 1
 #define EXIT_USAGE 2
