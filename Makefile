@@ -78,6 +78,7 @@ include mk/bench.mk
 include mk/dds.mk
 include mk/perf.mk
 include mk/tests.mk
+include mk/help.mk
 
 install: $(LIB)
 	install -d $(DESTDIR)$(PREFIX)/include/arrest $(DESTDIR)$(PREFIX)/lib/pkgconfig

@@ -69,3 +69,11 @@ test-replay-double: $(O)/bin/arrest-replay $(O)/bin/arrest-synth
 check-layers:
 	@sh test/check_layers.sh
 TEST_TARGETS += check-layers
+
+# Function length limits (test/check_funcsize.py) and make help's completeness (test/check_help.sh).
+.PHONY: check-funcsize check-help
+check-funcsize:
+	@$(PYTHON) test/check_funcsize.py
+check-help:
+	@sh test/check_help.sh
+TEST_TARGETS += check-help

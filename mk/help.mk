@@ -1,0 +1,53 @@
+# mk/help.mk: `make help`, the targets in groups with one line each. test/check_help.sh checks
+# that every .PHONY target of the Makefile and mk/*.mk is listed here (part of make test).
+
+.PHONY: help
+help:
+	@printf '%s\n' \
+	'Build' \
+	'  all (default)        build/libarrest.a and the host tools in build/bin/' \
+	'  lib                  the library only' \
+	'  tools                the host tools (arrest-replay, -listen, -synth, -emulate, -record, ...)' \
+	'  gains-tool           the offline Riccati tool build/host/arrest-gains' \
+	'  gains-tables         rewrite the committed gain tables src/cast/gains_<design>.h' \
+	'  traces               regenerate the shipped synthetic traces (traces/)' \
+	'  expected             regenerate test/expected/ from this build (review the diff)' \
+	'  sizes                sizeof of every state struct of this build' \
+	'  install, uninstall   PREFIX=/usr/local: library, headers, arrest.pc, tools, messages' \
+	'  deps                 install the Debian packages the project needs' \
+	'  clean                remove build/' \
+	'Test' \
+	'  test                 everything below that runs in CI (the README'"'"'s test command)' \
+	'  variants             unit tests in every build variant (gcc, double, clang, ASan+UBSan, no SIMD)' \
+	'  unit                 the cmocka unit tests of this variant' \
+	'  check-symbols        the library references no heap, stdio, exit or assert' \
+	'  check-install        install into a scratch prefix and build a consumer with pkg-config' \
+	'  check-layers         every include points to its own or a lower layer' \
+	'  check-funcsize       function length limits (src/, sim/: 120 lines; cli/: 150)' \
+	'  check-help           every make target is listed by make help' \
+	'  check-gains-tables   the committed gain tables are what arrest-gains writes' \
+	'  check-hdlc-vectors   the committed HDLC vectors are what their generator writes' \
+	'  test-cli, test-traces, test-csv-parse, test-replay-double   arrest-replay end to end' \
+	'  test-gains, test-synth, test-emulate, test-record          each tool end to end' \
+	'  test-publish, test-publish-nomw, test-ros2, test-fastdds, test-security, test-lcm-hostile' \
+	'                       publishing, in a private network namespace' \
+	'  test-writers         every writer'"'"'s output is read back by arrest-replay' \
+	'  test-badinput, test-faults, test-faults-known, fuzz-smoke, fuzz-known, test-load-short' \
+	'                       reliability (docs/reliability.md)' \
+	'  test-reproduce-shard the study grid in shards merges to the same result' \
+	'  cross, test-target   Cortex-M3 cross build with its budget; known answers under QEMU' \
+	'  test-ports-host      the ports'"'"' host-side tools' \
+	'Long runs (not in make test)' \
+	'  fuzz, fuzz-long, fuzz-build   libFuzzer targets (docs/reliability.md)' \
+	'  soak, load           long fault and load runs' \
+	'  reproduce            the emulation studies: rewrites docs/reproduction.md and docs/figures/' \
+	'Benchmarks (docs/performance.md)' \
+	'  bench                every benchmark below, with the machine line' \
+	'  bench-host, bench-replay, bench-publish   host estimator, replay end to end, publishing' \
+	'  bench-target, bench-footprint             Cortex-M3 instructions per period; flash, RAM, stack' \
+	'  bench-machine        the machine line alone' \
+	'Ports (need RIOTBASE / MBED_OS_PATH, see ports/README.md)' \
+	'  riot-apps, riot-native-demo, mbed-controller' \
+	'Docs' \
+	'  demo                 the README'"'"'s first quick-start command' \
+	'  help                 this list'
