@@ -33,6 +33,27 @@ double cli_num_opt(const char *prog, const char *name, const char *arg, double l
     return v;
 }
 
+long cli_int_opt(const char *prog, const char *name, const char *arg, long lo, long hi)
+{
+    long v;
+    if (csv_parse_long(arg, lo, hi, &v) != 0) {
+        cli_usage_error(prog, "--%s: '%s' is not an integer in [%ld, %ld]", name, arg, lo, hi);
+    }
+    return v;
+}
+
+double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, double hi)
+{
+    double v;
+    if (csv_parse_double(arg, &v) != 0) {
+        cli_usage_error(prog, "--%s: '%s' is not a finite number", name, arg);
+    }
+    if (!(v >= lo && v <= hi)) {
+        cli_usage_error(prog, "--%s: %s is outside [%g, %g]", name, arg, lo, hi);
+    }
+    return v;
+}
+
 volatile sig_atomic_t cli_interrupted;
 
 static void on_signal(int sig)

@@ -14,6 +14,13 @@ void cli_usage_error(const char *prog, const char *fmt, ...)
 /* Parse a finite number option value > lo (lo_open) or >= lo; a usage error otherwise. */
 double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open);
 
+/* The checked parsers of every tool's numeric options (csv_parse_long / csv_parse_double: whole
+ * string, locale-independent, no silent conversion): an integer in [lo, hi] (no fraction, no
+ * exponent: "1.7" and "1e20" are refused), a finite real in [lo, hi]; a usage error (exit 2)
+ * otherwise. */
+long cli_int_opt(const char *prog, const char *name, const char *arg, long lo, long hi);
+double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, double hi);
+
 #include <signal.h>
 
 #include "arrest/aoa.h"

@@ -180,7 +180,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_VL: o->vl = parse_num_opt("vl-max", optarg, 0.0, 1); o->have_vl = 1; break;
         case O_VF: o->vf = parse_num_opt("vf-max", optarg, 0.0, 1); o->have_vf = 1; break;
         case O_MPC: o->mpc = 1; break;
-        case O_SEED: o->seed = (unsigned long)parse_num_opt("seed", optarg, 0.0, 0); break;
+        case O_SEED: o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L); break;
         case O_FORMAT:
             if (strcmp(optarg, "csv") == 0) {
                 o->jsonl = 0;
@@ -191,12 +191,18 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             }
             break;
         case O_TRUTH: o->truth = 1; break;
-        case O_RATE: o->rate = parse_num_opt("rate", optarg, 0.0, 0); break;
+        case O_RATE:
+            /* 0: no pacing; else at least a thousandth of real time (1/rate stays a time) */
+            o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 1e6);
+            if (o->rate > 0 && o->rate < 1e-3) {
+                usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", optarg);
+            }
+            break;
         case O_LOOP: o->loop = 1; break;
         case O_START: o->start = parse_num_opt("start", optarg, 0.0, 0); break;
         case O_DURATION: o->duration = parse_num_opt("duration", optarg, 0.0, 1); o->have_duration = 1; break;
         case O_PROGRESS: o->progress = 1; break;
-        case O_PLOT: o->plot_sweep = (long)parse_num_opt("plot-sweep", optarg, 0.0, 0); break;
+        case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
         case O_PLOTOUT: o->plot_out = optarg; break;
         case '?':
         default:

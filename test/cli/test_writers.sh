@@ -78,5 +78,17 @@ rc=$?
 [ "$rc" = 1 ] && grep -q "nulpat.csv:3: NUL byte" "$T/re.err" && ok ||
     bad "NUL in a pattern file: exit $rc, $(head -c 200 "$T/re.err")"
 
+# 5. numeric options are converted only when exact and in range (R10; before: --plot-sweep 1e20
+#    ignored, --plot-sweep 1.7 plotted sweep 1, --seed 1e30 accepted, --rate 1e-300 no pacing)
+for a in "--plot-sweep 1e20" "--plot-sweep 1.7" "--seed 1e30" "--seed -1" "--rate 1e-300" \
+         "--rate inf"; do
+    # shellcheck disable=SC2086
+    "$R" $CAL $a "$T/turn-ok.csv" > /dev/null 2> "$T/re.err"
+    rc=$?
+    opt=${a%% *}
+    [ "$rc" = 2 ] && grep -q "${opt#--}" "$T/re.err" && ok ||
+        bad "arrest-replay $a: exit $rc (expected 2): $(head -c 200 "$T/re.err")"
+done
+
 echo "test_writers: $pass passed, $fails failed"
 [ "$fails" = 0 ]
