@@ -25,6 +25,7 @@ typedef struct {
     uint32_t resp_at;
     int resp_due;
     uint32_t probes, probe_t[1024];
+    uint32_t steps, step_t[4096];
     uint32_t starts;
     ev_t ev[MAXEV];
     uint32_t nev;
@@ -52,7 +53,11 @@ static void b_dir(void *u, int d)
 
 static void b_step(void *u)
 {
-    (void)u;
+    bot_t *b = u;
+    if (b->steps < 4096u) {
+        b->step_t[b->steps] = b->now;
+    }
+    b->steps++;
 }
 
 static void b_motors(void *u, int16_t l, int16_t r)
@@ -301,6 +306,63 @@ static void test_heartbeat_and_resend(void **state)
     free(g);
 }
 
+/* The scan 200 ms late (the loop hung mid-revolution), 400 steps/s at most: no burst, the bins
+ * passed while catching up are missing, the revolution still completes. Without the limit the
+ * 20 steps due go out in one poll (today's behaviour, shown first). */
+static void late_scan(rig_t *g, uint32_t max_hz, uint32_t *min_gap, uint32_t *burst)
+{
+    arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
+    uint32_t i, first;
+    cc.max_step_hz = max_hz;
+    rig_init(g, &cc);
+    while (g->cyc.scan.slot < 50u) {
+        rig_tick(g, 1);
+    }
+    first = g->b.steps;
+    g->b.now += 200u;
+    while (g->cyc.phase == ARREST_CYCLE_SCAN && g->cyc.scan.state == ARREST_SCAN_RUNNING) {
+        rig_tick(g, 1);
+    }
+    *min_gap = UINT32_MAX;
+    *burst = 1;
+    for (i = first + 1u; i < g->b.steps; i++) {
+        uint32_t gap = g->b.step_t[i] - g->b.step_t[i - 1u];
+        uint32_t run = 1;
+        while (i + run < g->b.steps && g->b.step_t[i + run] == g->b.step_t[i - 1u + run] &&
+               g->b.step_t[i - 1u + run] == g->b.step_t[i - 1u]) {
+            run++;
+        }
+        *min_gap = gap < *min_gap ? gap : *min_gap;
+        *burst = run > *burst ? run : *burst;
+    }
+    assert_int_equal(g->cyc.scan.slot, N);
+}
+
+static void test_late_stepper(void **state)
+{
+    rig_t *g = calloc(1, sizeof(*g));
+    uint32_t gap, burst, k, empty = 0;
+    (void)state;
+    assert_non_null(g);
+    late_scan(g, 0, &gap, &burst);
+    assert_int_equal(gap, 0); /* the burst: 20 steps in one poll */
+    assert_int_equal(g->cyc.scan.skipped, 0);
+    late_scan(g, 400, &gap, &burst);
+    assert_true(gap >= 3u); /* 400 steps/s, 1 ms polls: one step per 3 ms at most */
+    assert_int_equal(burst, 1);
+    assert_true(g->cyc.scan.skipped >= 20u);
+    for (k = 0; k < N; k++) {
+        if ((g->cyc.scan.skip[k / 8u] >> (k % 8u)) & 1u) {
+            assert_int_equal(g->cyc.sweep.count[k], 0);
+            empty++;
+        }
+    }
+    assert_int_equal(empty, g->cyc.scan.skipped);
+    print_message("failsafe: 200 ms late, 400 steps/s: no burst (steps >= %u ms apart), %u bins "
+                  "marked missing\n", (unsigned)gap, (unsigned)empty);
+    free(g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -309,6 +371,7 @@ int main(void)
         cmocka_unit_test(test_overrun_stops_pulse),
         cmocka_unit_test(test_ramp),
         cmocka_unit_test(test_heartbeat_and_resend),
+        cmocka_unit_test(test_late_stepper),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -24,7 +24,7 @@
  * by less than 0.02 ms between probes, far below the 1 ms resolution.
  *
  * Integer arithmetic only; no state outside the struct; no platform callbacks (times are
- * arguments). sizeof(arrest_clock_t) = 80 bytes on a 32-bit MCU.
+ * arguments). sizeof(arrest_clock_t) = 88 bytes on a 32-bit MCU.
  *
  * Options (override with -D):
  *   ARREST_CLOCK_DRIFT_PPM   default relative drift bound, ppm (200: two 50 ppm crystals, x 2)

@@ -47,7 +47,7 @@
  * Needs platform callbacks clock_ms, motors_pwm (ultrasonic_mm optional: without it there is no
  * obstacle stop) and the scan's stepper callbacks.
  * sizeof(arrest_cycle_t): docs/firmware.md (it holds the sweep, 1208 bytes, the scan with its
- * angle history, 452 bytes, and the last tracker result). Stack (Cortex-M3, -Os):
+ * angle history, 448 bytes, and the last tracker result). Stack (Cortex-M3, -Os):
  * arrest_cycle_poll() needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
@@ -110,11 +110,12 @@ typedef struct {
                                 motor pulse (the loop overran), ms (0: never; default 50) */
     uint32_t ramp_permille_per_ms; /**< motor duty slew: a pulse ramps up at this rate; stops and
                                         reversals go to 0 at once (0: no ramp; default 0) */
+    uint32_t max_step_hz;  /**< the scan's step-rate limit (arrest_scan_config_t; default 0) */
 } arrest_cycle_config_t;
 
 #define ARREST_CYCLE_CONFIG_INIT                                                                  \
     { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),      \
-      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u, 50u, 0u }
+      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u, 50u, 0u, 0u }
 
 /** Motor calibration of the chassis. */
 typedef struct {

@@ -26,8 +26,8 @@
  * t lands in the bin the antenna pointed at, at t, however late the record arrives over the link.
  * Records carry the radio MCU's clock; arrest/clock.h converts it to controller time.
  *
- * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + 52 bytes
- * (452 at 200 bins, 32-bit MCU).
+ * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + ARREST_SWEEP_BINS / 8 +
+ * 64 bytes, rounded up to 4 (492 at 200 bins, 32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
@@ -89,9 +89,15 @@ int arrest_antenna_next_dir(const arrest_antenna_t *ant, int preferred);
 typedef struct {
     uint32_t duration_ms; /**< one revolution, ms, 1..600000 (default ARREST_SCAN_DURATION_MS) */
     int8_t first_dir;     /**< direction of the first revolution (default ARREST_DIR_CCW) */
+    uint8_t reserved[3];
+    uint32_t max_step_hz; /**< step-rate limit, steps/s, 0..10000 (0: none, the steps due are made
+                               at once): at most one step per poll, 1 / max_step_hz after the
+                               last (so no faster than the poll rate). Keep it within the motor's
+                               start-stop (pull-in) rate at the platform's load, so that no step
+                               needs an acceleration ramp */
 } arrest_scan_config_t;
 
-#define ARREST_SCAN_CONFIG_INIT { ARREST_SCAN_DURATION_MS, ARREST_DIR_CCW }
+#define ARREST_SCAN_CONFIG_INIT { ARREST_SCAN_DURATION_MS, ARREST_DIR_CCW, { 0, 0, 0 }, 0u }
 
 /** Scan states. */
 typedef enum {
@@ -116,6 +122,11 @@ typedef struct {
     uint16_t start_bin;      /**< the antenna's bin when the revolution began */
     uint32_t timed;          /**< records of this sweep binned by their reception time */
     uint32_t outside;        /**< ... refused: heard before the revolution or after its end */
+    uint32_t t_step_ms;      /**< when the last step was made */
+    uint32_t skipped;        /**< bins of this sweep the antenna passed late, without their dwell
+                                  (max_step_hz set): marked missing, their records refused */
+    /** 1 bit per bin: skipped in this revolution */
+    uint8_t skip[(ARREST_SWEEP_BINS + 7) / 8];
     /** angle history: when each step of this revolution was made, ms after t0_ms (saturates at
      *  65535: revolutions longer than 65.5 s cannot bin by time) */
     uint16_t step_ms[ARREST_SWEEP_BINS];

@@ -314,6 +314,7 @@ arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *c
         c->cal = *cal;
     }
     scfg.duration_ms = cfg->scan_ms;
+    scfg.max_step_hz = cfg->max_step_hz;
     err = arrest_scan_init(&c->scan, &scfg, ant);
     if (err != ARREST_OK) {
         memset(c, 0, sizeof(*c));

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #define SCAN_MAX_DURATION_MS 600000u
+#define SCAN_MAX_STEP_HZ 10000u
 
 arrest_err_t arrest_antenna_init(arrest_antenna_t *ant, const arrest_platform_t *plat,
                                  uint16_t home_bin)
@@ -83,6 +84,7 @@ arrest_err_t arrest_scan_init(arrest_scan_t *scan, const arrest_scan_config_t *c
         cfg = &def;
     }
     if (cfg->duration_ms == 0u || cfg->duration_ms > SCAN_MAX_DURATION_MS ||
+        cfg->max_step_hz > SCAN_MAX_STEP_HZ ||
         (cfg->first_dir != ARREST_DIR_CCW && cfg->first_dir != ARREST_DIR_CW)) {
         return ARREST_ERR_PARAM;
     }
@@ -120,8 +122,11 @@ arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arres
     }
     scan->timed = 0;
     scan->outside = 0;
+    scan->skipped = 0;
+    memset(scan->skip, 0, sizeof(scan->skip));
     scan->start_bin = scan->ant->bin;
     scan->t0_ms = now_ms(scan);
+    scan->t_step_ms = scan->t0_ms;
     scan->state = (uint8_t)ARREST_SCAN_RUNNING;
     if (start != NULL) {
         start->id = (uint8_t)ARREST_MSG_SWEEP_START;
@@ -134,10 +139,60 @@ arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arres
     return ARREST_OK;
 }
 
+/* Steps this poll may make: all that are due without a rate limit; with one, a single step once
+ * 1 / max_step_hz has passed since the last (steps within one poll would come microseconds apart,
+ * which no rate allows). */
+static uint32_t steps_allowed(const arrest_scan_t *scan, uint32_t now, uint32_t want)
+{
+    uint32_t since;
+    if (scan->cfg.max_step_hz == 0u) {
+        return want;
+    }
+    since = now - scan->t_step_ms;
+    if (since > 1000u) {
+        since = 1000u;
+    }
+    return (since * scan->cfg.max_step_hz >= 1000u) ? 1u : 0u;
+}
+
+/* The bin of step count k of this revolution. */
+static uint16_t bin_of_step(const arrest_scan_t *scan, uint32_t k)
+{
+    k %= (uint32_t)ARREST_SWEEP_BINS;
+    if (scan->dir == ARREST_DIR_CCW) {
+        return (uint16_t)((scan->start_bin + k) % (uint32_t)ARREST_SWEEP_BINS);
+    }
+    return (uint16_t)((scan->start_bin + (uint32_t)ARREST_SWEEP_BINS - k) %
+                      (uint32_t)ARREST_SWEEP_BINS);
+}
+
+/* Step k ended the antenna's dwell at bin_of_step(k). Catching up under the rate limit, a
+ * dwell shorter than half a slot is no fair sample: the bin is marked missing and emptied. */
+static void check_dwell(arrest_scan_t *scan, uint32_t k)
+{
+    uint32_t from = (k == 0u) ? 0u : scan->step_ms[k - 1u];
+    uint32_t dwell = (uint32_t)scan->step_ms[k] - from;
+    uint16_t b;
+    if (2u * dwell * (uint32_t)ARREST_SWEEP_BINS >= scan->cfg.duration_ms) {
+        return;
+    }
+    b = bin_of_step(scan, k);
+    scan->skip[b / 8u] = (uint8_t)(scan->skip[b / 8u] | (1u << (b % 8u)));
+    scan->skipped++;
+    if (scan->sweep != NULL && scan->sweep->count[b] > 0u) {
+        scan->sweep->n_samples -= scan->sweep->count[b];
+        scan->sweep->n_valid--;
+        scan->sweep->sum[b] = 0;
+        scan->sweep->count[b] = 0;
+    }
+}
+
 arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
 {
+    uint32_t now;
     uint32_t elapsed;
     uint32_t due;
+    uint32_t n;
     uint32_t k;
     if (scan == NULL || scan->ant == NULL) {
         return ARREST_ERR_NULL;
@@ -145,19 +200,26 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
     if (scan->state != (uint8_t)ARREST_SCAN_RUNNING) {
         return ARREST_OK;
     }
-    elapsed = (uint32_t)(now_ms(scan) - scan->t0_ms);
+    now = now_ms(scan);
+    elapsed = (uint32_t)(now - scan->t0_ms);
     if (elapsed >= scan->cfg.duration_ms) {
         due = ARREST_SWEEP_BINS;
     } else {
         /* slot index now: floor(elapsed * N / T); elapsed < T <= 600000, N <= 1024: no overflow */
         due = elapsed * (uint32_t)ARREST_SWEEP_BINS / scan->cfg.duration_ms;
     }
-    if (due > scan->slot) {
-        (void)arrest_antenna_step(scan->ant, scan->dir, due - scan->slot);
-        for (k = scan->slot; k < due; k++) {
-            scan->step_ms[k] = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
+    n = (due > scan->slot) ? steps_allowed(scan, now, due - scan->slot) : 0u;
+    if (n > 0u) {
+        uint16_t e = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
+        (void)arrest_antenna_step(scan->ant, scan->dir, n);
+        for (k = scan->slot; k < scan->slot + n; k++) {
+            scan->step_ms[k] = e;
+            if (scan->cfg.max_step_hz > 0u) {
+                check_dwell(scan, k);
+            }
         }
-        scan->slot = (uint16_t)due;
+        scan->slot = (uint16_t)(scan->slot + n);
+        scan->t_step_ms = now;
     }
     if (scan->slot >= ARREST_SWEEP_BINS) {
         scan->state = (uint8_t)ARREST_SCAN_DONE;
@@ -169,7 +231,12 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
 
 static arrest_err_t add_at(arrest_scan_t *scan, uint16_t bin, int16_t rssi_dbm)
 {
-    arrest_err_t err = arrest_sweep_add_bin(scan->sweep, bin, rssi_dbm);
+    arrest_err_t err;
+    if (bin < ARREST_SWEEP_BINS && (scan->skip[bin / 8u] & (1u << (bin % 8u))) != 0u) {
+        scan->rejected++;
+        return ARREST_ERR_RANGE; /* passed without its dwell: missing */
+    }
+    err = arrest_sweep_add_bin(scan->sweep, bin, rssi_dbm);
     if (err == ARREST_OK) {
         scan->records++;
     } else {
@@ -215,7 +282,6 @@ arrest_err_t arrest_scan_bin_at(const arrest_scan_t *scan, uint32_t t_ms, uint16
     uint32_t rel;
     uint32_t lo = 0;
     uint32_t hi;
-    uint32_t k;
     if (bin != NULL) {
         *bin = 0;
     }
@@ -243,13 +309,7 @@ arrest_err_t arrest_scan_bin_at(const arrest_scan_t *scan, uint32_t t_ms, uint16
             hi = mid;
         }
     }
-    k = lo % (uint32_t)ARREST_SWEEP_BINS;
-    if (scan->dir == ARREST_DIR_CCW) {
-        *bin = (uint16_t)((scan->start_bin + k) % (uint32_t)ARREST_SWEEP_BINS);
-    } else {
-        *bin = (uint16_t)((scan->start_bin + (uint32_t)ARREST_SWEEP_BINS - k) %
-                          (uint32_t)ARREST_SWEEP_BINS);
-    }
+    *bin = bin_of_step(scan, lo);
     return ARREST_OK;
 }
 

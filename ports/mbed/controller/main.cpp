@@ -339,6 +339,8 @@ int main()
      * queued on the link when the revolution ends are binned for another 150 ms */
     arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
     cc.grace_ms = MBED_CONF_APP_SCAN_GRACE_MS;
+    cc.max_step_hz = MBED_CONF_APP_STEPPER_MAX_HZ;
+    cc.ramp_permille_per_ms = MBED_CONF_APP_MOTOR_RAMP_PERMILLE_PER_MS;
     err = arrest_cycle_init(&cycle, &cc, nullptr, &antenna, &tracker, send_msg, nullptr);
     if (err != ARREST_OK) {
         fail("decision cycle", err);
