@@ -73,6 +73,7 @@ include mk/record.mk
 include mk/fuzz.mk
 include mk/netsec.mk
 include mk/tools.mk
+include mk/pattern.mk
 include mk/ports.mk
 include mk/bench.mk
 include mk/dds.mk

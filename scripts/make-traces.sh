@@ -43,3 +43,8 @@ for env in open hallway office home; do
     "$SYNTH" --env "$env" --seed "$((seed + 100))" $CALIB -o "$OUT/$env-calib.csv"
     seed=$((seed + 1))
 done
+
+# A calibration spin for arrest-pattern (docs/pattern.md): 8 revolutions of 75 beacons over 345
+# degrees, alternating CCW/CW, the default asymmetric panel, multipath; the true pattern is
+# `arrest-synth --spin --dump-pattern`.
+"$SYNTH" --spin --seed 7 --revs 8 --samples 75 -o "$OUT/spin-calib.csv"

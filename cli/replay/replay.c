@@ -63,6 +63,9 @@ static void help(void)
 "                      Giving any of --dt/--vl-max/--vf-max solves the Riccati equations at\n"
 "                      start-up; otherwise the compiled-in %s gains are used.\n"
 "  --mpc               enable Multipath Angle Correction (Section IX-E); --seed N seeds it\n"
+"  --no-turns          the TrackBot does not rotate its chassis (a standing or hand-carried\n"
+"                      antenna): every period's turn is 0. Without it, a trace with no turn_deg\n"
+"                      column is replayed as if every commanded turn was made (warned)\n"
 "Output:\n"
 "  --format F          csv (default) | jsonl\n"
 "  --truth             print an error summary (P50/P90/P99/max, within 1 m / 40 deg / 1 m/s)\n"
@@ -108,6 +111,7 @@ typedef struct {
     int progress;
     long plot_sweep;
     const char *plot_out;
+    int no_turns;
     publish_opts_t pub; /* publishing */
 } opts_t;
 
@@ -116,7 +120,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
 {
     enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
            O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
-           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN };
+           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS };
     static const struct option lo[] = {
         { "pattern", required_argument, NULL, O_PATTERN }, { "d0", required_argument, NULL, O_D0 },
         { "pref", required_argument, NULL, O_PREF },       { "eta", required_argument, NULL, O_ETA },
@@ -130,6 +134,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "loop", no_argument, NULL, O_LOOP },             { "start", required_argument, NULL, O_START },
         { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
         { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
+        { "no-turns", no_argument, NULL, O_NOTURNS },
         { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
         PUBLISH_REPLAY_LONG_OPTIONS, /* publishing */
         { NULL, 0, NULL, 0 }
@@ -204,6 +209,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_PROGRESS: o->progress = 1; break;
         case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
         case O_PLOTOUT: o->plot_out = optarg; break;
+        case O_NOTURNS: o->no_turns = 1; break;
         case '?':
         default:
             /* ---- publishing: options of cli/publish/publish.h ---- */
@@ -572,8 +578,10 @@ static int replay_sweep(replay_t *r)
         return R_DONE;
     }
     /* the trace reader bounds turn_deg to [-180, 180): a refusal here is a bug, not ignored */
-    if (acc->has_turn && (e = arrest_tracker_set_turn(&r->trk, (arrest_real_t)acc->turn)) !=
-        ARREST_OK) {
+    /* --no-turns: the chassis never rotates, whatever was commanded */
+    if ((r->o.no_turns || acc->has_turn) &&
+        (e = arrest_tracker_set_turn(&r->trk, r->o.no_turns ? ARREST_R(0.0) :
+                                                              (arrest_real_t)acc->turn)) != ARREST_OK) {
         fprintf(stderr, "%s: %s: sweep %ld: turn_deg %g refused: %s\n", PROG, r->tr.r.name,
                 acc->id, acc->turn, arrest_strerror(e));
         r->status = 1;
@@ -616,6 +624,10 @@ static int replay_pass(replay_t *r)
         }
     }
     r->has_truth = r->tr.has_truth;
+    if (first && r->tr.c.turn < 0 && !r->o.no_turns) {
+        fprintf(stderr, "%s: %s: warning: no turn_deg column: every commanded turn is taken as made "
+                "(give --no-turns if the TrackBot does not rotate its chassis)\n", PROG, r->tr.r.name);
+    }
     if (first) {
         replay_out_init(&r->out, stdout, r->o.jsonl, r->has_truth, r->o.rate > 0);
         if (r->o.plot_sweep < 0 && replay_out_header(&r->out) != 0) {

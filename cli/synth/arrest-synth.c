@@ -4,6 +4,7 @@
  *
  *   arrest-synth [OPTION]...            a trace on standard output (or -o FILE)
  *   arrest-synth --dump-pattern         the antenna pattern in the pattern file format
+ *   arrest-synth --spin [OPTION]...     calibration spins for arrest-pattern (synth_spin.c)
  *
  * Every model parameter is an option; all of them, with their values, are echoed into the trace's
  * first line, so the trace can be remade exactly. The output depends only on the options: the same
@@ -24,6 +25,7 @@
 #include "cliutil.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
+#include "synth_spin.h"
 
 #define PROG "arrest-synth"
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
@@ -604,7 +606,8 @@ static void help(void)
            "standard output, from the seedable channel and motion model of docs/channel-model.md:\n"
            "path loss with the antenna pattern, log-normal shadowing, coherent multipath rays,\n"
            "NLOS stretches, Gilbert-Elliott bursty loss, sensitivity and saturation, integer dBm.\n"
-           "The output is synthetic, not measured; the same options give the same bytes.\n\n"
+           "The output is synthetic, not measured; the same options give the same bytes.\n"
+           "Calibration spins for arrest-pattern: " PROG " --spin [OPTIONS] (--spin --help).\n\n"
            "Every option takes a value (--name VALUE or --name=VALUE):\n");
     for (i = 0; i < N_OPTS; i++) {
         char left[64];
@@ -809,6 +812,9 @@ int main(int argc, char **argv)
     char err[600];
     FILE *out = stdout;
 
+    if (argc > 1 && strcmp(argv[1], "--spin") == 0) {
+        return synth_spin_main(argc - 1, argv + 1); /* calibration spins: their own options */
+    }
     parse_args(argc, argv, &g);
     check_echoable();
     build_config(&cfg);

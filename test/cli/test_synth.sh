@@ -269,7 +269,7 @@ done
 for f in "$TRACES"/*.csv; do
     [ -f "$TMP/traces/$(basename "$f")" ] || bad "shipped $(basename "$f") is made by make-traces.sh"
 done
-check "13 shipped files (4 environments x 3 + the pattern)" test "$nshipped" -eq 13
+check "14 shipped files (4 environments x 3, the pattern, the calibration spin)" test "$nshipped" -eq 14
 for env in open hallway office home; do
     for kind in track sparse calib; do
         f=$TRACES/$env-$kind.csv

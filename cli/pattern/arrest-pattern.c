@@ -1,0 +1,430 @@
+/*
+ * arrest-pattern: learn the antenna's normalised gain pattern from calibration spins (sweeps of a
+ * TrackBot standing next to a Leader whose bearing is known, or unknown but fixed), validate it
+ * by leave-one-revolution-out angle errors of the tracker's own correlation, and check an
+ * existing pattern file's convention against a trace. docs/pattern.md.
+ * Exit codes: 0 success, 1 bad data or I/O error, 2 usage error, 3 (--check) the pattern fits the
+ * trace better mirrored or rotated.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "arrest/arrest.h"
+#include "cliutil.h"
+#include "patternfile.h"
+#include "pattern_learn.h"
+#include "pattern_out.h"
+#include "trace.h"
+
+#define PROG "arrest-pattern"
+#define MAX_FILES 64
+#define DEFAULT_SMOOTH_DEG 20.0
+/* --check: a variant is better when its residual is lower by this much, dB, and by 5 % */
+#define CHECK_MARGIN_DB 0.25
+#define CHECK_MIN_ROT_DEG 3.0
+
+static void help(void)
+{
+    printf("Usage: %s --calib SPIN.csv [--calib MORE.csv ...] --out PATTERN.csv [OPTIONS]\n"
+"       %s --check PATTERN.csv TRACE.csv\n"
+"Learn the antenna's normalised gain pattern from calibration spins (traces/FORMAT.md): gain\n"
+"against the Leader's offset from boresight (true_aoa_deg - angle_deg), each revolution's level\n"
+"fitted, circular smoothing, gaps interpolated on the circle, maximum 0 dB, written at 1 degree.\n"
+"Validation on stderr: per-revolution residual, coverage, and the leave-one-revolution-out angle\n"
+"error of the tracker's correlation with a pattern learnt from the other revolutions.\n"
+"\n"
+"  --calib FILE      calibration spin (repeatable; '-' reads standard input once)\n"
+"  --out FILE        the learnt pattern, angle_deg,gain_db ('-': standard output)\n"
+"  --smooth DEG      full width at half maximum of the circular Gaussian smoothing, degrees\n"
+"                    (default %g; 0.5 .. 90)\n"
+"  --bearing MODE    known (default: true_aoa_deg of every row) | unknown: the Leader stood\n"
+"                    still somewhere; revolutions are aligned among themselves and the offset\n"
+"                    is 0 at the learnt maximum\n"
+"  --report FILE     the validation as JSON\n"
+"  --plot FILE       polar plot of the pattern over the samples (gnuplot; .svg or .png)\n"
+"  --check PATTERN TRACE  does PATTERN fit TRACE (with true_aoa_deg) better mirrored or\n"
+"                    rotated? Exit 3 with a warning when it does\n"
+"  -h, --help        this help;  -V, --version  version\n"
+"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error,\n"
+"3 (--check) the pattern fits better mirrored or rotated.\n", PROG, PROG, DEFAULT_SMOOTH_DEG);
+    exit(0);
+}
+
+typedef struct {
+    const char *files[MAX_FILES];
+    int nfiles;
+    const char *out, *report, *plot, *check;
+    double smooth;
+    int unknown;
+} opts_t;
+
+static void parse_opts(int argc, char **argv, opts_t *o)
+{
+    enum { O_CALIB = 256, O_OUT, O_SMOOTH, O_BEARING, O_REPORT, O_PLOT, O_CHECK };
+    static const struct option lo[] = {
+        { "calib", required_argument, NULL, O_CALIB }, { "out", required_argument, NULL, O_OUT },
+        { "smooth", required_argument, NULL, O_SMOOTH }, { "bearing", required_argument, NULL, O_BEARING },
+        { "report", required_argument, NULL, O_REPORT }, { "plot", required_argument, NULL, O_PLOT },
+        { "check", required_argument, NULL, O_CHECK }, { "help", no_argument, NULL, 'h' },
+        { "version", no_argument, NULL, 'V' }, { NULL, 0, NULL, 0 }
+    };
+    int c;
+    memset(o, 0, sizeof(*o));
+    o->smooth = DEFAULT_SMOOTH_DEG;
+    while ((c = getopt_long(argc, argv, "o:hV", lo, NULL)) != -1) {
+        switch (c) {
+        case O_CALIB:
+            if (o->nfiles == MAX_FILES) {
+                cli_usage_error(PROG, "at most %d --calib files", MAX_FILES);
+            }
+            o->files[o->nfiles++] = optarg;
+            break;
+        case 'o':
+        case O_OUT: o->out = optarg; break;
+        case O_SMOOTH:
+            o->smooth = strcmp(optarg, "auto") == 0 ? 0 : cli_num_opt(PROG, "smooth", optarg, 0.5, 0);
+            if (o->smooth > 90) {
+                cli_usage_error(PROG, "--smooth %s: at most 90 degrees", optarg);
+            }
+            break;
+        case O_BEARING:
+            if (strcmp(optarg, "known") != 0 && strcmp(optarg, "unknown") != 0) {
+                cli_usage_error(PROG, "--bearing %s: known or unknown", optarg);
+            }
+            o->unknown = strcmp(optarg, "unknown") == 0;
+            break;
+        case O_REPORT: o->report = optarg; break;
+        case O_PLOT: o->plot = optarg; break;
+        case O_CHECK: o->check = optarg; break;
+        case 'h': help(); break;
+        case 'V':
+            printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
+            exit(0);
+        default: cli_usage_error(PROG, "unknown option");
+        }
+    }
+    if (o->check != NULL) {
+        if (optind + 1 != argc || o->nfiles || o->out || o->report || o->plot || o->unknown) {
+            cli_usage_error(PROG, "--check PATTERN.csv TRACE.csv takes exactly one trace, no other option");
+        }
+        o->files[o->nfiles++] = argv[optind];
+        return;
+    }
+    if (optind != argc) {
+        cli_usage_error(PROG, "unexpected argument '%s' (calibration files go after --calib)", argv[optind]);
+    }
+    if (o->nfiles == 0 || o->out == NULL) {
+        cli_usage_error(PROG, "need --calib FILE and --out FILE");
+    }
+}
+
+/* ---- loading ---------------------------------------------------------------------------------- */
+
+typedef struct {
+    plearn_set_t set;
+    size_t cap_s, cap_r;
+} loader_t;
+
+static int push_sample(loader_t *L, const plearn_sample_t *s)
+{
+    if (L->set.ns == L->cap_s) {
+        size_t cap = L->cap_s ? 2 * L->cap_s : 4096;
+        plearn_sample_t *p = realloc(L->set.s, cap * sizeof(*p));
+        if (p == NULL) {
+            return -1;
+        }
+        L->set.s = p;
+        L->cap_s = cap;
+    }
+    L->set.s[L->set.ns++] = *s;
+    return 0;
+}
+
+static int push_rev(loader_t *L, int file, long sweep, unsigned long line)
+{
+    plearn_rev_t *v;
+    if (L->set.nrev == L->cap_r) {
+        size_t cap = L->cap_r ? 2 * L->cap_r : 64;
+        plearn_rev_t *p = realloc(L->set.rev, cap * sizeof(*p));
+        if (p == NULL) {
+            return -1;
+        }
+        L->set.rev = p;
+        L->cap_r = cap;
+    }
+    v = &L->set.rev[L->set.nrev++];
+    memset(v, 0, sizeof(*v));
+    v->file = file;
+    v->sweep = sweep;
+    v->line = line;
+    v->first = L->set.ns;
+    return 0;
+}
+
+static int load_file(loader_t *L, const char *path, int fi, int unknown)
+{
+    static trace_reader_t t;
+    trace_row_t row;
+    int rc;
+    if (trace_open(&t, path, stderr, PROG) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, t.r.err);
+        return -1;
+    }
+    if (!unknown && t.c.ta < 0) {
+        fprintf(stderr, "%s: %s:%lu: no true_aoa_deg column: the Leader's bearing must be known "
+                "(or use --bearing unknown)\n", PROG, t.r.name, t.r.line);
+        trace_close(&t);
+        return -1;
+    }
+    while ((rc = trace_next_row(&t, &row)) == 1) {
+        plearn_sample_t s;
+        size_t last = L->set.nrev - 1;
+        if (!unknown && !row.has_aoa) {
+            fprintf(stderr, "%s: %s:%lu: no bearing (true_aoa_deg is empty)\n", PROG, t.r.name,
+                    t.r.line);
+            trace_close(&t);
+            return -1;
+        }
+        if ((L->set.nrev == 0 || L->set.rev[last].file != fi || L->set.rev[last].sweep != row.sweep) &&
+            push_rev(L, fi, row.sweep, t.r.line) != 0) {
+            goto oom;
+        }
+        s.phi_deg = row.angle_deg;
+        s.beta_deg = unknown ? 0.0 : row.true_aoa;
+        s.off_deg = plearn_wrap(s.beta_deg - s.phi_deg);
+        s.rssi_dbm = (double)row.rssi_dbm;
+        s.rev = L->set.nrev - 1;
+        if (push_sample(L, &s) != 0) {
+            goto oom;
+        }
+        L->set.rev[L->set.nrev - 1].n++;
+    }
+    if (rc < 0) {
+        fprintf(stderr, "%s: %s\n", PROG, t.r.err);
+        trace_close(&t);
+        return -1;
+    }
+    trace_close(&t);
+    return 0;
+oom:
+    fprintf(stderr, "%s: %s: out of memory\n", PROG, path);
+    trace_close(&t);
+    return -1;
+}
+
+/* Refuse absurd revolutions, leave out unusable ones (with a warning), compact the set and set
+ * each revolution's mean bearing. Returns 0, or -1 with a message. */
+static int screen_revs(plearn_set_t *set, const char *const *files)
+{
+    size_t r;
+    size_t nr = 0;
+    size_t ns = 0;
+    for (r = 0; r < set->nrev; r++) {
+        plearn_rev_t v = set->rev[r];
+        double lo = 1e9, hi = -1e9, sn = 0, cs = 0;
+        size_t i;
+        for (i = v.first; i < v.first + v.n; i++) {
+            double b = set->s[i].beta_deg * (3.14159265358979323846 / 180.0);
+            lo = set->s[i].rssi_dbm < lo ? set->s[i].rssi_dbm : lo;
+            hi = set->s[i].rssi_dbm > hi ? set->s[i].rssi_dbm : hi;
+            sn += sin(b);
+            cs += cos(b);
+        }
+        if (hi - lo > PLEARN_MAX_RANGE_DB) {
+            fprintf(stderr, "%s: %s:%lu: sweep %ld: RSSI spans %g dB (%g .. %g dBm) within one "
+                    "revolution, more than %g dB: not a calibration spin at a fixed distance\n", PROG,
+                    files[v.file], v.line, v.sweep, hi - lo, lo, hi, PLEARN_MAX_RANGE_DB);
+            return -1;
+        }
+        if (v.n < PLEARN_MIN_SAMPLES || hi == lo) {
+            fprintf(stderr, "%s: %s:%lu: warning: sweep %ld: %s, left out\n", PROG, files[v.file],
+                    v.line, v.sweep, v.n < PLEARN_MIN_SAMPLES ? "too few samples" :
+                    "every sample has the same RSSI");
+            continue;
+        }
+        v.bearing_deg = plearn_wrap(atan2(sn, cs) * (180.0 / 3.14159265358979323846));
+        memmove(&set->s[ns], &set->s[v.first], v.n * sizeof(set->s[0]));
+        v.first = ns;
+        for (i = ns; i < ns + v.n; i++) {
+            set->s[i].rev = nr;
+        }
+        ns += v.n;
+        set->rev[nr++] = v;
+    }
+    set->nrev = nr;
+    set->ns = ns;
+    if (nr == 0) {
+        fprintf(stderr, "%s: %s: no usable revolution (each needs %d samples or more)\n", PROG,
+                files[0], PLEARN_MIN_SAMPLES);
+        return -1;
+    }
+    return 0;
+}
+
+static int load_all(loader_t *L, const opts_t *o)
+{
+    int i;
+    memset(L, 0, sizeof(*L));
+    L->set.smooth_deg = o->smooth;
+    for (i = 0; i < o->nfiles; i++) {
+        if (load_file(L, o->files[i], i, o->unknown) != 0) {
+            return -1;
+        }
+    }
+    return screen_revs(&L->set, o->files);
+}
+
+/* ---- learning ---------------------------------------------------------------------------------- */
+
+static int learn(const opts_t *o)
+{
+    loader_t L;
+    double g[PLEARN_N];
+    unsigned char cov[PLEARN_N];
+    plearn_loo_t loo;
+    pout_t out;
+    double lo = 0, sq = 0;
+    size_t r;
+    int k, ncov = 0;
+    int status = 1;
+    if (load_all(&L, o) != 0) {
+        goto done;
+    }
+    if (o->smooth == 0) {
+        static const double cand[] = { 8, 11, 15, 20, 27, 36, 48 };
+        L.set.smooth_deg = cand[2];
+        if (o->unknown) {
+            plearn_align(&L.set); /* aligned with the middle smoothing, then chosen */
+        }
+        plearn_choose_smooth(&L.set, cand, (int)(sizeof(cand) / sizeof(cand[0])));
+    }
+    if (o->unknown) {
+        plearn_align(&L.set);
+    }
+    plearn_spans(&L.set);
+    if (plearn_fit(&L.set, -1, g, NULL, cov) != 0) {
+        fprintf(stderr, "%s: %s: nothing to learn from\n", PROG, o->files[0]);
+        goto done;
+    }
+    plearn_residuals(&L.set, g);
+    for (k = 0; k < PLEARN_N; k++) {
+        lo = g[k] < lo ? g[k] : lo;
+        ncov += cov[k];
+    }
+    if (-lo < PLEARN_MIN_RANGE_DB) {
+        fprintf(stderr, "%s: %s: the learnt pattern is flat (%.2f dB from maximum to minimum, less "
+                "than %g): no directivity; is the antenna directional and the bearing right?\n", PROG,
+                o->files[0], -lo, PLEARN_MIN_RANGE_DB);
+        goto done;
+    }
+    plearn_loo(&L.set, &loo);
+    for (r = 0; r < L.set.nrev; r++) {
+        sq += L.set.rev[r].resid_db * L.set.rev[r].resid_db * (double)L.set.rev[r].n;
+    }
+    memset(&out, 0, sizeof(out));
+    out.set = &L.set;
+    out.g = g;
+    out.covered = cov;
+    out.loo = &loo;
+    out.files = o->files;
+    out.nfiles = o->nfiles;
+    out.unknown_bearing = o->unknown;
+    out.coverage_pct = 100.0 * ncov / PLEARN_N;
+    out.resid_db = sqrt(sq / (double)L.set.ns);
+    pout_summary(stderr, PROG, &out);
+    if (pout_atomic(PROG, o->out, pout_pattern, &out) != 0 ||
+        (o->report != NULL && pout_atomic(PROG, o->report, pout_report, &out) != 0) ||
+        (o->plot != NULL && pout_plot(PROG, o->plot, &out) != 0)) {
+        goto done;
+    }
+    status = 0;
+done:
+    free(L.set.s);
+    free(L.set.rev);
+    return status;
+}
+
+/* ---- --check ----------------------------------------------------------------------------------- */
+
+/* Mean absolute angle error of the tracker's correlation with p over the revolutions. */
+static double mean_angle_error(const plearn_set_t *set, const arrest_pattern_t *p)
+{
+    double s = 0;
+    size_t r;
+    size_t n = 0;
+    for (r = 0; r < set->nrev; r++) {
+        double e;
+        if (plearn_rev_error(set, r, p, &e) == 0) {
+            s += fabs(e);
+            n++;
+        }
+    }
+    return n ? s / (double)n : NAN;
+}
+
+static int better(double a, double b)
+{
+    return a < b - CHECK_MARGIN_DB && a < 0.95 * b;
+}
+
+static int check(const opts_t *o)
+{
+    static arrest_pattern_t p, pm;
+    char err[1200];
+    double g[PLEARN_N], gm[PLEARN_N];
+    plearn_fitq_t q, qm;
+    loader_t L;
+    int k;
+    int warn = 0;
+    int status = 1;
+    if (patternfile_load(o->check, &p, err, sizeof(err)) != 0) {
+        fprintf(stderr, "%s: %s\n", PROG, err);
+        return 1;
+    }
+    if (load_all(&L, o) != 0) {
+        goto done;
+    }
+    for (k = 0; k < PLEARN_N; k++) {
+        g[k] = (double)arrest_pattern_gain(&p, (arrest_real_t)(k - 180));
+        gm[k] = (double)arrest_pattern_gain(&p, (arrest_real_t)(180 - k));
+    }
+    plearn_to_pattern(gm, &pm);
+    plearn_fit_quality(&L.set, g, &q);
+    plearn_fit_quality(&L.set, gm, &qm);
+    printf("%s --check %s against %s (%lu sweeps, %lu samples):\n", PROG, o->check, o->files[0],
+           (unsigned long)L.set.nrev, (unsigned long)L.set.ns);
+    printf("  as given: residual %.2f dB RMS, angle error mean %.2f deg; best rotation %+.1f deg "
+           "(residual %.2f dB)\n", q.rms0, mean_angle_error(&L.set, &p), q.best_rot, q.rms_best);
+    printf("  mirrored: residual %.2f dB RMS, angle error mean %.2f deg; best rotation %+.1f deg "
+           "(residual %.2f dB)\n", qm.rms0, mean_angle_error(&L.set, &pm), qm.best_rot, qm.rms_best);
+    if (better(qm.rms0, q.rms0) || (better(qm.rms_best, q.rms_best) && better(qm.rms_best, q.rms0))) {
+        fprintf(stderr, "%s: warning: %s fits %s better mirrored (gain at -x instead of x): its "
+                "offsets are probably clockwise or orientation-minus-bearing; the library indexes "
+                "the pattern by bearing minus orientation, counter-clockwise (traces/FORMAT.md)\n",
+                PROG, o->check, o->files[0]);
+        warn = 1;
+    } else if (fabs(q.best_rot) > CHECK_MIN_ROT_DEG && better(q.rms_best, q.rms0)) {
+        fprintf(stderr, "%s: warning: %s fits %s best rotated: its boresight (offset 0) appears to "
+                "lie at %+.1f deg of the pattern's angles%s\n", PROG, o->check, o->files[0],
+                q.best_rot, fabs(q.best_rot) > 150 ? " (antenna mounted backwards?)" : "");
+        warn = 1;
+    } else {
+        printf("  the pattern's convention fits this trace\n");
+    }
+    status = warn ? 3 : 0;
+done:
+    free(L.set.s);
+    free(L.set.rev);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    opts_t o;
+    parse_opts(argc, argv, &o);
+    return o.check != NULL ? check(&o) : learn(&o);
+}
