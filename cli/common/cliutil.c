@@ -100,3 +100,24 @@ arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg)
     }
     return ARREST_STRATEGY_BASELINE;
 }
+
+int cli_choice(const char *prog, const char *opt, const char *arg, const char *const *choices)
+{
+    char list[256];
+    size_t len = 0;
+    int n = 0;
+    int i;
+    for (i = 0; choices[i] != NULL; i++) {
+        if (strcmp(arg, choices[i]) == 0) {
+            return i;
+        }
+        n++;
+    }
+    list[0] = '\0';
+    for (i = 0; i < n && len < sizeof(list); i++) {
+        int w = snprintf(list + len, sizeof(list) - len, "%s%s",
+                         i == 0 ? "" : (i == n - 1 ? " or " : ", "), choices[i]);
+        len += w > 0 ? (size_t)w : 0;
+    }
+    cli_usage_error(prog, "--%s: '%s' is not %s", opt, arg, list);
+}

@@ -26,6 +26,10 @@ double cli_real_opt(const char *prog, const char *name, const char *arg, double 
 #include "arrest/aoa.h"
 #include "arrest/speed.h"
 
+/* The index of arg in the NULL-terminated list choices; otherwise a usage error
+ * "--OPT: 'ARG' is not A or B" (A, B or C ...). */
+int cli_choice(const char *prog, const char *opt, const char *arg, const char *const *choices);
+
 /* --method basic|cluster|weighted and --strategy optimistic|pragmatic|baseline; a usage error
  * otherwise. */
 arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg);

@@ -30,6 +30,8 @@
 #include "synth_pattern.h"
 
 #define PROG "arrest-emulate"
+static const char *const fmt_choices[] = { "json", "csv", NULL };
+static const char *const scan_choices[] = { "concurrent", "snapshot", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_VALUES 10000
 
@@ -398,13 +400,7 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_LMIN: o->l_min_frac = num_in("leader-speed-min-frac", arg, 0.0, 0, 1.0); break;
     case O_DTH: o->d_th = num_in("d-th", arg, 0.0, 1, 1e6); break;
     case O_FORMAT:
-        if (strcmp(arg, "json") == 0) {
-            o->csv = 0;
-        } else if (strcmp(arg, "csv") == 0) {
-            o->csv = 1;
-        } else {
-            usage_error("--format: '%s' is not json or csv", arg);
-        }
+        o->csv = cli_choice(PROG, "format", arg, fmt_choices);
         break;
     case O_STEPS: o->steps = arg; break;
     case O_CDF: o->cdf = arg; break;
@@ -412,13 +408,7 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_PRINTCH: o->print_channel = 1; break;
     case O_POOL: o->pool = 1; break;
     case O_SCAN:
-        if (strcmp(arg, "concurrent") == 0) {
-            o->scan_concurrent = 1;
-        } else if (strcmp(arg, "snapshot") == 0) {
-            o->scan_concurrent = 0;
-        } else {
-            usage_error("--scan: '%s' is not concurrent or snapshot", arg);
-        }
+        o->scan_concurrent = cli_choice(PROG, "scan", arg, scan_choices) == 0;
         break;
     default:
         usage_error("option '%s' is unknown or needs an argument", arg != NULL ? arg : "?");

@@ -24,6 +24,7 @@
 #include "replay_out.h"
 
 #define PROG "arrest-listen"
+static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_ROBOTS 1024
 /* Largest sweep id a trace may carry (traces/FORMAT.md; what the trace reader accepts). */
@@ -141,13 +142,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             o->have_timeout = 1;
             break;
         case O_FORMAT:
-            if (strcmp(optarg, "csv") == 0) {
-                o->jsonl = 0;
-            } else if (strcmp(optarg, "jsonl") == 0) {
-                o->jsonl = 1;
-            } else {
-                usage_error("--format: '%s' is not csv or jsonl", optarg);
-            }
+            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
             break;
         case '?':
         default: {

@@ -36,6 +36,7 @@
 #include "replay_out.h"
 
 #define PROG "arrest-record"
+static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
 #define DEFAULT_BAUD 115200L
@@ -254,13 +255,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             break;
         case O_FORMAT:
             have_format = 1;
-            if (strcmp(optarg, "csv") == 0) {
-                o->jsonl = 0;
-            } else if (strcmp(optarg, "jsonl") == 0) {
-                o->jsonl = 1;
-            } else {
-                usage_error("--format: '%s' is not csv or jsonl", optarg);
-            }
+            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
             break;
         case O_SAVE: o->save = optarg; break;
         case ':':

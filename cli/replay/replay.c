@@ -27,6 +27,7 @@
 #include "trace.h"
 
 #define PROG "arrest-replay"
+static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define REPLAY_PI 3.14159265358979323846
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
@@ -187,13 +188,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_MPC: o->mpc = 1; break;
         case O_SEED: o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L); break;
         case O_FORMAT:
-            if (strcmp(optarg, "csv") == 0) {
-                o->jsonl = 0;
-            } else if (strcmp(optarg, "jsonl") == 0) {
-                o->jsonl = 1;
-            } else {
-                usage_error("--format: '%s' is not csv or jsonl", optarg);
-            }
+            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
             break;
         case O_TRUTH: o->truth = 1; break;
         case O_RATE:
