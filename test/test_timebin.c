@@ -455,50 +455,42 @@ static const scenario_t SC_LOSSY = { 0.05, 0.03, 0.0, 0, 100.0, -150e-6, "lossy"
 static const scenario_t SC_DUP = { 0.0, 0.0, 0.10, 0, 100.0, 190e-6, "duplicates" };
 static const scenario_t SC_QUEUE = { 0.02, 0.01, 0.02, 400, 100.0, 120e-6, "full-queue" };
 
+/* Seeds 1-3 of a scenario; the largest arrival-binning error seen. */
+static uint32_t run_seeds(const scenario_t *sc)
+{
+    uint32_t am = 0, worst = 0;
+    uint64_t seed;
+    for (seed = 1; seed <= 3; seed++) {
+        run_scenario(sc, seed, &am);
+        worst = am > worst ? am : worst;
+    }
+    return worst;
+}
+
 static void test_clean(void **state)
 {
-    uint32_t am;
-    uint64_t seed;
     (void)state;
-    for (seed = 1; seed <= 3; seed++) {
-        run_scenario(&SC_CLEAN, seed, &am);
-    }
+    (void)run_seeds(&SC_CLEAN);
 }
 
 static void test_retransmissions(void **state)
 {
-    uint32_t am = 0, worst = 0;
-    uint64_t seed;
     (void)state;
-    for (seed = 1; seed <= 3; seed++) {
-        run_scenario(&SC_LOSSY, seed, &am);
-        worst = am > worst ? am : worst;
-    }
     /* the scenario really delays records: 50 ms retransmissions are 5 slots */
-    assert_true(worst >= 4u);
+    assert_true(run_seeds(&SC_LOSSY) >= 4u);
 }
 
 static void test_duplicates(void **state)
 {
-    uint32_t am;
-    uint64_t seed;
     (void)state;
-    for (seed = 1; seed <= 3; seed++) {
-        run_scenario(&SC_DUP, seed, &am);
-    }
+    (void)run_seeds(&SC_DUP);
 }
 
 static void test_full_queue(void **state)
 {
-    uint32_t am = 0, worst = 0;
-    uint64_t seed;
     (void)state;
-    for (seed = 1; seed <= 3; seed++) {
-        run_scenario(&SC_QUEUE, seed, &am);
-        worst = am > worst ? am : worst;
-    }
     /* a 400 ms pause: the queued records arrive up to ~40 slots late */
-    assert_true(worst >= 20u);
+    assert_true(run_seeds(&SC_QUEUE) >= 20u);
 }
 
 int main(void)

@@ -149,6 +149,13 @@ arrest_err_t arrest_clock_answer(arrest_clock_t *clk, const arrest_msg_time_resp
     return ARREST_OK;
 }
 
+/* 1 when there is an estimate not older than max_age_ms; its age in *age. */
+static int usable(const arrest_clock_t *clk, uint32_t now_ms, uint32_t *age)
+{
+    *age = now_ms - clk->t_ref_ms;
+    return clk->valid && *age <= clk->cfg.max_age_ms;
+}
+
 arrest_err_t arrest_clock_offset(const arrest_clock_t *clk, uint32_t now_ms, int32_t *lo_ms,
                                  int32_t *hi_ms)
 {
@@ -157,8 +164,7 @@ arrest_err_t arrest_clock_offset(const arrest_clock_t *clk, uint32_t now_ms, int
     if (clk == NULL || lo_ms == NULL || hi_ms == NULL) {
         return ARREST_ERR_NULL;
     }
-    age = now_ms - clk->t_ref_ms;
-    if (!clk->valid || age > clk->cfg.max_age_ms) {
+    if (!usable(clk, now_ms, &age)) {
         return ARREST_ERR_STATE;
     }
     w = widen_us(clk, age);
@@ -193,8 +199,7 @@ arrest_err_t arrest_clock_to_local(const arrest_clock_t *clk, uint32_t t_radio_m
     if (clk == NULL || t_ms == NULL) {
         return ARREST_ERR_NULL;
     }
-    age = now_ms - clk->t_ref_ms;
-    if (!clk->valid || age > clk->cfg.max_age_ms) {
+    if (!usable(clk, now_ms, &age)) {
         return ARREST_ERR_STATE;
     }
     /* the widening is for the distance between t_ref and the reading's instant (or now, if

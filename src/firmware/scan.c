@@ -245,6 +245,16 @@ static arrest_err_t add_at(arrest_scan_t *scan, uint16_t bin, int16_t rssi_dbm)
     return err;
 }
 
+/* A record that names its antenna step. */
+static arrest_err_t add_at_index(arrest_scan_t *scan, const arrest_msg_rssi_t *rec)
+{
+    if (rec->index >= ARREST_SWEEP_BINS) {
+        scan->rejected++;
+        return ARREST_ERR_RANGE;
+    }
+    return add_at(scan, rec->index, rec->rssi_dbm);
+}
+
 arrest_err_t arrest_scan_rssi(arrest_scan_t *scan, int16_t rssi_dbm)
 {
     if (scan == NULL || scan->ant == NULL) {
@@ -268,11 +278,7 @@ arrest_err_t arrest_scan_record(arrest_scan_t *scan, const arrest_msg_rssi_t *re
         return ARREST_ERR_STATE;
     }
     if (rec->flags & ARREST_RSSI_INDEX_IS_STEP) {
-        if (rec->index >= ARREST_SWEEP_BINS) {
-            scan->rejected++;
-            return ARREST_ERR_RANGE;
-        }
-        return add_at(scan, rec->index, rec->rssi_dbm);
+        return add_at_index(scan, rec);
     }
     return add_at(scan, scan->ant->bin, rec->rssi_dbm);
 }
@@ -328,11 +334,7 @@ arrest_err_t arrest_scan_record_at(arrest_scan_t *scan, const arrest_msg_rssi_t 
         return ARREST_ERR_STATE;
     }
     if (rec->flags & ARREST_RSSI_INDEX_IS_STEP) {
-        if (rec->index >= ARREST_SWEEP_BINS) {
-            scan->rejected++;
-            return ARREST_ERR_RANGE;
-        }
-        return add_at(scan, rec->index, rec->rssi_dbm);
+        return add_at_index(scan, rec);
     }
     err = arrest_scan_bin_at(scan, t_ms, &bin);
     if (err != ARREST_OK) {

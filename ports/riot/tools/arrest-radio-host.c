@@ -4,7 +4,8 @@
  * modules: nothing is reimplemented here), ACKs the radio application's frames, decodes them
  * and prints the RSSI records as CSV. It can also send the controller's messages (SWEEP_START,
  * SWEEP_STOP, RADIO_CFG, RANGE_REQ) at given times, to drive the radio application through a
- * sweep or a ranging exchange without the mbed.
+ * sweep or a ranging exchange without the mbed, and probe the radio's clock as the controller
+ * does (TIME_REQ every --probe MS, answers through libarrest's clock estimator, arrest/clock.h).
  *
  * Serial line: a pseudo-terminal it creates (--pty LINK, for RIOT native: arrest_radio.elf
  * -c LINK), or a real serial device (--device /dev/ttyUSB0, for an OpenMote), 115200 8N1 raw.
@@ -31,6 +32,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "arrest/clock.h"
 #include "arrest/hdlc.h"
 #include "arrest/link.h"
 #include "arrest/proto.h"
@@ -59,6 +61,13 @@ typedef struct {
     unsigned long others;
     unsigned long bad;
     int quiet;
+    long probe_ms;          /* 0: no TIME_REQ */
+    uint32_t t_probe;
+    int probed;
+    arrest_clock_t clock;
+    uint32_t rtt_min, rtt_max;
+    unsigned long timed;    /* records converted to host time with a valid estimate */
+    uint32_t err_max;       /* their largest bound, ms */
 } host_t;
 
 static volatile sig_atomic_t stop_flag;
@@ -105,6 +114,73 @@ static const char *range_status(uint8_t s)
     return s <= ARREST_RANGE_STATUS_MAX ? names[s] : "?";
 }
 
+/* A TIME_RESP: into the estimator; round trips kept for the summary. */
+static void on_time(host_t *h, const arrest_msg_time_resp_t *r)
+{
+    uint32_t now = now_ms();
+    uint32_t rtt = now - r->t_ctrl_ms;
+    h->others++;
+    if (arrest_clock_answer(&h->clock, r, now) != ARREST_OK) {
+        return;
+    }
+    if (h->clock.stats.answers == 1u || rtt < h->rtt_min) {
+        h->rtt_min = rtt;
+    }
+    if (rtt > h->rtt_max) {
+        h->rtt_max = rtt;
+    }
+}
+
+/* An RSSI record's reception time in host time, with its bound (the controller's binning). */
+static void note_record(host_t *h, uint32_t t_radio)
+{
+    uint32_t t, err;
+    if (h->probe_ms > 0 &&
+        arrest_clock_to_local(&h->clock, t_radio, now_ms(), &t, &err) == ARREST_OK) {
+        h->timed++;
+        if (err > h->err_max) {
+            h->err_max = err;
+        }
+    }
+}
+
+/* TIME_REQ every probe_ms, when the link takes it. */
+static void probe_service(host_t *h)
+{
+    arrest_msg_t m;
+    uint8_t buf[ARREST_PROTO_MAX];
+    uint32_t now = now_ms();
+    arrest_err_t n;
+    if (h->probe_ms <= 0 || (h->probed && now - h->t_probe < (uint32_t)h->probe_ms) ||
+        arrest_link_busy(&h->link)) {
+        return;
+    }
+    (void)arrest_clock_probe(&h->clock, now, &m);
+    n = arrest_proto_encode(&m, buf, sizeof(buf));
+    if (n > 0 && arrest_link_send(&h->link, buf, (size_t)n) == ARREST_OK) {
+        h->t_probe = now;
+        h->probed = 1;
+    }
+}
+
+static void clock_report(const host_t *h)
+{
+    int32_t lo = 0, hi = 0;
+    if (h->probe_ms <= 0) {
+        return;
+    }
+    (void)arrest_clock_offset(&h->clock, now_ms(), &lo, &hi);
+    fprintf(stderr,
+            PROG ": clock: %" PRIu32 " probes, %" PRIu32 " answers (%" PRIu32 " ignored, %" PRIu32
+                 " restarts), round trip %" PRIu32 "..%" PRIu32 " ms; offset radio - host in (%"
+                 PRId32 ", %" PRId32 ") ms; drift %s%" PRId32 " +- %" PRIu32 " ppm; %lu records"
+                 " timed, bound <= %" PRIu32 " ms\n",
+            h->clock.stats.probes, h->clock.stats.answers, h->clock.stats.ignored,
+            h->clock.stats.resets, h->rtt_min, h->rtt_max, lo, hi,
+            h->clock.drift_known ? "" : "(not yet) ", h->clock.drift_ppm_est,
+            h->clock.drift_ppm_err, h->timed, h->err_max);
+}
+
 static void deliver(void *user, const uint8_t *payload, uint16_t len)
 {
     host_t *h = user;
@@ -117,8 +193,12 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
         return;
     }
     switch (m.id) {
+    case ARREST_MSG_TIME_RESP:
+        on_time(h, &m.u.time_resp);
+        return;
     case ARREST_MSG_RSSI:
         h->records++;
+        note_record(h, m.u.rssi.timestamp_ms);
         printf("%" PRIu32 ",%u,%u,%u,%d,%u,%" PRIu32 "\n", t, (unsigned)m.u.rssi.sweep_id,
                (unsigned)m.u.rssi.index, (unsigned)m.u.rssi.flags, (int)m.u.rssi.rssi_dbm,
                (unsigned)m.u.rssi.lqi, m.u.rssi.timestamp_ms);
@@ -167,6 +247,8 @@ static void usage(FILE *out)
           "                          cfg:CHANNEL[:DBM]        RADIO_CFG (default 7 dBm)\n"
           "                          range:REQ[:ORIENT[:MS]]  RANGE_REQ (ping wait MS)\n"
           "                        (repeatable, up to 32)\n"
+          "  -c, --probe MS        send TIME_REQ every MS ms (the controller's heartbeat, 100) and\n"
+          "                        report the radio clock estimate at exit\n"
           "  -h, --help            this help, then exit\n"
           "  -V, --version         version, then exit\n"
           "\n"
@@ -300,14 +382,15 @@ int main(int argc, char **argv)
         { "pty", required_argument, NULL, 'p' },   { "device", required_argument, NULL, 'd' },
         { "count", required_argument, NULL, 'n' }, { "time", required_argument, NULL, 't' },
         { "at", required_argument, NULL, 'a' },    { "raw", required_argument, NULL, 'r' },
-        { "help", no_argument, NULL, 'h' },        { "version", no_argument, NULL, 'V' },
+        { "probe", required_argument, NULL, 'c' }, { "help", no_argument, NULL, 'h' },
+        { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
     };
     const char *pty_link = NULL;
     const char *device = NULL;
     const char *raw_path = NULL;
     FILE *raw = NULL;
-    long count = 0, seconds = 0;
+    long count = 0, seconds = 0, probe_ms = 0;
     sched_t sched[MAX_AT];
     int n_sched = 0;
     int slave_fd = -1;
@@ -316,7 +399,7 @@ int main(int argc, char **argv)
     arrest_err_t err;
     struct sigaction sa;
 
-    while ((opt = getopt_long(argc, argv, ":p:d:r:n:t:a:hV", longopts, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, ":p:d:r:n:t:a:c:hV", longopts, NULL)) != -1) {
         switch (opt) {
         case 'p':
             pty_link = optarg;
@@ -346,6 +429,11 @@ int main(int argc, char **argv)
             }
             n_sched++;
             break;
+        case 'c':
+            if (parse_long(optarg, 1, 60000L, &probe_ms) != 0) {
+                usage_error("invalid --probe", optarg);
+            }
+            break;
         case 'h':
             usage(stdout);
             return 0;
@@ -372,6 +460,8 @@ int main(int argc, char **argv)
         return EXIT_RUNTIME;
     }
     memset(&h, 0, sizeof(h));
+    h.probe_ms = probe_ms;
+    (void)arrest_clock_init(&h.clock, NULL);
     if (pty_link != NULL) {
         h.fd = open_pty(pty_link, &slave_fd);
     } else {
@@ -427,6 +517,7 @@ int main(int argc, char **argv)
             }
         }
         (void)arrest_link_poll(&h.link);
+        probe_service(&h);
         for (int i = 0; i < n_sched; i++) {
             if (!sched[i].sent && t >= sched[i].at_ms && !arrest_link_busy(&h.link)) {
                 uint8_t buf[ARREST_PROTO_MAX];
@@ -450,6 +541,7 @@ int main(int argc, char **argv)
             h.link.stats.rx_gaps, h.link.stats.tx_acks, h.link.stats.tx_nacks,
             h.link.stats.tx_acked, h.link.stats.tx_dropped, h.link.dec.stats.fcs_errors,
             h.link.dec.stats.runts, h.link.dec.stats.overlong, h.link.dec.stats.hunt_bytes);
+    clock_report(&h);
     if (pty_link != NULL) {
         (void)unlink(pty_link);
         close(slave_fd);

@@ -35,7 +35,7 @@ echo "native-demo: output in $OUT" >&2
 mkdir -p "$BUILD"
 $CC -std=c99 -O2 -g -Wall -Wextra -Werror -I"$ROOT/include" \
     "$ROOT/ports/riot/tools/arrest-radio-host.c" "$ROOT/src/firmware/hdlc.c" "$ROOT/src/firmware/link.c" \
-    "$ROOT/src/firmware/proto.c" "$ROOT/src/core/types.c" -lm -o "$BUILD/arrest-radio-host"
+    "$ROOT/src/firmware/proto.c" "$ROOT/src/firmware/clock.c" "$ROOT/src/core/types.c" -lm -o "$BUILD/arrest-radio-host"
 # RIOT's own ZEP dispatcher is part of the SDK checkout: build it there yourself first
 # (`make -C $RIOTBASE/dist/tools/zep_dispatch`); this script never builds SDK code.
 if [ ! -x "$RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch" ]; then
@@ -59,7 +59,7 @@ cd "$OUT"
 "$RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch" ::1 17754 >zep.log 2>&1 &
 ZEP=\$!
 sleep 0.3
-"$BUILD/arrest-radio-host" --pty "$OUT/uart" --raw "$OUT/uart-rx.bin" --time 8 \\
+"$BUILD/arrest-radio-host" --pty "$OUT/uart" --raw "$OUT/uart-rx.bin" --time 8 --probe 100 \\
     --at 2000:sweep:1:2000 --at 4100:stop:1 \\
     --at 5000:cfg:25:7 --at 5200:range:1:0:100 --at 5600:cfg:26:7 \\
     >records.csv 2>host.log &
