@@ -78,6 +78,7 @@ include mk/ports.mk
 include mk/bench.mk
 include mk/dds.mk
 include mk/perf.mk
+include mk/follow.mk
 include mk/tests.mk
 include mk/help.mk
 

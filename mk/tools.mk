@@ -42,7 +42,7 @@ test-traces: tools
 # Regenerate test/expected/ from this build (review the diff before committing it).
 expected: tools
 	@set -e; for env in open hallway office home; do for kind in track sparse; do \
-	    $(BIN)/arrest-replay --calib traces/$$env-calib.csv traces/$$env-$$kind.csv \
+	    $(BIN)/arrest-replay --paper --calib traces/$$env-calib.csv traces/$$env-$$kind.csv \
 	        > test/expected/$$env-$$kind.csv 2>/dev/null; done; done; \
 	echo "expected: rewrote test/expected/*.csv with $(BIN)/arrest-replay"
 

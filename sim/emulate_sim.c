@@ -13,7 +13,7 @@
 
 /* Random streams of one run (seed = the run's seed). The channel model uses synth_channel_t's own
  * streams 101-104 of the same seed. */
-enum { ST_LEADER = 1, ST_INIT = 2, ST_PICK = 3, ST_NOISE = 4, ST_CTRL = 5 };
+enum { ST_LEADER = 1, ST_INIT = 2, ST_PICK = 3, ST_NOISE = 4, ST_CTRL = 5, ST_PHASE = 6 };
 
 typedef struct {
     double x, y;   /* position in R_G, m */
@@ -32,11 +32,45 @@ static void plan_leader(const emu_setup_t *s, agent_t *l, synth_rng_t *rng)
         l->v = 0.0;
         return;
     }
+    if (s->leader == EMU_LEADER_STRAIGHT) {
+        return;
+    }
     if (u1 < s->leader_reverse_prob) {
         l->h_deg = synth_wrap_deg(l->h_deg + 180.0);
     } else if (u1 < s->leader_reverse_prob + s->leader_turn_prob) {
         l->h_deg = synth_wrap_deg(l->h_deg + (2.0 * u2 - 1.0) * s->leader_max_turn_deg);
         l->v = s->vl_max_mps * (s->leader_speed_min_frac + u3 * (1.0 - s->leader_speed_min_frac));
+    }
+}
+
+/* --leader stopgo: phases of 10-30 s of the random path and stops of 5-20 s, from their own
+ * stream (one draw per phase), so that the schedule depends on the seed only. */
+typedef struct {
+    long left;     /* periods left in this phase */
+    int stopped;   /* 1: in a stop */
+    double v_move; /* the speed to resume with */
+} phase_t;
+
+static long phase_len(const emu_setup_t *s, synth_rng_t *rng, double lo_s, double hi_s)
+{
+    double sec = lo_s + (hi_s - lo_s) * synth_rng_uniform(rng);
+    long n = lround(sec / s->dt_s);
+    return n < 1 ? 1 : n;
+}
+
+/* At the start of period n >= 1: the next phase when this one is over; the Leader's speed. */
+static void plan_phase(const emu_setup_t *s, phase_t *ph, agent_t *l, synth_rng_t *rng)
+{
+    if (--ph->left > 0) {
+        return;
+    }
+    ph->stopped = !ph->stopped;
+    if (ph->stopped) {
+        ph->v_move = l->v;
+        ph->left = phase_len(s, rng, 5.0, 20.0);
+    } else {
+        l->v = ph->v_move;
+        ph->left = phase_len(s, rng, 10.0, 30.0);
     }
 }
 
@@ -123,6 +157,8 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
     synth_rng_t r_pick;
     synth_rng_t r_noise;
     synth_rng_t r_ctrl;
+    synth_rng_t r_phase;
+    phase_t ph;
     agent_t l;
     agent_t f;
     agent_t l0; /* the last period's start: positions, heading and speed of both robots */
@@ -143,6 +179,9 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
     synth_rng_seed(&r_pick, seed, ST_PICK);
     synth_rng_seed(&r_noise, seed, ST_NOISE);
     synth_rng_seed(&r_ctrl, seed, ST_CTRL);
+    synth_rng_seed(&r_phase, seed, ST_PHASE);
+    memset(&ph, 0, sizeof(ph));
+    ph.left = phase_len(s, &r_phase, 10.0, 30.0);
     if (s->source == EMU_SRC_MODEL) {
         synth_channel_init(&ch, s->chan, s->spat, seed);
     }
@@ -174,10 +213,18 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
         double ux;
         double uy;
         int rc;
+        int dark = s->leader == EMU_LEADER_BLACKOUT &&
+                   n % EMU_BLACKOUT_EVERY >= EMU_BLACKOUT_EVERY - EMU_BLACKOUT_LEN;
 
         /* 1. the Leader decides its motion for this period (it does not depend on the TrackBot) */
+        if (n > 0 && s->leader == EMU_LEADER_STOPGO) {
+            plan_phase(s, &ph, &l, &r_phase);
+        }
         if (n > 0) {
             plan_leader(s, &l, &r_leader);
+        }
+        if (ph.stopped) {
+            l.v = 0.0; /* plan_leader may have redrawn the speed for a turn in place */
         }
         /* 2. the scan: the sweep (or the external observation) of the configuration at t_n */
         relative(&f, &l, &d, &beta, &ux, &uy);
@@ -194,6 +241,8 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
         st.true_d_m = d;
         st.true_aoa_deg = beta;
         st.true_v_l_mps = l.v * (cos(l.h_deg * DEG) * ux + sin(l.h_deg * DEG) * uy);
+        st.blackout = dark;
+        st.leader_stopped = l.v == 0.0;
         if (s->source == EMU_SRC_CTRL) {
             /* Section X-B: d^m = d - e_d, e_d ~ N(mean, sd^2); theta^m = theta + e_a,
              * e_a ~ N(0, sigma^2) with E|e_a| = the chosen mean absolute angle error */
@@ -211,6 +260,9 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
                 amr = ARREST_R(-180.0);
             }
             st.n_valid = -1;
+            if (dark) {
+                dm = NAN; /* nothing observed: the tracker predicts */
+            }
             e = arrest_tracker_step_obs(&trk, (arrest_real_t)dm, amr, (arrest_real_t)v_prev, 0,
                                         &res);
         } else {
@@ -244,7 +296,7 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
                 synth_channel_sweep(&ch, dk, bk, rssi, valid);
             }
             arrest_sweep_init(&sw);
-            for (k = 0; k < NB; k++) {
+            for (k = 0; k < NB && !dark; k++) {
                 if (valid[k]) {
                     int v = rssi[k];
                     v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
@@ -271,6 +323,9 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
         st.err_v_l_mps = st.v_l_est_mps - st.true_v_l_mps;
         st.turn_deg = (double)res.turn_deg;
         st.v_f_cmd_mps = (double)res.v_f_cmd_mps;
+        st.mode = res.mode;
+        st.v_l_var = (double)res.v_l_var;
+        st.blend_w = (double)res.blend_w;
         rc = fn(&st, user);
         if (rc != 0) {
             return rc;

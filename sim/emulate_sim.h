@@ -66,6 +66,17 @@ typedef enum {
     EMU_SRC_CTRL = 2   /* Section X-B: (d, theta) observations with controlled errors */
 } emu_source_t;
 
+/* The Leader's scenario (docs/emulation.md, "Leader scenarios"). */
+typedef enum {
+    EMU_LEADER_RANDOM = 0,  /* the random path */
+    EMU_LEADER_STOPGO = 1,  /* the random path for 10-30 s, then a stop of 5-20 s, repeatedly */
+    EMU_LEADER_STRAIGHT = 2,/* its first heading and speed, never changed */
+    EMU_LEADER_BLACKOUT = 3 /* the random path; no beacon received in periods 50-59 of every 60 */
+} emu_leader_t;
+
+#define EMU_BLACKOUT_EVERY 60
+#define EMU_BLACKOUT_LEN 10
+
 typedef struct {
     /* the setting */
     arrest_strategy_t strategy;
@@ -82,6 +93,7 @@ typedef struct {
     double leader_turn_prob;
     double leader_max_turn_deg;
     double leader_reverse_prob;
+    emu_leader_t leader;
     /* the observations */
     emu_source_t source;
     const emu_calib_t *calib;     /* EMU_SRC_CALIB */
@@ -116,6 +128,11 @@ typedef struct {
     double err_d_m, err_aoa_deg, err_v_l_mps;
     double turn_deg, v_f_cmd_mps;
     uint32_t flags;
+    uint32_t mode;       /* arrest_mode_t */
+    int blackout;        /* 1: no beacon was received this period (--leader blackout) */
+    int leader_stopped;  /* 1: the Leader stands still this period (--leader stopgo, static) */
+    double v_l_var;      /* variance of the filtered v_L^e */
+    double blend_w;      /* Blended: weight of Pragmatic */
 } emu_step_t;
 
 typedef int (*emu_step_fn)(const emu_step_t *st, void *user);

@@ -170,10 +170,18 @@ static uint32_t fault_sweep(arrest_sweep_t *s, double d, double beta, fault_t ki
     return kept;
 }
 
+/* 1: the trackers run with the following behaviour (stand-off, hold, turn discipline, lost-Leader
+ * mode); 0: the paper's tracker, whose rotation tweak the convergence criterion below assumes */
+static int with_follow;
+
 static void make_tracker(arrest_tracker_t *t, arrest_strategy_t s, int mpc)
 {
     arrest_tracker_config_t cfg;
-    assert_int_equal(arrest_tracker_config_default(&cfg, s), ARREST_OK);
+    if (with_follow) {
+        assert_int_equal(arrest_tracker_config_default(&cfg, s), ARREST_OK);
+    } else {
+        assert_int_equal(arrest_tracker_config_paper(&cfg, s), ARREST_OK);
+    }
     cfg.pathloss.p_ref_dbm = ARREST_R(P_REF);
     cfg.pathloss.eta = ARREST_R(ETA);
     cfg.mpc_enable = (uint8_t)mpc;
@@ -195,6 +203,8 @@ static void check_period(const arrest_tracker_t *t, const arrest_tracker_result_
     assert_true(res->turn_deg >= ARREST_R(-180.0) && res->turn_deg <= ARREST_R(180.0));
     assert_true(res->v_f_cmd_mps >= ARREST_R(0.0) && res->v_f_cmd_mps <= t->cfg.v_f_max_mps);
     assert_true(arrest_isfinite(t->v_l_est) && arrest_isfinite(t->d_post_prev));
+    assert_true(res->mode <= ARREST_MODE_SEARCH);
+    assert_true(t->cfg.follow || res->mode == ARREST_MODE_TRACK);
     if (sw != NULL) {
         assert_int_equal(res->aoa.n_valid, sw->n_valid);
     }
@@ -267,6 +277,16 @@ static int converged(const arrest_tracker_t *t, const arrest_tracker_result_t *r
     double k = t->cfg.strategy == ARREST_STRATEGY_BASELINE ? 1.0 : (double)t->cfg.gains.K[2][2];
     if (!(fabs((double)res->x_post[0] - d) < 0.5 + 0.2 * d)) {
         return 0;
+    }
+    if (t->cfg.follow) {
+        /* the following behaviour does not always turn (dead band in hold): the prior bearing is
+         * then the last posterior, and the posterior tends to the true bearing itself */
+        if (res->mode != ARREST_MODE_TRACK && res->mode != ARREST_MODE_HOLD) {
+            return 0;
+        }
+        if (d >= 1.0 && angdiff((double)res->x_post[2], b) < 20.0) {
+            return 1;
+        }
     }
     return d < 1.0 || angdiff((double)res->x_post[2], k * b) < 20.0;
 }
@@ -394,6 +414,24 @@ static void test_soak_pragmatic(void **state)
     (void)state;
     soak_run(ARREST_STRATEGY_PRAGMATIC, 0, soak_periods, 1, &st);
     soak_report("pragmatic", &st, soak_periods);
+    soak_check(&st, 20);
+}
+
+/* The same faults with the following behaviour: after every episode the TrackBot is back to
+ * following (tracking or holding) with a converged estimate, within a bound that includes the
+ * lost-Leader mode's restart. */
+static void test_soak_follow(void **state)
+{
+    soak_t st;
+    long n = soak_periods / 2 > 2000 ? soak_periods / 2 : 2000;
+    (void)state;
+    with_follow = 1;
+    soak_run(ARREST_STRATEGY_PRAGMATIC, 0, n, 4, &st);
+    soak_report("pragmatic + following behaviour", &st, n);
+    soak_check(&st, 20);
+    soak_run(ARREST_STRATEGY_BLENDED, 0, n / 2, 5, &st);
+    soak_report("blended + following behaviour", &st, n / 2);
+    with_follow = 0;
     soak_check(&st, 20);
 }
 
@@ -1131,6 +1169,7 @@ int main(void)
         cmocka_unit_test(test_implausible_speed_refused),
         cmocka_unit_test(test_soak_pragmatic),
         cmocka_unit_test(test_soak_optimistic_mpc),
+        cmocka_unit_test(test_soak_follow),
         cmocka_unit_test(test_soak_baseline),
         cmocka_unit_test(test_link_byte_error_rates),
         cmocka_unit_test(test_link_drop_and_duplicate),

@@ -13,7 +13,7 @@ static int setup(void **state)
 static void make_tracker(arrest_tracker_t *t, arrest_strategy_t s)
 {
     arrest_tracker_config_t cfg;
-    assert_int_equal(arrest_tracker_config_default(&cfg, s), ARREST_OK);
+    assert_int_equal(arrest_tracker_config_paper(&cfg, s), ARREST_OK);
     cfg.pathloss.p_ref_dbm = ARREST_R(-40.0);
     cfg.pathloss.eta = ARREST_R(2.0);
     assert_int_equal(arrest_tracker_init(t, &cfg, &pat), ARREST_OK);
@@ -215,7 +215,7 @@ static int run_mpc(uint32_t seed, int obstacle_always, double *turns, int *when,
     arrest_tracker_config_t cfg;
     int n;
     int events = 0;
-    arrest_tracker_config_default(&cfg, ARREST_STRATEGY_PRAGMATIC);
+    arrest_tracker_config_paper(&cfg, ARREST_STRATEGY_PRAGMATIC);
     cfg.mpc_enable = 1;
     cfg.seed = seed;
     assert_int_equal(arrest_tracker_init(&t, &cfg, &pat), ARREST_OK);

@@ -95,8 +95,12 @@ arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg)
     if (strcmp(arg, "pragmatic") == 0) {
         return ARREST_STRATEGY_PRAGMATIC;
     }
+    if (strcmp(arg, "blended") == 0) {
+        return ARREST_STRATEGY_BLENDED;
+    }
     if (strcmp(arg, "baseline") != 0) {
-        cli_usage_error(prog, "--strategy: '%s' is not optimistic, pragmatic or baseline", arg);
+        cli_usage_error(prog, "--strategy: '%s' is not optimistic, pragmatic, baseline or blended",
+                        arg);
     }
     return ARREST_STRATEGY_BASELINE;
 }

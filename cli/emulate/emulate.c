@@ -24,6 +24,7 @@
 #include "dare_text.h"
 #include "cliutil.h"
 #include "csv.h"
+#include "emulate_follow.h"
 #include "emulate_sim.h"
 #include "patternfile.h"
 #include "synth_model.h"
@@ -35,7 +36,9 @@ static const char *const scan_choices[] = { "concurrent", "snapshot", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_VALUES 10000
 
-static const char *const strategy_names[] = { "optimistic", "pragmatic", "baseline" };
+static const char *const strategy_names[] = { "optimistic", "pragmatic", "baseline", "blended" };
+static const char *const leader_names[] = { "random", "stopgo", "straight", "blackout" };
+#define N_STRAT 4
 static const char *const env_names[] = { "open", "hallway", "office", "home" };
 
 /* ---- options --------------------------------------------------------------------------------- */
@@ -48,8 +51,11 @@ typedef struct {
 } range_t;
 
 typedef struct {
-    int strategies[3];
+    int strategies[N_STRAT];
     int n_strategies;
+    emu_leader_t leader;
+    double standoff;
+    int paper;
     emu_source_t source;
     int ctrl;
     const char *env;
@@ -195,7 +201,12 @@ static void help(void)
 "Same seed => same Leader paths and same channel randomness for every strategy and setting.\n"
 "\n"
 "Strategies and settings (VALUE or a range LO:HI:STEP; every combination is run):\n"
-"  -s, --strategy LIST     optimistic, pragmatic, baseline, or all, comma-separated [all]\n"
+"  -s, --strategy LIST     optimistic, pragmatic, baseline, blended, or all, comma-separated\n"
+"                          [all]; blended weighs the first two by the confidence of the\n"
+"                          filtered Leader speed and runs with the Pragmatic gains\n"
+"      --standoff M        stand-off distance d*, m: the LQR regulates d - d* [1; --paper: 0]\n"
+"      --paper             the paper's tracker: no stand-off, no following behaviour (hold,\n"
+"                          turn discipline, lost-Leader mode, filtered v_L^e)\n"
 "      --vl-max V|RANGE    v_L^max: the Leader's top speed, m/s, > 0 [1]\n"
 "      --vf-ratio R|RANGE  v_F^max = R x v_L^max, R > 0 [1.8]\n"
 "      --vf-max V|RANGE    v_F^max, m/s, > 0 (instead of --vf-ratio)\n"
@@ -231,6 +242,10 @@ static void help(void)
 "      --seed N            first seed, unsigned integer [1]\n"
 "      --init-dist-m M     initial distance, m, > 0 (random bearing) [3]\n"
 "      --leader-static     the Leader never moves (gains still use --vl-max)\n"
+"      --leader S          random: the random path below; stopgo: the random path for 10-30 s,\n"
+"                          then a stop of 5-20 s, repeatedly; straight: the first heading and\n"
+"                          speed for ever; blackout: the random path, no beacon received in\n"
+"                          periods 50-59 of every 60 [random]\n"
 "      --leader-turn-prob P     per-period probability of a random turn [0.3]\n"
 "      --leader-max-turn-deg DEG  turns uniform in [-DEG, DEG], [0, 180] [90]\n"
 "      --leader-reverse-prob P  per-period probability of a full reversal [0.05]\n"
@@ -252,6 +267,11 @@ static void help(void)
 "distance; absolute errors of the posterior distance, the posterior bearing and v_L^e against the\n"
 "truth (P50/P90/P99/max, fractions within 1 m (and 1.5 m), 40 deg, 1 m/s); the fractions of\n"
 "periods without a usable observation and with the speed command limited to v_F^max.\n"
+"Following figures: standoff_m; stopped (Leader stopped: settle_periods_p90 and, from settling\n"
+"on, within_0.3m_frac, v_cmd_zero_frac, turn_gt45_frac), moving (turn_gt90_frac,\n"
+"dist_err_standoff_mean_m = mean |d - d*|), blackout (events, reacquired_within_5_frac,\n"
+"max_drift_m), each null when not applicable. Optimistic's speed error is \"n/a\": it\n"
+"assumes a static Leader and estimates no speed.\n"
 "docs/emulation.md.\n"
 "Exit status: 0 success, 1 runtime error (FILE:LINE: message), 2 usage error.\n");
     exit(0);
@@ -271,19 +291,20 @@ static void parse_strategies(const char *arg, opts_t *o)
         int k;
         int found = -1;
         if (strcmp(tok, "all") == 0) {
-            for (k = 0; k < 3; k++) {
+            for (k = 0; k < N_STRAT; k++) {
                 o->strategies[k] = k;
             }
-            o->n_strategies = 3;
+            o->n_strategies = N_STRAT;
             continue;
         }
-        for (k = 0; k < 3; k++) {
+        for (k = 0; k < N_STRAT; k++) {
             if (strcmp(tok, strategy_names[k]) == 0) {
                 found = k;
             }
         }
         if (found < 0) {
-            usage_error("--strategy: '%s' is not optimistic, pragmatic, baseline or all", tok);
+            usage_error("--strategy: '%s' is not optimistic, pragmatic, baseline, blended or all",
+                        tok);
         }
         for (k = 0; k < o->n_strategies; k++) {
             if (o->strategies[k] == found) {
@@ -291,7 +312,7 @@ static void parse_strategies(const char *arg, opts_t *o)
             }
         }
         if (found >= 0) {
-            if (o->n_strategies == 3) {
+            if (o->n_strategies == N_STRAT) {
                 usage_error("--strategy: '%s' lists a strategy twice", arg);
             }
             o->strategies[o->n_strategies++] = found;
@@ -302,11 +323,23 @@ static void parse_strategies(const char *arg, opts_t *o)
     }
 }
 
+static emu_leader_t parse_leader(const char *arg)
+{
+    int i;
+    for (i = 0; i < 4; i++) {
+        if (strcmp(arg, leader_names[i]) == 0) {
+            return (emu_leader_t)i;
+        }
+    }
+    usage_error("--leader: '%s' is not random, stopgo, straight or blackout", arg);
+    return EMU_LEADER_RANDOM;
+}
+
 enum {
     O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
     O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
     O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
-    O_POOL
+    O_POOL, O_LEADER, O_STANDOFF, O_PAPER
 };
 
 /* Option arguments read after every option is known (ranges, choices that depend on others). */
@@ -318,10 +351,11 @@ static void opts_defaults(opts_t *o, raw_opts_t *raw)
 {
     int i;
     memset(o, 0, sizeof(*o));
-    o->n_strategies = 3;
-    for (i = 0; i < 3; i++) {
+    o->n_strategies = N_STRAT;
+    for (i = 0; i < N_STRAT; i++) {
         o->strategies[i] = i;
     }
+    o->standoff = -1.0; /* the configuration's */
     o->env = "open";
     o->extra_var = 2.0;
     o->sens_dbm = -97;
@@ -407,6 +441,9 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_TIME: o->timing = 1; break;
     case O_PRINTCH: o->print_channel = 1; break;
     case O_POOL: o->pool = 1; break;
+    case O_STANDOFF: o->standoff = num_in("standoff", arg, 0.0, 0, ARREST_D_LIMIT_M); break;
+    case O_PAPER: o->paper = 1; break;
+    case O_LEADER: o->leader = parse_leader(arg); break;
     case O_SCAN:
         o->scan_concurrent = cli_choice(PROG, "scan", arg, scan_choices) == 0;
         break;
@@ -446,6 +483,11 @@ static void opts_finish(opts_t *o, const raw_opts_t *raw)
     }
     if (o->l_turn_p + o->l_rev_p > 1.0) {
         usage_error("--leader-turn-prob plus --leader-reverse-prob exceeds 1");
+    }
+    for (i = 0; o->paper && i < o->n_strategies; i++) {
+        if (o->strategies[i] == ARREST_STRATEGY_BLENDED) {
+            usage_error("--paper: the blended strategy is not in the paper");
+        }
     }
     if (o->sat_dbm < o->sens_dbm) {
         usage_error("--saturation-dbm must not be below --sensitivity-dbm");
@@ -500,6 +542,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "scan", required_argument, NULL, O_SCAN },
         { "print-channel", no_argument, NULL, O_PRINTCH },
         { "pool", no_argument, NULL, O_POOL },
+        { "leader", required_argument, NULL, O_LEADER },
+        { "standoff", required_argument, NULL, O_STANDOFF },
+        { "paper", no_argument, NULL, O_PAPER },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -615,6 +660,7 @@ typedef struct {
     uint64_t seed;
     int speed_estimated;
     double last_d;
+    emu_follow_t fol;
 } acc_t;
 
 static void vec_append(vec_t *a, const vec_t *b)
@@ -637,6 +683,10 @@ static void acc_merge(acc_t *p, const acc_t *a)
     p->predict_only += a->predict_only;
     p->clamp_high += a->clamp_high;
     p->steps += a->steps;
+    if (emu_follow_merge(&p->fol, &a->fol) != 0) {
+        fprintf(stderr, PROG ": out of memory\n");
+        exit(1);
+    }
 }
 
 static void acc_reset(acc_t *a)
@@ -726,6 +776,7 @@ static int on_step(const emu_step_t *st, void *user)
 {
     acc_t *a = user;
     a->steps++;
+    emu_follow_step(&a->fol, st);
     vec_push(&a->dist, st->true_d_m);
     a->last_d = st->true_d_m;
     if (st->flags & ARREST_TRK_PREDICT_ONLY) {
@@ -779,6 +830,8 @@ static int on_step(const emu_step_t *st, void *user)
         sb_field(&b, "%.3f", st->turn_deg);
         sb_field(&b, "%.4f", st->v_f_cmd_mps);
         sb_field(&b, "%u", (unsigned)st->flags);
+        sb_field(&b, "%u", (unsigned)st->mode);
+        sb_fnum(&b, spd ? st->v_l_var : NAN);
         sb_add(&b, "\n");
         if (sb_write(&b, a->steps_fp) != 0 || ferror(a->steps_fp)) {
             return 2;
@@ -791,7 +844,8 @@ static const char steps_header[] =
     "strategy,vl_max_mps,vf_max_mps,ctrl_dist_err_m,ctrl_angle_err_deg,run,seed,period,t_s,"
     "leader_x_m,leader_y_m,leader_heading_deg,leader_speed_mps,trackbot_x_m,trackbot_y_m,"
     "trackbot_heading_deg,true_d_m,true_aoa_deg,true_v_l_mps,n_valid,d_obs_m,aoa_obs_deg,d_est_m,"
-    "aoa_est_deg,v_l_est_mps,err_d_m,err_aoa_deg,err_v_l_mps,turn_deg,v_f_cmd_mps,flags";
+    "aoa_est_deg,v_l_est_mps,err_d_m,err_aoa_deg,err_v_l_mps,turn_deg,v_f_cmd_mps,flags,mode,"
+    "v_l_var";
 
 static const char summary_header[] =
     "strategy,source,env,scan,vl_max_mps,vf_max_mps,vf_ratio,dt_s,d_th_m,ctrl_dist_err_m,"
@@ -913,9 +967,18 @@ static void row_json(sb_t *b, const row_t *rw, const acc_t *a, const figs_t *f, 
     sb_add(b, "}");
     json_block(b, "dist_err_m", &f->qed, a->ed.n, "within_1m", f->ed1, "within_1.5m", f->ed15);
     json_block(b, "angle_err_deg", &f->qea, a->ea.n, "within_40deg", f->ea40, NULL, 0.0);
-    json_block(b, "speed_err_mps", &f->qev, a->ev.n, "within_1mps", f->ev1, NULL, 0.0);
+    if (a->speed_estimated) {
+        json_block(b, "speed_err_mps", &f->qev, a->ev.n, "within_1mps", f->ev1, NULL, 0.0);
+    } else {
+        sb_add(b, ",\"speed_err_mps\":\"n/a\""); /* no estimate of the Leader's speed */
+    }
     sb_jnum(b, "predict_only_frac", f->po);
     sb_jnum(b, "clamp_high_frac", f->ch);
+    {
+        static char fj[1024];
+        emu_follow_json(&a->fol, fj, sizeof(fj));
+        sb_add(b, "%s", fj);
+    }
     sb_add(b, "}\n");
 }
 
@@ -1027,8 +1090,8 @@ typedef struct {
     emu_calib_t calib;
     synth_config_t chan;
     acc_t acc;
-    acc_t pooled[3];
-    int pooled_any[3];
+    acc_t pooled[N_STRAT];
+    int pooled_any[N_STRAT];
     emu_setup_t s;
     char err[CSV_MAX_LINE + 512];
     FILE *steps_fp;
@@ -1144,6 +1207,7 @@ static void setup_fixed(emu_t *e)
     s->leader_turn_prob = o->l_turn_p;
     s->leader_max_turn_deg = o->l_max_turn;
     s->leader_reverse_prob = o->l_rev_p;
+    s->leader = o->leader;
     s->source = o->ctrl ? EMU_SRC_CTRL : o->source;
     s->calib = &e->calib;
     s->extra_noise_var_db2 = o->extra_var;
@@ -1199,7 +1263,14 @@ static void setting_config(emu_t *e, row_t *rw, int strat)
 {
     const opts_t *o = &e->o;
     arrest_tracker_config_t *tc = &e->s.tcfg;
-    arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
+    if (o->paper) {
+        arrest_tracker_config_paper(tc, (arrest_strategy_t)strat);
+    } else {
+        arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
+    }
+    if (o->standoff >= 0.0) {
+        tc->standoff_m = (arrest_real_t)o->standoff;
+    }
     tc->dt_s = (arrest_real_t)o->dt;
     tc->v_f_max_mps = (arrest_real_t)rw->vf;
     if (e->have_calib) {
@@ -1225,12 +1296,14 @@ static int run_setting(emu_t *e, row_t *rw, int strat)
     long run;
     setting_config(e, rw, strat);
     acc_reset(acc);
+    emu_follow_reset(&acc->fol, (double)e->s.tcfg.standoff_m, o->dt, rw->vf);
     acc->strategy = rw->strategy;
     acc->vl = rw->vl;
     acc->vf = rw->vf;
     acc->cd = rw->cd;
     acc->ca = rw->ca;
-    acc->speed_estimated = strat != ARREST_STRATEGY_BASELINE;
+    /* Optimistic assumes a static Leader: its v_L^e is 0, not an estimate */
+    acc->speed_estimated = strat == ARREST_STRATEGY_PRAGMATIC || strat == ARREST_STRATEGY_BLENDED;
     for (run = 0; rw->feasible && run < o->runs && !cli_interrupted; run++) {
         int rc;
         acc->run = run;
@@ -1246,6 +1319,7 @@ static int run_setting(emu_t *e, row_t *rw, int strat)
         }
         acc->end_sum += acc->last_d;
         acc->n_runs++;
+        emu_follow_end_run(&acc->fol);
     }
     e->total_periods += acc->steps;
     if (o->pool) {
@@ -1317,6 +1391,7 @@ static int write_pooled(emu_t *e)
         free(e->pooled[strat].ed.v);
         free(e->pooled[strat].ea.v);
         free(e->pooled[strat].ev.v);
+        emu_follow_free(&e->pooled[strat].fol);
     }
     return 0;
 }
@@ -1358,6 +1433,7 @@ static int finish(emu_t *e, const struct timespec *t0)
         synth_pattern_free(&e->spat);
     }
     free(e->acc.dist.v);
+    emu_follow_free(&e->acc.fol);
     free(e->acc.ed.v);
     free(e->acc.ea.v);
     free(e->acc.ev.v);

@@ -57,7 +57,10 @@ static void help(void)
 "  --refine            parabolic sub-bin refinement of the correlation minimum\n"
 "  --compensate        pattern-compensated distance power (docs/model.md)\n"
 "Controller:\n"
-"  --strategy S        optimistic | pragmatic | baseline (default pragmatic)\n"
+"  --strategy S        optimistic | pragmatic | baseline | blended (default pragmatic)\n"
+"  --standoff M        stand-off distance d*, m: the LQR regulates d - d* (default 1)\n"
+"  --paper             the paper's tracker: no stand-off, no following behaviour (hold, turn\n"
+"                      discipline, lost-Leader mode, filtered v_L^e; docs/model.md)\n"
 "  --dt S              decision period of the state update, s (default %g, the built-in design)\n"
 "  --vl-max M/S        Leader's top speed, m/s (default %g)\n"
 "  --vf-max M/S        TrackBot's top speed, m/s (default 1.8 x --vl-max)\n"
@@ -102,6 +105,9 @@ typedef struct {
     double dt, vl, vf;
     int have_dt, have_vl, have_vf;
     int mpc;
+    int paper;
+    double standoff;
+    int have_standoff;
     unsigned long seed;
     int jsonl;
     int truth;
@@ -121,7 +127,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
 {
     enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
            O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
-           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS };
+           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS, O_PAPER, O_STANDOFF };
     static const struct option lo[] = {
         { "pattern", required_argument, NULL, O_PATTERN }, { "d0", required_argument, NULL, O_D0 },
         { "pref", required_argument, NULL, O_PREF },       { "eta", required_argument, NULL, O_ETA },
@@ -136,6 +142,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
         { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
         { "no-turns", no_argument, NULL, O_NOTURNS },
+        { "paper", no_argument, NULL, O_PAPER },           { "standoff", required_argument, NULL, O_STANDOFF },
         { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
         PUBLISH_REPLAY_LONG_OPTIONS, /* publishing */
         { NULL, 0, NULL, 0 }
@@ -186,6 +193,11 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_VL: o->vl = parse_num_opt("vl-max", optarg, 0.0, 1); o->have_vl = 1; break;
         case O_VF: o->vf = parse_num_opt("vf-max", optarg, 0.0, 1); o->have_vf = 1; break;
         case O_MPC: o->mpc = 1; break;
+        case O_PAPER: o->paper = 1; break;
+        case O_STANDOFF:
+            o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, ARREST_D_LIMIT_M);
+            o->have_standoff = 1;
+            break;
         case O_SEED: o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L); break;
         case O_FORMAT:
             o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
@@ -443,7 +455,17 @@ static void setup_tracker(replay_t *r)
 {
     arrest_tracker_config_t *cfg = &r->cfg;
     arrest_err_t e;
-    arrest_tracker_config_default(cfg, r->o.strategy);
+    if (r->o.paper && r->o.strategy == ARREST_STRATEGY_BLENDED) {
+        usage_error("--paper: the blended strategy is not in the paper");
+    }
+    if (r->o.paper) {
+        arrest_tracker_config_paper(cfg, r->o.strategy);
+    } else {
+        arrest_tracker_config_default(cfg, r->o.strategy);
+    }
+    if (r->o.have_standoff) {
+        cfg->standoff_m = (arrest_real_t)r->o.standoff;
+    }
     cfg->aoa = r->o.aoa;
     cfg->compensate_distance = (uint8_t)r->o.compensate;
     cfg->mpc_enable = (uint8_t)r->o.mpc;

@@ -21,7 +21,9 @@ extern "C" {
 typedef enum {
     ARREST_STRATEGY_OPTIMISTIC = 0, /**< eq. (12): the Leader is assumed static */
     ARREST_STRATEGY_PRAGMATIC = 1,  /**< eq. (13): the Leader keeps its observed speed */
-    ARREST_STRATEGY_BASELINE = 2    /**< Section VII-B: basic correlation, no filter, v = min(v_F^max, d/dt) */
+    ARREST_STRATEGY_BASELINE = 2,   /**< Section VII-B: basic correlation, no filter, v = min(v_F^max, d/dt) */
+    ARREST_STRATEGY_BLENDED = 3     /**< extension (Section XI): Optimistic and Pragmatic weighted by
+                                         the confidence of the filtered Leader speed */
 } arrest_strategy_t;
 
 /** One speed observation. */

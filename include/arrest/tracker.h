@@ -44,7 +44,50 @@ typedef struct {
     arrest_real_t v_f_max_mps;     /**< TrackBot's top speed, m/s, > 0 */
     arrest_gains_t gains;          /**< K and L (ignored by Baseline) */
     uint32_t seed;                 /**< seed of the Multipath Angle Correction's generator */
+    /* Following behaviour, an extension beyond the paper (docs/model.md, "Following behaviour") */
+    arrest_real_t standoff_m;      /**< stand-off distance d*, m, >= 0: the LQR regulates d - d*
+                                        (default 1.0; the paper: 0) */
+    uint8_t follow;                /**< 1: arrival and hold, turn discipline, lost-Leader mode and
+                                        the filtered v_L^e (default 1; the paper: 0) */
+    uint8_t lost_k1;               /**< misses before predict-only decays the speed (default 2) */
+    uint8_t lost_k2;               /**< misses before the TrackBot stops (default 5) */
+    uint8_t lost_k3;               /**< misses before it searches, rotating in place (default 10) */
+    arrest_real_t lost_decay;      /**< speed factor per miss from k1 on, in [0, 0.5] (default 0.5) */
+    arrest_real_t search_turn_deg; /**< rotation per period while searching, deg (default 60) */
+    arrest_real_t hold_tol_m;      /**< hold when |d^ - d*| is within this, m (default 0.3) */
+    arrest_real_t hold_band_deg;   /**< dead band: in hold, turn only beyond this bearing (default 20) */
+    arrest_real_t static_on_mps;   /**< Leader judged static below this filtered speed (default 0.2) */
+    arrest_real_t static_off_mps;  /**< ... and moving again above this one (default 0.4) */
+    arrest_real_t poor_turn_deg;   /**< largest bearing correction one poor sweep may make (default 45) */
+    arrest_real_t poor_contrast;   /**< a sweep is poor below this AoA contrast ... (default 0.2) */
+    arrest_real_t poor_margin;     /**< ... or this AoA margin (default 0.1) */
+    arrest_real_t vl_alpha;        /**< alpha of the Leader position/velocity filter (default 0.5) */
+    arrest_real_t vl_beta;         /**< beta of that filter (default 0.1) */
+    uint8_t stop_safe;             /**< 1: never drive closer than d* - hold_tol to where the Leader
+                                        is now within one period (default 1) */
 } arrest_tracker_config_t;
+
+/** Following mode of a period (arrest_tracker_result_t::mode). */
+typedef enum {
+    ARREST_MODE_TRACK = 0,   /**< following on a usable observation (or fewer than k1 misses) */
+    ARREST_MODE_HOLD = 1,    /**< arrived at a static Leader: stopped, turns beyond the dead band */
+    ARREST_MODE_PREDICT = 2, /**< k1 or more misses: prediction only, decaying speed */
+    ARREST_MODE_STOP = 3,    /**< k2 or more misses: stopped */
+    ARREST_MODE_SEARCH = 4   /**< k3 or more misses: rotating in place until reacquired */
+} arrest_mode_t;
+
+/** Leader filter and lost-Leader counters of the following behaviour. */
+typedef struct {
+    arrest_real_t p[2];      /**< Leader position in R_F, m */
+    arrest_real_t v[2];      /**< Leader velocity in R_F, m/s */
+    arrest_real_t inn_var;   /**< running mean of the squared position innovation, m^2 per axis */
+    arrest_real_t th_last;   /**< last observed bearing, carried into the current frame, rad */
+    uint8_t limited;         /**< 1: the last observed bearing was limited */
+    uint8_t have;            /**< 0: no position yet */
+    uint8_t is_static;       /**< 1: the Leader is judged static */
+    uint8_t hold;            /**< 1: holding */
+    uint8_t misses;          /**< consecutive periods without a usable observation (saturates) */
+} arrest_follow_t;
 
 /** Tracker state. Caller-owned; initialise with arrest_tracker_init(). */
 typedef struct {
@@ -65,6 +108,7 @@ typedef struct {
     uint8_t hist_n;                          /**< valid entries of d_hist */
     arrest_rng_t rng;
     arrest_aoa_work_t aoa_work;              /**< workspace of the fast AoA estimator */
+    arrest_follow_t follow;                  /**< following behaviour (cfg.follow) */
 } arrest_tracker_t;
 
 /** Result flags. */
@@ -75,6 +119,9 @@ typedef struct {
 #define ARREST_TRK_CLAMP_LOW 0x10u    /**< speed command limited to 0 (the robot never reverses) */
 #define ARREST_TRK_CLAMP_HIGH 0x20u   /**< speed command limited to v_F^max */
 #define ARREST_TRK_RANDOMISED 0x40u   /**< Multipath Angle Correction chose a random heading */
+#define ARREST_TRK_MODE_SHIFT 8       /**< bits 8-10 of the flags: the arrest_mode_t of the period, so
+                                           that every output of the flags carries it */
+#define ARREST_TRK_MODE_MASK 0x700u   /**< (flags & MASK) >> SHIFT is the mode */
 
 /** Everything one period computed. Angles in degrees, counter-clockwise positive, in R_F[n]. */
 typedef struct {
@@ -94,6 +141,10 @@ typedef struct {
     arrest_real_t turn_deg;     /**< command: rotate the chassis by this, degrees */
     arrest_real_t v_f_cmd_mps;  /**< command: then drive forward at this speed, m/s, [0, v_F^max] */
     arrest_real_t duration_s;   /**< ... for this long (delta t), s */
+    uint32_t mode;              /**< arrest_mode_t of this period (always ARREST_MODE_TRACK without
+                                     cfg.follow) */
+    arrest_real_t v_l_var;      /**< variance of the filtered v_L^e, (m/s)^2 (0 without cfg.follow) */
+    arrest_real_t blend_w;      /**< Blended: weight of Pragmatic in [0, 1] (else 0 or 1) */
 } arrest_tracker_result_t;
 
 /**
@@ -104,6 +155,13 @@ typedef struct {
  * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (unknown strategy; cfg zeroed)
  */
 arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy);
+
+/**
+ * @brief The paper's tracker: arrest_tracker_config_default() without the following behaviour
+ *        (stand-off 0, follow 0), which reproduces the paper's equations exactly.
+ * @return as arrest_tracker_config_default(); ARREST_ERR_PARAM for Blended (not in the paper)
+ */
+arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_strategy_t strategy);
 
 /**
  * @brief Initialise a tracker.

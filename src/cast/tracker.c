@@ -6,6 +6,67 @@
 #include <string.h>
 
 #include "../core/mathx.h"
+#include "follow.h"
+
+static int strategy_known(arrest_strategy_t s)
+{
+    return s == ARREST_STRATEGY_OPTIMISTIC || s == ARREST_STRATEGY_PRAGMATIC ||
+           s == ARREST_STRATEGY_BASELINE || s == ARREST_STRATEGY_BLENDED;
+}
+
+/* docs/model.md, "Following behaviour": the defaults and why */
+static void follow_defaults(arrest_tracker_config_t *cfg)
+{
+    cfg->standoff_m = ARREST_R(1.0);
+    cfg->follow = 1;
+    cfg->lost_k1 = 2;
+    cfg->lost_k2 = 5;
+    cfg->lost_k3 = 10;
+    cfg->lost_decay = ARREST_R(0.5);
+    cfg->search_turn_deg = ARREST_R(60.0);
+    cfg->hold_tol_m = ARREST_R(0.3);
+    cfg->hold_band_deg = ARREST_R(20.0);
+    cfg->static_on_mps = ARREST_R(0.2);
+    cfg->static_off_mps = ARREST_R(0.4);
+    cfg->poor_turn_deg = ARREST_R(45.0);
+    cfg->poor_contrast = ARREST_R(0.2);
+    cfg->poor_margin = ARREST_R(0.1);
+    cfg->vl_alpha = ARREST_R(0.4);
+    cfg->vl_beta = ARREST_R(0.1);
+    cfg->stop_safe = 1;
+}
+
+/* The following behaviour's parameters: finite, and in their ranges. */
+static arrest_err_t follow_check(const arrest_tracker_config_t *c)
+{
+    const arrest_real_t v[] = { c->standoff_m, c->lost_decay, c->search_turn_deg, c->hold_tol_m,
+                                c->hold_band_deg, c->static_on_mps, c->static_off_mps,
+                                c->poor_turn_deg, c->poor_contrast, c->poor_margin, c->vl_alpha,
+                                c->vl_beta };
+    uint32_t i;
+    for (i = 0; i < sizeof(v) / sizeof(v[0]); i++) {
+        if (!arrest_isfinite(v[i])) {
+            return ARREST_ERR_NONFINITE;
+        }
+    }
+    if (c->standoff_m < ARREST_R(0.0) || c->standoff_m > ARREST_R(ARREST_D_LIMIT_M)) {
+        return ARREST_ERR_PARAM;
+    }
+    if (!c->follow) {
+        return ARREST_OK;
+    }
+    if (c->lost_k1 < 1 || c->lost_k2 < c->lost_k1 || c->lost_k3 < c->lost_k2 ||
+        c->lost_decay < ARREST_R(0.0) || c->lost_decay > ARREST_R(0.5) ||
+        RFABS(c->search_turn_deg) > ARREST_R(180.0) || c->hold_tol_m < ARREST_R(0.0) ||
+        c->hold_band_deg < ARREST_R(0.0) || c->hold_band_deg > ARREST_R(180.0) ||
+        c->static_on_mps < ARREST_R(0.0) || c->static_off_mps < c->static_on_mps ||
+        c->poor_turn_deg <= ARREST_R(0.0) || c->poor_turn_deg > ARREST_R(180.0) ||
+        !(c->vl_alpha > ARREST_R(0.0) && c->vl_alpha < ARREST_R(1.0)) ||
+        !(c->vl_beta > ARREST_R(0.0) && c->vl_beta < ARREST_R(2.0) * c->vl_alpha)) {
+        return ARREST_ERR_PARAM;
+    }
+    return ARREST_OK;
+}
 
 arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy)
 {
@@ -16,12 +77,13 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
         return ARREST_ERR_NULL;
     }
     memset(cfg, 0, sizeof(*cfg));
-    if (strategy != ARREST_STRATEGY_OPTIMISTIC && strategy != ARREST_STRATEGY_PRAGMATIC &&
-        strategy != ARREST_STRATEGY_BASELINE) {
+    if (!strategy_known(strategy)) {
         return ARREST_ERR_PARAM;
     }
-    /* Baseline needs no gains; it still takes the design's dt and v_F^max */
+    /* Baseline needs no gains; it still takes the design's dt and v_F^max. Blended runs with the
+     * Pragmatic design (docs/model.md, "Blended strategy") */
     err = arrest_gains_builtin(strategy == ARREST_STRATEGY_BASELINE ? ARREST_STRATEGY_OPTIMISTIC
+                              : strategy == ARREST_STRATEGY_BLENDED ? ARREST_STRATEGY_PRAGMATIC
                                                                     : strategy,
                                &g);
     if (err != ARREST_OK) {
@@ -41,6 +103,22 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
     cfg->v_f_max_mps = g.v_f_max_mps;
     cfg->gains = g;
     cfg->seed = 1u;
+    follow_defaults(cfg);
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_strategy_t strategy)
+{
+    arrest_err_t err = arrest_tracker_config_default(cfg, strategy);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (strategy == ARREST_STRATEGY_BLENDED) {
+        memset(cfg, 0, sizeof(*cfg));
+        return ARREST_ERR_PARAM; /* not in the paper */
+    }
+    cfg->standoff_m = ARREST_R(0.0);
+    cfg->follow = 0;
     return ARREST_OK;
 }
 
@@ -48,6 +126,7 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
                                  const arrest_pattern_t *pattern)
 {
     const arrest_tracker_config_t *c = cfg;
+    arrest_err_t err;
     uint32_t i;
     uint32_t j;
     if (trk == NULL) {
@@ -74,9 +153,12 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
         c->mpc_eps_m < ARREST_R(0.0) || c->mpc_k < 1 || c->mpc_k > ARREST_MPC_MAX_K) {
         return ARREST_ERR_PARAM;
     }
-    if (c->strategy != ARREST_STRATEGY_OPTIMISTIC && c->strategy != ARREST_STRATEGY_PRAGMATIC &&
-        c->strategy != ARREST_STRATEGY_BASELINE) {
+    if (!strategy_known(c->strategy)) {
         return ARREST_ERR_PARAM;
+    }
+    err = follow_check(c);
+    if (err != ARREST_OK) {
+        return err;
     }
     if ((c->aoa.method != ARREST_AOA_BASIC && c->aoa.method != ARREST_AOA_CLUSTER &&
          c->aoa.method != ARREST_AOA_WEIGHTED) ||
@@ -207,11 +289,111 @@ static void step_baseline(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_tr
     res->turn_deg = res->aoa_obs_deg;
     trk->lqg.x[ARREST_S_THETA] = ARREST_R(0.0);
     trk->turn_cmd_prev = arrest_deg2rad(res->turn_deg);
-    res->v_f_cmd_mps = clamp_speed(trk, res->d_obs_m / trk->cfg.dt_s, &res->flags);
+    res->v_f_cmd_mps =
+        clamp_speed(trk, (res->d_obs_m - trk->cfg.standoff_m) / trk->cfg.dt_s, &res->flags);
     res->v_rel_est_mps = res->v_f_cmd_mps;
 }
 
-/* CAST for Optimistic and Pragmatic. */
+/* The speed observation of eq. (12) or (13) (both, weighted by w, for Blended) and v_L^e[n+1]. */
+static void observe_speed(arrest_tracker_t *trk, arrest_real_t th, arrest_real_t alpha,
+                          arrest_real_t v_f, arrest_tracker_result_t *res)
+{
+    const arrest_tracker_config_t *c = &trk->cfg;
+    arrest_speed_obs_t opt;
+    arrest_real_t w = c->strategy == ARREST_STRATEGY_PRAGMATIC ? ARREST_R(1.0) : ARREST_R(0.0);
+    if (c->strategy == ARREST_STRATEGY_BLENDED) {
+        w = arrest_follow_weight(&trk->follow, c);
+    }
+    res->blend_w = w;
+    if (c->strategy != ARREST_STRATEGY_PRAGMATIC) {
+        /* eq. (12) with d^e[n], v_rel^e[n] the LQG prior for period n */
+        res->d_e_m = trk->lqg.x[ARREST_S_D];
+        (void)arrest_speed_optimistic(res->d_obs_m, th, res->d_e_m, trk->lqg.x[ARREST_S_V],
+                                      c->dt_s, &opt);
+        res->speed = opt;
+    }
+    if (c->strategy != ARREST_STRATEGY_OPTIMISTIC) {
+        /* eq. (13) with d^e[n] = the Leader's last estimated position seen from where the
+         * TrackBot now is: it turned to face it, then drove v_F[n] * dt towards it */
+        res->d_e_m = trk->d_post_prev * RCOS(alpha) - c->dt_s * v_f;
+        (void)arrest_speed_pragmatic_xy(res->d_obs_m, th, res->d_e_m,
+                                        trk->d_post_prev * RSIN(alpha), v_f, c->dt_s, &res->speed);
+    }
+    if (c->strategy == ARREST_STRATEGY_BLENDED) {
+        res->speed.v_rel_mps = opt.v_rel_mps + w * (res->speed.v_rel_mps - opt.v_rel_mps);
+        res->speed.v_l_next_mps *= w;
+    }
+}
+
+/* The first observation, or the first after the Leader was lost for k2 periods or more:
+ * S^ = (d^m, 0, theta^m), v_L^e = 0 */
+static void start_state(arrest_tracker_t *trk, arrest_tracker_result_t *res)
+{
+    arrest_real_t x0[3];
+    x0[0] = res->d_obs_m;
+    x0[1] = ARREST_R(0.0);
+    x0[2] = arrest_deg2rad(res->aoa_obs_deg);
+    (void)arrest_lqg_init(&trk->lqg, trk->cfg.dt_s, x0);
+    trk->v_l_est = ARREST_R(0.0);
+    trk->initialised = 1;
+    res->flags |= ARREST_TRK_INIT;
+    result_state(res->x_prior, trk->lqg.x);
+    if (trk->cfg.follow) {
+        arrest_follow_start(&trk->follow, x0[0], x0[2]);
+    }
+}
+
+/* Prior and posterior of a period after the first. */
+static void estimate(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t v_f,
+                     arrest_tracker_result_t *res)
+{
+    const arrest_tracker_config_t *c = &trk->cfg;
+    arrest_lqg_t *q = &trk->lqg;
+    /* The prior from the motion actually made: after turning, the last estimate lies at
+     * alpha = theta^[n-1] - turn from the heading (0 when the commanded turn was made), and
+     * the TrackBot drove v_F[n] along it. With the command executed this is exactly
+     * S^- = A S^ + B U of eq. (4); docs/model.md, "Prior". */
+    arrest_real_t turn_done = trk->turn_done_set ? trk->turn_done : trk->turn_cmd_prev;
+    arrest_real_t alpha = arrest_wrap_rad(trk->theta_post_prev - turn_done);
+    arrest_real_t v_along = v_f * RCOS(alpha);
+    arrest_real_t obs[3];
+    q->x[ARREST_S_THETA] = alpha;
+    q->u[ARREST_S_THETA] = ARREST_R(0.0);
+    q->u[ARREST_S_V] = v_along - trk->v_l_est - q->x[ARREST_S_V];
+    (void)arrest_lqg_predict(q);
+    result_state(res->x_prior, q->x);
+    if (c->follow) {
+        arrest_follow_predict(&trk->follow, turn_done, v_f, c->dt_s);
+    }
+    if (obs_err != ARREST_OK) {
+        res->flags |= ARREST_TRK_PREDICT_ONLY;
+        return;
+    }
+    obs[2] = arrest_deg2rad(res->aoa_obs_deg);
+    if (c->follow) {
+        const arrest_aoa_result_t *aoa = (res->flags & ARREST_TRK_EXTERNAL) ? NULL : &res->aoa;
+        obs[2] = arrest_follow_bearing(&trk->follow, c, aoa, obs[2], q->x[ARREST_S_THETA],
+                                       q->x[ARREST_S_D]);
+        arrest_follow_update(&trk->follow, c, res->d_obs_m, obs[2]);
+    }
+    observe_speed(trk, obs[2], alpha, v_f, res);
+    obs[0] = res->d_obs_m;
+    obs[1] = res->speed.v_rel_mps;
+    if (arrest_lqg_update(q, &c->gains, obs) != ARREST_OK) {
+        res->flags |= ARREST_TRK_PREDICT_ONLY;
+        res->obs_err = ARREST_ERR_NONFINITE;
+        return;
+    }
+    trk->v_l_est = res->speed.v_l_next_mps;
+    if (c->follow && c->strategy != ARREST_STRATEGY_OPTIMISTIC) {
+        /* the filtered v_L^e replaces the raw one of eq. (13) (Blended: weighted) */
+        arrest_real_t v_los;
+        arrest_follow_vl(&trk->follow, c, &v_los, &res->v_l_var);
+        trk->v_l_est = c->strategy == ARREST_STRATEGY_BLENDED ? res->blend_w * v_los : v_los;
+    }
+}
+
+/* CAST for Optimistic, Pragmatic and Blended. */
 static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t v_f,
                      arrest_tracker_result_t *res)
 {
@@ -219,83 +401,48 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
     arrest_lqg_t *q = &trk->lqg;
     arrest_real_t turn;
     arrest_real_t v_cmd;
+    int restart = c->follow && trk->follow.misses >= c->lost_k2;
 
-    if (!trk->initialised) {
-        arrest_real_t x0[3];
+    if (!trk->initialised || (restart && obs_err == ARREST_OK)) {
         if (obs_err != ARREST_OK) {
             res->flags |= ARREST_TRK_PREDICT_ONLY | ARREST_TRK_NO_STATE;
             return;
         }
-        /* S^(0) = E(S(0)): the first observation, relative speed 0, v_L^e = 0 */
-        x0[0] = res->d_obs_m;
-        x0[1] = ARREST_R(0.0);
-        x0[2] = arrest_deg2rad(res->aoa_obs_deg);
-        (void)arrest_lqg_init(q, c->dt_s, x0);
-        trk->v_l_est = ARREST_R(0.0);
-        trk->initialised = 1;
-        res->flags |= ARREST_TRK_INIT;
-        result_state(res->x_prior, q->x);
+        start_state(trk, res);
     } else {
-        /* The prior from the motion actually made: after turning, the last estimate lies at
-         * alpha = theta^[n-1] - turn from the heading (0 when the commanded turn was made), and
-         * the TrackBot drove v_F[n] along it. With the command executed this is exactly
-         * S^- = A S^ + B U of eq. (4); docs/model.md, "Prior". */
-        arrest_real_t turn_done = trk->turn_done_set ? trk->turn_done : trk->turn_cmd_prev;
-        arrest_real_t alpha = arrest_wrap_rad(trk->theta_post_prev - turn_done);
-        arrest_real_t v_along = v_f * RCOS(alpha);
-        q->x[ARREST_S_THETA] = alpha;
-        q->u[ARREST_S_THETA] = ARREST_R(0.0);
-        q->u[ARREST_S_V] = v_along - trk->v_l_est - q->x[ARREST_S_V];
-        (void)arrest_lqg_predict(q);
-        result_state(res->x_prior, q->x);
-        if (obs_err == ARREST_OK) {
-            arrest_real_t obs[3];
-            arrest_real_t th = arrest_deg2rad(res->aoa_obs_deg);
-            if (c->strategy == ARREST_STRATEGY_OPTIMISTIC) {
-                /* eq. (12) with d^e[n], v_rel^e[n] the LQG prior for period n */
-                res->d_e_m = q->x[ARREST_S_D];
-                (void)arrest_speed_optimistic(res->d_obs_m, th, res->d_e_m, q->x[ARREST_S_V],
-                                              c->dt_s, &res->speed);
-            } else {
-                /* eq. (13) with d^e[n] = the Leader's last estimated position seen from where the
-                 * TrackBot now is: it turned to face it, then drove v_F[n] * dt towards it */
-                res->d_e_m = trk->d_post_prev * RCOS(alpha) - c->dt_s * v_f;
-                (void)arrest_speed_pragmatic_xy(res->d_obs_m, th, res->d_e_m,
-                                                trk->d_post_prev * RSIN(alpha), v_f, c->dt_s,
-                                                &res->speed);
-            }
-            obs[0] = res->d_obs_m;
-            obs[1] = res->speed.v_rel_mps;
-            obs[2] = th;
-            if (arrest_lqg_update(q, &c->gains, obs) == ARREST_OK) {
-                trk->v_l_est = res->speed.v_l_next_mps;
-            } else {
-                res->flags |= ARREST_TRK_PREDICT_ONLY;
-                res->obs_err = ARREST_ERR_NONFINITE;
-            }
-        } else {
-            res->flags |= ARREST_TRK_PREDICT_ONLY;
-        }
+        estimate(trk, obs_err, v_f, res);
+    }
+    if (c->follow) {
+        arrest_follow_count(&trk->follow, c, (res->flags & ARREST_TRK_PREDICT_ONLY) == 0);
     }
     result_state(res->x_post, q->x);
     trk->d_post_prev = q->x[ARREST_S_D];
     trk->theta_post_prev = q->x[ARREST_S_THETA];
 
-    /* rotation tweak (Section IV-A): turn by theta^, set theta^ = 0, then the LQR */
+    /* rotation tweak (Section IV-A): turn by theta^, set theta^ = 0, then the LQR on d - d* */
     (void)arrest_lqg_rotate(q, &turn);
-    trk->turn_cmd_prev = turn;
-    res->turn_deg = arrest_rad2deg(turn);
+    q->x[ARREST_S_D] -= c->standoff_m;
     (void)arrest_lqg_control(q, &c->gains);
+    q->x[ARREST_S_D] += c->standoff_m;
 
     /* strategic speed controller: v_F[n+1] = v_L^e[n+1] + v_rel^e[n+1], v_rel^e[n+1] = v_rel^e + u_2 */
     res->v_l_est_mps = trk->v_l_est;
     res->v_rel_est_mps = q->x[ARREST_S_V] + q->u[ARREST_S_V];
     v_cmd = clamp_speed(trk, trk->v_l_est + res->v_rel_est_mps, &res->flags);
-    if (res->flags & (ARREST_TRK_CLAMP_LOW | ARREST_TRK_CLAMP_HIGH)) {
+    if (c->follow) {
+        res->mode = arrest_follow_command(&trk->follow, c, trk->d_post_prev,
+                                          trk->theta_post_prev, &turn, &v_cmd);
+        res->flags |= res->mode << ARREST_TRK_MODE_SHIFT;
+        /* the bearing left after the turn actually commanded */
+        q->x[ARREST_S_THETA] = arrest_wrap_rad(trk->theta_post_prev - turn);
+    }
+    if (res->flags & (ARREST_TRK_CLAMP_LOW | ARREST_TRK_CLAMP_HIGH) || res->mode != 0) {
         /* the robot will move at v_cmd, not at the unconstrained speed; the next prior uses the
          * speed it reports (step_lqg), here we report the relative speed it will have */
         res->v_rel_est_mps = v_cmd - trk->v_l_est;
     }
+    trk->turn_cmd_prev = turn;
+    res->turn_deg = arrest_rad2deg(turn);
     res->v_f_cmd_mps = v_cmd;
 }
 

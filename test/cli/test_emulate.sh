@@ -94,25 +94,34 @@ check "same seed: the same Leader path for every strategy" sh -c \
     "test -s '$TMP/path-optimistic' && cmp '$TMP/path-optimistic' '$TMP/path-pragmatic' && \
      cmp '$TMP/path-optimistic' '$TMP/path-baseline'"
 check "--steps: one row per period and strategy, every row as wide as the header" awk -F, '
-    NR == 1 { n = NF; next } NF != n { exit 1 } { rows++ } END { exit !(rows == 900) }' "$TMP/s1.csv"
+    NR == 1 { n = NF; next } NF != n { exit 1 } { rows++ } END { exit !(rows == 1200) }' "$TMP/s1.csv"
 check "--cdf: 201 quantiles per strategy, non-decreasing" awk -F, '
     NR == 1 { next } { k = $1; if (k == p && ($7 < d || $8 < e)) exit 1; p = k; d = $7; e = $8; n[k]++ }
     END { exit !(n["optimistic"] == 201 && n["pragmatic"] == 201 && n["baseline"] == 201) }' "$TMP/c1.csv"
 
 # ---- a static Leader is reached and held -------------------------------------------------------
-for s in optimistic pragmatic baseline; do
-    "$EMU" -s "$s" --leader-static --init-dist-m 6 --periods 100 --steps "$TMP/static-$s.csv" \
-        > /dev/null
-    res=$(awk -F, 'NR == 1 { next } { d = $17; p = $8 }
-        p <= 10 && d < 1 && reach == "" { reach = p }
+# the paper's tracker drives the distance towards 0: within 1 m; the default one stops at the
+# stand-off d* = 1 m: within d* + 0.3 m (the hold tolerance), never closer than 0.3 m
+for s in optimistic pragmatic baseline paper-optimistic paper-pragmatic paper-baseline; do
+    case $s in
+    paper-*) st=${s#paper-}; flag=--paper; lim=1; near=0 ;;
+    *) st=$s; flag=; lim=1.3; near=0.3 ;;
+    esac
+    "$EMU" -s "$st" $flag --leader-static --init-dist-m 6 --periods 100 \
+        --steps "$TMP/static-$s.csv" > /dev/null
+    res=$(awk -F, -v lim="$lim" 'NR == 1 { next } { d = $17; p = $8 }
+        p <= 10 && d < lim + 0 && reach == "" { reach = p }
         p > 10 && d > mx { mx = d }
-        END { printf "%s %.3f", reach == "" ? "never" : reach, mx }' "$TMP/static-$s.csv")
-    reach=${res% *}
-    held=${res#* }
-    if [ "$reach" != never ] && lt "$held" 1; then
-        ok "static Leader 6 m away, $s: within 1 m at period $reach, at most $held m after period 10"
+        p > 10 && (mn == "" || d < mn) { mn = d }
+        END { printf "%s %.3f %.3f", reach == "" ? "never" : reach, mx, mn }' "$TMP/static-$s.csv")
+    reach=${res%% *}
+    rest=${res#* }
+    held=${rest% *}
+    closest=${rest#* }
+    if [ "$reach" != never ] && lt "$held" "$lim" && ge "$closest" "$near"; then
+        ok "static Leader 6 m away, $s: within $lim m at period $reach, $closest..$held m after period 10"
     else
-        bad "static Leader 6 m away, $s: reached at period $reach, max distance after period 10: $held m"
+        bad "static Leader 6 m away, $s: reached at period $reach, $closest..$held m after period 10"
     fi
 done
 
@@ -139,11 +148,11 @@ fi
 "$EMU" --scan concurrent --vl-max 1 --runs 10 --periods 500 --format csv > "$TMP/conc.csv"
 info "--scan concurrent, same setting: mean distance Optimistic $(col "$TMP/conc.csv" optimistic d_mean_m), Pragmatic $(col "$TMP/conc.csv" pragmatic d_mean_m), Baseline $(col "$TMP/conc.csv" baseline d_mean_m) m"
 
-# ---- controlled errors: zero error tracks best -------------------------------------------------
-"$EMU" -s pragmatic,baseline --ctrl-dist-err -1:1:1 --ctrl-angle-err 0 --runs 5 --periods 500 \
-    --format csv > "$TMP/cd.csv"
-"$EMU" -s pragmatic,baseline --ctrl-dist-err 0 --ctrl-angle-err 0:40:20 --runs 5 --periods 500 \
-    --format csv > "$TMP/ca.csv"
+# ---- controlled errors: zero error tracks best (the paper's tracker, which minimises d) ---------
+"$EMU" -s pragmatic,baseline --paper --ctrl-dist-err -1:1:1 --ctrl-angle-err 0 --runs 5 \
+    --periods 500 --format csv > "$TMP/cd.csv"
+"$EMU" -s pragmatic,baseline --paper --ctrl-dist-err 0 --ctrl-angle-err 0:40:20 --runs 5 \
+    --periods 500 --format csv > "$TMP/ca.csv"
 for s in pragmatic baseline; do
     z=$(awk -F, -v s="$s" '$1 == s && $10 == 0 && $11 == 0 { print $18; exit }' "$TMP/cd.csv")
     worse=$(awk -F, -v s="$s" -v z="$z" '$1 == s && !($10 == 0 && $11 == 0) && $18 + 0 <= z + 0 {
@@ -161,17 +170,18 @@ check "controlled errors: source ctrl, no environment" awk -F, 'NR > 1 && ($2 !=
 # ---- sweeps ------------------------------------------------------------------------------------
 "$EMU" --vl-max 0.5:1:0.5 --vf-ratio 0.8:1.2:0.2 --periods 50 --format csv > "$TMP/sw.csv" 2> "$TMP/sw.err"
 check "sweep exits 0 with an infeasible Pragmatic row" test $? -eq 0
-check "sweep: 2 x 3 settings x 3 strategies rows, all as wide as the header" awk -F, '
-    NR == 1 { n = NF; next } NF != n { exit 1 } { rows++ } END { exit !(rows == 18) }' "$TMP/sw.csv"
-check "sweep: Pragmatic infeasible exactly where v_F^max <= v_L^max" awk -F, '
-    NR == 1 { next } $1 == "pragmatic" { inf = ($15 == 0); if (inf != ($7 <= 1.0000001)) exit 1 }
-    $1 != "pragmatic" && $15 != 1 { exit 1 }' "$TMP/sw.csv"
+check "sweep: 2 x 3 settings x 4 strategies rows, all as wide as the header" awk -F, '
+    NR == 1 { n = NF; next } NF != n { exit 1 } { rows++ } END { exit !(rows == 24) }' "$TMP/sw.csv"
+check "sweep: Pragmatic and Blended infeasible exactly where v_F^max <= v_L^max" awk -F, '
+    NR == 1 { next } $1 == "pragmatic" || $1 == "blended" {
+        inf = ($15 == 0); if (inf != ($7 <= 1.0000001)) exit 1; next }
+    $15 != 1 { exit 1 }' "$TMP/sw.csv"
 check "sweep: the infeasible row says why" grep -q 'pragmatic.*no gains.*v_F^max' "$TMP/sw.csv"
 "$EMU" -s pragmatic --vl-max 1 --vf-ratio 1 --periods 10 > "$TMP/inf.json"
 check "JSON: infeasible Pragmatic row with feasible false and a reason" \
     grep -q '"feasible":false,"reason":"no gains' "$TMP/inf.json"
 check "JSON Lines: one object per strategy" sh -c \
-    "test \$('$EMU' --periods 20 | grep -c '^{\"strategy\":.*}\$') -eq 3"
+    "test \$('$EMU' --periods 20 | grep -c '^{\"strategy\":.*}\$') -eq 4"
 
 # ---- the channel model's presets are arrest-synth's ---------------------------------------------
 for env in open hallway office home; do
@@ -224,7 +234,7 @@ usage "vf-ratio" --vf-ratio 0
 usage "unknown environment 'mars'" --env mars
 usage "unknown environment" --env mars --print-channel
 usage "not calib or model" --channel foo
-usage "not optimistic, pragmatic, baseline or all" --strategy fast
+usage "not optimistic, pragmatic, baseline, blended or all" --strategy fast
 usage "exclude each other" --vf-max 2 --vf-ratio 2
 usage "periods" --periods 0
 usage "runs" --runs 0

@@ -23,7 +23,7 @@ ENVS="open hallway office home"
 # 1. expected outputs
 for env in $ENVS; do
     for kind in track sparse; do
-        if ! "$BIN/arrest-replay" --calib "traces/$env-calib.csv" "traces/$env-$kind.csv" > "$T/$env-$kind.csv" 2>"$T/err"; then
+        if ! "$BIN/arrest-replay" --paper --calib "traces/$env-calib.csv" "traces/$env-$kind.csv" > "$T/$env-$kind.csv" 2>"$T/err"; then
             bad "replay $env-$kind failed: $(cat "$T/err")"
             continue
         fi

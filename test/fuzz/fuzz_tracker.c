@@ -95,7 +95,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint8_t c0 = fuzz_u8(&in), c1 = fuzz_u8(&in);
     int periods = 0;
 
-    FUZZ_CHECK(arrest_tracker_config_default(&cfg, (arrest_strategy_t)(c0 % 3u)) == ARREST_OK);
+    uint8_t c2 = fuzz_u8(&in);
+
+    FUZZ_CHECK(arrest_tracker_config_default(&cfg, (arrest_strategy_t)(c0 % 4u)) == ARREST_OK);
+    cfg.follow = (uint8_t)(c2 & 1u); /* the following behaviour, or the paper's tracker */
+    cfg.standoff_m = (arrest_real_t)(c2 >> 1) * ARREST_R(0.05);
     cfg.aoa.method = (arrest_aoa_method_t)((c0 >> 2) % 3u);
     cfg.aoa.metric = (arrest_metric_t)((c0 >> 4) & 1u);
     cfg.aoa.refine = (uint8_t)((c0 >> 5) & 1u);
