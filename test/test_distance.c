@@ -89,6 +89,36 @@ static void test_eta_pairwise(void **state)
     assert_int_equal(arrest_eta_pairwise(d, p, 5, ARREST_R(1.0), &eta, &pref), ARREST_ERR_NONFINITE);
 }
 
+/* Regression: two sweeps 10 um apart gave eta 2,460,436, and a distance of 1e38 m moved P_ref
+ * by 41 dB; now pairs closer than ARREST_CALIB_MIN_D_RATIO are skipped, distances beyond
+ * ARREST_D_LIMIT_M refused and an eta above ARREST_ETA_MAX is a calibration error. */
+static void test_eta_pairwise_bounds(void **state)
+{
+    arrest_real_t d[3] = { ARREST_R(2.0), ARREST_R(2.00001), ARREST_R(4.0) };
+    arrest_real_t p[3] = { ARREST_R(-46.0), ARREST_R(-47.0), ARREST_R(-52.0) };
+    arrest_real_t eta;
+    (void)state;
+    /* the near pair is skipped: the two pairs with the 4 m sweep remain */
+    assert_int_equal(arrest_eta_pairwise(d, p, 3, ARREST_R(1.0), &eta, NULL), 2);
+    assert_near(eta, 0.5 * (6.0 / (10.0 * log10(2.0)) + 5.0 / (10.0 * log10(4.0 / 2.00001))),
+                1e-4);
+    /* only the near pair: no information */
+    assert_int_equal(arrest_eta_pairwise(d, p, 2, ARREST_R(1.0), &eta, NULL), ARREST_ERR_CALIB);
+    /* 5 % apart: skipped too; 10.5 % apart: a pair */
+    d[1] = ARREST_R(2.1);
+    assert_int_equal(arrest_eta_pairwise(d, p, 2, ARREST_R(1.0), &eta, NULL), ARREST_ERR_CALIB);
+    d[1] = ARREST_R(2.21);
+    assert_int_equal(arrest_eta_pairwise(d, p, 2, ARREST_R(1.0), &eta, NULL), 1);
+    /* eta 23 (a 70 dB drop over a factor 2) is not a path-loss exponent */
+    p[1] = ARREST_R(-116.0);
+    d[1] = ARREST_R(4.0);
+    assert_int_equal(arrest_eta_pairwise(d, p, 2, ARREST_R(1.0), &eta, NULL), ARREST_ERR_CALIB);
+    assert_near(eta, 0.0, 0);
+    /* distances beyond the tracker's limit */
+    d[1] = ARREST_R(1e38);
+    assert_int_equal(arrest_eta_pairwise(d, p, 2, ARREST_R(1.0), &eta, NULL), ARREST_ERR_PARAM);
+}
+
 static void test_sweep_power(void **state)
 {
     /* Sweep from a pattern at P(boresight) = -50: the plain mean is -50 + mean(g) with a full
@@ -148,6 +178,7 @@ int main(void)
         cmocka_unit_test(test_inverse),
         cmocka_unit_test(test_eta_initial),
         cmocka_unit_test(test_eta_pairwise),
+        cmocka_unit_test(test_eta_pairwise_bounds),
         cmocka_unit_test(test_sweep_power),
         cmocka_unit_test(test_observe),
     };

@@ -308,9 +308,10 @@ static int load_calibration(const char *path, double *eta, double *pref, int *pa
     }
     e = arrest_eta_pairwise(dist, pw, n, ARREST_R(ARREST_D_REF_M), &e_out, &p_out);
     if (e < 0) {
-        snprintf(tr.r.err, sizeof(tr.r.err), "%s: cannot calibrate from %u sweeps: %s (need sweeps at "
-                 "two or more distinct distances, with power falling with distance)", path, n,
-                 arrest_strerror(e));
+        snprintf(tr.r.err, sizeof(tr.r.err), "%s: cannot calibrate from %u sweeps: %s (need "
+                 "sweeps at two or more distances at least %g %% apart, with power falling with "
+                 "distance, and an eta of at most %g)", path, n, arrest_strerror(e),
+                 100.0 * (ARREST_CALIB_MIN_D_RATIO - 1.0), ARREST_ETA_MAX);
         goto fail;
     }
     *eta = (double)e_out;
@@ -405,6 +406,12 @@ static int load_inputs(replay_t *r)
         }
         fprintf(stderr, "%s: calibration %s: eta %.4f, P_ref %.2f dBm (%d sweeps, %d pairs)\n", PROG,
                 r->o.calib, r->eta, r->pref, ns, pairs);
+        if ((long)ns * (ns - 1) / 2 > pairs) {
+            fprintf(stderr, "%s: calibration %s: %ld of %ld pairs skipped (distances less than "
+                    "%g %% apart carry no information on eta)\n", PROG, r->o.calib,
+                    (long)ns * (ns - 1) / 2 - pairs, (long)ns * (ns - 1) / 2,
+                    100.0 * (ARREST_CALIB_MIN_D_RATIO - 1.0));
+        }
         r->calibrated = 1;
     } else if (r->o.have_eta) {
         r->eta = r->o.eta;

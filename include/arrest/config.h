@@ -19,6 +19,9 @@
  *   ARREST_D_LIMIT_M        largest distance observation the tracker uses, m (default 10000):
  *                           beyond it (an absurd calibration, a garbage observation) the period is
  *                           predict-only
+ *   ARREST_CALIB_MIN_D_RATIO  calibration sweeps closer than this distance ratio form no pair
+ *                           (default 1.1)
+ *   ARREST_ETA_MAX          largest path-loss exponent a calibration may yield (default 10)
  *
  * Layer: core (uses libc/libm only).
  */
@@ -61,6 +64,18 @@
 
 #ifndef ARREST_D_LIMIT_M
 #define ARREST_D_LIMIT_M 10000.0
+#endif
+
+/* Calibration (arrest_eta_pairwise): two sweeps whose distances differ by less than this ratio
+ * form no pair (10 %: at eta 2 their powers differ by 0.8 dB, below the sweep-mean noise, and
+ * the pair's eta is noise divided by a near-zero log); an estimate above ARREST_ETA_MAX is not a
+ * path-loss exponent (free space 2, obstructed indoor links up to about 6). */
+#ifndef ARREST_CALIB_MIN_D_RATIO
+#define ARREST_CALIB_MIN_D_RATIO 1.1
+#endif
+
+#ifndef ARREST_ETA_MAX
+#define ARREST_ETA_MAX 10.0
 #endif
 
 #endif /* ARREST_CONFIG_H */

@@ -66,16 +66,18 @@ arrest_err_t arrest_eta_initial(arrest_real_t p_ref_dbm, arrest_real_t p0_dbm, a
 /**
  * @brief Section VII-A: eta as the average of the pairwise estimates
  *        eta_ij = (P_i - P_j) / (10 log10(d_j / d_i)) over all pairs of calibration sweeps at
- *        distinct distances, and P_ref as the mean of P_i + 10 eta log10(d_i / d_ref).
- * @param[in]  d_m      n known distances, m, > 0 (repeats allowed: equal distances form no pair)
+ *        distinct distances, and P_ref as the mean of P_i + 10 eta log10(d_i / d_ref). Two
+ *        sweeps whose distances differ by less than ARREST_CALIB_MIN_D_RATIO form no pair.
+ * @param[in]  d_m      n known distances, m, in (0, ARREST_D_LIMIT_M] (repeats allowed: equal
+ *                      or nearly equal distances form no pair)
  * @param[in]  p_dbm    n sweep-average powers, dBm
  * @param[in]  n        number of calibration sweeps
  * @param[in]  d_ref_m  reference distance, m, > 0
  * @param[out] eta      pairwise-average eta (0 on error)
  * @param[out] p_ref_dbm fitted P_ref (may be NULL)
  * @return number of pairs used (> 0) on success; ARREST_ERR_NULL, ARREST_ERR_NONFINITE,
- *         ARREST_ERR_PARAM (d <= 0 or d_ref <= 0), ARREST_ERR_CALIB (no two distinct distances,
- *         or eta not positive)
+ *         ARREST_ERR_PARAM (d <= 0, d > ARREST_D_LIMIT_M or d_ref <= 0), ARREST_ERR_CALIB (no
+ *         two distances ARREST_CALIB_MIN_D_RATIO apart, or eta not in (0, ARREST_ETA_MAX])
  */
 arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *p_dbm, uint32_t n,
                                  arrest_real_t d_ref_m, arrest_real_t *eta,

@@ -94,6 +94,7 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
     arrest_real_t acc = ARREST_R(0.0);
     arrest_real_t e;
     arrest_real_t pr = ARREST_R(0.0);
+    const arrest_real_t min_lr = RLOG10(ARREST_R(ARREST_CALIB_MIN_D_RATIO));
     if (eta != NULL) {
         *eta = ARREST_R(0.0);
     }
@@ -113,7 +114,7 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
         if (!arrest_isfinite(d_m[i]) || !arrest_isfinite(p_dbm[i])) {
             return ARREST_ERR_NONFINITE;
         }
-        if (d_m[i] <= ARREST_R(0.0)) {
+        if (d_m[i] <= ARREST_R(0.0) || d_m[i] > ARREST_R(ARREST_D_LIMIT_M)) {
             return ARREST_ERR_PARAM;
         }
     }
@@ -121,8 +122,8 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
         for (j = i + 1; j < n; j++) {
             /* eq. (7) with d_i in place of d_ref and P_i in place of P_ref */
             arrest_real_t lr = RLOG10(d_m[j] / d_m[i]);
-            if (RFABS(lr) < ARREST_R(1e-6)) {
-                continue; /* same distance: no information about eta */
+            if (RFABS(lr) < min_lr) {
+                continue; /* (nearly) the same distance: no information about eta */
             }
             acc += (p_dbm[i] - p_dbm[j]) / (ARREST_R(10.0) * lr);
             pairs++;
@@ -135,7 +136,7 @@ arrest_err_t arrest_eta_pairwise(const arrest_real_t *d_m, const arrest_real_t *
         return ARREST_ERR_CALIB;
     }
     e = acc / (arrest_real_t)pairs;
-    if (!(e > ARREST_R(0.0))) {
+    if (!(e > ARREST_R(0.0)) || e > ARREST_R(ARREST_ETA_MAX)) {
         return ARREST_ERR_CALIB;
     }
     for (i = 0; i < n; i++) {

@@ -90,5 +90,26 @@ for a in "--plot-sweep 1e20" "--plot-sweep 1.7" "--seed 1e30" "--seed -1" "--rat
         bad "arrest-replay $a: exit $rc (expected 2): $(head -c 200 "$T/re.err")"
 done
 
+# 6. calibration (R6; before: two sweeps 10 um apart gave eta 2,460,436, one sweep at 1e38 m
+#    moved P_ref from -49.4 to -8.4 dBm)
+cal_rows() { # cal_rows ID TRUE_D RSSI
+    awk -v s="$1" -v d="$2" -v p="$3" 'BEGIN { for (k = 0; k < 200; k++)
+        printf "%.3f,%d,%.1f,%d,%s\n", s + k / 200, s, -180 + k * 1.8, p - k % 3, d }'
+}
+{ echo "t_s,sweep,angle_deg,rssi_dbm,true_d_m"; cal_rows 0 2 -50; cal_rows 1 2.00001 -51; } \
+    > "$T/cal-near.csv"
+"$R" --calib "$T/cal-near.csv" "$T/turn-ok.csv" > /dev/null 2> "$T/re.err"
+rc=$?
+[ "$rc" = 1 ] && grep -q "cannot calibrate" "$T/re.err" && ok ||
+    bad "calibration from sweeps 10 um apart: exit $rc, $(head -c 200 "$T/re.err")"
+{ echo "t_s,sweep,angle_deg,rssi_dbm,true_d_m"; cal_rows 0 1 -40; cal_rows 1 2 -46;
+  cal_rows 2 1e38 -90; } > "$T/cal-far.csv"
+refuses "calibration sweep at 1e38 m" "$T/cal-far.csv" "true_d_m"
+{ echo "t_s,sweep,angle_deg,rssi_dbm,true_d_m"; cal_rows 0 1 -40; cal_rows 1 2 -46;
+  cal_rows 2 2.05 -47; } > "$T/cal-skip.csv"
+"$R" --calib "$T/cal-skip.csv" "$T/turn-ok.csv" > /dev/null 2> "$T/re.err" &&
+    grep -q "1 of 3 pairs skipped" "$T/re.err" && ok ||
+    bad "calibration: skipped pair not reported: $(head -c 300 "$T/re.err")"
+
 echo "test_writers: $pass passed, $fails failed"
 [ "$fails" = 0 ]
