@@ -9,6 +9,9 @@
 
 APPLICATION = arrest_beacon
 
+# The library layers this application runs (arrest.mk): the radio glue only needs core.
+export ARREST_RIOT_LAYERS := CORE
+
 include $(CURDIR)/../arrest-riot.mk
 
 BEACON_RATE ?= 200

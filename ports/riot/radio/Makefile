@@ -14,6 +14,10 @@ ifeq (,$(filter native native32 native64,$(BOARD)))
   DEVELHELP ?= 0
 endif
 
+# The library layers this application runs (arrest.mk): the link, protocol and ranging modules and
+# the sweep bins they use; no estimator, no tracker, no gains.
+export ARREST_RIOT_LAYERS := CORE CANE FW
+
 include $(CURDIR)/../arrest-riot.mk
 
 FEATURES_REQUIRED += periph_uart

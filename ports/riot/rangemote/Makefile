@@ -10,6 +10,9 @@
 
 APPLICATION = arrest_rangemote
 
+# The library layers this application runs (arrest.mk): the radio glue only needs core.
+export ARREST_RIOT_LAYERS := CORE
+
 include $(CURDIR)/../arrest-riot.mk
 
 PING_PIN ?=
