@@ -7,6 +7,8 @@
 #   TRACKBOT_ADDR   the TrackBot's 802.15.4 short address (default 54:42): the radio application
 #                   takes it, the beacon application sends to it
 #   RANGEMOTE_ADDR  the Leader's RangeMote short address (default 52:4d), the TDoA exchange peer
+#   LEADER_ADDR     the Leader's beacon short address (default 4c:45): the beacon sets it, the radio
+#                   application accepts beacons from it only
 #   BINDIRBASE      build directory (default <repo>/build/riot/<application>: the repository's
 #                   ignored build/ tree, never next to the sources)
 
@@ -44,6 +46,8 @@ endif
 
 TRACKBOT_ADDR ?= 54:42
 RANGEMOTE_ADDR ?= 52:4d
+LEADER_ADDR ?= 4c:45
+CFLAGS += -DARREST_RIOT_LEADER_ADDR=\"$(LEADER_ADDR)\"
 CFLAGS += -DARREST_RIOT_TRACKBOT_ADDR=\"$(TRACKBOT_ADDR)\"
 CFLAGS += -DARREST_RIOT_RANGEMOTE_ADDR=\"$(RANGEMOTE_ADDR)\"
 

@@ -1,6 +1,7 @@
 /*
  * Fuzz target: the serial receive path of the controller MCU, byte by byte:
- * arrest_hdlc_feed -> arrest_link_input -> arrest_proto_decode -> arrest_scan_record.
+ * arrest_hdlc_feed -> arrest_link_input -> arrest_proto_decode -> arrest_scan_record, or
+ * arrest_clock_answer (TIME_RESP) and arrest_clock_to_local -> arrest_scan_record_at.
  *
  * The input is a little program (so that the fuzzer reaches past the FCS): each op byte selects
  * raw line bytes, a well-formed frame (optionally damaged in one byte), a message encoded in a
@@ -17,6 +18,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/link.h"
+#include "arrest/clock.h"
 #include "arrest/proto.h"
 #include "arrest/scan.h"
 
@@ -27,6 +29,7 @@ typedef struct {
     uint32_t delivered;
     arrest_hdlc_decoder_t check; /* decodes what the link writes */
     arrest_scan_t scan;
+    arrest_clock_t clock; /* fed with every TIME_RESP; records go by time once it is valid */
     arrest_antenna_t ant;
     arrest_sweep_t sweep;
     arrest_link_t link;
@@ -134,8 +137,20 @@ static void on_deliver(void *user, const uint8_t *payload, uint16_t len)
         FUZZ_CHECK(n > 0 && (size_t)n == len && (size_t)n == arrest_proto_size(msg.id));
         FUZZ_CHECK(memcmp(again, payload, len) == 0);
     }
+    if (msg.id == ARREST_MSG_TIME_RESP) {
+        e = arrest_clock_answer(&s->clock, &msg.u.time_resp, s->now_ms);
+        FUZZ_CHECK(e == ARREST_OK || e == ARREST_ERR_RANGE);
+        FUZZ_CHECK(!s->clock.valid || s->clock.lo_us < s->clock.hi_us);
+    }
     if (msg.id == ARREST_MSG_RSSI) {
-        e = arrest_scan_record(&s->scan, &msg.u.rssi);
+        uint32_t t;
+        uint32_t err;
+        if (arrest_clock_to_local(&s->clock, msg.u.rssi.timestamp_ms, s->now_ms, &t, &err) ==
+            ARREST_OK) {
+            e = arrest_scan_record_at(&s->scan, &msg.u.rssi, t);
+        } else {
+            e = arrest_scan_record(&s->scan, &msg.u.rssi);
+        }
         FUZZ_CHECK(e == ARREST_OK || e == ARREST_ERR_STATE || e == ARREST_ERR_RANGE ||
                    e == ARREST_ERR_OVERFLOW);
         check_sweep();
@@ -227,7 +242,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(arrest_hdlc_decoder_init(&w.solo) == ARREST_OK);
     FUZZ_CHECK(arrest_link_init(&w.link, &cfg, &plat, on_deliver, &w) == ARREST_OK);
     FUZZ_CHECK(arrest_antenna_init(&w.ant, &plat, ARREST_SWEEP_BINS / 2) == ARREST_OK);
+    scfg.max_step_hz = (c0 & 0x80u) ? 300u : 0u;
     FUZZ_CHECK(arrest_scan_init(&w.scan, &scfg, &w.ant) == ARREST_OK);
+    FUZZ_CHECK(arrest_clock_init(&w.clock, NULL) == ARREST_OK);
     FUZZ_CHECK(arrest_scan_start(&w.scan, &w.sweep, NULL) == ARREST_OK);
 
     while (fuzz_more(&in) && ops++ < 4096) {

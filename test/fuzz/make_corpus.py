@@ -141,6 +141,18 @@ def link_corpus():
     prog += bytes([6 | (10 << 3)]) + bytes([7]) + raw_ops(hdlc_frame(1, 0))
     prog += bytes([6 | (3 << 3)]) + bytes([5, 0x60, 0x00]) * 8
     write(d, "sends", bytes(prog))
+    write(d, "timed", timed_seed(hdr))
+
+
+def timed_seed(hdr):
+    """TIME_RESP answers (the clock estimate), then untagged-step records binned by their time,
+    10 ms clock ticks (op 5) between them; a second answer far off (a restarted radio)."""
+    stream = bytearray(raw_ops(hdlc_frame(0, 0, struct.pack("<BBHII", 1, 9, 0, 0, 5000))))
+    for i in range(1, 12):
+        rec = rssi_msg(1, i, 0, -50 - i, 200, 5000 + 10 * i - 3)
+        stream += raw_ops(hdlc_frame(0, i & 7, rec)) + bytes([5, 10, 0x00])
+    stream += raw_ops(hdlc_frame(0, 4, struct.pack("<BBHII", 1, 9, 1, 100, 90)))
+    return hdr + bytes(stream)
 
 
 def tracker_corpus():

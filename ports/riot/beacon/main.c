@@ -53,6 +53,11 @@ int main(void)
                                                     : "TRACKBOT_ADDR is not a short address");
         return 1;
     }
+    /* the radio application takes beacons from this source address only */
+    if (arrest_riot_set_short_addr(netif, ARREST_RIOT_LEADER_ADDR) != ARREST_OK) {
+        printf("arrest_beacon: cannot set LEADER_ADDR %s\n", ARREST_RIOT_LEADER_ADDR);
+        return 1;
+    }
     if (arrest_riot_set_channel(netif, ARREST_BEACON_CHANNEL) != ARREST_OK) {
         printf("arrest_beacon: cannot tune to channel %d\n", ARREST_BEACON_CHANNEL);
         return 1;

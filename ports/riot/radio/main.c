@@ -98,6 +98,7 @@ typedef struct {
     arrest_ranging_exchange_t xchg;
     gnrc_netif_t *netif;
     uint8_t rangemote[2];
+    uint8_t leader[2];
     uint8_t channel;
     /* sweep tagging (SWEEP_START .. SWEEP_STOP) */
     uint8_t sweep_active;
@@ -120,6 +121,8 @@ typedef struct {
     uint32_t beacons;
     uint32_t beacon_gaps;
     uint32_t foreign;
+    uint32_t not_leader;  /* beacons from another source address: ignored */
+    uint32_t replays;     /* beacons whose sequence number is not new: ignored */
     uint32_t queued;
     uint32_t queue_drops;
     uint32_t sent;
@@ -334,6 +337,24 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
 
 /* ------------------------------------------------------------------ radio packets */
 
+static int from_leader(const radio_t *r, const gnrc_netif_hdr_t *hdr)
+{
+    return hdr->src_l2addr_len == sizeof(r->leader) &&
+           memcmp(gnrc_netif_hdr_get_src_addr(hdr), r->leader, sizeof(r->leader)) == 0;
+}
+
+/* 1 if seq is new: after the last one, or more than 1000 behind it (the beacon restarted its
+ * count); a repeat of the last one or of one of the 1000 before is a duplicate or a replay. */
+static int beacon_is_new(radio_t *r, uint16_t seq)
+{
+    uint16_t back = (uint16_t)(r->last_seq - seq);
+    if (r->have_seq && back < 1000u) {
+        r->replays++;
+        return 0;
+    }
+    return 1;
+}
+
 static int from_rangemote(const radio_t *r, const gnrc_netif_hdr_t *hdr)
 {
     return hdr->src_l2addr_len == sizeof(r->rangemote) &&
@@ -364,8 +385,16 @@ static void radio_packet(radio_t *r, gnrc_pktsnip_t *pkt, uint32_t t_us)
     /* beacons arrive only while the radio is on the beacons' channel (26, or whatever the
      * controller's RADIO_CFG chose as its tracking channel) */
     if (n == ARREST_RIOT_BEACON_LEN && p[0] == ARREST_RIOT_BEACON_MAGIC) {
+        uint16_t seq = (uint16_t)(p[1] | (p[2] << 8));
+        if (!from_leader(r, hdr)) {
+            r->not_leader++;
+            return;
+        }
+        if (!beacon_is_new(r, seq)) {
+            return;
+        }
         r->beacons++;
-        queue_record(r, hdr, (uint16_t)(p[1] | (p[2] << 8)));
+        queue_record(r, hdr, seq);
         return;
     }
     r->foreign++;
@@ -406,11 +435,12 @@ static void report(const radio_t *r)
     printf("arrest_radio: ch %u beacons %" PRIu32 " lost %" PRIu32 " queued %" PRIu32
            " qdrop %" PRIu32 " sent %" PRIu32 " acked %" PRIu32 " retries %" PRIu32
            " dropped %" PRIu32 " rx_msgs %" PRIu32 " ranging %" PRIu32 " (rf %" PRIu32
-           " ping %" PRIu32 ") uart_ovr %" PRIu32 "\n",
+           " ping %" PRIu32 ") uart_ovr %" PRIu32 " not_leader %" PRIu32 " replays %" PRIu32
+           " time_reqs %" PRIu32 "\n",
            (unsigned)r->channel, r->beacons, r->beacon_gaps, r->queued, r->queue_drops, r->sent,
            r->link.stats.tx_acked, r->link.stats.tx_retries, r->link.stats.tx_dropped,
            r->link.stats.rx_delivered, r->range_results, r->rf_captures, r->pings,
-           (uint32_t)uart_overruns);
+           (uint32_t)uart_overruns, r->not_leader, r->replays, r->time_reqs);
 }
 
 int main(void)
@@ -434,6 +464,10 @@ int main(void)
             halt("RANGEMOTE_ADDR is not a short address");
         }
         memcpy(r->rangemote, a, sizeof(r->rangemote));
+        if (gnrc_netif_addr_from_str(ARREST_RIOT_LEADER_ADDR, a) != sizeof(r->leader)) {
+            halt("LEADER_ADDR is not a short address");
+        }
+        memcpy(r->leader, a, sizeof(r->leader));
     }
     if (arrest_riot_set_short_addr(r->netif, ARREST_RIOT_TRACKBOT_ADDR) != ARREST_OK) {
         halt("cannot set TRACKBOT_ADDR");

@@ -25,6 +25,11 @@ extern "C" {
 #ifndef ARREST_RIOT_TRACKBOT_ADDR
 #define ARREST_RIOT_TRACKBOT_ADDR "54:42"
 #endif
+/** The Leader's beacon short address (make variable LEADER_ADDR): the only source the radio
+ *  application takes beacons from. */
+#ifndef ARREST_RIOT_LEADER_ADDR
+#define ARREST_RIOT_LEADER_ADDR "4c:45"
+#endif
 /** The Leader's RangeMote short address, for the TDoA exchange (make variable RANGEMOTE_ADDR). */
 #ifndef ARREST_RIOT_RANGEMOTE_ADDR
 #define ARREST_RIOT_RANGEMOTE_ADDR "52:4d"
