@@ -71,8 +71,11 @@ static void help(void)
 "                      has the error columns when the publisher's trace had ground truth)\n"
 "  -h, --help          this help;  -V, --version  version\n"
 "\n"
+"  --robots LIST       robot ids expected (e.g. 0,1,2): the report names those never heard\n"
 "At exit, stderr gets one line per robot: messages received and losses (gaps in sweep ids; LCM\n"
-"may drop datagrams, reliable DDS should not).\n"
+"may drop datagrams, reliable DDS should not). Losses before a robot's first and after its last\n"
+"received sweep are not gaps and cannot be counted (no message announces a stream's start or\n"
+"end): the report says so, and names the --robots that sent nothing.\n"
 "Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
 "before the count or no message, or a runtime error, 2 usage error, 130 interrupted.\n",
            PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
@@ -88,9 +91,36 @@ typedef struct {
     int have_timeout;
 } opts_t;
 
+/* --robots: the ids expected, for the report (robots never heard of are named) */
+static int32_t expected[MAX_ROBOTS];
+static int n_expected;
+
+static void parse_robots(const char *arg)
+{
+    char buf[32];
+    const char *p = arg;
+    for (;;) {
+        size_t len = strcspn(p, ",");
+        long v;
+        if (len == 0 || len >= sizeof(buf) || n_expected == MAX_ROBOTS) {
+            usage_error("--robots: '%s' is not a list of at most %d robot ids", arg, MAX_ROBOTS);
+        }
+        memcpy(buf, p, len);
+        buf[len] = '\0';
+        if (csv_parse_long(buf, 0, 2147483647L, &v) != 0) {
+            usage_error("--robots: '%s' is not a robot id (an integer >= 0)", buf);
+        }
+        expected[n_expected++] = (int32_t)v;
+        if (p[len] == '\0') {
+            break;
+        }
+        p += len + 1;
+    }
+}
+
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT };
+    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT, O_ROBOTS };
     static const struct option lo[] = {
         { "dds", no_argument, NULL, O_DDS },
         { "lcm", no_argument, NULL, O_LCM },
@@ -100,6 +130,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "count", required_argument, NULL, O_COUNT },
         { "timeout", required_argument, NULL, O_TIMEOUT },
         { "format", required_argument, NULL, O_FORMAT },
+        { "robots", required_argument, NULL, O_ROBOTS },
         { "dds-domain", required_argument, NULL, PUBLISH_OPT_DDS_DOMAIN },
         { "dds-topic", required_argument, NULL, PUBLISH_OPT_DDS_TOPIC },
         { "dds-sweep-topic", required_argument, NULL, PUBLISH_OPT_DDS_SWEEP_TOPIC },
@@ -140,6 +171,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
                 usage_error("--timeout: '%s' is not a number > 0", optarg);
             }
             o->have_timeout = 1;
+            break;
+        case O_ROBOTS:
+            parse_robots(optarg);
             break;
         case O_FORMAT:
             o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
@@ -235,6 +269,27 @@ static void track(int32_t id, int64_t sweep)
     }
 }
 
+/* What the gaps cannot tell (reliability R3): losses at the start and the end of a stream, and
+ * robots that sent nothing. */
+static void report_unknown(const char *what)
+{
+    int i, j;
+    for (j = 0; j < n_expected; j++) {
+        for (i = 0; i < n_robots && robots[i].id != expected[j]; i++) {
+        }
+        if (i == n_robots) {
+            fprintf(stderr, "%s: robot %ld: no %s received (expected: --robots)\n", PROG,
+                    (long)expected[j], what);
+        }
+    }
+    if (n_robots > 0) {
+        fprintf(stderr, "%s: not counted: %s lost before a robot's first or after its last "
+                "received sweep (no message announces a stream's start or end)%s\n", PROG, what,
+                n_expected == 0 ? "; robots that sent nothing are not known (give --robots)"
+                                : "");
+    }
+}
+
 static void report(const char *what)
 {
     int i;
@@ -248,6 +303,7 @@ static void report(const char *what)
         fprintf(stderr, "%s: more than %d robots: losses of the others not counted\n", PROG,
                 MAX_ROBOTS);
     }
+    report_unknown(what);
 }
 
 /* ---- sinks ---- */

@@ -1,7 +1,7 @@
 #!/bin/sh
 # test_lcm_hostile.sh: arrest-listen --lcm (and --lcm --sweeps) survives hostile LCM datagrams
 # and still receives the real traffic that follows, and what it writes is what arrest-replay
-# reads (docs/reliability.md, R1, R2, R4, R9).
+# reads, and its loss report says what it cannot know (docs/reliability.md, R1, R2, R3, R4, R9).
 # Usage: test/cli/test_lcm_hostile.sh BINDIR
 #
 # NETWORK SAFETY: every LCM process below (listeners, arrest-replay --publish, the Python
@@ -122,6 +122,14 @@ fi
 [ $? = 1 ] && grep -q "udpm:// only" "$T/url.err" && ok || bad "file:// URL: $(cat "$T/url.err")"
 "$L" --lcm --lcm-url "udpm://10.0.0.1:7667" --timeout 1 > /dev/null 2> "$T/url.err"
 [ $? = 1 ] && grep -q "multicast group" "$T/url.err" && ok || bad "unicast URL: $(cat "$T/url.err")"
+
+# 4. the loss report says what it cannot know (R3; before: 50 publishers, 3,278 of 7,500
+#    estimates arrived, every robot's line said "0 lost" and two robots had no line at all)
+"$L" --lcm-log-read "$T/est.log" --robots 0,5 > /dev/null 2> "$T/rob.err"
+grep -q "robot 5: no estimates received (expected: --robots)" "$T/rob.err" && ok ||
+    bad "--robots: the silent robot is not named: $(cat "$T/rob.err")"
+grep -q "not counted: estimates lost before a robot's first or after its last" "$T/rob.err" && ok ||
+    bad "the report does not say what it cannot count: $(cat "$T/rob.err")"
 
 echo "test_lcm_hostile: $pass passed, $fails failed"
 [ "$fails" = 0 ]
