@@ -48,7 +48,7 @@ FUZZ_TARGETS ?= trace pattern calib gains link tracker $(if $(filter 1,$(FUZZ_LC
 FUZZ_BINS = $(patsubst %,$(FUZZ_O)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 
 # ---- rules of the fuzz binaries: used by the recursive make (O = $(FUZZ_O)) ----
-FUZZ_HDR := test/fuzz/fuzz_common.h $(wildcard include/arrest/*.h) $(wildcard cli/*/*.h sim/*.h)
+FUZZ_HDR := test/fuzz/fuzz_common.h test/fuzz/fuzz_listen.h $(wildcard include/arrest/*.h) $(wildcard cli/*/*.h sim/*.h)
 FUZZ_CFLAGS = $(CFLAGS_TOOL) -Itest/fuzz
 FUZZ_LD = $(CC) $(FUZZ_CFLAGS) $(FUZZ_LINK)
 # The tools' helper modules (every cli/*/*.c and sim/*.c without a main, but the middleware back

@@ -11,39 +11,7 @@
  * (liblcm's reader crashing on a huge data length) were found here and are fixed; their inputs
  * are regression inputs.
  */
-#define main listen_main
-#include "../../cli/publish/listen.c"
-#undef main
-
-#include "fuzz_common.h"
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    fuzz_keep_stderr();
-    if (freopen("/dev/null", "w", stdout) == NULL) {
-        abort();
-    }
-    return 0;
-}
-
-/* Sweeps of more than 65535 rows are legal (up to 200 x 65535) but slow to print: skipped, for
- * speed only, and counted as handed over. (B3, fixed: on_sweep printed count[k] rows whatever
- * the count; it now refuses implausible Sweeps, sweep_plausible() in cli/publish/listen.c.) */
-static int guard_sweep(const publish_sweep_t *m, void *user)
-{
-    int32_t k;
-    long total = 0;
-    for (k = 0; k < m->n_bins && k < PUBLISH_BINS; k++) {
-        total += m->count[k] > 0 ? m->count[k] : 0;
-    }
-    if (total > 65535) {
-        ((listen_t *)user)->n++;
-        return 0;
-    }
-    return on_sweep(m, user);
-}
+#include "fuzz_listen.h"
 
 static void run(const char *path, int sweeps)
 {
@@ -63,7 +31,7 @@ static void run(const char *path, int sweeps)
     n_robots = 0;
     too_many_robots = 0;
     sink.on_estimate = on_estimate;
-    sink.on_sweep = guard_sweep;
+    sink.on_sweep = on_sweep;
     sink.user = &ls;
     err[0] = '\0';
     got = publish_lcm_log_read(path, &o.mw, &sink, err, sizeof(err));

@@ -15,23 +15,8 @@
  * there were whole messages; the loss bookkeeping stays consistent. No sanitizer report: liblcm
  * 1.3.1 wrote out of bounds here (reliability R1), which is why this receiver exists.
  */
-#define main listen_main
-#include "../../cli/publish/listen.c"
-#undef main
-
+#include "fuzz_listen.h"
 #include "lcm_wire.h"
-#include "fuzz_common.h"
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    fuzz_keep_stderr();
-    if (freopen("/dev/null", "w", stdout) == NULL) {
-        abort();
-    }
-    return 0;
-}
 
 /* The wire layer alone, with its own invariants. Returns the whole messages seen. */
 static unsigned long run_wire(const uint8_t *data, size_t size)
@@ -74,20 +59,6 @@ static unsigned long run_wire(const uint8_t *data, size_t size)
     return msgs;
 }
 
-/* Sweeps of more than 65535 rows are legal but slow to print: skipped for speed (counted). */
-static int guard_sweep(const publish_sweep_t *m, void *user)
-{
-    int32_t k;
-    long total = 0;
-    for (k = 0; k < m->n_bins && k < PUBLISH_BINS; k++) {
-        total += m->count[k] > 0 ? m->count[k] : 0;
-    }
-    if (total > 65535) {
-        ((listen_t *)user)->n++;
-        return 0;
-    }
-    return on_sweep(m, user);
-}
 
 static void run_listen(const uint8_t *data, size_t size, int sweeps, unsigned long msgs)
 {
@@ -110,7 +81,7 @@ static void run_listen(const uint8_t *data, size_t size, int sweeps, unsigned lo
     n_robots = 0;
     too_many_robots = 0;
     sink.on_estimate = on_estimate;
-    sink.on_sweep = guard_sweep;
+    sink.on_sweep = on_sweep;
     sink.user = &ls;
     sub = publish_lcm_sub_open(&o.mw, err, sizeof(err));
     FUZZ_CHECK(sub != NULL);
