@@ -74,6 +74,7 @@ include mk/fuzz.mk
 include mk/netsec.mk
 include mk/tools.mk
 include mk/pattern.mk
+include mk/install.mk
 include mk/ports.mk
 include mk/bench.mk
 include mk/dds.mk

@@ -43,7 +43,7 @@ MW_GEN_CFLAGS = -std=c99 -D_POSIX_C_SOURCE=200809L $(OPT) $(SAN) $(EXTRA_CFLAGS)
 MW_CLI_DEPS = cli/publish/publish.h cli/common/replay_out.h $(wildcard include/arrest/*.h) \
     $(GAINS_TABLES)
 
-MW_REPLAY_OBJ := $(O)/cli/publish/publish.o
+MW_REPLAY_OBJ := $(O)/cli/publish/publish.o $(O)/cli/publish/publish_mcap.o $(O)/cli/publish/mcap.o
 MW_LDLIBS :=
 
 ifeq ($(MW_DDS),1)

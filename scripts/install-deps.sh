@@ -23,11 +23,14 @@ PKGS="$PKGS gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qem
 PKGS="$PKGS python3-venv openssl"
 # Fast DDS and its type generator (Java): the interoperability test with another DDS vendor
 PKGS="$PKGS fastddsgen libfastrtps-dev"
+# man pages of make install, generated from each tool's --help
+PKGS="$PKGS help2man"
 
 # PyPI packages of the test venv, pinned: the Cyclone DDS Python binding (an independent DDS
-# implementation for the interoperability and ROS 2 type tests)
+# implementation for the interoperability and ROS 2 type tests); the official MCAP reader (reads
+# back the --mcap recordings)
 VENV=${VENV:-build/venv}
-PYPKGS="cyclonedds==11.0.1"
+PYPKGS="cyclonedds==11.0.1 mcap==1.6.0"
 
 # install the pinned PyPI packages into $VENV unless they are there at these versions
 venv_deps() {

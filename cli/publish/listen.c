@@ -67,6 +67,7 @@ static void help(void)
 "  --lcm-channel NAME  Estimate channel (default %s)\n"
 "  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
 "Output:\n"
+"  --mcap FILE         also record the messages received to an MCAP file (docs/mcap.md)\n"
 "  --format F          csv (default) | jsonl; the CSV header comes with the first message (it\n"
 "                      has the error columns when the publisher's trace had ground truth)\n"
 "  -h, --help          this help;  -V, --version  version\n"
@@ -140,6 +141,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL },
         { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL },
         PUBLISH_DDS_MODE_LONG_OPTIONS,
+        { "mcap", required_argument, NULL, PUBLISH_OPT_MCAP },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -319,7 +321,25 @@ typedef struct {
     unsigned long refused;   /* Estimates refused by estimate_refusal() */
     int64_t last_sweep;      /* id and time of the last Sweep written */
     double last_t_s;
+    void *mcap;              /* --mcap recording */
+    int mcap_failed;
 } listen_t;
+
+/* --mcap: record a message as received; a failing recording is dropped (and exit is 1). */
+static void record_mcap(listen_t *l, const publish_estimate_t *e, const publish_sweep_t *s)
+{
+    char err[512];
+    if (l->mcap == NULL) {
+        return;
+    }
+    if ((e != NULL ? publish_mcap_estimate(l->mcap, e, err, sizeof(err))
+                   : publish_mcap_sweep(l->mcap, s, err, sizeof(err))) != 0) {
+        fprintf(stderr, "%s: MCAP: %s; recording dropped\n", PROG, err);
+        publish_mcap_abort(l->mcap);
+        l->mcap = NULL;
+        l->mcap_failed = 1;
+    }
+}
 
 static volatile sig_atomic_t stop_requested;
 
@@ -367,6 +387,7 @@ static int on_estimate(const publish_estimate_t *m, void *user)
         return 0;
     }
     track(m->robot_id, m->sweep_id);
+    record_mcap(l, m, NULL);
     publish_estimate_to_row(m, &res, &row);
     if (!l->header_done) {
         /* the publisher's trace decides whether there are error columns */
@@ -482,6 +503,7 @@ static int on_sweep(const publish_sweep_t *m, void *user)
         return 0;
     }
     track(m->robot_id, m->sweep_id);
+    record_mcap(l, NULL, m);
     if (!l->header_done) {
         l->out.truth = m->has_truth != 0;
         if (printf("# arrest-trace 1 recorded by arrest-listen --sweeps\n"
@@ -579,6 +601,10 @@ int main(int argc, char **argv)
     sink.on_estimate = on_estimate;
     sink.on_sweep = on_sweep;
     sink.user = &l;
+    if (o.mw.mcap != NULL && (l.mcap = publish_mcap_open(o.mw.mcap, PROG, err, sizeof(err))) == NULL) {
+        fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
+        return 1;
+    }
 
     if (o.log_read != NULL) {
         long got = publish_lcm_log_read(o.log_read, &o.mw, &sink, err, sizeof(err));
@@ -596,6 +622,7 @@ int main(int argc, char **argv)
                    : publish_lcm_sub_open(&o.mw, err, sizeof(err));
     if (sub == NULL) {
         fprintf(stderr, "%s: %s: %s\n", PROG, o.mw.dds ? "DDS" : "LCM", err);
+        publish_mcap_abort(l.mcap);
         return 1;
     }
     if (o.mw.dds) {
@@ -653,6 +680,13 @@ finish:
             fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
             status = 1;
         }
+    }
+    if (l.mcap != NULL && publish_mcap_close(l.mcap, err, sizeof(err)) != 0) {
+        fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
+        l.mcap_failed = 1;
+    }
+    if (l.mcap_failed) {
+        status = 1;
     }
     report(o.mw.sweeps ? "sweeps" : "estimates");
     if (l.malformed > 0) {

@@ -211,6 +211,13 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
         }
         o->lcm_log = arg;
         return 0;
+    case PUBLISH_OPT_MCAP:
+        if (arg[0] == '\0') {
+            snprintf(why, n, "--mcap: empty file name");
+            return -1;
+        }
+        o->mcap = arg;
+        return 0;
     default:
         return 1;
     }
@@ -286,10 +293,13 @@ void publish_help(FILE *fp)
 "                      udpm://239.255.76.67:7667?ttl=0)\n"
 "  --lcm-channel NAME  Estimate channel (default %s)\n"
 "  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
-"  --lcm-log FILE      also write the messages to an LCM event log (lcm-logplayer plays it)\n",
+"  --lcm-log FILE      also write the messages to an LCM event log (lcm-logplayer plays it)\n"
+"  --mcap FILE         also record every estimate and sweep to an MCAP file (Foxglove,\n"
+"                      docs/mcap.md): channels %s and %s, JSON\n",
             publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
             PUBLISH_DDS_SWEEP_TOPIC_DEFAULT, PUBLISH_DDS_DEPTH_DEFAULT,
-            PUBLISH_WAIT_TIMEOUT_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+            PUBLISH_WAIT_TIMEOUT_DEFAULT, PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT,
+            PUBLISH_MCAP_ESTIMATE_TOPIC, PUBLISH_MCAP_SWEEP_TOPIC);
     publish_help_dds_mode(fp);
 }
 
@@ -462,10 +472,18 @@ int publish_open(publisher_t *p, const publish_opts_t *o, int32_t method, int32_
     /* Baseline always correlates with the basic method (arrest/tracker.h) */
     p->method = strategy == ARREST_STRATEGY_BASELINE ? (int32_t)ARREST_AOA_BASIC : method;
     p->strategy = strategy;
-    if (!o->dds && !o->lcm && o->lcm_log == NULL) {
+    if (!o->dds && !o->lcm && o->lcm_log == NULL && o->mcap == NULL) {
         return 0;
     }
     p->open = 1;
+    if (o->mcap != NULL) {
+        p->mcap = publish_mcap_open(o->mcap, prog, err, sizeof(err));
+        if (p->mcap == NULL) {
+            fprintf(stderr, "%s: MCAP: %s\n", prog, err);
+            publish_close(p);
+            return -1;
+        }
+    }
     if (o->dds) {
         p->dds = publish_dds_open(o, err, sizeof(err));
         if (p->dds == NULL) {
@@ -502,7 +520,7 @@ void publish_row(publisher_t *p, const replay_row_t *row, const arrest_sweep_t *
     if (!p->open) {
         return;
     }
-    if (p->opt.sweeps) {
+    if (p->opt.sweeps || p->mcap != NULL) {
         publish_sweep_from(&ms, row, sw, id, t_first_s, v_f_mps, turn_deg, obstacle);
     }
     publish_estimate_from_row(&me, row, id, p->method, p->strategy);
@@ -527,6 +545,13 @@ void publish_row(publisher_t *p, const replay_row_t *row, const arrest_sweep_t *
             p->failed = 1;
         }
     }
+    if (p->mcap != NULL && (publish_mcap_sweep(p->mcap, &ms, err, sizeof(err)) != 0 ||
+                            publish_mcap_estimate(p->mcap, &me, err, sizeof(err)) != 0)) {
+        fprintf(stderr, "%s: MCAP: sweep %ld: %s; recording dropped\n", p->prog, row->sweep, err);
+        publish_mcap_abort(p->mcap);
+        p->mcap = NULL;
+        p->failed = 1;
+    }
     p->sent++;
 }
 
@@ -550,6 +575,13 @@ int publish_close(publisher_t *p)
             rc = -1;
         }
         p->lcm = NULL;
+    }
+    if (p->mcap != NULL) {
+        if (publish_mcap_close(p->mcap, err, sizeof(err)) != 0) {
+            fprintf(stderr, "%s: MCAP: %s\n", p->prog, err);
+            rc = -1;
+        }
+        p->mcap = NULL;
     }
     p->open = 0;
     return rc;

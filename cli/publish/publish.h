@@ -38,6 +38,11 @@
 #define PUBLISH_ROS2_NS_MAX 120
 #define PUBLISH_SENSOR_DEPTH 5
 #define PUBLISH_TOPIC_MAX 256
+/* MCAP recordings (--mcap, docs/mcap.md): topics and schema names */
+#define PUBLISH_MCAP_ESTIMATE_TOPIC "/arrest/estimate"
+#define PUBLISH_MCAP_SWEEP_TOPIC "/arrest/sweep"
+#define PUBLISH_MCAP_ESTIMATE_SCHEMA "arrest_msgs/msg/Estimate"
+#define PUBLISH_MCAP_SWEEP_SCHEMA "arrest_msgs/msg/Sweep"
 /* Bins of the Sweep message: fixed by the message definitions (SWEEP_BINS in msg/). */
 #define PUBLISH_BINS 200
 /* Package names the error messages of a build without the middleware point at. */
@@ -125,6 +130,7 @@ typedef struct {
     int qos_sensor;                /* --qos sensor: best effort, keep-last 5 unless --dds-depth */
     const char *dds_security;      /* --dds-security DIR (docs/security.md), NULL: none */
     unsigned given;                /* PUBLISH_GIVEN_* bits: options given explicitly */
+    const char *mcap;              /* --mcap FILE: record estimates and sweeps (publish_mcap.c) */
 } publish_opts_t;
 
 #define PUBLISH_GIVEN_TOPIC 1u
@@ -152,7 +158,8 @@ enum {
     PUBLISH_OPT_ROS2_NS,
     PUBLISH_OPT_QOS,
     PUBLISH_OPT_DDS_SECURITY,
-    PUBLISH_OPT_LAST = PUBLISH_OPT_DDS_SECURITY
+    PUBLISH_OPT_MCAP,
+    PUBLISH_OPT_LAST = PUBLISH_OPT_MCAP
 };
 
 /* struct option entries of the DDS options arrest-replay and arrest-listen share beyond the
@@ -180,6 +187,7 @@ enum {
     { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL }, \
     { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL }, \
     { "lcm-log", required_argument, NULL, PUBLISH_OPT_LCM_LOG }, \
+    { "mcap", required_argument, NULL, PUBLISH_OPT_MCAP }, \
     PUBLISH_DDS_MODE_LONG_OPTIONS
 
 /** Defaults; listener != 0 gives the subscriber's (robot id -1 = all, depth 0 = keep all). */
@@ -240,6 +248,7 @@ typedef struct {
     int32_t method, strategy;
     void *dds;            /* publish_dds.c state, NULL when not publishing over DDS */
     void *lcm;            /* publish_lcm.c state (network and/or log file) */
+    void *mcap;           /* publish_mcap.c state (--mcap) */
     unsigned long sent;   /* rows published */
     int failed;           /* a write failed (reported once per middleware) */
     int open;
@@ -327,5 +336,18 @@ void publish_lcm_feed(void *s, uint64_t sender, const uint8_t *d, size_t n,
  *  (or, o->sweeps, the Sweep channel). Returns messages handed over, or -1 (err). */
 long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publish_sink_t *sink,
                           char *err, size_t n);
+
+/* ---- MCAP recordings (publish_mcap.c, docs/mcap.md) ----
+ * Channels PUBLISH_MCAP_ESTIMATE_TOPIC and PUBLISH_MCAP_SWEEP_TOPIC, JSON messages with a JSON
+ * Schema each; log and publish times are the messages' t_ns. The file appears at close. */
+
+/** Start a recording at path (library: the writer's name in the MCAP header). */
+void *publish_mcap_open(const char *path, const char *library, char *err, size_t n);
+int publish_mcap_estimate(void *h, const publish_estimate_t *m, char *err, size_t n);
+int publish_mcap_sweep(void *h, const publish_sweep_t *m, char *err, size_t n);
+/** Finish the file and move it into place; frees h. Returns 0 or -1 (err). */
+int publish_mcap_close(void *h, char *err, size_t n);
+/** Drop an unfinished recording (nothing appears at path). */
+void publish_mcap_abort(void *h);
 
 #endif /* ARREST_CLI_PUBLISH_H */
