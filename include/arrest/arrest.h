@@ -28,4 +28,11 @@
 
 /* ARREST_VERSION: arrest/types.h */
 
+/* Every program that includes this header references the ABI symbol of its configuration
+ * (arrest/types.h): linking it against a library built otherwise fails, naming the cause.
+ * Define ARREST_NO_ABI_GUARD to leave it out (not recommended). */
+#if defined(__GNUC__) && !defined(ARREST_NO_ABI_GUARD)
+static const int *const arrest_abi_guard_ __attribute__((used)) = &ARREST_ABI_SYMBOL;
+#endif
+
 #endif /* ARREST_ARREST_H */

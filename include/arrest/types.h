@@ -93,6 +93,29 @@ arrest_real_t arrest_rad2deg(arrest_real_t rad);
 /** @brief 1 if x is finite (neither NaN nor infinite), else 0. */
 int arrest_isfinite(arrest_real_t x);
 
+/*
+ * ABI guard. The layout of every state struct depends on arrest_real_t and ARREST_SWEEP_BINS, so
+ * a program must be built with the same configuration as the library it links. The library
+ * defines one symbol whose name spells its configuration; arrest/arrest.h makes every program
+ * reference the symbol of the program's own configuration. A mismatch then fails at link time:
+ *   undefined reference to `arrest_abi_needs_libarrest_built_with_real_double_and_200_bins'
+ * (a program built with -DARREST_USE_DOUBLE against a float library). Use the flags of
+ * `pkg-config --cflags arrest`, or rebuild the library (make REAL=double).
+ */
+#define ARREST_ABI_CAT_(a, b) a##b
+#define ARREST_ABI_CAT(a, b) ARREST_ABI_CAT_(a, b)
+#ifdef ARREST_USE_DOUBLE
+#define ARREST_ABI_REAL_ real_double_and_
+#else
+#define ARREST_ABI_REAL_ real_float_and_
+#endif
+/** The configuration's symbol, e.g. arrest_abi_needs_libarrest_built_with_real_float_and_200_bins */
+#define ARREST_ABI_SYMBOL                                                                       \
+    ARREST_ABI_CAT(ARREST_ABI_CAT(ARREST_ABI_CAT(arrest_abi_needs_libarrest_built_with_,        \
+                                                 ARREST_ABI_REAL_), ARREST_SWEEP_BINS), _bins)
+/** Defined by the library (src/types.c) for the configuration it was built with. */
+extern const int ARREST_ABI_SYMBOL;
+
 #ifdef __cplusplus
 }
 #endif

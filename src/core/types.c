@@ -5,6 +5,9 @@
 
 #include "mathx.h"
 
+/* the ABI symbol of this build's configuration (arrest/types.h) */
+const int ARREST_ABI_SYMBOL = 1;
+
 const char *arrest_strerror(arrest_err_t err)
 {
     switch (err) {
