@@ -4,7 +4,8 @@
 #   make test            install missing Debian packages, then every test: float, double, clang,
 #                        ASan+UBSan builds, symbol checks, end-to-end tool tests
 #   make demo            install missing packages, build, run the main job on a shipped trace
-#   make install PREFIX=/usr/local   headers, library, arrest.pc
+#   make install PREFIX=/usr/local   library, headers, arrest.pc, tools, man pages, msg/ and
+#                        ros2/arrest_msgs/ under share/arrest/ (mk/install.mk); make uninstall
 #
 # Variables: O (output directory, default build), REAL (float|double), CC, GAINS_DESIGN
 # (emulation|prototype: which shipped design the library's default gains carry).
@@ -74,22 +75,14 @@ include mk/fuzz.mk
 include mk/netsec.mk
 include mk/tools.mk
 include mk/pattern.mk
-include mk/install.mk
 include mk/ports.mk
 include mk/bench.mk
 include mk/dds.mk
 include mk/perf.mk
 include mk/follow.mk
+include mk/install.mk
 include mk/tests.mk
 include mk/help.mk
-
-install: $(LIB)
-	install -d $(DESTDIR)$(PREFIX)/include/arrest $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 $(filter-out include/arrest/dare.h,$(wildcard include/arrest/*.h)) \
-	    $(DESTDIR)$(PREFIX)/include/arrest/
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@CFLAGS@|$(REALDEF)|' arrest.pc.in \
-	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/arrest.pc
 
 clean:
 	rm -rf build

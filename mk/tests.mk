@@ -32,7 +32,7 @@ check-symbols: $(LIB)
 
 # make install into a scratch prefix, then build a program against it with pkg-config
 check-install: $(LIB)
-	@rm -rf $(O)/install-check && $(MAKE) --no-print-directory install PREFIX=$(CURDIR)/$(O)/install-check >/dev/null
+	@rm -rf $(O)/install-check && $(MAKE) --no-print-directory install-lib PREFIX=$(CURDIR)/$(O)/install-check >/dev/null
 	@printf '#include "arrest/arrest.h"\nint main(void) { arrest_pattern_t p; return arrest_pattern_model(&p); }\n' \
 	    > $(O)/install-check/t.c
 	@PKG_CONFIG_PATH=$(CURDIR)/$(O)/install-check/lib/pkgconfig $(CC) -std=c99 $(O)/install-check/t.c \
