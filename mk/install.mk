@@ -99,3 +99,11 @@ test-abi: $(LIB)
 	@CC="$(CC)" sh test/cli/test_abi.sh $(LIB) $(ABI_DOUBLE_O)/libarrest.a include $(GEN)
 
 TEST_TARGETS += test-abi
+
+.PHONY: test-conventions
+# --help/--version/unknown options of every tool, closed pipes (141), SIGTERM/SIGINT (143/130),
+# "-" for standard input (test/cli/test_conventions.sh runs itself in a private namespace)
+test-conventions: tools $(GAINS_TOOL)
+	@sh test/cli/test_conventions.sh $(BIN) $(GAINS_TOOL)
+
+TEST_TARGETS += test-conventions

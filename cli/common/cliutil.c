@@ -3,6 +3,7 @@
  */
 #include "cliutil.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,11 +56,11 @@ double cli_real_opt(const char *prog, const char *name, const char *arg, double 
 }
 
 volatile sig_atomic_t cli_interrupted;
+static int broken_pipe;
 
 static void on_signal(int sig)
 {
-    (void)sig;
-    cli_interrupted = 1;
+    cli_interrupted = sig;
 }
 
 void cli_catch_signals(void)
@@ -71,6 +72,42 @@ void cli_catch_signals(void)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
+}
+
+int cli_epipe(void)
+{
+    if (errno == EPIPE) {
+        broken_pipe = 1;
+        return 1;
+    }
+    return 0;
+}
+
+void cli_write_error(const char *prog)
+{
+    if (!cli_epipe()) {
+        fprintf(stderr, "%s: write error on standard output: %s\n", prog,
+                strerror(errno != 0 ? errno : EIO));
+    }
+}
+
+int cli_exit_status(int status)
+{
+    if (broken_pipe) {
+        sigset_t set;
+        fflush(NULL);
+        signal(SIGPIPE, SIG_DFL);
+        sigemptyset(&set);
+        sigaddset(&set, SIGPIPE);
+        sigprocmask(SIG_UNBLOCK, &set, NULL);
+        raise(SIGPIPE);
+        /* not reached unless SIGPIPE cannot kill us: its number then */
+        return 128 + SIGPIPE;
+    }
+    if (status == 0 && cli_interrupted != 0) {
+        return 128 + (int)cli_interrupted;
+    }
+    return status;
 }
 
 arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg)

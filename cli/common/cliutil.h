@@ -35,11 +35,27 @@ int cli_choice(const char *prog, const char *opt, const char *arg, const char *c
 arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg);
 arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg);
 
-/* Set by SIGINT/SIGTERM once cli_catch_signals() ran: long loops stop at a row boundary. */
+/* ---- signals and closed pipes, as coreutils behave (docs/install.md, "Conventions") ---- */
+
+/* The signal (SIGINT or SIGTERM) that asked to stop, once cli_catch_signals() ran; 0 before.
+ * Long loops stop at a row boundary, the tool finishes its files and exits cli_exit_status(). */
 extern volatile sig_atomic_t cli_interrupted;
 
-/* Ignore SIGPIPE (a closed reader then shows as a write error, EPIPE, reported with a message)
- * and turn SIGINT/SIGTERM into cli_interrupted. */
+/* Catch SIGINT/SIGTERM into cli_interrupted and ignore SIGPIPE: a closed reader then shows as
+ * EPIPE on a write, so that the tool can still finish its other files (an MCAP recording, a
+ * DDS writer) before it exits with SIGPIPE's status through cli_exit_status(). */
 void cli_catch_signals(void);
+
+/* 1 if errno is EPIPE (the reader of a pipe went away): remembered for cli_exit_status(), and
+ * nothing is to be printed about it. 0 otherwise. */
+int cli_epipe(void);
+
+/* "PROG: write error on standard output: REASON" on stderr, or nothing for EPIPE (cli_epipe). */
+void cli_write_error(const char *prog);
+
+/* The exit status of a tool that finished with status: after an EPIPE it dies of SIGPIPE itself
+ * (default action restored, signal raised: the shell sees 128 + SIGPIPE = 141, quietly); after
+ * SIGINT or SIGTERM a status of 0 becomes 128 + the signal (130, 143); else status. */
+int cli_exit_status(int status);
 
 #endif /* ARREST_CLI_CLIUTIL_H */

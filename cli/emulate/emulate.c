@@ -1310,7 +1310,9 @@ static int run_setting(emu_t *e, row_t *rw, int strat)
         acc->seed = o->seed + (uint64_t)run;
         rc = emu_run(&e->s, acc->seed, on_step, acc, e->err, sizeof(e->err));
         if (rc == 2) {
-            fprintf(stderr, PROG ": %s: write error\n", o->steps);
+            if (!cli_epipe()) { /* --steps into a closed pipe: quietly, SIGPIPE's status */
+                fprintf(stderr, PROG ": %s: write error\n", o->steps);
+            }
             return 1;
         }
         if (rc != 0) {
@@ -1328,7 +1330,7 @@ static int run_setting(emu_t *e, row_t *rw, int strat)
             e->pooled_any[strat] = 1;
         }
     } else if (write_row(stdout, rw, acc, e->cdf_fp) != 0) {
-        fprintf(stderr, PROG ": write error\n");
+        cli_write_error(PROG);
         return 1;
     }
     return 0;
@@ -1384,7 +1386,7 @@ static int write_pooled(emu_t *e)
             snprintf(rw.reason, sizeof(rw.reason), "no feasible setting to pool");
         }
         if (write_row(stdout, &rw, &e->pooled[strat], e->cdf_fp) != 0) {
-            fprintf(stderr, PROG ": write error\n");
+            cli_write_error(PROG);
             return 1;
         }
         free(e->pooled[strat].dist.v);
@@ -1408,7 +1410,7 @@ static int finish(emu_t *e, const struct timespec *t0)
                 el > 0 ? (double)e->total_periods / el : 0.0);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, PROG ": write error on standard output: %s\n", strerror(errno));
+        cli_write_error(PROG);
         return 1;
     }
     if (cli_interrupted) {
@@ -1416,7 +1418,7 @@ static int finish(emu_t *e, const struct timespec *t0)
             fclose(e->steps_fp);
         }
         fprintf(stderr, PROG ": interrupted; output ends at a complete row\n");
-        return 130;
+        return cli_exit_status(0); /* 130 after SIGINT, 143 after SIGTERM */
     }
     if (e->steps_fp != NULL && (fclose(e->steps_fp) != 0)) {
         fprintf(stderr, PROG ": %s: write error\n", o->steps);
@@ -1455,11 +1457,8 @@ int main(int argc, char **argv)
         return 1;
     }
     setup_fixed(&e);
-    if (run_grid(&e) != 0) {
-        return 1;
+    if (run_grid(&e) != 0 || (e.o.pool && write_pooled(&e) != 0)) {
+        return cli_exit_status(1); /* SIGPIPE's status after a closed pipe */
     }
-    if (e.o.pool && write_pooled(&e) != 0) {
-        return 1;
-    }
-    return finish(&e, &t0);
+    return cli_exit_status(finish(&e, &t0));
 }

@@ -4,7 +4,8 @@
  * writes on stdout, byte for byte for the same build type; with --sweeps the Sweep messages as a
  * trace that arrest-replay can replay. docs/publishing.md.
  * Exit codes: 0 count reached (or the log/--timeout ended after at least one message), 1 timeout
- * before the count, no message, or a runtime error, 2 usage error, 130 interrupted.
+ * before the count, no message, or a runtime error, 2 usage error, 130 interrupted (SIGINT),
+ * 143 terminated (SIGTERM), 141 (SIGPIPE) when the reader of stdout went away.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -42,7 +43,8 @@ static void help(void)
 "Source (one of):\n"
 "  --dds               subscribe over Cyclone DDS\n"
 "  --lcm               subscribe over LCM\n"
-"  --lcm-log-read FILE decode an LCM event log (lcm-logger's, or arrest-replay --lcm-log's)\n"
+"  --lcm-log-read FILE decode an LCM event log (lcm-logger's, or arrest-replay --lcm-log's;\n"
+"                      - reads it from standard input)\n"
 "Selection:\n"
 "  --sweeps            the Sweep topic/channel instead of Estimate: print a trace\n"
 "                      (t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle[,truth]) that\n"
@@ -78,7 +80,8 @@ static void help(void)
 "received sweep are not gaps and cannot be counted (no message announces a stream's start or\n"
 "end): the report says so, and names the --robots that sent nothing.\n"
 "Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
-"before the count or no message, or a runtime error, 2 usage error, 130 interrupted.\n",
+"before the count or no message, or a runtime error, 2 usage error, 130 interrupted (SIGINT),\n"
+"143 terminated (SIGTERM); a closed stdout pipe ends it quietly with SIGPIPE's status.\n",
            PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
     exit(0);
 }
@@ -341,13 +344,6 @@ static void record_mcap(listen_t *l, const publish_estimate_t *e, const publish_
     }
 }
 
-static volatile sig_atomic_t stop_requested;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
 
 /* An Estimate worth printing: what arrest-replay can print. Every printed real finite (the
  * ground truth may be absent, NaN), the counts in their ranges (reliability R9). */
@@ -593,15 +589,14 @@ int main(int argc, char **argv)
     double end;
 
     parse_opts(argc, argv, &o);
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE) */
+    cli_catch_signals(); /* SIGINT/SIGTERM stop cleanly (130/143), a closed pipe quietly (141) */
     l.o = &o;
     replay_out_init(&l.out, stdout, o.jsonl, 0, 1);
     sink.on_estimate = on_estimate;
     sink.on_sweep = on_sweep;
     sink.user = &l;
-    if (o.mw.mcap != NULL && (l.mcap = publish_mcap_open(o.mw.mcap, PROG, err, sizeof(err))) == NULL) {
+    l.mcap = o.mw.mcap != NULL ? publish_mcap_open(o.mw.mcap, PROG, err, sizeof(err)) : NULL;
+    if (o.mw.mcap != NULL && l.mcap == NULL) {
         fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
         return 1;
     }
@@ -642,7 +637,7 @@ int main(int argc, char **argv)
     /* poll in short slices so that a signal or the deadline is noticed promptly */
     end = o.have_timeout ? now_s() + o.timeout : INFINITY;
     status = -1;
-    while (!stop && !stop_requested) {
+    while (!stop && !cli_interrupted) {
         double left = end - now_s();
         double slice = left < 0.2 ? left : 0.2;
         long got;
@@ -660,7 +655,7 @@ int main(int argc, char **argv)
         }
     }
     if (status < 0) {
-        status = stop ? 0 : 130; /* the count was reached, or a signal */
+        status = stop ? 0 : 128 + (int)cli_interrupted; /* the count was reached, or a signal */
     }
     if (status == 1 && !l.write_error && o.have_timeout && now_s() >= end) {
         fprintf(stderr, "%s: timeout after %g s: %ld message%s%s\n", PROG, o.timeout, l.n,
@@ -669,15 +664,15 @@ int main(int argc, char **argv)
 
 finish:
     if (l.write_error) {
-        fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+        cli_write_error(PROG);
         status = 1;
     } else {
         if (!l.header_done && !o.mw.sweeps && !failed && replay_out_header(&l.out) != 0) {
-            fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+            cli_write_error(PROG);
             status = 1;
         }
         if (replay_out_finish(&l.out) != 0) {
-            fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+            cli_write_error(PROG);
             status = 1;
         }
     }
@@ -711,5 +706,5 @@ finish:
             publish_lcm_sub_close(sub);
         }
     }
-    return status;
+    return cli_exit_status(status);
 }

@@ -342,6 +342,40 @@ static int next_sane_event(FILE *f, long size)
     return 0;
 }
 
+/* The log at path, or with path "-" standard input, copied first into a temporary file (the reader
+ * below needs a seekable, regular file). NULL with errno set on failure. */
+static lcm_eventlog_t *open_log(const char *path)
+{
+    lcm_eventlog_t *log;
+    FILE *tmp;
+    char buf[65536];
+    size_t k;
+    if (strcmp(path, "-") != 0) {
+        return lcm_eventlog_create(path, "r");
+    }
+    tmp = tmpfile();
+    if (tmp == NULL) {
+        return NULL;
+    }
+    while ((k = fread(buf, 1, sizeof(buf), stdin)) > 0) {
+        if (fwrite(buf, 1, k, tmp) != k) {
+            fclose(tmp);
+            return NULL;
+        }
+    }
+    log = calloc(1, sizeof(*log));
+    if (ferror(stdin) || fflush(tmp) != 0 || fseek(tmp, 0, SEEK_SET) != 0 || log == NULL) {
+        if (errno == 0) {
+            errno = EIO;
+        }
+        free(log);
+        fclose(tmp);
+        return NULL;
+    }
+    log->f = tmp; /* lcm_eventlog_destroy() closes and frees both */
+    return log;
+}
+
 long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publish_sink_t *sink,
                           char *err, size_t n)
 {
@@ -352,9 +386,10 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
     long size;
     int stop = 0;
     errno = 0;
-    log = lcm_eventlog_create(path, "r");
+    log = open_log(path);
     if (log == NULL) {
-        snprintf(err, n, "cannot read %s: %s", path, errno ? strerror(errno) : "not an LCM log");
+        snprintf(err, n, "cannot read %s: %s", strcmp(path, "-") == 0 ? "standard input" : path,
+                 errno ? strerror(errno) : "not an LCM log");
         return -1;
     }
     {

@@ -1151,6 +1151,11 @@ static void restore_tty(rec_t *r, const opts_t *o, run_t *u)
 static int write_error(rec_t *r, const opts_t *o, run_t *u)
 {
     counts_t now_c;
+    errno = r->write_errno;
+    if (cli_epipe()) { /* the reader went away: quietly, with SIGPIPE's status */
+        restore_tty(r, o, u);
+        return cli_exit_status(1);
+    }
     fprintf(stderr, "%s: write error on %s: %s\n", PROG,
             r->write_name != NULL ? r->write_name : "output",
             strerror(r->write_errno != 0 ? r->write_errno : EIO));

@@ -328,13 +328,9 @@ fail:
 
 /* ---- the replay ---- */
 
+/* 2: the --duration window is over; SIGINT/SIGTERM set cli_interrupted (cliutil.h) */
 static volatile sig_atomic_t stop_requested;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
+#define STOPPED (stop_requested || cli_interrupted)
 
 static double now_s(void)
 {
@@ -351,7 +347,7 @@ static void sleep_s(double s)
     }
     ts.tv_sec = (time_t)s;
     ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR && !stop_requested) {
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR && !STOPPED) {
     }
 }
 
@@ -658,7 +654,7 @@ static int replay_pass(replay_t *r)
             return R_WRITE_ERROR;
         }
     }
-    while (!stop_requested && (rc = trace_next_sweep(&r->tr, &r->acc)) == 1) {
+    while (!STOPPED && (rc = trace_next_sweep(&r->tr, &r->acc)) == 1) {
         k = replay_sweep(r);
         if (k != R_NEXT) {
             break;
@@ -667,7 +663,7 @@ static int replay_pass(replay_t *r)
     if (k == R_DONE || k == R_WRITE_ERROR) {
         return k;
     }
-    if (k == R_NEXT && rc < 0 && !stop_requested) {
+    if (k == R_NEXT && rc < 0 && !STOPPED) {
         fprintf(stderr, "%s: %s\n", PROG, r->tr.r.err);
         r->status = 1;
         return R_DONE;
@@ -678,7 +674,7 @@ static int replay_pass(replay_t *r)
         r->status = 1;
         return R_DONE;
     }
-    if (r->o.loop && !stop_requested) {
+    if (r->o.loop && !STOPPED) {
         trace_close(&r->tr);
         r->loop_sweep_offset += r->max_sweep_seen + 1;
         r->loop_t_offset += r->max_t_seen - r->t_origin + (double)r->cfg.dt_s;
@@ -692,10 +688,10 @@ static int replay_pass(replay_t *r)
 
 static int write_error(replay_t *r)
 {
-    fprintf(stderr, "%s: write error on standard output: %s\n", PROG, strerror(errno));
+    cli_write_error(PROG); /* quiet for a closed pipe, which ends with SIGPIPE's status */
     trace_close(&r->tr);
     publish_close(&r->pub);
-    return 1;
+    return cli_exit_status(1);
 }
 
 /* The end: flush, the --truth summary, close the publishers; the exit status. */
@@ -706,7 +702,7 @@ static int finish(replay_t *r)
     }
     if (r->o.progress) {
         fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, r->sweeps_out, r->rows,
-                stop_requested == 1 ? " (interrupted)" : "");
+                cli_interrupted ? " (interrupted)" : "");
     }
     if (r->o.truth && r->o.plot_sweep < 0) {
         if (!r->has_truth) {
@@ -724,10 +720,7 @@ static int finish(replay_t *r)
     if (publish_close(&r->pub) != 0 && r->status == 0) {
         r->status = 1;
     }
-    if (stop_requested == 1 && r->status == 0) {
-        return 130;
-    }
-    return r->status;
+    return cli_exit_status(r->status); /* 130 after SIGINT, 143 after SIGTERM */
 }
 
 int main(int argc, char **argv)
@@ -737,9 +730,7 @@ int main(int argc, char **argv)
 
     r.file_size = -1;
     parse_opts(argc, argv, &r.o);
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    signal(SIGPIPE, SIG_IGN); /* a closed reader shows as a write error (EPIPE), reported once */
+    cli_catch_signals();
     if (load_inputs(&r) != 0) {
         return 1;
     }

@@ -721,7 +721,6 @@ static void parse_args(int argc, char **argv, args_t *g)
 #else
     optind = 1;
 #endif
-    opterr = 1;
     while ((c = getopt_long(argc, argv, "+s:n:o:hV", longopts, NULL)) != -1) {
         int o = c - 1000;
         if (c == 's') {
@@ -735,9 +734,11 @@ static void parse_args(int argc, char **argv, args_t *g)
             exit(0);
         } else if (c == 'V' || o == O_VERSION) {
             print_version();
-        } else if (c == '?') {
-            fprintf(stderr, "Try '" PROG " --help' for more information.\n");
-            exit(2);
+        } else if (c == '?') { /* getopt's own message would carry argv[0], the build path */
+            if (optopt != 0 && optopt < 1000) {
+                usage_error("option '-%c' is unknown or needs an argument", optopt);
+            }
+            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
         } else if (o >= 0 && o < N_MODEL_OPTS) {
             val[o] = optarg;
         } else if (o == O_DUMP_PATTERN) {
@@ -844,9 +845,11 @@ int main(int argc, char **argv)
     }
     cli_catch_signals();
     if (synth_run(&cfg, &pat, out, err, sizeof(err)) != 0) {
-        fprintf(stderr, PROG ": %s: %s\n", err, strerror(errno));
+        if (!cli_epipe()) { /* a closed pipe: quiet, SIGPIPE's status */
+            fprintf(stderr, PROG ": %s: %s\n", err, strerror(errno));
+        }
         synth_pattern_free(&pat);
-        return 1;
+        return cli_exit_status(1);
     }
     synth_pattern_free(&pat);
     if (out != stdout && fclose(out) != 0) {
@@ -855,7 +858,7 @@ int main(int argc, char **argv)
     }
     if (cli_interrupted) {
         fprintf(stderr, PROG ": interrupted; the trace ends after a complete sweep\n");
-        return 130;
+        return cli_exit_status(0); /* 130 after SIGINT, 143 after SIGTERM */
     }
     return 0;
 }

@@ -212,7 +212,7 @@ done
 
 "$FEED" --sweeps 40 > "$T/big.bin"
 sh -c "\"$R\" \"$T/big.bin\" 2> \"$T/pipe.err\"; echo \$? > \"$T/pipe.rc\"" | head -3 > /dev/null
-[ "$(cat "$T/pipe.rc")" = 1 ] && grep -q 'write error on standard output: Broken pipe' "$T/pipe.err" && ok \
+[ "$(cat "$T/pipe.rc")" = 141 ] && ! grep -q 'write error\|Broken pipe' "$T/pipe.err" && ok \
     || bad "closed stdout: rc $(cat "$T/pipe.rc"); $(cat "$T/pipe.err")"
 
 # --duration: a pipe that stays open without data

@@ -217,10 +217,10 @@ rc=$?
 awk -F, -v n="$(head -1 "$T/good.out" | awk -F, '{print NF}')" 'NF != n { exit 1 }' "$T/int.out" \
     && ok || bad "SIGINT left a partial row"
 grep -q "errors over" "$T/int.err" && ok || bad "SIGINT: no summary"
-# a reader that closes early (SIGPIPE): a clear message, exit 1, no core dump
+# a reader that closes early: quietly, SIGPIPE's status (141) as coreutils, no core dump
 sh -c "\"$R\" $CAL --loop \"$T/good.csv\" 2> \"$T/pipe.err\"; echo \$? > \"$T/pipe.rc\"" | head -3 > /dev/null
-[ "$(cat "$T/pipe.rc")" = 1 ] && ok || bad "closed pipe: exit $(cat "$T/pipe.rc"), expected 1"
-grep -q "write error on standard output" "$T/pipe.err" && ok || bad "closed pipe: message: $(cat "$T/pipe.err")"
+[ "$(cat "$T/pipe.rc")" = 141 ] && ok || bad "closed pipe: exit $(cat "$T/pipe.rc"), expected 141"
+grep -q "write error\|Broken pipe" "$T/pipe.err" && bad "closed pipe: message: $(cat "$T/pipe.err")" || ok
 
 echo "test_replay: $pass passed, $fails failed"
 [ "$fails" = 0 ]

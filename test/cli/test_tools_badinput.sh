@@ -250,14 +250,14 @@ if ! env --default-signal=PIPE true 2>/dev/null; then
     [ "$fails" = 0 ]
     exit
 fi
-# SIGPIPE is restored to its default (a caller may ignore it): a tool must notice, say so on
-# stderr and exit 1 (arrest-replay ignores SIGPIPE and reports EPIPE), not die silently (141).
+# SIGPIPE is restored to its default (a caller may ignore it): as coreutils do, a tool ends
+# quietly with SIGPIPE's status (141) once it finished its files: no "Broken pipe", no write error.
 sigpipe() { # sigpipe ID -- command
     id=$1; shift 2
     env --default-signal=PIPE sh -c '"$@" < /dev/null 2> pipe.err; echo $? > pipe.rc' sh "$@" |
         head -c 100 > /dev/null
     got=$(cat pipe.rc)
-    if [ "$got" = 1 ] && grep -Eqi "broken pipe|write error" pipe.err; then
+    if [ "$got" = 141 ] && ! grep -Eqi "broken pipe|write error" pipe.err; then
         ok
     else
         how=status
