@@ -13,7 +13,10 @@ help:
 	'  traces               regenerate the shipped synthetic traces (traces/)' \
 	'  expected             regenerate test/expected/ from this build (review the diff)' \
 	'  sizes                sizeof of every state struct of this build' \
-	'  install, uninstall   PREFIX=/usr/local: library, headers, arrest.pc, tools, messages' \
+	'  install, uninstall   PREFIX=/usr/local: library, headers, arrest.pc, tools, man pages,' \
+	'                       msg/ and ros2/ under share/arrest (docs/install.md); uninstall: exactly that' \
+	'  install-lib          the library, headers and arrest.pc only' \
+	'  man                  the tools'"'"' man pages from their --help (help2man) in build/man/' \
 	'  deps                 install the Debian packages the project needs' \
 	'  clean                remove build/' \
 	'Test' \
@@ -31,6 +34,9 @@ help:
 	'  test-gains, test-synth, test-emulate, test-record          each tool end to end' \
 	'  test-publish, test-publish-nomw, test-ros2, test-fastdds, test-security, test-lcm-hostile' \
 	'                       publishing, in a private network namespace' \
+	'  test-mcap            --mcap recordings read back by the official mcap reader (docs/mcap.md)' \
+	'  test-install, test-abi, test-conventions   install/uninstall with a pkg-config consumer;' \
+	'                       float/double link-time guard; --help/--version, pipes, signals, stdin' \
 	'  test-writers         every writer'"'"'s output is read back by arrest-replay' \
 	'  test-badinput, test-faults, test-faults-known, fuzz-smoke, fuzz-known, test-load-short' \
 	'                       reliability (docs/reliability.md)' \

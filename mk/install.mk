@@ -14,7 +14,7 @@
 #   share/arrest/msg/         the IDL and LCM message definitions outside clients need
 #   share/arrest/ros2/arrest_msgs/   the ROS 2 interface package (colcon build it in a workspace)
 
-ARREST_VERSION_STR := $(shell sed -n 's/^\#define ARREST_VERSION "\(.*\)"/\1/p' include/arrest/arrest.h)
+ARREST_VERSION_STR := $(shell sed -n 's/^\#define ARREST_VERSION "\(.*\)"/\1/p' include/arrest/types.h)
 INSTALL_ROOT = $(DESTDIR)$(PREFIX)
 INSTALL_TOOLS = $(sort $(TOOLS) $(EMU_BIN) $(REC_BIN) $(SYNTH_BIN)) $(GAINS_TOOL)
 INSTALL_HEADERS = $(filter-out include/arrest/dare.h,$(wildcard include/arrest/*.h))
@@ -48,7 +48,7 @@ $(O)/arrest.pc: arrest.pc.in
 	@mkdir -p $(dir $@)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@CFLAGS@|$(REALDEF)|' $< > $@
 
-.PHONY: man install install-lib uninstall test-install FORCE
+.PHONY: man install install-lib uninstall test-install
 man: $(MAN_PAGES)
 # arrest.pc depends on PREFIX: always remade
 $(O)/arrest.pc: FORCE
