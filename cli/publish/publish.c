@@ -146,6 +146,17 @@ static int publish_list(publish_opts_t *o, const char *arg, char *why, size_t n)
     return 0;
 }
 
+/* A file or directory name: not empty. */
+static int path_arg(const char *name, const char *arg, const char **dst, char *why, size_t n)
+{
+    if (arg[0] == '\0') {
+        snprintf(why, n, "--%s: empty name", name);
+        return -1;
+    }
+    *dst = arg;
+    return 0;
+}
+
 int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t n)
 {
     double v;
@@ -158,13 +169,7 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
     case PUBLISH_OPT_ROS2: o->ros2 = 1; o->dds = 1; return 0;
     case PUBLISH_OPT_ROS2_NS: return ros2_ns_arg(o, arg, why, n);
     case PUBLISH_OPT_QOS: return qos_arg(o, arg, why, n);
-    case PUBLISH_OPT_DDS_SECURITY:
-        if (arg[0] == '\0') {
-            snprintf(why, n, "--dds-security: empty directory name");
-            return -1;
-        }
-        o->dds_security = arg;
-        return 0;
+    case PUBLISH_OPT_DDS_SECURITY: return path_arg("dds-security", arg, &o->dds_security, why, n);
     case PUBLISH_OPT_DDS_TOPIC:
         o->given |= PUBLISH_GIVEN_TOPIC;
         o->dds_topic = arg;
@@ -204,20 +209,8 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
     case PUBLISH_OPT_LCM_SWEEP_CHANNEL:
         o->lcm_sweep_channel = arg;
         return name_arg("lcm-sweep-channel", arg, 0, why, n);
-    case PUBLISH_OPT_LCM_LOG:
-        if (arg[0] == '\0') {
-            snprintf(why, n, "--lcm-log: empty file name");
-            return -1;
-        }
-        o->lcm_log = arg;
-        return 0;
-    case PUBLISH_OPT_MCAP:
-        if (arg[0] == '\0') {
-            snprintf(why, n, "--mcap: empty file name");
-            return -1;
-        }
-        o->mcap = arg;
-        return 0;
+    case PUBLISH_OPT_LCM_LOG: return path_arg("lcm-log", arg, &o->lcm_log, why, n);
+    case PUBLISH_OPT_MCAP: return path_arg("mcap", arg, &o->mcap, why, n);
     default:
         return 1;
     }

@@ -216,50 +216,58 @@ static uint64_t stamp(int64_t t_ns)
     return t_ns > 0 ? (uint64_t)t_ns : 0u;
 }
 
-int publish_mcap_estimate(void *h, const publish_estimate_t *m, char *err, size_t n)
+/* The message text: its scalar fields, then (Sweep) the arrays added by the caller. */
+static void text_begin(recorder_t *r, const field_t *f, size_t n, const void *msg)
 {
-    recorder_t *r = h;
     r->t.len = 0;
     r->t.overflow = 0;
     add(&r->t, "{");
-    add_fields(&r->t, est_fields, N_EST, m);
+    add_fields(&r->t, f, n, msg);
+}
+
+static int text_write(recorder_t *r, uint16_t channel, uint32_t *seq, int64_t t_ns, char *err,
+                      size_t n)
+{
     add(&r->t, "}");
     if (r->t.overflow) {
-        snprintf(err, n, "Estimate text too long");
+        snprintf(err, n, "message text too long");
         return -1;
     }
-    return mcap_message(r->w, CHANNEL_ESTIMATE, r->seq_estimate++, stamp(m->t_ns), stamp(m->t_ns),
-                        r->t.buf, r->t.len, err, n);
+    return mcap_message(r->w, channel, (*seq)++, stamp(t_ns), stamp(t_ns), r->t.buf, r->t.len,
+                        err, n);
+}
+
+int publish_mcap_estimate(void *h, const publish_estimate_t *m, char *err, size_t n)
+{
+    recorder_t *r = h;
+    text_begin(r, est_fields, N_EST, m);
+    return text_write(r, CHANNEL_ESTIMATE, &r->seq_estimate, m->t_ns, err, n);
+}
+
+static void add_ints(text_t *t, const char *name, const int32_t *v)
+{
+    int k;
+    add(t, ",\"%s\":[", name);
+    for (k = 0; k < PUBLISH_BINS; k++) {
+        add(t, "%s%ld", k ? "," : "", (long)v[k]);
+    }
+    add(t, "]");
 }
 
 int publish_mcap_sweep(void *h, const publish_sweep_t *m, char *err, size_t n)
 {
     recorder_t *r = h;
     int k;
-    r->t.len = 0;
-    r->t.overflow = 0;
-    add(&r->t, "{");
-    add_fields(&r->t, sweep_fields, N_SWEEP, m);
-    add(&r->t, ",\"count\":[");
-    for (k = 0; k < PUBLISH_BINS; k++) {
-        add(&r->t, "%s%ld", k ? "," : "", (long)m->count[k]);
-    }
-    add(&r->t, "],\"rssi_sum_dbm\":[");
-    for (k = 0; k < PUBLISH_BINS; k++) {
-        add(&r->t, "%s%ld", k ? "," : "", (long)m->rssi_sum_dbm[k]);
-    }
-    add(&r->t, "],\"rssi_dbm\":[");
+    text_begin(r, sweep_fields, N_SWEEP, m);
+    add_ints(&r->t, "count", m->count);
+    add_ints(&r->t, "rssi_sum_dbm", m->rssi_sum_dbm);
+    add(&r->t, ",\"rssi_dbm\":[");
     for (k = 0; k < PUBLISH_BINS; k++) {
         add(&r->t, "%s", k ? "," : "");
         add_real(&r->t, m->rssi_dbm[k]);
     }
-    add(&r->t, "]}");
-    if (r->t.overflow) {
-        snprintf(err, n, "Sweep text too long");
-        return -1;
-    }
-    return mcap_message(r->w, CHANNEL_SWEEP, r->seq_sweep++, stamp(m->t_ns), stamp(m->t_ns),
-                        r->t.buf, r->t.len, err, n);
+    add(&r->t, "]");
+    return text_write(r, CHANNEL_SWEEP, &r->seq_sweep, m->t_ns, err, n);
 }
 
 int publish_mcap_close(void *h, char *err, size_t n)
