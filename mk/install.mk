@@ -31,12 +31,13 @@ MANDESC_arrest-record := record an RSSI trace from the radio MCU's framed serial
 MANDESC_arrest-sizes := print the size of every libarrest state struct of this build
 MANDESC_arrest-radio-host := the controller end of the ARREST serial link, on a host
 MANDESC_arrest-gains := solve the LQG design's Riccati equations and print the gains
+MANDESC_arrest-pattern := learn the antenna's gain pattern from calibration spins
 
 define MAN_RECIPE
 	@mkdir -p $(dir $@)
 	@command -v help2man >/dev/null || { echo "man pages: help2man missing (make deps)"; exit 1; }
 	help2man --no-info --no-discard-stderr --version-string=$(ARREST_VERSION_STR) \
-	    --name="$(MANDESC_$(notdir $(basename $@)))" --output=$@.tmp $<
+	    --name="$(or $(MANDESC_$(notdir $(basename $@))),a libarrest tool)" --output=$@.tmp $<
 	@mv $@.tmp $@
 endef
 $(MAN_DIR)/%.1: $(BIN)/%

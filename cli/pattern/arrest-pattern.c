@@ -75,6 +75,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     int c;
     memset(o, 0, sizeof(*o));
     o->smooth = DEFAULT_SMOOTH_DEG;
+    opterr = 0; /* getopt's own message would carry argv[0], a path */
     while ((c = getopt_long(argc, argv, "o:hV", lo, NULL)) != -1) {
         switch (c) {
         case O_CALIB:
@@ -104,7 +105,8 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case 'V':
             printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
             exit(0);
-        default: cli_usage_error(PROG, "unknown option");
+        default:
+            cli_usage_error(PROG, "option '%s' is unknown or needs an argument", argv[optind - 1]);
         }
     }
     if (o->check != NULL) {
