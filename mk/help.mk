@@ -31,7 +31,7 @@ help:
 	'  check-gains-tables   the committed gain tables are what arrest-gains writes' \
 	'  check-hdlc-vectors   the committed HDLC vectors are what their generator writes' \
 	'  test-cli, test-traces, test-csv-parse, test-replay-double   arrest-replay end to end' \
-	'  test-gains, test-synth, test-emulate, test-record          each tool end to end' \
+	'  test-gains, test-synth, test-emulate, test-record, test-pattern   each tool end to end' \
 	'  test-publish, test-publish-nomw, test-ros2, test-fastdds, test-security, test-lcm-hostile' \
 	'                       publishing, in a private network namespace' \
 	'  test-mcap            --mcap recordings read back by the official mcap reader (docs/mcap.md)' \
