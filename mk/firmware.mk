@@ -34,10 +34,11 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # struct is the caller's), so its RAM is 0; the budget guards against globals creeping in.
 # libm and libgcc (soft-float) routines the library calls are linked by the application and not
 # counted here; the test image's map file (build/cross/target/arrest-kat.map) shows them.
-# 28 KB since the firmware layer gained the clock estimator, the scan's angle history and the
-# cycle's link supervision (firmware ~11.7 KB, estimator layers ~15.1 KB in the double build; the
-# estimator alone is held to 16 KB by make bench-footprint). Both target MCUs have 512 KB.
-CROSS_FLASH_BUDGET ?= 28672
+# 24 KB until the firmware layer gained the clock estimator, the scan's angle history and the
+# cycle's fail-safe (firmware 12.4 KB in the double build), and CAST the following behaviour
+# (follow.c 2.0 KB, tracker.c +1.3 KB): 32 KB now, the double build at 30.8 KB (float 27.2 KB).
+# Both target MCUs have 512 KB of flash.
+CROSS_FLASH_BUDGET ?= 32768
 CROSS_RAM_BUDGET ?= 4096
 
 # Undefined symbols the library must not reference: the host list of mk/tests.mk plus newlib's
