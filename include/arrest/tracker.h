@@ -3,8 +3,8 @@
  * and CAST (speed observation, LQG, rotation tweak, LQR, strategic speed controller, Multipath
  * Angle Correction) and returns the command for PRICE, with every intermediate quantity.
  *
- * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 1864 bytes for float, of
- * which 1616 are the AoA workspace.
+ * sizeof(arrest_tracker_t) is reported by `make sizes` (docs/model.md): 1952 bytes for float on
+ * x86-64 (1932 on the Cortex-M3), of which 1616 are the AoA workspace.
  * The pattern is held by pointer and must outlive the tracker.
  *
  * Layer: CAST (uses core, CANE).

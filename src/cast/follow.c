@@ -105,8 +105,8 @@ arrest_real_t arrest_follow_weight(const arrest_follow_t *f, const arrest_tracke
     if (f->is_static || !f->have) {
         return ARREST_R(0.0);
     }
-    /* 0 at the static threshold, 1 at twice the moving one */
-    w = (sp - c->static_on_mps) / (ARREST_R(2.0) * c->static_off_mps - c->static_on_mps);
+    /* 0 at the static threshold, 1 at the moving one: the hysteresis band of the judgement */
+    w = (sp - c->static_on_mps) / (c->static_off_mps - c->static_on_mps);
     return w < ARREST_R(0.0) ? ARREST_R(0.0) : (w > ARREST_R(1.0) ? ARREST_R(1.0) : w);
 }
 

@@ -50,10 +50,11 @@ float64 cost_min  # correlation cost at the minimum, dB^2 (l2) or dB (l1)
 float64 cost_mean  # mean cost over all candidate bearings, same unit
 int32 flags  # ARREST_TRK_* bits: 0x01 init, 0x02 predict only, 0x04 no state,
 #   0x08 external, 0x10 clamp low, 0x20 clamp high,
-#   0x40 randomised (Multipath Angle Correction)
+#   0x40 randomised (Multipath Angle Correction); bits 8-10 (0x700): following
+#   mode, 0 track, 1 hold, 2 predict, 3 stop, 4 search (0 from the paper's tracker)
 int32 obs_err  # 0 if the observation was used, else an ARREST_ERR_* code (< 0)
 int32 method  # AoA method used: 0 basic, 1 cluster, 2 weighted
-int32 strategy  # speed strategy: 0 optimistic, 1 pragmatic, 2 baseline
+int32 strategy  # speed strategy: 0 optimistic, 1 pragmatic, 2 baseline, 3 blended
 
 # ground truth, when the trace has it (has_truth); NaN where a value is absent
 bool has_truth  # the trace has ground-truth columns (the CSV has err_* columns)
