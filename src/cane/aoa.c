@@ -721,6 +721,9 @@ static arrest_simd_t simd_level(void)
     arrest_simd_t best = ARREST_SIMD_SSE2;
     if (__builtin_cpu_supports("avx2")) {
         best = ARREST_SIMD_AVX2;
+        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw")) {
+            best = ARREST_SIMD_AVX512;
+        }
     }
     return (simd_want == ARREST_SIMD_AUTO || simd_want > best) ? best : simd_want;
 }
@@ -949,7 +952,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
             uint64_t a1[N];
             arrest_aoa_band_full_avx2(pattern->band_h, lenp, pattern->floor_q,
                                       pattern->g2_prefix[N], q7, qmax,
-                                      (uint32_t)(N + N / 2 - pattern->band_lo) % N, chunk, rr, a1);
+                                      (uint32_t)(N + N / 2 - pattern->band_lo) % N, chunk,
+                                      simd_level() >= ARREST_SIMD_AVX512, rr, a1);
             track_stored(&t1, a1, shift, work->curve);
             b = N; /* done */
         }

@@ -13,8 +13,9 @@
 
 #define N ARREST_SWEEP_BINS
 #define AVX2_FN __attribute__((target("avx2")))
+#define AVX512_FN __attribute__((target("avx2,avx512f,avx512bw")))
 /* r' pairs for every bearing block and band tap pair: N + lenp <= 2 N + 7 entries */
-#define PLEN (2 * N + 8 * GROUP + 8)
+#define PLEN (2 * N + 80)
 /* bearing blocks of eight summed per pass over the taps (five accumulators in registers) */
 #define GROUP 5
 
@@ -30,7 +31,7 @@ static AVX2_FN void widen(__m256i acc, __m256i *s)
     s[1] = _mm256_add_epi64(s[1], _mm256_cvtepi32_epi64(_mm256_extracti128_si256(acc, 1)));
 }
 
-/* x[b0 .. b0 + 8 GROUP - 1] = base - 4 (the dot products): tap pair t of bearing b meets pr[b + lenp - 2 t]; the taps in
+/* x[0 .. 8 GROUP - 1] = base - 4 (the dot products of bearings b0 ..): tap pair t of bearing b meets pr[b + lenp - 2 t]; the taps in
  * chunks of cpair pairs, whose 32-bit sums cannot overflow */
 static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t npair,
                                uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
@@ -67,7 +68,50 @@ static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t np
     }
     for (k = 0; k < 2 * GROUP; k++) {
         __m256i c = _mm256_sub_epi64(_mm256_set1_epi64x((long long)base), _mm256_slli_epi64(s[k], 2));
-        _mm256_storeu_si256((__m256i *)(void *)(x + b0 + 4 * k), c);
+        _mm256_storeu_si256((__m256i *)(void *)(x + 4 * k), c);
+    }
+}
+
+/* band_group() with AVX-512BW: x[0 .. 63] for bearings b0 .., four blocks of sixteen */
+static AVX512_FN void band_group512(const int32_t *pr, const int32_t *hp, uint32_t npair,
+                                    uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
+                                    uint64_t *x)
+{
+    __m512i s[8];
+    uint32_t k;
+    uint32_t p0;
+    for (k = 0; k < 8; k++) {
+        s[k] = _mm512_setzero_si512();
+    }
+    for (p0 = 0; p0 < npair; p0 += cpair) {
+        __m512i a0 = _mm512_setzero_si512();
+        __m512i a1 = a0;
+        __m512i a2 = a0;
+        __m512i a3 = a0;
+        uint32_t pend = npair - p0 < cpair ? npair : p0 + cpair;
+        uint32_t p;
+        for (p = p0; p < pend; p++) {
+            __m512i hv = _mm512_set1_epi32(hp[p]);
+            const int32_t *src = pr + b0 + lenp - 2 * p;
+            a0 = _mm512_add_epi32(a0, _mm512_madd_epi16(_mm512_loadu_si512(src), hv));
+            a1 = _mm512_add_epi32(a1, _mm512_madd_epi16(_mm512_loadu_si512(src + 16), hv));
+            a2 = _mm512_add_epi32(a2, _mm512_madd_epi16(_mm512_loadu_si512(src + 32), hv));
+            a3 = _mm512_add_epi32(a3, _mm512_madd_epi16(_mm512_loadu_si512(src + 48), hv));
+        }
+#define AOA_WIDEN512(A, S)                                                                    \
+    do {                                                                                      \
+        (S)[0] = _mm512_add_epi64((S)[0], _mm512_cvtepi32_epi64(_mm512_castsi512_si256(A)));    \
+        (S)[1] = _mm512_add_epi64((S)[1], _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(A, 1))); \
+    } while (0)
+        AOA_WIDEN512(a0, &s[0]);
+        AOA_WIDEN512(a1, &s[2]);
+        AOA_WIDEN512(a2, &s[4]);
+        AOA_WIDEN512(a3, &s[6]);
+#undef AOA_WIDEN512
+    }
+    for (k = 0; k < 8; k++) {
+        __m512i c = _mm512_sub_epi64(_mm512_set1_epi64((long long)base), _mm512_slli_epi64(s[k], 2));
+        _mm512_storeu_si512(x + 8 * k, c);
     }
 }
 
@@ -76,7 +120,7 @@ static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t np
  * pr[y] = Q[y] | Q[y - 1] << 16 one pmaddwd against the tap pair h[i] | h[i + 1] << 16 (i even)
  * adds both taps' products for eight consecutive bearings. */
 static AVX2_FN void band_dots(const int16_t *h, uint32_t lenp, const int16_t *rb, uint32_t c,
-                              uint32_t chunk, int64_t base, uint64_t *x)
+                              uint32_t chunk, int64_t base, int wide, uint64_t *x)
 {
     int16_t q[PLEN + N + 8];
     int32_t pr[PLEN];
@@ -98,8 +142,12 @@ static AVX2_FN void band_dots(const int16_t *h, uint32_t lenp, const int16_t *rb
         _mm_storeu_si128((__m128i *)(void *)(pr + j + 4), _mm_unpackhi_epi16(a, d));
     }
     memcpy(hp, h, lenp * sizeof(h[0]));
-    for (b = 0; b + 8 * GROUP <= N; b += 8 * GROUP) {
-        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, base, x);
+    b = 0;
+    for (; wide && b + 64 <= N; b += 64) {
+        band_group512(pr, hp, lenp / 2, chunk / 2, b, lenp, base, x + b);
+    }
+    for (; b + 8 * GROUP <= N; b += 8 * GROUP) {
+        band_group(pr, hp, lenp / 2, chunk / 2, b, lenp, base, x + b);
     }
     if (b < N) {
         /* the last bearings, through a group that reads past them into the padded arrays */
@@ -136,13 +184,13 @@ static AVX2_FN void band_samples(const int32_t *q7, int32_t qmax, int16_t *rb, i
 
 AVX2_FN void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q,
                                        int64_t g2sum, const int32_t *q7, int32_t qmax, uint32_t c,
-                                       uint32_t chunk, int16_t *rb, uint64_t *a)
+                                       uint32_t chunk, int wide, int16_t *rb, uint64_t *a)
 {
     int64_t sum_r;
     int64_t const1;
     band_samples(q7, qmax, rb, &sum_r, &const1);
     /* 4 sum R^2 + sum G^2 - 4 sum R G with G = floor + h over the band */
-    band_dots(h, lenp, rb, c, chunk, const1 + g2sum - 4 * (int64_t)floor_q * sum_r, a);
+    band_dots(h, lenp, rb, c, chunk, const1 + g2sum - 4 * (int64_t)floor_q * sum_r, wide, a);
 }
 
 AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,

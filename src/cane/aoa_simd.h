@@ -19,10 +19,10 @@
  * q7 and their maximum (r' = q7 - qmax must fit int16): a[b] = 4 sum r'^2 + g2sum
  * - 4 sum_k r'_k G[(b - k + N/2) mod N] with G = floor_q + h over the band (lenp a multiple of 8,
  * c = (N + N/2 - band_lo) mod N), the dot products in 32-bit partial sums of at most `chunk`
- * terms (a multiple of 8, > 0). rb (N entries) receives r' by bin. */
+ * terms (a multiple of 8, > 0). rb (N entries) receives r' by bin. wide: AVX-512BW too. */
 void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q, int64_t g2sum,
                                const int32_t *q7, int32_t qmax, uint32_t c, uint32_t chunk,
-                               int16_t *rb, uint64_t *a);
+                               int wide, int16_t *rb, uint64_t *a);
 
 /* The bins' means in 1/128 dB of a sweep whose every bin has one sample (q7 = 128 sum), and their
  * extremes; 0 (nothing written) when a bin has another count. */
