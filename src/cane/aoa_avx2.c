@@ -281,7 +281,7 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
  * The 256-bit blocks keep their sums in the order of unpack/madd: bearings 0-3, 8-11, 4-7, 12-15
  * (undone once at the end); the 128-bit block in bearing order. */
 static AVX2_FN void pass_pairs(uint32_t *tmp, const int16_t *const *g, const int16_t *v, int np,
-                               int mask)
+                               int mask, uint32_t b0)
 {
     uint32_t b;
     __m256i va = _mm256_set1_epi16(v[0]);
@@ -289,7 +289,7 @@ static AVX2_FN void pass_pairs(uint32_t *tmp, const int16_t *const *g, const int
     __m256i vc = _mm256_set1_epi16(np > 1 ? v[2] : 0);
     __m256i vd = _mm256_set1_epi16(np > 1 ? v[3] : 0);
     __m256i km = mask ? _mm256_set1_epi16(-1) : _mm256_setzero_si256();
-    for (b = 0; b + 16 <= N; b += 16) {
+    for (b = b0; b + 16 <= N; b += 16) {
         __m256i e0 = _mm256_add_epi16(loadu256(g[0] + b), va);
         __m256i e1 = _mm256_and_si256(_mm256_add_epi16(loadu256(g[1] + b), vb), km);
         __m256i lo = _mm256_unpacklo_epi16(e0, e1);
@@ -336,6 +336,39 @@ static AVX2_FN void pass_pairs(uint32_t *tmp, const int16_t *const *g, const int
     }
 }
 
+/* pass_pairs() with AVX-512BW for the blocks of 32 bearings below N32 (sums in the order of
+ * unpack/madd: bearing quads 0, 2, 4, 6, then 1, 3, 5, 7), the rest by pass_pairs() */
+#define N32 (N / 32 * 32)
+static AVX512_FN void pass_pairs512(uint32_t *tmp, const int16_t *const *g, const int16_t *v,
+                                    int np, int mask)
+{
+    uint32_t b;
+    __m512i va = _mm512_set1_epi16(v[0]);
+    __m512i vb = _mm512_set1_epi16(v[1]);
+    __m512i vc = _mm512_set1_epi16(np > 1 ? v[2] : 0);
+    __m512i vd = _mm512_set1_epi16(np > 1 ? v[3] : 0);
+    __m512i km = mask ? _mm512_set1_epi16(-1) : _mm512_setzero_si512();
+    for (b = 0; b < N32; b += 32) {
+        __m512i e0 = _mm512_add_epi16(_mm512_loadu_si512(g[0] + b), va);
+        __m512i e1 = _mm512_and_si512(_mm512_add_epi16(_mm512_loadu_si512(g[1] + b), vb), km);
+        __m512i lo = _mm512_unpacklo_epi16(e0, e1);
+        __m512i hi = _mm512_unpackhi_epi16(e0, e1);
+        __m512i s0 = _mm512_madd_epi16(lo, lo);
+        __m512i s1 = _mm512_madd_epi16(hi, hi);
+        if (np > 1) {
+            __m512i e2 = _mm512_add_epi16(_mm512_loadu_si512(g[2] + b), vc);
+            __m512i e3 = _mm512_add_epi16(_mm512_loadu_si512(g[3] + b), vd);
+            __m512i lo2 = _mm512_unpacklo_epi16(e2, e3);
+            __m512i hi2 = _mm512_unpackhi_epi16(e2, e3);
+            s0 = _mm512_add_epi32(s0, _mm512_madd_epi16(lo2, lo2));
+            s1 = _mm512_add_epi32(s1, _mm512_madd_epi16(hi2, hi2));
+        }
+        _mm512_storeu_si512(tmp + b, _mm512_add_epi32(_mm512_loadu_si512(tmp + b), s0));
+        _mm512_storeu_si512(tmp + b + 16, _mm512_add_epi32(_mm512_loadu_si512(tmp + b + 16), s1));
+    }
+    pass_pairs(tmp, g, v, np, mask, N32);
+}
+
 /* c1 += tmp, c2 += w tmp in 64-bit lanes (tmp < 2^32, w < 2^31), tmp cleared; the order of tmp */
 static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1, uint64_t *c2)
 {
@@ -358,23 +391,28 @@ static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1,
     }
 }
 
-/* bearing order from the 256-bit blocks' order: swap bearings 4-7 and 8-11 of each block */
-static void unpermute(uint64_t *c)
+/* bearing order from the order of the sums: in a block of 32 bearings (AVX-512, below b32) the
+ * quads come as 0, 2, 4, 6, 1, 3, 5, 7, in a block of 16 as 0, 2, 1, 3 */
+static void unpermute(uint64_t *c, uint32_t b32)
 {
-    uint32_t b;
-    uint32_t i;
-    for (b = 0; b + 16 <= N; b += 16) {
-        for (i = 4; i < 8; i++) {
-            uint64_t s = c[b + i];
-            c[b + i] = c[b + i + 4];
-            c[b + i + 4] = s;
+    uint64_t t[32];
+    uint32_t b = 0;
+    uint32_t w;
+    uint32_t q;
+    for (; b + 16 <= N; b += w) {
+        w = b < b32 ? 32u : 16u;
+        memcpy(t, c + b, w * sizeof(t[0]));
+        for (q = 0; q < w / 4; q++) {
+            /* stored quad q holds bearing quad 2 (q mod w/8) + q / (w/8) */
+            uint32_t to = 2 * (q % (w / 8)) + q / (w / 8);
+            memcpy(c + b + 4 * to, t + 4 * q, 4 * sizeof(t[0]));
         }
     }
 }
 
 AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
-                                     const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
-                                     uint64_t *c2)
+                                     const uint32_t *w, uint32_t ncls, uint32_t per, int wide,
+                                     uint64_t *c1, uint64_t *c2)
 {
     uint32_t tmp[N];
     uint32_t m;
@@ -396,7 +434,11 @@ AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, con
                 v[i] = (int16_t)(r >> 15);
             }
             /* two pairs in one pass, one pair, or a lone last record paired with zeros */
-            pass_pairs(tmp, g, v, take == 4 ? 2 : 1, take != 1);
+            if (wide) {
+                pass_pairs512(tmp, g, v, take == 4 ? 2 : 1, take != 1);
+            } else {
+                pass_pairs(tmp, g, v, take == 4 ? 2 : 1, take != 1, 0);
+            }
             p += take;
             n -= take;
             done += take == 4 ? 2u : 1u;
@@ -406,8 +448,8 @@ AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, con
             }
         }
     }
-    unpermute(c1);
-    unpermute(c2);
+    unpermute(c1, wide ? N32 : 0);
+    unpermute(c2, wide ? N32 : 0);
 }
 #else
 typedef int arrest_aoa_avx2_unused_t; /* ISO C: no empty translation unit */
