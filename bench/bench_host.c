@@ -203,14 +203,17 @@ int main(int argc, char **argv)
                median(ref, runs));
         for (level = ARREST_SIMD_PORTABLE; level <= best; level++) {
             double m = median(fast[level], runs);
-            printf("    fast, %-9s %9.0f sweeps/s  %5.1fx the reference  same estimate %d of %d%s\n",
+            const char *verdict = m >= TARGET ? "  target >= 500000: met"
+                                              : "  target >= 500000: NOT met";
+            printf("    fast, %-9s %9.0f sweeps/s  %5.1fx the reference  same estimate %d of %d"
+                   "%s\n",
                    path_name[level], m, median(ratio[level], runs), agree[level], NSW,
-                   level == best ? (m >= TARGET ? "  target >= 500000: met" : "  target >= 500000: NOT met") : "");
+                   level == best ? verdict : "");
             fail |= agree[level] != NSW;
         }
         if (have_peer) {
-            printf("    numpy batched-FFT peer (same method, float64) %.0f sweeps/s; same estimate as "
-                   "the reference %d of %d; fast (%s) / peer %.1fx\n",
+            printf("    numpy batched-FFT peer (same method, float64) %.0f sweeps/s; same "
+                   "estimate as the reference %d of %d; fast (%s) / peer %.1fx\n",
                    median(np, runs), np_agree, NSW, path_name[best], median(npr, runs));
         } else if (peer != NULL) {
             printf("    numpy peer: failed to run (%s)\n", peer);

@@ -34,7 +34,8 @@ case "${1:-}" in
         case "$si/$sn" in
             */*/* | /* | */ | *[!0-9/]*) si=0 ;;
         esac
-        if [ $# -ne 2 ] || [ -z "$si" ] || [ -z "$sn" ] || [ "$si" -lt 1 ] || [ "$si" -gt "$sn" ]; then
+        if [ $# -ne 2 ] || [ -z "$si" ] || [ -z "$sn" ] || [ "$si" -lt 1 ] ||
+            [ "$si" -gt "$sn" ]; then
             echo "reproduce: --shard I/N with 1 <= I <= N" >&2
             exit 2
         fi
@@ -133,8 +134,8 @@ fi
 echo "reproduce: studies took $(( $(date +%s) - start )) s" >&2
 if [ -n "$SHARD" ]; then
     # what --merge checks: which shard, of how many, of which study list and size
-    printf '%s %s %s %s %s\n' "$si" "$sn" "$RUNS" "$PERIODS" "$(cksum < "$OUT/jobs.all" | cut -d' ' -f1)" \
-        > "$OUT/shard"
+    sum=$(cksum < "$OUT/jobs.all" | cut -d' ' -f1)
+    printf '%s %s %s %s %s\n' "$si" "$sn" "$RUNS" "$PERIODS" "$sum" > "$OUT/shard"
     echo "reproduce: shard $si of $sn in $OUT" >&2
     exit 0
 fi

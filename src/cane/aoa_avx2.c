@@ -31,8 +31,8 @@ static AVX2_FN void widen(__m256i acc, __m256i *s)
     s[1] = _mm256_add_epi64(s[1], _mm256_cvtepi32_epi64(_mm256_extracti128_si256(acc, 1)));
 }
 
-/* x[0 .. 8 GROUP - 1] = base - 4 (the dot products of bearings b0 ..): tap pair t of bearing b meets pr[b + lenp - 2 t]; the taps in
- * chunks of cpair pairs, whose 32-bit sums cannot overflow */
+/* x[0 .. 8 GROUP - 1] = base - 4 (the dot products of bearings b0 ..): tap pair t of bearing b
+ * meets pr[b + lenp - 2 t]; the taps in chunks of cpair pairs, whose 32-bit sums cannot overflow */
 static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t npair,
                                uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
                                uint64_t *x)
@@ -67,7 +67,8 @@ static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t np
         widen(a4, &s[8]);
     }
     for (k = 0; k < 2 * GROUP; k++) {
-        __m256i c = _mm256_sub_epi64(_mm256_set1_epi64x((long long)base), _mm256_slli_epi64(s[k], 2));
+        __m256i c = _mm256_sub_epi64(_mm256_set1_epi64x((long long)base),
+                                     _mm256_slli_epi64(s[k], 2));
         _mm256_storeu_si256((__m256i *)(void *)(x + 4 * k), c);
     }
 }
@@ -110,7 +111,8 @@ static AVX512_FN void band_group512(const int32_t *pr, const int32_t *hp, uint32
 #undef AOA_WIDEN512
     }
     for (k = 0; k < 8; k++) {
-        __m512i c = _mm512_sub_epi64(_mm512_set1_epi64((long long)base), _mm512_slli_epi64(s[k], 2));
+        __m512i c = _mm512_sub_epi64(_mm512_set1_epi64((long long)base),
+                                     _mm512_slli_epi64(s[k], 2));
         _mm512_storeu_si512(x + 8 * k, c);
     }
 }
@@ -280,8 +282,11 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
  * rows g[0..2np-1] (row k: e = g[k][b] + v[k]; mask 0 drops the second row of a lone record).
  * The 256-bit blocks keep their sums in the order of unpack/madd: bearings 0-3, 8-11, 4-7, 12-15
  * (undone once at the end); the 128-bit block in bearing order. */
-static AVX2_FN void pass_pairs(uint32_t *tmp, const int16_t *const *g, const int16_t *v, int np,
-                               int mask, uint32_t b0)
+/* (inlined: a call per pair of records costs as much as the pass over a short sweep) */
+static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *tmp,
+                                                                   const int16_t *const *g,
+                                                                   const int16_t *v, int np,
+                                                                   int mask, uint32_t b0)
 {
     uint32_t b;
     __m256i va = _mm256_set1_epi16(v[0]);
@@ -393,20 +398,26 @@ static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1,
 
 /* bearing order from the order of the sums: in a block of 32 bearings (AVX-512, below b32) the
  * quads come as 0, 2, 4, 6, 1, 3, 5, 7, in a block of 16 as 0, 2, 1, 3 */
-static void unpermute(uint64_t *c, uint32_t b32)
+static AVX2_FN void unpermute(uint64_t *c, uint32_t b32)
 {
-    uint64_t t[32];
     uint32_t b = 0;
-    uint32_t w;
     uint32_t q;
-    for (; b + 16 <= N; b += w) {
-        w = b < b32 ? 32u : 16u;
-        memcpy(t, c + b, w * sizeof(t[0]));
-        for (q = 0; q < w / 4; q++) {
-            /* stored quad q holds bearing quad 2 (q mod w/8) + q / (w/8) */
-            uint32_t to = 2 * (q % (w / 8)) + q / (w / 8);
-            memcpy(c + b + 4 * to, t + 4 * q, 4 * sizeof(t[0]));
+    for (; b < b32; b += 32) {
+        __m256i t[8];
+        for (q = 0; q < 8; q++) {
+            t[q] = loadu256(c + b + 4 * q);
         }
+        for (q = 0; q < 8; q++) {
+            /* stored quad q holds bearing quad 2 (q mod 4) + q / 4 */
+            _mm256_storeu_si256((__m256i *)(void *)(c + b + 8 * (q % 4) + 4 * (q / 4)), t[q]);
+        }
+    }
+    for (; b + 16 <= N; b += 16) {
+        /* stored quads 0, 1, 2, 3 hold bearing quads 0, 2, 1, 3 */
+        __m256i t1 = loadu256(c + b + 4);
+        __m256i t2 = loadu256(c + b + 8);
+        _mm256_storeu_si256((__m256i *)(void *)(c + b + 4), t2);
+        _mm256_storeu_si256((__m256i *)(void *)(c + b + 8), t1);
     }
 }
 

@@ -1,6 +1,7 @@
 #!/bin/sh
-# test_reproduce_shard.sh EMU SCRATCH: scripts/reproduce.sh split into 4 shards and merged writes the
-# same report and figures, byte for byte, as one unsharded run (a small run: 2 runs x 12 periods);
+# test_reproduce_shard.sh EMU SCRATCH: scripts/reproduce.sh split into 4 shards and merged writes
+# the same report and figures, byte for byte, as one unsharded run (a small run: 2 runs x 12
+# periods);
 # shards that do not fit and bad usage exit 2.
 set -eu
 EMU=$1
@@ -16,9 +17,11 @@ check() { # check WHAT CONDITION...
 }
 OUT=$S/whole DOC=$S/whole.md FIG=$S/fig-whole sh scripts/reproduce.sh 2> "$S/whole.log"
 for i in 1 2 3 4; do
-    OUT=$S/shard-$i DOC=$S/never.md FIG=$S/never sh scripts/reproduce.sh --shard $i/4 2> "$S/shard-$i.log"
+    OUT=$S/shard-$i DOC=$S/never.md FIG=$S/never sh scripts/reproduce.sh --shard $i/4 \
+        2> "$S/shard-$i.log"
 done
-check "the unsharded run wrote its report and figures" test -s "$S/whole.md" -a -s "$S/fig-whole/error-cdfs.svg"
+check "the unsharded run wrote its report and figures" \
+    test -s "$S/whole.md" -a -s "$S/fig-whole/error-cdfs.svg"
 check "a shard writes no report" test ! -e "$S/never.md"
 OUT=$S/merged DOC=$S/merged.md FIG=$S/fig-merged sh scripts/reproduce.sh --merge \
     "$S/shard-1" "$S/shard-2" "$S/shard-3" "$S/shard-4" 2> "$S/merge.log"
@@ -33,9 +36,10 @@ code() { # code EXPECTED CMD...: the exit status is EXPECTED
     set -e
     [ "$got" = "$want" ] && [ -s "$S/bad.log" ] && [ ! -e "$S/bad.md" ]
 }
-check "a missing shard: exit 2" code 2 sh scripts/reproduce.sh --merge "$S/shard-1" "$S/shard-2" "$S/shard-3"
-check "a shard given twice: exit 2" code 2 sh scripts/reproduce.sh --merge "$S/shard-1" "$S/shard-1" \
-    "$S/shard-3" "$S/shard-4"
+check "a missing shard: exit 2" code 2 sh scripts/reproduce.sh --merge "$S/shard-1" "$S/shard-2" \
+    "$S/shard-3"
+check "a shard given twice: exit 2" code 2 sh scripts/reproduce.sh --merge "$S/shard-1" \
+    "$S/shard-1" "$S/shard-3" "$S/shard-4"
 check "another run size: exit 2" code 2 env RUNS=3 sh scripts/reproduce.sh --merge "$S/shard-1" \
     "$S/shard-2" "$S/shard-3" "$S/shard-4"
 check "--shard 5/4: exit 2" code 2 sh scripts/reproduce.sh --shard 5/4
