@@ -94,7 +94,9 @@ for m in $FP_MODULES; do
         cat "$O/obj/$m.err" >&2
         exit 1
     }
-    if [ ! -s "$O/obj/$m.ci" ] || [ ! -s "$O/obj/$m.su" ]; then
+    # (a module without a function on this target, such as the x86 SIMD kernels, has an empty .su)
+    if [ ! -s "$O/obj/$m.ci" ] || { [ ! -s "$O/obj/$m.su" ] &&
+        nm --defined-only "$O/obj/$m.o" | grep -q ' [Tt] '; }; then
         echo "bench-footprint: $CROSS_CC made no $O/obj/$m.su or .ci (needs -fstack-usage and" \
              "-fcallgraph-info=su: gcc >= 10)" >&2
         exit 1
