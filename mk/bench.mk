@@ -1,7 +1,8 @@
 # mk/bench.mk: benchmarks. Never part of make test; numbers go to docs/performance.md.
 #
 #   make bench          all of the below, printed with the machine's description
-#   make bench-host     estimator throughput on this machine (fast path vs reference, medians)
+#   make bench-host     estimator throughput on this machine: every SIMD path of the fast path
+#                       against the reference and the numpy batched-FFT peer (bench/), medians
 #   make bench-target   instructions per decision period on a Cortex-M3 (QEMU -icount)
 #   make bench-replay   arrest-replay end to end on a generated trace of BENCH_SWEEPS sweeps,
 #                       against the previous version (BENCH_BASE_REV) timed alternately

@@ -132,7 +132,8 @@ arrest_simd_t arrest_aoa_simd(arrest_simd_t want);
  * exception, L1 only: when a bin's mean (repeated hits) is not on the 1/128 dB grid, the estimate
  * minimises the cost of the rounded means, and may then be another bin whose reference cost is
  * within 1/64 dB of the minimum (L1 costs often tie). Stack: 696 bytes at 200 bins (Cortex-M3,
- * -Os); on hosts with SSE2, 4 KB more for the sample layout's all-bearings-at-once arrays.
+ * -Os); on x86-64 hosts, about 8 KB more for the all-bearings-at-once arrays of the SSE2, AVX2
+ * and AVX-512 paths (arrest_aoa_simd()).
  *
  * @param[in]  sweep   the sweep
  * @param[in]  pattern the antenna's normalised gain pattern (built by the pattern functions)

@@ -1059,7 +1059,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
 #if ARREST_AOA_X86
             if (simd_level() >= ARREST_SIMD_AVX2) {
                 arrest_aoa_samples_avx2(pattern->g_q, rec, cls_cnt, need2 ? cls_w : NULL, ncls,
-                                        (uint32_t)per, simd_level() >= ARREST_SIMD_AVX512, a1, a2);
+                                        (uint32_t)per, a1, a2);
             } else
 #endif
             {

@@ -1,9 +1,10 @@
 /*
  * The fast AoA path's two correlations with AVX2, for x86-64 hosts whose processor has it
  * (aoa.c asks __builtin_cpu_supports and falls back to SSE2 or the portable code): the same
- * exact integers as the code they replace, sixteen bearings per instruction instead of eight.
- * Compiled for any target; functions carry the avx2 target attribute, so the rest of the library
- * keeps the baseline instruction set. Elsewhere this file is empty.
+ * exact integers as the code they replace, sixteen bearings per instruction instead of eight; the
+ * band correlation of full sweeps also with AVX-512BW where present. Compiled for any target;
+ * functions carry target attributes, so the rest of the library keeps the baseline instruction
+ * set. Elsewhere this file is empty.
  */
 #include "aoa_simd.h"
 
@@ -286,7 +287,7 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
 static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *tmp,
                                                                    const int16_t *const *g,
                                                                    const int16_t *v, int np,
-                                                                   int mask, uint32_t b0)
+                                                                   int mask)
 {
     uint32_t b;
     __m256i va = _mm256_set1_epi16(v[0]);
@@ -294,7 +295,7 @@ static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *t
     __m256i vc = _mm256_set1_epi16(np > 1 ? v[2] : 0);
     __m256i vd = _mm256_set1_epi16(np > 1 ? v[3] : 0);
     __m256i km = mask ? _mm256_set1_epi16(-1) : _mm256_setzero_si256();
-    for (b = b0; b + 16 <= N; b += 16) {
+    for (b = 0; b + 16 <= N; b += 16) {
         __m256i e0 = _mm256_add_epi16(loadu256(g[0] + b), va);
         __m256i e1 = _mm256_and_si256(_mm256_add_epi16(loadu256(g[1] + b), vb), km);
         __m256i lo = _mm256_unpacklo_epi16(e0, e1);
@@ -341,39 +342,6 @@ static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *t
     }
 }
 
-/* pass_pairs() with AVX-512BW for the blocks of 32 bearings below N32 (sums in the order of
- * unpack/madd: bearing quads 0, 2, 4, 6, then 1, 3, 5, 7), the rest by pass_pairs() */
-#define N32 (N / 32 * 32)
-static AVX512_FN void pass_pairs512(uint32_t *tmp, const int16_t *const *g, const int16_t *v,
-                                    int np, int mask)
-{
-    uint32_t b;
-    __m512i va = _mm512_set1_epi16(v[0]);
-    __m512i vb = _mm512_set1_epi16(v[1]);
-    __m512i vc = _mm512_set1_epi16(np > 1 ? v[2] : 0);
-    __m512i vd = _mm512_set1_epi16(np > 1 ? v[3] : 0);
-    __m512i km = mask ? _mm512_set1_epi16(-1) : _mm512_setzero_si512();
-    for (b = 0; b < N32; b += 32) {
-        __m512i e0 = _mm512_add_epi16(_mm512_loadu_si512(g[0] + b), va);
-        __m512i e1 = _mm512_and_si512(_mm512_add_epi16(_mm512_loadu_si512(g[1] + b), vb), km);
-        __m512i lo = _mm512_unpacklo_epi16(e0, e1);
-        __m512i hi = _mm512_unpackhi_epi16(e0, e1);
-        __m512i s0 = _mm512_madd_epi16(lo, lo);
-        __m512i s1 = _mm512_madd_epi16(hi, hi);
-        if (np > 1) {
-            __m512i e2 = _mm512_add_epi16(_mm512_loadu_si512(g[2] + b), vc);
-            __m512i e3 = _mm512_add_epi16(_mm512_loadu_si512(g[3] + b), vd);
-            __m512i lo2 = _mm512_unpacklo_epi16(e2, e3);
-            __m512i hi2 = _mm512_unpackhi_epi16(e2, e3);
-            s0 = _mm512_add_epi32(s0, _mm512_madd_epi16(lo2, lo2));
-            s1 = _mm512_add_epi32(s1, _mm512_madd_epi16(hi2, hi2));
-        }
-        _mm512_storeu_si512(tmp + b, _mm512_add_epi32(_mm512_loadu_si512(tmp + b), s0));
-        _mm512_storeu_si512(tmp + b + 16, _mm512_add_epi32(_mm512_loadu_si512(tmp + b + 16), s1));
-    }
-    pass_pairs(tmp, g, v, np, mask, N32);
-}
-
 /* c1 += tmp, c2 += w tmp in 64-bit lanes (tmp < 2^32, w < 2^31), tmp cleared; the order of tmp */
 static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1, uint64_t *c2)
 {
@@ -396,24 +364,11 @@ static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1,
     }
 }
 
-/* bearing order from the order of the sums: in a block of 32 bearings (AVX-512, below b32) the
- * quads come as 0, 2, 4, 6, 1, 3, 5, 7, in a block of 16 as 0, 2, 1, 3 */
-static AVX2_FN void unpermute(uint64_t *c, uint32_t b32)
+/* bearing order from the order of the sums: in a block of 16 the quads come as 0, 2, 1, 3 */
+static AVX2_FN void unpermute(uint64_t *c)
 {
-    uint32_t b = 0;
-    uint32_t q;
-    for (; b < b32; b += 32) {
-        __m256i t[8];
-        for (q = 0; q < 8; q++) {
-            t[q] = loadu256(c + b + 4 * q);
-        }
-        for (q = 0; q < 8; q++) {
-            /* stored quad q holds bearing quad 2 (q mod 4) + q / 4 */
-            _mm256_storeu_si256((__m256i *)(void *)(c + b + 8 * (q % 4) + 4 * (q / 4)), t[q]);
-        }
-    }
-    for (; b + 16 <= N; b += 16) {
-        /* stored quads 0, 1, 2, 3 hold bearing quads 0, 2, 1, 3 */
+    uint32_t b;
+    for (b = 0; b + 16 <= N; b += 16) {
         __m256i t1 = loadu256(c + b + 4);
         __m256i t2 = loadu256(c + b + 8);
         _mm256_storeu_si256((__m256i *)(void *)(c + b + 4), t2);
@@ -422,8 +377,8 @@ static AVX2_FN void unpermute(uint64_t *c, uint32_t b32)
 }
 
 AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
-                                     const uint32_t *w, uint32_t ncls, uint32_t per, int wide,
-                                     uint64_t *c1, uint64_t *c2)
+                                     const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
+                                     uint64_t *c2)
 {
     uint32_t tmp[N];
     uint32_t m;
@@ -445,11 +400,7 @@ AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, con
                 v[i] = (int16_t)(r >> 15);
             }
             /* two pairs in one pass, one pair, or a lone last record paired with zeros */
-            if (wide) {
-                pass_pairs512(tmp, g, v, take == 4 ? 2 : 1, take != 1);
-            } else {
-                pass_pairs(tmp, g, v, take == 4 ? 2 : 1, take != 1, 0);
-            }
+            pass_pairs(tmp, g, v, take == 4 ? 2 : 1, take != 1);
             p += take;
             n -= take;
             done += take == 4 ? 2u : 1u;
@@ -459,8 +410,8 @@ AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, con
             }
         }
     }
-    unpermute(c1, wide ? N32 : 0);
-    unpermute(c2, wide ? N32 : 0);
+    unpermute(c1);
+    unpermute(c2);
 }
 #else
 typedef int arrest_aoa_avx2_unused_t; /* ISO C: no empty translation unit */

@@ -36,10 +36,11 @@ void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32
 
 /* The sample correlation for every bearing at once (the contract of aoa.c's costs_all_sse2):
  * c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2), at most `per`
- * pairs of records per 32-bit lane sum; w NULL leaves c2 at 0. wide: AVX-512BW too. */
+ * pairs of records per 32-bit lane sum; w NULL leaves c2 at 0. AVX2 also on AVX-512 processors:
+ * 32 bearings per instruction measured no faster (the setup and the per-group sums dominate). */
 void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
-                             const uint32_t *w, uint32_t ncls, uint32_t per, int wide,
-                             uint64_t *c1, uint64_t *c2);
+                             const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
+                             uint64_t *c2);
 #endif
 
 #endif
