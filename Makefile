@@ -72,6 +72,7 @@ include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk
 include mk/fuzz.mk
+include mk/motion.mk
 include mk/netsec.mk
 include mk/tools.mk
 include mk/pattern.mk

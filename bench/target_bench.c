@@ -103,6 +103,7 @@ int main(void)
            ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS, arrest_gains_builtin_design());
     for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
         arrest_tracker_result_t res;
+        arrest_sweep_timing_t tm;
         arrest_aoa_result_t fast;
         arrest_aoa_result_t ref;
         arrest_aoa_config_t acfg = ARREST_AOA_CONFIG_INIT;
@@ -112,9 +113,16 @@ int main(void)
         /* a first period initialises the state; the second is the measured steady-state one */
         arrest_tracker_step(&trk, &sw, ARREST_R(0.0), 0, &res);
         make_sweep(&sw, &pat, 35.1, cases[i].on, cases[i].off);
+        /* the default tracker on a sweep taken over the last period while the TrackBot drove:
+         * floor codes, motion compensation (the rewrite), the gate, the Leader's velocity */
+        arrest_motion_timing_revolution(&tm, cfg.dt_s, ARREST_R(0.0), 0, 1);
         tic();
-        arrest_tracker_step(&trk, &sw, res.v_f_cmd_mps, 0, &res);
+        arrest_tracker_step_timed(&trk, &sw, &tm, res.v_f_cmd_mps, 0, &res);
         t_period = toc();
+        if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
+            mismatches++; /* the measured period must be the compensated one */
+        }
+        make_sweep(&sw, &pat, 35.1, cases[i].on, cases[i].off); /* the AoA timings: as measured */
         worst = t_period > worst ? t_period : worst;
         tic();
         arrest_aoa_estimate_ws(&sw, &pat, &acfg, &trk.aoa_work, &fast);

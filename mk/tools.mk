@@ -39,7 +39,8 @@ test-cli: test-traces
 test-traces: tools
 	@sh test/cli/test_traces.sh $(BIN)
 
-# Regenerate test/expected/ from this build (review the diff before committing it).
+# Regenerate test/expected/ from this build, the paper's tracker (review the diff before
+# committing it).
 expected: tools
 	@set -e; for env in open hallway office home; do for kind in track sparse; do \
 	    $(BIN)/arrest-replay --paper --calib traces/$$env-calib.csv traces/$$env-$$kind.csv \

@@ -305,7 +305,16 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
                 }
             }
             st.n_valid = sw.n_valid;
-            e = arrest_tracker_step(&trk, &sw, (arrest_real_t)v_prev, 0, &res);
+            if (s->scan_concurrent && n > 0) {
+                /* what the controller knows of the scan: one revolution over the last period,
+                 * in the direction of step_of_bin() */
+                arrest_sweep_timing_t tm;
+                (void)arrest_motion_timing_revolution(&tm, (arrest_real_t)s->dt_s, ARREST_R(0.0),
+                                                      0, (n & 1) != 0 ? -1 : 1);
+                e = arrest_tracker_step_timed(&trk, &sw, &tm, (arrest_real_t)v_prev, 0, &res);
+            } else {
+                e = arrest_tracker_step_timed(&trk, &sw, NULL, (arrest_real_t)v_prev, 0, &res);
+            }
         }
         if (e != ARREST_OK) {
             snprintf(err, errlen, "tracker step failed at period %ld: %s", n, arrest_strerror(e));

@@ -563,6 +563,104 @@ static void test_leader_jumps(void **state)
     }
 }
 
+/* One corrupted sweep in a good run (floor-coded, every sample +30 dB, half the bins lost, the
+ * bearing 90 degrees off), the default tracker (innovation gate, floor codes): |d^e - d| <= 2 m
+ * from the second period after it on, and never above 10 m; several seeds, both LQG strategies.
+ * The paper's tracker is run on the same sweeps for the record (printed, not checked). */
+static void corrupt_sweep(arrest_sweep_t *sw, double d, double b, int kind, trng_t *r)
+{
+    uint32_t k;
+    switch (kind) {
+    case 0:
+        fault_sweep(sw, d, b, F_FLOOR, 0.0, r);
+        break;
+    case 1:
+        fault_sweep(sw, d, b, F_NONE, 0.0, r);
+        for (k = 0; k < N; k++) {
+            sw->sum[k] += 30 * (int32_t)sw->count[k];
+        }
+        break;
+    case 2:
+        fault_sweep(sw, d, b, F_LOSS_RANDOM, 0.5, r);
+        break;
+    default:
+        fault_sweep(sw, d, b + 90.0, F_NONE, 0.0, r);
+        break;
+    }
+}
+
+static double single_fault_run(arrest_strategy_t s, int paper, int kind, uint64_t seed,
+                               double *worst_after2)
+{
+    static arrest_tracker_t t;
+    arrest_tracker_config_t cfg;
+    scene_t sc;
+    double worst = 0.0;
+    int n;
+    scene_init(&sc, seed);
+    sc.speed = 0.5;
+    if (paper) {
+        assert_int_equal(arrest_tracker_config_paper(&cfg, s), ARREST_OK);
+    } else {
+        assert_int_equal(arrest_tracker_config_default(&cfg, s), ARREST_OK);
+    }
+    cfg.pathloss.p_ref_dbm = ARREST_R(P_REF);
+    cfg.pathloss.eta = ARREST_R(ETA);
+    assert_int_equal(arrest_tracker_init(&t, &cfg, &pat), ARREST_OK);
+    *worst_after2 = 0.0;
+    for (n = 0; n < 45; n++) {
+        arrest_sweep_t sw;
+        arrest_tracker_result_t res;
+        double d, b, err;
+        world_relative(&sc.w, &d, &b);
+        if (n == 30) {
+            corrupt_sweep(&sw, d, b, kind, &sc.r);
+        } else {
+            fault_sweep(&sw, d, b, F_NONE, 0.0, &sc.r);
+        }
+        assert_int_equal(arrest_tracker_step_timed(&t, &sw, NULL, (arrest_real_t)sc.last_v, 0,
+                                                   &res), ARREST_OK);
+        err = fabs((double)res.x_post[0] - d);
+        if (n >= 30) {
+            worst = err > worst ? err : worst;
+        }
+        if (n >= 32 && err > *worst_after2) {
+            *worst_after2 = err;
+        }
+        world_move_bot(&sc.w, &res);
+        sc.last_v = (double)res.v_f_cmd_mps;
+        scene_move_leader(&sc, (double)t.cfg.dt_s);
+    }
+    return worst;
+}
+
+static void test_single_corrupted_sweep(void **state)
+{
+    static const char *const kinds[4] = { "floor", "+30 dB", "half lost", "bearing +90" };
+    arrest_strategy_t s;
+    (void)state;
+    for (s = ARREST_STRATEGY_OPTIMISTIC; s <= ARREST_STRATEGY_PRAGMATIC; s++) {
+        int kind;
+        for (kind = 0; kind < 4; kind++) {
+            double w = 0.0, w2 = 0.0, pw = 0.0, pw2 = 0.0;
+            uint64_t seed;
+            for (seed = 1; seed <= 12; seed++) {
+                double a2, b2;
+                double a = single_fault_run(s, 0, kind, 1000 + seed, &a2);
+                double b = single_fault_run(s, 1, kind, 1000 + seed, &b2);
+                w = a > w ? a : w;
+                w2 = a2 > w2 ? a2 : w2;
+                pw = b > pw ? b : pw;
+                pw2 = b2 > pw2 ? b2 : pw2;
+            }
+            print_message("strategy %d, %-11s: |d^e - d| max %.2f m, from 2 periods on %.2f m "
+                          "(paper mode: %.2f / %.2f m)\n", (int)s, kinds[kind], w, w2, pw, pw2);
+            assert_true(w <= 10.0);
+            assert_true(w2 <= 2.0);
+        }
+    }
+}
+
 /* A Leader that teleports every period (a broken position source, or two Leaders on one
  * channel): no NaN, no command out of range, for 5000 periods. */
 static void test_leader_teleports(void **state)
@@ -1166,6 +1264,7 @@ int main(void)
         cmocka_unit_test(test_rssi_limits),
         cmocka_unit_test(test_leader_jumps),
         cmocka_unit_test(test_leader_teleports),
+        cmocka_unit_test(test_single_corrupted_sweep),
         cmocka_unit_test(test_implausible_speed_refused),
         cmocka_unit_test(test_soak_pragmatic),
         cmocka_unit_test(test_soak_optimistic_mpc),

@@ -380,6 +380,8 @@ static void test_bad_sweeps_predict_only(void **state)
     assert_int_equal(arrest_tracker_step(NULL, NULL, ARREST_R(0.0), 0, &res), ARREST_ERR_NULL);
 }
 
+#define RABS_T(x) ((x) < 0 ? -(x) : (x))
+
 /* Garbage in: random sparse, saturated, floor-level sweeps and random speeds; the state stays
  * finite and every command is within [0, v_F^max]. */
 static void test_garbage_never_nan(void **state)
@@ -406,9 +408,16 @@ static void test_garbage_never_nan(void **state)
                 }
                 arrest_sweep_add_bin(&sw, (uint16_t)(trng_next(&r) % N), (int16_t)v);
             }
-            assert_int_equal(arrest_tracker_step(&t, &sw, (arrest_real_t)(trng_uniform(&r) * 5.0 - 1.0),
-                                                 (int)(trng_next(&r) % 2), &res),
-                             ARREST_OK);
+            {
+                /* own speeds beyond the plausibility limit (v_f_limit_x v_F^max; none in the
+                 * paper mode but ARREST_V_LIMIT_MPS) are refused */
+                arrest_real_t v = (arrest_real_t)(trng_uniform(&r) * 5.0 - 1.0);
+                arrest_err_t want = t.cfg.v_f_limit_x > 0 &&
+                                            RABS_T(v) > t.cfg.v_f_limit_x * t.cfg.v_f_max_mps
+                                        ? ARREST_ERR_RANGE : ARREST_OK;
+                assert_int_equal(arrest_tracker_step(&t, &sw, v, (int)(trng_next(&r) % 2), &res),
+                                 want);
+            }
             assert_result_finite(&res);
             assert_true(res.v_f_cmd_mps <= t.cfg.v_f_max_mps);
         }

@@ -206,7 +206,8 @@ static void help(void)
 "                          filtered Leader speed and runs with the Pragmatic gains\n"
 "      --standoff M        stand-off distance d*, m: the LQR regulates d - d* [1; --paper: 0]\n"
 "      --paper             the paper's tracker: no stand-off, no following behaviour (hold,\n"
-"                          turn discipline, lost-Leader mode, filtered v_L^e)\n"
+"                          turn discipline, lost-Leader mode, filtered v_L^e), no motion\n"
+"                          compensation, no innovation gate, no floor-code handling\n"
 "      --vl-max V|RANGE    v_L^max: the Leader's top speed, m/s, > 0 [1]\n"
 "      --vf-ratio R|RANGE  v_F^max = R x v_L^max, R > 0 [1.8]\n"
 "      --vf-max V|RANGE    v_F^max, m/s, > 0 (instead of --vf-ratio)\n"
@@ -1273,6 +1274,7 @@ static void setting_config(emu_t *e, row_t *rw, int strat)
     }
     tc->dt_s = (arrest_real_t)o->dt;
     tc->v_f_max_mps = (arrest_real_t)rw->vf;
+    tc->v_l_max_mps = (arrest_real_t)rw->vl;
     if (e->have_calib) {
         tc->pathloss.eta = (arrest_real_t)e->calib.eta;
         tc->pathloss.p_ref_dbm = (arrest_real_t)e->calib.p_ref_dbm;

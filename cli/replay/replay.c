@@ -60,7 +60,8 @@ static void help(void)
 "  --strategy S        optimistic | pragmatic | baseline | blended (default pragmatic)\n"
 "  --standoff M        stand-off distance d*, m: the LQR regulates d - d* (default 1)\n"
 "  --paper             the paper's tracker: no stand-off, no following behaviour (hold, turn\n"
-"                      discipline, lost-Leader mode, filtered v_L^e; docs/model.md)\n"
+"                      discipline, lost-Leader mode, filtered v_L^e), no innovation gate, no\n"
+"                      floor-code handling, wide plausibility limits (docs/model.md)\n"
 "  --dt S              decision period of the state update, s (default %g, the built-in design)\n"
 "  --vl-max M/S        Leader's top speed, m/s (default %g)\n"
 "  --vf-max M/S        TrackBot's top speed, m/s (default 1.8 x --vl-max)\n"
@@ -431,6 +432,7 @@ static void design_gains(arrest_tracker_config_t *cfg, const opts_t *o)
     int i, j;
     cfg->dt_s = (arrest_real_t)dt;
     cfg->v_f_max_mps = (arrest_real_t)vf;
+    cfg->v_l_max_mps = (arrest_real_t)vl;
     if (o->strategy == ARREST_STRATEGY_BASELINE) {
         return;
     }
@@ -607,7 +609,9 @@ static int replay_sweep(replay_t *r)
         r->status = 1;
         return R_DONE;
     }
-    e = arrest_tracker_step(&r->trk, &acc->sw, (arrest_real_t)vf, acc->obstacle, &res);
+    /* a trace's sweeps carry no sample times: no motion compensation; the sweep is rewritten
+     * only by the floor-code handling (not in the paper mode) */
+    e = arrest_tracker_step_timed(&r->trk, &acc->sw, NULL, (arrest_real_t)vf, acc->obstacle, &res);
     if (e != ARREST_OK) {
         fprintf(stderr, "%s: %s: sweep %ld: tracker refused the period: %s\n", PROG, r->tr.r.name,
                 acc->id, arrest_strerror(e));

@@ -18,6 +18,7 @@
 #include "arrest/distance.h"
 #include "arrest/gains.h"
 #include "arrest/lqg.h"
+#include "arrest/motion.h"
 #include "arrest/pattern.h"
 #include "arrest/rng.h"
 #include "arrest/speed.h"
@@ -65,6 +66,27 @@ typedef struct {
     arrest_real_t vl_beta;         /**< beta of that filter (default 0.1) */
     uint8_t stop_safe;             /**< 1: never drive closer than d* - hold_tol to where the Leader
                                         is now within one period (default 1) */
+    /* Motion-aware sensing and the robust filter, extensions beyond the paper (docs/model.md,
+     * "Motion during the scan" and "Robust filter"); the paper mode turns them off. */
+    uint8_t motion_comp;           /**< 1: timed sweeps referred to one instant, observation moved
+                                        to the decision instant (default 1) */
+    uint8_t gate;                  /**< 1: innovation gate, predict-only and re-initialisation
+                                        (default 1) */
+    uint8_t drop_codes;            /**< 1: bins at the floor code dropped, mostly saturated sweeps
+                                        give no distance (default 1) */
+    uint8_t reinit_after;          /**< periods without a used observation after which a gated one
+                                        re-initialises the state, >= 1 (default 3) */
+    arrest_real_t gate_chi2;       /**< gate bound on the NIS: the chi^2 quantile of the gated
+                                        components (default 10.828: P = 0.999, 1 component) */
+    arrest_real_t sigma_p_db;      /**< std. dev. of a sweep's mean power, dB, > 0 (default 3) */
+    arrest_real_t sigma_aoa_deg;   /**< std. dev. of the angle observation, deg, >= 0; 0: the
+                                        bearing is not gated (default 0) */
+    arrest_real_t v_l_max_mps;     /**< the design's v_L^max, m/s, > 0 (default: the gains') */
+    arrest_real_t v_f_limit_x;     /**< own speeds beyond v_f_limit_x * v_F^max are refused, >= 1
+                                        (default 2); 0: only beyond ARREST_V_LIMIT_MPS (paper) */
+    int16_t rssi_floor_dbm;        /**< the radio's floor code, dBm (default ARREST_RSSI_MIN_DBM) */
+    int16_t rssi_sat_dbm;          /**< readings at or above are saturated, dBm (default
+                                        ARREST_RSSI_MAX_DBM) */
 } arrest_tracker_config_t;
 
 /** Following mode of a period (arrest_tracker_result_t::mode). */
@@ -106,6 +128,12 @@ typedef struct {
     uint8_t obstacle_run;                    /**< consecutive periods with the obstacle flag */
     uint8_t since_random;                    /**< periods since the last randomised one (saturates) */
     uint8_t hist_n;                          /**< valid entries of d_hist */
+    uint8_t reject_run;                      /**< periods since the last used observation
+                                                  (gate; saturates) */
+    arrest_real_t vl_xy[2];                  /**< the Leader's velocity in R_F[n-1] before the
+                                                  turn, m/s (motion_comp, gate) */
+    arrest_motion_t motion;                  /**< this period's predicted relative motion
+                                                  (motion_comp, gate) */
     arrest_rng_t rng;
     arrest_aoa_work_t aoa_work;              /**< workspace of the fast AoA estimator */
     arrest_follow_t follow;                  /**< following behaviour (cfg.follow) */
@@ -122,12 +150,18 @@ typedef struct {
 #define ARREST_TRK_MODE_SHIFT 8       /**< bits 8-10 of the flags: the arrest_mode_t of the period, so
                                            that every output of the flags carries it */
 #define ARREST_TRK_MODE_MASK 0x700u   /**< (flags & MASK) >> SHIFT is the mode */
+#define ARREST_TRK_GATED 0x80u        /**< the observation (reported) failed the innovation gate and
+                                           was not used: predict-only, obs_err stays ARREST_OK */
+#define ARREST_TRK_REINIT 0x800u      /**< the state was re-initialised after gated periods */
+#define ARREST_TRK_COMPENSATED 0x1000u /**< the sweep was referred to one instant (motion_comp) */
+#define ARREST_TRK_FLOOR 0x2000u      /**< bins at the floor code were dropped (drop_codes) */
+#define ARREST_TRK_SATURATED 0x4000u  /**< most bins saturated: no distance (drop_codes) */
 
 /** Everything one period computed. Angles in degrees, counter-clockwise positive, in R_F[n]. */
 typedef struct {
     uint32_t period;            /**< period index n (0 for the first call) */
     uint32_t flags;             /**< ARREST_TRK_* */
-    arrest_err_t obs_err;       /**< ARREST_OK if the observation was used, else why not */
+    arrest_err_t obs_err;       /**< ARREST_OK if an observation was made (used unless GATED) */
     arrest_aoa_result_t aoa;    /**< angle estimate and quality (sweep input only) */
     arrest_real_t p_mean_dbm;   /**< power used for the distance observation, dBm */
     arrest_real_t d_obs_m;      /**< d^m[n] */
@@ -145,6 +179,11 @@ typedef struct {
                                      cfg.follow) */
     arrest_real_t v_l_var;      /**< variance of the filtered v_L^e, (m/s)^2 (0 without cfg.follow) */
     arrest_real_t blend_w;      /**< Blended: weight of Pragmatic in [0, 1] (else 0 or 1) */
+    arrest_real_t nis;          /**< normalised innovation squared of the gate (0 if not gated) */
+    arrest_real_t t_obs_s;      /**< reference instant of the sweep, s before the decision (0:
+                                     the decision instant) */
+    uint16_t n_dropped;         /**< bins dropped at the floor code */
+    uint16_t n_moved;           /**< bins the motion compensation moved */
 } arrest_tracker_result_t;
 
 /**
@@ -157,8 +196,10 @@ typedef struct {
 arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_strategy_t strategy);
 
 /**
- * @brief The paper's tracker: arrest_tracker_config_default() without the following behaviour
- *        (stand-off 0, follow 0), which reproduces the paper's equations exactly.
+ * @brief The paper's tracker: arrest_tracker_config_default() without the extensions beyond
+ *        the paper: no following behaviour (stand-off 0, follow 0), no motion compensation, no
+ *        innovation gate, no floor-code handling, and the library's wide limits
+ *        (ARREST_V_LIMIT_MPS, ARREST_D_LIMIT_M). It reproduces the paper's equations exactly.
  * @return as arrest_tracker_config_default(); ARREST_ERR_PARAM for Blended (not in the paper)
  */
 arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_strategy_t strategy);
@@ -191,6 +232,19 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
  */
 arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
                                  arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res);
+
+/**
+ * @brief One decision period from a sweep that may be rewritten: as arrest_tracker_step(), and
+ *        with cfg.drop_codes the bins at the floor code are removed from the sweep, with
+ *        cfg.motion_comp and a timing the sweep is referred to its mid-time by the predicted motion
+ *        of both robots (docs/model.md, "Motion during the scan") and the observation moved to the
+ *        decision instant. The sweep holds the rewritten sweep afterwards.
+ * @param[in] timing when each bin was sampled (NULL: at the decision instant, a snapshot)
+ * @return as arrest_tracker_step(); ARREST_ERR_PARAM for an invalid timing
+ */
+arrest_err_t arrest_tracker_step_timed(arrest_tracker_t *trk, arrest_sweep_t *sweep,
+                                       const arrest_sweep_timing_t *timing, arrest_real_t v_f_mps,
+                                       int obstacle, arrest_tracker_result_t *res);
 
 /**
  * @brief Tell the tracker the chassis rotation the TrackBot actually made after the last command,

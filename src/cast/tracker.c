@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "../core/mathx.h"
+#include "observe.h"
 #include "follow.h"
 
 static int strategy_known(arrest_strategy_t s)
@@ -104,6 +105,17 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
     cfg->gains = g;
     cfg->seed = 1u;
     follow_defaults(cfg);
+    cfg->motion_comp = 1;
+    cfg->gate = 1;
+    cfg->drop_codes = 1;
+    cfg->reinit_after = 3;
+    cfg->gate_chi2 = ARREST_R(10.828); /* chi^2 quantile 0.999, 1 degree of freedom */
+    cfg->sigma_p_db = ARREST_R(3.0);
+    cfg->sigma_aoa_deg = ARREST_R(0.0); /* the bearing is not gated (docs/model.md) */
+    cfg->v_l_max_mps = g.v_l_max_mps;
+    cfg->v_f_limit_x = ARREST_R(2.0);
+    cfg->rssi_floor_dbm = ARREST_RSSI_MIN_DBM;
+    cfg->rssi_sat_dbm = ARREST_RSSI_MAX_DBM;
     return ARREST_OK;
 }
 
@@ -119,6 +131,10 @@ arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_st
     }
     cfg->standoff_m = ARREST_R(0.0);
     cfg->follow = 0;
+    cfg->motion_comp = 0;
+    cfg->gate = 0;
+    cfg->drop_codes = 0;
+    cfg->v_f_limit_x = ARREST_R(0.0);
     return ARREST_OK;
 }
 
@@ -138,8 +154,17 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
     }
     if (!arrest_isfinite(c->dt_s) || !arrest_isfinite(c->v_f_max_mps) ||
         !arrest_isfinite(c->mpc_eps_m) || !arrest_isfinite(c->pathloss.p_ref_dbm) ||
-        !arrest_isfinite(c->pathloss.eta) || !arrest_isfinite(c->pathloss.d_ref_m)) {
+        !arrest_isfinite(c->pathloss.eta) || !arrest_isfinite(c->pathloss.d_ref_m) ||
+        !arrest_isfinite(c->gate_chi2) || !arrest_isfinite(c->sigma_p_db) ||
+        !arrest_isfinite(c->sigma_aoa_deg) || !arrest_isfinite(c->v_l_max_mps) ||
+        !arrest_isfinite(c->v_f_limit_x)) {
         return ARREST_ERR_NONFINITE;
+    }
+    if ((c->v_f_limit_x != ARREST_R(0.0) && !(c->v_f_limit_x >= ARREST_R(1.0))) ||
+        (c->gate && (!(c->gate_chi2 > ARREST_R(0.0)) || !(c->sigma_p_db > ARREST_R(0.0)) ||
+                     !(c->sigma_aoa_deg >= ARREST_R(0.0)) || !(c->v_l_max_mps > ARREST_R(0.0)) ||
+                     c->reinit_after < 1))) {
+        return ARREST_ERR_PARAM;
     }
     for (i = 0; i < 3; i++) {
         for (j = 0; j < 3; j++) {
@@ -336,6 +361,9 @@ static void start_state(arrest_tracker_t *trk, arrest_tracker_result_t *res)
     (void)arrest_lqg_init(&trk->lqg, trk->cfg.dt_s, x0);
     trk->v_l_est = ARREST_R(0.0);
     trk->initialised = 1;
+    trk->reject_run = 0;
+    trk->vl_xy[0] = ARREST_R(0.0);
+    trk->vl_xy[1] = ARREST_R(0.0);
     res->flags |= ARREST_TRK_INIT;
     result_state(res->x_prior, trk->lqg.x);
     if (trk->cfg.follow) {
@@ -385,6 +413,12 @@ static void estimate(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
         return;
     }
     trk->v_l_est = res->speed.v_l_next_mps;
+    if (c->gate) {
+        /* plausibility: no Leader faster than the design's v_L^max */
+        arrest_real_t vl = trk->v_l_est;
+        vl = vl > c->v_l_max_mps ? c->v_l_max_mps : vl;
+        trk->v_l_est = vl < -c->v_l_max_mps ? -c->v_l_max_mps : vl;
+    }
     if (c->follow && c->strategy != ARREST_STRATEGY_OPTIMISTIC) {
         /* the filtered v_L^e replaces the raw one of eq. (13) (Blended: weighted) */
         arrest_real_t v_los;
@@ -393,8 +427,19 @@ static void estimate(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
     }
 }
 
-/* CAST for Optimistic, Pragmatic and Blended. */
-static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t v_f,
+/* Periods since the last used observation (the gate's widening and its re-initialisation). */
+static void gate_count(arrest_tracker_t *trk, const arrest_tracker_result_t *res)
+{
+    if ((res->flags & ARREST_TRK_PREDICT_ONLY) == 0) {
+        trk->reject_run = 0;
+    } else if (trk->reject_run < UINT8_MAX) {
+        trk->reject_run++;
+    }
+}
+
+/* CAST for Optimistic, Pragmatic and Blended. verdict: arrest_observe_gate()'s
+ * (ARREST_OBSERVE_USE when the gate is off). */
+static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, int verdict, arrest_real_t v_f,
                      arrest_tracker_result_t *res)
 {
     const arrest_tracker_config_t *c = &trk->cfg;
@@ -409,8 +454,18 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
             return;
         }
         start_state(trk, res);
+    } else if (verdict == ARREST_OBSERVE_REINIT) {
+        /* reinit_after periods without a used observation: the prior is no longer trusted */
+        start_state(trk, res);
+        res->flags |= ARREST_TRK_REINIT;
+    } else if (verdict == ARREST_OBSERVE_GATED) {
+        res->flags |= ARREST_TRK_GATED;
+        estimate(trk, ARREST_ERR_RANGE, v_f, res);
     } else {
         estimate(trk, obs_err, v_f, res);
+    }
+    if (c->gate) {
+        gate_count(trk, res);
     }
     if (c->follow) {
         arrest_follow_count(&trk->follow, c, (res->flags & ARREST_TRK_PREDICT_ONLY) == 0);
@@ -446,11 +501,71 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
     res->v_f_cmd_mps = v_cmd;
 }
 
+/* The observation of this period: external, from a sweep, or from a sweep the extensions
+ * rewrite (m: the predicted motion they used). */
+static arrest_err_t observe(arrest_tracker_t *trk, int external, const arrest_sweep_t *sweep,
+                            arrest_sweep_t *wsweep, const arrest_sweep_timing_t *tm,
+                            arrest_real_t d_m, arrest_real_t aoa_deg, arrest_real_t v_f,
+                            arrest_motion_t *m, arrest_tracker_result_t *res)
+{
+    arrest_err_t err;
+    if (external) {
+        res->flags |= ARREST_TRK_EXTERNAL;
+        if (!arrest_isfinite(d_m) || !arrest_isfinite(aoa_deg)) {
+            return ARREST_ERR_NONFINITE;
+        }
+        if (d_m <= ARREST_R(0.0) || d_m > ARREST_R(ARREST_D_LIMIT_M) ||
+            aoa_deg < ARREST_R(-180.0) || aoa_deg >= ARREST_R(180.0)) {
+            return ARREST_ERR_RANGE;
+        }
+        res->d_obs_m = d_m;
+        res->aoa_obs_deg = aoa_deg;
+        return ARREST_OK;
+    }
+    if (wsweep == NULL) {
+        return observe_sweep(trk, sweep, res);
+    }
+    err = arrest_observe_rewrite(trk, wsweep, tm, v_f, m, res);
+    return err == ARREST_OK ? observe_sweep(trk, wsweep, res) : err;
+}
+
+/* The gate's verdict on a usable observation and, when it is used, the Leader's velocity and the
+ * observation at the decision instant (extensions beyond the paper; paper mode: USE, nothing). */
+static int extension_verdict(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t v_f,
+                             arrest_motion_t *m, arrest_tracker_result_t *res)
+{
+    const arrest_tracker_config_t *c = &trk->cfg;
+    int verdict = ARREST_OBSERVE_USE;
+    if ((!c->gate && !c->motion_comp) || !trk->initialised ||
+        c->strategy == ARREST_STRATEGY_BASELINE) {
+        return verdict;
+    }
+    if (obs_err != ARREST_OK) {
+        arrest_observe_carry(trk);
+        return verdict;
+    }
+    if ((res->flags & ARREST_TRK_COMPENSATED) == 0) {
+        arrest_observe_motion(trk, v_f, m); /* the observation is of the decision instant */
+    }
+    if (c->gate) {
+        verdict = arrest_observe_gate(trk, m, res);
+    }
+    if (verdict == ARREST_OBSERVE_GATED) {
+        arrest_observe_carry(trk);
+    } else {
+        arrest_observe_use(trk, m, v_f, verdict == ARREST_OBSERVE_REINIT, res);
+    }
+    return verdict;
+}
+
 static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep_t *sweep,
+                         arrest_sweep_t *wsweep, const arrest_sweep_timing_t *tm,
                          arrest_real_t d_m, arrest_real_t aoa_deg, arrest_real_t v_f, int obstacle,
                          arrest_tracker_result_t *res)
 {
     arrest_err_t obs_err;
+    arrest_motion_t *m;
+    int verdict;
     if (res == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -460,27 +575,17 @@ static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep
     }
     res->period = trk->period;
     res->duration_s = trk->cfg.dt_s;
-    if (!arrest_isfinite(v_f) || RFABS(v_f) > ARREST_R(ARREST_V_LIMIT_MPS)) {
+    if (!arrest_isfinite(v_f) || RFABS(v_f) > ARREST_R(ARREST_V_LIMIT_MPS) ||
+        (trk->cfg.v_f_limit_x > ARREST_R(0.0) &&
+         RFABS(v_f) > trk->cfg.v_f_limit_x * trk->cfg.v_f_max_mps)) {
         /* not a speed: refuse the period rather than let it overflow the state */
         res->flags = ARREST_TRK_PREDICT_ONLY;
         res->obs_err = arrest_isfinite(v_f) ? ARREST_ERR_RANGE : ARREST_ERR_NONFINITE;
         return res->obs_err;
     }
-    if (external) {
-        res->flags |= ARREST_TRK_EXTERNAL;
-        if (!arrest_isfinite(d_m) || !arrest_isfinite(aoa_deg)) {
-            obs_err = ARREST_ERR_NONFINITE;
-        } else if (d_m <= ARREST_R(0.0) || d_m > ARREST_R(ARREST_D_LIMIT_M) ||
-                   aoa_deg < ARREST_R(-180.0) || aoa_deg >= ARREST_R(180.0)) {
-            obs_err = ARREST_ERR_RANGE;
-        } else {
-            res->d_obs_m = d_m;
-            res->aoa_obs_deg = aoa_deg;
-            obs_err = ARREST_OK;
-        }
-    } else {
-        obs_err = observe_sweep(trk, sweep, res);
-    }
+    m = &trk->motion; /* in the tracker, not on the stack: the AoA's chain is the deepest */
+    memset(m, 0, sizeof(*m));
+    obs_err = observe(trk, external, sweep, wsweep, tm, d_m, aoa_deg, v_f, m, res);
     if (obs_err != ARREST_OK) {
         /* no observation: report zeros, not half-computed figures */
         res->d_obs_m = ARREST_R(0.0);
@@ -488,10 +593,11 @@ static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep
         res->p_mean_dbm = ARREST_R(0.0);
     }
     res->obs_err = obs_err;
+    verdict = extension_verdict(trk, obs_err, v_f, m, res);
     if (trk->cfg.strategy == ARREST_STRATEGY_BASELINE) {
         step_baseline(trk, obs_err, res);
     } else {
-        step_lqg(trk, obs_err, v_f, res);
+        step_lqg(trk, obs_err, verdict, v_f, res);
     }
     trk->turn_done_set = 0;
     if (trk->cfg.mpc_enable && trk->initialised) {
@@ -507,14 +613,35 @@ static arrest_err_t step(arrest_tracker_t *trk, int external, const arrest_sweep
 arrest_err_t arrest_tracker_step(arrest_tracker_t *trk, const arrest_sweep_t *sweep,
                                  arrest_real_t v_f_mps, int obstacle, arrest_tracker_result_t *res)
 {
-    return step(trk, 0, sweep, ARREST_R(0.0), ARREST_R(0.0), v_f_mps, obstacle, res);
+    return step(trk, 0, sweep, NULL, NULL, ARREST_R(0.0), ARREST_R(0.0), v_f_mps, obstacle, res);
+}
+
+arrest_err_t arrest_tracker_step_timed(arrest_tracker_t *trk, arrest_sweep_t *sweep,
+                                       const arrest_sweep_timing_t *timing, arrest_real_t v_f_mps,
+                                       int obstacle, arrest_tracker_result_t *res)
+{
+    if (timing != NULL && (timing->first_bin >= ARREST_SWEEP_BINS ||
+                           (timing->dir != 1 && timing->dir != -1) ||
+                           !arrest_isfinite(timing->t_first_s) ||
+                           !arrest_isfinite(timing->step_s) || timing->step_s < ARREST_R(0.0))) {
+        if (res != NULL) {
+            memset(res, 0, sizeof(*res));
+        }
+        return ARREST_ERR_PARAM;
+    }
+    if (sweep == NULL) {
+        return step(trk, 0, NULL, NULL, NULL, ARREST_R(0.0), ARREST_R(0.0), v_f_mps, obstacle,
+                    res);
+    }
+    return step(trk, 0, NULL, sweep, timing, ARREST_R(0.0), ARREST_R(0.0), v_f_mps, obstacle,
+                res);
 }
 
 arrest_err_t arrest_tracker_step_obs(arrest_tracker_t *trk, arrest_real_t d_m, arrest_real_t aoa_deg,
                                      arrest_real_t v_f_mps, int obstacle,
                                      arrest_tracker_result_t *res)
 {
-    return step(trk, 1, NULL, d_m, aoa_deg, v_f_mps, obstacle, res);
+    return step(trk, 1, NULL, NULL, NULL, d_m, aoa_deg, v_f_mps, obstacle, res);
 }
 
 arrest_err_t arrest_tracker_set_turn(arrest_tracker_t *trk, arrest_real_t turn_deg)

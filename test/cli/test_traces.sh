@@ -2,8 +2,10 @@
 # End-to-end tests of arrest-replay on the shipped synthetic traces and on larger traces made by
 # arrest-synth with the same environment presets.
 # Usage: test/cli/test_traces.sh BINDIR
-#  1. replay of every shipped tracking and sparse trace matches the committed expected output
-#     (test/expected/, made by `make expected` from the float build) within 1e-3 + 1e-5*|x|;
+#  1. replay of every shipped tracking and sparse trace with the paper's tracker (--paper)
+#     matches the committed expected output (test/expected/, made by `make expected` from the
+#     float build) within 1e-3 + 1e-5*|x|; the default tracker (innovation gate) is no less
+#     accurate than the paper's on the sparse traces (distance within 1 m, pooled);
 #  2. accuracy on the LOS environment (open space): >= 90% of angle errors within 40 degrees and
 #     >= 90% of distance errors within 1 m, the paper's yardsticks;
 #  3. the three AoA methods on sparse sampling: pooled over the four environments' sparse presets
@@ -30,6 +32,18 @@ for env in $ENVS; do
         if python3 "$HERE/compare_csv.py" "test/expected/$env-$kind.csv" "$T/$env-$kind.csv"; then ok; else bad "$env-$kind differs from test/expected"; fi
     done
 done
+
+# 1b. the default tracker against the paper's on the sparse traces: distance errors within 1 m
+within1() { awk '/distance/ { for (i = 1; i <= NF; i++) if ($i == "within") { v = $(i + 3); sub("%", "", v); print v } }' "$1"; }
+sd=0; sp=0
+for env in $ENVS; do
+    "$BIN/arrest-replay" --truth --calib "traces/$env-calib.csv" "traces/$env-sparse.csv" 2>"$T/sd" >/dev/null
+    "$BIN/arrest-replay" --paper --truth --calib "traces/$env-calib.csv" "traces/$env-sparse.csv" 2>"$T/sp" >/dev/null
+    sd=$(awk -v a="$sd" -v b="$(within1 "$T/sd")" 'BEGIN { print a + b }')
+    sp=$(awk -v a="$sp" -v b="$(within1 "$T/sp")" 'BEGIN { print a + b }')
+done
+awk -v d="$sd" -v p="$sp" 'BEGIN { exit !(d >= p) }' && ok || bad "sparse traces: default within 1 m (sum of 4) $sd% < paper $sp%"
+echo "test_traces: sparse traces, distance within 1 m summed over 4 environments: default $sd%, paper $sp%"
 
 # 2. LOS accuracy (the --truth summary: "within 1 m: X%", "within 40 deg: X%")
 "$BIN/arrest-replay" --calib traces/open-calib.csv --truth traces/open-track.csv 2>"$T/sum" >/dev/null
