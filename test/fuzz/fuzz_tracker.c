@@ -96,10 +96,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int periods = 0;
 
     uint8_t c2 = fuzz_u8(&in);
+    uint8_t c3 = fuzz_u8(&in);
 
     FUZZ_CHECK(arrest_tracker_config_default(&cfg, (arrest_strategy_t)(c0 % 4u)) == ARREST_OK);
     cfg.follow = (uint8_t)(c2 & 1u); /* the following behaviour, or the paper's tracker */
     cfg.standoff_m = (arrest_real_t)(c2 >> 1) * ARREST_R(0.05);
+    /* the motion-aware sensing and robust filter, each on or off */
+    cfg.motion_comp = (uint8_t)(c3 & 1u);
+    cfg.gate = (uint8_t)((c3 >> 1) & 1u);
+    cfg.drop_codes = (uint8_t)((c3 >> 2) & 1u);
+    cfg.v_f_limit_x = (c3 & 0x10u) ? ARREST_R(2.0) : ARREST_R(0.0);
     cfg.aoa.method = (arrest_aoa_method_t)((c0 >> 2) % 3u);
     cfg.aoa.metric = (arrest_metric_t)((c0 >> 4) & 1u);
     cfg.aoa.refine = (uint8_t)((c0 >> 5) & 1u);
@@ -161,7 +167,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 r = r > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : r;
                 FUZZ_CHECK(arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)r) == ARREST_OK);
             }
-            e = arrest_tracker_step(&trk, &sw, v_f, obstacle, &res);
+            if (c3 & 8u) {
+                /* a sweep taken over the last period, rewritten by the tracker */
+                arrest_sweep_timing_t tm;
+                FUZZ_CHECK(arrest_motion_timing_revolution(&tm, cfg.dt_s, ARREST_R(0.0), 0,
+                                                           (op & 0x40u) ? -1 : 1) == ARREST_OK);
+                e = arrest_tracker_step_timed(&trk, &sw, &tm, v_f, obstacle, &res);
+            } else {
+                e = arrest_tracker_step(&trk, &sw, v_f, obstacle, &res);
+            }
             sweep_in = 1;
             break;
         }
@@ -205,7 +219,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         }
         if (!arrest_isfinite(v_f) || v_f > ARREST_R(ARREST_V_LIMIT_MPS) ||
-            v_f < ARREST_R(-ARREST_V_LIMIT_MPS)) {
+            v_f < ARREST_R(-ARREST_V_LIMIT_MPS) ||
+            (cfg.v_f_limit_x > ARREST_R(0.0) && (v_f > cfg.v_f_limit_x * cfg.v_f_max_mps ||
+                                                v_f < -cfg.v_f_limit_x * cfg.v_f_max_mps))) {
             /* not a speed (B2, fixed: a 3e38 m/s speed used to overflow the state to -inf) */
             FUZZ_CHECK(e == (arrest_isfinite(v_f) ? ARREST_ERR_RANGE : ARREST_ERR_NONFINITE));
             FUZZ_CHECK(res.v_f_cmd_mps == ARREST_R(0.0));
