@@ -8,7 +8,8 @@
 #
 # Included after mk/tools.mk (it uses CLI_COMMON) and before mk/tests.mk (TEST_TARGETS).
 
-PATTERN_OBJ := $(O)/cli/pattern/arrest-pattern.o $(O)/cli/pattern/pattern_learn.o $(O)/cli/pattern/pattern_out.o
+PATTERN_OBJ := $(O)/cli/pattern/arrest-pattern.o $(O)/cli/pattern/pattern_learn.o \
+    $(O)/cli/pattern/pattern_out.o
 
 $(BIN)/arrest-pattern: $(PATTERN_OBJ) $(CLI_COMMON) $(LIB)
 	@mkdir -p $(dir $@)
@@ -22,3 +23,10 @@ test-pattern: $(BIN)/arrest-pattern $(SYNTH_BIN) $(BIN)/arrest-replay
 	@PYTHON=$(PYTHON) sh test/cli/test_pattern.sh $(BIN)
 
 TEST_TARGETS += test-pattern
+
+# make bench-pattern: runtime for 100 revolutions (bench/bench_pattern.sh), part of make bench
+BENCH_PATTERN_REVS ?= 100
+.PHONY: bench-pattern
+bench-pattern: bench-machine $(BIN)/arrest-pattern $(SYNTH_BIN)
+	@sh bench/bench_pattern.sh $(BIN) $(BENCH_PATTERN_REVS) $(BENCH_RUNS) $(O)/bench/pattern
+bench: bench-pattern

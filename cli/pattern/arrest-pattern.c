@@ -41,9 +41,10 @@ static void help(void)
 "  --out FILE        the learnt pattern, angle_deg,gain_db ('-': standard output)\n"
 "  --smooth DEG      full width at half maximum of the circular Gaussian smoothing, degrees\n"
 "                    (default %g; 0.5 .. 90)\n"
-"  --bearing MODE    known (default: true_aoa_deg of every row) | unknown: the Leader stood\n"
-"                    still somewhere; revolutions are aligned among themselves and the offset\n"
-"                    is 0 at the learnt maximum\n"
+"  --bearing MODE    known (default: true_aoa_deg of every row) | DEG: the Leader stood at\n"
+"                    this bearing in R_F, CCW degrees, for every row (a recorded spin has no\n"
+"                    true_aoa_deg) | unknown: it stood still somewhere; revolutions are aligned\n"
+"                    among themselves and the offset is 0 at the learnt maximum\n"
 "  --report FILE     the validation as JSON\n"
 "  --plot FILE       polar plot of the pattern over the samples (gnuplot; .svg or .png)\n"
 "  --check PATTERN TRACE  does PATTERN fit TRACE (with true_aoa_deg) better mirrored or\n"
@@ -60,6 +61,8 @@ typedef struct {
     const char *out, *report, *plot, *check;
     double smooth;
     int unknown;
+    int fixed;         /* --bearing DEG */
+    double bearing;    /* its value */
 } opts_t;
 
 static void parse_opts(int argc, char **argv, opts_t *o)
@@ -67,8 +70,10 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     enum { O_CALIB = 256, O_OUT, O_SMOOTH, O_BEARING, O_REPORT, O_PLOT, O_CHECK };
     static const struct option lo[] = {
         { "calib", required_argument, NULL, O_CALIB }, { "out", required_argument, NULL, O_OUT },
-        { "smooth", required_argument, NULL, O_SMOOTH }, { "bearing", required_argument, NULL, O_BEARING },
-        { "report", required_argument, NULL, O_REPORT }, { "plot", required_argument, NULL, O_PLOT },
+        { "smooth", required_argument, NULL, O_SMOOTH },
+        { "bearing", required_argument, NULL, O_BEARING },
+        { "report", required_argument, NULL, O_REPORT },
+        { "plot", required_argument, NULL, O_PLOT },
         { "check", required_argument, NULL, O_CHECK }, { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' }, { NULL, 0, NULL, 0 }
     };
@@ -87,16 +92,22 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case 'o':
         case O_OUT: o->out = optarg; break;
         case O_SMOOTH:
-            o->smooth = strcmp(optarg, "auto") == 0 ? 0 : cli_num_opt(PROG, "smooth", optarg, 0.5, 0);
+            o->smooth = strcmp(optarg, "auto") == 0 ? 0
+                                                    : cli_num_opt(PROG, "smooth", optarg, 0.5, 0);
             if (o->smooth > 90) {
                 cli_usage_error(PROG, "--smooth %s: at most 90 degrees", optarg);
             }
             break;
         case O_BEARING:
-            if (strcmp(optarg, "known") != 0 && strcmp(optarg, "unknown") != 0) {
-                cli_usage_error(PROG, "--bearing %s: known or unknown", optarg);
-            }
             o->unknown = strcmp(optarg, "unknown") == 0;
+            o->fixed = !o->unknown && strcmp(optarg, "known") != 0;
+            if (o->fixed) {
+                o->bearing = cli_num_opt(PROG, "bearing", optarg, -180.0, 0);
+                if (o->bearing >= 180.0) {
+                    cli_usage_error(PROG, "--bearing %s: known, unknown or a bearing in "
+                                          "[-180, 180)", optarg);
+                }
+            }
             break;
         case O_REPORT: o->report = optarg; break;
         case O_PLOT: o->plot = optarg; break;
@@ -111,20 +122,22 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     }
     if (o->check != NULL) {
         if (optind + 1 != argc || o->nfiles || o->out || o->report || o->plot || o->unknown) {
-            cli_usage_error(PROG, "--check PATTERN.csv TRACE.csv takes exactly one trace, no other option");
+            cli_usage_error(PROG, "--check PATTERN.csv TRACE.csv takes exactly one trace, "
+                                  "no other option");
         }
         o->files[o->nfiles++] = argv[optind];
         return;
     }
     if (optind != argc) {
-        cli_usage_error(PROG, "unexpected argument '%s' (calibration files go after --calib)", argv[optind]);
+        cli_usage_error(PROG, "unexpected argument '%s' (calibration files go after --calib)",
+                        argv[optind]);
     }
     if (o->nfiles == 0 || o->out == NULL) {
         cli_usage_error(PROG, "need --calib FILE and --out FILE");
     }
 }
 
-/* ---- loading ---------------------------------------------------------------------------------- */
+/* ---- loading ------------------------------------------------------------------------------ */
 
 typedef struct {
     plearn_set_t set;
@@ -167,7 +180,8 @@ static int push_rev(loader_t *L, int file, long sweep, unsigned long line)
     return 0;
 }
 
-static int load_file(loader_t *L, const char *path, int fi, int unknown)
+/* unknown: bearings 0 (aligned later); fixed: every bearing is `bearing`; else the column's */
+static int load_file(loader_t *L, const char *path, int fi, int unknown, const double *fixed)
 {
     static trace_reader_t t;
     trace_row_t row;
@@ -176,27 +190,28 @@ static int load_file(loader_t *L, const char *path, int fi, int unknown)
         fprintf(stderr, "%s: %s\n", PROG, t.r.err);
         return -1;
     }
-    if (!unknown && t.c.ta < 0) {
+    if (!unknown && fixed == NULL && t.c.ta < 0) {
         fprintf(stderr, "%s: %s:%lu: no true_aoa_deg column: the Leader's bearing must be known "
-                "(or use --bearing unknown)\n", PROG, t.r.name, t.r.line);
+                "(give --bearing DEG, or --bearing unknown)\n", PROG, t.r.name, t.r.line);
         trace_close(&t);
         return -1;
     }
     while ((rc = trace_next_row(&t, &row)) == 1) {
         plearn_sample_t s;
         size_t last = L->set.nrev - 1;
-        if (!unknown && !row.has_aoa) {
+        if (!unknown && fixed == NULL && !row.has_aoa) {
             fprintf(stderr, "%s: %s:%lu: no bearing (true_aoa_deg is empty)\n", PROG, t.r.name,
                     t.r.line);
             trace_close(&t);
             return -1;
         }
-        if ((L->set.nrev == 0 || L->set.rev[last].file != fi || L->set.rev[last].sweep != row.sweep) &&
-            push_rev(L, fi, row.sweep, t.r.line) != 0) {
+        int new_rev = L->set.nrev == 0 || L->set.rev[last].file != fi ||
+                      L->set.rev[last].sweep != row.sweep;
+        if (new_rev && push_rev(L, fi, row.sweep, t.r.line) != 0) {
             goto oom;
         }
         s.phi_deg = row.angle_deg;
-        s.beta_deg = unknown ? 0.0 : row.true_aoa;
+        s.beta_deg = unknown ? 0.0 : fixed != NULL ? *fixed : row.true_aoa;
         s.off_deg = plearn_wrap(s.beta_deg - s.phi_deg);
         s.rssi_dbm = (double)row.rssi_dbm;
         s.rev = L->set.nrev - 1;
@@ -238,8 +253,8 @@ static int screen_revs(plearn_set_t *set, const char *const *files)
         }
         if (hi - lo > PLEARN_MAX_RANGE_DB) {
             fprintf(stderr, "%s: %s:%lu: sweep %ld: RSSI spans %g dB (%g .. %g dBm) within one "
-                    "revolution, more than %g dB: not a calibration spin at a fixed distance\n", PROG,
-                    files[v.file], v.line, v.sweep, hi - lo, lo, hi, PLEARN_MAX_RANGE_DB);
+                    "revolution, more than %g dB: not a calibration spin at a fixed distance\n",
+                    PROG, files[v.file], v.line, v.sweep, hi - lo, lo, hi, PLEARN_MAX_RANGE_DB);
             return -1;
         }
         if (v.n < PLEARN_MIN_SAMPLES || hi == lo) {
@@ -273,14 +288,14 @@ static int load_all(loader_t *L, const opts_t *o)
     memset(L, 0, sizeof(*L));
     L->set.smooth_deg = o->smooth;
     for (i = 0; i < o->nfiles; i++) {
-        if (load_file(L, o->files[i], i, o->unknown) != 0) {
+        if (load_file(L, o->files[i], i, o->unknown, o->fixed ? &o->bearing : NULL) != 0) {
             return -1;
         }
     }
     return screen_revs(&L->set, o->files);
 }
 
-/* ---- learning ---------------------------------------------------------------------------------- */
+/* ---- learning ----------------------------------------------------------------------------- */
 
 static int learn(const opts_t *o)
 {
@@ -319,8 +334,8 @@ static int learn(const opts_t *o)
     }
     if (-lo < PLEARN_MIN_RANGE_DB) {
         fprintf(stderr, "%s: %s: the learnt pattern is flat (%.2f dB from maximum to minimum, less "
-                "than %g): no directivity; is the antenna directional and the bearing right?\n", PROG,
-                o->files[0], -lo, PLEARN_MIN_RANGE_DB);
+                "than %g): no directivity; is the antenna directional and the bearing right?\n",
+                PROG, o->files[0], -lo, PLEARN_MIN_RANGE_DB);
         goto done;
     }
     plearn_loo(&L.set, &loo);
@@ -350,7 +365,7 @@ done:
     return status;
 }
 
-/* ---- --check ----------------------------------------------------------------------------------- */
+/* ---- --check ------------------------------------------------------------------------------ */
 
 /* Mean absolute angle error of the tracker's correlation with p over the revolutions. */
 static double mean_angle_error(const plearn_set_t *set, const arrest_pattern_t *p)
@@ -402,8 +417,10 @@ static int check(const opts_t *o)
     printf("  as given: residual %.2f dB RMS, angle error mean %.2f deg; best rotation %+.1f deg "
            "(residual %.2f dB)\n", q.rms0, mean_angle_error(&L.set, &p), q.best_rot, q.rms_best);
     printf("  mirrored: residual %.2f dB RMS, angle error mean %.2f deg; best rotation %+.1f deg "
-           "(residual %.2f dB)\n", qm.rms0, mean_angle_error(&L.set, &pm), qm.best_rot, qm.rms_best);
-    if (better(qm.rms0, q.rms0) || (better(qm.rms_best, q.rms_best) && better(qm.rms_best, q.rms0))) {
+           "(residual %.2f dB)\n", qm.rms0, mean_angle_error(&L.set, &pm), qm.best_rot,
+           qm.rms_best);
+    if (better(qm.rms0, q.rms0) ||
+        (better(qm.rms_best, q.rms_best) && better(qm.rms_best, q.rms0))) {
         fprintf(stderr, "%s: warning: %s fits %s better mirrored (gain at -x instead of x): its "
                 "offsets are probably clockwise or orientation-minus-bearing; the library indexes "
                 "the pattern by bearing minus orientation, counter-clockwise (traces/FORMAT.md)\n",

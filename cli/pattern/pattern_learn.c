@@ -12,6 +12,7 @@
 #define PL_NB (PLEARN_N * PL_SUB)
 #define PL_MAX_ITER 40
 #define PL_TOL_DB 1e-4
+#define PL_ALIGN_ALL 10
 
 double plearn_wrap(double x)
 {
@@ -432,8 +433,9 @@ static void set_offsets(plearn_set_t *set)
     }
 }
 
-/* Each revolution's rotation against the pattern of the others (g: of all, when only one), then
- * every rotation relative to revolution r0's. */
+/* Each revolution's rotation against the pattern of the others while they are few (a revolution
+ * weighs 1/nrev in the pattern of all: against it, a small set would stay where it started), of
+ * all (g) from PL_ALIGN_ALL revolutions on; then every rotation relative to revolution r0's. */
 static void align_to(plearn_set_t *set, const double *g, size_t r0)
 {
     double c[PLEARN_N];
@@ -448,7 +450,8 @@ static void align_to(plearn_set_t *set, const double *g, size_t r0)
     }
     for (r = 0; r < set->nrev; r++) {
         const double *gr = g;
-        if (set->nrev > 1 && plearn_fit(set, (long)r, go, NULL, NULL) == 0) {
+        if (set->nrev > 1 && set->nrev < PL_ALIGN_ALL &&
+            plearn_fit(set, (long)r, go, NULL, NULL) == 0) {
             gr = go;
         }
         for (k = 0; k < PLEARN_N; k++) {

@@ -3,7 +3,8 @@
  * (docs/pattern.md). A revolution r at a known bearing gives samples y_i = c_r + g(o_i) + noise,
  * o_i = wrap(beta_i - phi_i) the Leader's offset from boresight (traces/FORMAT.md), c_r the
  * revolution's unknown level (distance, transmit power). The fit alternates
- *     g(x) = sum_i K(x - o_i) (y_i - c_r(i)) / sum_i K(x - o_i)      (Gaussian kernel on the circle)
+ *     g(x) = a  of  min_{a,b} sum_i K(x - o_i) (y_i - c_r(i) - a - b (o_i - x))^2
+ *            (local linear regression, Gaussian kernel K on the circle)
  *     c_r  = mean_{i in r} (y_i - g(o_i))
  * on a 1-degree grid, interpolates on the circle where no sample lies within half the kernel's
  * width, and normalises the maximum to 0 dB. Double precision, heap-owned sample arrays (a host
@@ -74,7 +75,8 @@ double plearn_wrap(double x);
  * @param[out] covered  PLEARN_N flags: 1 estimated, 0 interpolated; may be NULL
  * @return 0, or -1 when no sample is left
  */
-int plearn_fit(const plearn_set_t *set, long skip, double *g, double *level, unsigned char *covered);
+int plearn_fit(const plearn_set_t *set, long skip, double *g, double *level,
+               unsigned char *covered);
 
 /** @brief Gain at any offset by linear interpolation on the 1-degree grid, dB. */
 double plearn_gain(const double *g, double off_deg);

@@ -88,7 +88,8 @@ int pout_pattern(FILE *f, const void *ctx)
     fprintf(f, "# bearing: %s\n", o->unknown_bearing ?
             "unknown (revolutions aligned among themselves; offset 0 at the learnt maximum)" :
             "known (true_aoa_deg)");
-    fprintf(f, "# residual %.2f dB RMS; leave-one-revolution-out angle error: %s\n", o->resid_db, loo);
+    fprintf(f, "# residual %.2f dB RMS; leave-one-revolution-out angle error: %s\n", o->resid_db,
+            loo);
     fprintf(f, "angle_deg,gain_db\n");
     for (k = 0; k < PLEARN_N; k++) {
         fprintf(f, "%d,%.3f\n", k - 180, o->g[k] + 0.0);
@@ -123,8 +124,8 @@ int pout_report(FILE *f, const void *ctx)
         fprintf(f, "%s", i ? ", " : "");
         json_str(f, o->files[i]);
     }
-    fprintf(f, "],\n  \"bearing\": \"%s\",\n  \"smooth_deg\": %g,\n", o->unknown_bearing ? "unknown" : "known",
-            s->smooth_deg);
+    fprintf(f, "],\n  \"bearing\": \"%s\",\n  \"smooth_deg\": %g,\n",
+            o->unknown_bearing ? "unknown" : "known", s->smooth_deg);
     fprintf(f, "  \"sweeps\": %lu,\n  \"samples\": %lu,\n  \"coverage_pct\": %.2f,\n  "
                "\"residual_db\": %.4f,\n", (unsigned long)s->nrev, (unsigned long)s->ns,
             o->coverage_pct, o->resid_db);
@@ -200,8 +201,8 @@ static int plot_script(FILE *fp, const void *ctx)
         lo = o->g[k] < lo ? o->g[k] : lo;
     }
     lo = floor(lo) - 6.0;
-    fprintf(fp, "# arrest-pattern --plot: the learnt pattern over the samples (RSSI - level of their "
-                "revolution)\n# run: gnuplot THIS_FILE\n");
+    fprintf(fp, "# arrest-pattern --plot: the learnt pattern over the samples (RSSI - level of "
+                "their revolution)\n# run: gnuplot THIS_FILE\n");
     fprintf(fp, "set terminal %s size 640,640\nset output '%s'\n", png ? "pngcairo" : "svg", out);
     fprintf(fp, "set polar\nset angles degrees\nset size square\nset grid polar 30\nunset xtics\n"
                 "unset ytics\nset border 0\nset rrange [%g:3]\nset rtics 5\n"
@@ -240,7 +241,8 @@ int pout_plot(const char *prog, const char *path, const pout_t *o)
     }
     sprintf(script, "%s.gp", path);
     /* gnuplot draws to a temporary name with the same extension, renamed when complete */
-    sprintf(tmp, "%s.tmp%ld%s", path, (long)getpid(), ext != NULL && strchr(ext, '/') == NULL ? ext : "");
+    sprintf(tmp, "%s.tmp%ld%s", path, (long)getpid(),
+            ext != NULL && strchr(ext, '/') == NULL ? ext : "");
     ctx[0] = o;
     ctx[1] = tmp;
     if (pout_atomic(prog, script, plot_script, ctx) != 0) {

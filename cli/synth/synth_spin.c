@@ -122,7 +122,8 @@ static void parse(int argc, char **argv, spin_t *s)
         { "seed", 1, NULL, O_SEED }, { "revs", 1, NULL, O_REVS }, { "samples", 1, NULL, O_SAMPLES },
         { "coverage-deg", 1, NULL, O_COV }, { "rev-s", 1, NULL, O_REVS_S },
         { "bearing-deg", 1, NULL, O_BEARING }, { "drift-deg", 1, NULL, O_DRIFT },
-        { "pattern", 1, NULL, O_PATTERN }, { "rays", 1, NULL, O_RAYS }, { "sigma-db", 1, NULL, O_SIGMA },
+        { "pattern", 1, NULL, O_PATTERN }, { "rays", 1, NULL, O_RAYS },
+        { "sigma-db", 1, NULL, O_SIGMA },
         { "level-dbm", 1, NULL, O_LEVEL }, { "level-sigma-db", 1, NULL, O_LSIGMA },
         { "loss", 1, NULL, O_LOSS }, { "dup", 1, NULL, O_DUP }, { "yaw-noise-deg", 1, NULL, O_YAW },
         { "dist-m", 1, NULL, O_DIST }, { "first-rev", 1, NULL, O_FIRST },
@@ -250,7 +251,8 @@ static double received_db(const spin_t *s, const synth_pattern_t *p, double beta
     double im = 0;
     int k;
     for (k = 0; k < s->n_rays; k++) {
-        double a = pow(10.0, (s->ray_db[k] + synth_pattern_gain(p, beta + s->ray_deg[k] - phi)) / 20.0);
+        double gk = synth_pattern_gain(p, beta + s->ray_deg[k] - phi);
+        double a = pow(10.0, (s->ray_db[k] + gk) / 20.0);
         re += a * cos(psi[k]);
         im += a * sin(psi[k]);
     }
@@ -303,23 +305,28 @@ static int write_spins(FILE *f, const spin_t *s, const synth_pattern_t *p)
             psi[k] = 2.0 * SPIN_PI * synth_rng_uniform(&phase);
         }
         for (j = 0; j < s->samples; j++) {
-            double u = ((double)j + 0.5 + 0.8 * (synth_rng_uniform(&geo) - 0.5)) / (double)s->samples;
+            double u = ((double)j + 0.5 + 0.8 * (synth_rng_uniform(&geo) - 0.5)) /
+                       (double)s->samples;
             double turned = s->coverage * u;
             /* CCW revolutions turn from start up, CW ones back down to it */
+            double phi = synth_wrap_deg(start + (cw ? s->coverage - turned : turned));
+            double truephi;
+            double y;
+            long rssi;
+            int copies;
             /* reported to 0.01 degree, and in [-180, 180) once rounded */
-            double phi = synth_wrap_deg(round(100.0 * synth_wrap_deg(start + (cw ? s->coverage - turned :
-                                                                          turned))) / 100.0);
-            double truephi = phi + s->yaw_noise * synth_rng_normal(&geo);
-            double y = lv + received_db(s, p, beta, truephi, psi) + s->sigma * synth_rng_normal(&noise);
-            long rssi = lround(y);
-            double t = ((double)r + u) * s->rev_s;
-            int copies = synth_rng_uniform(&lossr) < s->dup ? 2 : 1;
+            phi = synth_wrap_deg(round(100.0 * phi) / 100.0);
+            truephi = phi + s->yaw_noise * synth_rng_normal(&geo);
+            y = lv + received_db(s, p, beta, truephi, psi) + s->sigma * synth_rng_normal(&noise);
+            rssi = lround(y);
+            copies = synth_rng_uniform(&lossr) < s->dup ? 2 : 1;
             if (synth_rng_uniform(&lossr) < s->loss || rssi < -97 || rssi > -10) {
                 continue;
             }
             while (copies-- > 0) {
-                fprintf(f, "%.4f,%ld,%.2f,%ld,0.000,0.00,0,%.3f,%.2f,0.000\n", t, r, phi, rssi,
-                        s->dist, synth_wrap_deg(beta) + 0.0);
+                fprintf(f, "%.4f,%ld,%.2f,%ld,0.000,0.00,0,%.3f,%.2f,0.000\n",
+                        ((double)r + u) * s->rev_s, r, phi, rssi, s->dist,
+                        synth_wrap_deg(beta) + 0.0);
             }
         }
     }

@@ -122,7 +122,8 @@ def target_reference(cases, asserted):
               "(lambda %g): %+.2f" % (name, seed, " ".join(extra) or "(default spin)", tool, mine,
                                       out["lambda"], tool - mine))
         if asserted and tool - mine > 1.0:  # better than the reference by any amount is fine
-            FAIL.append("target 2: %s seed %d: tool %.2f vs reference %.2f deg" % (name, seed, tool, mine))
+            FAIL.append("target 2: %s seed %d: tool %.2f vs reference %.2f deg"
+                        % (name, seed, tool, mine))
     d = np.array(diffs)
     print("target 2: tool - reference over %d cases: mean %+.2f, min %+.2f, max %+.2f deg%s"
           % (len(d), d.mean(), d.min(), d.max(), "" if asserted else " [reported, not asserted]"))

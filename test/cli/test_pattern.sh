@@ -115,6 +115,12 @@ check "two --calib files at different bearings: 4 sweeps" sh -c \
 cut -d, -f1-8,10 "$S" > "$TMP/nobearing.csv"
 check "--bearing unknown learns without true_aoa_deg" sh -c \
     "'$PAT' --bearing unknown --calib '$TMP/nobearing.csv' --out '$TMP/pu.csv' 2>&1 | grep -q 'bearing unknown'"
+"$SYN" --spin --seed 14 --revs 4 --bearing-deg 40 | cut -d, -f1-4 > "$TMP/rec.csv"
+"$SYN" --spin --seed 14 --revs 4 --bearing-deg 40 > "$TMP/rec-truth.csv"
+"$PAT" --calib "$TMP/rec.csv" --bearing 40 --out "$TMP/pr1.csv" 2>/dev/null
+"$PAT" --calib "$TMP/rec-truth.csv" --out "$TMP/pr2.csv" 2>/dev/null
+check "--bearing 40 on a trace without true_aoa_deg = true_aoa_deg 40 in every row" sh -c \
+    "grep -v '^#' '$TMP/pr1.csv' > '$TMP/pr1.rows' && grep -v '^#' '$TMP/pr2.csv' | cmp -s - '$TMP/pr1.rows'"
 "$SYN" --spin --seed 11 --revs 100 > "$TMP/spin100.csv"
 check "100 revolutions" "$PAT" --calib "$TMP/spin100.csv" --out "$TMP/p100.csv" 2>/dev/null
 
