@@ -144,16 +144,28 @@ typedef struct {
     size_t cap_s, cap_r;
 } loader_t;
 
-static int push_sample(loader_t *L, const plearn_sample_t *s)
+/* Room for one more element in *arr (n used of *cap, elem bytes each): 0, or -1 out of memory. */
+static int grow(void **arr, size_t *cap, size_t n, size_t elem, size_t first)
 {
-    if (L->set.ns == L->cap_s) {
-        size_t cap = L->cap_s ? 2 * L->cap_s : 4096;
-        plearn_sample_t *p = realloc(L->set.s, cap * sizeof(*p));
+    if (n == *cap) {
+        size_t c = *cap ? 2 * *cap : first;
+        void *p = realloc(*arr, c * elem);
         if (p == NULL) {
             return -1;
         }
-        L->set.s = p;
-        L->cap_s = cap;
+        *arr = p;
+        *cap = c;
+    }
+    return 0;
+}
+
+static int push_sample(loader_t *L, const plearn_sample_t *s)
+{
+    void *p = L->set.s;
+    int rc = grow(&p, &L->cap_s, L->set.ns, sizeof(*s), 4096);
+    L->set.s = p;
+    if (rc != 0) {
+        return -1;
     }
     L->set.s[L->set.ns++] = *s;
     return 0;
@@ -162,14 +174,11 @@ static int push_sample(loader_t *L, const plearn_sample_t *s)
 static int push_rev(loader_t *L, int file, long sweep, unsigned long line)
 {
     plearn_rev_t *v;
-    if (L->set.nrev == L->cap_r) {
-        size_t cap = L->cap_r ? 2 * L->cap_r : 64;
-        plearn_rev_t *p = realloc(L->set.rev, cap * sizeof(*p));
-        if (p == NULL) {
-            return -1;
-        }
-        L->set.rev = p;
-        L->cap_r = cap;
+    void *p = L->set.rev;
+    int rc = grow(&p, &L->cap_r, L->set.nrev, sizeof(*v), 64);
+    L->set.rev = p;
+    if (rc != 0) {
+        return -1;
     }
     v = &L->set.rev[L->set.nrev++];
     memset(v, 0, sizeof(*v));

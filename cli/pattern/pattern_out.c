@@ -83,7 +83,8 @@ int pout_pattern(FILE *f, const void *ctx)
     fprintf(f, "\n# sweeps %lu, samples %lu, coverage %.1f%% of the offsets (the rest interpolated "
                "on the circle)\n", (unsigned long)o->set->nrev, (unsigned long)o->set->ns,
             o->coverage_pct);
-    fprintf(f, "# smoothing: circular Gaussian kernel, %g deg full width at half maximum\n",
+    fprintf(f, "# smoothing: local linear, circular Gaussian kernel of %g deg full width at half "
+               "maximum\n",
             o->set->smooth_deg);
     fprintf(f, "# bearing: %s\n", o->unknown_bearing ?
             "unknown (revolutions aligned among themselves; offset 0 at the learnt maximum)" :
