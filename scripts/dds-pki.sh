@@ -68,16 +68,19 @@ fi
 
 # (Cyclone reads domain ids 0..230 in these documents)
 domains='<domains><id_range><min>0</min><max>230</max></id_range></domains>'
-hdr='<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
-     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">'
+xsd="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca"
+hdr_of() { # hdr_of governance|permissions: XML declaration and root element
+    printf '%s\n%s\n%s\n' '<?xml version="1.0" encoding="UTF-8"?>' \
+        '<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"' \
+        "     xsi:noNamespaceSchemaLocation=\"${xsd}_$1.xsd\">"
+}
 
 sign() { # sign XML P7S: S/MIME signature by the CA (what the access control plugin checks)
     openssl smime -sign -text -in "$1" -out "$2" -signer "$ca/ca.pem" -inkey "$ca/ca_key.pem"
 }
 
 cat > "$ca/governance.xml" <<EOF
-$hdr
+$(hdr_of governance)
   <domain_access_rules>
     <domain_rule>
       $domains
@@ -103,7 +106,14 @@ $hdr
 EOF
 sign "$ca/governance.xml" "$ca/governance.p7s"
 
-topics='<topics><topic>ArrestEstimate</topic><topic>ArrestSweep</topic><topic>rt/arrest/estimate</topic><topic>rt/arrest/sweep</topic><topic>rt/*/arrest/estimate</topic><topic>rt/*/arrest/sweep</topic></topics>'
+topics="<topics>"
+set -f # the topic patterns below are for DDS, not for the shell
+for t in ArrestEstimate ArrestSweep rt/arrest/estimate rt/arrest/sweep rt/*/arrest/estimate \
+    rt/*/arrest/sweep; do
+    topics="$topics<topic>$t</topic>"
+done
+topics="$topics</topics>"
+set +f
 not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d '+3650 days' +%Y-%m-%dT%H:%M:%S)
 
@@ -120,7 +130,7 @@ participant() {
     cp "$ca/ca.pem" "$d/permissions_ca.pem"
     cp "$ca/governance.p7s" "$d/governance.p7s"
     cat > "$d/permissions.xml" <<EOF
-$hdr
+$(hdr_of permissions)
   <permissions>
     <grant name="$1">
       <subject_name>O=$org,CN=$1</subject_name>
@@ -137,12 +147,17 @@ EOF
     sign "$d/permissions.xml" "$d/permissions.p7s"
 }
 
+part() { # part NAME: a partitions element
+    printf '<partitions><partition>%s</partition></partitions>' "$1"
+}
 for id in $robots; do
-    participant "robot_$id" \
-        "<publish>$topics<partitions><partition>robot_$id</partition></partitions></publish>"
+    participant "robot_$id" "<publish>$topics$(part "robot_$id")</publish>"
 done
-participant ground "<subscribe>$topics<partitions><partition>robot_*</partition></partitions></subscribe>"
+participant ground "<subscribe>$topics$(part 'robot_*')</subscribe>"
+names="robot_$(echo "$robots" | sed 's/ /, robot_/g'), ground"
 if [ "$decoy" = 1 ]; then
-    participant decoy "<publish><topics><topic>ArrestDecoy</topic></topics></publish><subscribe><topics><topic>ArrestDecoy</topic></topics></subscribe>"
+    decoy_topics="<topics><topic>ArrestDecoy</topic></topics>"
+    participant decoy "<publish>$decoy_topics</publish><subscribe>$decoy_topics</subscribe>"
+    names="$names, decoy"
 fi
-echo "dds-pki.sh: CA '$ca_name' and participants robot_$(echo "$robots" | sed 's/ /, robot_/g'), ground$([ "$decoy" = 1 ] && echo ", decoy") in $out"
+echo "dds-pki.sh: CA '$ca_name' and participants $names in $out"

@@ -108,8 +108,13 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "fastdds_listen: cannot create a participant\n");
         return 1;
     }
-    TypeSupport type(ros2 ? static_cast<TopicDataType *>(new arrest_msgs::msg::dds_::Estimate_PubSubType())
-                          : static_cast<TopicDataType *>(new arrest::msg::EstimatePubSubType()));
+    TopicDataType *dt = nullptr;
+    if (ros2) {
+        dt = new arrest_msgs::msg::dds_::Estimate_PubSubType();
+    } else {
+        dt = new arrest::msg::EstimatePubSubType();
+    }
+    TypeSupport type(dt);
     type.register_type(p);
     Topic *t = p->create_topic(ros2 ? "rt/arrest/estimate" : "ArrestEstimate",
                                type.get_type_name(), TOPIC_QOS_DEFAULT);

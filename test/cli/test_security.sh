@@ -129,7 +129,17 @@ plain=$(python3 "$HERE/pcap_values.py" "$T/plain.pcap" "$T/rc.csv" "$REAL")
 check "control capture without security: only $plain values found (the search is broken)" -- \
     [ "$plain" = "80 of 80" ]
 
-echo "test_security: secured capture $secure values in plaintext ($(tail -1 "$T/secure.cap.err" |
-    sed 's/^lo_capture: //')), unsecured $plain ($(tail -1 "$T/plain.cap.err" | sed 's/^lo_capture: //'))"
+# ---- the ROS 2 mode under DDS Security (the permissions name its rt/ topics too) ----
+"$L" --ros2 --dds-security "$A/ground" --count 80 --timeout 30 > "$T/s2.csv" 2> "$T/s2.err" &
+S2=$!
+"$R" $CAL --ros2 --dds-security "$A/robot_1" --robot-id 1 --wait-readers 1 --wait-timeout 20 \
+    "$TRACE" > "$T/r2.csv" 2> "$T/r2.err"
+wait $S2
+check "--ros2 with DDS Security: the ground station did not get every estimate:" \
+    "$(head -c 300 "$T/s2.err") $(head -c 200 "$T/r2.err")" -- cmp -s "$T/s2.csv" "$T/r2.csv"
+
+caps=$(tail -1 "$T/secure.cap.err" | sed 's/^lo_capture: //')
+capp=$(tail -1 "$T/plain.cap.err" | sed 's/^lo_capture: //')
+echo "test_security: secured capture $secure values in plaintext ($caps), unsecured $plain ($capp)"
 echo "test_security: $pass passed, $fails failed"
 [ "$fails" = 0 ]
