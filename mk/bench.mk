@@ -23,7 +23,7 @@ BENCH_PUB_LCM ?= 1
 BENCH_PUB_DOMAIN ?= 0
 BENCH_PUB_ROBOT ?= 3
 # the estimator's modules (what they need is added by symbol closure) and the firmware ones
-FP_SEED ?= sweep pattern distance aoa motion speed lqg gains tracker observe
+FP_SEED ?= sweep pattern distance aoa aoa_fast motion speed lqg gains tracker observe
 FP_FIRMWARE ?= hdlc link proto scan ranging move platform
 FP_TEXT_TARGET ?= 16384
 FP_RAM_TARGET ?= 2048

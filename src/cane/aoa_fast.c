@@ -1,0 +1,654 @@
+/*
+ * The fast exact integer path of the angle of arrival (arrest_aoa_estimate_ws), the one the
+ * tracker runs: the sweep's means in 1/128 dB, its clusters, then the cost curves of eq. (9) and
+ * (10) in exact integers by one of two layouts (the band layout for dense sweeps, the sample
+ * records grouped by cluster length otherwise), tracked online for their argmin and figures. The
+ * portable C is what the Cortex-M3 runs; on x86 hosts the sample layout and the curve scans go
+ * through aoa_sse2.c and aoa_avx2.c, chosen at run time, with the same integers.
+ */
+#include "arrest/aoa.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "../core/mathx.h"
+#include "aoa_priv.h"
+
+#if defined(__GNUC__)
+#define AOA_NOINLINE __attribute__((noinline)) /* its own registers: inlined, it spills */
+#else
+#define AOA_NOINLINE
+#endif
+
+/* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
+ * multiple of 8 chosen so that they cannot overflow; 0: 64-bit terms throughout). Written as the
+ * plain loop that compilers vectorise where the target has SIMD (SSE2, NEON), unrolled by eight
+ * by hand elsewhere (the compiler at -Os would not unroll). Define ARREST_NO_SIMD to take the
+ * portable code everywhere (make test runs the unit tests so, to cover the Cortex-M3's paths). */
+#if (defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)) && !defined(ARREST_NO_SIMD)
+#define AOA_VECTOR_LOOP 1
+#else
+#define AOA_VECTOR_LOOP 0
+#endif
+static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t chunk)
+{
+    int64_t x = 0;
+    uint32_t i;
+    if (chunk == 0) {
+        for (i = 0; i < n; i++) {
+            x += (int64_t)((int32_t)h[i] * r[i]);
+        }
+        return x;
+    }
+    while (n > 0) {
+        uint32_t m = n < chunk ? n : chunk;
+        int32_t s = 0;
+#if AOA_VECTOR_LOOP
+        for (i = 0; i < (m & ~7u); i++) {
+            s += (int32_t)h[i] * r[i];
+        }
+#else
+        for (i = 0; i < m; i += 8) {
+            s += (int32_t)h[i] * r[i];
+            s += (int32_t)h[i + 1] * r[i + 1];
+            s += (int32_t)h[i + 2] * r[i + 2];
+            s += (int32_t)h[i + 3] * r[i + 3];
+            s += (int32_t)h[i + 4] * r[i + 4];
+            s += (int32_t)h[i + 5] * r[i + 5];
+            s += (int32_t)h[i + 6] * r[i + 6];
+            s += (int32_t)h[i + 7] * r[i + 7];
+        }
+#endif
+        x += s;
+        h += m;
+        r += m;
+        n -= m;
+    }
+    return x;
+}
+
+static void track_init(track_t *t, uint64_t bound)
+{
+    memset(t, 0, sizeof(*t));
+    t->best = INT64_MAX;
+    while ((bound >> t->sum_shift) > (uint64_t)INT64_MAX / N) {
+        t->sum_shift++;
+    }
+}
+
+static void track_add(track_t *t, uint32_t b, int64_t c)
+{
+    if (t->want_right) {
+        t->right = c;
+        t->want_right = 0;
+    }
+    if (b == 0) {
+        t->first = c;
+    }
+    if (c < t->best) {
+        t->best = c;
+        t->arg = b;
+        t->left = t->prev; /* for b = 0 fixed at the end */
+        t->want_right = 1;
+    }
+    t->prev = c;
+    t->sum += c >> t->sum_shift;
+}
+
+static void track_end(track_t *t)
+{
+    if (t->arg == 0) {
+        t->left = t->prev; /* cost at N - 1 */
+    }
+    if (t->want_right) {
+        t->right = t->first; /* best at N - 1: its right neighbour is bin 0 */
+    }
+}
+
+/* Quality figures of a tracked curve. `stored` (the curve >> shift) gives the runner-up for the
+ * margin; unit converts a cost to dB^2 per unit weight. */
+static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t shift, int refine,
+                           arrest_real_t unit, curve_summary_t *s)
+{
+    uint32_t b;
+    uint32_t runner = UINT32_MAX;
+    arrest_real_t cmin = (arrest_real_t)t->best;
+    arrest_real_t cmean = (arrest_real_t)t->sum * (arrest_real_t)((int64_t)1 << t->sum_shift) /
+                          (arrest_real_t)N;
+    int have_runner = stored != NULL && N > 2 * ARREST_AOA_MARGIN_BINS + 1;
+    if (have_runner) {
+        /* the bins more than ARREST_AOA_MARGIN_BINS from the minimum: arg + M + 1 on, N - 2M - 1
+         * of them round the circle */
+        uint32_t n = N - 2 * ARREST_AOA_MARGIN_BINS - 1;
+        for (b = (t->arg + ARREST_AOA_MARGIN_BINS + 1) % N; b < N && n > 0; b++, n--) {
+            runner = stored[b] < runner ? stored[b] : runner;
+        }
+        for (b = 0; n > 0; b++, n--) {
+            runner = stored[b] < runner ? stored[b] : runner;
+        }
+    }
+    arrest_aoa_figures(s, t->arg, cmin, cmean, have_runner,
+                       (arrest_real_t)((uint64_t)runner << shift), refine, (arrest_real_t)t->left,
+                       (arrest_real_t)t->right);
+    s->cmin = cmin * unit;
+    s->cmean = cmean * unit;
+}
+
+static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
+{
+    /* round(128 * sum / count), half away from zero */
+    int32_t num = 256 * sweep->sum[i];
+    int32_t den = 2 * (int32_t)sweep->count[i];
+    if (den == 2) {
+        return 128 * sweep->sum[i]; /* one sample: no division */
+    }
+    return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
+}
+
+/* The costs of one bearing from the packed sample records. The records come in groups (clusters of
+ * one length L_m, ascending); T_m, the running sum of (2 r' - g)^2 up to the end of group m, gives
+ * eq. (9)'s cost c1 = T_M and eq. (10)'s c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with
+ * dw[m] = w_m - w_(m+1) >= 0 (w_(M+1) = 0), one multiply per group (skipped when dw is NULL).
+ * A record is (-r') << 16 | offset with r' in 1/128 dB, and gb the pattern row of the bearing, so
+ * e = gb[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31 (the L1 metric sums
+ * |e| instead, in 1/256 dB). Unrolled by four with
+ * each group's remainder entered in the middle of the loop (Duff's device): the compiler at -Os
+ * would not unroll, and a remainder loop per group costs more than the group's samples when the
+ * clusters are short. */
+#define AOA_STEP(TERM)                                            \
+    do {                                                          \
+        uint32_t r_ = *p++;                                       \
+        int32_t e_ = gb[r_ & 0xFFFFu] + (int32_t)(r_ >> 15);      \
+        t += TERM(e_);                                            \
+    } while (0)
+#define AOA_SQ(e) ((int64_t)(e) * (e))
+#define AOA_ABS(e) ((int64_t)((e) < 0 ? -(e) : (e)))
+
+/* the function for one per-sample distance D(e): costs_at for e^2, costs_at_l1 for |e| */
+#define AOA_COSTS_AT(NAME, TERM)                                                                  \
+    static AOA_NOINLINE void NAME(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,     \
+                                  const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)    \
+    {                                                                                             \
+        const uint32_t *p = rec;                                                                  \
+        int64_t t = 0;                                                                            \
+        uint64_t a2 = 0;                                                                          \
+        uint32_t m;                                                                               \
+        for (m = 0; m < ncls; m++) {                                                              \
+            uint32_t n = cnt[m]; /* >= 1: a group is never empty */                               \
+            uint32_t it = (n + 3u) / 4u;                                                          \
+            switch (n & 3u) {                                                                     \
+            case 0:                                                                               \
+                do {                                                                              \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 3:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 2:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                    /* fall through */                                                            \
+                case 1:                                                                           \
+                    AOA_STEP(TERM);                                                               \
+                } while (--it > 0);                                                               \
+                break;                                                                            \
+            default:                                                                              \
+                break;                                                                            \
+            }                                                                                     \
+            if (dw != NULL) {                                                                     \
+                a2 += (uint64_t)t * dw[m];                                                        \
+            }                                                                                     \
+        }                                                                                         \
+        *c1 = t;                                                                                  \
+        *c2 = (int64_t)a2;                                                                        \
+    }
+
+AOA_COSTS_AT(costs_at, AOA_SQ)
+#undef AOA_COSTS_AT
+
+/* the same for the L1 metric, |e| per term, not unrolled (a non-default option: small code) */
+static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
+                        const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)
+{
+    const uint32_t *p = rec;
+    int64_t t = 0;
+    uint64_t a2 = 0;
+    uint32_t m;
+    for (m = 0; m < ncls; m++) {
+        uint32_t n = cnt[m];
+        while (n-- > 0) {
+            AOA_STEP(AOA_ABS);
+        }
+        if (dw != NULL) {
+            a2 += (uint64_t)t * dw[m];
+        }
+    }
+    *c1 = t;
+    *c2 = (int64_t)a2;
+}
+#undef AOA_SQ
+#undef AOA_ABS
+#undef AOA_STEP
+
+/* smallest right shift that brings every value <= bound below 2^32 */
+static uint32_t shift_for(uint64_t bound)
+{
+    uint32_t s = 0;
+    while ((bound >> s) >= 0xFFFFFFFFull) {
+        s++;
+    }
+    return s;
+}
+
+/* eq. (10)'s weights 1/L for the cluster lengths L of the sweep as integers D / L over a common
+ * denominator D: exact (D = the least common multiple of the lengths) when D * ncl * emax2 stays
+ * below 2^62, so that no weighted cost can overflow (the usual case); otherwise D is the largest
+ * power of two that keeps that bound and each weight is rounded down. */
+static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, uint64_t emax2)
+{
+    uint64_t limit = ((uint64_t)1 << 62) / ((uint64_t)ncl * emax2);
+    if (limit > ((uint64_t)1 << 31)) {
+        limit = (uint64_t)1 << 31; /* the weights are 32-bit */
+    }
+    uint64_t d = 1;
+    uint32_t m;
+    for (m = 0; m < ncls && d <= limit; m++) {
+        uint32_t x = (uint32_t)d; /* d <= limit <= 2^31 here */
+        uint32_t y = len_of[m];
+        while (y != 0) {
+            uint32_t t = x % y;
+            x = y;
+            y = t;
+        }
+        d = d / x * len_of[m];
+    }
+    if (d <= limit) {
+        return (int64_t)d;
+    }
+    d = 1;
+    while (2 * d <= limit) {
+        d *= 2;
+    }
+    return (int64_t)d;
+}
+
+/* What the steps of one fast estimate share. */
+typedef struct {
+    bin_t cl_start[NC]; /* per cluster: first bin */
+    bin_t cl_len[NC];   /* per cluster: length */
+    int32_t *q7;        /* the bins' means in 1/128 dB, in the curve's space until the costs */
+    int32_t qmax;
+    int32_t qmin;
+    int32_t rmax;       /* r' >= -rmax (eq. (8)), 1/128 dB */
+    int32_t gmax;       /* the pattern >= -gmax, 1/256 dB */
+    uint32_t nv;
+    uint32_t ncl;
+    uint64_t emax2;     /* the largest term, e^2 (L2) or |e| (L1) */
+    uint32_t shift;
+    uint32_t shift2;
+    int64_t wden;
+    int need1;
+    int need2;
+    int store2;
+    int l1;
+    track_t t1;
+    track_t t2;
+} fast_t;
+
+/* The bins' means in 1/128 dB and their extremes; the clusters on the circle, walked from a
+ * cluster start (as arrest_sweep_clusters). */
+static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
+{
+    int32_t *q7 = f->q7;
+    uint32_t k;
+    if (f->nv == N) {
+        if (!AOA_MEANS_FAST(sweep, q7, &f->qmin, &f->qmax)) {
+            for (k = 0; k < N; k++) {
+                int32_t q = q7_of(sweep, k);
+                q7[k] = q;
+                f->qmax = q > f->qmax ? q : f->qmax;
+                f->qmin = q < f->qmin ? q : f->qmin;
+            }
+        }
+        f->cl_start[0] = 0;
+        f->cl_len[0] = (bin_t)N;
+        f->ncl = 1;
+    } else if (f->nv > 0) {
+        uint32_t start = 0;
+        uint32_t i;
+        int prev_valid = 0; /* bin start - 1 is missing */
+        while (start < N && !(sweep->count[start] > 0 && sweep->count[(start + N - 1) % N] == 0)) {
+            start++;
+        }
+        i = start < N ? start : 0; /* (no cluster start: n_valid disagrees with the counts) */
+        for (k = 0; k < N; k++) {
+            int valid = sweep->count[i] > 0;
+            if (valid) {
+                int32_t q = q7_of(sweep, i);
+                q7[i] = q;
+                f->qmax = q > f->qmax ? q : f->qmax;
+                f->qmin = q < f->qmin ? q : f->qmin;
+                if (!prev_valid) {
+                    f->cl_start[f->ncl] = (bin_t)i;
+                    f->cl_len[f->ncl] = 0;
+                    f->ncl++;
+                }
+                f->cl_len[f->ncl - 1]++;
+            }
+            prev_valid = valid;
+            i = (i + 1 == N) ? 0 : i + 1;
+        }
+    }
+}
+
+/* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above its
+ * floor, the floor's share being floor * sum(R). The samples are laid out by bin (0 where
+ * missing); sum G^2 comes per cluster from windows of the prefix sum, and
+ * 4 sum R^2 + sum G^2 - 4 sum R G = sum (2R - G)^2, the same exact integers as the sample path
+ * (R in 1/128 dB, G in 1/256 dB). */
+static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                   fast_t *f, arrest_aoa_work_t *work)
+{
+    int16_t *rr = work->s.rr;
+    const int32_t *q7 = f->q7;
+    int64_t sum_r = 0;
+    int64_t const1 = 0;
+    uint32_t lenp = ((uint32_t)pattern->band_len + 7u) & ~7u;
+    /* every product h * r' is in [-gmax * rmax, 0]: partial sums of `chunk` terms fit 32 bits */
+    uint64_t maxprod = (uint64_t)f->gmax * (uint64_t)f->rmax;
+    uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
+    uint32_t b = 0;
+    uint32_t k;
+    uint32_t c;
+    chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
+#if ARREST_AOA_X86
+    if (f->nv == N && chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+        /* every bearing's cost at once */
+        uint64_t a1[N];
+        arrest_aoa_band_full_avx2(pattern->band_h, lenp, pattern->floor_q, pattern->g2_prefix[N],
+                                  q7, f->qmax,
+                                  (uint32_t)(N + N / 2 - pattern->band_lo) % N, chunk,
+                                  arrest_aoa_simd_level() >= ARREST_SIMD_AVX512, rr, a1);
+        arrest_aoa_track_stored(&f->t1, a1, f->shift, work->curve);
+        return;
+    }
+#endif
+    for (k = 0; k < N; k++) {
+        int32_t r = (sweep->count[k] > 0) ? q7[k] - f->qmax : 0;
+        sum_r += r;
+        const1 += 4 * (int64_t)r * r;
+    }
+    for (k = 0; k < N; k++) {
+        uint32_t bin = N - 1 - k;
+        rr[k] = (int16_t)((sweep->count[bin] > 0) ? q7[bin] - f->qmax : 0);
+    }
+    for (k = N; k < 2 * N + 8; k++) {
+        rr[k] = rr[k - N];
+    }
+    for (; b < N; b++) {
+        int64_t e = 0;
+        /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which is
+         * rr[N - 1 - k0 + i] */
+        uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
+        int64_t x = (int64_t)pattern->floor_q * sum_r +
+                    dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
+        int64_t c1;
+        /* a sweep without gaps meets every pattern bin whatever the bearing */
+        if (f->nv == N) {
+            e = pattern->g2_prefix[N];
+        }
+        for (c = 0; c < f->ncl && f->nv < N; c++) {
+            int32_t j0 = (int32_t)((b + N + N / 2 - f->cl_start[c]) % N);
+            int32_t l = f->cl_len[c];
+            int32_t m1 = (l < j0 + 1) ? l : j0 + 1;
+            e += pattern->g2_prefix[j0 + 1] - pattern->g2_prefix[j0 + 1 - m1];
+            if (m1 < l) {
+                e += pattern->g2_prefix[N] - pattern->g2_prefix[N - (l - m1)];
+            }
+        }
+        c1 = const1 + e - 4 * x;
+        track_add(&f->t1, b, c1);
+        work->curve[b] = (uint32_t)((uint64_t)c1 >> f->shift);
+    }
+}
+
+/* One record per valid sample, grouped by cluster length (ascending): (-r') << 16 | offset. The
+ * groups' lengths and sample counts; returns the number of groups. */
+static uint32_t fast_records(const fast_t *f, uint32_t *rec, uint16_t *cls_len, uint16_t *cls_cnt)
+{
+    uint32_t prev = 0;
+    uint32_t nrec = 0;
+    uint32_t ncls = 0;
+    uint32_t m;
+    uint32_t c;
+    uint32_t k;
+    for (;;) {
+        uint32_t len = 0xFFFFu;
+        uint32_t cnt = 0;
+        for (c = 0; c < f->ncl; c++) {
+            len = (f->cl_len[c] > prev && f->cl_len[c] < len) ? f->cl_len[c] : len;
+        }
+        if (len == 0xFFFFu) {
+            break;
+        }
+        for (c = 0; c < f->ncl; c++) {
+            cnt += (f->cl_len[c] == len) ? len : 0u;
+        }
+        cls_len[ncls] = (uint16_t)len;
+        cls_cnt[ncls] = (uint16_t)cnt;
+        ncls++;
+        prev = len;
+    }
+    for (m = 0; m < ncls; m++) {
+        uint32_t len = cls_len[m];
+        for (c = 0; c < f->ncl; c++) {
+            if (f->cl_len[c] != len) {
+                continue;
+            }
+            uint32_t bin = f->cl_start[c];
+            for (k = 0; k < len; k++) {
+                uint32_t rneg = (uint32_t)(f->qmax - f->q7[bin]);
+                /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
+                uint32_t off = (bin <= N / 2) ? N / 2 - bin : N + N / 2 - bin;
+                rec[nrec++] = (rneg << 16) | off;
+                bin = (bin + 1 == N) ? 0 : bin + 1;
+            }
+        }
+    }
+    return ncls;
+}
+
+#if AOA_SSE2
+/* Every bearing's costs at once (AVX2 or SSE2), the same exact integers as costs_at(). */
+static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest_aoa_work_t *work,
+                              const uint16_t *cls_cnt, const uint32_t *cls_w, uint32_t ncls)
+{
+    uint64_t a1[N] __attribute__((aligned(16)));
+    uint64_t a2[N] __attribute__((aligned(16)));
+    /* pairs per 32-bit lane sum: each adds at most 2 emax2 */
+    uint64_t per = (uint64_t)UINT32_MAX / (2 * f->emax2);
+    per = per > 0xFFFFu ? 0xFFFFu : per;
+#if ARREST_AOA_X86
+    if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+        arrest_aoa_samples_avx2(pattern->g_q, work->s.rec, cls_cnt, f->need2 ? cls_w : NULL, ncls,
+                                (uint32_t)per, a1, a2);
+    } else
+#endif
+    {
+        arrest_aoa_costs_all_sse2(pattern->g_q, work->s.rec, cls_cnt, f->need2 ? cls_w : NULL,
+                                  ncls, (uint32_t)per, a1, a2);
+    }
+    if (f->need1) {
+        arrest_aoa_track_stored(&f->t1, a1, f->shift, f->store2 ? NULL : work->curve);
+    }
+    if (f->need2) {
+        arrest_aoa_track_stored(&f->t2, a2, f->shift2, f->store2 ? work->curve : NULL);
+    }
+}
+#endif
+
+/* The sample path: for every bearing the partial sums S_m of the groups give eq. (9)'s cost
+ * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at, arrest_aoa_costs_all_sse2). */
+/* (not inlined: its frame and the band path's stay off the estimate's; docs/performance.md) */
+static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f,
+                                      arrest_aoa_work_t *work)
+{
+    uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
+    uint16_t cls_cnt[NCLS]; /* per group: its samples */
+    uint32_t cls_dw[NCLS];  /* per group: eq. (10)'s weight D / length less the next group's */
+#if AOA_SSE2
+    uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
+#endif
+    uint32_t *rec = work->s.rec;
+    uint32_t ncls = fast_records(f, rec, cls_len, cls_cnt);
+    uint32_t m;
+    uint32_t b;
+    if (f->need2) {
+        f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
+        for (m = 0; m < ncls; m++) {
+            /* the weights fall with the length, also when rounded down */
+            cls_dw[m] = (uint32_t)(f->wden / cls_len[m] -
+                                   (m + 1 < ncls ? f->wden / cls_len[m + 1] : 0));
+#if AOA_SSE2
+            cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
+#endif
+        }
+        /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
+        f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+        track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+    }
+#if AOA_SSE2
+    if (!f->l1 && 2 * f->rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
+        fast_samples_simd(pattern, f, work, cls_cnt, cls_w, ncls);
+        return;
+    }
+#endif
+    for (b = 0; b < N; b++) {
+        int64_t c1;
+        int64_t c2;
+        if (f->l1) {
+            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c1, &c2);
+        } else {
+            costs_at(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c1, &c2);
+        }
+        if (f->need1) {
+            track_add(&f->t1, b, c1);
+        }
+        if (f->need2) {
+            track_add(&f->t2, b, c2);
+        }
+        work->curve[b] = f->store2 ? (uint32_t)((uint64_t)c2 >> f->shift2)
+                                   : (uint32_t)((uint64_t)c1 >> f->shift);
+    }
+}
+
+/* Which curves eq. (11) needs, the integer bounds, the trackers. */
+static void fast_plan(const arrest_pattern_t *pattern, const arrest_aoa_config_t *cfg, fast_t *f,
+                      arrest_real_t lam, arrest_real_t mu, arrest_real_t *a)
+{
+    /* eq. (11): theta^1 alone when lambda_a > mu_a (this includes a sweep without gaps) */
+    f->need1 = cfg->method != ARREST_AOA_CLUSTER;
+    f->need2 = cfg->method == ARREST_AOA_CLUSTER ||
+               (cfg->method == ARREST_AOA_WEIGHTED && !(lam > mu));
+    if (f->need1 && f->need2) {
+        *a = lam / mu;
+    }
+    /* the curve whose figures are reported is stored for its runner-up */
+    f->store2 = f->need2 && !(f->need1 && *a >= ARREST_R(0.5));
+    /* r' = r - max(r) (eq. (8)) in 1/128 dB: r' >= -rmax; the pattern >= floor_q = -gmax */
+    f->rmax = f->qmax - f->qmin;
+    f->gmax = -(int32_t)pattern->floor_q;
+    /* |2 r' - g| <= max(2 rmax, gmax): both are <= 0 */
+    f->emax2 = (uint64_t)(2 * f->rmax > f->gmax ? 2 * f->rmax : f->gmax);
+    f->emax2 = f->l1 ? f->emax2 : f->emax2 * f->emax2;
+    f->shift = shift_for((uint64_t)f->nv * f->emax2);
+    track_init(&f->t1, (uint64_t)f->nv * f->emax2);
+    track_init(&f->t2, 0);
+}
+
+/* Back to dB^2 (dB for L1) per unit weight, as the reference reports (costs are in
+ * (1/256 dB)^2, 1/256 dB); the figures of each curve. */
+static void fast_summaries(const fast_t *f, const arrest_aoa_config_t *cfg,
+                           const arrest_aoa_work_t *work, arrest_aoa_result_t *res,
+                           curve_summary_t *s1, curve_summary_t *s2)
+{
+    arrest_real_t unit = ARREST_R(1.0) / (f->l1 ? ARREST_R(256.0) : ARREST_R(65536.0));
+    if (f->need1) {
+        summarise_fast(&f->t1, f->store2 ? NULL : work->curve, f->shift, cfg->refine,
+                       unit / (arrest_real_t)f->nv, s1);
+        res->basic_deg = s1->angle_deg;
+    }
+    if (f->need2) {
+        /* t2 runs on c2 = D * sum_m S_m / L_m */
+        arrest_real_t u2 = unit / (arrest_real_t)f->wden / (arrest_real_t)f->ncl;
+        summarise_fast(&f->t2, f->store2 ? work->curve : NULL, f->shift2, cfg->refine, u2, s2);
+        res->cluster_deg = s2->angle_deg;
+    }
+}
+
+arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                    const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
+                                    arrest_aoa_result_t *res)
+{
+    fast_t f;
+    curve_summary_t s1;
+    curve_summary_t s2;
+    arrest_real_t step = ARREST_R(ARREST_SWEEP_STEP_DEG);
+    arrest_real_t lam;
+    arrest_real_t mu;
+    arrest_real_t a = ARREST_R(1.0);
+    arrest_real_t dummy;
+    arrest_err_t err;
+
+    memset(&s1, 0, sizeof(s1));
+    memset(&s2, 0, sizeof(s2));
+    err = arrest_aoa_begin(res, sweep, pattern, &cfg);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (work == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (!arrest_aoa_cfg_valid(cfg)) {
+        return ARREST_ERR_PARAM;
+    }
+    f.l1 = cfg->metric == ARREST_METRIC_L1;
+    f.nv = sweep->n_valid;
+    f.ncl = 0;
+    f.qmax = INT32_MIN;
+    f.qmin = INT32_MAX;
+    f.wden = 1;
+    f.shift2 = 0;
+    f.q7 = (int32_t *)work->curve;
+    fast_clusters(sweep, &f);
+    res->n_valid = (uint16_t)f.nv;
+    res->n_clusters = (uint16_t)f.ncl;
+    lam = f.ncl ? (arrest_real_t)f.nv / (arrest_real_t)f.ncl : ARREST_R(0.0);
+    mu = (f.ncl && f.nv < N) ? (arrest_real_t)(N - f.nv) / (arrest_real_t)f.ncl : ARREST_R(0.0);
+    res->mean_cluster_deg = lam * step;
+    res->mean_gap_deg = mu * step;
+    if (f.nv == 0) {
+        return ARREST_ERR_EMPTY;
+    }
+    if (f.nv < ARREST_AOA_MIN_VALID) {
+        return ARREST_ERR_TOO_FEW;
+    }
+    if (f.qmax == f.qmin) {
+        /* equal on the 1/128 dB grid: flat unless the means differ by less than that, which
+         * the floating-point check decides, as in the reference */
+        err = arrest_aoa_check_sweep(sweep, &dummy);
+        if (err != ARREST_OK) {
+            return err;
+        }
+    }
+    fast_plan(pattern, cfg, &f, lam, mu, &a);
+    if (!f.l1 && !f.need2 && 3 * (uint32_t)pattern->band_len + 12 * f.ncl < 5 * f.nv) {
+        fast_band(sweep, pattern, &f, work);
+    } else {
+        fast_samples(pattern, &f, work);
+    }
+    track_end(&f.t1);
+    track_end(&f.t2);
+    fast_summaries(&f, cfg, work, res, &s1, &s2);
+    arrest_aoa_finish(res, cfg, f.need1, f.need2, a, &s1, &s2);
+    return ARREST_OK;
+}
