@@ -2,6 +2,8 @@
  * Motion-aware sensing (an extension beyond the paper, docs/model.md "Motion during the scan"):
  * when each bin of a sweep was sampled, the predicted relative motion of the Leader over the
  * revolution, the sweep referred to one instant, and the innovation gate of the robust filter.
+ *
+ * Layer: CANE (uses core).
  */
 #ifndef ARREST_MOTION_H
 #define ARREST_MOTION_H
