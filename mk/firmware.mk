@@ -37,8 +37,15 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # 24 KB until the firmware layer gained the clock estimator, the scan's angle history and the
 # cycle's fail-safe (firmware 12.4 KB in the double build), and CAST the following behaviour
 # (follow.c 2.0 KB, tracker.c +1.3 KB): 32 KB now, the double build at 30.8 KB (float 27.2 KB).
-# Both target MCUs have 512 KB of flash.
+# Both target MCUs have 512 KB of flash. The double build is cross-compiled to prove that it
+# builds strict and free of heap/stdio for the target, not as a configuration anyone flashes (the
+# Cortex-M3 has no FPU, soft-float double code is larger): it has its own budget, 40 KB, since the
+# motion-aware tracker brought it to 36.4 KB.
+ifeq ($(REAL),double)
+CROSS_FLASH_BUDGET ?= 40960
+else
 CROSS_FLASH_BUDGET ?= 32768
+endif
 CROSS_RAM_BUDGET ?= 4096
 
 # Undefined symbols the library must not reference: the host list of mk/tests.mk plus newlib's
