@@ -47,7 +47,7 @@
  * Needs platform callbacks clock_ms, motors_pwm (ultrasonic_mm optional: without it there is no
  * obstacle stop) and the scan's stepper callbacks.
  * sizeof(arrest_cycle_t): docs/firmware.md (it holds the sweep, 1208 bytes, the scan with its
- * angle history, 448 bytes, and the last tracker result). Stack (Cortex-M3, -Os):
+ * angle history, 488 bytes, and the last tracker result). Stack (Cortex-M3, -Os):
  * arrest_cycle_poll() needs 64 bytes more than arrest_tracker_step(), plus the callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).

@@ -27,7 +27,7 @@
  * Records carry the radio MCU's clock; arrest/clock.h converts it to controller time.
  *
  * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + ARREST_SWEEP_BINS / 8 +
- * 64 bytes, rounded up to 4 (492 at 200 bins, 32-bit MCU).
+ * 60 bytes, rounded up to 4 (488 at 200 bins, 32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
