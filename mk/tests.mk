@@ -76,4 +76,4 @@ check-funcsize:
 	@$(PYTHON) test/check_funcsize.py
 check-help:
 	@sh test/check_help.sh
-TEST_TARGETS += check-help
+TEST_TARGETS += check-help check-funcsize

@@ -146,12 +146,11 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const doub
     }
 }
 
-int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, char *err,
-            size_t errlen)
-{
-    static arrest_tracker_t trk;
-    static synth_channel_t ch;
-    static arrest_sweep_t sw;
+/* One closed-loop run's state: the tracker, the channel, the random streams, both robots. */
+typedef struct {
+    arrest_tracker_t trk;
+    synth_channel_t ch;
+    arrest_sweep_t sw;
     synth_rng_t r_leader;
     synth_rng_t r_init;
     synth_rng_t r_pick;
@@ -163,198 +162,247 @@ int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, cha
     agent_t f;
     agent_t l0; /* the last period's start: positions, heading and speed of both robots */
     agent_t f0;
-    double v_prev = 0.0;
-    long n;
-    arrest_err_t e;
-    /* the normal of the angle error with E|e| = ctrl_angle_err: sigma = mean * sqrt(pi / 2) */
-    double ang_sigma = s->ctrl_angle_err_deg * sqrt(PI / 2.0);
+    double v_prev;
+    double ang_sigma; /* the normal of the angle error with E|e| = ctrl_angle_err */
+} run_t;
 
-    e = arrest_tracker_init(&trk, &s->tcfg, s->pattern);
+/* The tracker, the streams, the channel; the start: TrackBot at the origin heading along x, the
+ * Leader init_dist_m away at a random bearing, with a random heading and a random speed. */
+static int run_start(const emu_setup_t *s, uint64_t seed, run_t *R, char *err, size_t errlen)
+{
+    arrest_err_t e = arrest_tracker_init(&R->trk, &s->tcfg, s->pattern);
+    double u_b, u_h, u_v, b;
     if (e != ARREST_OK) {
         snprintf(err, errlen, "the tracker refused its configuration: %s", arrest_strerror(e));
         return -1;
     }
-    synth_rng_seed(&r_leader, seed, ST_LEADER);
-    synth_rng_seed(&r_init, seed, ST_INIT);
-    synth_rng_seed(&r_pick, seed, ST_PICK);
-    synth_rng_seed(&r_noise, seed, ST_NOISE);
-    synth_rng_seed(&r_ctrl, seed, ST_CTRL);
-    synth_rng_seed(&r_phase, seed, ST_PHASE);
-    memset(&ph, 0, sizeof(ph));
-    ph.left = phase_len(s, &r_phase, 10.0, 30.0);
+    synth_rng_seed(&R->r_leader, seed, ST_LEADER);
+    synth_rng_seed(&R->r_init, seed, ST_INIT);
+    synth_rng_seed(&R->r_pick, seed, ST_PICK);
+    synth_rng_seed(&R->r_noise, seed, ST_NOISE);
+    synth_rng_seed(&R->r_ctrl, seed, ST_CTRL);
+    synth_rng_seed(&R->r_phase, seed, ST_PHASE);
+    memset(&R->ph, 0, sizeof(R->ph));
+    R->ph.left = phase_len(s, &R->r_phase, 10.0, 30.0);
     if (s->source == EMU_SRC_MODEL) {
-        synth_channel_init(&ch, s->chan, s->spat, seed);
+        synth_channel_init(&R->ch, s->chan, s->spat, seed);
     }
+    R->v_prev = 0.0;
+    R->ang_sigma = s->ctrl_angle_err_deg * sqrt(PI / 2.0);
+    u_b = synth_rng_uniform(&R->r_init);
+    u_h = synth_rng_uniform(&R->r_init);
+    u_v = synth_rng_uniform(&R->r_init);
+    b = (-180.0 + 360.0 * u_b) * DEG;
+    memset(&R->f, 0, sizeof(R->f));
+    memset(&R->l, 0, sizeof(R->l));
+    memset(&R->f0, 0, sizeof(R->f0));
+    memset(&R->l0, 0, sizeof(R->l0));
+    R->l.x = s->init_dist_m * cos(b);
+    R->l.y = s->init_dist_m * sin(b);
+    R->l.h_deg = -180.0 + 360.0 * u_h;
+    R->l.v = s->leader_static ? 0.0
+                              : s->vl_max_mps * (s->leader_speed_min_frac +
+                                                 u_v * (1.0 - s->leader_speed_min_frac));
+    return 0;
+}
 
-    /* start: TrackBot at the origin heading along x; the Leader init_dist_m away at a random
-     * bearing, with a random heading and a random speed */
-    {
-        double u_b = synth_rng_uniform(&r_init);
-        double u_h = synth_rng_uniform(&r_init);
-        double u_v = synth_rng_uniform(&r_init);
-        double b = (-180.0 + 360.0 * u_b) * DEG;
-        memset(&f, 0, sizeof(f));
-        memset(&l, 0, sizeof(l));
-        memset(&f0, 0, sizeof(f0));
-        memset(&l0, 0, sizeof(l0));
-        l.x = s->init_dist_m * cos(b);
-        l.y = s->init_dist_m * sin(b);
-        l.h_deg = -180.0 + 360.0 * u_h;
-        l.v = s->leader_static ? 0.0
-                               : s->vl_max_mps * (s->leader_speed_min_frac +
-                                                  u_v * (1.0 - s->leader_speed_min_frac));
+/* Section X-B: d^m = d - e_d, e_d ~ N(mean, sd^2); theta^m = theta + e_a, e_a ~ N(0, sigma^2)
+ * with E|e_a| = the chosen mean absolute angle error. */
+static arrest_err_t run_ctrl(const emu_setup_t *s, run_t *R, double d, double beta, int dark,
+                             arrest_tracker_result_t *res)
+{
+    double zd = synth_rng_normal(&R->r_ctrl);
+    double za = synth_rng_normal(&R->r_ctrl);
+    double dm = d - (s->ctrl_dist_err_m + s->ctrl_dist_sd_m * zd);
+    double am = synth_wrap_deg(beta + R->ang_sigma * za);
+    arrest_real_t amr;
+    if (dm < 0.01) {
+        dm = 0.01; /* a distance observation is positive */
     }
+    /* wrapped again in the library's real type: 179.99999999 would round to 180.0f, which the
+     * library (rightly) refuses as outside [-180, 180) */
+    amr = arrest_wrap_deg((arrest_real_t)am);
+    if (amr >= ARREST_R(180.0)) {
+        amr = ARREST_R(-180.0);
+    }
+    if (dark) {
+        dm = NAN; /* nothing observed: the tracker predicts */
+    }
+    return arrest_tracker_step_obs(&R->trk, (arrest_real_t)dm, amr, (arrest_real_t)R->v_prev, 0,
+                                   res);
+}
 
+/* The geometry each bin of period n's sweep saw: the snapshot at t_n, or with a concurrent scan
+ * the robots' positions when the antenna was at that bin during the last period. */
+static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d, double beta,
+                         double *dk, double *bk)
+{
+    int k;
+    for (k = 0; k < NB; k++) {
+        if (s->scan_concurrent && n > 0) {
+            /* bin k was visited at step j of the revolution that took the last period, while
+             * both robots moved along their straight segments */
+            double tau = ((double)step_of_bin(n, k) + 0.5) / (double)NB * s->dt_s;
+            agent_t fa = R->f0;
+            agent_t la = R->l0;
+            double ux1;
+            double uy1;
+            fa.x += R->f0.v * tau * cos(R->f0.h_deg * DEG);
+            fa.y += R->f0.v * tau * sin(R->f0.h_deg * DEG);
+            la.x += R->l0.v * tau * cos(R->l0.h_deg * DEG);
+            la.y += R->l0.v * tau * sin(R->l0.h_deg * DEG);
+            relative(&fa, &la, &dk[k], &bk[k], &ux1, &uy1);
+        } else {
+            dk[k] = d;
+            bk[k] = beta;
+        }
+    }
+}
+
+/* One period's sweep from the channel (calibration pool or model) through the tracker. */
+static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, double beta,
+                              int dark, emu_step_t *st, arrest_tracker_result_t *res)
+{
+    int rssi[NB];
+    unsigned char valid[NB];
+    double dk[NB];
+    double bk[NB];
+    int k;
+    run_geometry(s, R, n, d, beta, dk, bk);
+    if (s->source == EMU_SRC_CALIB) {
+        sweep_from_calib(s, dk, bk, &R->r_pick, &R->r_noise, rssi, valid);
+    } else {
+        synth_channel_sweep(&R->ch, dk, bk, rssi, valid);
+    }
+    arrest_sweep_init(&R->sw);
+    for (k = 0; k < NB && !dark; k++) {
+        if (valid[k]) {
+            int v = rssi[k];
+            v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
+            v = v > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v;
+            (void)arrest_sweep_add_bin(&R->sw, (uint16_t)k, (int16_t)v);
+        }
+    }
+    st->n_valid = R->sw.n_valid;
+    if (s->scan_concurrent && n > 0) {
+        /* what the controller knows of the scan: one revolution over the last period, in the
+         * direction of step_of_bin() */
+        arrest_sweep_timing_t tm;
+        (void)arrest_motion_timing_revolution(&tm, (arrest_real_t)s->dt_s, ARREST_R(0.0), 0,
+                                              (n & 1) != 0 ? -1 : 1);
+        return arrest_tracker_step_timed(&R->trk, &R->sw, &tm, (arrest_real_t)R->v_prev, 0, res);
+    }
+    return arrest_tracker_step_timed(&R->trk, &R->sw, NULL, (arrest_real_t)R->v_prev, 0, res);
+}
+
+/* The truth of period n (before the tracker runs). */
+static void run_truth(const run_t *R, const emu_setup_t *s, long n, int dark, double d,
+                      double beta, double ux, double uy, emu_step_t *st)
+{
+    const agent_t *l = &R->l;
+    memset(st, 0, sizeof(*st));
+    st->period = n;
+    st->t_s = (double)n * s->dt_s;
+    st->leader_x = l->x;
+    st->leader_y = l->y;
+    st->leader_heading_deg = l->h_deg;
+    st->leader_speed_mps = l->v;
+    st->trackbot_x = R->f.x;
+    st->trackbot_y = R->f.y;
+    st->trackbot_heading_deg = R->f.h_deg;
+    st->true_d_m = d;
+    st->true_aoa_deg = beta;
+    st->true_v_l_mps = l->v * (cos(l->h_deg * DEG) * ux + sin(l->h_deg * DEG) * uy);
+    st->blackout = dark;
+    st->leader_stopped = l->v == 0.0;
+}
+
+/* What the tracker made of period n, and its errors. */
+static void run_result(const arrest_tracker_result_t *res, double d, double beta, emu_step_t *st)
+{
+    st->flags = res->flags;
+    st->d_obs_m = (double)res->d_obs_m;
+    st->aoa_obs_deg = (double)res->aoa_obs_deg;
+    st->have_est = (res->flags & ARREST_TRK_NO_STATE) == 0;
+    st->d_est_m = (double)res->x_post[0];
+    st->aoa_est_deg = (double)res->x_post[2];
+    st->v_l_est_mps = (double)res->v_l_est_mps;
+    st->err_d_m = st->d_est_m - d;
+    st->err_aoa_deg = synth_wrap_deg(st->aoa_est_deg - beta);
+    st->err_v_l_mps = st->v_l_est_mps - st->true_v_l_mps;
+    st->turn_deg = (double)res->turn_deg;
+    st->v_f_cmd_mps = (double)res->v_f_cmd_mps;
+    st->mode = res->mode;
+    st->v_l_var = (double)res->v_l_var;
+    st->blend_w = (double)res->blend_w;
+}
+
+/* PRICE: turn, then drive at the command (at most v_F^max) for the period, while the Leader
+ * moves on its own straight segment. */
+static void run_move(const emu_setup_t *s, run_t *R, const emu_step_t *st)
+{
+    double v = st->v_f_cmd_mps;
+    agent_t *f = &R->f;
+    agent_t *l = &R->l;
+    v = v < 0.0 ? 0.0 : (v > s->vf_max_mps ? s->vf_max_mps : v);
+    f->h_deg = synth_wrap_deg(f->h_deg + st->turn_deg);
+    f->v = v;
+    R->f0 = *f;
+    R->l0 = *l;
+    f->x += v * s->dt_s * cos(f->h_deg * DEG);
+    f->y += v * s->dt_s * sin(f->h_deg * DEG);
+    l->x += l->v * s->dt_s * cos(l->h_deg * DEG);
+    l->y += l->v * s->dt_s * sin(l->h_deg * DEG);
+    R->v_prev = v;
+}
+
+int emu_run(const emu_setup_t *s, uint64_t seed, emu_step_fn fn, void *user, char *err,
+            size_t errlen)
+{
+    static run_t R;
+    long n;
+
+    if (run_start(s, seed, &R, err, errlen) != 0) {
+        return -1;
+    }
     for (n = 0; n < s->periods && !(s->stop && *s->stop); n++) {
         emu_step_t st;
         arrest_tracker_result_t res;
-        double d;
-        double beta;
-        double ux;
-        double uy;
+        double d, beta, ux, uy;
+        arrest_err_t e;
         int rc;
         int dark = s->leader == EMU_LEADER_BLACKOUT &&
                    n % EMU_BLACKOUT_EVERY >= EMU_BLACKOUT_EVERY - EMU_BLACKOUT_LEN;
-
         /* 1. the Leader decides its motion for this period (it does not depend on the TrackBot) */
         if (n > 0 && s->leader == EMU_LEADER_STOPGO) {
-            plan_phase(s, &ph, &l, &r_phase);
+            plan_phase(s, &R.ph, &R.l, &R.r_phase);
         }
         if (n > 0) {
-            plan_leader(s, &l, &r_leader);
+            plan_leader(s, &R.l, &R.r_leader);
         }
-        if (ph.stopped) {
-            l.v = 0.0; /* plan_leader may have redrawn the speed for a turn in place */
+        if (R.ph.stopped) {
+            R.l.v = 0.0; /* plan_leader may have redrawn the speed for a turn in place */
         }
         /* 2. the scan: the sweep (or the external observation) of the configuration at t_n */
-        relative(&f, &l, &d, &beta, &ux, &uy);
-        memset(&st, 0, sizeof(st));
-        st.period = n;
-        st.t_s = (double)n * s->dt_s;
-        st.leader_x = l.x;
-        st.leader_y = l.y;
-        st.leader_heading_deg = l.h_deg;
-        st.leader_speed_mps = l.v;
-        st.trackbot_x = f.x;
-        st.trackbot_y = f.y;
-        st.trackbot_heading_deg = f.h_deg;
-        st.true_d_m = d;
-        st.true_aoa_deg = beta;
-        st.true_v_l_mps = l.v * (cos(l.h_deg * DEG) * ux + sin(l.h_deg * DEG) * uy);
-        st.blackout = dark;
-        st.leader_stopped = l.v == 0.0;
+        relative(&R.f, &R.l, &d, &beta, &ux, &uy);
+        run_truth(&R, s, n, dark, d, beta, ux, uy, &st);
         if (s->source == EMU_SRC_CTRL) {
-            /* Section X-B: d^m = d - e_d, e_d ~ N(mean, sd^2); theta^m = theta + e_a,
-             * e_a ~ N(0, sigma^2) with E|e_a| = the chosen mean absolute angle error */
-            double zd = synth_rng_normal(&r_ctrl);
-            double za = synth_rng_normal(&r_ctrl);
-            double dm = d - (s->ctrl_dist_err_m + s->ctrl_dist_sd_m * zd);
-            double am = synth_wrap_deg(beta + ang_sigma * za);
-            if (dm < 0.01) {
-                dm = 0.01; /* a distance observation is positive */
-            }
-            /* wrapped again in the library's real type: 179.99999999 would round to 180.0f,
-             * which the library (rightly) refuses as outside [-180, 180) */
-            arrest_real_t amr = arrest_wrap_deg((arrest_real_t)am);
-            if (amr >= ARREST_R(180.0)) {
-                amr = ARREST_R(-180.0);
-            }
             st.n_valid = -1;
-            if (dark) {
-                dm = NAN; /* nothing observed: the tracker predicts */
-            }
-            e = arrest_tracker_step_obs(&trk, (arrest_real_t)dm, amr, (arrest_real_t)v_prev, 0,
-                                        &res);
+            e = run_ctrl(s, &R, d, beta, dark, &res);
         } else {
-            int rssi[NB];
-            unsigned char valid[NB];
-            double dk[NB];
-            double bk[NB];
-            int k;
-            for (k = 0; k < NB; k++) {
-                if (s->scan_concurrent && n > 0) {
-                    /* bin k was visited at step j of the revolution that took the last period,
-                     * while both robots moved along their straight segments */
-                    double tau = ((double)step_of_bin(n, k) + 0.5) / (double)NB * s->dt_s;
-                    agent_t fa = f0;
-                    agent_t la = l0;
-                    double ux1;
-                    double uy1;
-                    fa.x += f0.v * tau * cos(f0.h_deg * DEG);
-                    fa.y += f0.v * tau * sin(f0.h_deg * DEG);
-                    la.x += l0.v * tau * cos(l0.h_deg * DEG);
-                    la.y += l0.v * tau * sin(l0.h_deg * DEG);
-                    relative(&fa, &la, &dk[k], &bk[k], &ux1, &uy1);
-                } else {
-                    dk[k] = d;
-                    bk[k] = beta;
-                }
-            }
-            if (s->source == EMU_SRC_CALIB) {
-                sweep_from_calib(s, dk, bk, &r_pick, &r_noise, rssi, valid);
-            } else {
-                synth_channel_sweep(&ch, dk, bk, rssi, valid);
-            }
-            arrest_sweep_init(&sw);
-            for (k = 0; k < NB && !dark; k++) {
-                if (valid[k]) {
-                    int v = rssi[k];
-                    v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
-                    v = v > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v;
-                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
-                }
-            }
-            st.n_valid = sw.n_valid;
-            if (s->scan_concurrent && n > 0) {
-                /* what the controller knows of the scan: one revolution over the last period,
-                 * in the direction of step_of_bin() */
-                arrest_sweep_timing_t tm;
-                (void)arrest_motion_timing_revolution(&tm, (arrest_real_t)s->dt_s, ARREST_R(0.0),
-                                                      0, (n & 1) != 0 ? -1 : 1);
-                e = arrest_tracker_step_timed(&trk, &sw, &tm, (arrest_real_t)v_prev, 0, &res);
-            } else {
-                e = arrest_tracker_step_timed(&trk, &sw, NULL, (arrest_real_t)v_prev, 0, &res);
-            }
+            e = run_sweep(s, &R, n, d, beta, dark, &st, &res);
         }
         if (e != ARREST_OK) {
             snprintf(err, errlen, "tracker step failed at period %ld: %s", n, arrest_strerror(e));
             return -1;
         }
-        st.flags = res.flags;
-        st.d_obs_m = (double)res.d_obs_m;
-        st.aoa_obs_deg = (double)res.aoa_obs_deg;
-        st.have_est = (res.flags & ARREST_TRK_NO_STATE) == 0;
-        st.d_est_m = (double)res.x_post[0];
-        st.aoa_est_deg = (double)res.x_post[2];
-        st.v_l_est_mps = (double)res.v_l_est_mps;
-        st.err_d_m = st.d_est_m - d;
-        st.err_aoa_deg = synth_wrap_deg(st.aoa_est_deg - beta);
-        st.err_v_l_mps = st.v_l_est_mps - st.true_v_l_mps;
-        st.turn_deg = (double)res.turn_deg;
-        st.v_f_cmd_mps = (double)res.v_f_cmd_mps;
-        st.mode = res.mode;
-        st.v_l_var = (double)res.v_l_var;
-        st.blend_w = (double)res.blend_w;
+        run_result(&res, d, beta, &st);
         rc = fn(&st, user);
         if (rc != 0) {
             return rc;
         }
-
-        /* 3. PRICE: turn, then drive at the command (at most v_F^max) for the period, while the
-         * Leader moves on its own straight segment */
-        {
-            double v = st.v_f_cmd_mps;
-            v = v < 0.0 ? 0.0 : (v > s->vf_max_mps ? s->vf_max_mps : v);
-            f.h_deg = synth_wrap_deg(f.h_deg + st.turn_deg);
-            f.v = v;
-            f0 = f;
-            l0 = l;
-            f.x += v * s->dt_s * cos(f.h_deg * DEG);
-            f.y += v * s->dt_s * sin(f.h_deg * DEG);
-            l.x += l.v * s->dt_s * cos(l.h_deg * DEG);
-            l.y += l.v * s->dt_s * sin(l.h_deg * DEG);
-            v_prev = v;
-        }
+        /* 3. PRICE */
+        run_move(s, &R, &st);
     }
     return 0;
 }
