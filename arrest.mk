@@ -36,10 +36,12 @@ ARREST_INC := $(ARREST_DIR)/include
 ifeq ($(.DEFAULT_GOAL),)
 arrest-print-src:
 	@echo $(ARREST_SRC)
+arrest-print-fw-src:
+	@echo $(ARREST_CORE_SRC) $(ARREST_FW_SRC)
 .DEFAULT_GOAL :=
 else
 arrest-print-src:
 	@echo $(ARREST_SRC)
-endif
 arrest-print-fw-src:
 	@echo $(ARREST_CORE_SRC) $(ARREST_FW_SRC)
+endif
