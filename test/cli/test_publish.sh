@@ -271,14 +271,15 @@ if [ $has_lcm = 1 ]; then
         || bad "LCM loss report: $(cat "$T/ll.err")"
 
     # 2. lcm-logger records the channel; --lcm-log writes a log directly; both decode to the
-    #    same values. Paced (500/s): lcm-logger itself drops messages beyond a few thousand per
-    #    second, and some already at 2,000/s on a loaded 2-core machine (3 of 5 runs lost 3 to 43).
+    #    same values. Paced (250/s): lcm-logger itself drops messages beyond a few thousand per
+    #    second, and some already at 2,000/s on a loaded 2-core machine (3 of 5 runs lost 3 to
+    #    43), 1 of 4 at 500/s.
     if command -v lcm-logger >/dev/null 2>&1; then
         bg lg lcm-logger --lcm-url="$U" -c ARREST_ESTIMATE -f -q "$T/rec.log"
         bg lm $TO "$L" --lcm --lcm-url "$U" --count 3000 --timeout 60
         ready lm
         sleep 1
-        expect 0 "" -- $TO "$R" $CAL --rate 500 --publish lcm --lcm-url "$U" --lcm-log "$T/direct.log" "$T/mid.csv"
+        expect 0 "" -- $TO "$R" $CAL --rate 250 --publish lcm --lcm-url "$U" --lcm-log "$T/direct.log" "$T/mid.csv"
         same "LCM: paced replay stdout" "$T/out" "$T/mid.ref"
         join lm 0
         same "LCM: paced listener" "$T/lm.out" "$T/mid.ref"
