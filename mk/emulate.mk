@@ -28,6 +28,6 @@ test-emulate: $(EMU_BIN)
 # Both cores by default; JOBS=1 for one.
 JOBS ?= 2
 reproduce: $(EMU_BIN)
-	EMU=$(EMU_BIN) JOBS=$(JOBS) PYTHON=$(PYTHON) sh scripts/reproduce.sh
+	EMU=$(EMU_BIN) JOBS=$(JOBS) PYTHON=$(PYTHON) FOLLOW_STUDY=1 sh scripts/reproduce.sh
 
 TEST_TARGETS += test-emulate

@@ -77,8 +77,10 @@ fi
 if [ "${REPORT_ONLY:-0}" != 1 ] || [ -n "$MERGE" ]; then
 rm -f "$OUT"/*.csv "$OUT"/*.err "$OUT"/shard
 
-C="--seed 1 --runs $RUNS --periods $PERIODS --format csv"
-CTRL="--seed 1 --runs $((RUNS / 2 > 0 ? RUNS / 2 : 1)) --periods $PERIODS --format csv"
+# the paper's tracker (--paper: no stand-off, no following behaviour) and its three strategies
+C="--paper -s optimistic,pragmatic,baseline --seed 1 --runs $RUNS --periods $PERIODS --format csv"
+CTRL="--paper -s optimistic,pragmatic,baseline --seed 1 --runs $((RUNS / 2 > 0 ? RUNS / 2 : 1))"
+CTRL="$CTRL --periods $PERIODS --format csv"
 
 # One study per line: NAME ARGS... -> $OUT/NAME.csv. The longest first, for the two cores.
 cat > "$OUT/jobs" <<EOF
@@ -610,4 +612,11 @@ md.append("* **What the paper leaves open, and we chose** (docs/emulation.md): t
 open(doc + ".tmp", "w").write("\n".join(md))
 PYEOF
 mv "$DOC.tmp" "$DOC"
+# FOLLOW_STUDY=1 (make reproduce): the following behaviour's studies and figures, an extension
+# beyond the paper, appended (scripts/follow-study.sh, scripts/follow-figures.sh)
+if [ "${FOLLOW_STUDY:-0}" = 1 ]; then
+    sh scripts/follow-figures.sh "$EMU" "$FIG" >&2
+    { echo; sh scripts/follow-study.sh "$EMU" "$OUT/follow"; } > "$DOC.follow"
+    cat "$DOC.follow" >> "$DOC" && rm -f "$DOC.follow"
+fi
 echo "reproduce: wrote $DOC ($(( $(date +%s) - start )) s in all)" >&2
