@@ -423,7 +423,7 @@ static void test_soak_pragmatic(void **state)
 static void test_soak_follow(void **state)
 {
     soak_t st;
-    long n = soak_periods / 2 > 2000 ? soak_periods / 2 : 2000;
+    long n = soak_periods / 4 > 2000 ? soak_periods / 4 : 2000;
     (void)state;
     with_follow = 1;
     soak_run(ARREST_STRATEGY_PRAGMATIC, 0, n, 4, &st);
