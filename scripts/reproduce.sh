@@ -81,6 +81,9 @@ rm -f "$OUT"/*.csv "$OUT"/*.err "$OUT"/shard
 C="--paper -s optimistic,pragmatic,baseline --seed 1 --runs $RUNS --periods $PERIODS --format csv"
 CTRL="--paper -s optimistic,pragmatic,baseline --seed 1 --runs $((RUNS / 2 > 0 ? RUNS / 2 : 1))"
 CTRL="$CTRL --periods $PERIODS --format csv"
+# the extended tracker (the default of every tool: motion compensation, robust filter, following
+# behaviour), set beside the paper's tracker in the report's last section
+X="-s optimistic,pragmatic,baseline --seed 1 --runs $RUNS --periods $PERIODS --format csv"
 
 # One study per line: NAME ARGS... -> $OUT/NAME.csv. The longest first, for the two cores.
 cat > "$OUT/jobs" <<EOF
@@ -92,10 +95,14 @@ thr3-snap $C --vl-max 3 --vf-ratio 1:2.4:0.1
 thr3-conc $C --scan concurrent --vl-max 3 --vf-ratio 1:2.4:0.1
 fig6a-snap $C --vl-max 0.5:5:0.5 --vf-ratio 1.8
 fig6a-conc $C --scan concurrent --vl-max 0.5:5:0.5 --vf-ratio 1.8
+ext-fig6a-snap $X --vl-max 0.5:5:0.5 --vf-ratio 1.8
+ext-fig6a-conc $X --scan concurrent --vl-max 0.5:5:0.5 --vf-ratio 1.8
 ctrl-dist $CTRL --vl-max 1 --vf-ratio 1.8 --ctrl-dist-err -5:5:0.5 --ctrl-angle-err 0
 ctrl-angle $CTRL --vl-max 1 --vf-ratio 1.8 --ctrl-dist-err 0 --ctrl-angle-err 0:90:5
 err-snap $C --vl-max 0.5:3:0.5 --vf-ratio 1.8 --pool --cdf $OUT/err-snap-cdf.csv
 err-conc $C --scan concurrent --vl-max 0.5:3:0.5 --vf-ratio 1.8 --pool --cdf $OUT/err-conc-cdf.csv
+ext-err-snap $X --vl-max 0.5:3:0.5 --vf-ratio 1.8 --pool
+ext-err-conc $X --scan concurrent --vl-max 0.5:3:0.5 --vf-ratio 1.8 --pool
 err-model $C --channel model --vl-max 0.5:3:0.5 --vf-ratio 1.8 --pool --cdf $OUT/err-model-cdf.csv
 lead-const $C --vl-max 1 --vf-ratio 1:2.4:0.1 --leader-speed-min-frac 1
 lead-straight $C --vl-max 1 --vf-ratio 1:2.4:0.1 --leader-speed-min-frac 1 --leader-turn-prob 0 --leader-reverse-prob 0
@@ -204,7 +211,8 @@ def frac_leq(cdfrows, strategy, col, th):
 modes = (("snap", "snapshot"), ("conc", "concurrent"))
 R = {n: load(n) for n in ("fig6a-snap", "fig6a-conc", "fig6b-snap", "fig6b-conc", "thr2-snap", "thr2-conc",
                           "thr3-snap", "thr3-conc", "ctrl-dist", "ctrl-angle", "err-snap", "err-conc",
-                          "err-model", "lead-const", "lead-straight")}
+                          "err-model", "lead-const", "lead-straight",
+                          "ext-fig6a-snap", "ext-fig6a-conc", "ext-err-snap", "ext-err-conc")}
 for e in ("open", "hallway", "office", "home"):
     for c in ("calib", "model"):
         R[f"env-{c}-{e}"] = load(f"env-{c}-{e}")
@@ -609,6 +617,48 @@ md.append("* **What the paper leaves open, and we chose** (docs/emulation.md): t
           "no walls), the initial distance (3 m, random bearing), the timing of the scan (the two models above), the loss "
           "model of the interpolation (lost slots of the calibration sweeps are drawn like samples), and the truth against "
           "which v_L^e is scored (the Leader's velocity over the coming period, projected on the line of sight at the scan).\n")
+
+
+# ---- the extended tracker beside the paper's ----------------------------------------------------
+def side_by_side():
+    vls = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
+    runs_ = (("paper (`--paper`)", ""), ("extended (default)", "ext-"))
+    lines = ["## The extended tracker beside the paper's (extension beyond the paper)\n",
+             "The claims above are measured on the paper's tracker (`--paper`). Here the same settings "
+             "(v_F^max = 1.8 v_L^max, seeds 1–" + str(runs) + ") run with the tracker's defaults as well "
+             "(docs/model.md: motion compensation of the sweep, robust filter, following behaviour with a "
+             "stand-off of d* = 1 m; the mean distances include the stand-off), both scan timings. "
+             "Errors are pooled over v_L^max = 0.5–3 m/s (Pragmatic); *lowest mean* counts the v_L^max values "
+             "0.5–5 m/s at which Pragmatic has the lowest mean distance of the three strategies.\n",
+             "| tracker | scan | P(d ≤ 5 m), v_L^max " + " / ".join(f"{v:g}" for v in vls) +
+             " m/s | dist. error < 1 m | angle error < 40° | speed error < 1 m/s | Pragmatic lowest mean |",
+             "|---|---|---|---|---|---|---|"]
+    means = []
+    for tname, pre in runs_:
+        for m, mname in modes:
+            fa = R[f"{pre}fig6a-{m}"]
+            e = pick(R[f"{pre}err-{m}"], "pragmatic")
+            ps = " / ".join(pct(pick(fa, "pragmatic", vl_max_mps=v)["p_within_dth"]) for v in vls)
+            allv = sorted({r["vl_max_mps"] for r in fa})
+            best = 0
+            for v in allv:
+                mm = {s: pick(fa, s, vl_max_mps=v)["d_mean_m"] for s in S}
+                best += min(mm, key=mm.get) == "pragmatic"
+            lines.append(f"| {tname} | {mname} | {ps} | {pct(e['derr_within_1m'])} | "
+                         f"{pct(e['aerr_within_40deg'])} | {pct(e['verr_within_1mps'])} | "
+                         f"{best} / {len(allv)} |")
+            for s in S:
+                means.append(f"| {tname} | {mname} | {s} | " +
+                             " | ".join(fmt(pick(fa, s, vl_max_mps=v)["d_mean_m"]) for v in allv) + " |")
+    allv = sorted({r["vl_max_mps"] for r in R["fig6a-snap"]})
+    lines.append("\nMean distance (m) per strategy and v_L^max (m/s):\n")
+    lines.append("| tracker | scan | strategy | " + " | ".join(f"{v:g}" for v in allv) + " |")
+    lines.append("|---|---|---|" + "---|" * len(allv))
+    lines.extend(means)
+    return "\n".join(lines) + "\n"
+
+
+md.append(side_by_side())
 open(doc + ".tmp", "w").write("\n".join(md))
 PYEOF
 mv "$DOC.tmp" "$DOC"
