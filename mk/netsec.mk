@@ -36,7 +36,7 @@ $(O)/rec/record_hostile: test/cli/record_hostile.c $(LIB) $(wildcard include/arr
 	$(CC) $(CFLAGS_TOOL) $< $(LIB) $(LDLIBS) -o $@
 
 .PHONY: test-writers
-test-writers: tools $(O)/rec/record_hostile
-	@sh test/cli/test_writers.sh $(O)/bin $(O)/rec/record_hostile
+test-writers: tools $(O)/rec/record_hostile $(GAINS_TOOL)
+	@sh test/cli/test_writers.sh $(O)/bin $(O)/rec/record_hostile $(GAINS_TOOL)
 
 TEST_TARGETS += test-writers

@@ -22,35 +22,51 @@ void cli_usage_error(const char *prog, const char *fmt, ...)
     exit(2);
 }
 
-double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open)
+int cli_check_int(const char *name, const char *arg, long lo, long hi, long *v, char *why,
+                  size_t n)
 {
-    double v;
-    if (csv_parse_double(arg, &v) != 0) {
-        cli_usage_error(prog, "--%s: '%s' is not a finite number", name, arg);
+    if (csv_parse_long(arg, lo, hi, v) != 0) {
+        snprintf(why, n, "--%s: '%s' is not an integer in [%ld, %ld]", name, arg, lo, hi);
+        return -1;
     }
-    if (lo_open ? !(v > lo) : !(v >= lo)) {
-        cli_usage_error(prog, "--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
+    return 0;
+}
+
+int cli_check_real(const char *name, const char *arg, double lo, int lo_open, double hi,
+                   double *v, char *why, size_t n)
+{
+    if (csv_parse_double(arg, v) != 0) {
+        snprintf(why, n, "--%s: '%s' is not a finite number", name, arg);
+        return -1;
     }
-    return v;
+    if (lo_open ? !(*v > lo) : !(*v >= lo)) {
+        snprintf(why, n, "--%s: %s must be %s %g", name, arg, lo_open ? ">" : ">=", lo);
+        return -1;
+    }
+    if (!(*v <= hi)) {
+        snprintf(why, n, "--%s: %s must be <= %g", name, arg, hi);
+        return -1;
+    }
+    return 0;
 }
 
 long cli_int_opt(const char *prog, const char *name, const char *arg, long lo, long hi)
 {
+    char why[512];
     long v;
-    if (csv_parse_long(arg, lo, hi, &v) != 0) {
-        cli_usage_error(prog, "--%s: '%s' is not an integer in [%ld, %ld]", name, arg, lo, hi);
+    if (cli_check_int(name, arg, lo, hi, &v, why, sizeof(why)) != 0) {
+        cli_usage_error(prog, "%s", why);
     }
     return v;
 }
 
-double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, double hi)
+double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open,
+                    double hi)
 {
+    char why[512];
     double v;
-    if (csv_parse_double(arg, &v) != 0) {
-        cli_usage_error(prog, "--%s: '%s' is not a finite number", name, arg);
-    }
-    if (!(v >= lo && v <= hi)) {
-        cli_usage_error(prog, "--%s: %s is outside [%g, %g]", name, arg, lo, hi);
+    if (cli_check_real(name, arg, lo, lo_open, hi, &v, why, sizeof(why)) != 0) {
+        cli_usage_error(prog, "%s", why);
     }
     return v;
 }

@@ -4,6 +4,9 @@
 #ifndef ARREST_CLI_CLIUTIL_H
 #define ARREST_CLI_CLIUTIL_H
 
+#include <math.h>
+#include <stddef.h>
+
 /* "PROG: message" and "Try 'PROG --help' for more information." on stderr, then exit(2). */
 void cli_usage_error(const char *prog, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -11,15 +14,20 @@ void cli_usage_error(const char *prog, const char *fmt, ...)
 #endif
     ;
 
-/* Parse a finite number option value > lo (lo_open) or >= lo; a usage error otherwise. */
-double cli_num_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open);
-
-/* The checked parsers of every tool's numeric options (csv_parse_long / csv_parse_double: whole
- * string, locale-independent, no silent conversion): an integer in [lo, hi] (no fraction, no
- * exponent: "1.7" and "1e20" are refused), a finite real in [lo, hi]; a usage error (exit 2)
- * otherwise. */
+/* The one checked parser of every tool's numeric options (csv_parse_long / csv_parse_double:
+ * the whole string, locale-independent, no silent conversion). An integer must lie in [lo, hi]
+ * (no fraction, no exponent: "1.7" and "1e20" are refused); a real must be finite, > lo
+ * (lo_open) or >= lo, and <= hi (CLI_NO_MAX: no upper bound). The check_ forms return 0, or -1
+ * with "--NAME: what is wrong" in why (for tools that collect errors); the _opt forms make that
+ * a usage error (exit 2). */
+#define CLI_NO_MAX HUGE_VAL
+int cli_check_int(const char *name, const char *arg, long lo, long hi, long *v, char *why,
+                  size_t n);
+int cli_check_real(const char *name, const char *arg, double lo, int lo_open, double hi,
+                   double *v, char *why, size_t n);
 long cli_int_opt(const char *prog, const char *name, const char *arg, long lo, long hi);
-double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, double hi);
+double cli_real_opt(const char *prog, const char *name, const char *arg, double lo, int lo_open,
+                    double hi);
 
 #include <signal.h>
 

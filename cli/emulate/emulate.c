@@ -93,38 +93,6 @@ typedef struct {
     int pool;
 } opts_t;
 
-static double parse_num(const char *opt, const char *arg)
-{
-    double v;
-    if (csv_parse_double(arg, &v) != 0) {
-        usage_error("--%s: '%s' is not a finite number", opt, arg);
-    }
-    return v;
-}
-
-static double num_in(const char *opt, const char *arg, double lo, int lo_open, double hi)
-{
-    double v = parse_num(opt, arg);
-    if ((lo_open ? !(v > lo) : !(v >= lo)) || v > hi) {
-        usage_error("--%s: %s is out of range (must be %s %g and <= %g)", opt, arg,
-                    lo_open ? ">" : ">=", lo, hi);
-    }
-    return v;
-}
-
-static long int_in(const char *opt, const char *arg, long lo, long hi)
-{
-    long v;
-    int rc = csv_parse_long(arg, lo, hi, &v);
-    if (rc == -1) {
-        usage_error("--%s: '%s' is not an integer", opt, arg);
-    }
-    if (rc == -2) {
-        usage_error("--%s: %s is out of range [%ld, %ld]", opt, arg, lo, hi);
-    }
-    return v;
-}
-
 /* V or LO:HI:STEP (STEP > 0, HI >= LO); every value must satisfy v > lo (lo_open) or v >= lo. */
 static void parse_range(const char *opt, const char *arg, range_t *r, double lo, int lo_open,
                         double hi)
@@ -133,7 +101,7 @@ static void parse_range(const char *opt, const char *arg, range_t *r, double lo,
     r->text = arg;
     r->n = 0;
     if (c1 == NULL) {
-        r->v[0] = num_in(opt, arg, lo, lo_open, hi);
+        r->v[0] = cli_real_opt(PROG, opt, arg, lo, lo_open, hi);
         r->n = 1;
         return;
     }
@@ -398,42 +366,44 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_VL: raw->vl = arg; break;
     case O_RATIO: raw->ratio = arg; o->have_ratio = 1; break;
     case O_VF: raw->vf = arg; o->have_vf = 1; break;
-    case O_DT: o->dt = num_in("dt", arg, 0.0, 1, 3600.0); break;
+    case O_DT: o->dt = cli_real_opt(PROG, "dt", arg, 0.0, 1, 3600.0); break;
     case O_CHANNEL: raw->channel = arg; break;
     case O_ENV: o->env = arg; break;
     case O_CALIB: o->calib = arg; break;
-    case O_EXTRA: o->extra_var = num_in("extra-noise-var", arg, 0.0, 0, 1000.0); break;
+    case O_EXTRA: o->extra_var = cli_real_opt(PROG, "extra-noise-var", arg, 0.0, 0, 1000.0); break;
     case O_SENS:
-        o->sens_dbm = (int)int_in("sensitivity-dbm", arg, ARREST_RSSI_MIN_DBM,
+        o->sens_dbm = (int)cli_int_opt(PROG, "sensitivity-dbm", arg, ARREST_RSSI_MIN_DBM,
                                   ARREST_RSSI_MAX_DBM);
         break;
     case O_SAT:
-        o->sat_dbm = (int)int_in("saturation-dbm", arg, ARREST_RSSI_MIN_DBM,
+        o->sat_dbm = (int)cli_int_opt(PROG, "saturation-dbm", arg, ARREST_RSSI_MIN_DBM,
                                  ARREST_RSSI_MAX_DBM);
         break;
     case O_PATTERN: o->pattern = arg; break;
     case O_CD: raw->cd = arg; break;
     case O_CDSD:
-        o->ctrl_sd = num_in("ctrl-dist-sd", arg, 0.0, 0, 1000.0);
+        o->ctrl_sd = cli_real_opt(PROG, "ctrl-dist-sd", arg, 0.0, 0, 1000.0);
         o->have_ctrl_sd = 1;
         break;
     case O_CA: raw->ca = arg; break;
-    case O_PERIODS: o->periods = int_in("periods", arg, 1, 10000000L); break;
-    case O_RUNS: o->runs = int_in("runs", arg, 1, 100000L); break;
+    case O_PERIODS: o->periods = cli_int_opt(PROG, "periods", arg, 1, 10000000L); break;
+    case O_RUNS: o->runs = cli_int_opt(PROG, "runs", arg, 1, 100000L); break;
     case O_SEED: {
-        long s = int_in("seed", arg, 0, 2000000000L);
+        long s = cli_int_opt(PROG, "seed", arg, 0, 2000000000L);
         o->seed = (uint64_t)s;
         break;
     }
-    case O_INIT: o->init_dist = num_in("init-dist-m", arg, 0.0, 1, 10000.0); break;
+    case O_INIT: o->init_dist = cli_real_opt(PROG, "init-dist-m", arg, 0.0, 1, 10000.0); break;
     case O_LSTATIC: o->leader_static = 1; break;
-    case O_LTURN: o->l_turn_p = num_in("leader-turn-prob", arg, 0.0, 0, 1.0); break;
+    case O_LTURN: o->l_turn_p = cli_real_opt(PROG, "leader-turn-prob", arg, 0.0, 0, 1.0); break;
     case O_LMAXTURN:
-        o->l_max_turn = num_in("leader-max-turn-deg", arg, 0.0, 0, 180.0);
+        o->l_max_turn = cli_real_opt(PROG, "leader-max-turn-deg", arg, 0.0, 0, 180.0);
         break;
-    case O_LREV: o->l_rev_p = num_in("leader-reverse-prob", arg, 0.0, 0, 1.0); break;
-    case O_LMIN: o->l_min_frac = num_in("leader-speed-min-frac", arg, 0.0, 0, 1.0); break;
-    case O_DTH: o->d_th = num_in("d-th", arg, 0.0, 1, 1e6); break;
+    case O_LREV: o->l_rev_p = cli_real_opt(PROG, "leader-reverse-prob", arg, 0.0, 0, 1.0); break;
+    case O_LMIN:
+        o->l_min_frac = cli_real_opt(PROG, "leader-speed-min-frac", arg, 0.0, 0, 1.0);
+        break;
+    case O_DTH: o->d_th = cli_real_opt(PROG, "d-th", arg, 0.0, 1, 1e6); break;
     case O_FORMAT:
         o->csv = cli_choice(PROG, "format", arg, fmt_choices);
         break;
@@ -442,7 +412,9 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_TIME: o->timing = 1; break;
     case O_PRINTCH: o->print_channel = 1; break;
     case O_POOL: o->pool = 1; break;
-    case O_STANDOFF: o->standoff = num_in("standoff", arg, 0.0, 0, ARREST_D_LIMIT_M); break;
+    case O_STANDOFF:
+        o->standoff = cli_real_opt(PROG, "standoff", arg, 0.0, 0, ARREST_D_LIMIT_M);
+        break;
     case O_PAPER: o->paper = 1; break;
     case O_LEADER: o->leader = parse_leader(arg); break;
     case O_SCAN:

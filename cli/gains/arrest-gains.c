@@ -6,6 +6,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "arrest/dare.h"
+#include "cliutil.h"
 #include "dare_text.h"
 
 #define PROG "arrest-gains"
@@ -92,18 +94,8 @@ static void usage(FILE *out)
           out);
 }
 
-#if defined(__GNUC__)
-__attribute__((noreturn))
-#endif
-static void usage_error(const char *fmt, const char *arg);
-
-static void usage_error(const char *fmt, const char *arg)
-{
-    fprintf(stderr, PROG ": ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\nTry '" PROG " --help' for more information.\n");
-    exit(EXIT_USAGE);
-}
+/* "PROG: message" + the --help hint on stderr, exit 2 (EXIT_USAGE) */
+#define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 
 /* ---------------------------------------------------------------------------------------- */
 /* Numbers                                                                                  */
@@ -942,12 +934,10 @@ typedef struct {
     arrest_dare_opts_t opts;
 } gopts_t;
 
-/* opt_fmt: "--OPTION: '%s' is not a number" */
-static void need_real(const char *opt_fmt, const char *arg, double *v, int *have)
+/* a finite real; its range is the model's to check (exit 1 with the model's words) */
+static void need_real(const char *name, const char *arg, double *v, int *have)
 {
-    if (!parse_double(arg, v)) {
-        usage_error(opt_fmt, arg);
-    }
+    *v = cli_real_opt(PROG, name, arg, -HUGE_VAL, 0, CLI_NO_MAX);
     *have = 1;
 }
 
@@ -971,9 +961,9 @@ static void parse_one(int opt, const char *arg, gopts_t *g, run_t *run, char **a
 {
     switch (opt) {
     case 'p': g->preset = arg; break;
-    case OPT_DT: need_real("--dt: '%s' is not a number", arg, &run->dt, &g->have_dt); break;
-    case OPT_VL: need_real("--vl-max: '%s' is not a number", arg, &run->vl, &g->have_vl); break;
-    case OPT_VF: need_real("--vf-max: '%s' is not a number", arg, &run->vf, &g->have_vf); break;
+    case OPT_DT: need_real("dt", arg, &run->dt, &g->have_dt); break;
+    case OPT_VL: need_real("vl-max", arg, &run->vl, &g->have_vl); break;
+    case OPT_VF: need_real("vf-max", arg, &run->vf, &g->have_vf); break;
     case OPT_NAME: g->name = arg; break;
     case 's':
         g->strategy = arg;
@@ -992,22 +982,11 @@ static void parse_one(int opt, const char *arg, gopts_t *g, run_t *run, char **a
         g->prefix = arg;
         break;
     case OPT_PRINT_PROBLEM: g->print_pb = 1; break;
-    case OPT_MAX_ITER: {
-        char *end;
-        long v;
-        errno = 0;
-        v = strtol(arg, &end, 10);
-        if (end == arg || *end != '\0' || errno != 0 || v < 1 || v > 100000) {
-            usage_error("--max-iter: '%s' is not an integer in 1..100000", arg);
-        }
-        g->opts.max_iter = (int)v;
+    case OPT_MAX_ITER:
+        g->opts.max_iter = (int)cli_int_opt(PROG, "max-iter", arg, 1, 100000);
         break;
-    }
     case OPT_MAX_RES:
-        if (!parse_double(arg, &g->opts.res_max) || !(g->opts.res_max > 0.0) ||
-            !(g->opts.res_max < 1e300)) {
-            usage_error("--max-residual: '%s' is not a positive number", arg);
-        }
+        g->opts.res_max = cli_real_opt(PROG, "max-residual", arg, 0.0, 1, 1e300);
         break;
     case 'h':
         usage(stdout);

@@ -93,7 +93,8 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_OUT: o->out = optarg; break;
         case O_SMOOTH:
             o->smooth = strcmp(optarg, "auto") == 0 ? 0
-                                                    : cli_num_opt(PROG, "smooth", optarg, 0.5, 0);
+                                                    : cli_real_opt(PROG, "smooth", optarg, 0.5, 0,
+                                                                   CLI_NO_MAX);
             if (o->smooth > 90) {
                 cli_usage_error(PROG, "--smooth %s: at most 90 degrees", optarg);
             }
@@ -102,7 +103,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             o->unknown = strcmp(optarg, "unknown") == 0;
             o->fixed = !o->unknown && strcmp(optarg, "known") != 0;
             if (o->fixed) {
-                o->bearing = cli_num_opt(PROG, "bearing", optarg, -180.0, 0);
+                o->bearing = cli_real_opt(PROG, "bearing", optarg, -180.0, 0, CLI_NO_MAX);
                 if (o->bearing >= 180.0) {
                     cli_usage_error(PROG, "--bearing %s: known, unknown or a bearing in "
                                           "[-180, 180)", optarg);

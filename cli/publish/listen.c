@@ -167,14 +167,10 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_LCM: o->mw.lcm = 1; break;
         case O_LOGREAD: o->log_read = optarg; break;
         case O_COUNT:
-            if (csv_parse_long(optarg, 1, 2000000000L, &o->count) != 0) {
-                usage_error("--count: '%s' is not an integer >= 1", optarg);
-            }
+            o->count = cli_int_opt(PROG, "count", optarg, 1, 2000000000L);
             break;
         case O_TIMEOUT:
-            if (csv_parse_double(optarg, &o->timeout) != 0 || !(o->timeout > 0)) {
-                usage_error("--timeout: '%s' is not a number > 0", optarg);
-            }
+            o->timeout = cli_real_opt(PROG, "timeout", optarg, 0.0, 1, CLI_NO_MAX);
             o->have_timeout = 1;
             break;
         case O_ROBOTS:

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "csv.h"
+#include "cliutil.h"
 
 void publish_opts_init(publish_opts_t *o, int listener)
 {
@@ -22,30 +22,6 @@ void publish_opts_init(publish_opts_t *o, int listener)
     o->wait_timeout = PUBLISH_WAIT_TIMEOUT_DEFAULT;
     o->lcm_channel = PUBLISH_LCM_CHANNEL_DEFAULT;
     o->lcm_sweep_channel = PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT;
-}
-
-static int num_arg(const char *name, const char *arg, double lo, double hi, double *v, char *why,
-                   size_t n)
-{
-    if (csv_parse_double(arg, v) != 0) {
-        snprintf(why, n, "--%s: '%s' is not a finite number", name, arg);
-        return -1;
-    }
-    if (*v < lo || *v > hi) {
-        snprintf(why, n, "--%s: %s must be within [%g, %g]", name, arg, lo, hi);
-        return -1;
-    }
-    return 0;
-}
-
-static int int_arg(const char *name, const char *arg, long lo, long hi, long *v, char *why,
-                   size_t n)
-{
-    if (csv_parse_long(arg, lo, hi, v) != 0) {
-        snprintf(why, n, "--%s: '%s' is not an integer in [%ld, %ld]", name, arg, lo, hi);
-        return -1;
-    }
-    return 0;
 }
 
 /* DDS topic names: letters, digits and '_' (no '/', which DDS forbids); LCM channels any
@@ -163,9 +139,10 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
     switch (code) {
     case PUBLISH_OPT_PUBLISH: return publish_list(o, arg, why, n);
     case PUBLISH_OPT_SWEEPS: o->sweeps = 1; return 0;
-    case PUBLISH_OPT_ROBOT: return int_arg("robot-id", arg, 0, 2147483647L, &o->robot_id, why, n);
+    case PUBLISH_OPT_ROBOT:
+        return cli_check_int("robot-id", arg, 0, 2147483647L, &o->robot_id, why, n);
     case PUBLISH_OPT_DDS_DOMAIN:
-        return int_arg("dds-domain", arg, 0, PUBLISH_DDS_DOMAIN_MAX, &o->dds_domain, why, n);
+        return cli_check_int("dds-domain", arg, 0, PUBLISH_DDS_DOMAIN_MAX, &o->dds_domain, why, n);
     case PUBLISH_OPT_ROS2: o->ros2 = 1; o->dds = 1; return 0;
     case PUBLISH_OPT_ROS2_NS: return ros2_ns_arg(o, arg, why, n);
     case PUBLISH_OPT_QOS: return qos_arg(o, arg, why, n);
@@ -180,18 +157,18 @@ int publish_opt(publish_opts_t *o, int code, const char *arg, char *why, size_t 
         return name_arg("dds-sweep-topic", arg, 1, why, n);
     case PUBLISH_OPT_DDS_DEPTH:
         o->given |= PUBLISH_GIVEN_DEPTH;
-        return int_arg("dds-depth", arg, 0, 1000000L, &o->dds_depth, why, n);
+        return cli_check_int("dds-depth", arg, 0, 1000000L, &o->dds_depth, why, n);
     case PUBLISH_OPT_DDS_TL: o->dds_transient_local = 1; return 0;
     case PUBLISH_OPT_WAIT_READERS:
-        return int_arg("wait-readers", arg, 0, 1000000L, &o->wait_readers, why, n);
+        return cli_check_int("wait-readers", arg, 0, 1000000L, &o->wait_readers, why, n);
     case PUBLISH_OPT_WAIT_TIMEOUT:
-        if (num_arg("wait-timeout", arg, 0.0, 86400.0, &v, why, n) != 0) {
+        if (cli_check_real("wait-timeout", arg, 0.0, 0, 86400.0, &v, why, n) != 0) {
             return -1;
         }
         o->wait_timeout = v;
         return 0;
     case PUBLISH_OPT_LINGER:
-        if (num_arg("linger", arg, 0.0, 86400.0, &v, why, n) != 0) {
+        if (cli_check_real("linger", arg, 0.0, 0, 86400.0, &v, why, n) != 0) {
             return -1;
         }
         o->linger = v;

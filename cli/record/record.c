@@ -38,7 +38,6 @@
 #define PROG "arrest-record"
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
-#define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
 #define DEFAULT_BAUD 115200L
 /* A record tagged with a sweep id at most this many sweeps behind the current one is late (sent
  * before the new sweep began, delivered after); further behind, the controller restarted. */
@@ -216,9 +215,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             printf("trace format: arrest-trace 1\n");
             exit(0);
         case 'b':
-            if (csv_parse_long(optarg, 1, 100000000L, &v) != 0) {
-                usage_error("--baud: '%s' is not a positive integer", optarg);
-            }
+            v = cli_int_opt(PROG, "baud", optarg, 1, 100000000L);
             if (find_baud(v) == NULL) {
                 usage_error("--baud: %ld is not a supported rate (see --help)", v);
             }
@@ -227,23 +224,31 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             break;
         case O_NOACK: o->no_ack = 1; break;
         case O_DURATION:
-            o->duration = parse_num_opt("duration", optarg, 0.0, 1);
+            o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
             o->have_duration = 1;
             break;
         case 'n':
-            if (csv_parse_long(optarg, 1, 2000000000L, &v) != 0) {
-                usage_error("--max-frames: '%s' is not an integer in [1, 2000000000]", optarg);
-            }
-            o->max_frames = (unsigned long)v;
+            o->max_frames = (unsigned long)cli_int_opt(PROG, "max-frames", optarg, 1, 2000000000L);
             break;
         case 'o': o->output = optarg; break;
         case O_LQI: o->lqi = 1; break;
-        case O_STATS: o->stats_interval = parse_num_opt("stats-interval", optarg, 0.0, 0); break;
+        case O_STATS:
+            o->stats_interval = cli_real_opt(PROG, "stats-interval", optarg, 0.0, 0, CLI_NO_MAX);
+            break;
         case 'q': o->quiet = 1; break;
         case O_TRACK: o->track = 1; break;
-        case O_ETA: o->eta = parse_num_opt("eta", optarg, 0.0, 1); o->have_eta = 1; break;
-        case O_PREF: o->pref = parse_num_opt("pref", optarg, -1e9, 0); o->have_pref = 1; break;
-        case O_D0: o->d0 = parse_num_opt("d0", optarg, 0.0, 1); o->have_d0 = 1; break;
+        case O_ETA:
+            o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_eta = 1;
+            break;
+        case O_PREF:
+            o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
+            o->have_pref = 1;
+            break;
+        case O_D0:
+            o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_d0 = 1;
+            break;
         case O_PATTERN: o->pattern = optarg; have_est_opt = 1; break;
         case O_METHOD:
             have_est_opt = 1;

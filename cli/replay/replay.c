@@ -30,7 +30,6 @@
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define REPLAY_PI 3.14159265358979323846
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
-#define parse_num_opt(...) cli_num_opt(PROG, __VA_ARGS__)
 #define CALIB_MAX_SWEEPS 4096
 
 
@@ -170,9 +169,18 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             exit(0);
         case O_PATTERN: o->pattern = optarg; break;
         case O_CALIB: o->calib = optarg; break;
-        case O_D0: o->d0 = parse_num_opt("d0", optarg, 0.0, 1); o->have_d0 = 1; break;
-        case O_PREF: o->pref = parse_num_opt("pref", optarg, -1e9, 0); o->have_pref = 1; break;
-        case O_ETA: o->eta = parse_num_opt("eta", optarg, 0.0, 1); o->have_eta = 1; break;
+        case O_D0:
+            o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_d0 = 1;
+            break;
+        case O_PREF:
+            o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
+            o->have_pref = 1;
+            break;
+        case O_ETA:
+            o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_eta = 1;
+            break;
         case O_METHOD:
             o->aoa.method = cli_parse_method(PROG, optarg);
             break;
@@ -190,30 +198,44 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_STRATEGY:
             o->strategy = cli_parse_strategy(PROG, optarg);
             break;
-        case O_DT: o->dt = parse_num_opt("dt", optarg, 0.0, 1); o->have_dt = 1; break;
-        case O_VL: o->vl = parse_num_opt("vl-max", optarg, 0.0, 1); o->have_vl = 1; break;
-        case O_VF: o->vf = parse_num_opt("vf-max", optarg, 0.0, 1); o->have_vf = 1; break;
+        case O_DT:
+            o->dt = cli_real_opt(PROG, "dt", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_dt = 1;
+            break;
+        case O_VL:
+            o->vl = cli_real_opt(PROG, "vl-max", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_vl = 1;
+            break;
+        case O_VF:
+            o->vf = cli_real_opt(PROG, "vf-max", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_vf = 1;
+            break;
         case O_MPC: o->mpc = 1; break;
         case O_PAPER: o->paper = 1; break;
         case O_STANDOFF:
-            o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, ARREST_D_LIMIT_M);
+            o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, 0, ARREST_D_LIMIT_M);
             o->have_standoff = 1;
             break;
-        case O_SEED: o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L); break;
+        case O_SEED:
+            o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L);
+            break;
         case O_FORMAT:
             o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
             break;
         case O_TRUTH: o->truth = 1; break;
         case O_RATE:
             /* 0: no pacing; else at least a thousandth of real time (1/rate stays a time) */
-            o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 1e6);
+            o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 0, 1e6);
             if (o->rate > 0 && o->rate < 1e-3) {
                 usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", optarg);
             }
             break;
         case O_LOOP: o->loop = 1; break;
-        case O_START: o->start = parse_num_opt("start", optarg, 0.0, 0); break;
-        case O_DURATION: o->duration = parse_num_opt("duration", optarg, 0.0, 1); o->have_duration = 1; break;
+        case O_START: o->start = cli_real_opt(PROG, "start", optarg, 0.0, 0, CLI_NO_MAX); break;
+        case O_DURATION:
+            o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
+            o->have_duration = 1;
+            break;
         case O_PROGRESS: o->progress = 1; break;
         case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
         case O_PLOTOUT: o->plot_out = optarg; break;

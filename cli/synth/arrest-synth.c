@@ -14,6 +14,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -23,6 +24,7 @@
 #include "arrest/arrest.h"
 #include "arrest/sweep.h"
 #include "cliutil.h"
+#include "csv.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
 #include "synth_spin.h"
@@ -282,46 +284,18 @@ static void apply_preset(const char *name)
 
 static double num(int o, double lo, double hi)
 {
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(val[o], &end);
-    if (end == val[o] || *end != '\0' || errno == ERANGE || !isfinite(v)) {
-        usage_error("invalid number '%s' for --%s", val[o], opts[o].name);
-    }
-    if (v < lo || v > hi) {
-        char range[96];
-        snprintf(range, sizeof(range), "%s: must be within [%g, %g]", opts[o].name, lo, hi);
-        usage_error("value '%s' out of range for --%s", val[o], range);
-    }
-    return v;
+    return cli_real_opt(PROG, opts[o].name, val[o], lo, 0, hi);
 }
 
 /* A number that must be strictly positive (and at most hi). */
 static double pos(int o, double hi)
 {
-    double v = num(o, -HUGE_VAL, hi);
-    if (!(v > 0.0)) {
-        usage_error("value '%s' for --%s must be > 0", val[o], opts[o].name);
-    }
-    return v;
+    return cli_real_opt(PROG, opts[o].name, val[o], 0.0, 1, hi);
 }
 
 static long integer(int o, long lo, long hi)
 {
-    char *end;
-    long v;
-    errno = 0;
-    v = strtol(val[o], &end, 10);
-    if (end == val[o] || *end != '\0' || errno == ERANGE) {
-        usage_error("invalid integer '%s' for --%s", val[o], opts[o].name);
-    }
-    if (v < lo || v > hi) {
-        char range[96];
-        snprintf(range, sizeof(range), "%s: must be within [%ld, %ld]", opts[o].name, lo, hi);
-        usage_error("value '%s' out of range for --%s", val[o], range);
-    }
-    return v;
+    return cli_int_opt(PROG, opts[o].name, val[o], lo, hi);
 }
 
 static int choice(int o, const char *const *names)
@@ -350,16 +324,13 @@ static int angle_or_random(int o, double *deg)
 static double parse_number_token(const char *s, size_t n, int o)
 {
     char buf[64];
-    char *end;
     double v;
     if (n == 0 || n >= sizeof(buf)) {
         usage_error("invalid list '%s' for --%s", val[o], opts[o].name);
     }
     memcpy(buf, s, n);
     buf[n] = '\0';
-    errno = 0;
-    v = strtod(buf, &end);
-    if (*end != '\0' || errno == ERANGE || !isfinite(v)) {
+    if (csv_parse_double(buf, &v) != 0) {
         usage_error("invalid number in '%s' for --%s", val[o], opts[o].name);
     }
     return v;
@@ -466,19 +437,12 @@ static void build_config(synth_config_t *c)
     static const char *const drives[] = { "continuous", "after-scan", NULL };
     static const char *const lmodes[] = { "static", "straight", "random", NULL };
     static const char *const fmodes[] = { "static", "straight", "random", "follow", NULL };
-    char *end;
     double dt;
     double scan;
     double hz;
     memset(c, 0, sizeof(*c));
 
-    errno = 0;
-    c->seed = strtoull(val[O_SEED], &end, 10);
-    if (end == val[O_SEED] || *end != '\0' || errno == ERANGE || val[O_SEED][0] == '-' ||
-        val[O_SEED][0] == '+' || val[O_SEED][0] == ' ') {
-        usage_error("invalid seed '%s' for --%s (unsigned 64-bit integer)", val[O_SEED],
-                    opts[O_SEED].name);
-    }
+    c->seed = (uint64_t)integer(O_SEED, 0, LONG_MAX);
     c->sweeps = integer(O_SWEEPS, 1, 10000000L);
     dt = pos(O_DT, 3600.0);
     scan = pos(O_SCAN, 3600.0);

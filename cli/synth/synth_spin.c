@@ -98,7 +98,7 @@ static void parse_rays(spin_t *s)
 
 static long int_opt(const char *name, const char *arg, long lo, long hi)
 {
-    double v = cli_num_opt(PROG, name, arg, (double)lo, 0);
+    double v = cli_real_opt(PROG, name, arg, (double)lo, 0, CLI_NO_MAX);
     if (v != floor(v) || v > (double)hi) {
         cli_usage_error(PROG, "--%s %s: an integer in [%ld, %ld]", name, arg, lo, hi);
     }
@@ -107,7 +107,7 @@ static long int_opt(const char *name, const char *arg, long lo, long hi)
 
 static double prob_opt(const char *name, const char *arg)
 {
-    double v = cli_num_opt(PROG, name, arg, 0.0, 0);
+    double v = cli_real_opt(PROG, name, arg, 0.0, 0, CLI_NO_MAX);
     if (v >= 1.0) {
         cli_usage_error(PROG, "--%s %s: a probability below 1", name, arg);
     }
@@ -153,31 +153,37 @@ static void parse(int argc, char **argv, spin_t *s)
         case O_REVS: s->revs = int_opt("revs", optarg, 1, 10000); break;
         case O_SAMPLES: s->samples = int_opt("samples", optarg, 1, 100000); break;
         case O_COV:
-            s->coverage = cli_num_opt(PROG, "coverage-deg", optarg, 30, 0);
+            s->coverage = cli_real_opt(PROG, "coverage-deg", optarg, 30, 0, CLI_NO_MAX);
             if (s->coverage > 360) {
                 cli_usage_error(PROG, "--coverage-deg %s: at most 360", optarg);
             }
             break;
-        case O_REVS_S: s->rev_s = cli_num_opt(PROG, "rev-s", optarg, 0, 1); break;
+        case O_REVS_S: s->rev_s = cli_real_opt(PROG, "rev-s", optarg, 0, 1, CLI_NO_MAX); break;
         case O_BEARING:
             s->bearing_random = strcmp(optarg, "random") == 0;
             if (!s->bearing_random) {
-                s->bearing = cli_num_opt(PROG, "bearing-deg", optarg, -180, 0);
+                s->bearing = cli_real_opt(PROG, "bearing-deg", optarg, -180, 0, CLI_NO_MAX);
                 if (s->bearing >= 180) {
                     cli_usage_error(PROG, "--bearing-deg %s: in [-180, 180) or random", optarg);
                 }
             }
             break;
-        case O_DRIFT: s->drift = cli_num_opt(PROG, "drift-deg", optarg, 0, 0); break;
+        case O_DRIFT: s->drift = cli_real_opt(PROG, "drift-deg", optarg, 0, 0, CLI_NO_MAX); break;
         case O_PATTERN: s->pattern = optarg; break;
         case O_RAYS: s->rays = optarg; break;
-        case O_SIGMA: s->sigma = cli_num_opt(PROG, "sigma-db", optarg, 0, 0); break;
-        case O_LEVEL: s->level = cli_num_opt(PROG, "level-dbm", optarg, -120, 0); break;
-        case O_LSIGMA: s->level_sigma = cli_num_opt(PROG, "level-sigma-db", optarg, 0, 0); break;
+        case O_SIGMA: s->sigma = cli_real_opt(PROG, "sigma-db", optarg, 0, 0, CLI_NO_MAX); break;
+        case O_LEVEL:
+            s->level = cli_real_opt(PROG, "level-dbm", optarg, -120, 0, CLI_NO_MAX);
+            break;
+        case O_LSIGMA:
+            s->level_sigma = cli_real_opt(PROG, "level-sigma-db", optarg, 0, 0, CLI_NO_MAX);
+            break;
         case O_LOSS: s->loss = prob_opt("loss", optarg); break;
         case O_DUP: s->dup = prob_opt("dup", optarg); break;
-        case O_YAW: s->yaw_noise = cli_num_opt(PROG, "yaw-noise-deg", optarg, 0, 0); break;
-        case O_DIST: s->dist = cli_num_opt(PROG, "dist-m", optarg, 0, 1); break;
+        case O_YAW:
+            s->yaw_noise = cli_real_opt(PROG, "yaw-noise-deg", optarg, 0, 0, CLI_NO_MAX);
+            break;
+        case O_DIST: s->dist = cli_real_opt(PROG, "dist-m", optarg, 0, 1, CLI_NO_MAX); break;
         case O_FIRST:
             if (strcmp(optarg, "ccw") != 0 && strcmp(optarg, "cw") != 0) {
                 cli_usage_error(PROG, "--first-rev %s: ccw or cw", optarg);

@@ -101,7 +101,8 @@ refused "$PRAG (singular when equal): v_F^max = 0.5 m/s, v_L^max = 1 m/s" \
 refused "$PRAG" --dt 1 --vl-max 1 --vf-max 0.9          # default: both strategies
 run 0 --dt 1 --vl-max 1 --vf-max 0.9 --strategy optimistic # optimistic S_WW ignores v_F^max
 refused "dt = -1 is invalid: it must be finite and > 0" --dt -1 --vl-max 1
-refused "v_L^max = nan is invalid" --dt 1 --vl-max nan --vf-max 2
+usage --dt 1 --vl-max nan --vf-max 2    # an option value must be a finite number
+expect_err "--vl-max: 'nan' is not a finite number"
 refused "control DARE did not converge in 1 doubling steps" --preset emulation --max-iter 1
 
 # --- problem files ----------------------------------------------------------------------------

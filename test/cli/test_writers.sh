@@ -1,7 +1,7 @@
 #!/bin/sh
 # test_writers.sh: what the tools write, arrest-replay reads; what a trace may not hold, the
 # trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7, R8).
-# Usage: test/cli/test_writers.sh BINDIR RECORD_HOSTILE
+# Usage: test/cli/test_writers.sh BINDIR RECORD_HOSTILE ARREST_GAINS
 # (arrest-listen --sweeps under hostile input: test_lcm_hostile.sh, in the private namespace.)
 #
 # Would fail on the code before the fixes (checked by running it against that build):
@@ -10,7 +10,8 @@
 # ignored, the second wrapped to an arbitrary turn); two rows of true_d_m 1e308 gave err_d_m -inf.
 set -u
 BIN=${1:?usage: test_writers.sh BINDIR RECORD_HOSTILE}
-HOSTILE=${2:?usage: test_writers.sh BINDIR RECORD_HOSTILE}
+HOSTILE=${2:?usage: test_writers.sh BINDIR RECORD_HOSTILE ARREST_GAINS}
+GAINS=${3:?usage: test_writers.sh BINDIR RECORD_HOSTILE ARREST_GAINS}
 R="$BIN/arrest-replay"
 T=$(mktemp -d /tmp/arrest-writers.XXXXXX)
 trap 'rm -rf "$T"' EXIT
@@ -88,6 +89,28 @@ for a in "--plot-sweep 1e20" "--plot-sweep 1.7" "--seed 1e30" "--seed -1" "--rat
     opt=${a%% *}
     [ "$rc" = 2 ] && grep -q "${opt#--}" "$T/re.err" && ok ||
         bad "arrest-replay $a: exit $rc (expected 2): $(head -c 200 "$T/re.err")"
+done
+
+# ... and by every tool through the one checked parser (cli/common/cliutil.h): an integer
+# option refuses a fraction and an exponent, a real option refuses inf, nan and values past its
+# range (exit 2, the option named). The other tools refused these before with parsers of their
+# own; this keeps them refused now that they share one.
+for c in "arrest-emulate --runs 1.7" "arrest-emulate --seed 1e30" "arrest-emulate --dt nan" \
+         "arrest-synth --seed 1e30" "arrest-synth --sweeps 1.7" "arrest-synth --dt inf" \
+         "arrest-gains --max-iter 1e3" "arrest-gains --dt nan" "arrest-gains --max-residual 0" \
+         "arrest-record --baud 1.7" "arrest-record --max-frames 1e20" \
+         "arrest-listen --count 1.7" "arrest-listen --timeout 1e400" \
+         "arrest-pattern --smooth nan" "arrest-replay --dds-domain 1.7"; do
+    tool=${c%% *}
+    args=${c#* }
+    exe="$BIN/$tool"
+    [ "$tool" = arrest-gains ] && exe=$GAINS
+    # shellcheck disable=SC2086
+    "$exe" $args < /dev/null > /dev/null 2> "$T/num.err"
+    rc=$?
+    opt=${args%% *}
+    [ "$rc" = 2 ] && grep -q -- "$opt" "$T/num.err" && ok ||
+        bad "$c: exit $rc (expected 2 naming $opt): $(head -c 200 "$T/num.err")"
 done
 
 # 6. calibration (R6; before: two sweeps 10 um apart gave eta 2,460,436, one sweep at 1e38 m
