@@ -81,6 +81,7 @@ include mk/bench.mk
 include mk/dds.mk
 include mk/perf.mk
 include mk/follow.mk
+include mk/linkdelay.mk
 include mk/install.mk
 include mk/tests.mk
 include mk/help.mk

@@ -41,6 +41,7 @@ help:
 	'  test-badinput, test-faults, test-faults-known, fuzz-smoke, fuzz-known, test-load-short' \
 	'                       reliability (docs/reliability.md)' \
 	'  test-reproduce-shard the study grid in shards merges to the same result' \
+	'  test-emulate-link    arrest-emulate --link-loss: reception-time binning holds, arrival degrades' \
 	'  cross, test-target   Cortex-M3 cross build with its budget; known answers under QEMU' \
 	'  test-ports-host      the ports'"'"' host-side tools' \
 	'Long runs (not in make test)' \

@@ -164,6 +164,7 @@ typedef struct {
     agent_t f0;
     double v_prev;
     double ang_sigma; /* the normal of the angle error with E|e| = ctrl_angle_err */
+    emu_link_t lk;    /* the serial link (s->link.on) */
 } run_t;
 
 /* The tracker, the streams, the channel; the start: TrackBot at the origin heading along x, the
@@ -186,6 +187,9 @@ static int run_start(const emu_setup_t *s, uint64_t seed, run_t *R, char *err, s
     R->ph.left = phase_len(s, &R->r_phase, 10.0, 30.0);
     if (s->source == EMU_SRC_MODEL) {
         synth_channel_init(&R->ch, s->chan, s->spat, seed);
+    }
+    if (s->link.on) {
+        emu_link_init(&R->lk, &s->link, seed);
     }
     R->v_prev = 0.0;
     R->ang_sigma = s->ctrl_angle_err_deg * sqrt(PI / 2.0);
@@ -259,6 +263,26 @@ static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d,
     }
 }
 
+/* The records of period n's revolution (the last period, [t_(n-1), t_n]) through the serial
+ * link into the sweep (sim/link_delay.h). */
+static void run_link(const emu_setup_t *s, run_t *R, long n, int dark, const int *rssi,
+                     unsigned char *valid, emu_step_t *st)
+{
+    int bin_of[NB];
+    int v[NB];
+    int k;
+    for (k = 0; k < NB; k++) {
+        bin_of[step_of_bin(n, k)] = k;
+        v[k] = rssi[k] < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : rssi[k];
+        v[k] = v[k] > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v[k];
+        if (dark) {
+            valid[k] = 0;
+        }
+    }
+    emu_link_sweep(&R->lk, (double)(n - 1) * s->dt_s * 1000.0, s->dt_s * 1000.0, bin_of, valid, v,
+                   &R->sw, &st->link);
+}
+
 /* One period's sweep from the channel (calibration pool or model) through the tracker. */
 static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, double beta,
                               int dark, emu_step_t *st, arrest_tracker_result_t *res)
@@ -275,7 +299,10 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
         synth_channel_sweep(&R->ch, dk, bk, rssi, valid);
     }
     arrest_sweep_init(&R->sw);
-    for (k = 0; k < NB && !dark; k++) {
+    if (s->link.on) {
+        run_link(s, R, n, dark, rssi, valid, st);
+    }
+    for (k = 0; k < NB && !dark && !s->link.on; k++) {
         if (valid[k]) {
             int v = rssi[k];
             v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;

@@ -16,6 +16,7 @@
 #include <stdint.h>
 
 #include "arrest/arrest.h"
+#include "link_delay.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
 
@@ -105,6 +106,8 @@ typedef struct {
     double ctrl_dist_err_m;       /* EMU_SRC_CTRL: mean of d - d^m */
     double ctrl_dist_sd_m;        /* EMU_SRC_CTRL: its standard deviation */
     double ctrl_angle_err_deg;    /* EMU_SRC_CTRL: mean |theta^m - theta| */
+    emu_link_config_t link;       /* the serial link's delay (link.on 0: records are binned
+                                     where they were heard, no delay, no loss) */
     /* the tracker */
     arrest_tracker_config_t tcfg;
     const arrest_pattern_t *pattern;
@@ -133,6 +136,7 @@ typedef struct {
     int leader_stopped;  /* 1: the Leader stands still this period (--leader stopgo, static) */
     double v_l_var;      /* variance of the filtered v_L^e */
     double blend_w;      /* Blended: weight of Pragmatic */
+    emu_link_stats_t link; /* what the serial link did to this period's records (--link-loss) */
 } emu_step_t;
 
 typedef int (*emu_step_fn)(const emu_step_t *st, void *user);

@@ -33,6 +33,7 @@
 #define PROG "arrest-emulate"
 static const char *const fmt_choices[] = { "json", "csv", NULL };
 static const char *const scan_choices[] = { "concurrent", "snapshot", NULL };
+static const char *const binby_choices[] = { "reception", "arrival", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define MAX_VALUES 10000
 
@@ -91,6 +92,9 @@ typedef struct {
     int scan_concurrent;
     int print_channel;
     int pool;
+    emu_link_config_t link;
+    int have_binby;
+    int have_clock_err;
 } opts_t;
 
 /* V or LO:HI:STEP (STEP > 0, HI >= LO); every value must satisfy v > lo (lo_open) or v >= lo. */
@@ -200,6 +204,16 @@ static void help(void)
 "                          while both robots moved (Section IV: the TrackBot scans for the next\n"
 "                          decision while it executes the current one); snapshot: every sample\n"
 "                          of the sweep sees the geometry at t_n [snapshot]\n"
+"      --link-loss P       model the serial link between the radio MCU and the controller\n"
+"                          (docs/emulation.md): each record waits in the radio's 32-record\n"
+"                          queue and crosses the stop-and-wait link (2.4 ms a record, a lost\n"
+"                          try retransmitted after 50 ms, dropped after 5), P = probability\n"
+"                          that a try is lost, in [0, 0.9] [no link model]\n"
+"      --bin-by B          with --link-loss: reception: the controller bins each record at the\n"
+"                          antenna step of its reception time; arrival: at the step current\n"
+"                          when it arrives (the paper's prototype) [reception]\n"
+"      --clock-err-ms E    with --bin-by reception: the clock estimate's error, uniform in\n"
+"                          [-E, E] ms, drawn once per revolution, >= 0 [2]\n"
 "      --ctrl-dist-err M|RANGE  controlled-error mode (Section X-B) instead of sweeps: mean\n"
 "                          distance error d - d^m, m (> 0: the distance is under-estimated) [0]\n"
 "      --ctrl-dist-sd M    standard deviation of the distance error, m, >= 0 [|mean|]\n"
@@ -308,7 +322,7 @@ enum {
     O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
     O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
     O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
-    O_POOL, O_LEADER, O_STANDOFF, O_PAPER
+    O_POOL, O_LEADER, O_STANDOFF, O_PAPER, O_LINKLOSS, O_BINBY, O_CLOCKERR
 };
 
 /* Option arguments read after every option is known (ranges, choices that depend on others). */
@@ -340,6 +354,7 @@ static void opts_defaults(opts_t *o, raw_opts_t *raw)
     o->l_max_turn = 90.0;
     o->l_rev_p = 0.05;
     o->scan_concurrent = 0;
+    o->link.clock_err_ms = 2.0;
 
     raw->channel = "calib";
     raw->cd = NULL;
@@ -420,6 +435,18 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_SCAN:
         o->scan_concurrent = cli_choice(PROG, "scan", arg, scan_choices) == 0;
         break;
+    case O_LINKLOSS:
+        o->link.loss = num_in("link-loss", arg, 0.0, 0, 0.9);
+        o->link.on = 1;
+        break;
+    case O_BINBY:
+        o->link.by_arrival = cli_choice(PROG, "bin-by", arg, binby_choices) == 1;
+        o->have_binby = 1;
+        break;
+    case O_CLOCKERR:
+        o->link.clock_err_ms = num_in("clock-err-ms", arg, 0.0, 0, 1000.0);
+        o->have_clock_err = 1;
+        break;
     default:
         usage_error("option '%s' is unknown or needs an argument", arg != NULL ? arg : "?");
     }
@@ -462,6 +489,12 @@ static void opts_finish(opts_t *o, const raw_opts_t *raw)
             usage_error("--paper: the blended strategy is not in the paper");
         }
     }
+    if ((o->have_binby || o->have_clock_err) && !o->link.on) {
+        usage_error("--bin-by and --clock-err-ms need --link-loss");
+    }
+    if (o->have_clock_err && o->link.by_arrival) {
+        usage_error("--clock-err-ms: arrival-time binning uses no clock estimate");
+    }
     if (o->sat_dbm < o->sens_dbm) {
         usage_error("--saturation-dbm must not be below --sensitivity-dbm");
     }
@@ -472,6 +505,9 @@ static void opts_finish(opts_t *o, const raw_opts_t *raw)
     } else {
         o->cd.n = 1;
         o->ca.n = 1;
+    }
+    if (o->link.on && o->ctrl) {
+        usage_error("--link-loss: controlled-error observations have no records");
     }
     if (o->calib == NULL) {
         static char path[64];
@@ -518,6 +554,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "leader", required_argument, NULL, O_LEADER },
         { "standoff", required_argument, NULL, O_STANDOFF },
         { "paper", no_argument, NULL, O_PAPER },
+        { "link-loss", required_argument, NULL, O_LINKLOSS },
+        { "bin-by", required_argument, NULL, O_BINBY },
+        { "clock-err-ms", required_argument, NULL, O_CLOCKERR },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -634,6 +673,7 @@ typedef struct {
     int speed_estimated;
     double last_d;
     emu_follow_t fol;
+    emu_link_stats_t link; /* sums over the periods (delay_max_ms: the largest) */
 } acc_t;
 
 static void vec_append(vec_t *a, const vec_t *b)
@@ -642,6 +682,19 @@ static void vec_append(vec_t *a, const vec_t *b)
     for (i = 0; i < b->n; i++) {
         vec_push(a, b->v[i]);
     }
+}
+
+static void link_add(emu_link_stats_t *sum, const emu_link_stats_t *x)
+{
+    sum->heard += x->heard;
+    sum->binned += x->binned;
+    sum->queue_drops += x->queue_drops;
+    sum->retry_drops += x->retry_drops;
+    sum->late += x->late;
+    sum->shifted += x->shifted;
+    sum->delay_sum_ms += x->delay_sum_ms;
+    sum->delayed += x->delayed;
+    sum->delay_max_ms = x->delay_max_ms > sum->delay_max_ms ? x->delay_max_ms : sum->delay_max_ms;
 }
 
 /* --pool: add one setting's statistics to the strategy's pooled ones */
@@ -656,6 +709,7 @@ static void acc_merge(acc_t *p, const acc_t *a)
     p->predict_only += a->predict_only;
     p->clamp_high += a->clamp_high;
     p->steps += a->steps;
+    link_add(&p->link, &a->link);
     if (emu_follow_merge(&p->fol, &a->fol) != 0) {
         fprintf(stderr, PROG ": out of memory\n");
         exit(1);
@@ -670,6 +724,7 @@ static void acc_reset(acc_t *a)
     a->predict_only = 0;
     a->clamp_high = 0;
     a->steps = 0;
+    memset(&a->link, 0, sizeof(a->link));
 }
 
 /* A line built piece by piece (no unsequenced buffer juggling in one printf). */
@@ -749,6 +804,7 @@ static int on_step(const emu_step_t *st, void *user)
 {
     acc_t *a = user;
     a->steps++;
+    link_add(&a->link, &st->link);
     emu_follow_step(&a->fol, st);
     vec_push(&a->dist, st->true_d_m);
     a->last_d = st->true_d_m;
@@ -905,6 +961,24 @@ static void row_figures(const row_t *rw, acc_t *a, figs_t *f)
 }
 
 /* One JSON Lines object. */
+/* With --link-loss: what the serial link did, over every period of the row. */
+static void link_json(sb_t *b, const emu_link_config_t *c, const emu_link_stats_t *l)
+{
+    double heard = l->heard > 0 ? (double)l->heard : NAN;
+    sb_add(b, ",\"link\":{\"bin_by\":\"%s\"", c->by_arrival ? "arrival" : "reception");
+    sb_jnum(b, "loss", c->loss);
+    sb_jnum(b, "clock_err_ms", c->by_arrival ? NAN : c->clock_err_ms);
+    sb_add(b, ",\"heard\":%d", l->heard);
+    sb_jnum(b, "binned_frac", (double)l->binned / heard);
+    sb_jnum(b, "queue_drop_frac", (double)l->queue_drops / heard);
+    sb_jnum(b, "retry_drop_frac", (double)l->retry_drops / heard);
+    sb_jnum(b, "late_frac", (double)l->late / heard);
+    sb_jnum(b, "shifted_frac", l->binned > 0 ? (double)l->shifted / (double)l->binned : NAN);
+    sb_jnum(b, "delay_mean_ms", l->delayed > 0 ? l->delay_sum_ms / (double)l->delayed : NAN);
+    sb_jnum(b, "delay_max_ms", l->delay_max_ms);
+    sb_add(b, "}");
+}
+
 static void row_json(sb_t *b, const row_t *rw, const acc_t *a, const figs_t *f, const char *src)
 {
     const opts_t *o = rw->o;
@@ -947,6 +1021,9 @@ static void row_json(sb_t *b, const row_t *rw, const acc_t *a, const figs_t *f, 
     }
     sb_jnum(b, "predict_only_frac", f->po);
     sb_jnum(b, "clamp_high_frac", f->ch);
+    if (o->link.on) {
+        link_json(b, &o->link, &a->link);
+    }
     {
         static char fj[1024];
         emu_follow_json(&a->fol, fj, sizeof(fj));
@@ -1174,6 +1251,7 @@ static void setup_fixed(emu_t *e)
     s->dt_s = o->dt;
     s->periods = o->periods;
     s->scan_concurrent = o->scan_concurrent;
+    s->link = o->link;
     s->init_dist_m = o->init_dist;
     s->leader_static = o->leader_static;
     s->leader_speed_min_frac = o->l_min_frac;
@@ -1356,6 +1434,8 @@ static int write_pooled(emu_t *e)
         rw.strategy = strategy_names[strat];
         rw.vl = rw.vf = rw.ratio = rw.cd = rw.ca = NAN;
         rw.feasible = e->pooled_any[strat];
+        e->pooled[strat].speed_estimated =
+            strat == ARREST_STRATEGY_PRAGMATIC || strat == ARREST_STRATEGY_BLENDED;
         if (!rw.feasible) {
             snprintf(rw.reason, sizeof(rw.reason), "no feasible setting to pool");
         }
