@@ -436,7 +436,7 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
         o->scan_concurrent = cli_choice(PROG, "scan", arg, scan_choices) == 0;
         break;
     case O_LINKLOSS:
-        o->link.loss = num_in("link-loss", arg, 0.0, 0, 0.9);
+        o->link.loss = cli_real_opt(PROG, "link-loss", arg, 0.0, 0, 0.9);
         o->link.on = 1;
         break;
     case O_BINBY:
@@ -444,7 +444,7 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
         o->have_binby = 1;
         break;
     case O_CLOCKERR:
-        o->link.clock_err_ms = num_in("clock-err-ms", arg, 0.0, 0, 1000.0);
+        o->link.clock_err_ms = cli_real_opt(PROG, "clock-err-ms", arg, 0.0, 0, 1000.0);
         o->have_clock_err = 1;
         break;
     default:
