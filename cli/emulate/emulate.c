@@ -27,6 +27,7 @@
 #include "emulate_follow.h"
 #include "emulate_sim.h"
 #include "patternfile.h"
+#include "stats.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
 
@@ -583,78 +584,21 @@ static void parse_opts(int argc, char **argv, opts_t *o)
 
 /* ---- statistics ------------------------------------------------------------------------------ */
 
-typedef struct {
-    double *v;
-    size_t n;
-    size_t cap;
-} vec_t;
-
-static void vec_push(vec_t *a, double x)
+/* the engine's exact store (cli/common/stats.h); out of memory ends the tool */
+static void vec_push(stats_vec_t *a, double x)
 {
-    if (a->n == a->cap) {
-        size_t nc = a->cap ? 2 * a->cap : 4096;
-        double *q = realloc(a->v, nc * sizeof(double));
-        if (q == NULL) {
-            fprintf(stderr, PROG ": out of memory\n");
-            exit(1);
-        }
-        a->v = q;
-        a->cap = nc;
+    if (stats_vec_push(a, x) != 0) {
+        fprintf(stderr, PROG ": out of memory\n");
+        exit(1);
     }
-    a->v[a->n++] = x;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a;
-    double y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Nearest-rank percentile of a sorted vector: the ceil(p/100 n)-th smallest (p = 0: the minimum) */
-static double pct(const vec_t *a, double p)
-{
-    size_t k;
-    if (a->n == 0) {
-        return NAN;
-    }
-    k = (size_t)ceil(p / 100.0 * (double)a->n);
-    k = k < 1 ? 1 : (k > a->n ? a->n : k);
-    return a->v[k - 1];
-}
-
-static double mean(const vec_t *a)
-{
-    double s = 0.0;
-    size_t i;
-    if (a->n == 0) {
-        return NAN;
-    }
-    for (i = 0; i < a->n; i++) {
-        s += a->v[i];
-    }
-    return s / (double)a->n;
-}
-
-static double frac_le(const vec_t *a, double th)
-{
-    size_t i;
-    size_t k = 0;
-    if (a->n == 0) {
-        return NAN;
-    }
-    for (i = 0; i < a->n; i++) {
-        k += a->v[i] <= th;
-    }
-    return (double)k / (double)a->n;
 }
 
 /* Everything gathered over the runs of one setting and strategy. */
 typedef struct {
-    vec_t dist;
-    vec_t ed;
-    vec_t ea;
-    vec_t ev;
+    stats_vec_t dist;
+    stats_vec_t ed;
+    stats_vec_t ea;
+    stats_vec_t ev;
     double end_sum;
     long n_runs;
     long predict_only;
@@ -676,14 +620,6 @@ typedef struct {
     emu_link_stats_t link; /* sums over the periods (delay_max_ms: the largest) */
 } acc_t;
 
-static void vec_append(vec_t *a, const vec_t *b)
-{
-    size_t i;
-    for (i = 0; i < b->n; i++) {
-        vec_push(a, b->v[i]);
-    }
-}
-
 static void link_add(emu_link_stats_t *sum, const emu_link_stats_t *x)
 {
     sum->heard += x->heard;
@@ -700,10 +636,11 @@ static void link_add(emu_link_stats_t *sum, const emu_link_stats_t *x)
 /* --pool: add one setting's statistics to the strategy's pooled ones */
 static void acc_merge(acc_t *p, const acc_t *a)
 {
-    vec_append(&p->dist, &a->dist);
-    vec_append(&p->ed, &a->ed);
-    vec_append(&p->ea, &a->ea);
-    vec_append(&p->ev, &a->ev);
+    if (stats_vec_append(&p->dist, &a->dist) != 0 || stats_vec_append(&p->ed, &a->ed) != 0 ||
+        stats_vec_append(&p->ea, &a->ea) != 0 || stats_vec_append(&p->ev, &a->ev) != 0) {
+        fprintf(stderr, PROG ": out of memory\n");
+        exit(1);
+    }
     p->end_sum += a->end_sum;
     p->n_runs += a->n_runs;
     p->predict_only += a->predict_only;
@@ -714,6 +651,15 @@ static void acc_merge(acc_t *p, const acc_t *a)
         fprintf(stderr, PROG ": out of memory\n");
         exit(1);
     }
+}
+
+static void acc_free(acc_t *a)
+{
+    stats_vec_free(&a->dist);
+    stats_vec_free(&a->ed);
+    stats_vec_free(&a->ea);
+    stats_vec_free(&a->ev);
+    emu_follow_free(&a->fol);
 }
 
 static void acc_reset(acc_t *a)
@@ -889,16 +835,14 @@ typedef struct {
     double mean, p50, p90, p99, max;
 } qs_t;
 
-static void quant(vec_t *a, qs_t *q)
+static void quant(stats_vec_t *a, qs_t *q)
 {
-    if (a->n > 0) {
-        qsort(a->v, a->n, sizeof(double), cmp_double);
-    }
-    q->mean = mean(a);
-    q->p50 = pct(a, 50);
-    q->p90 = pct(a, 90);
-    q->p99 = pct(a, 99);
-    q->max = pct(a, 100);
+    stats_vec_sort(a);
+    q->mean = stats_vec_mean(a);
+    q->p50 = stats_vec_pct(a, 50);
+    q->p90 = stats_vec_pct(a, 90);
+    q->p99 = stats_vec_pct(a, 99);
+    q->max = stats_vec_pct(a, 100);
 }
 
 /* A JSON object {"n":..,"mean":..,...} of one error quantity. */
@@ -946,12 +890,12 @@ static void row_figures(const row_t *rw, acc_t *a, figs_t *f)
     if (!rw->feasible) {
         return;
     }
-    f->p_within = frac_le(&a->dist, o->d_th);
+    f->p_within = stats_vec_frac_le(&a->dist, o->d_th);
     f->end_mean = a->end_sum / (double)a->n_runs;
-    f->ed1 = frac_le(&a->ed, 1.0);
-    f->ed15 = frac_le(&a->ed, 1.5);
-    f->ea40 = frac_le(&a->ea, 40.0);
-    f->ev1 = frac_le(&a->ev, 1.0);
+    f->ed1 = stats_vec_frac_le(&a->ed, 1.0);
+    f->ed15 = stats_vec_frac_le(&a->ed, 1.5);
+    f->ea40 = stats_vec_frac_le(&a->ea, 40.0);
+    f->ev1 = stats_vec_frac_le(&a->ev, 1.0);
     f->po = (double)a->predict_only / (double)a->steps;
     f->ch = (double)a->clamp_high / (double)a->steps;
     quant(&a->dist, &f->qd);
@@ -1097,10 +1041,10 @@ static int write_cdf(sb_t *b, const row_t *rw, const acc_t *a, FILE *cdf)
         sb_fnum(b, rw->cd);
         sb_fnum(b, rw->ca);
         sb_fnum(b, q);
-        sb_fnum(b, pct(&a->dist, q));
-        sb_fnum(b, pct(&a->ed, q));
-        sb_fnum(b, pct(&a->ea, q));
-        sb_fnum(b, pct(&a->ev, q));
+        sb_fnum(b, stats_vec_pct(&a->dist, q));
+        sb_fnum(b, stats_vec_pct(&a->ed, q));
+        sb_fnum(b, stats_vec_pct(&a->ea, q));
+        sb_fnum(b, stats_vec_pct(&a->ev, q));
         sb_add(b, "\n");
         if (sb_write(b, cdf) != 0) {
             return -2;
@@ -1443,11 +1387,7 @@ static int write_pooled(emu_t *e)
             cli_write_error(PROG);
             return 1;
         }
-        free(e->pooled[strat].dist.v);
-        free(e->pooled[strat].ed.v);
-        free(e->pooled[strat].ea.v);
-        free(e->pooled[strat].ev.v);
-        emu_follow_free(&e->pooled[strat].fol);
+        acc_free(&e->pooled[strat]);
     }
     return 0;
 }
@@ -1488,11 +1428,7 @@ static int finish(emu_t *e, const struct timespec *t0)
     if (e->spat.n > 0) {
         synth_pattern_free(&e->spat);
     }
-    free(e->acc.dist.v);
-    emu_follow_free(&e->acc.fol);
-    free(e->acc.ed.v);
-    free(e->acc.ea.v);
-    free(e->acc.ev.v);
+    acc_free(&e->acc);
     return 0;
 }
 

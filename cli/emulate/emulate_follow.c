@@ -10,48 +10,19 @@
 
 void emu_follow_reset(emu_follow_t *f, double standoff_m, double dt_s, double vf_max_mps)
 {
-    double *keep = f->settle;
-    size_t cap = f->cap_settle;
+    stats_vec_t keep = f->settle;
     memset(f, 0, sizeof(*f));
     f->settle = keep;
-    f->cap_settle = cap;
+    stats_vec_clear(&f->settle);
     f->standoff_m = standoff_m;
     f->dt_s = dt_s;
     f->vf_max_mps = vf_max_mps;
     f->since = -1;
 }
 
-static int push_settle(emu_follow_t *f, double k)
-{
-    if (f->n_settle == f->cap_settle) {
-        size_t nc = f->cap_settle ? 2 * f->cap_settle : 256;
-        double *q = realloc(f->settle, nc * sizeof(double));
-        if (q == NULL) {
-            return -1;
-        }
-        f->settle = q;
-        f->cap_settle = nc;
-    }
-    f->settle[f->n_settle++] = k;
-    return 0;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a;
-    double y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* the settling times stay sorted (for the percentile of emu_follow_json) */
-static void sort_settle(emu_follow_t *f)
-{
-    qsort(f->settle, f->n_settle, sizeof(double), cmp_d);
-}
-
 static void end_stop(emu_follow_t *f)
 {
-    if (f->in_stop && !f->settled && push_settle(f, (double)f->stop_k) != 0) {
+    if (f->in_stop && !f->settled && stats_vec_push(&f->settle, (double)f->stop_k) != 0) {
         fprintf(stderr, "arrest-emulate: out of memory\n");
         exit(1);
     }
@@ -69,7 +40,7 @@ static void step_stopped(emu_follow_t *f, const emu_step_t *st)
     f->stop_periods++;
     if (!f->settled && st->v_f_cmd_mps == 0.0 && err <= EMU_SETTLE_TOL_M) {
         f->settled = 1;
-        if (push_settle(f, (double)f->stop_k) != 0) {
+        if (stats_vec_push(&f->settle, (double)f->stop_k) != 0) {
             fprintf(stderr, "arrest-emulate: out of memory\n");
             exit(1);
         }
@@ -134,16 +105,13 @@ void emu_follow_end_run(emu_follow_t *f)
         f->in_dark = 0; /* the run ended in the dark: no reacquisition to judge */
     }
     f->since = -1; /* waiting when the run ended: an event not reacquired */
-    sort_settle(f);
+    stats_vec_sort(&f->settle);
 }
 
 int emu_follow_merge(emu_follow_t *p, const emu_follow_t *a)
 {
-    size_t i;
-    for (i = 0; i < a->n_settle; i++) {
-        if (push_settle(p, a->settle[i]) != 0) {
-            return -1;
-        }
+    if (stats_vec_append(&p->settle, &a->settle) != 0) {
+        return -1;
     }
     p->standoff_m = a->standoff_m;
     p->stop_periods += a->stop_periods;
@@ -157,15 +125,13 @@ int emu_follow_merge(emu_follow_t *p, const emu_follow_t *a)
     p->events += a->events;
     p->reacquired += a->reacquired;
     p->max_drift_m = a->max_drift_m > p->max_drift_m ? a->max_drift_m : p->max_drift_m;
-    sort_settle(p);
+    stats_vec_sort(&p->settle);
     return 0;
 }
 
 void emu_follow_free(emu_follow_t *f)
 {
-    free(f->settle);
-    f->settle = NULL;
-    f->n_settle = f->cap_settle = 0;
+    stats_vec_free(&f->settle);
 }
 
 /* a fraction, or null when there is nothing to divide by */
@@ -193,16 +159,14 @@ void emu_follow_json(const emu_follow_t *f, char *buf, size_t len)
     if (f->stop_periods == 0) {
         n += (size_t)snprintf(buf + n, len - n, ",\"stopped\":null");
     } else {
-        /* nearest rank, as the distance percentiles */
-        size_t k = (size_t)ceil(0.9 * (double)f->n_settle);
-        k = k < 1 ? 1 : k;
-        snprintf(p90, sizeof(p90), f->n_settle ? "%.6g" : "null",
-                 f->n_settle ? f->settle[k - 1] : 0.0);
+        /* nearest rank, as the distance percentiles (settle is sorted) */
+        snprintf(p90, sizeof(p90), f->settle.n ? "%.6g" : "null",
+                 f->settle.n ? stats_vec_pct(&f->settle, 90) : 0.0);
         n += (size_t)snprintf(buf + n, len - n,
                               ",\"stopped\":{\"periods\":%ld,\"events\":%lu,"
                               "\"settle_periods_p90\":%s,\"within_0.3m_frac\":%s,"
                               "\"v_cmd_zero_frac\":%s,\"turn_gt45_frac\":%s}",
-                              f->stop_periods, (unsigned long)f->n_settle, p90,
+                              f->stop_periods, (unsigned long)f->settle.n, p90,
                               frac(a, sizeof(a), f->within, f->after),
                               frac(b, sizeof(b), f->v_zero, f->after),
                               frac(c, sizeof(c), f->turn45, f->after));

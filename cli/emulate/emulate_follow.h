@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "emulate_sim.h"
+#include "stats.h"
 
 #define EMU_SETTLE_TOL_M 0.3 /* |d - d*| of a settled TrackBot */
 #define EMU_REACQ_PERIODS 5  /* reacquired within this many periods of the beacons' return */
@@ -20,9 +21,7 @@ typedef struct {
     double vf_max_mps;
     /* Leader stopped */
     long stop_periods;
-    double *settle;   /* periods to settle, one per stop (censored at the stop's length) */
-    size_t n_settle;
-    size_t cap_settle;
+    stats_vec_t settle; /* periods to settle, one per stop (censored at the stop's length) */
     long after;       /* stop periods from the settling one on */
     long within;      /* ... with |d - d*| <= EMU_SETTLE_TOL_M */
     long v_zero;      /* ... with a zero speed command */

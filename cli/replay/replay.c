@@ -123,11 +123,117 @@ typedef struct {
 } opts_t;
 
 
+enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
+       O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
+       O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS, O_PAPER, O_STANDOFF };
+
+/* One option c (its argument optarg) into o; argv for the message of an unknown one. */
+static void parse_one(opts_t *o, int c, char **argv)
+{
+    char why[300];
+    switch (c) {
+    case 'h':
+        help();
+        break;
+    case 'V':
+        printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
+               ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+        exit(0);
+    case O_PATTERN: o->pattern = optarg; break;
+    case O_CALIB: o->calib = optarg; break;
+    case O_D0:
+        o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_d0 = 1;
+        break;
+    case O_PREF:
+        o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
+        o->have_pref = 1;
+        break;
+    case O_ETA:
+        o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_eta = 1;
+        break;
+    case O_METHOD:
+        o->aoa.method = cli_parse_method(PROG, optarg);
+        break;
+    case O_METRIC:
+        if (strcmp(optarg, "l2") == 0) {
+            o->aoa.metric = ARREST_METRIC_L2SQ;
+        } else if (strcmp(optarg, "l1") == 0) {
+            o->aoa.metric = ARREST_METRIC_L1;
+        } else {
+            usage_error("--metric: '%s' is not l2 or l1", optarg);
+        }
+        break;
+    case O_REFINE: o->aoa.refine = 1; break;
+    case O_COMP: o->compensate = 1; break;
+    case O_STRATEGY:
+        o->strategy = cli_parse_strategy(PROG, optarg);
+        break;
+    case O_DT:
+        o->dt = cli_real_opt(PROG, "dt", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_dt = 1;
+        break;
+    case O_VL:
+        o->vl = cli_real_opt(PROG, "vl-max", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_vl = 1;
+        break;
+    case O_VF:
+        o->vf = cli_real_opt(PROG, "vf-max", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_vf = 1;
+        break;
+    case O_MPC: o->mpc = 1; break;
+    case O_PAPER: o->paper = 1; break;
+    case O_STANDOFF:
+        o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, 0, ARREST_D_LIMIT_M);
+        o->have_standoff = 1;
+        break;
+    case O_SEED:
+        o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L);
+        break;
+    case O_FORMAT:
+        o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
+        break;
+    case O_TRUTH: o->truth = 1; break;
+    case O_RATE:
+        /* 0: no pacing; else at least a thousandth of real time (1/rate stays a time) */
+        o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 0, 1e6);
+        if (o->rate > 0 && o->rate < 1e-3) {
+            usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", optarg);
+        }
+        break;
+    case O_LOOP: o->loop = 1; break;
+    case O_START: o->start = cli_real_opt(PROG, "start", optarg, 0.0, 0, CLI_NO_MAX); break;
+    case O_DURATION:
+        o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
+        o->have_duration = 1;
+        break;
+    case O_PROGRESS: o->progress = 1; break;
+    case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
+    case O_PLOTOUT: o->plot_out = optarg; break;
+    case O_NOTURNS: o->no_turns = 1; break;
+    case '?':
+    default:
+        /* ---- publishing: options of cli/publish/publish.h ---- */
+        if (c != '?') {
+            int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
+            if (prc < 0) {
+                usage_error("%s", why);
+            }
+            if (prc == 0) {
+                break;
+            }
+        }
+        /* ---- end publishing ---- */
+        if (optopt != 0) {
+            usage_error("option '-%c' is unknown or needs an argument", optopt);
+        }
+        usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
+    }
+}
+
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
-           O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
-           O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS, O_PAPER, O_STANDOFF };
     static const struct option lo[] = {
         { "pattern", required_argument, NULL, O_PATTERN }, { "d0", required_argument, NULL, O_D0 },
         { "pref", required_argument, NULL, O_PREF },       { "eta", required_argument, NULL, O_ETA },
@@ -159,105 +265,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     o->progress = isatty(STDERR_FILENO);
     opterr = 0;
     while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
-        switch (c) {
-        case 'h':
-            help();
-            break;
-        case 'V':
-            printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
-                   ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
-            exit(0);
-        case O_PATTERN: o->pattern = optarg; break;
-        case O_CALIB: o->calib = optarg; break;
-        case O_D0:
-            o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_d0 = 1;
-            break;
-        case O_PREF:
-            o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
-            o->have_pref = 1;
-            break;
-        case O_ETA:
-            o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_eta = 1;
-            break;
-        case O_METHOD:
-            o->aoa.method = cli_parse_method(PROG, optarg);
-            break;
-        case O_METRIC:
-            if (strcmp(optarg, "l2") == 0) {
-                o->aoa.metric = ARREST_METRIC_L2SQ;
-            } else if (strcmp(optarg, "l1") == 0) {
-                o->aoa.metric = ARREST_METRIC_L1;
-            } else {
-                usage_error("--metric: '%s' is not l2 or l1", optarg);
-            }
-            break;
-        case O_REFINE: o->aoa.refine = 1; break;
-        case O_COMP: o->compensate = 1; break;
-        case O_STRATEGY:
-            o->strategy = cli_parse_strategy(PROG, optarg);
-            break;
-        case O_DT:
-            o->dt = cli_real_opt(PROG, "dt", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_dt = 1;
-            break;
-        case O_VL:
-            o->vl = cli_real_opt(PROG, "vl-max", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_vl = 1;
-            break;
-        case O_VF:
-            o->vf = cli_real_opt(PROG, "vf-max", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_vf = 1;
-            break;
-        case O_MPC: o->mpc = 1; break;
-        case O_PAPER: o->paper = 1; break;
-        case O_STANDOFF:
-            o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, 0, ARREST_D_LIMIT_M);
-            o->have_standoff = 1;
-            break;
-        case O_SEED:
-            o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L);
-            break;
-        case O_FORMAT:
-            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
-            break;
-        case O_TRUTH: o->truth = 1; break;
-        case O_RATE:
-            /* 0: no pacing; else at least a thousandth of real time (1/rate stays a time) */
-            o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 0, 1e6);
-            if (o->rate > 0 && o->rate < 1e-3) {
-                usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", optarg);
-            }
-            break;
-        case O_LOOP: o->loop = 1; break;
-        case O_START: o->start = cli_real_opt(PROG, "start", optarg, 0.0, 0, CLI_NO_MAX); break;
-        case O_DURATION:
-            o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_duration = 1;
-            break;
-        case O_PROGRESS: o->progress = 1; break;
-        case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
-        case O_PLOTOUT: o->plot_out = optarg; break;
-        case O_NOTURNS: o->no_turns = 1; break;
-        case '?':
-        default:
-            /* ---- publishing: options of cli/publish/publish.h ---- */
-            if (c != '?') {
-                int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
-                if (prc < 0) {
-                    usage_error("%s", why);
-                }
-                if (prc == 0) {
-                    break;
-                }
-            }
-            /* ---- end publishing ---- */
-            if (optopt != 0) {
-                usage_error("option '-%c' is unknown or needs an argument", optopt);
-            }
-            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
-        }
+        parse_one(o, c, argv);
     }
     if (optind != argc - 1) {
         usage_error(optind >= argc ? "missing TRACE argument" : "more than one TRACE argument");
