@@ -68,6 +68,7 @@ deps:
 include mk/gains.mk
 include mk/synth.mk
 include mk/emulate.mk
+include mk/sil.mk
 include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk

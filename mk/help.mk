@@ -44,6 +44,8 @@ help:
 	'  test-emulate-link    arrest-emulate --link-loss: reception-time binning holds, arrival degrades' \
 	'  cross, test-target   Cortex-M3 cross build with its budget; known answers under QEMU' \
 	'  test-ports-host      the ports'"'"' host-side tools' \
+	'  sil, test-sil-faults the controller'"'"'s logic in the loop with a simulated radio MCU and the' \
+	'                       emulator'"'"'s world (docs/firmware.md); its fault tests' \
 	'Long runs (not in make test)' \
 	'  fuzz, fuzz-long, fuzz-build   libFuzzer targets (docs/reliability.md)' \
 	'  soak, load           long fault and load runs' \

@@ -21,26 +21,30 @@ typedef struct {
     double v;      /* speed over the current period, m/s */
 } agent_t;
 
-/* The Leader's heading and speed for the period that starts now (k >= 1): three uniforms every
- * period, whatever is decided, so the path depends on the seed only. */
-static void plan_leader(const emu_setup_t *s, agent_t *l, synth_rng_t *rng)
+void emu_leader_plan(const emu_setup_t *s, double *h_deg, double *v, synth_rng_t *rng)
 {
     double u1 = synth_rng_uniform(rng);
     double u2 = synth_rng_uniform(rng);
     double u3 = synth_rng_uniform(rng);
     if (s->leader_static) {
-        l->v = 0.0;
+        *v = 0.0;
         return;
     }
     if (s->leader == EMU_LEADER_STRAIGHT) {
         return;
     }
     if (u1 < s->leader_reverse_prob) {
-        l->h_deg = synth_wrap_deg(l->h_deg + 180.0);
+        *h_deg = synth_wrap_deg(*h_deg + 180.0);
     } else if (u1 < s->leader_reverse_prob + s->leader_turn_prob) {
-        l->h_deg = synth_wrap_deg(l->h_deg + (2.0 * u2 - 1.0) * s->leader_max_turn_deg);
-        l->v = s->vl_max_mps * (s->leader_speed_min_frac + u3 * (1.0 - s->leader_speed_min_frac));
+        *h_deg = synth_wrap_deg(*h_deg + (2.0 * u2 - 1.0) * s->leader_max_turn_deg);
+        *v = s->vl_max_mps * (s->leader_speed_min_frac + u3 * (1.0 - s->leader_speed_min_frac));
     }
+}
+
+/* The Leader's heading and speed for the period that starts now (k >= 1). */
+static void plan_leader(const emu_setup_t *s, agent_t *l, synth_rng_t *rng)
+{
+    emu_leader_plan(s, &l->h_deg, &l->v, rng);
 }
 
 /* --leader stopgo: phases of 10-30 s of the random path and stops of 5-20 s, from their own

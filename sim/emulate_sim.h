@@ -19,6 +19,7 @@
 #include "link_delay.h"
 #include "synth_model.h"
 #include "synth_pattern.h"
+#include "synth_rng.h"
 
 #define EMU_MAX_DIST 64
 
@@ -114,6 +115,14 @@ typedef struct {
     /** set to nonzero (e.g. by a signal handler) to stop early; NULL: never */
     const volatile sig_atomic_t *stop;
 } emu_setup_t;
+
+/**
+ * @brief The Leader's heading and speed for the period that starts now (docs/emulation.md,
+ *        "Leader path"): three uniform draws whatever is decided, so that the path depends on the
+ *        seed only. Uses vl_max_mps, leader_static, leader (straight keeps both),
+ *        leader_reverse_prob, leader_turn_prob, leader_max_turn_deg, leader_speed_min_frac.
+ */
+void emu_leader_plan(const emu_setup_t *s, double *h_deg, double *v, synth_rng_t *rng);
 
 /** What one period did: the truth at the scan, the tracker's view, the command. */
 typedef struct {

@@ -67,7 +67,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ARREST_ROOT}/ar
 # The library's C sources are compiled as part of the executable: mbed-os is an INTERFACE
 # library whose sources and CPU flags reach every target that links it, so a separate static
 # library would compile mbed-os a second time.
-add_executable(${APP_TARGET} main.cpp ${ARREST_SRC})
+add_executable(${APP_TARGET} main.cpp controller.c ${ARREST_SRC})
 target_include_directories(${APP_TARGET} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARREST_ROOT}/include)
 target_compile_definitions(${APP_TARGET} PRIVATE ARREST_GAINS_PROTOTYPE)
 if(ARREST_PATTERN_HEADER)

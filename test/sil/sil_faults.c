@@ -1,0 +1,332 @@
+/*
+ * The software-in-the-loop fault tests (sil_faults.h). Each brings the closed loop (seed `seed`,
+ * the study's settings) to steady following, injects one fault and checks the controller's
+ * answer on what the world sees: the motor duties at the L298N, the steps at the EasyDriver,
+ * the decisions' sweeps. Where a safety mechanism is under test, the same fault is run once more
+ * without it, to show that the check can fail.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sil_faults.h"
+
+/* Decisions made before a fault: steady following. */
+#define WARMUP 10u
+
+typedef struct {
+    sil_rig_t g;
+    emu_setup_t leader;
+    synth_config_t chan;
+    synth_pattern_t spat;
+} fx_t;
+
+static int fx_init(fx_t *f, const sil_params_t *p, uint64_t seed, int log)
+{
+    memset(&f->leader, 0, sizeof(f->leader));
+    f->leader.init_dist_m = 3.0;
+    f->leader.leader_speed_min_frac = 0.5;
+    f->leader.leader_turn_prob = 0.3;
+    f->leader.leader_max_turn_deg = 90.0;
+    f->leader.leader_reverse_prob = 0.05;
+    if (synth_pattern_model(&f->spat) != 0) {
+        return -1;
+    }
+    f->g.log = log ? stderr : NULL;
+    if (sil_rig_init(&f->g, p, seed, &f->leader, &f->chan, &f->spat) != 0) {
+        synth_pattern_free(&f->spat);
+        return -1;
+    }
+    return 0;
+}
+
+static void fx_free(fx_t *f)
+{
+    synth_pattern_free(&f->spat);
+}
+
+/* Run to the next forward pulse after the warm-up (motors on in the translation phase). */
+static int to_translation(sil_rig_t *g)
+{
+    uint32_t t_end = g->t_ms + 120000u;
+    sil_rig_run(g, WARMUP, 120000u);
+    while (g->t_ms < t_end) {
+        sil_rig_tick(g);
+        if (g->ctl.cycle.phase == ARREST_CYCLE_TRANSLATE && !sil_rig_motors_off(g) &&
+            g->ctl.cycle.t_motor_ms + 50u < g->t_ms - g->boot_ms) {
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* Run to the middle of a scan after the warm-up. */
+static int to_mid_scan(sil_rig_t *g, uint16_t slot)
+{
+    uint32_t t_end = g->t_ms + 120000u;
+    sil_rig_run(g, WARMUP, 120000u);
+    while (g->t_ms < t_end) {
+        sil_rig_tick(g);
+        if (g->ctl.cycle.phase == ARREST_CYCLE_SCAN && g->ctl.cycle.scan.slot == slot) {
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* Ticks until the motors are off; returns the time they went off (0: not within max_ms). */
+static uint32_t until_off(sil_rig_t *g, uint32_t max_ms)
+{
+    uint32_t t_end = g->t_ms + max_ms;
+    while (g->t_ms < t_end) {
+        sil_rig_tick(g);
+        if (sil_rig_motors_off(g)) {
+            return g->t_ms;
+        }
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- link cut */
+
+/* The serial line goes dead during a forward pulse: duty 0 within 300 ms; nothing moves while
+ * it stays dead (5 s); once it is back, decisions with full sweeps resume within 2 periods. */
+static int fault_link_cut(const sil_params_t *p, uint64_t seed, int log)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    uint32_t t_cut;
+    uint32_t t_off;
+    uint32_t d0;
+    int moved;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return 1;
+    }
+    g = &f->g;
+    ok = to_translation(g) == 0;
+    t_cut = g->t_ms;
+    g->line_cut = 1;
+    t_off = until_off(g, 2000u);
+    ok = ok && t_off != 0u && t_off - t_cut <= 300u;
+    sil_rig_run(g, UINT32_MAX, 5000u);
+    moved = g->st.motors_last_on_ms > t_off;
+    ok = ok && !moved && g->ctl.cycle.link_stops >= 1u;
+    g->line_cut = 0;
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 2u, 30000u);
+    ok = ok && g->st.decisions == d0 + 2u && g->st.n_valid[d0 + 1u] >= ARREST_SWEEP_BINS / 2u;
+    printf("{\"fault\": \"link-cut\", \"seed\": %llu, \"cut_at_ms\": %u, \"motors_off_after_ms\": "
+           "%u, \"limit_ms\": 300, \"link_stops\": %u, \"moved_while_cut\": %s, "
+           "\"samples_2nd_period_after\": %u, \"passed\": %s}\n",
+           (unsigned long long)seed, (unsigned)t_cut, (unsigned)(t_off - t_cut),
+           (unsigned)g->ctl.cycle.link_stops, moved ? "true" : "false",
+           (unsigned)(g->st.decisions >= d0 + 2u ? g->st.n_valid[d0 + 1u] : 0u),
+           ok ? "true" : "false");
+    fx_free(f);
+    free(f);
+    return ok ? 0 : 1;
+}
+
+/* ---------------------------------------------------------------- main loop hang */
+
+/* The main loop hangs during a forward pulse (the PWM hardware keeps its duty): the watchdog
+ * resets the MCU, which stops the motors, within its timeout; the controller comes up again and
+ * decides again. Without the watchdog the motors still run 2 s later (the check can fail). */
+static int hang_once(const sil_params_t *p, uint64_t seed, int log, uint32_t *off_after,
+                     int *recovered)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    uint32_t t_hang;
+    uint32_t t_off;
+    uint32_t d0;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return -1;
+    }
+    g = &f->g;
+    ok = to_translation(g) == 0;
+    t_hang = g->t_ms;
+    g->hung = 1;
+    t_off = until_off(g, 2000u);
+    *off_after = t_off != 0u ? t_off - t_hang : UINT32_MAX;
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 2u, 30000u);
+    *recovered = g->st.wdt_resets == 1u && g->st.decisions == d0 + 2u &&
+                 g->st.n_valid[d0 + 1u] >= ARREST_SWEEP_BINS / 2u;
+    fx_free(f);
+    free(f);
+    return ok ? 0 : -1;
+}
+
+static int fault_hang(const sil_params_t *p, uint64_t seed, int log)
+{
+    sil_params_t q = *p;
+    uint32_t off = 0;
+    uint32_t off_nowdt = 0;
+    int rec = 0;
+    int rec_nowdt = 0;
+    int ok = hang_once(p, seed, log, &off, &rec) == 0 && off <= p->watchdog_ms + 1u && rec;
+    q.watchdog_ms = 0;
+    ok = ok && hang_once(&q, seed, log, &off_nowdt, &rec_nowdt) == 0 && off_nowdt == UINT32_MAX;
+    printf("{\"fault\": \"hang\", \"seed\": %llu, \"watchdog_ms\": %u, "
+           "\"motors_off_after_ms\": %u, "
+           "\"rebooted_and_deciding\": %s, \"without_watchdog_motors_off_within_2s\": %s, "
+           "\"passed\": %s}\n",
+           (unsigned long long)seed, (unsigned)p->watchdog_ms, (unsigned)off,
+           rec ? "true" : "false", off_nowdt != UINT32_MAX ? "true" : "false",
+           ok ? "true" : "false");
+    return ok ? 0 : 1;
+}
+
+/* ---------------------------------------------------------------- radio reset */
+
+/* The radio MCU resets in the middle of a scan (its clock starts again from another origin, its
+ * link from sequence 0, its queue empty): within 2 periods a decision again has a full sweep,
+ * binned by reception time. */
+static int fault_radio_reset(const sil_params_t *p, uint64_t seed, int log)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    uint32_t d0;
+    uint32_t n_after[2] = { 0, 0 };
+    uint32_t timed = 0;
+    uint32_t normal;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return 1;
+    }
+    g = &f->g;
+    ok = to_mid_scan(g, ARREST_SWEEP_BINS / 2u) == 0;
+    normal = g->st.n_valid[g->st.decisions - 1u];
+    sil_radio_reset(&g->radio, 5000u);
+    d0 = g->st.decisions;
+    while (g->st.decisions < d0 + 2u && g->t_ms < 200000u) {
+        uint32_t d = g->st.decisions;
+        sil_rig_tick(g);
+        if (g->st.decisions != d) {
+            n_after[d - d0] = g->st.n_valid[d];
+            timed = g->ctl.cycle.scan.timed;
+        }
+    }
+    /* the 2nd decision after the reset: at least 80 % of the sweep before it, all timed */
+    ok = ok && g->st.decisions == d0 + 2u && 5u * n_after[1] >= 4u * normal &&
+         timed >= n_after[1] && g->ctl.radio_restarts == 1u && g->ctl.cycle.clock.valid;
+    printf("{\"fault\": \"radio-reset\", \"seed\": %llu, \"samples_before\": %u, "
+           "\"samples_1st_after\": %u, \"samples_2nd_after\": %u, \"timed_2nd_after\": %u, "
+           "\"radio_restarts_seen\": %u, \"passed\": %s}\n",
+           (unsigned long long)seed, (unsigned)normal, (unsigned)n_after[0],
+           (unsigned)n_after[1], (unsigned)timed, (unsigned)g->ctl.radio_restarts,
+           ok ? "true" : "false");
+    fx_free(f);
+    free(f);
+    return ok ? 0 : 1;
+}
+
+/* ---------------------------------------------------------------- late stepper */
+
+/* The loop stalls 200 ms in the middle of a revolution (below the watchdog's timeout): no burst
+ * of steps (one per millisecond at most, none closer than the step-rate limit allows), the bins
+ * passed late are marked missing and empty in the decided sweep. Without the limit the steps
+ * due go out in one burst (the check can fail). */
+static int late_once(const sil_params_t *p, uint64_t seed, int log, uint32_t max_hz,
+                     uint32_t *burst, uint32_t *gap, uint32_t *skipped, int *empty_ok)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    uint32_t d0;
+    uint32_t k;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return -1;
+    }
+    g = &f->g;
+    g->set.cycle.max_step_hz = max_hz;
+    g->ctl.cycle.scan.cfg.max_step_hz = max_hz;
+    ok = to_mid_scan(g, ARREST_SWEEP_BINS / 4u) == 0;
+    g->st.max_steps_ms = 0;
+    g->st.min_step_gap_ms = UINT32_MAX;
+    g->hung = 1;
+    sil_rig_run(g, UINT32_MAX, 200u);
+    g->hung = 0;
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 1u, 10000u);
+    *burst = g->st.max_steps_ms;
+    *gap = g->st.min_step_gap_ms;
+    *skipped = g->ctl.cycle.scan.skipped;
+    *empty_ok = 1;
+    for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+        if (((g->ctl.cycle.scan.skip[k / 8u] >> (k % 8u)) & 1u) && g->ctl.cycle.sweep.count[k]) {
+            *empty_ok = 0;
+        }
+    }
+    ok = ok && g->st.decisions == d0 + 1u && g->st.wdt_resets == 0u;
+    fx_free(f);
+    free(f);
+    return ok ? 0 : -1;
+}
+
+static int fault_late_stepper(const sil_params_t *p, uint64_t seed, int log)
+{
+    sil_params_t q = *p;
+    uint32_t burst = 0, gap = 0, skipped = 0, burst0 = 0, gap0 = 0, skipped0 = 0;
+    uint32_t burst1 = 0, gap1 = 0, skipped1 = 0;
+    int empty = 0, empty0 = 0, empty1 = 0;
+    int ok;
+    /* the prototype's 2 s revolution (10 ms per step): the limit lets the scan catch up, the
+     * bins it passes in under half a slot are missing */
+    q.scan_ms = 2000u;
+    q.rotate_ms = 2000u;
+    q.translate_ms = 2000u;
+    ok = late_once(&q, seed, log, 400u, &burst, &gap, &skipped, &empty) == 0 && burst == 1u &&
+         gap >= 1000u / 400u && skipped >= 20u && empty;
+    ok = late_once(&q, seed, log, 0u, &burst0, &gap0, &skipped0, &empty0) == 0 && burst0 > 1u &&
+         ok;
+    /* the study's 600 ms revolution (3 ms per step, 333 steps/s): 400 steps/s cannot catch up
+     * at 1 ms polls, the revolution ends late instead, still without a burst */
+    ok = late_once(p, seed, log, 400u, &burst1, &gap1, &skipped1, &empty1) == 0 &&
+         burst1 == 1u && gap1 >= 1000u / 400u && empty1 && ok;
+    printf("{\"fault\": \"late-stepper\", \"seed\": %llu, \"late_ms\": 200, \"max_step_hz\": 400, "
+           "\"scan_2000ms\": {\"max_steps_per_ms\": %u, \"min_step_gap_ms\": %u, "
+           "\"bins_missing\": %u, \"missing_bins_empty\": %s, "
+           "\"without_limit_max_steps_per_ms\": %u}, \"scan_%ums\": {\"max_steps_per_ms\": %u, "
+           "\"min_step_gap_ms\": %u, \"bins_missing\": %u}, \"passed\": %s}\n",
+           (unsigned long long)seed, (unsigned)burst, (unsigned)gap, (unsigned)skipped,
+           empty ? "true" : "false", (unsigned)burst0, (unsigned)p->scan_ms, (unsigned)burst1,
+           (unsigned)gap1, (unsigned)skipped1, ok ? "true" : "false");
+    return ok ? 0 : 1;
+}
+
+int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int log)
+{
+    int all = strcmp(name, "all") == 0;
+    int known = 0;
+    int bad = 0;
+    if (all || strcmp(name, "link-cut") == 0) {
+        known = 1;
+        bad |= fault_link_cut(p, seed, log);
+    }
+    if (all || strcmp(name, "hang") == 0) {
+        known = 1;
+        bad |= fault_hang(p, seed, log);
+    }
+    if (all || strcmp(name, "radio-reset") == 0) {
+        known = 1;
+        bad |= fault_radio_reset(p, seed, log);
+    }
+    if (all || strcmp(name, "late-stepper") == 0) {
+        known = 1;
+        bad |= fault_late_stepper(p, seed, log);
+    }
+    if (!known) {
+        fprintf(stderr, "arrest-sil: unknown fault '%s' (link-cut, hang, radio-reset, "
+                        "late-stepper, all)\n", name);
+        return 2;
+    }
+    return bad;
+}
