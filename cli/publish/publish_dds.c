@@ -619,23 +619,9 @@ void publish_dds_sub_close(void *sv)
 
 #else /* !ARREST_MW_DDS: stub */
 
-static void *none(char *err, size_t n)
-{
-    snprintf(err, n, "this build has no Cyclone DDS; install %s and rebuild (make tools)",
-             PUBLISH_DDS_PACKAGES);
-    return NULL;
-}
+#include "publish_stub.h"
 
-int publish_dds_available(void)
-{
-    return 0;
-}
-
-void *publish_dds_open(const publish_opts_t *o, char *err, size_t n)
-{
-    (void)o;
-    return none(err, n);
-}
+PUBLISH_STUBS(dds, "Cyclone DDS", PUBLISH_DDS_PACKAGES)
 
 long publish_dds_wait_readers(void *h, long readers, double timeout_s)
 {
@@ -643,22 +629,6 @@ long publish_dds_wait_readers(void *h, long readers, double timeout_s)
     (void)readers;
     (void)timeout_s;
     return 0;
-}
-
-int publish_dds_estimate(void *h, const publish_estimate_t *m, char *err, size_t n)
-{
-    (void)h;
-    (void)m;
-    none(err, n);
-    return -1;
-}
-
-int publish_dds_sweep(void *h, const publish_sweep_t *m, char *err, size_t n)
-{
-    (void)h;
-    (void)m;
-    none(err, n);
-    return -1;
 }
 
 int publish_dds_close(void *h, double timeout_s, double linger_s, char *err, size_t n)
@@ -669,28 +639,6 @@ int publish_dds_close(void *h, double timeout_s, double linger_s, char *err, siz
     (void)err;
     (void)n;
     return 0;
-}
-
-void *publish_dds_sub_open(const publish_opts_t *o, char *err, size_t n)
-{
-    (void)o;
-    return none(err, n);
-}
-
-long publish_dds_sub_poll(void *s, double timeout_s, const publish_sink_t *sink, int *stop,
-                          char *err, size_t n)
-{
-    (void)s;
-    (void)timeout_s;
-    (void)sink;
-    (void)stop;
-    none(err, n);
-    return -1;
-}
-
-void publish_dds_sub_close(void *s)
-{
-    (void)s;
 }
 
 #endif /* ARREST_MW_DDS */

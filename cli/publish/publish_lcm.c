@@ -465,39 +465,9 @@ long publish_lcm_log_read(const char *path, const publish_opts_t *o, const publi
 
 #else /* !ARREST_MW_LCM: stub */
 
-static void *none(char *err, size_t n)
-{
-    snprintf(err, n, "this build has no LCM; install %s and rebuild (make tools)",
-             PUBLISH_LCM_PACKAGES);
-    return NULL;
-}
+#include "publish_stub.h"
 
-int publish_lcm_available(void)
-{
-    return 0;
-}
-
-void *publish_lcm_open(const publish_opts_t *o, char *err, size_t n)
-{
-    (void)o;
-    return none(err, n);
-}
-
-int publish_lcm_estimate(void *h, const publish_estimate_t *m, char *err, size_t n)
-{
-    (void)h;
-    (void)m;
-    none(err, n);
-    return -1;
-}
-
-int publish_lcm_sweep(void *h, const publish_sweep_t *m, char *err, size_t n)
-{
-    (void)h;
-    (void)m;
-    none(err, n);
-    return -1;
-}
+PUBLISH_STUBS(lcm, "LCM", PUBLISH_LCM_PACKAGES)
 
 int publish_lcm_close(void *h, char *err, size_t n)
 {
@@ -505,28 +475,6 @@ int publish_lcm_close(void *h, char *err, size_t n)
     (void)err;
     (void)n;
     return 0;
-}
-
-void *publish_lcm_sub_open(const publish_opts_t *o, char *err, size_t n)
-{
-    (void)o;
-    return none(err, n);
-}
-
-long publish_lcm_sub_poll(void *s, double timeout_s, const publish_sink_t *sink, int *stop,
-                          char *err, size_t n)
-{
-    (void)s;
-    (void)timeout_s;
-    (void)sink;
-    (void)stop;
-    none(err, n);
-    return -1;
-}
-
-void publish_lcm_sub_close(void *s)
-{
-    (void)s;
 }
 
 void publish_lcm_feed(void *s, uint64_t sender, const uint8_t *d, size_t n,
