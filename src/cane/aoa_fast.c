@@ -145,65 +145,78 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
     return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
 }
 
-/* The costs of one bearing from the packed sample records. The records come in groups (clusters of
- * one length L_m, ascending); T_m, the running sum of (2 r' - g)^2 up to the end of group m, gives
- * eq. (9)'s cost c1 = T_M and eq. (10)'s c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with
- * dw[m] = w_m - w_(m+1) >= 0 (w_(M+1) = 0), one multiply per group (skipped when dw is NULL).
- * A record is (-r') << 16 | offset with r' in 1/128 dB, and gb the pattern row of the bearing, so
- * e = gb[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31 (the L1 metric sums
- * |e| instead, in 1/256 dB). Unrolled by four with
+/* The costs of two neighbouring bearings b, b + 1 from the packed sample records (one pass over
+ * the records serves both: each record is loaded and unpacked once, and the per-group work is
+ * shared). The records come in groups (clusters of one length L_m, ascending); T_m, the running
+ * sum of (2 r' - g)^2 up to the end of group m, gives eq. (9)'s cost c1 = T_M and eq. (10)'s
+ * c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with dw[m] = w_m - w_(m+1) >= 0
+ * (w_(M+1) = 0), one multiply per group and bearing (skipped when dw is NULL). A record is
+ * (-r') << 16 | offset with r' in 1/128 dB, and g0 the pattern row of bearing b (g0 + 1 that of
+ * b + 1; g_q holds the pattern twice, so b + 1 = N reads inside it), so
+ * e = g0[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31. Unrolled by four with
  * each group's remainder entered in the middle of the loop (Duff's device): the compiler at -Os
  * would not unroll, and a remainder loop per group costs more than the group's samples when the
- * clusters are short. */
+ * clusters are short. c[0], c[1]: c1, c2 of b; c[2], c[3]: those of b + 1. */
+#define AOA_STEP2()                                                \
+    do {                                                           \
+        uint32_t r_ = *p++;                                        \
+        uint32_t o_ = r_ & 0xFFFFu;                                \
+        int32_t n_ = (int32_t)(r_ >> 15);                          \
+        int32_t e0_ = g0[o_] + n_;                                 \
+        int32_t e1_ = g1[o_] + n_;                                 \
+        t0 += (int64_t)e0_ * e0_;                                  \
+        t1 += (int64_t)e1_ * e1_;                                  \
+    } while (0)
+
+static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
+                                   const uint32_t *dw, uint32_t ncls, int64_t c[4])
+{
+    const int16_t *g1 = g0 + 1;
+    const uint32_t *p = rec;
+    int64_t t0 = 0;
+    int64_t t1 = 0;
+    uint32_t m;
+    c[1] = 0;
+    c[3] = 0;
+    for (m = 0; m < ncls; m++) {
+        uint32_t n = cnt[m]; /* >= 1: a group is never empty */
+        const uint32_t *end = p + n;
+        switch (n & 3u) {
+        case 0:
+            do {
+                AOA_STEP2();
+                /* fall through */
+            case 3:
+                AOA_STEP2();
+                /* fall through */
+            case 2:
+                AOA_STEP2();
+                /* fall through */
+            case 1:
+                AOA_STEP2();
+            } while (p != end);
+            break;
+        default:
+            break;
+        }
+        if (dw != NULL) {
+            /* through memory: the unrolled loop above needs every register */
+            c[1] = (int64_t)((uint64_t)c[1] + (uint64_t)t0 * dw[m]);
+            c[3] = (int64_t)((uint64_t)c[3] + (uint64_t)t1 * dw[m]);
+        }
+    }
+    c[0] = t0;
+    c[2] = t1;
+}
+#undef AOA_STEP2
+
 #define AOA_STEP(TERM)                                            \
     do {                                                          \
         uint32_t r_ = *p++;                                       \
         int32_t e_ = gb[r_ & 0xFFFFu] + (int32_t)(r_ >> 15);      \
         t += TERM(e_);                                            \
     } while (0)
-#define AOA_SQ(e) ((int64_t)(e) * (e))
 #define AOA_ABS(e) ((int64_t)((e) < 0 ? -(e) : (e)))
-
-/* the function for one per-sample distance D(e): costs_at for e^2, costs_at_l1 for |e| */
-#define AOA_COSTS_AT(NAME, TERM)                                                                  \
-    static AOA_NOINLINE void NAME(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,     \
-                                  const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)    \
-    {                                                                                             \
-        const uint32_t *p = rec;                                                                  \
-        int64_t t = 0;                                                                            \
-        uint64_t a2 = 0;                                                                          \
-        uint32_t m;                                                                               \
-        for (m = 0; m < ncls; m++) {                                                              \
-            uint32_t n = cnt[m]; /* >= 1: a group is never empty */                               \
-            uint32_t it = (n + 3u) / 4u;                                                          \
-            switch (n & 3u) {                                                                     \
-            case 0:                                                                               \
-                do {                                                                              \
-                    AOA_STEP(TERM);                                                               \
-                    /* fall through */                                                            \
-                case 3:                                                                           \
-                    AOA_STEP(TERM);                                                               \
-                    /* fall through */                                                            \
-                case 2:                                                                           \
-                    AOA_STEP(TERM);                                                               \
-                    /* fall through */                                                            \
-                case 1:                                                                           \
-                    AOA_STEP(TERM);                                                               \
-                } while (--it > 0);                                                               \
-                break;                                                                            \
-            default:                                                                              \
-                break;                                                                            \
-            }                                                                                     \
-            if (dw != NULL) {                                                                     \
-                a2 += (uint64_t)t * dw[m];                                                        \
-            }                                                                                     \
-        }                                                                                         \
-        *c1 = t;                                                                                  \
-        *c2 = (int64_t)a2;                                                                        \
-    }
-
-AOA_COSTS_AT(costs_at, AOA_SQ)
-#undef AOA_COSTS_AT
 
 /* the same for the L1 metric, |e| per term, not unrolled (a non-default option: small code) */
 static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
@@ -225,7 +238,6 @@ static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *
     *c1 = t;
     *c2 = (int64_t)a2;
 }
-#undef AOA_SQ
 #undef AOA_ABS
 #undef AOA_STEP
 
@@ -502,6 +514,7 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     uint32_t ncls = fast_records(f, rec, cls_len, cls_cnt);
     uint32_t m;
     uint32_t b;
+    uint32_t nb;
     if (f->need2) {
         f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
         for (m = 0; m < ncls; m++) {
@@ -522,22 +535,28 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
         return;
     }
 #endif
-    for (b = 0; b < N; b++) {
-        int64_t c1;
-        int64_t c2;
+    for (b = 0; b < N; b += nb) {
+        /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b + j */
+        int64_t c[4];
+        uint32_t j;
+        nb = 1;
         if (f->l1) {
-            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c[0],
+                        &c[1]);
         } else {
-            costs_at(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c1, &c2);
+            costs_at2(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, c);
+            nb = b + 1 < N ? 2u : 1u;
         }
-        if (f->need1) {
-            track_add(&f->t1, b, c1);
+        for (j = 0; j < nb; j++) {
+            if (f->need1) {
+                track_add(&f->t1, b + j, c[2 * j]);
+            }
+            if (f->need2) {
+                track_add(&f->t2, b + j, c[2 * j + 1]);
+            }
+            work->curve[b + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
+                                           : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
         }
-        if (f->need2) {
-            track_add(&f->t2, b, c2);
-        }
-        work->curve[b] = f->store2 ? (uint32_t)((uint64_t)c2 >> f->shift2)
-                                   : (uint32_t)((uint64_t)c1 >> f->shift);
     }
 }
 
