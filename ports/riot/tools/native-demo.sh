@@ -35,7 +35,8 @@ echo "native-demo: output in $OUT" >&2
 mkdir -p "$BUILD"
 $CC -std=c99 -O2 -g -Wall -Wextra -Werror -I"$ROOT/include" \
     "$ROOT/ports/riot/tools/arrest-radio-host.c" "$ROOT/src/firmware/hdlc.c" "$ROOT/src/firmware/link.c" \
-    "$ROOT/src/firmware/proto.c" "$ROOT/src/firmware/clock.c" "$ROOT/src/core/types.c" -lm -o "$BUILD/arrest-radio-host"
+    "$ROOT/src/firmware/proto.c" "$ROOT/src/firmware/clock.c" "$ROOT/src/core/types.c" \
+    "$ROOT/src/core/strerror.c" -lm -o "$BUILD/arrest-radio-host"
 # RIOT's own ZEP dispatcher is part of the SDK checkout: build it there yourself first
 # (`make -C $RIOTBASE/dist/tools/zep_dispatch`); this script never builds SDK code.
 if [ ! -x "$RIOTBASE/dist/tools/zep_dispatch/bin/zep_dispatch" ]; then
