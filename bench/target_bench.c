@@ -1,10 +1,14 @@
 /*
  * On-target benchmark (QEMU mps2-an385, Cortex-M3, soft float): instructions per decision period
- * of the tracker (fast AoA path, weighted method, Pragmatic) and of the floating-point reference
- * AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs both
- * correlations (mean cluster <= mean gap). With `-icount shift=0` SysTick advances one 25 MHz tick
- * per 40 instructions, so tick counts times 40 are instruction counts (deterministic).
- * Also checks on every pattern that the fast and the reference estimates are the same.
+ * of the tracker (fast AoA path, weighted method) in its default configuration (motion
+ * compensation of a timed sweep, floor codes, the gate, the following behaviour; Pragmatic and
+ * Blended) and in the paper's (arrest_tracker_config_paper, Pragmatic), and of the floating-point
+ * reference AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs
+ * both correlations (mean cluster <= mean gap). A last case gives the compensation a motion that
+ * moves samples (a Leader crossing at v_L^max, 2 m away). With `-icount shift=0` SysTick advances
+ * one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction counts
+ * (deterministic). Also checks on every pattern that the fast and the reference estimates are the
+ * same, and that the default periods measured are the compensated ones.
  */
 #include <math.h>
 #include <stdint.h>
@@ -75,6 +79,36 @@ static arrest_pattern_t pat;
 static arrest_tracker_t trk;
 static arrest_sweep_t sw;
 
+/* One measured steady-state period: a first period initialises the state (the Leader at 33.3 deg),
+ * the second, measured, sees it at 35.1 deg. timed: the sweep was taken over the last period
+ * while the robots moved (arrest_tracker_step_timed); cross: the state is then given a Leader 2 m
+ * away crossing at v_L^max, so that the compensation moves samples. The sweep is left as the
+ * tracker rewrote it. */
+static unsigned long period(const arrest_tracker_config_t *cfg, int on, int off, int timed,
+                            int cross, arrest_tracker_result_t *res)
+{
+    arrest_sweep_timing_t tm;
+    unsigned long t;
+    arrest_tracker_init(&trk, cfg, &pat);
+    make_sweep(&sw, &pat, 33.3, on, off);
+    arrest_tracker_step(&trk, &sw, ARREST_R(0.0), 0, res);
+    if (cross) {
+        trk.d_post_prev = ARREST_R(2.0);
+        trk.vl_xy[0] = ARREST_R(0.0);
+        trk.vl_xy[1] = cfg->v_l_max_mps;
+    }
+    make_sweep(&sw, &pat, 35.1, on, off);
+    arrest_motion_timing_revolution(&tm, cfg->dt_s, ARREST_R(0.0), 0, 1);
+    tic();
+    if (timed) {
+        arrest_tracker_step_timed(&trk, &sw, &tm, res->v_f_cmd_mps, 0, res);
+    } else {
+        arrest_tracker_step(&trk, &sw, res->v_f_cmd_mps, 0, res);
+    }
+    t = toc();
+    return t;
+}
+
 int main(void)
 {
     static const struct {
@@ -87,43 +121,51 @@ int main(void)
         { "sparse: 2 on / 3 off", 2, 3 },
         { "sparse: 1 on / 1 off (100 clusters)", 1, 1 },
         { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0 },
+        { "worst case, compensation moving samples", 0, 0 },
     };
     arrest_tracker_config_t cfg;
+    arrest_tracker_config_t blended;
+    arrest_tracker_config_t paper;
     unsigned i;
     int mismatches = 0;
     unsigned long worst = 0;
+    unsigned long worst_paper = 0;
     SYST_RVR = 0x00FFFFFFu;
     SYST_CVR = 0;
     SYST_CSR = 5u;
     arrest_pattern_model(&pat);
     arrest_tracker_config_default(&cfg, ARREST_STRATEGY_PRAGMATIC);
-    cfg.pathloss.p_ref_dbm = ARREST_R(-40.0);
-    cfg.pathloss.eta = ARREST_R(2.0);
+    arrest_tracker_config_default(&blended, ARREST_STRATEGY_BLENDED);
+    arrest_tracker_config_paper(&paper, ARREST_STRATEGY_PRAGMATIC);
     printf("bench-target: Cortex-M3 (QEMU mps2-an385, -icount), %s arrest_real_t, %d bins, gains %s\n",
            ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS, arrest_gains_builtin_design());
+    printf("bench-target: period = one arrest_tracker_step; default = Pragmatic and Blended, timed "
+           "sweep (compensated, gated, following); paper = arrest_tracker_config_paper\n");
     for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
         arrest_tracker_result_t res;
-        arrest_sweep_timing_t tm;
         arrest_aoa_result_t fast;
         arrest_aoa_result_t ref;
         arrest_aoa_config_t acfg = ARREST_AOA_CONFIG_INIT;
-        unsigned long t_period, t_fast, t_ref;
-        arrest_tracker_init(&trk, &cfg, &pat);
-        make_sweep(&sw, &pat, 33.3, cases[i].on, cases[i].off);
-        /* a first period initialises the state; the second is the measured steady-state one */
-        arrest_tracker_step(&trk, &sw, ARREST_R(0.0), 0, &res);
-        make_sweep(&sw, &pat, 35.1, cases[i].on, cases[i].off);
-        /* the default tracker on a sweep taken over the last period while the TrackBot drove:
-         * floor codes, motion compensation (the rewrite), the gate, the Leader's velocity */
-        arrest_motion_timing_revolution(&tm, cfg.dt_s, ARREST_R(0.0), 0, 1);
-        tic();
-        arrest_tracker_step_timed(&trk, &sw, &tm, res.v_f_cmd_mps, 0, &res);
-        t_period = toc();
+        unsigned long t_period, t_blend, t_paper, t_fast, t_ref;
+        int cross = i + 1 == sizeof(cases) / sizeof(cases[0]);
+        uint16_t moved;
+        lcg = 12345u; /* every configuration sees the same sweeps */
+        t_paper = period(&paper, cases[i].on, cases[i].off, 0, cross, &res);
+        lcg = 12345u;
+        t_blend = period(&blended, cases[i].on, cases[i].off, 1, cross, &res);
         if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
             mismatches++; /* the measured period must be the compensated one */
         }
-        make_sweep(&sw, &pat, 35.1, cases[i].on, cases[i].off); /* the AoA timings: as measured */
+        lcg = 12345u;
+        t_period = period(&cfg, cases[i].on, cases[i].off, 1, cross, &res);
+        if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
+            mismatches++;
+        }
+        moved = res.n_moved;
+        /* the AoA timings: on the sweep the default tracker estimated from (rewritten) */
         worst = t_period > worst ? t_period : worst;
+        worst = t_blend > worst ? t_blend : worst;
+        worst_paper = t_paper > worst_paper ? t_paper : worst_paper;
         tic();
         arrest_aoa_estimate_ws(&sw, &pat, &acfg, &trk.aoa_work, &fast);
         t_fast = toc();
@@ -134,13 +176,17 @@ int main(void)
             fast.cluster_deg != ref.cluster_deg) {
             mismatches++;
         }
-        printf("bench-target: %-46s valid %3u clusters %3u blend %.2f | period %8lu | AoA fast %8lu"
-               " | AoA reference %9lu | ratio %5.1fx | same estimate: %s\n",
+        printf("bench-target: %-46s valid %3u clusters %3u blend %.2f moved %3u | period %7lu"
+               " Blended %7lu paper %7lu | AoA fast %7lu | AoA reference %8lu | ratio %5.1fx |"
+               " same estimate: %s\n",
                cases[i].name, (unsigned)fast.n_valid, (unsigned)fast.n_clusters, (double)fast.blend,
-               t_period, t_fast, t_ref, (double)t_ref / (double)t_fast,
-               fast.aoa_deg == ref.aoa_deg ? "yes" : "NO");
+               (unsigned)moved, t_period, t_blend, t_paper, t_fast, t_ref,
+               (double)t_ref / (double)t_fast, fast.aoa_deg == ref.aoa_deg ? "yes" : "NO");
     }
     printf("bench-target: instructions; target <= 250000 per period (about 2.6 ms at 96 MHz): %s "
-           "(largest %lu)\n", worst <= 250000ul ? "met" : "NOT met", worst);
+           "(largest: default %lu, paper %lu)\n", worst <= 250000ul ? "met" : "NOT met", worst,
+           worst_paper);
+    printf("bench-target: second-round target <= 200000: %s\n",
+           worst <= 200000ul ? "met" : "NOT met");
     return mismatches;
 }

@@ -285,8 +285,22 @@ static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, u
 
 /* What the steps of one fast estimate share. */
 typedef struct {
-    bin_t cl_start[NC]; /* per cluster: first bin */
-    bin_t cl_len[NC];   /* per cluster: length */
+    /* what is live at each step shares the storage (the estimate's stack frame is the deepest
+     * part of the tracker's) */
+    union {
+        struct {
+            bin_t start[NC]; /* per cluster: first bin */
+            bin_t len[NC];   /* per cluster: length */
+        } cl;                /* the clusters, until the costs (sample path: until the records) */
+        struct {
+            uint32_t dw[NCLS]; /* per group: eq. (10)'s weight D / length less the next group's */
+            int64_t c[4];      /* c1, c2 of bearings b and b + 1 */
+        } sp;                  /* the sample path, once its records are made */
+        struct {
+            curve_summary_t s1;
+            curve_summary_t s2;
+        } sum;                 /* the curves' figures, after the costs */
+    } u;
     int32_t *q7;        /* the bins' means in 1/128 dB, in the curve's space until the costs */
     int32_t qmax;
     int32_t qmin;
@@ -321,8 +335,8 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
                 f->qmin = q < f->qmin ? q : f->qmin;
             }
         }
-        f->cl_start[0] = 0;
-        f->cl_len[0] = (bin_t)N;
+        f->u.cl.start[0] = 0;
+        f->u.cl.len[0] = (bin_t)N;
         f->ncl = 1;
     } else if (f->nv > 0) {
         uint32_t start = 0;
@@ -340,11 +354,11 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
                 f->qmax = q > f->qmax ? q : f->qmax;
                 f->qmin = q < f->qmin ? q : f->qmin;
                 if (!prev_valid) {
-                    f->cl_start[f->ncl] = (bin_t)i;
-                    f->cl_len[f->ncl] = 0;
+                    f->u.cl.start[f->ncl] = (bin_t)i;
+                    f->u.cl.len[f->ncl] = 0;
                     f->ncl++;
                 }
-                f->cl_len[f->ncl - 1]++;
+                f->u.cl.len[f->ncl - 1]++;
             }
             prev_valid = valid;
             i = (i + 1 == N) ? 0 : i + 1;
@@ -409,8 +423,8 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
             e = pattern->g2_prefix[N];
         }
         for (c = 0; c < f->ncl && f->nv < N; c++) {
-            int32_t j0 = (int32_t)((b + N + N / 2 - f->cl_start[c]) % N);
-            int32_t l = f->cl_len[c];
+            int32_t j0 = (int32_t)((b + N + N / 2 - f->u.cl.start[c]) % N);
+            int32_t l = f->u.cl.len[c];
             int32_t m1 = (l < j0 + 1) ? l : j0 + 1;
             e += pattern->g2_prefix[j0 + 1] - pattern->g2_prefix[j0 + 1 - m1];
             if (m1 < l) {
@@ -437,13 +451,13 @@ static uint32_t fast_records(const fast_t *f, uint32_t *rec, uint16_t *cls_len, 
         uint32_t len = 0xFFFFu;
         uint32_t cnt = 0;
         for (c = 0; c < f->ncl; c++) {
-            len = (f->cl_len[c] > prev && f->cl_len[c] < len) ? f->cl_len[c] : len;
+            len = (f->u.cl.len[c] > prev && f->u.cl.len[c] < len) ? f->u.cl.len[c] : len;
         }
         if (len == 0xFFFFu) {
             break;
         }
         for (c = 0; c < f->ncl; c++) {
-            cnt += (f->cl_len[c] == len) ? len : 0u;
+            cnt += (f->u.cl.len[c] == len) ? len : 0u;
         }
         cls_len[ncls] = (uint16_t)len;
         cls_cnt[ncls] = (uint16_t)cnt;
@@ -453,10 +467,10 @@ static uint32_t fast_records(const fast_t *f, uint32_t *rec, uint16_t *cls_len, 
     for (m = 0; m < ncls; m++) {
         uint32_t len = cls_len[m];
         for (c = 0; c < f->ncl; c++) {
-            if (f->cl_len[c] != len) {
+            if (f->u.cl.len[c] != len) {
                 continue;
             }
-            uint32_t bin = f->cl_start[c];
+            uint32_t bin = f->u.cl.start[c];
             for (k = 0; k < len; k++) {
                 uint32_t rneg = (uint32_t)(f->qmax - f->q7[bin]);
                 /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
@@ -499,14 +513,14 @@ static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest
 #endif
 
 /* The sample path: for every bearing the partial sums S_m of the groups give eq. (9)'s cost
- * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at, arrest_aoa_costs_all_sse2). */
+ * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at2, arrest_aoa_costs_all_sse2). */
 /* (not inlined: its frame and the band path's stay off the estimate's; docs/performance.md) */
 static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f,
                                       arrest_aoa_work_t *work)
 {
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
-    uint32_t cls_dw[NCLS];  /* per group: eq. (10)'s weight D / length less the next group's */
+    uint32_t *cls_dw = f->u.sp.dw; /* (the clusters' storage, once the records are made) */
 #if AOA_SSE2
     uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
 #endif
@@ -537,7 +551,7 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
 #endif
     for (b = 0; b < N; b += nb) {
         /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b + j */
-        int64_t c[4];
+        int64_t *c = f->u.sp.c;
         uint32_t j;
         nb = 1;
         if (f->l1) {
@@ -609,8 +623,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
                                     arrest_aoa_result_t *res)
 {
     fast_t f;
-    curve_summary_t s1;
-    curve_summary_t s2;
     arrest_real_t step = ARREST_R(ARREST_SWEEP_STEP_DEG);
     arrest_real_t lam;
     arrest_real_t mu;
@@ -618,8 +630,6 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     arrest_real_t dummy;
     arrest_err_t err;
 
-    memset(&s1, 0, sizeof(s1));
-    memset(&s2, 0, sizeof(s2));
     err = arrest_aoa_begin(res, sweep, pattern, &cfg);
     if (err != ARREST_OK) {
         return err;
@@ -667,7 +677,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     }
     track_end(&f.t1);
     track_end(&f.t2);
-    fast_summaries(&f, cfg, work, res, &s1, &s2);
-    arrest_aoa_finish(res, cfg, f.need1, f.need2, a, &s1, &s2);
+    memset(&f.u.sum, 0, sizeof(f.u.sum));
+    fast_summaries(&f, cfg, work, res, &f.u.sum.s1, &f.u.sum.s2);
+    arrest_aoa_finish(res, cfg, f.need1, f.need2, a, &f.u.sum.s1, &f.u.sum.s2);
     return ARREST_OK;
 }
