@@ -83,6 +83,7 @@ include mk/dds.mk
 include mk/perf.mk
 include mk/follow.mk
 include mk/linkdelay.mk
+include mk/recscan.mk
 include mk/install.mk
 include mk/tests.mk
 include mk/help.mk

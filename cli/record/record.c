@@ -33,6 +33,7 @@
 #include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
+#include "record_scan.h"
 #include "replay_out.h"
 
 #define PROG "arrest-record"
@@ -72,6 +73,8 @@ typedef struct {
     arrest_aoa_config_t aoa;
     arrest_strategy_t strategy;
     int jsonl;
+    long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
+    const char *step_log;  /* --step-log */
 } opts_t;
 
 typedef struct {
@@ -130,6 +133,13 @@ static void help(void)
 "      --lqi              add an lqi column to the trace (readers ignore unknown columns)\n"
 "      --stats-interval S counters on stderr every S seconds (default 60; 0: only the total)\n"
 "  -q, --quiet            no periodic counters, no summary (errors are still reported)\n"
+"Reception-time binning (a terminal, acknowledged):\n"
+"      --scan MS          take the controller's place for the scan: revolutions of MS ms\n"
+"                         (200..60000; 2000 on the prototype) with SWEEP_START / SWEEP_STOP,\n"
+"                         TIME_REQ every 100 ms, and every record at the antenna step of its\n"
+"                         reception time (the radio's clock, estimated over the link)\n"
+"      --step-log FILE    with --scan: one line per antenna step (t_ms sweep bin, CLOCK_MONOTONIC\n"
+"                         ms) to FILE or a FIFO read by a stepper driver\n"
 "Live tracking (instead of a trace):\n"
 "      --track            per-sweep estimates on the output, as arrest-replay prints them\n"
 "      --eta E --pref DBM   the channel (path-loss exponent, sweep-average power at 1 m), or\n"
@@ -148,7 +158,8 @@ static void help(void)
     }
     printf("\n"
 "Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates lost gaps\n"
-"skipped_steps malformed unknown late unplaced other acks clock_back id_jumps (docs/record.md).\n"
+"skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with --scan also\n"
+"timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
 "Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
 "device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
 "(SIGTERM).\n");
@@ -170,7 +181,7 @@ static const baud_t *find_baud(long b)
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
     enum { O_NOACK = 256, O_DURATION, O_STATS, O_LQI, O_TRACK, O_ETA, O_PREF, O_D0, O_PATTERN,
-           O_METHOD, O_STRATEGY, O_FORMAT, O_SAVE };
+           O_METHOD, O_STRATEGY, O_FORMAT, O_SAVE, O_SCAN, O_STEPLOG };
     static const struct option lo[] = {
         { "baud", required_argument, NULL, 'b' },
         { "no-ack", no_argument, NULL, O_NOACK },
@@ -189,6 +200,8 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "strategy", required_argument, NULL, O_STRATEGY },
         { "format", required_argument, NULL, O_FORMAT },
         { "save", required_argument, NULL, O_SAVE },
+        { "scan", required_argument, NULL, O_SCAN },
+        { "step-log", required_argument, NULL, O_STEPLOG },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -263,6 +276,8 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
             break;
         case O_SAVE: o->save = optarg; break;
+        case O_SCAN: o->scan_ms = cli_int_opt(PROG, "scan", optarg, 200, 60000L); break;
+        case O_STEPLOG: o->step_log = optarg; break;
         case ':':
             if (optopt != 0) {
                 usage_error("option '-%c' needs an argument", optopt);
@@ -281,6 +296,12 @@ static void parse_opts(int argc, char **argv, opts_t *o)
                                    : "more than one input argument");
     }
     o->input = argv[optind];
+    if (o->step_log != NULL && o->scan_ms == 0) {
+        usage_error("--step-log needs --scan");
+    }
+    if (o->scan_ms != 0 && o->no_ack) {
+        usage_error("--scan sends to the radio: not with --no-ack");
+    }
     if (o->track) {
         if (!(o->have_pref && (o->have_d0 || o->have_eta))) {
             usage_error("--track needs a calibration: --eta E --pref DBM, or --d0 M --pref DBM");
@@ -388,6 +409,11 @@ typedef struct {
     double last_cmd_v;
     replay_out_t out;
     unsigned long long sweeps_stepped, track_errors;
+
+    /* --scan */
+    recscan_t rs;
+    int scanning;
+    FILE *steplog;
 } rec_t;
 
 static volatile sig_atomic_t stop_signal;
@@ -481,6 +507,11 @@ static void print_counts(const char *what, double secs, const counts_t *c, const
     }
     if (r->o->track && base == &zero) {
         fprintf(stderr, " sweeps=%llu", r->sweeps_stepped);
+    }
+    if (r->scanning && base == &zero) {
+        fprintf(stderr, " timed=%llu untimed=%llu outside=%llu probes=%llu answers=%llu "
+                "clock_err_max_ms=%lu", r->rs.timed, r->rs.untimed, r->rs.refused, r->rs.probes,
+                r->rs.answers, (unsigned long)r->rs.err_max_ms);
     }
     fputc('\n', stderr);
 }
@@ -620,15 +651,35 @@ static void on_sweep_stop(rec_t *r, const arrest_msg_sweep_stop_t *m)
     }
 }
 
+static void place_row(rec_t *r, const arrest_msg_rssi_t *m, uint16_t bin);
+
+/* --scan: a record without a step index, at the step of its reception time. */
+static void on_rssi_timed(rec_t *r, const arrest_msg_rssi_t *m)
+{
+    uint16_t bin;
+    if (!r->have_sweep || !r->open) {
+        r->late++; /* before the first revolution */
+        return;
+    }
+    if (m->rssi_dbm < ARREST_RSSI_MIN_DBM || m->rssi_dbm > ARREST_RSSI_MAX_DBM) {
+        r->malformed++;
+        return;
+    }
+    if (recscan_record(&r->rs, m, clock_ms_cb(r), &bin) == 0) {
+        place_row(r, m, bin);
+    }
+}
+
 static void on_rssi(rec_t *r, const arrest_msg_rssi_t *m)
 {
     enum { ACCEPT, NEW, LATE } act = ACCEPT;
     long advance = 0;
     uint16_t steps;
-    uint16_t bin;
-    double angle;
-    int prec;
     r->records++;
+    if (r->scanning && !(m->flags & ARREST_RSSI_INDEX_IS_STEP)) {
+        on_rssi_timed(r, m);
+        return;
+    }
     /* which sweep: the record's tag; untagged ones belong to the open sweep */
     if (m->sweep_id != 0u) {
         if (!r->have_sweep) {
@@ -669,7 +720,14 @@ static void on_rssi(rec_t *r, const arrest_msg_rssi_t *m)
     if (act == NEW) {
         new_sweep(r, m->sweep_id, advance, 0, steps);
     }
-    bin = m->index;
+    place_row(r, m, m->index);
+}
+
+/* A record's row at its bin (and, with --track, into the sweep). */
+static void place_row(rec_t *r, const arrest_msg_rssi_t *m, uint16_t bin)
+{
+    double angle;
+    int prec;
 
     /* steps skipped since the previous record of this sweep, in the scan direction */
     if (r->have_bin) {
@@ -763,6 +821,13 @@ static void on_payload(void *user, const uint8_t *p, uint16_t len)
     case ARREST_MSG_SWEEP_START: on_sweep_start(r, &m.u.sweep_start); break;
     case ARREST_MSG_SWEEP_STOP: on_sweep_stop(r, &m.u.sweep_stop); break;
     case ARREST_MSG_RSSI: on_rssi(r, &m.u.rssi); break;
+    case ARREST_MSG_TIME_RESP:
+        if (r->scanning) {
+            recscan_answer(&r->rs, &m.u.time_resp, clock_ms_cb(r));
+        } else {
+            r->other++;
+        }
+        break;
     default: r->other++; break;
     }
 }
@@ -993,6 +1058,49 @@ static void catch_signals(void)
     signal(SIGPIPE, SIG_IGN); /* a closed reader shows as EPIPE on the next write */
 }
 
+/* --scan: the controller's scan on this end of an acknowledged terminal. */
+static int start_scan(rec_t *r, const opts_t *o)
+{
+    if (!r->acking) {
+        fprintf(stderr, "%s: --scan needs a terminal it acknowledges (%s is not one)\n"
+                "Try '%s --help' for more information.\n", PROG, o->input, PROG);
+        return -1;
+    }
+    if (o->step_log != NULL) {
+        r->steplog = fopen(o->step_log, "w");
+        if (r->steplog == NULL) {
+            fprintf(stderr, "%s: cannot write %s: %s\n", PROG, o->step_log, strerror(errno));
+            return -1;
+        }
+        setvbuf(r->steplog, NULL, _IOLBF, 0); /* a stepper driver reads it line by line */
+    }
+    if (recscan_init(&r->rs, &r->link, (uint32_t)o->scan_ms, r->steplog) != 0) {
+        fprintf(stderr, "%s: --scan %ld: the scan refused its configuration\n", PROG, o->scan_ms);
+        return -1;
+    }
+    r->scanning = 1;
+    return 0;
+}
+
+/* --scan: the scan's steps and messages; a new revolution opens the trace's next sweep, the end
+ * of one's grace closes it. */
+static void scan_service(rec_t *r)
+{
+    int ev;
+    if (!r->scanning) {
+        return;
+    }
+    ev = recscan_poll(&r->rs, clock_ms_cb(r));
+    if (ev == RECSCAN_STARTED) {
+        long d = r->have_sweep ? id_diff(r->rs.scan.sweep_id, r->id16) : 0;
+        new_sweep(r, r->rs.scan.sweep_id, d > 0 ? d : 1, r->rs.scan.dir,
+                  (uint16_t)ARREST_SWEEP_BINS);
+    } else if (ev == RECSCAN_CLOSED && r->have_sweep) {
+        r->open = 0;
+        (void)track_close(r);
+    }
+}
+
 /* Input, outputs and the link layer. 0, an exit status, or -1 for a write error. */
 static int start(rec_t *r, const opts_t *o, run_t *u, int argc, char **argv)
 {
@@ -1033,6 +1141,9 @@ static int start(rec_t *r, const opts_t *o, run_t *u, int argc, char **argv)
         return 1;
     }
     r->link.cfg.nack_on_error = (uint8_t)r->acking;
+    if (o->scan_ms != 0 && start_scan(r, o) != 0) {
+        return r->acking ? 1 : 2;
+    }
     if (r->have_trace && write_trace_header(r, argc, argv) != 0) {
         return -1;
     }
@@ -1096,10 +1207,12 @@ static int step(rec_t *r, const opts_t *o, run_t *u)
     struct pollfd pfd[2];
     double tn;
     int pr;
+    int timeout;
     ssize_t n;
     if (stop_signal) {
         return RUN_STOP;
     }
+    scan_service(r);
     tn = mono_s();
     if (o->have_duration && tn >= u->t_end) {
         u->end_reason = "--duration reached";
@@ -1111,7 +1224,11 @@ static int step(rec_t *r, const opts_t *o, run_t *u)
     pfd[1].fd = sig_pipe[0];
     pfd[1].events = POLLIN;
     pfd[1].revents = 0;
-    pr = poll(pfd, sig_pipe[0] >= 0 ? 2 : 1, next_timeout(r, o, u, tn));
+    timeout = next_timeout(r, o, u, tn);
+    if (r->scanning && (timeout < 0 || timeout > 1)) {
+        timeout = 1; /* the scan steps every T / N ms: poll it every millisecond */
+    }
+    pr = poll(pfd, sig_pipe[0] >= 0 ? 2 : 1, timeout);
     if (pr < 0) {
         if (errno == EINTR) {
             return RUN_GO;
@@ -1192,6 +1309,11 @@ static int finish(rec_t *r, const opts_t *o, run_t *u)
     }
     if (close_sink(r, &r->trace) != 0 || close_sink(r, &r->est) != 0) {
         return write_error(r, o, u);
+    }
+    if (r->steplog != NULL && (fclose(r->steplog) != 0 || r->rs.log_failed)) {
+        r->steplog = NULL;
+        fprintf(stderr, "%s: write error on %s\n", PROG, o->step_log);
+        u->status = 1;
     }
     if (!o->quiet) {
         if (stop_signal) {
