@@ -433,6 +433,20 @@ static void print_mat(FILE *out, const char *name, const arrest_dare_mat_t *m)
     }
 }
 
+/* One DARE of the report: its solution, its gain and the closed loop's spectral radius */
+static void print_dare(FILE *out, const char *title, const arrest_dare_report_t *r,
+                       const char *xname, const arrest_dare_mat_t *x, const char *gain_text,
+                       const char *gname, const arrest_dare_mat_t *g, const char *loop)
+{
+    fprintf(out, "\n%s: %d doubling + %d Newton steps, relative residual %.3g\n", title,
+            r->iterations, r->refinements, r->residual);
+    print_mat(out, xname, x);
+    fputs(gain_text, out);
+    print_mat(out, gname, g);
+    fprintf(out, "  spectral radius of %s: %.12g (%s)\n", loop, r->rho,
+            r->rho < 1.0 ? "stable" : "UNSTABLE");
+}
+
 static void print_report(FILE *out, const run_t *run)
 {
     int i, j;
@@ -454,22 +468,11 @@ static void print_report(FILE *out, const run_t *run)
         for (i = 0; i < N_MATS; i++) {
             print_mat(out, mat_names[i], problem_mat_c(&jb->pb, i));
         }
-        fprintf(out, "\nControl DARE X = A'XA - A'XB(B'XB + H)^-1 B'XA + Q: %d doubling + %d "
-                     "Newton steps, relative residual %.3g\n",
-                s->control.iterations, s->control.refinements, s->control.residual);
-        print_mat(out, "X", &s->x);
-        fputs("  L = (B'XB + H)^-1 B'XA, u = -L s:\n", out);
-        print_mat(out, "L", &s->l);
-        fprintf(out, "  spectral radius of A - BL: %.12g (%s)\n", s->control.rho,
-                s->control.rho < 1.0 ? "stable" : "UNSTABLE");
-        fprintf(out, "\nFilter DARE P = APA' - APC'(CPC' + S_WW)^-1 CPA' + S_ZZ: %d doubling + "
-                     "%d Newton steps, relative residual %.3g\n",
-                s->filter.iterations, s->filter.refinements, s->filter.residual);
-        print_mat(out, "P", &s->p);
-        fputs("  K = P C'(C P C' + S_WW)^-1 (filter form, eq. (4)):\n", out);
-        print_mat(out, "K", &s->k);
-        fprintf(out, "  spectral radius of (I - KC)A: %.12g (%s)\n", s->filter.rho,
-                s->filter.rho < 1.0 ? "stable" : "UNSTABLE");
+        print_dare(out, "Control DARE X = A'XA - A'XB(B'XB + H)^-1 B'XA + Q", &s->control, "X",
+                   &s->x, "  L = (B'XB + H)^-1 B'XA, u = -L s:\n", "L", &s->l, "A - BL");
+        print_dare(out, "Filter DARE P = APA' - APC'(CPC' + S_WW)^-1 CPA' + S_ZZ", &s->filter,
+                   "P", &s->p, "  K = P C'(C P C' + S_WW)^-1 (filter form, eq. (4)):\n", "K",
+                   &s->k, "(I - KC)A");
     }
 }
 

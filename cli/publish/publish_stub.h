@@ -19,6 +19,11 @@
                  PACKAGES);                                                                       \
         return NULL;                                                                              \
     }                                                                                             \
+    static int failed(char *err, size_t n)                                                        \
+    {                                                                                             \
+        none(err, n);                                                                             \
+        return -1;                                                                                \
+    }                                                                                             \
     int publish_##MW##_available(void) { return 0; }                                             \
     void *publish_##MW##_open(const publish_opts_t *o, char *err, size_t n)                      \
     {                                                                                             \
@@ -27,17 +32,11 @@
     }                                                                                             \
     int publish_##MW##_estimate(void *h, const publish_estimate_t *m, char *err, size_t n)       \
     {                                                                                             \
-        (void)h;                                                                                  \
-        (void)m;                                                                                  \
-        none(err, n);                                                                             \
-        return -1;                                                                                \
+        return (void)h, (void)m, failed(err, n);                                                  \
     }                                                                                             \
     int publish_##MW##_sweep(void *h, const publish_sweep_t *m, char *err, size_t n)             \
     {                                                                                             \
-        (void)h;                                                                                  \
-        (void)m;                                                                                  \
-        none(err, n);                                                                             \
-        return -1;                                                                                \
+        return (void)h, (void)m, failed(err, n);                                                  \
     }                                                                                             \
     void *publish_##MW##_sub_open(const publish_opts_t *o, char *err, size_t n)                  \
     {                                                                                             \
@@ -51,8 +50,7 @@
         (void)timeout_s;                                                                          \
         (void)sink;                                                                               \
         (void)stop;                                                                               \
-        none(err, n);                                                                             \
-        return -1;                                                                                \
+        return failed(err, n);                                                                    \
     }                                                                                             \
     void publish_##MW##_sub_close(void *s) { (void)s; }
 

@@ -157,6 +157,16 @@ arrest_err_t arrest_hdlc_encoded_len(arrest_hdlc_kind_t kind, uint8_t seq, const
     return (arrest_err_t)n;
 }
 
+/* A sink writing to out (put NULL) or handing each byte to put */
+static void sink_init(sink_t *s, uint8_t *out, arrest_hdlc_put_t put, void *user)
+{
+    s->out = out;
+    s->pos = 0;
+    s->put = put;
+    s->user = user;
+    s->err = ARREST_OK;
+}
+
 static arrest_err_t encode(sink_t *s, arrest_hdlc_kind_t kind, uint8_t seq, const uint8_t *payload,
                            size_t len)
 {
@@ -196,11 +206,7 @@ arrest_err_t arrest_hdlc_encode(arrest_hdlc_kind_t kind, uint8_t seq, const uint
     if ((size_t)n > cap) {
         return ARREST_ERR_NOSPACE;
     }
-    s.out = out;
-    s.pos = 0;
-    s.put = NULL;
-    s.user = NULL;
-    s.err = ARREST_OK;
+    sink_init(&s, out, NULL, NULL);
     return encode(&s, kind, seq, payload, len);
 }
 
@@ -215,11 +221,7 @@ arrest_err_t arrest_hdlc_encode_cb(arrest_hdlc_kind_t kind, uint8_t seq, const u
     if (put == NULL) {
         return ARREST_ERR_NULL;
     }
-    s.out = NULL;
-    s.pos = 0;
-    s.put = put;
-    s.user = user;
-    s.err = ARREST_OK;
+    sink_init(&s, NULL, put, user);
     return encode(&s, kind, seq, payload, len);
 }
 
