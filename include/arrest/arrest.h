@@ -15,6 +15,7 @@
 #include "arrest/link.h"
 #include "arrest/lqg.h"
 #include "arrest/move.h"
+#include "arrest/cycle.h"
 #include "arrest/pattern.h"
 #include "arrest/platform.h"
 #include "arrest/proto.h"
