@@ -10,7 +10,7 @@
 # Variables: CROSS_PREFIX (arm-none-eabi-), CROSS_O ($(O)/cross), CROSS_FLASH_BUDGET and
 # CROSS_RAM_BUDGET (bytes), QEMU (qemu-system-arm), QEMU_TIMEOUT (s). REAL applies as everywhere.
 
-UNIT_TESTS += test_hdlc test_link test_proto test_clock test_timebin test_failsafe test_scan test_ranging test_move
+UNIT_TESTS += test_hdlc test_link test_proto test_clock test_timebin test_failsafe test_scan test_ranging test_move test_store
 
 CROSS_PREFIX ?= arm-none-eabi-
 CROSS_CC := $(CROSS_PREFIX)gcc
@@ -40,11 +40,12 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # Both target MCUs have 512 KB of flash. The double build is cross-compiled to prove that it
 # builds strict and free of heap/stdio for the target, not as a configuration anyone flashes (the
 # Cortex-M3 has no FPU, soft-float double code is larger): it has its own budget, 40 KB, since the
-# motion-aware tracker brought it to 36.4 KB.
+# motion-aware tracker brought it to 36.4 KB. The stored configuration (store.c, 2.0 KB) took the
+# float build past 32 KB (33.8 KB): 36 KB now.
 ifeq ($(REAL),double)
 CROSS_FLASH_BUDGET ?= 40960
 else
-CROSS_FLASH_BUDGET ?= 32768
+CROSS_FLASH_BUDGET ?= 36864
 endif
 CROSS_RAM_BUDGET ?= 4096
 

@@ -44,7 +44,7 @@ FUZZ_LCM := $(shell pkg-config --exists lcm && command -v lcm-gen >/dev/null 2>&
     || echo 0)
 endif
 
-FUZZ_TARGETS ?= trace pattern calib gains link tracker $(if $(filter 1,$(FUZZ_LCM)),lcmlog)
+FUZZ_TARGETS ?= trace pattern calib gains link tracker store $(if $(filter 1,$(FUZZ_LCM)),lcmlog)
 FUZZ_BINS = $(patsubst %,$(FUZZ_O)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 
 # ---- rules of the fuzz binaries: used by the recursive make (O = $(FUZZ_O)) ----
@@ -83,6 +83,10 @@ $(O)/fuzz/fuzz_gains: test/fuzz/fuzz_gains.c cli/gains/arrest-gains.c $(FUZZ_HDR
 	$(FUZZ_LD) $< $(FUZZ_CLI_LIB) $(HOST_OBJ) $(LIB) $(LDLIBS) -o $@
 
 $(O)/fuzz/fuzz_link: test/fuzz/fuzz_link.c $(FUZZ_HDR) $(LIB)
+	@mkdir -p $(dir $@)
+	$(FUZZ_LD) $< $(LIB) $(LDLIBS) -o $@
+
+$(O)/fuzz/fuzz_store: test/fuzz/fuzz_store.c $(FUZZ_HDR) $(LIB)
 	@mkdir -p $(dir $@)
 	$(FUZZ_LD) $< $(LIB) $(LDLIBS) -o $@
 

@@ -22,6 +22,7 @@
 #include "arrest/ranging.h"
 #include "arrest/rng.h"
 #include "arrest/scan.h"
+#include "arrest/store.h"
 #include "arrest/speed.h"
 #include "arrest/sweep.h"
 #include "arrest/tracker.h"

@@ -76,6 +76,12 @@ typedef struct {
 
     /** Read an ADC channel (raw counts), e.g. battery voltage or an analog range sensor. */
     arrest_err_t (*adc_read)(void *user, uint8_t channel, uint16_t *raw);
+
+    /** Read len bytes at offset of the configuration flash area (2 x ARREST_STORE_SLOT bytes;
+     *  erased bytes read 0xFF). Store. */
+    arrest_err_t (*flash_read)(void *user, uint32_t offset, uint8_t *buf, size_t len);
+    /** Erase what the range covers and write len bytes at offset (within one slot). Store. */
+    arrest_err_t (*flash_write)(void *user, uint32_t offset, const uint8_t *data, size_t len);
 } arrest_platform_t;
 
 /** Capability bits for arrest_platform_missing(). */
@@ -87,6 +93,7 @@ typedef struct {
 #define ARREST_PLAT_MOTORS 0x020u
 #define ARREST_PLAT_ULTRASONIC 0x040u
 #define ARREST_PLAT_ADC 0x080u
+#define ARREST_PLAT_FLASH 0x100u /**< flash_read and flash_write */
 
 /**
  * @brief Which of the capabilities in `need` the platform lacks (a NULL callback).
@@ -108,6 +115,7 @@ static inline uint32_t arrest_platform_missing(const arrest_platform_t *p, uint3
     have |= (p->motors_pwm != NULL) ? ARREST_PLAT_MOTORS : 0u;
     have |= (p->ultrasonic_mm != NULL) ? ARREST_PLAT_ULTRASONIC : 0u;
     have |= (p->adc_read != NULL) ? ARREST_PLAT_ADC : 0u;
+    have |= (p->flash_read != NULL && p->flash_write != NULL) ? ARREST_PLAT_FLASH : 0u;
     return need & ~have;
 }
 

@@ -33,6 +33,7 @@ static int fx_init(fx_t *f, const sil_params_t *p, uint64_t seed, int log)
         return -1;
     }
     f->g.log = log ? stderr : NULL;
+    memset(f->g.flash, 0xFF, sizeof(f->g.flash)); /* erased */
     if (sil_rig_init(&f->g, p, seed, &f->leader, &f->chan, &f->spat) != 0) {
         synth_pattern_free(&f->spat);
         return -1;
@@ -302,6 +303,54 @@ static int fault_late_stepper(const sil_params_t *p, uint64_t seed, int log)
     return ok ? 0 : 1;
 }
 
+/* ---------------------------------------------------------------- stored configuration */
+
+/* A valid record (stand-off 2 m, eta 2.2) is used at boot; after one byte of each slot is
+ * corrupted, the next boot runs on the compiled-in defaults (stand-off 1 m), says so once on the
+ * log, and follows as before. */
+static int fault_config(const sil_params_t *p, uint64_t seed, int log)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    arrest_store_t st;
+    uint32_t gen = 0;
+    uint32_t d0;
+    double used_standoff;
+    arrest_err_t used_err;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return 1;
+    }
+    g = &f->g;
+    (void)arrest_store_default(&st);
+    st.standoff_m = ARREST_R(2.0);
+    st.eta = ARREST_R(2.2);
+    ok = arrest_store_save(&g->ctl.plat, &st, &gen) == ARREST_OK && gen == 1u;
+    sil_rig_reset_controller(g);
+    sil_rig_run(g, WARMUP, 60000u);
+    used_err = g->ctl.store_err;
+    used_standoff = (double)g->ctl.tracker.cfg.standoff_m;
+    ok = ok && used_err == ARREST_OK && used_standoff == 2.0 && g->warnings == 0u;
+    g->flash[20] ^= 0x10u; /* inside the record's entries: slot 0 */
+    g->flash[ARREST_STORE_SLOT + 20] ^= 0x10u;
+    sil_rig_reset_controller(g);
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 5u, 60000u);
+    ok = ok && g->ctl.store_err == ARREST_ERR_CORRUPT && g->warnings == 1u &&
+         (double)g->ctl.tracker.cfg.standoff_m == 1.0 && g->st.decisions == d0 + 5u &&
+         g->st.n_valid[d0 + 4u] >= ARREST_SWEEP_BINS / 2u;
+    printf("{\"fault\": \"config-corrupt\", \"seed\": %llu, \"valid_record\": {\"load\": "
+           "\"%s\", \"standoff_m\": %.1f}, \"corrupted\": {\"load\": \"%s\", \"standoff_m\": "
+           "%.1f, \"warnings\": %u, \"decisions_after\": %u}, \"passed\": %s}\n",
+           (unsigned long long)seed, arrest_strerror(used_err), used_standoff,
+           arrest_strerror(g->ctl.store_err), (double)g->ctl.tracker.cfg.standoff_m,
+           (unsigned)g->warnings, (unsigned)(g->st.decisions - d0), ok ? "true" : "false");
+    fx_free(f);
+    free(f);
+    return ok ? 0 : 1;
+}
+
 int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int log)
 {
     int all = strcmp(name, "all") == 0;
@@ -323,9 +372,13 @@ int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int lo
         known = 1;
         bad |= fault_late_stepper(p, seed, log);
     }
+    if (all || strcmp(name, "config-corrupt") == 0) {
+        known = 1;
+        bad |= fault_config(p, seed, log);
+    }
     if (!known) {
         fprintf(stderr, "arrest-sil: unknown fault '%s' (link-cut, hang, radio-reset, "
-                        "late-stepper, all)\n", name);
+                        "late-stepper, config-corrupt, all)\n", name);
         return 2;
     }
     return bad;

@@ -155,9 +155,34 @@ static void h_wdt_kick(void *u)
     g->wdt_kick_ms = g->t_ms;
 }
 
+static arrest_err_t h_flash_read(void *u, uint32_t off, uint8_t *buf, size_t len)
+{
+    sil_rig_t *g = u;
+    if (off > sizeof(g->flash) || len > sizeof(g->flash) - off) {
+        return ARREST_ERR_RANGE;
+    }
+    memcpy(buf, g->flash + off, len);
+    return ARREST_OK;
+}
+
+/* Erases the slot the write starts in, then programs the bytes. */
+static arrest_err_t h_flash_write(void *u, uint32_t off, const uint8_t *data, size_t len)
+{
+    sil_rig_t *g = u;
+    uint32_t slot = off / ARREST_STORE_SLOT;
+    if (slot > 1u || len > ARREST_STORE_SLOT - (off - slot * ARREST_STORE_SLOT)) {
+        return ARREST_ERR_RANGE;
+    }
+    memset(g->flash + slot * ARREST_STORE_SLOT, 0xFF, ARREST_STORE_SLOT);
+    memcpy(g->flash + off, data, len);
+    g->flash_writes++;
+    return ARREST_OK;
+}
+
 static void h_log(void *u, const char *line)
 {
     sil_rig_t *g = u;
+    g->warnings += strncmp(line, "warning:", 8) == 0;
     if (g->log != NULL) {
         fprintf(g->log, "%9.3f s: %s\n", (double)g->t_ms / 1000.0, line);
     }
@@ -240,10 +265,13 @@ int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t
 {
     sil_world_config_t wc;
     const ctl_hal_t hal = { NULL, h_now, h_delay, h_read, h_write, h_pwm, h_gpio, h_sonar,
-                            h_wdt_start, h_wdt_kick, h_log };
+                            h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write };
     FILE *log = g->log;
+    uint8_t flash[sizeof(g->flash)];
+    memcpy(flash, g->flash, sizeof(flash)); /* the flash survives: the caller may preset it */
     memset(g, 0, sizeof(*g));
     g->log = log;
+    memcpy(g->flash, flash, sizeof(flash));
     if (synth_channel_preset(p->env, chan) != 0) {
         fprintf(stderr, "sil: unknown channel preset '%s'\n", p->env);
         return -1;
@@ -331,6 +359,18 @@ static void record_tick(sil_rig_t *g)
     }
 }
 
+void sil_rig_reset_controller(sil_rig_t *g)
+{
+    g->wdt_on = 0;
+    memset(g->pins, 0, sizeof(g->pins));
+    g->pwm[0] = g->pwm[1] = 0;
+    motors_update(g);
+    g->hung = 0;
+    g->reboot_at = g->t_ms + BOOT_MS;
+    fifo_init(&g->c_rx, CTL_RXBUF);
+    fifo_init(&g->c2r, CTL_TXBUF);
+}
+
 /* The watchdog: not kicked for its timeout, it resets the MCU. Until main() runs again the
  * pins are inputs and the L298N enables' pull-downs hold the motors off. */
 static void watchdog_service(sil_rig_t *g)
@@ -342,15 +382,8 @@ static void watchdog_service(sil_rig_t *g)
         return;
     }
     if (g->wdt_on && g->t_ms - g->wdt_kick_ms > g->wdt_timeout_ms) {
-        g->wdt_on = 0;
         g->st.wdt_resets++;
-        memset(g->pins, 0, sizeof(g->pins));
-        g->pwm[0] = g->pwm[1] = 0;
-        motors_update(g);
-        g->hung = 0;
-        g->reboot_at = g->t_ms + BOOT_MS;
-        fifo_init(&g->c_rx, CTL_RXBUF);
-        fifo_init(&g->c2r, CTL_TXBUF);
+        sil_rig_reset_controller(g);
     }
 }
 

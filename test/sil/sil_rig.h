@@ -70,6 +70,9 @@ typedef struct {
     int line_cut;            /**< 1: the serial line carries nothing */
     double d_th_m;
     FILE *log;               /**< the controller's log lines (NULL: dropped) */
+    uint32_t warnings;       /**< log lines starting "warning:" */
+    uint8_t flash[2 * ARREST_STORE_SLOT]; /**< the configuration flash area */
+    uint32_t flash_writes;
     sil_stats_t st;
 } sil_rig_t;
 
@@ -94,6 +97,9 @@ double sil_chassis_speed(const sil_params_t *p);
  */
 int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t *leader,
                  synth_config_t *chan, synth_pattern_t *spat);
+
+/** @brief A watchdog-style reset of the controller now (pins low, ctl_init() 20 ms later). */
+void sil_rig_reset_controller(sil_rig_t *g);
 
 /** @brief One millisecond of everything. */
 void sil_rig_tick(sil_rig_t *g);

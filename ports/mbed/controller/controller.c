@@ -25,6 +25,13 @@
 /* Heartbeat LED half period, ms. */
 #define BEAT_MS 500u
 
+/* The reports' line buffers stay out of the decision cycle's call chain (stack depth). */
+#ifdef __GNUC__
+#define CTL_NOINLINE __attribute__((noinline))
+#else
+#define CTL_NOINLINE
+#endif
+
 void ctl_settings_default(ctl_settings_t *s)
 {
     arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
@@ -127,6 +134,18 @@ static arrest_err_t plat_ultrasonic_mm(void *u, uint16_t *range_mm)
 
 /* ------------------------------------------------------------------ messages */
 
+static arrest_err_t plat_flash_read(void *u, uint32_t off, uint8_t *buf, size_t len)
+{
+    ctl_t *c = u;
+    return c->hal->flash_read(c->hal->user, off, buf, len);
+}
+
+static arrest_err_t plat_flash_write(void *u, uint32_t off, const uint8_t *data, size_t len)
+{
+    ctl_t *c = u;
+    return c->hal->flash_write(c->hal->user, off, data, len);
+}
+
 static arrest_err_t send_msg(void *u, const arrest_msg_t *msg)
 {
     ctl_t *c = u;
@@ -195,7 +214,7 @@ static void deliver(void *u, const uint8_t *payload, uint16_t len)
 
 /* ------------------------------------------------------------------ reports */
 
-static void report_decision(ctl_t *c)
+static CTL_NOINLINE void report_decision(ctl_t *c)
 {
     const arrest_tracker_result_t *r = &c->cycle.res;
     const arrest_move_plan_t *p = &c->cycle.plan;
@@ -219,7 +238,7 @@ static void report_decision(ctl_t *c)
     logf_line(c, line);
 }
 
-static void report_ranging(ctl_t *c)
+static CTL_NOINLINE void report_ranging(ctl_t *c)
 {
     const arrest_ranging_result_t *r = &c->ranging.result;
     char line[160];
@@ -275,6 +294,9 @@ static arrest_err_t setup_tracker(ctl_t *c)
     }
     tc.pathloss.p_ref_dbm = (arrest_real_t)c->set.p_ref_dbm;
     tc.pathloss.eta = (arrest_real_t)c->set.eta;
+    if (c->store_err == ARREST_OK) {
+        tc.standoff_m = c->store.standoff_m;
+    }
     if (c->set.gains != NULL) {
         tc.gains = *c->set.gains;
         tc.dt_s = tc.gains.dt_s;
@@ -295,6 +317,45 @@ static void setup_platform(ctl_t *c)
     p->uart_write = plat_uart_write;
     p->motors_pwm = plat_motors_pwm;
     p->ultrasonic_mm = plat_ultrasonic_mm;
+    if (c->hal->flash_read != NULL && c->hal->flash_write != NULL) {
+        p->flash_read = plat_flash_read;
+        p->flash_write = plat_flash_write;
+    }
+}
+
+/* The stored configuration: a valid record overrides the build's settings; an erased area keeps
+ * them silently; anything else keeps them with a warning. */
+static CTL_NOINLINE void setup_store(ctl_t *c)
+{
+    char line[128];
+    if (c->plat.flash_read == NULL) {
+        (void)arrest_store_default(&c->store);
+        c->store_err = ARREST_ERR_EMPTY;
+        return;
+    }
+    c->store_err = arrest_store_load(&c->plat, &c->store, &c->store_gen);
+    if (c->store_err == ARREST_OK) {
+        c->set.p_ref_dbm = (float)c->store.p_ref_dbm;
+        c->set.eta = (float)c->store.eta;
+        c->set.strategy = (arrest_strategy_t)c->store.strategy;
+        c->set.stepper_invert = c->store.stepper_invert;
+        (void)snprintf(line, sizeof(line), "stored configuration: generation %lu",
+                       (unsigned long)c->store_gen);
+        if (c->store.gains_design != 0u &&
+            strcmp(c->store.gains_design == 1u ? "emulation" : "prototype",
+                   arrest_gains_builtin_design()) != 0) {
+            (void)snprintf(line, sizeof(line), "warning: stored configuration, generation %lu,"
+                           " asks for other gains than the compiled-in '%s': these are used",
+                           (unsigned long)c->store_gen, arrest_gains_builtin_design());
+        }
+    } else if (c->store_err == ARREST_ERR_EMPTY) {
+        return;
+    } else {
+        (void)snprintf(line, sizeof(line),
+                       "warning: stored configuration unusable (%s): compiled-in defaults",
+                       arrest_strerror(c->store_err));
+    }
+    logf_line(c, line);
 }
 
 arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
@@ -307,6 +368,7 @@ arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
     setup_platform(c);
     plat_motors_pwm(c, 0, 0);
     hal->gpio_write(hal->user, CTL_PIN_STEPPER_EN_N, 0);
+    setup_store(c);
     (void)snprintf(line, sizeof(line), "ARREST TrackBot controller, libarrest %s, gains '%s'",
                    ARREST_VERSION, set->gains != NULL ? "settings" : arrest_gains_builtin_design());
     logf_line(c, line);

@@ -57,6 +57,9 @@ typedef struct {
     void (*watchdog_start)(void *user, uint32_t timeout_ms); /**< optional */
     void (*watchdog_kick)(void *user);                       /**< optional (with start) */
     void (*log)(void *user, const char *line);   /**< one line, no newline; optional */
+    /** the configuration flash area (2 x ARREST_STORE_SLOT bytes, arrest/store.h); optional */
+    arrest_err_t (*flash_read)(void *user, uint32_t offset, uint8_t *buf, size_t len);
+    arrest_err_t (*flash_write)(void *user, uint32_t offset, const uint8_t *data, size_t len);
 } ctl_hal_t;
 
 /** What a build or a test chooses. ctl_settings_default() gives the prototype's values. */
@@ -102,13 +105,18 @@ typedef struct {
     uint32_t link_drops;
     uint32_t radio_restarts;  /**< STATUS "started" from the radio MCU after the first */
     uint32_t radio_hellos;
+    arrest_store_t store;     /**< the stored configuration in force */
+    uint32_t store_gen;       /**< its generation (0: none stored) */
+    arrest_err_t store_err;   /**< how loading it went (arrest_store_load()) */
 } ctl_t;
 
 /** @brief The prototype's settings (the values of ports/mbed/controller/mbed_app.json). */
 void ctl_settings_default(ctl_settings_t *s);
 
 /**
- * @brief Bring the controller up: motors off, pattern, tracker, link, antenna, cycle, ranging;
+ * @brief Bring the controller up: motors off, the stored configuration (a valid record overrides
+ *        the settings' path loss, strategy, stand-off and stepper direction; a corrupt one is
+ *        ignored with a warning on the log), pattern, tracker, link, antenna, cycle, ranging;
  *        then the first scan and the watchdog. On failure the motors stay off, c->fail_what
  *        names the step and the caller stays in ctl_fail_tick() (never returns to the loop).
  * @return ARREST_OK or the failing step's code

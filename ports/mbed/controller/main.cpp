@@ -10,6 +10,8 @@
  */
 #include "mbed.h"
 
+#include <string.h>
+
 #include "controller.h"
 #include "pins.h"
 
@@ -53,6 +55,14 @@ volatile uint32_t echo_time_ms;
 volatile bool echo_seen;
 
 ctl_t ctl;
+
+#if DEVICE_FLASH
+/* The stored configuration (arrest/store.h): its two slots in the last two flash sectors (32 KB
+ * each on the LPC1768), so that erasing one never touches the other. The image must end below
+ * them (it takes about 75 KB of the 512 KB). */
+FlashIAP flash;
+bool flash_ok;
+#endif
 
 uint32_t now_ms()
 {
@@ -155,10 +165,55 @@ void hal_log(void *, const char *line)
     printf("%s\n", line);
 }
 
+#if DEVICE_FLASH
+uint32_t slot_addr(uint32_t slot)
+{
+    uint32_t end = flash.get_flash_start() + flash.get_flash_size();
+    return end - (2u - slot) * flash.get_sector_size(end - 1u);
+}
+
+arrest_err_t hal_flash_read(void *, uint32_t off, uint8_t *buf, size_t len)
+{
+    uint32_t slot = off / ARREST_STORE_SLOT;
+    if (!flash_ok || slot > 1u || len > ARREST_STORE_SLOT - off % ARREST_STORE_SLOT) {
+        return ARREST_ERR_RANGE;
+    }
+    return flash.read(buf, slot_addr(slot) + off % ARREST_STORE_SLOT, len) == 0 ? ARREST_OK
+                                                                                 : ARREST_ERR_STATE;
+}
+
+arrest_err_t hal_flash_write(void *, uint32_t off, const uint8_t *data, size_t len)
+{
+    /* one program page (1024 bytes on the LPC1768), word-aligned: the LPC176x flash driver
+     * would allocate an aligned copy otherwise */
+    static uint32_t page[1024u / 4u];
+    uint32_t slot = off / ARREST_STORE_SLOT;
+    uint32_t addr;
+    uint32_t pg = flash.get_page_size();
+    if (!flash_ok || slot > 1u || off % ARREST_STORE_SLOT != 0u || len > ARREST_STORE_SLOT ||
+        pg == 0u || pg > sizeof(page)) {
+        return ARREST_ERR_RANGE;
+    }
+    addr = slot_addr(slot);
+    memset(page, 0xFF, sizeof(page));
+    memcpy(page, data, len);
+    if (flash.erase(addr, flash.get_sector_size(addr)) != 0 ||
+        flash.program(page, addr, pg) != 0) {
+        return ARREST_ERR_STATE;
+    }
+    return ARREST_OK;
+}
+#endif
+
 const ctl_hal_t hal = {
     nullptr,          hal_now_ms,       hal_delay_us,       hal_serial_read,   hal_serial_write,
     hal_pwm_write,    hal_gpio_write,   hal_sonar_read,     hal_watchdog_start, hal_watchdog_kick,
     hal_log,
+#if DEVICE_FLASH
+    hal_flash_read,   hal_flash_write,
+#else
+    nullptr,          nullptr,
+#endif
 };
 
 } // namespace
@@ -189,6 +244,9 @@ int main()
     sonar_echo.fall(&sonar_fall);
     sonar_ticker.attach(&sonar_trigger, std::chrono::milliseconds(MBED_CONF_APP_SONAR_PERIOD_MS));
 
+#if DEVICE_FLASH
+    flash_ok = flash.init() == 0;
+#endif
     if (ctl_init(&ctl, &hal, &set) != ARREST_OK) {
         for (;;) { /* motors off, the obstacle LED blinking; no watchdog runs */
             ctl_fail_tick(&ctl);
