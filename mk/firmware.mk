@@ -41,7 +41,7 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # builds strict and free of heap/stdio for the target, not as a configuration anyone flashes (the
 # Cortex-M3 has no FPU, soft-float double code is larger): it has its own budget, 40 KB, since the
 # motion-aware tracker brought it to 36.4 KB. The stored configuration (store.c, 2.0 KB) took the
-# float build past 32 KB (33.8 KB): 36 KB now.
+# float build past 32 KB (33.9 KB): 36 KB now.
 ifeq ($(REAL),double)
 CROSS_FLASH_BUDGET ?= 40960
 else
