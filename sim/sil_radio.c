@@ -73,7 +73,12 @@ static void r_start(sil_radio_t *r, uint32_t clock0_ms)
     r->plat.user = r;
     r->plat.clock_ms = r_clock;
     r->plat.uart_write = r_write;
-    (void)arrest_link_init(&r->link, NULL, &r->plat, r_deliver, r);
+    {
+        /* a new link session on every boot, as the RIOT radio's hardware random number gives */
+        arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+        lcfg.boot_nonce = 0x5A000000u + resets * 0x9E3779B9u;
+        (void)arrest_link_init(&r->link, &lcfg, &r->plat, r_deliver, r);
+    }
     r->hello_pending = 1;
 }
 

@@ -889,12 +889,12 @@ static arrest_err_t lsim_write(void *user, const uint8_t *data, size_t len)
     return ARREST_OK;
 }
 
-/* Record i: [i u32 LE][bytes derived from i], 4..ARREST_HDLC_MAX_PAYLOAD bytes, with many flag and
+/* Record i: [i u32 LE][bytes derived from i], 4..ARREST_LINK_MAX_PAYLOAD bytes, with many flag and
  * escape bytes. */
 static size_t lrecord(uint32_t i, uint8_t *buf)
 {
     trng_t r = { 0xABCDEF12ull ^ ((uint64_t)i * 0x9E3779B97F4A7C15ull) };
-    size_t len = 4u + (size_t)(trng_next(&r) % (ARREST_HDLC_MAX_PAYLOAD - 3));
+    size_t len = 4u + (size_t)(trng_next(&r) % (ARREST_LINK_MAX_PAYLOAD - 3));
     size_t k;
     buf[0] = (uint8_t)i;
     buf[1] = (uint8_t)(i >> 8);
@@ -939,8 +939,10 @@ static void lon_deliver(void *user, const uint8_t *payload, uint16_t len)
     e->got[i] = 1;
 }
 
+/* Every (re)initialisation is a boot with a new nonce (arrest/link.h: boot_nonce). */
 static void lend_link_init(lend_t *e)
 {
+    e->cfg.boot_nonce = (e == &e->sim->a ? 0xA0000000u : 0xB0000000u) + e->resets * 0x9E3779u;
     assert_int_equal(arrest_link_init(&e->link, &e->cfg, &e->plat, lon_deliver, e), ARREST_OK);
 }
 
@@ -1056,10 +1058,12 @@ static void lcheck_counters(const lend_t *e, const lend_t *peer)
     assert_int_equal(st->tx_accepted,
                      st->tx_acked + st->tx_dropped + (uint32_t)arrest_link_busy(&e->link));
     assert_int_equal(st->tx_data_frames, st->tx_accepted + st->tx_retries);
-    assert_int_equal(st->rx_data, st->rx_delivered + st->rx_duplicates);
-    assert_int_equal(ds->frames,
-                     st->rx_data + st->rx_acks + st->rx_nacks + st->rx_stale + st->rx_other);
+    assert_int_equal(st->rx_data, st->rx_delivered + st->rx_duplicates + st->rx_stale_data +
+                                      st->rx_no_session + st->rx_bad_header);
+    assert_int_equal(ds->frames, st->rx_data + st->rx_acks + st->rx_nacks + st->rx_resyncs +
+                                     st->rx_stale + st->rx_other);
     assert_int_equal(st->rx_acks, st->tx_acked);
+    assert_int_equal(st->tx_resyncs, st->rx_no_session);
     assert_int_equal(st->tx_nacks, ds->fcs_errors); /* nack_on_error: one NACK per FCS error */
     assert_true(st->tx_retries <= (uint32_t)e->link.cfg.max_retries * st->tx_accepted);
     assert_int_equal(e->bad_rx, 0);   /* no corrupted record delivered */
@@ -1074,7 +1078,8 @@ static void lcheck_counters(const lend_t *e, const lend_t *peer)
     if (e->resets == 0) {
         assert_int_equal(st->tx_dropped, e->dropped);
         assert_int_equal(st->rx_delivered, e->n_rx);
-        assert_int_equal(e->writes, st->tx_data_frames + st->tx_acks + st->tx_nacks);
+        assert_int_equal(e->writes,
+                         st->tx_data_frames + st->tx_acks + st->tx_nacks + st->tx_resyncs);
     }
 }
 
@@ -1162,8 +1167,8 @@ static void test_link_peer_reset(void **state)
                 s->a.lost_reset++;
                 s->a.inflight = -1;
             }
-            lend_link_init(&s->a);
             s->a.resets++;
+            lend_link_init(&s->a);
             resets++;
         }
     }
@@ -1219,11 +1224,10 @@ static void test_link_garbage_flood(void **state)
     lsim_free(s);
 }
 
-/* B5 (docs/reliability.md), the documented limit of arrest/link.h: the link has no session. After
- * a reset a peer starts again at sequence number 0; a first payload equal to the last one
- * delivered before the reset (a fixed "booted" STATUS sent first after every boot) is taken for a
- * retransmission, ACKed and not delivered. This pins the documented behaviour (a session
- * handshake would change it: then expect 2 deliveries); a boot counter in the message avoids it. */
+/* B5 (docs/reliability.md): a peer that resets and sends the same first payload as before the
+ * reset (a fixed "booted" STATUS sent first after every boot). Before the link had sessions this
+ * frame (same sequence number 0, same FCS) was taken for a retransmission, ACKed and not
+ * delivered. Each boot now starts a session with its own nonce: both boots are delivered. */
 static void test_link_reset_same_first_message(void **state)
 {
     limpair_t imp = { 0, 0, 0 };
@@ -1231,7 +1235,8 @@ static void test_link_reset_same_first_message(void **state)
     uint8_t boot[6] = { 1, 7, 5, 0, 0, 0 };
     int boot_no, t;
     (void)state;
-    for (boot_no = 0; boot_no < 2; boot_no++) {
+    for (boot_no = 0; boot_no < 3; boot_no++) {
+        s->a.resets = (uint32_t)boot_no;
         lend_link_init(&s->a); /* the radio MCU boots */
         assert_int_equal(arrest_link_send(&s->a.link, boot, sizeof(boot)), ARREST_OK);
         for (t = 0; t < 100; t++) {
@@ -1240,20 +1245,12 @@ static void test_link_reset_same_first_message(void **state)
             ldeliver_due(s, &s->ba, &s->a);
             arrest_link_poll(&s->a.link);
         }
+        assert_false(arrest_link_busy(&s->a.link));
+        assert_int_equal(s->a.link.stats.tx_acked, 1);
     }
-    assert_int_equal(s->b.link.stats.rx_delivered, 1);
-    assert_int_equal(s->b.link.stats.rx_duplicates, 1);
-    /* with a boot counter the second boot gets through */
-    boot[5] = 1;
-    lend_link_init(&s->a);
-    assert_int_equal(arrest_link_send(&s->a.link, boot, sizeof(boot)), ARREST_OK);
-    for (t = 0; t < 100; t++) {
-        s->now_us += 1000u;
-        ldeliver_due(s, &s->ab, &s->b);
-        ldeliver_due(s, &s->ba, &s->a);
-        arrest_link_poll(&s->a.link);
-    }
-    assert_int_equal(s->b.link.stats.rx_delivered, 2);
+    assert_int_equal(s->b.link.stats.rx_delivered, 3);
+    assert_int_equal(s->b.link.stats.rx_duplicates, 0);
+    assert_int_equal(s->b.link.stats.rx_sessions, 3);
     lsim_free(s);
 }
 

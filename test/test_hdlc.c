@@ -288,8 +288,8 @@ static void test_encoder_bad_args(void **state)
     (void)state;
     assert_int_equal(arrest_hdlc_encode(ARREST_HDLC_DATA, 8, pl, 2, out, sizeof(out)),
                      ARREST_ERR_RANGE);
-    assert_int_equal(arrest_hdlc_encode(ARREST_HDLC_ACK, 1, pl, 2, out, sizeof(out)),
-                     ARREST_ERR_PARAM);
+    /* S-frames may carry a payload (the link's ACKs echo the frame they acknowledge) */
+    assert_true(arrest_hdlc_encode(ARREST_HDLC_ACK, 1, pl, 2, out, sizeof(out)) > 0);
     assert_int_equal(arrest_hdlc_encode(ARREST_HDLC_OTHER, 1, NULL, 0, out, sizeof(out)),
                      ARREST_ERR_PARAM);
     assert_int_equal(arrest_hdlc_encode(ARREST_HDLC_DATA, 1, NULL, 2, out, sizeof(out)),

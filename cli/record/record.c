@@ -157,9 +157,9 @@ static void help(void)
         printf(" %ld", bauds[i].baud);
     }
     printf("\n"
-"Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates lost gaps\n"
-"skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with --scan also\n"
-"timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
+"Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates replays\n"
+"lost gaps skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with\n"
+"--scan also timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
 "Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
 "device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
 "(SIGTERM).\n");
@@ -339,8 +339,9 @@ typedef struct {
     unsigned long long framing;    /* runts, aborts, other addresses, overlong frames */
     unsigned long long noise;      /* bytes before the first flag */
     unsigned long long duplicates; /* data frames equal to the last delivered one */
-    unsigned long long lost;       /* data frames missing from the sequence numbers */
+    unsigned long long lost;       /* data frames missing from the link's frame counters */
     unsigned long long gaps;       /* ... the jumps they make */
+    unsigned long long replays;    /* data frames older than the last delivered one: refused */
     unsigned long long skipped;    /* antenna steps skipped between two records of a sweep */
     unsigned long long malformed;  /* messages refused by the decoder; RSSI out of range */
     unsigned long long unknown;    /* messages of an unknown id */
@@ -369,12 +370,8 @@ typedef struct {
 
     /* own counters (the rest come from the link and its decoder) */
     unsigned long long records, rows, skipped, malformed, unknown, late, unplaced, other,
-        clock_back, lost, gaps, id_jumps;
+        clock_back, id_jumps;
     int warned_version;
-
-    /* link sequence numbers */
-    int have_seq;
-    uint8_t last_seq;
 
     /* the sweep */
     int have_sweep;
@@ -445,6 +442,21 @@ static uint32_t clock_ms_cb(void *user)
     return (uint32_t)(unsigned long long)(mono_s() * 1000.0);
 }
 
+/* The link's boot nonce (arrest/link.h): different on every run, so that a radio which keeps its
+ * session across a restart of arrest-record is asked for a RESYNC, and vice versa. */
+static uint32_t boot_nonce(void)
+{
+    uint32_t n = 0;
+    FILE *f = fopen("/dev/urandom", "rb");
+    if (f == NULL || fread(&n, sizeof(n), 1, f) != 1) {
+        n = (uint32_t)time(NULL) ^ ((uint32_t)getpid() << 16) ^ clock_ms_cb(NULL);
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+    return n;
+}
+
 /* The link's ACKs and NACKs: to the terminal when acknowledging, else nowhere. Non-blocking: a
  * full output queue loses the ACK (the radio retransmits; counted in the link's tx_uart_errors). */
 static arrest_err_t uart_write_cb(void *user, const uint8_t *data, size_t len)
@@ -468,13 +480,14 @@ static void snapshot(const rec_t *r, counts_t *c)
     c->framing = (unsigned long long)d->runts + d->aborts + d->bad_address + d->overlong;
     c->noise = d->hunt_bytes;
     c->duplicates = l->rx_duplicates;
-    c->acks = (unsigned long long)l->rx_acks + l->rx_nacks + l->rx_stale;
+    c->acks = (unsigned long long)l->rx_acks + l->rx_nacks + l->rx_resyncs + l->rx_stale;
     c->records = r->records;
     c->rows = r->rows;
-    c->lost = r->lost;
-    c->gaps = r->gaps;
+    c->lost = l->rx_lost;
+    c->gaps = l->rx_gaps;
+    c->replays = l->rx_stale_data;
     c->skipped = r->skipped;
-    c->malformed = r->malformed;
+    c->malformed = r->malformed + l->rx_bad_header; /* and frames without a valid link header */
     c->unknown = r->unknown;
     c->late = r->late;
     c->unplaced = r->unplaced;
@@ -493,11 +506,13 @@ static void print_counts(const char *what, double secs, const counts_t *c, const
 #define D(f) (c->f - base->f)
     fprintf(stderr,
             "%s: %s %.1f s: bytes=%llu frames=%llu records=%llu rows=%llu crc=%llu framing=%llu "
-            "noise=%llu duplicates=%llu lost=%llu gaps=%llu skipped_steps=%llu malformed=%llu "
+            "noise=%llu duplicates=%llu replays=%llu lost=%llu gaps=%llu skipped_steps=%llu "
+            "malformed=%llu "
             "unknown=%llu late=%llu unplaced=%llu other=%llu acks=%llu clock_back=%llu "
             "id_jumps=%llu",
             PROG, what, secs, D(bytes), D(frames), D(records), D(rows), D(crc), D(framing),
-            D(noise), D(duplicates), D(lost), D(gaps), D(skipped), D(malformed), D(unknown),
+            D(noise), D(duplicates), D(replays), D(lost), D(gaps), D(skipped), D(malformed),
+            D(unknown),
             D(late), D(unplaced), D(other), D(acks), D(clock_back), D(id_jumps));
 #undef D
     if (r->acking && base == &zero) {
@@ -793,16 +808,6 @@ static void on_payload(void *user, const uint8_t *p, uint16_t len)
 {
     rec_t *r = user;
     arrest_msg_t m;
-    uint8_t seq = r->link.rx_last; /* the number of the frame being delivered */
-    if (r->have_seq) {
-        unsigned missing = (unsigned)(seq - r->last_seq - 1u) & ARREST_HDLC_SEQ_MASK;
-        if (missing != 0u) {
-            r->lost += missing;
-            r->gaps++;
-        }
-    }
-    r->have_seq = 1;
-    r->last_seq = seq;
     if (arrest_proto_decode(p, len, &m) != ARREST_OK) {
         if (len >= ARREST_PROTO_HDR && p[0] == ARREST_PROTO_VERSION &&
             arrest_proto_size(p[1]) == 0) {
@@ -1104,7 +1109,7 @@ static void scan_service(rec_t *r)
 /* Input, outputs and the link layer. 0, an exit status, or -1 for a write error. */
 static int start(rec_t *r, const opts_t *o, run_t *u, int argc, char **argv)
 {
-    static const arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+    arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
     if (o->track && setup_tracker(r, o) != 0) {
         return 1;
     }
@@ -1136,6 +1141,9 @@ static int start(rec_t *r, const opts_t *o, run_t *u, int argc, char **argv)
     r->plat.user = r;
     r->plat.clock_ms = clock_ms_cb;
     r->plat.uart_write = uart_write_cb;
+    /* not acknowledging (a file, a pipe, --no-ack): a listener that cannot ask for a RESYNC */
+    lcfg.passive = (uint8_t)!r->acking;
+    lcfg.boot_nonce = boot_nonce();
     if (arrest_link_init(&r->link, &lcfg, &r->plat, on_payload, r) != ARREST_OK) {
         fprintf(stderr, "%s: cannot initialise the link layer\n", PROG);
         return 1;

@@ -8,7 +8,8 @@
  *   transparency); every other byte is sent as is. 7D 7E aborts a frame.
  * - 0xFF is the address (HDLC all-stations, as in the prototype).
  * - ctrl is the HDLC control byte (docs/firmware.md, "Frame format"): I-frame (data) with a 3-bit
- *   send sequence number, or S-frame RR (ACK) / REJ (NACK) with a 3-bit sequence number.
+ *   send sequence number, or S-frame RR (ACK) / REJ (NACK) with a 3-bit sequence number (and the
+ *   payload arrest/link.h gives them).
  * - FCS is CRC-16/X.25 (poly 0x1021 reflected, init 0xFFFF, final xor 0xFFFF; check value of
  *   "123456789" is 0x906E) over address, control and payload, sent low byte first.
  *
@@ -134,7 +135,7 @@ uint8_t arrest_hdlc_ctrl(arrest_hdlc_kind_t kind, uint8_t seq);
 /**
  * @brief Size of the encoded frame (flags, escapes and FCS included).
  * @return the size in bytes (> 0); ARREST_ERR_NULL (payload NULL with len > 0); ARREST_ERR_RANGE
- *         (seq > 7); ARREST_ERR_PARAM (kind not DATA/ACK/NACK, or a payload on an ACK/NACK);
+ *         (seq > 7); ARREST_ERR_PARAM (kind not DATA/ACK/NACK; ACK and NACK may carry a payload);
  *         ARREST_ERR_NOSPACE (len > ARREST_HDLC_MAX_PAYLOAD: the peer's decoder would drop it)
  */
 arrest_err_t arrest_hdlc_encoded_len(arrest_hdlc_kind_t kind, uint8_t seq, const uint8_t *payload,

@@ -1,29 +1,46 @@
 /*
  * Reliable serial link: stop-and-wait ARQ over HDLC frames (arrest/hdlc.h), as the prototype ran
- * between its OpenMote (radio MCU) and its mbed (controller MCU), with the bounds it lacked.
+ * between its OpenMote (radio MCU) and its mbed (controller MCU), with the bounds it lacked, a
+ * 16-bit frame counter and a session started by a boot nonce.
  *
- * Sender: one data frame outstanding at a time, sequence number 0..7. It is retransmitted when no
- * ACK carrying its number arrives within rto_ms (50 ms on the prototype), or at once when a NACK
- * carrying its number arrives, at most max_retries times; then it is dropped (arrest_link_poll()
- * returns ARREST_ERR_TIMEOUT once) and the next payload takes the next sequence number.
- * Receiver: every good data frame is acknowledged with an ACK carrying its sequence number (like
- * the prototype); a frame equal to the last delivered one (same number and same FCS) is a
- * duplicate (a retransmission after a lost ACK, or a doubled frame): ACKed again, not delivered.
- * Any other frame is delivered, so the link resynchronises by itself after the sender dropped
- * frames (counted in rx_gaps). Comparing the FCS too matters after 7 frames in a row were dropped
- * without the receiver seeing any: the 8th carries the last delivered number again, and a number
- * alone would take it for a duplicate, ACK it and lose it (test_link found this on a lossy line).
- * A new frame is taken for a duplicate only if its payload, too, equals the last one's (or, with
- * probability 2^-16, its FCS does). A frame damaged on the line (FCS error) is answered with a
- * NACK carrying the number the receiver expects next, which makes the sender retransmit without
- * waiting.
- * The serial line must keep byte order (it does): then every delivered payload is one that was
- * sent, in order, each at most once.
- * Known limit (docs/reliability.md, B5): the link has no session. A peer that resets starts again
- * at sequence number 0; if its first payload equals the last one delivered before the reset (same
- * number, same FCS — e.g. a fixed "booted" status sent as the very first frame of every boot), it
- * is taken for a retransmission, ACKed and not delivered. Make the first frame after a boot differ
- * between boots (a boot counter in it), or re-initialise the receiver when the peer resets.
+ * Every data frame's payload starts with a 7-byte link header (docs/firmware.md, "Link header"):
+ *
+ *     flags (0x01 SYN: first frames of a session) | counter u16 LE | session nonce u32 LE | message
+ *
+ * The HDLC sequence number of a data frame is its counter's low 3 bits. The frames of one
+ * direction form a session: its nonce is the sender's boot nonce (cfg.boot_nonce, which must
+ * differ between boots: a hardware random number, or a boot counter kept in non-volatile memory),
+ * its counter starts at 0 and counts every payload accepted by arrest_link_send(). The sender
+ * marks its frames SYN until one of them is ACKed (the session is then established); a session
+ * that never got an ACK is abandoned when its frame is dropped, and the next payload starts a new
+ * one with nonce + 1.
+ *
+ * Sender: one data frame outstanding at a time. It is retransmitted when no ACK of it arrives
+ * within rto_ms (50 ms on the prototype), or at once when a NACK carrying its number arrives, at
+ * most max_retries times; then it is dropped (arrest_link_poll() returns ARREST_ERR_TIMEOUT once)
+ * and the next payload takes the next counter. An ACK names the frame it acknowledges by its
+ * sequence number, counter and nonce (a 6-byte payload: counter u16 LE, nonce u32 LE): an ACK of
+ * any other frame (a late, doubled or replayed one) is stale.
+ * Receiver: a frame of the current session (same nonce) is delivered when its counter is ahead of
+ * the last delivered one (by 1..32767; a jump of more than 1 is a gap: the peer dropped frames,
+ * counted in rx_gaps and rx_lost); the last delivered frame again (same counter and FCS) is a
+ * retransmission after a lost ACK or a doubled frame: ACKed again, not delivered; any other
+ * frame of the session (an older counter, or the last counter with other contents) is a stale or
+ * replayed frame: refused without an answer (rx_stale_data). A SYN frame with another nonce
+ * starts a new session (the peer booted): delivered whatever its counter. A frame of no known
+ * session that is not SYN (this end booted, or the peer's session is not the one this end knows)
+ * is refused and answered with a RESYNC (a NACK carrying the frame's counter and nonce), on which
+ * the sender sends the frame again as SYN; a passive receiver (cfg.passive: a tap or a capture
+ * file, which cannot answer) adopts that frame's session instead. A damaged frame (FCS error) is answered with a NACK
+ * carrying the number the receiver expects next, which makes the sender retransmit without
+ * waiting. The serial line must keep byte order (it does): then every delivered payload is one
+ * that was sent, in order, each at most once per session.
+ * Limits (docs/reliability.md): an end that resets forgets the last frame it delivered, so the
+ * peer's retransmission of it (its ACK lost in the reset) is delivered again, once; a byte-exact
+ * replay of the first (SYN) frame of an earlier session is taken for a boot of the peer and
+ * delivered (telling the two apart needs a challenge round trip before the first delivery); a
+ * peer that boots with the nonce of its previous boot loses its first payload (its SYN frame is
+ * refused as stale until dropped; the next session, nonce + 1, gets through).
  *
  * Time comes from the platform's clock_ms callback only, so tests drive the link with simulated
  * time. Needs platform callbacks clock_ms and uart_write.
@@ -32,7 +49,7 @@
  *   ARREST_LINK_RTO_MS       default retransmission timeout, ms (default 50, the prototype's)
  *   ARREST_LINK_MAX_RETRIES  default retransmissions before a frame is dropped (default 5)
  *
- * sizeof(arrest_link_t) = 3 * ARREST_HDLC_MAX_FRAME + 144 bytes on a 32-bit MCU (336 at the
+ * sizeof(arrest_link_t) = 4 * ARREST_HDLC_MAX_FRAME + 176 bytes on a 32-bit MCU (432 at the
  * default).
  * Stack (Cortex-M3, -Os): arrest_link_input() 112 bytes, plus what the callbacks use.
  *
@@ -55,12 +72,26 @@
 #define ARREST_LINK_MAX_RETRIES 5
 #endif
 
+/** Bytes of the link header at the start of every data frame's payload. */
+#define ARREST_LINK_HDR 7u
+/** Largest message arrest_link_send() takes: a data frame's payload less the link header. */
+#define ARREST_LINK_MAX_PAYLOAD (ARREST_HDLC_MAX_PAYLOAD - ARREST_LINK_HDR)
+/** Link header flag: a frame of a session not yet acknowledged (its nonce starts a session). */
+#define ARREST_LINK_SYN 0x01u
+/** Bytes of the payload of an ACK and of a RESYNC: counter u16 LE, nonce u32 LE. */
+#define ARREST_LINK_ECHO 6u
+
+#if ARREST_HDLC_MAX_FRAME < 4 + 7 + 1
+#error "arrest/link.h needs ARREST_HDLC_MAX_FRAME >= 12 (its 7-byte header and a message)"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/** Called once for every delivered payload; payload is valid during the call only. The callback
- *  may call arrest_link_send() and arrest_link_poll(), not arrest_link_input(). */
+/** Called once for every delivered payload (NULL when len is 0); payload is valid during the call
+ *  only. The callback may call arrest_link_send() and arrest_link_poll(), not
+ *  arrest_link_input(). */
 typedef void (*arrest_link_deliver_t)(void *user, const uint8_t *payload, uint16_t len);
 
 /** Link configuration. */
@@ -69,18 +100,25 @@ typedef struct {
     uint8_t max_retries;   /**< retransmissions of one frame before it is dropped (default
                                 ARREST_LINK_MAX_RETRIES; 0: send once) */
     uint8_t nack_on_error; /**< 1: answer an FCS error with a NACK (default 1) */
+    uint8_t passive;       /**< 1: a listener that cannot answer (a tap, a capture file): a
+                                frame of no known session is delivered and its session adopted
+                                instead of asking for a RESYNC (default 0) */
+    uint32_t boot_nonce;   /**< nonce of this end's first session; must differ between boots
+                                (a hardware random number, a boot counter in non-volatile
+                                memory); the default 0 suits only an end that never resets */
 } arrest_link_config_t;
 
-/** Default configuration. */
-#define ARREST_LINK_CONFIG_INIT { ARREST_LINK_RTO_MS, ARREST_LINK_MAX_RETRIES, 1 }
+/** Default configuration (boot_nonce 0: set it, see boot_nonce). */
+#define ARREST_LINK_CONFIG_INIT { ARREST_LINK_RTO_MS, ARREST_LINK_MAX_RETRIES, 1, 0, 0u }
 
 /**
  * Link counters. They add up (test_link checks it):
  *   tx_accepted = tx_acked + tx_dropped + arrest_link_busy()
  *   tx_data_frames = tx_accepted + tx_retries
- *   rx_data = rx_delivered + rx_duplicates
- *   dec.stats.frames = rx_data + rx_acks + rx_nacks + rx_stale + rx_other
+ *   rx_data = rx_delivered + rx_duplicates + rx_stale_data + rx_no_session + rx_bad_header
+ *   dec.stats.frames = rx_data + rx_acks + rx_nacks + rx_resyncs + rx_stale + rx_other
  *   rx_acks = tx_acked
+ *   tx_resyncs = rx_no_session
  * The framing errors (FCS, runt, abort, address, overlong) are in the decoder's counters.
  */
 typedef struct {
@@ -90,17 +128,28 @@ typedef struct {
     uint32_t tx_retries;     /**< retransmissions (after a timeout or a NACK) */
     uint32_t tx_data_frames; /**< data frames written to the UART, first sends and retries */
     uint32_t tx_acks;        /**< ACK frames written */
-    uint32_t tx_nacks;       /**< NACK frames written */
+    uint32_t tx_nacks;       /**< NACK frames written (FCS errors) */
+    uint32_t tx_resyncs;     /**< RESYNC frames written (frames of no known session) */
     uint32_t tx_uart_errors; /**< uart_write failures (the frame counts as sent) */
     uint32_t rx_data;        /**< good data frames received */
     uint32_t rx_delivered;   /**< ... delivered to the callback */
     uint32_t rx_duplicates;  /**< ... equal to the last delivered one (ACKed, not delivered) */
-    uint32_t rx_gaps;        /**< deliveries whose number was not last + 1 (the peer dropped
-                                  frames) */
+    uint32_t rx_stale_data;  /**< ... of the current session but older than the last delivered
+                                  one, or reusing its counter with other contents (replayed):
+                                  refused, not answered */
+    uint32_t rx_no_session;  /**< ... of no known session and not SYN: refused, RESYNC sent */
+    uint32_t rx_bad_header;  /**< ... without a valid link header: refused, not answered */
+    uint32_t rx_sessions;    /**< sessions started by the peer (deliveries of a SYN frame with a
+                                  new nonce) */
+    uint32_t rx_gaps;        /**< deliveries whose counter was not last + 1 within a session
+                                  (the peer dropped frames) */
+    uint32_t rx_lost;        /**< frames missing within sessions: the sum of those jumps - 1 */
     uint32_t rx_acks;        /**< ACKs of the outstanding frame */
     uint32_t rx_nacks;       /**< NACKs of the outstanding frame */
-    uint32_t rx_stale;       /**< ACKs or NACKs of no outstanding frame (late, doubled) */
-    uint32_t rx_other;       /**< good frames of no use (U-frames, S-frames with a payload) */
+    uint32_t rx_resyncs;     /**< RESYNCs of the outstanding frame (sent again as SYN) */
+    uint32_t rx_stale;       /**< ACKs, NACKs or RESYNCs of no outstanding frame (late, doubled,
+                                  replayed) */
+    uint32_t rx_other;       /**< good frames of no use (U-frames, S-frames of a wrong size) */
 } arrest_link_stats_t;
 
 /** One end of the link. Caller-owned; initialise with arrest_link_init(). */
@@ -112,15 +161,21 @@ typedef struct {
     arrest_hdlc_decoder_t dec;
     /** the outstanding frame, encoded */
     uint8_t tx_frame[ARREST_HDLC_ENCODED_MAX(ARREST_HDLC_MAX_PAYLOAD)];
+    /** its message (to encode it again as SYN after a RESYNC) */
+    uint8_t tx_msg[ARREST_LINK_MAX_PAYLOAD];
     uint16_t tx_len;     /**< its encoded length */
-    uint8_t tx_seq;      /**< its sequence number (the next one's when idle) */
+    uint16_t tx_msg_len; /**< its message's length */
+    uint16_t tx_ctr;     /**< its counter (the next one's when idle) */
+    uint8_t tx_seq;      /**< its sequence number, tx_ctr & 7 */
     uint8_t tx_busy;     /**< 1 while it awaits an ACK */
     uint8_t tx_tries;    /**< retransmissions made of it */
+    uint8_t tx_syn;      /**< 1 until a frame of this session is ACKed */
     uint8_t rx_last;     /**< sequence number of the last delivered frame */
-    uint8_t rx_have;     /**< 1 once a frame was delivered */
-    uint8_t reserved;
+    uint8_t rx_have;     /**< 1 once a session is known (a SYN frame was delivered) */
+    uint32_t tx_nonce;   /**< nonce of this end's session */
+    uint32_t rx_nonce;   /**< nonce of the peer's session */
+    uint16_t rx_ctr;     /**< counter of the last delivered frame */
     uint16_t rx_last_fcs; /**< FCS of the last delivered frame */
-    uint16_t reserved2;
     uint32_t tx_time_ms; /**< when it was last written */
     arrest_link_stats_t stats;
 } arrest_link_t;
@@ -142,7 +197,7 @@ arrest_err_t arrest_link_init(arrest_link_t *link, const arrest_link_config_t *c
 /**
  * @brief Send a payload reliably: write its frame now, retransmit it from arrest_link_poll().
  * @param[in] payload len bytes, copied (may be NULL when len is 0)
- * @param[in] len     0..ARREST_HDLC_MAX_PAYLOAD
+ * @param[in] len     0..ARREST_LINK_MAX_PAYLOAD
  * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_STATE (a frame is still outstanding: poll and
  *         retry later); ARREST_ERR_NOSPACE (len too long). On error nothing is sent.
  */

@@ -136,9 +136,6 @@ arrest_err_t arrest_hdlc_encoded_len(arrest_hdlc_kind_t kind, uint8_t seq, const
     if (kind != ARREST_HDLC_DATA && kind != ARREST_HDLC_ACK && kind != ARREST_HDLC_NACK) {
         return ARREST_ERR_PARAM;
     }
-    if (kind != ARREST_HDLC_DATA && len > 0) {
-        return ARREST_ERR_PARAM;
-    }
     if (len > ARREST_HDLC_MAX_PAYLOAD) {
         return ARREST_ERR_NOSPACE;
     }

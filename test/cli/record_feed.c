@@ -85,9 +85,9 @@ static struct {
         malformed, unknown, late, unplaced, other, acks, data_frames;
 } want;
 
-/* receiver model: sequence numbers of delivered frames */
+/* receiver model: frame counters (arrest/link.h) of delivered frames */
 static int have_seq;
-static unsigned last_seq;
+static uint16_t last_ctr;
 
 static double uni(void)
 {
@@ -249,10 +249,20 @@ static uint32_t clock_cb(void *user)
     return now_ms;
 }
 
+/* An ACK names the frame by its counter and nonce (arrest/link.h); a NACK carries no payload. */
 static void feed_sframe(arrest_hdlc_kind_t kind, uint8_t seq)
 {
-    uint8_t b[16];
-    arrest_err_t n = arrest_hdlc_encode(kind, seq, NULL, 0, b, sizeof(b));
+    uint8_t b[32];
+    uint8_t echo[ARREST_LINK_ECHO];
+    arrest_err_t n;
+    echo[0] = (uint8_t)tx.tx_ctr;
+    echo[1] = (uint8_t)(tx.tx_ctr >> 8);
+    echo[2] = (uint8_t)tx.tx_nonce;
+    echo[3] = (uint8_t)(tx.tx_nonce >> 8);
+    echo[4] = (uint8_t)(tx.tx_nonce >> 16);
+    echo[5] = (uint8_t)(tx.tx_nonce >> 24);
+    n = arrest_hdlc_encode(kind, seq, echo, kind == ARREST_HDLC_ACK ? sizeof(echo) : 0u, b,
+                           sizeof(b));
     arrest_link_input(&tx, b, (size_t)n);
 }
 
@@ -289,6 +299,7 @@ static int send_payload(const uint8_t *p, size_t len, plan_t plan)
 {
     int delivered = 1;
     uint8_t seq = tx.tx_seq;
+    uint16_t ctr = tx.tx_ctr;
     cur_plan = opt.noise > 0 ? P_CLEAN : plan;
     cur_try = 0;
     if (arrest_link_send(&tx, p, len) != ARREST_OK) {
@@ -335,14 +346,14 @@ static int send_payload(const uint8_t *p, size_t len, plan_t plan)
     if (delivered) {
         want.data_frames++;
         if (have_seq) {
-            unsigned missing = (seq - last_seq - 1u) & 7u;
+            unsigned missing = (uint16_t)(ctr - last_ctr - 1u);
             if (missing != 0) {
                 want.lost += missing;
                 want.gaps++;
             }
         }
         have_seq = 1;
-        last_seq = seq;
+        last_ctr = ctr;
     }
     return delivered;
 }
@@ -553,8 +564,10 @@ int main(int argc, char **argv)
             send_payload(unk, sizeof(unk), P_CLEAN);
             want.unknown++;
             {
-                uint8_t ack[16];
-                arrest_err_t n = arrest_hdlc_encode(ARREST_HDLC_ACK, 3, NULL, 0, ack, sizeof(ack));
+                static const uint8_t echo[ARREST_LINK_ECHO] = { 3, 0, 9, 9, 9, 9 };
+                uint8_t ack[32];
+                arrest_err_t n = arrest_hdlc_encode(ARREST_HDLC_ACK, 3, echo, sizeof(echo), ack,
+                                                    sizeof(ack));
                 emit(ack, (size_t)n); /* the radio acknowledging a controller frame */
                 want.frames++;
                 want.acks++;

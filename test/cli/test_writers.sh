@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_writers.sh: what the tools write, arrest-replay reads; what a trace may not hold, the
-# trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7, R8).
+# trace reader refuses with FILE:LINE and exit 1 (docs/reliability.md, R4, R5, R7, R8, R11).
 # Usage: test/cli/test_writers.sh BINDIR RECORD_HOSTILE ARREST_GAINS
 # (arrest-listen --sweeps under hostile input: test_lcm_hostile.sh, in the private namespace.)
 #
@@ -43,6 +43,16 @@ reads "arrest-record, alternating sweep ids" "$T/rec.csv"
 max=$(awk -F, '!/^#/ && $2 != "sweep" && $2 > m { m = $2 } END { print m + 0 }' "$T/rec.csv")
 [ "$max" -le 200000 ] && ok || bad "arrest-record: sweep ids reach $max from 200000 records"
 grep -q "id_jumps=100000" "$T/rec.err" && ok || bad "id_jumps not counted: $(tail -2 "$T/rec.err")"
+
+# 1b. a byte-exact replay of an old link frame (R11; before: a duplicate row, lost=7)
+"$HOSTILE" --replay > "$T/replay.bin" || bad "record_hostile --replay failed"
+"$BIN/arrest-record" -o "$T/replay.csv" "$T/replay.bin" 2> "$T/replay.err" ||
+    bad "arrest-record failed on the replay"
+reads "arrest-record, a replayed frame" "$T/replay.csv"
+rows=$(grep -c '^[0-9]' "$T/replay.csv")
+[ "$rows" = 12 ] && ok || bad "arrest-record: $rows rows from 12 records and a replayed frame"
+grep -q " replays=1 lost=0 gaps=0 " "$T/replay.err" && ok ||
+    bad "replay counted wrong: $(tail -1 "$T/replay.err")"
 
 # 2. arrest-synth, several seeds and settings: read back
 for args in "--seed 1" "--seed 7 --env office" "--seed 13 --env home --beacon-hz 50" \

@@ -6,11 +6,16 @@
  * The input is a little program (so that the fuzzer reaches past the FCS): each op byte selects
  * raw line bytes, a well-formed frame (optionally damaged in one byte), a message encoded in a
  * data frame, a clock advance with arrest_link_poll / arrest_scan_poll, or an outgoing send.
+ * Data frames carry the link header (arrest/link.h) with a counter, nonce and SYN flag from the
+ * input, often near the receiver's session so that frames get delivered; ACKs and RESYNCs often
+ * echo the outstanding frame.
  *
  * Invariants: the decoder returns 1/0/CORRUPT/NOSPACE only, never a payload longer than
  * ARREST_HDLC_MAX_PAYLOAD, and every good frame's FCS recomputes; a stand-alone decoder fed the
  * same bytes agrees with the link's; every uart_write of the link is exactly one good frame;
- * the link counters add up as arrest/link.h states after every op; every delivered payload that
+ * the link counters add up as arrest/link.h states after every op; within a session (same nonce,
+ * no new session started) every delivered frame's counter is ahead of the last one's, so no frame
+ * is delivered twice (a replay is refused); every delivered payload that
  * decodes re-encodes to the same bytes, and one that does not is refused as CORRUPT with a
  * zeroed message; the scan's sweep stays consistent (n_valid = bins with a count).
  */
@@ -35,6 +40,9 @@ typedef struct {
     arrest_link_t link;
     arrest_hdlc_decoder_t solo; /* the same input bytes, without the link */
     uint32_t solo_frames;
+    int have_prev;              /* the session and counter of the last delivery */
+    uint32_t prev_sessions, prev_nonce;
+    uint16_t prev_ctr;
 } world_t;
 
 static world_t w;
@@ -90,12 +98,15 @@ static void check_counters(void)
     FUZZ_CHECK(st->tx_accepted ==
                st->tx_acked + st->tx_dropped + (uint32_t)arrest_link_busy(&w.link));
     FUZZ_CHECK(st->tx_data_frames == st->tx_accepted + st->tx_retries);
-    FUZZ_CHECK(st->rx_data == st->rx_delivered + st->rx_duplicates);
-    FUZZ_CHECK(ds->frames ==
-               st->rx_data + st->rx_acks + st->rx_nacks + st->rx_stale + st->rx_other);
+    FUZZ_CHECK(st->rx_data == st->rx_delivered + st->rx_duplicates + st->rx_stale_data +
+                                  st->rx_no_session + st->rx_bad_header);
+    FUZZ_CHECK(ds->frames == st->rx_data + st->rx_acks + st->rx_nacks + st->rx_resyncs +
+                                 st->rx_stale + st->rx_other);
     FUZZ_CHECK(st->rx_acks == st->tx_acked);
+    FUZZ_CHECK(st->tx_resyncs == st->rx_no_session);
+    FUZZ_CHECK(st->rx_sessions <= st->rx_delivered);
     FUZZ_CHECK(st->rx_delivered == w.delivered);
-    FUZZ_CHECK(w.writes == st->tx_data_frames + st->tx_acks + st->tx_nacks);
+    FUZZ_CHECK(w.writes == st->tx_data_frames + st->tx_acks + st->tx_nacks + st->tx_resyncs);
     FUZZ_CHECK(st->tx_retries <= (uint32_t)w.link.cfg.max_retries * st->tx_accepted);
     FUZZ_CHECK(st->rx_gaps <= st->rx_delivered);
     /* the link's decoder and the stand-alone one saw the same bytes */
@@ -118,7 +129,17 @@ static void on_deliver(void *user, const uint8_t *payload, uint16_t len)
     arrest_msg_t msg;
     arrest_err_t e;
     s->delivered++;
-    FUZZ_CHECK(len <= ARREST_HDLC_MAX_PAYLOAD);
+    FUZZ_CHECK(len <= ARREST_LINK_MAX_PAYLOAD);
+    FUZZ_CHECK(s->link.rx_have);
+    if (s->have_prev && s->link.stats.rx_sessions == s->prev_sessions) {
+        uint16_t d = (uint16_t)(s->link.rx_ctr - s->prev_ctr);
+        FUZZ_CHECK(s->link.rx_nonce == s->prev_nonce);
+        FUZZ_CHECK(d >= 1u && d < 0x8000u);
+    }
+    s->have_prev = 1;
+    s->prev_sessions = s->link.stats.rx_sessions;
+    s->prev_nonce = s->link.rx_nonce;
+    s->prev_ctr = s->link.rx_ctr;
     FUZZ_CHECK((payload == NULL) == (len == 0));
     e = arrest_proto_decode(payload, len, &msg);
     if (len == 0 && payload == NULL) {
@@ -193,17 +214,70 @@ static void line_in(const uint8_t *b, size_t n)
     FUZZ_CHECK(r >= 0);
 }
 
+/* A counter and nonce: the receiver's session (near its last counter), the outstanding frame's,
+ * or from the input. */
+static void pick_session(fuzz_in_t *in, uint8_t how, uint16_t *ctr, uint32_t *nonce)
+{
+    uint16_t near = (uint16_t)(fuzz_u8(in) % 5u);
+    switch (how % 4u) {
+    case 0:
+        *ctr = (uint16_t)(w.link.rx_ctr + near - 1u);
+        *nonce = w.link.rx_nonce;
+        break;
+    case 1:
+        *ctr = w.link.tx_ctr;
+        *nonce = w.link.tx_nonce;
+        break;
+    case 2:
+        *ctr = (uint16_t)(w.link.rx_ctr + near - 1u);
+        *nonce = w.link.rx_nonce + 1u;
+        break;
+    default:
+        *ctr = fuzz_u16(in);
+        *nonce = (uint32_t)fuzz_u16(in) | ((uint32_t)fuzz_u16(in) << 16);
+        break;
+    }
+}
+
+/* A frame: data (the link header and the payload), or an ACK/NACK (no payload, or the 6-byte
+ * echo); its sequence number mostly the counter's. */
 static void feed_frame(fuzz_in_t *in, const uint8_t *payload, size_t len)
 {
     uint8_t kind = (uint8_t)(fuzz_u8(in) % 3u);
-    uint8_t seq = (uint8_t)(fuzz_u8(in) & ARREST_HDLC_SEQ_MASK);
+    uint8_t how = fuzz_u8(in);
     uint8_t damage = fuzz_u8(in);
     uint8_t frame[ARREST_HDLC_ENCODED_MAX(ARREST_HDLC_MAX_PAYLOAD)];
+    uint8_t pl[ARREST_HDLC_MAX_PAYLOAD];
+    size_t n_pl = 0;
+    uint16_t ctr;
+    uint32_t nonce;
+    uint8_t seq;
     arrest_err_t n;
-    if (kind != ARREST_HDLC_DATA) {
-        len = 0;
+    pick_session(in, how, &ctr, &nonce);
+    seq = (how & 0x40u) ? (uint8_t)(fuzz_u8(in) & ARREST_HDLC_SEQ_MASK)
+                        : (uint8_t)(ctr & ARREST_HDLC_SEQ_MASK);
+    if (kind == ARREST_HDLC_DATA && !(how & 0x80u)) {
+        pl[n_pl++] = (how & 0x20u) ? (uint8_t)ARREST_LINK_SYN : 0u;
     }
-    n = arrest_hdlc_encode((arrest_hdlc_kind_t)kind, seq, payload, len, frame, sizeof(frame));
+    if (kind == ARREST_HDLC_DATA ? !(how & 0x80u) : (how & 0x10u) == 0u) {
+        pl[n_pl++] = (uint8_t)ctr;
+        pl[n_pl++] = (uint8_t)(ctr >> 8);
+        pl[n_pl++] = (uint8_t)nonce;
+        pl[n_pl++] = (uint8_t)(nonce >> 8);
+        pl[n_pl++] = (uint8_t)(nonce >> 16);
+        pl[n_pl++] = (uint8_t)(nonce >> 24);
+    }
+    if (kind == ARREST_HDLC_DATA) {
+        if (len > sizeof(pl) - n_pl) {
+            len = sizeof(pl) - n_pl;
+        }
+        if (len > 0u) {
+            memcpy(pl + n_pl, payload, len);
+        }
+        n_pl += len;
+    }
+    n = arrest_hdlc_encode((arrest_hdlc_kind_t)kind, seq, n_pl ? pl : NULL, n_pl, frame,
+                           sizeof(frame));
     FUZZ_CHECK(n > 0);
     if (damage & 0x80u) {
         frame[(size_t)(damage & 0x7Fu) % (size_t)n] ^= fuzz_u8(in);
@@ -237,6 +311,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cfg.max_retries = (uint8_t)(c0 & 7u);
     cfg.nack_on_error = (uint8_t)((c0 >> 3) & 1u);
     cfg.rto_ms = 1u + fuzz_u8(&in);
+    cfg.boot_nonce = (uint32_t)fuzz_u8(&in) * 0x01010101u;
     scfg.duration_ms = 200u + 10u * (uint32_t)fuzz_u8(&in);
     FUZZ_CHECK(arrest_hdlc_decoder_init(&w.check) == ARREST_OK);
     FUZZ_CHECK(arrest_hdlc_decoder_init(&w.solo) == ARREST_OK);
@@ -298,15 +373,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             break;
         }
         case 6: { /* the application sends */
-            uint8_t buf[ARREST_HDLC_MAX_PAYLOAD + 1];
-            size_t len = (size_t)(op >> 3) % (ARREST_HDLC_MAX_PAYLOAD + 2u);
+            uint8_t buf[ARREST_LINK_MAX_PAYLOAD + 1];
+            size_t len = (size_t)(op >> 3) % (ARREST_LINK_MAX_PAYLOAD + 2u);
             int busy = arrest_link_busy(&w.link);
             arrest_err_t r;
             memset(buf, 0xA5, sizeof(buf));
             r = arrest_link_send(&w.link, buf, len);
             if (busy) {
                 FUZZ_CHECK(r == ARREST_ERR_STATE);
-            } else if (len > ARREST_HDLC_MAX_PAYLOAD) {
+            } else if (len > ARREST_LINK_MAX_PAYLOAD) {
                 FUZZ_CHECK(r == ARREST_ERR_NOSPACE);
             } else {
                 FUZZ_CHECK(r == ARREST_OK);

@@ -84,8 +84,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                                 sw.obstacle, &res);
         if (e == ARREST_ERR_NONFINITE || e == ARREST_ERR_RANGE) {
             /* a v_f_mps beyond the real type's range or beyond ARREST_V_LIMIT_MPS: refused (B2,
-             * fixed: such a speed used to overflow the state), arrest-replay stops there */
-            FUZZ_CHECK(sw.has_vf && !(fabs(sw.vf) <= ARREST_V_LIMIT_MPS));
+             * fixed: such a speed used to overflow the state), arrest-replay stops there; so is
+             * one beyond the tracker's own plausibility limit, v_f_limit_x * v_f_max_mps */
+            FUZZ_CHECK(sw.has_vf && (!(fabs(sw.vf) <= ARREST_V_LIMIT_MPS) ||
+                                     (trk.cfg.v_f_limit_x > 0 &&
+                                      fabs(sw.vf) > (double)(trk.cfg.v_f_limit_x *
+                                                             trk.cfg.v_f_max_mps))));
             continue;
         }
         FUZZ_CHECK(e == ARREST_OK);

@@ -98,6 +98,17 @@ def hdlc_frame(kind, seq, payload=b""):
     return bytes(out)
 
 
+def link_data(ctr, msg, syn=False, nonce=0x11111111):
+    """A data frame with the link header of arrest/link.h: flags (SYN), counter, nonce."""
+    hdr = struct.pack("<BHI", 1 if syn else 0, ctr & 0xFFFF, nonce)
+    return hdlc_frame(0, ctr & 7, hdr + msg)
+
+
+def link_ack(kind, ctr, nonce=0x11111111):
+    """An ACK (kind 1) or RESYNC (kind 2) naming frame ctr of session nonce."""
+    return hdlc_frame(kind, ctr & 7, struct.pack("<HI", ctr & 0xFFFF, nonce))
+
+
 def raw_ops(data):
     """fuzz_link ops 0..2 carrying raw line bytes: op = ((n - 1) << 3) | 0, n <= 32."""
     out = bytearray()
@@ -114,18 +125,19 @@ def rssi_msg(sweep_id, index, flags, rssi, lqi, t):
 
 def link_corpus():
     d = out_dir("link")
-    hdr = bytes([0x0D, 50, 10])  # 5 retries, NACK on, rto 51 ms, scan 300 ms
+    hdr = bytes([0x0D, 50, 0, 10])  # 5 retries, NACK on, rto 51 ms, boot nonce 0, scan 300 ms
     # a stream of good RSSI records in data frames, ACKs and NACKs, clock ticks between
     stream = bytearray()
     for i in range(6):
-        stream += hdlc_frame(0, i & 7, rssi_msg(1, (i * 37) % BINS, 1, -60 - i, 200, 1000 + i))
-    stream += hdlc_frame(1, 0) + hdlc_frame(2, 1)
+        stream += link_data(i, rssi_msg(1, (i * 37) % BINS, 1, -60 - i, 200, 1000 + i), i == 0)
+    stream += link_data(3, rssi_msg(1, 3, 1, -60, 200, 1003))  # a replay: refused
+    stream += link_ack(1, 0, 0) + hdlc_frame(2, 1) + link_ack(2, 0, 0)
     write(d, "records", hdr + raw_ops(bytes(stream)) + bytes([5, 0x40, 0x00]))
     # the same with line damage: a flipped bit, an abort (7D 7E), a runt, a bad address, noise
-    dmg = bytearray(hdlc_frame(0, 0, rssi_msg(1, 5, 1, -70, 100, 7)))
+    dmg = bytearray(link_data(0, rssi_msg(1, 5, 1, -70, 100, 7), True))
     dmg[5] ^= 0x04
     noisy = (b"\x11\x22" + bytes(dmg) + b"\x7E\x01\x02\x7E" + b"\x7E\xFF\x7D\x7E" +
-             hdlc_frame(0, 1, b"\x7E\x7D\x7E") +
+             link_data(1, b"\x7E\x7D\x7E") +
              bytes([0x7E, 0xFE, 0x10, 0x00, 0x00, 0x7E]) + bytes(range(40)))
     write(d, "damaged", hdr + raw_ops(noisy))
     # every message id once, through op 4 (the harness encodes the frame), then an overlong frame
@@ -138,7 +150,7 @@ def link_corpus():
     write(d, "messages", bytes(prog))
     # outgoing sends, a failing UART, ACK of the outstanding frame, timeouts and retries
     prog = bytearray(hdr)
-    prog += bytes([6 | (10 << 3)]) + bytes([7]) + raw_ops(hdlc_frame(1, 0))
+    prog += bytes([6 | (10 << 3)]) + bytes([7]) + raw_ops(link_ack(1, 0, 0))
     prog += bytes([6 | (3 << 3)]) + bytes([5, 0x60, 0x00]) * 8
     write(d, "sends", bytes(prog))
     write(d, "timed", timed_seed(hdr))
@@ -147,11 +159,11 @@ def link_corpus():
 def timed_seed(hdr):
     """TIME_RESP answers (the clock estimate), then untagged-step records binned by their time,
     10 ms clock ticks (op 5) between them; a second answer far off (a restarted radio)."""
-    stream = bytearray(raw_ops(hdlc_frame(0, 0, struct.pack("<BBHII", 1, 9, 0, 0, 5000))))
+    stream = bytearray(raw_ops(link_data(0, struct.pack("<BBHII", 1, 9, 0, 0, 5000), True)))
     for i in range(1, 12):
         rec = rssi_msg(1, i, 0, -50 - i, 200, 5000 + 10 * i - 3)
-        stream += raw_ops(hdlc_frame(0, i & 7, rec)) + bytes([5, 10, 0x00])
-    stream += raw_ops(hdlc_frame(0, 4, struct.pack("<BBHII", 1, 9, 1, 100, 90)))
+        stream += raw_ops(link_data(i, rec)) + bytes([5, 10, 0x00])
+    stream += raw_ops(link_data(4, struct.pack("<BBHII", 1, 9, 1, 100, 90), True, 0x22222222))
     return hdr + bytes(stream)
 
 

@@ -254,6 +254,7 @@ static void boot_controller(sil_rig_t *g)
     motors_update(g);
     fifo_init(&g->c2r, CTL_TXBUF);
     fifo_init(&g->c_rx, CTL_RXBUF);
+    g->set.boot_nonce = 0xC0000000u + g->st.wdt_resets * 0x9E3779B9u; /* differs per boot */
     if (ctl_init(&g->ctl, &g->hal, &g->set) != ARREST_OK) {
         fprintf(stderr, "sil: the controller failed to start: %s\n",
                 g->ctl.fail_what != NULL ? g->ctl.fail_what : "?");

@@ -378,7 +378,11 @@ arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
     if ((err = setup_tracker(c)) != ARREST_OK) {
         return fail(c, "tracker", err);
     }
-    err = arrest_link_init(&c->link, NULL, &c->plat, deliver, c);
+    {
+        arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+        lcfg.boot_nonce = set->boot_nonce; /* a new link session on every boot */
+        err = arrest_link_init(&c->link, &lcfg, &c->plat, deliver, c);
+    }
     if (err == ARREST_OK) {
         /* the antenna starts pointing straight ahead (bin N/2: 0 degrees in R_F) */
         err = arrest_antenna_init(&c->antenna, &c->plat, ARREST_SWEEP_BINS / 2);

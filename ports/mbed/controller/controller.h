@@ -78,6 +78,8 @@ typedef struct {
     const arrest_gains_t *gains;
     /** a measured antenna pattern (NULL: the model, or the compiled-in header) */
     const arrest_pattern_t *pattern;
+    /** the link's boot nonce: must differ between boots (arrest/link.h) */
+    uint32_t boot_nonce;
 } ctl_settings_t;
 
 /** The controller. Caller-owned (static); initialise with ctl_init(). */

@@ -9,6 +9,9 @@
  * the host against simulated devices. Pins: pins.h. Settings: mbed_app.json.
  */
 #include "mbed.h"
+#include "hal/us_ticker_api.h"
+
+#include <time.h>
 
 #include <string.h>
 
@@ -234,6 +237,12 @@ int main()
     set.cycle.grace_ms = MBED_CONF_APP_SCAN_GRACE_MS;
     set.cycle.max_step_hz = MBED_CONF_APP_STEPPER_MAX_HZ;
     set.cycle.ramp_permille_per_ms = MBED_CONF_APP_MOTOR_RAMP_PERMILLE_PER_MS;
+    /* the link's boot nonce, a new session on every boot (docs/firmware.md, "Link header"): the
+     * LPC1768 has no random generator; its RTC keeps counting through a reset on its own 32 kHz
+     * crystal, and the microsecond timer's phase against it at this point jitters, so the two
+     * mixed differ between boots (after a power cycle without an RTC battery the RTC restarts
+     * at 0 and only the jitter is left) */
+    set.boot_nonce = static_cast<uint32_t>(time(nullptr)) * 2654435761u ^ us_ticker_read();
 
     pwm_left.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);
     pwm_right.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);

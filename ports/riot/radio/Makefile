@@ -21,6 +21,8 @@ export ARREST_RIOT_LAYERS := CORE CANE FW
 include $(CURDIR)/../arrest-riot.mk
 
 FEATURES_REQUIRED += periph_uart
+# the link's boot nonce (a new session on every boot): the CC2538's and native's random source
+FEATURES_REQUIRED += periph_hwrng
 USEMODULE += tsrb
 # Hardware watchdog where the board has one (the CC2538 does; native does not)
 FEATURES_OPTIONAL += periph_wdt

@@ -45,6 +45,7 @@
 #include "periph/wdt.h"
 #endif
 #include "board.h"
+#include "periph/hwrng.h"
 
 #include "arrest/link.h"
 #include "arrest/platform.h"
@@ -66,7 +67,7 @@
 #ifndef ARREST_RADIO_POLL_MS
 #define ARREST_RADIO_POLL_MS 2
 #endif
-/** RSSI records waiting for the link (at 115200 baud ~400 records/s go through). */
+/** RSSI records waiting for the link (at 115200 baud ~290 records/s go through). */
 #ifndef ARREST_RADIO_QUEUE
 #define ARREST_RADIO_QUEUE 32
 #endif
@@ -485,7 +486,13 @@ int main(void)
     }
     (void)plat_radio_power(r, ARREST_RADIO_POWER_DBM); /* socket_zep has no transmit power */
 
-    err = arrest_link_init(&r->link, NULL, &r->plat, deliver, r);
+    {
+        /* the link's boot nonce: a new session on every boot, so that the controller does not
+         * take the first frame after a reset for a retransmission (docs/firmware.md) */
+        arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
+        hwrng_read(&lcfg.boot_nonce, sizeof(lcfg.boot_nonce));
+        err = arrest_link_init(&r->link, &lcfg, &r->plat, deliver, r);
+    }
     if (err == ARREST_OK) {
         err = arrest_ranging_exchange_init(&r->xchg, NULL, &r->plat, send_msg, r);
     }
@@ -505,7 +512,7 @@ int main(void)
     gnrc_netreg_entry_init_pid(&reg, GNRC_NETREG_DEMUX_CTX_ALL, main_pid);
     gnrc_netreg_register(GNRC_NETTYPE_UNDEF, &reg);
 
-    /* tell the controller we (re)started: the link's sequence numbers begin at 0 again */
+    /* tell the controller we (re)started (the link starts a new session with this frame) */
     {
         arrest_msg_t hello;
         memset(&hello, 0, sizeof(hello));

@@ -91,6 +91,20 @@ static uint32_t plat_clock_ms(void *user)
     return now_ms();
 }
 
+/* The link's boot nonce (arrest/link.h): /dev/urandom, else the clock and the process id. */
+static uint32_t boot_nonce(void)
+{
+    uint32_t n = 0;
+    int fd = open("/dev/urandom", O_RDONLY);
+    if (fd < 0 || read(fd, &n, sizeof(n)) != (ssize_t)sizeof(n)) {
+        n = (uint32_t)time(NULL) ^ (uint32_t)getpid() ^ now_ms();
+    }
+    if (fd >= 0) {
+        close(fd);
+    }
+    return n;
+}
+
 static arrest_err_t plat_uart_write(void *user, const uint8_t *data, size_t len)
 {
     host_t *h = user;
@@ -396,6 +410,7 @@ int main(int argc, char **argv)
     int slave_fd = -1;
     int opt;
     host_t h;
+    arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
     arrest_err_t err;
     struct sigaction sa;
 
@@ -477,7 +492,8 @@ int main(int argc, char **argv)
     h.plat.user = &h;
     h.plat.clock_ms = plat_clock_ms;
     h.plat.uart_write = plat_uart_write;
-    err = arrest_link_init(&h.link, NULL, &h.plat, deliver, &h);
+    lcfg.boot_nonce = boot_nonce();
+    err = arrest_link_init(&h.link, &lcfg, &h.plat, deliver, &h);
     if (err != ARREST_OK) {
         fprintf(stderr, PROG ": link: %s\n", arrest_strerror(err));
         return EXIT_RUNTIME;
