@@ -152,80 +152,202 @@ void synth_channel_ge_step(synth_channel_t *ch)
     }
 }
 
-/* step 2: the direct ray with the gain at its offset, the other rays added coherently */
-static double ray_power_db(synth_channel_t *ch, double plos, double beta, double phi)
+/* step 2: the direct ray with the gain at its offset, the other rays added coherently; ps holds
+ * this sample's phasors of the per-sample rays (in ray order), sw the sweep's of the others */
+static double ray_power_db(const synth_channel_t *ch, int nlos, const double *sw, const double *ps,
+                           double plos, double beta, double phi)
 {
     const synth_config_t *cfg = ch->cfg;
     const synth_pattern_t *pat = ch->pat;
     double re, im = 0.0, pp;
     int i;
     if (cfg->n_rays == 0) {
-        return plos - (ch->nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi);
+        return plos - (nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi);
     }
-    re = pow(10.0, (plos - (ch->nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi)) /
+    re = pow(10.0, (plos - (nlos ? cfg->nlos_db : 0.0) + synth_pattern_gain(pat, beta - phi)) /
                        20.0);
     for (i = 0; i < cfg->n_rays; i++) {
-        double a;
-        if (cfg->rays[i].per_sample) {
-            random_phasor(&ch->r_phase, &ch->ray_re[i], &ch->ray_im[i]);
-        }
-        a = pow(10.0, (plos + cfg->rays[i].rel_db +
-                       synth_pattern_gain(pat, beta + cfg->rays[i].angle_deg - phi)) / 20.0);
-        re += a * ch->ray_re[i];
-        im += a * ch->ray_im[i];
+        const double *z = cfg->rays[i].per_sample ? ps : sw;
+        double a = pow(10.0, (plos + cfg->rays[i].rel_db +
+                              synth_pattern_gain(pat, beta + cfg->rays[i].angle_deg - phi)) /
+                                 20.0);
+        re += a * z[0];
+        im += a * z[1];
+        ps += cfg->rays[i].per_sample ? 2 : 0;
+        sw += cfg->rays[i].per_sample ? 0 : 2;
     }
     pp = re * re + im * im;
     return pp > 1e-30 ? 10.0 * log10(pp) : -300.0;
 }
 
-int synth_channel_sample(synth_channel_t *ch, double d, double beta, double phi, int *rssi)
+/* The draws of one sample, in the layout of synth_channel_rec_len(): the shadowing
+ * shadow_sweep + sigma N(0, 1), or NaN if the Gilbert-Elliott loss takes it (then nothing else
+ * about it matters); the soft-edge uniform (if soft_db > 0); the per-sample ray phasors. */
+static void draw_sample(synth_channel_t *ch, double *rec)
 {
     const synth_config_t *cfg = ch->cfg;
     double nsh = synth_rng_normal(&ch->r_shadow);
     double u_soft = synth_rng_uniform(&ch->r_loss);
     double u_ge = synth_rng_uniform(&ch->r_loss);
+    int i;
+    *rec++ = u_ge < (ch->ge_bad ? cfg->ge_loss_bad : cfg->ge_loss_good)
+                 ? NAN
+                 : ch->shadow_sweep + cfg->sigma_db * nsh;
+    if (cfg->soft_db > 0.0) {
+        *rec++ = u_soft;
+    }
+    for (i = 0; i < cfg->n_rays; i++) {
+        if (cfg->rays[i].per_sample) {
+            random_phasor(&ch->r_phase, &rec[0], &rec[1]);
+            rec += 2;
+        }
+    }
+}
+
+/* Doubles of one sample's draws (draw_sample) */
+static size_t sample_len(const synth_config_t *cfg)
+{
+    size_t n = cfg->soft_db > 0.0 ? 2 : 1;
+    int i;
+    for (i = 0; i < cfg->n_rays; i++) {
+        n += cfg->rays[i].per_sample ? 2 : 0;
+    }
+    return n;
+}
+
+/* One sample from its draws (draw_sample) and the sweep's (nlos, sw: the per-sweep phasors);
+ * lp = 10 eta log10(max(d, d_min)), the path loss of its distance. */
+static int sample_from_rec(const synth_channel_t *ch, int nlos, const double *sw,
+                           const double *rec, double lp, double beta, double phi, int *rssi)
+{
+    const synth_config_t *cfg = ch->cfg;
+    double noise = rec[0];
+    double u_soft = cfg->soft_db > 0.0 ? rec[1] : 0.0;
+    const double *ps = rec + (cfg->soft_db > 0.0 ? 2 : 1);
     /* step 1: path loss of the sweep average (eq. (6)) minus the pattern's mean gain: the power
      * at boresight; each ray then gets the gain at its own arrival offset */
-    double de = d < cfg->d_min_m ? cfg->d_min_m : d;
-    double plos = cfg->p_ref_dbm - 10.0 * cfg->eta * log10(de) - ch->pat->mean_db;
-    double pw = ray_power_db(ch, plos, beta, phi);
+    double plos = cfg->p_ref_dbm - lp - ch->pat->mean_db;
+    double pw;
     double r;
-    int lost = 0;
-    /* steps 3-5: shadowing, integer RSSI, sensitivity (soft edge), loss, saturation */
-    pw += ch->shadow_sweep + cfg->sigma_db * nsh;
+    *rssi = 0;
+    if (isnan(noise)) {
+        return 0; /* the Gilbert-Elliott loss */
+    }
+    pw = ray_power_db(ch, nlos, sw, ps, plos, beta, phi);
+    /* steps 3-5: shadowing, integer RSSI, sensitivity (soft edge), saturation */
+    pw += noise;
     r = floor(pw + 0.5);
     if (r < (double)cfg->sens_dbm) {
-        lost = 1;
-    } else if (cfg->soft_db > 0.0 && r < (double)cfg->sens_dbm + cfg->soft_db &&
-               u_soft < ((double)cfg->sens_dbm + cfg->soft_db - r) / cfg->soft_db) {
-        lost = 1;
+        return 0;
     }
-    if (u_ge < (ch->ge_bad ? cfg->ge_loss_bad : cfg->ge_loss_good)) {
-        lost = 1;
+    if (cfg->soft_db > 0.0 && r < (double)cfg->sens_dbm + cfg->soft_db &&
+        u_soft < ((double)cfg->sens_dbm + cfg->soft_db - r) / cfg->soft_db) {
+        return 0;
     }
     if (r > (double)cfg->sat_dbm) {
         r = (double)cfg->sat_dbm;
     }
-    *rssi = lost ? 0 : (int)r;
-    return !lost;
+    *rssi = (int)r;
+    return 1;
+}
+
+/* 10 eta log10(max(d, d_min)) */
+static double path_loss_db(const synth_config_t *cfg, double d)
+{
+    double de = d < cfg->d_min_m ? cfg->d_min_m : d;
+    return 10.0 * cfg->eta * log10(de);
+}
+
+/* The per-sweep ray phasors, in ray order, as synth_channel_draw_sweep() records them */
+static size_t sweep_phasors(const synth_channel_t *ch, double *sw)
+{
+    size_t n = 0;
+    int i;
+    for (i = 0; i < ch->cfg->n_rays; i++) {
+        if (!ch->cfg->rays[i].per_sample) {
+            sw[n++] = ch->ray_re[i];
+            sw[n++] = ch->ray_im[i];
+        }
+    }
+    return n;
+}
+
+int synth_channel_sample(synth_channel_t *ch, double d, double beta, double phi, int *rssi)
+{
+    double rec[2 + 2 * SYNTH_MAX_RAYS];
+    double sw[2 * SYNTH_MAX_RAYS];
+    (void)sweep_phasors(ch, sw);
+    draw_sample(ch, rec);
+    return sample_from_rec(ch, ch->nlos, sw, rec, path_loss_db(ch->cfg, d), beta, phi, rssi);
+}
+
+size_t synth_channel_rec_len(const synth_config_t *cfg)
+{
+    size_t n = 1;
+    int i;
+    for (i = 0; i < cfg->n_rays; i++) {
+        n += cfg->rays[i].per_sample ? 0 : 2;
+    }
+    return n + (size_t)NBINS * sample_len(cfg);
+}
+
+/* where a sweep record's samples start */
+static size_t samples_at(const synth_config_t *cfg)
+{
+    return synth_channel_rec_len(cfg) - (size_t)NBINS * sample_len(cfg);
+}
+
+void synth_channel_draw_sweep(synth_channel_t *ch, double *rec)
+{
+    const synth_config_t *cfg = ch->cfg;
+    size_t per = sample_len(cfg);
+    int j;
+    synth_channel_begin_sweep(ch);
+    rec[0] = ch->nlos ? 1.0 : 0.0;
+    (void)sweep_phasors(ch, rec + 1);
+    rec += samples_at(cfg);
+    for (j = 0; j < NBINS; j++) {
+        synth_channel_ge_step(ch);
+        draw_sample(ch, rec + (size_t)j * per);
+    }
+    ch->k++;
+}
+
+int synth_channel_sweep_rec(const synth_channel_t *ch, const double *rec, long k,
+                            const double *d_m, const double *beta_deg, int *rssi,
+                            unsigned char *valid)
+{
+    const synth_config_t *cfg = ch->cfg;
+    size_t per = sample_len(cfg);
+    int cw = (k & 1) != 0;
+    int nlos = rec[0] != 0.0;
+    const double *sw = rec + 1;
+    const double *smp = rec + samples_at(cfg);
+    double d_last = NAN;
+    double lp = 0.0;
+    int n_valid = 0;
+    int j;
+    for (j = 0; j < NBINS; j++) {
+        int bin = cw ? (NBINS - j) % NBINS : j;
+        double phi = -180.0 + (double)bin * (360.0 / (double)NBINS);
+        int got;
+        if (!(d_m[bin] == d_last)) { /* a snapshot has one distance: its path loss once */
+            d_last = d_m[bin];
+            lp = path_loss_db(cfg, d_last);
+        }
+        got = sample_from_rec(ch, nlos, sw, smp + (size_t)j * per, lp, beta_deg[bin], phi,
+                              &rssi[bin]);
+        valid[bin] = (unsigned char)got;
+        n_valid += got;
+    }
+    return n_valid;
 }
 
 int synth_channel_sweep(synth_channel_t *ch, const double *d_m, const double *beta_deg, int *rssi,
                         unsigned char *valid)
 {
-    int cw = (ch->k & 1) != 0;
-    int n_valid = 0;
-    int j;
-    synth_channel_begin_sweep(ch);
-    for (j = 0; j < NBINS; j++) {
-        int bin = cw ? (NBINS - j) % NBINS : j;
-        double phi = -180.0 + (double)bin * (360.0 / (double)NBINS);
-        int got;
-        synth_channel_ge_step(ch);
-        got = synth_channel_sample(ch, d_m[bin], beta_deg[bin], phi, &rssi[bin]);
-        valid[bin] = (unsigned char)got;
-        n_valid += got;
-    }
-    ch->k++;
-    return n_valid;
+    static double rec[SYNTH_CHANNEL_REC_MAX];
+    long k = ch->k;
+    synth_channel_draw_sweep(ch, rec);
+    return synth_channel_sweep_rec(ch, rec, k, d_m, beta_deg, rssi, valid);
 }

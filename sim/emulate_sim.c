@@ -2,6 +2,7 @@
  * arrest-emulate: one closed-loop run (docs/emulation.md, "The loop").
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "emulate_sim.h"
@@ -78,18 +79,26 @@ static void plan_phase(const emu_setup_t *s, phase_t *ph, agent_t *l, synth_rng_
     }
 }
 
-/* The Leader in the TrackBot's frame R_F (inverse of eq. (1)): distance and bearing. */
-static void relative(const agent_t *f, const agent_t *l, double *d, double *beta_deg,
-                     double *ux, double *uy)
+/* The Leader in the TrackBot's frame R_F (inverse of eq. (1)): distance and bearing, given the
+ * cosine and sine of the TrackBot's heading. */
+static void relative_cs(const agent_t *f, const agent_t *l, double c, double sn, double *d,
+                        double *beta_deg)
 {
-    double c = cos(f->h_deg * DEG);
-    double sn = sin(f->h_deg * DEG);
     double dx = l->x - f->x;
     double dy = l->y - f->y;
     double xr = c * dx + sn * dy;
     double yr = -sn * dx + c * dy;
     *d = sqrt(xr * xr + yr * yr);
     *beta_deg = synth_wrap_deg(atan2(yr, xr) / DEG);
+}
+
+/* relative_cs() and the unit vector from the TrackBot to the Leader in R_G */
+static void relative(const agent_t *f, const agent_t *l, double *d, double *beta_deg,
+                     double *ux, double *uy)
+{
+    double dx = l->x - f->x;
+    double dy = l->y - f->y;
+    relative_cs(f, l, cos(f->h_deg * DEG), sin(f->h_deg * DEG), d, beta_deg);
     *ux = *d > 0.0 ? dx / *d : 0.0;
     *uy = *d > 0.0 ? dy / *d : 0.0;
 }
@@ -101,53 +110,180 @@ static int step_of_bin(long n, int bin)
     return (n & 1) != 0 ? (NB - bin) % NB : bin;
 }
 
+/* The draws of one period's calibration sweep: a uniform (the sample) and a normal (the extra
+ * noise) for every bin, in bin order, from their own streams. */
+static void calib_draws(synth_rng_t *pick, synth_rng_t *noise, double *uz)
+{
+    int k;
+    for (k = 0; k < NB; k++) {
+        uz[2 * k] = synth_rng_uniform(pick);
+        uz[2 * k + 1] = synth_rng_normal(noise);
+    }
+}
+
+/* lround(x) for 0 <= x < 2^52, without the call: x - floor(x) is exact there */
+static long round_pos(double x)
+{
+    long t;
+    if (!(x >= 0.0 && x < 4503599627370496.0)) {
+        return lround(x);
+    }
+    t = (long)x;
+    return t + (x - (double)t >= 0.5);
+}
+
+/* floor(x), but for the sign of a zero result, without the call; |x| < 2^52 */
+static double floor_fast(double x)
+{
+    double t;
+    if (!(x > -4503599627370496.0 && x < 4503599627370496.0)) {
+        return floor(x);
+    }
+    t = (double)(long)x;
+    return t > x ? t - 1.0 : t;
+}
+
+/* The nearest calibration distance to d (the first of equals) */
+static int calib_nearest(const emu_calib_t *c, double d)
+{
+    int di = 0;
+    int i;
+    for (i = 1; i < c->n_dist; i++) {
+        if (fabs(c->dist_m[i] - d) < fabs(c->dist_m[di] - d)) {
+            di = i;
+        }
+    }
+    return di;
+}
+
 /* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
  * random calibration sample (or lost slot) at the nearest measured distance and relative angle of
- * that bin's configuration. Two draws per bin, always, in bin order. */
+ * that bin's configuration; uz holds the two draws of every bin (calib_draws()). */
 static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const double *beta_deg,
-                             synth_rng_t *pick, synth_rng_t *noise, int *rssi, unsigned char *valid)
+                             const double *uz, int *rssi, unsigned char *valid)
 {
     const emu_calib_t *c = s->calib;
+    const int *count = c->count;
+    const int *lost = c->lost;
+    const long *first = c->first;
+    const int16_t *val = c->val;
+    double sens = (double)s->sens_dbm;
+    double sat = (double)s->sat_dbm;
     double sigma = sqrt(s->extra_noise_var_db2);
-    int i;
+    double d_last = NAN;
+    double lp = 0.0;
+    int di = 0;
     int k;
     for (k = 0; k < NB; k++) {
         double d = d_m[k];
-        double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) when they meet */
         double phi = -180.0 + (double)k * (360.0 / (double)NB);
         double w = synth_wrap_deg(beta_deg[k] - phi);
-        long b = lround((w + 180.0) / (360.0 / (double)NB));
-        double u = synth_rng_uniform(pick);
-        double z = synth_rng_normal(noise);
-        int di = 0;
+        long b = round_pos((w + 180.0) / (360.0 / (double)NB));
+        double u = uz[2 * k];
+        double z = uz[2 * k + 1];
         int cell;
         long total;
         long idx;
         double r;
-        for (i = 1; i < c->n_dist; i++) {
-            if (fabs(c->dist_m[i] - d) < fabs(c->dist_m[di] - d)) {
-                di = i;
-            }
+        if (!(d == d_last)) { /* a snapshot has one distance: its neighbour and path loss once */
+            double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) */
+            d_last = d;
+            di = calib_nearest(c, d);
+            lp = 10.0 * c->eta * log10(de / c->dist_m[di]);
         }
-        cell = di * NB + (int)(((b % NB) + NB) % NB);
-        total = (long)c->count[cell] + (long)c->lost[cell];
+        cell = di * NB + (int)(b >= 0 && b < NB ? b : (b == NB ? 0 : ((b % NB) + NB) % NB));
+        total = (long)count[cell] + (long)lost[cell];
         idx = (long)(u * (double)total);
         valid[k] = 0;
         rssi[k] = 0;
-        if (total == 0 || idx >= c->count[cell]) {
+        if (total == 0 || idx >= count[cell]) {
             continue; /* a lost slot: the beacon is not received */
         }
-        r = floor((double)c->val[c->first[cell] + idx] - 10.0 * c->eta * log10(de / c->dist_m[di]) +
-                  sigma * z + 0.5);
-        if (r < (double)s->sens_dbm) {
+        r = floor_fast((double)val[first[cell] + idx] - lp + sigma * z + 0.5);
+        if (r < sens) {
             continue;
         }
-        if (r > (double)s->sat_dbm) {
-            r = (double)s->sat_dbm;
-        }
+        r = r > sat ? sat : r;
         valid[k] = 1;
         rssi[k] = (int)r;
     }
+}
+
+/* ---- the draws of a run, once for every setting and strategy of the same seed ------------- */
+
+/* Doubles of one period's draws */
+static size_t period_len(const emu_setup_t *s)
+{
+    return s->source == EMU_SRC_MODEL ? synth_channel_rec_len(s->chan) : (size_t)(2 * NB);
+}
+
+int emu_cache_init(emu_cache_t *c, int slots, size_t max_bytes)
+{
+    memset(c, 0, sizeof(*c));
+    c->seed = calloc((size_t)(slots > 0 ? slots : 1), sizeof(*c->seed));
+    c->rec = calloc((size_t)(slots > 0 ? slots : 1), sizeof(*c->rec));
+    if (c->seed == NULL || c->rec == NULL) {
+        emu_cache_free(c);
+        return -1;
+    }
+    c->slots = slots;
+    c->max_bytes = max_bytes;
+    return 0;
+}
+
+void emu_cache_free(emu_cache_t *c)
+{
+    int i;
+    for (i = 0; i < c->used; i++) {
+        free(c->rec[i]);
+    }
+    free(c->seed);
+    free(c->rec);
+    memset(c, 0, sizeof(*c));
+}
+
+/* Every period's draws of seed `seed`, from the cache or drawn now into it; NULL when it is full
+ * (the run then draws as it goes: the same values). */
+static const double *cache_get(const emu_setup_t *s, uint64_t seed)
+{
+    emu_cache_t *c = s->cache;
+    size_t per = period_len(s);
+    size_t bytes = per * (size_t)s->periods * sizeof(double);
+    synth_rng_t pick;
+    synth_rng_t noise;
+    synth_channel_t ch;
+    double *rec;
+    long n;
+    int i;
+    if (c == NULL || s->source == EMU_SRC_CTRL) {
+        return NULL;
+    }
+    for (i = 0; i < c->used; i++) {
+        if (c->seed[i] == seed) {
+            return c->rec[i];
+        }
+    }
+    if (c->used == c->slots || (c->periods != 0 && c->periods != s->periods) ||
+        bytes > c->max_bytes - c->bytes || (rec = malloc(bytes)) == NULL) {
+        return NULL;
+    }
+    synth_rng_seed(&pick, seed, ST_PICK);
+    synth_rng_seed(&noise, seed, ST_NOISE);
+    if (s->source == EMU_SRC_MODEL) {
+        synth_channel_init(&ch, s->chan, s->spat, seed);
+    }
+    for (n = 0; n < s->periods; n++) {
+        if (s->source == EMU_SRC_MODEL) {
+            synth_channel_draw_sweep(&ch, rec + (size_t)n * per);
+        } else {
+            calib_draws(&pick, &noise, rec + (size_t)n * per);
+        }
+    }
+    c->periods = s->periods;
+    c->seed[c->used] = seed;
+    c->rec[c->used++] = rec;
+    c->bytes += bytes;
+    return rec;
 }
 
 /* One closed-loop run's state: the tracker, the channel, the random streams, both robots. */
@@ -169,6 +305,8 @@ typedef struct {
     double v_prev;
     double ang_sigma; /* the normal of the angle error with E|e| = ctrl_angle_err */
     emu_link_t lk;    /* the serial link (s->link.on) */
+    const double *draws; /* every period's channel draws (cache_get()), or NULL: drawn in buf */
+    double buf[SYNTH_CHANNEL_REC_MAX > 2 * NB ? SYNTH_CHANNEL_REC_MAX : 2 * NB];
 } run_t;
 
 /* The tracker, the streams, the channel; the start: TrackBot at the origin heading along x, the
@@ -195,6 +333,7 @@ static int run_start(const emu_setup_t *s, uint64_t seed, run_t *R, char *err, s
     if (s->link.on) {
         emu_link_init(&R->lk, &s->link, seed);
     }
+    R->draws = cache_get(s, seed);
     R->v_prev = 0.0;
     R->ang_sigma = s->ctrl_angle_err_deg * sqrt(PI / 2.0);
     u_b = synth_rng_uniform(&R->r_init);
@@ -245,21 +384,25 @@ static arrest_err_t run_ctrl(const emu_setup_t *s, run_t *R, double d, double be
 static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d, double beta,
                          double *dk, double *bk)
 {
+    int moving = s->scan_concurrent && n > 0;
+    /* the headings of the last period's straight segments: the same for every bin */
+    double cf = moving ? cos(R->f0.h_deg * DEG) : 0.0;
+    double sf = moving ? sin(R->f0.h_deg * DEG) : 0.0;
+    double cl = moving ? cos(R->l0.h_deg * DEG) : 0.0;
+    double sl = moving ? sin(R->l0.h_deg * DEG) : 0.0;
     int k;
     for (k = 0; k < NB; k++) {
-        if (s->scan_concurrent && n > 0) {
+        if (moving) {
             /* bin k was visited at step j of the revolution that took the last period, while
              * both robots moved along their straight segments */
             double tau = ((double)step_of_bin(n, k) + 0.5) / (double)NB * s->dt_s;
             agent_t fa = R->f0;
             agent_t la = R->l0;
-            double ux1;
-            double uy1;
-            fa.x += R->f0.v * tau * cos(R->f0.h_deg * DEG);
-            fa.y += R->f0.v * tau * sin(R->f0.h_deg * DEG);
-            la.x += R->l0.v * tau * cos(R->l0.h_deg * DEG);
-            la.y += R->l0.v * tau * sin(R->l0.h_deg * DEG);
-            relative(&fa, &la, &dk[k], &bk[k], &ux1, &uy1);
+            fa.x += R->f0.v * tau * cf;
+            fa.y += R->f0.v * tau * sf;
+            la.x += R->l0.v * tau * cl;
+            la.y += R->l0.v * tau * sl;
+            relative_cs(&fa, &la, cf, sf, &dk[k], &bk[k]);
         } else {
             dk[k] = d;
             bk[k] = beta;
@@ -296,11 +439,19 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
     double dk[NB];
     double bk[NB];
     int k;
+    const double *draws = R->draws != NULL ? R->draws + (size_t)n * period_len(s) : R->buf;
     run_geometry(s, R, n, d, beta, dk, bk);
+    if (R->draws == NULL) {
+        if (s->source == EMU_SRC_CALIB) {
+            calib_draws(&R->r_pick, &R->r_noise, R->buf);
+        } else {
+            synth_channel_draw_sweep(&R->ch, R->buf);
+        }
+    }
     if (s->source == EMU_SRC_CALIB) {
-        sweep_from_calib(s, dk, bk, &R->r_pick, &R->r_noise, rssi, valid);
+        sweep_from_calib(s, dk, bk, draws, rssi, valid);
     } else {
-        synth_channel_sweep(&R->ch, dk, bk, rssi, valid);
+        (void)synth_channel_sweep_rec(&R->ch, draws, n, dk, bk, rssi, valid);
     }
     arrest_sweep_init(&R->sw);
     if (s->link.on) {

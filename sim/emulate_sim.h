@@ -79,6 +79,27 @@ typedef enum {
 #define EMU_BLACKOUT_EVERY 60
 #define EMU_BLACKOUT_LEN 10
 
+/**
+ * The channel draws of runs (every period's calibration picks and noise, or the channel model's
+ * sweep records), kept by seed: they do not depend on the geometry, hence not on the strategy or
+ * the setting, so every setting of the same seed reuses them instead of drawing them again. A run
+ * whose draws do not fit (slots or bytes) draws them as it goes: the same values.
+ */
+typedef struct {
+    int slots;        /* seeds it may hold */
+    int used;
+    uint64_t *seed;   /* [slots] */
+    double **rec;     /* [slots] every period's draws of that seed */
+    long periods;     /* periods of every record */
+    size_t bytes;
+    size_t max_bytes;
+} emu_cache_t;
+
+/** @brief An empty cache of up to `slots` seeds and `max_bytes` of draws. @return 0, -1 (no memory) */
+int emu_cache_init(emu_cache_t *c, int slots, size_t max_bytes);
+/** @brief Free the cache's memory. */
+void emu_cache_free(emu_cache_t *c);
+
 typedef struct {
     /* the setting */
     arrest_strategy_t strategy;
@@ -112,6 +133,8 @@ typedef struct {
     /* the tracker */
     arrest_tracker_config_t tcfg;
     const arrest_pattern_t *pattern;
+    /** the draws of earlier runs with the same periods and channel; NULL: none */
+    emu_cache_t *cache;
     /** set to nonzero (e.g. by a signal handler) to stop early; NULL: never */
     const volatile sig_atomic_t *stop;
 } emu_setup_t;

@@ -206,6 +206,31 @@ int synth_channel_sample(synth_channel_t *ch, double d, double beta, double phi,
 int synth_channel_sweep(synth_channel_t *ch, const double *d_m, const double *beta_deg, int *rssi,
                         unsigned char *valid);
 
+/** Doubles of the largest sweep record (synth_channel_rec_len()). */
+#define SYNTH_CHANNEL_REC_MAX (1 + 2 * SYNTH_MAX_RAYS + ARREST_SWEEP_BINS * (2 + 2 * SYNTH_MAX_RAYS))
+
+/**
+ * @brief Doubles of one sweep's record of draws (synth_channel_draw_sweep()) for this channel.
+ */
+size_t synth_channel_rec_len(const synth_config_t *cfg);
+
+/**
+ * @brief Every draw of the next sweep, and the channel's state advanced past it, without any
+ *        geometry: the draws do not depend on it (above), so a record serves every geometry of
+ *        the same seed and sweep, e.g. every strategy of an emulation.
+ * @param[out] rec  synth_channel_rec_len() doubles
+ */
+void synth_channel_draw_sweep(synth_channel_t *ch, double *rec);
+
+/**
+ * @brief Sweep number k from its record (synth_channel_draw_sweep()) for the geometry the caller
+ *        gives: the same values as synth_channel_sweep() on the channel that drew the record
+ *        (which is how synth_channel_sweep() works). ch gives the configuration and pattern only.
+ */
+int synth_channel_sweep_rec(const synth_channel_t *ch, const double *rec, long k,
+                            const double *d_m, const double *beta_deg, int *rssi,
+                            unsigned char *valid);
+
 /** The column header row (without the line end). */
 #define SYNTH_HEADER                                                                               \
     "t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle,true_d_m,true_aoa_deg,true_v_l_mps"

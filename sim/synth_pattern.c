@@ -11,7 +11,7 @@
 #include "arrest/pattern.h"
 #include "arrest/sweep.h"
 
-double synth_wrap_deg(double x)
+double synth_wrap_deg_fmod(double x)
 {
     double w = fmod(x + 180.0, 360.0);
     if (w < 0.0) {

@@ -43,7 +43,27 @@ int synth_pattern_write(const synth_pattern_t *p, FILE *f);
 /** @brief Release the arrays. */
 void synth_pattern_free(synth_pattern_t *p);
 
-/** @brief x wrapped onto [-180, 180), exactly (fmod is exact). */
-double synth_wrap_deg(double x);
+/** @brief x wrapped onto [-180, 180), exactly (fmod is exact); synth_wrap_deg() is the same. */
+double synth_wrap_deg_fmod(double x);
+
+/**
+ * @brief x wrapped onto [-180, 180): synth_wrap_deg_fmod()'s value, without its call for
+ *        x + 180 within (-360, 720), where fmod(y, 360) is y or y - 360, both exact.
+ */
+static inline double synth_wrap_deg(double x)
+{
+    double y = x + 180.0;
+    if (y >= 0.0 && y < 360.0) {
+        return y - 180.0;
+    }
+    if (y > -360.0 && y < 0.0) {
+        double w = y + 360.0;
+        return (w >= 360.0 ? w - 360.0 : w) - 180.0;
+    }
+    if (y >= 360.0 && y < 720.0) {
+        return (y - 360.0) - 180.0;
+    }
+    return synth_wrap_deg_fmod(x);
+}
 
 #endif /* SYNTH_PATTERN_H */

@@ -41,6 +41,8 @@ static const char *const binby_choices[] = { "reception", "arrival", NULL };
 static const char *const strategy_names[] = { "optimistic", "pragmatic", "baseline", "blended" };
 static const char *const leader_names[] = { "random", "stopgo", "straight", "blackout" };
 #define N_STRAT 4
+/* the channel draws kept for reuse across settings (emu_cache_t), bytes */
+#define EMU_CACHE_BYTES ((size_t)1 << 30)
 static const char *const env_names[] = { "open", "hallway", "office", "home" };
 
 /* ---- options --------------------------------------------------------------------------------- */
@@ -1084,6 +1086,7 @@ typedef struct {
     emu_calib_t calib;
     synth_config_t chan;
     acc_t acc;
+    emu_cache_t cache;
     acc_t pooled[N_STRAT];
     int pooled_any[N_STRAT];
     emu_setup_t s;
@@ -1212,6 +1215,8 @@ static void setup_fixed(emu_t *e)
     s->spat = &e->spat;
     s->pattern = &e->pattern;
     s->stop = &cli_interrupted;
+    /* every setting and strategy reuses the channel draws of the runs' seeds */
+    s->cache = emu_cache_init(&e->cache, (int)o->runs, EMU_CACHE_BYTES) == 0 ? &e->cache : NULL;
     e->acc.steps_fp = e->steps_fp;
     e->acc.ctrl = o->ctrl;
 }
@@ -1428,6 +1433,7 @@ static int finish(emu_t *e, const struct timespec *t0)
     if (e->spat.n > 0) {
         synth_pattern_free(&e->spat);
     }
+    emu_cache_free(&e->cache);
     acc_free(&e->acc);
     return 0;
 }

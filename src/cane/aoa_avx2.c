@@ -196,6 +196,55 @@ AVX2_FN void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t 
     band_dots(h, lenp, rb, c, chunk, const1 + g2sum - 4 * (int64_t)floor_q * sum_r, wide, a);
 }
 
+AVX2_FN void arrest_aoa_band_gaps_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q,
+                                       const int32_t *q7, const uint16_t *count, int32_t qmax,
+                                       uint32_t c, uint32_t chunk, int wide, int16_t *rb,
+                                       uint64_t *a)
+{
+    int32_t qz[N];
+    int64_t sum_r;
+    int64_t const1;
+    uint32_t b;
+    for (b = 0; b < N; b++) {
+        qz[b] = count[b] > 0 ? q7[b] : qmax; /* r' = 0 where the bin is missing */
+    }
+    band_samples(qz, qmax, rb, &sum_r, &const1);
+    band_dots(h, lenp, rb, c, chunk, const1 - 4 * (int64_t)floor_q * sum_r, wide, a);
+}
+
+/* a[b] += p[o + b] - p[o - l + b] for b < n, four at a time (p: the periodic prefix sum) */
+static AVX2_FN void add_windows(const int64_t *p, uint32_t o, uint32_t l, uint32_t n, uint64_t *a)
+{
+    uint32_t b = 0;
+    for (; b + 4 <= n; b += 4) {
+        __m256i w = _mm256_sub_epi64(loadu256(p + o + b), loadu256(p + o - l + b));
+        _mm256_storeu_si256((__m256i *)(void *)(a + b), _mm256_add_epi64(loadu256(a + b), w));
+    }
+    for (; b < n; b++) {
+        a[b] += (uint64_t)(p[o + b] - p[o - l + b]);
+    }
+}
+
+AVX2_FN void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j0,
+                                     const uint16_t *len, uint32_t ncl, uint64_t *a)
+{
+    /* p[i] = sum_{j < i} g^2[j mod N] over two turns: a window ending at bin j (inclusive) of
+     * length l <= N is p[j + 1 + N] - p[j + 1 + N - l], with j + 1 + N - l >= 1 */
+    int64_t p[2 * N + 1];
+    uint32_t i;
+    uint32_t m;
+    for (i = 0; i <= N; i++) {
+        p[i] = g2_prefix[i];
+        p[N + i] = g2_prefix[N] + g2_prefix[i];
+    }
+    for (m = 0; m < ncl; m++) {
+        uint32_t j = j0[m];
+        /* bearings 0 .. N - j - 1 end their window at j + b, the rest at j + b - N */
+        add_windows(p, j + 1 + N, len[m], N - j, a);
+        add_windows(p, N + 1, len[m], j, a + (N - j));
+    }
+}
+
 AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
                                   int32_t *qmin, int32_t *qmax)
 {

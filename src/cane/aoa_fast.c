@@ -366,6 +366,38 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
     }
 }
 
+#if ARREST_AOA_X86
+/* fast_band() with AVX2 (or AVX-512BW): every bearing's correlation at once; with gaps, the
+ * sum G^2 of the samples per bearing, cluster by cluster from windows of the prefix sum. */
+static AOA_NOINLINE void band_simd(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                   fast_t *f, arrest_aoa_work_t *work, uint32_t lenp,
+                                   uint32_t chunk)
+{
+    uint64_t a1[N];
+    uint16_t j0[NC];
+    uint16_t len[NC];
+    uint32_t c = (uint32_t)(N + N / 2 - pattern->band_lo) % N;
+    int wide = arrest_aoa_simd_level() >= ARREST_SIMD_AVX512;
+    uint32_t m;
+    if (f->nv == N) {
+        arrest_aoa_band_full_avx2(pattern->band_h, lenp, pattern->floor_q, pattern->g2_prefix[N],
+                                  f->q7, f->qmax,
+                                  c, chunk, wide, work->s.rr, a1);
+        arrest_aoa_track_stored(&f->t1, a1, f->shift, work->curve);
+        return;
+    }
+    arrest_aoa_band_gaps_avx2(pattern->band_h, lenp, pattern->floor_q, f->q7, sweep->count,
+                              f->qmax, c, chunk, wide, work->s.rr, a1);
+    for (m = 0; m < f->ncl; m++) {
+        /* cluster m at bearing b meets the pattern bins j0 - l + 1 .. j0, j0 = J + b (mod N) */
+        j0[m] = (uint16_t)((uint32_t)(N + N / 2 - f->u.cl.start[m]) % N);
+        len[m] = (uint16_t)f->u.cl.len[m];
+    }
+    arrest_aoa_gaps_g2_avx2(pattern->g2_prefix, j0, len, f->ncl, a1);
+    arrest_aoa_track_stored(&f->t1, a1, f->shift, work->curve);
+}
+#endif
+
 /* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above its
  * floor, the floor's share being floor * sum(R). The samples are laid out by bin (0 where
  * missing); sum G^2 comes per cluster from windows of the prefix sum, and
@@ -387,14 +419,8 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
     uint32_t c;
     chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
 #if ARREST_AOA_X86
-    if (f->nv == N && chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
-        /* every bearing's cost at once */
-        uint64_t a1[N];
-        arrest_aoa_band_full_avx2(pattern->band_h, lenp, pattern->floor_q, pattern->g2_prefix[N],
-                                  q7, f->qmax,
-                                  (uint32_t)(N + N / 2 - pattern->band_lo) % N, chunk,
-                                  arrest_aoa_simd_level() >= ARREST_SIMD_AVX512, rr, a1);
-        arrest_aoa_track_stored(&f->t1, a1, f->shift, work->curve);
+    if (chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+        band_simd(sweep, pattern, f, work, lenp, chunk);
         return;
     }
 #endif

@@ -24,6 +24,19 @@ void arrest_aoa_band_full_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q,
                                const int32_t *q7, int32_t qmax, uint32_t c, uint32_t chunk,
                                int wide, int16_t *rb, uint64_t *a);
 
+/* arrest_aoa_band_full_avx2() for a sweep with gaps (count[k] == 0: bin k missing, r' = 0 there,
+ * whatever q7[k] holds) and without the sum G^2 over the samples, which the caller adds per
+ * bearing: a[b] = 4 sum r'^2 - 4 sum_k r'_k G[(b - k + N/2) mod N]. */
+void arrest_aoa_band_gaps_avx2(const int16_t *h, uint32_t lenp, int16_t floor_q,
+                               const int32_t *q7, const uint16_t *count, int32_t qmax,
+                               uint32_t c, uint32_t chunk, int wide, int16_t *rb, uint64_t *a);
+
+/* The sum G^2 over a sweep's samples for every bearing, added to a[b]: cluster m (len[m] bins)
+ * meets the pattern bins j0[m] + b - len[m] + 1 .. j0[m] + b (mod N) at bearing b, each adding
+ * its g_q^2 (g2_prefix: the pattern's prefix sums of g_q^2, N + 1 entries). */
+void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j0, const uint16_t *len,
+                             uint32_t ncl, uint64_t *a);
+
 /* The bins' means in 1/128 dB of a sweep whose every bin has one sample (q7 = 128 sum), and their
  * extremes; 0 (nothing written) when a bin has another count. */
 int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7, int32_t *qmin,
