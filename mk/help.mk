@@ -47,6 +47,7 @@ help:
 	'  test-ports-host      the ports'"'"' host-side tools' \
 	'  sil, test-sil-faults the controller'"'"'s logic in the loop with a simulated radio MCU and the' \
 	'                       emulator'"'"'s world (docs/firmware.md); its fault tests' \
+	'  test-record-config   arrest-record --config get|set against a simulated MCU on a pty' \
 	'Long runs (not in make test)' \
 	'  fuzz, fuzz-long, fuzz-build   libFuzzer targets (docs/reliability.md)' \
 	'  soak, load           long fault and load runs' \

@@ -31,3 +31,16 @@ test-sil-faults: $(SIL_BIN)
 	$(SIL_BIN) --fault all
 
 TEST_TARGETS += sil test-sil-faults
+
+# arrest-record --config against a simulated MCU on a pty (test/cli/record_mcu.c)
+REC_MCU := $(O)/rec/record_mcu
+
+$(REC_MCU): test/cli/record_mcu.c $(LIB) $(wildcard include/arrest/*.h) mk/sil.mk
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_TOOL) $< $(LIB) $(LDLIBS) -o $@
+
+.PHONY: test-record-config
+test-record-config: $(O)/bin/arrest-record $(REC_MCU)
+	REC=$(O)/bin/arrest-record MCU=$(REC_MCU) sh test/cli/test_record_config.sh
+
+TEST_TARGETS += test-record-config

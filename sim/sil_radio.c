@@ -50,6 +50,9 @@ static void r_deliver(void *u, const uint8_t *payload, uint16_t len)
             r->sweep_active = 0;
             r->counter = 0;
         }
+    } else if (m.id == ARREST_MSG_CONFIG && m.u.config.op == ARREST_CONFIG_ANSWER) {
+        r->config = m.u.config;
+        r->config_answers++;
     } else if (m.id == ARREST_MSG_TIME_REQ) {
         /* a newer probe replaces an answer not yet sent */
         r->time_resp.seq = m.u.time_req.seq;
@@ -94,6 +97,11 @@ void sil_radio_reset(sil_radio_t *r, uint32_t clock0_ms)
 {
     r->resets++;
     r_start(r, clock0_ms);
+}
+
+arrest_err_t sil_radio_send(sil_radio_t *r, const arrest_msg_t *m)
+{
+    return r_send(r, m);
 }
 
 void sil_radio_input(sil_radio_t *r, const uint8_t *data, size_t n)

@@ -45,6 +45,8 @@ typedef struct {
     uint32_t time_reqs;
     uint32_t sweep_starts;
     uint32_t resets;
+    arrest_msg_config_t config;  /**< the last CONFIG answer heard */
+    uint32_t config_answers;
 } sil_radio_t;
 
 /** @brief Start (power on): empty queue, new link, STATUS "started" pending. */
@@ -58,6 +60,10 @@ void sil_radio_input(sil_radio_t *r, const uint8_t *data, size_t n);
 
 /** @brief One millisecond: the link's timer, the pending answers and records. */
 void sil_radio_tick(sil_radio_t *r);
+
+/** @brief Send a message to the controller (as a host tool on the link would).
+ *  @return as arrest_link_send() */
+arrest_err_t sil_radio_send(sil_radio_t *r, const arrest_msg_t *m);
 
 /** @brief A beacon received now with this RSSI. */
 void sil_radio_beacon(sil_radio_t *r, int rssi_dbm);

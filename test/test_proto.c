@@ -110,7 +110,7 @@ static void test_roundtrip_all(void **state)
     (void)state;
     for (k = 0; k < 200; k++) {
         memset(&m, 0, sizeof(m));
-        m.id = (uint8_t)(1 + k % 9);
+        m.id = (uint8_t)(1 + k % 10);
         switch (m.id) {
         case ARREST_MSG_SWEEP_START:
             m.u.sweep_start.sweep_id = (uint16_t)trng_next(&r);
@@ -154,6 +154,13 @@ static void test_roundtrip_all(void **state)
             m.u.time_resp.t_ctrl_ms = (uint32_t)trng_next(&r);
             m.u.time_resp.t_radio_ms = (uint32_t)trng_next(&r);
             break;
+        case ARREST_MSG_CONFIG:
+            m.u.config.op = (uint8_t)(trng_next(&r) % 3);
+            m.u.config.key = (uint8_t)trng_next(&r);
+            m.u.config.status = (int8_t)(-(int)(trng_next(&r) % 128));
+            m.u.config.value_bits = (uint32_t)trng_next(&r);
+            m.u.config.generation = (uint32_t)trng_next(&r);
+            break;
         default:
             m.u.status.source = (uint8_t)trng_next(&r);
             m.u.status.state = (uint8_t)trng_next(&r);
@@ -180,13 +187,39 @@ static void test_every_message_fits_a_frame(void **state)
 {
     uint8_t id;
     (void)state;
-    for (id = 1; id <= 9; id++) {
+    for (id = 1; id <= 10; id++) {
         assert_true(arrest_proto_size(id) >= ARREST_PROTO_HDR);
         assert_true(arrest_proto_size(id) <= ARREST_PROTO_MAX);
     }
     assert_true(ARREST_PROTO_MAX <= ARREST_HDLC_MAX_PAYLOAD);
     assert_int_equal(arrest_proto_size(0), 0);
-    assert_int_equal(arrest_proto_size(10), 0);
+    assert_int_equal(arrest_proto_size(11), 0);
+}
+
+/* CONFIG bytes written out by hand: SET key 4 (standoff_m) to 2.5 (binary32 0x40200000); an
+ * answer with a positive status is refused. */
+static void test_config_bytes(void **state)
+{
+    const uint8_t expect[13] = { 0x01, 0x0A, 0x01, 0x04, 0x00, 0x00, 0x00, 0x20, 0x40,
+                                 0x07, 0x00, 0x00, 0x00 };
+    uint8_t buf[ARREST_PROTO_MAX];
+    uint8_t bad[13];
+    arrest_msg_t m;
+    (void)state;
+    memset(&m, 0, sizeof(m));
+    m.id = ARREST_MSG_CONFIG;
+    m.u.config.op = ARREST_CONFIG_SET;
+    m.u.config.key = 4;
+    m.u.config.value_bits = 0x40200000u;
+    m.u.config.generation = 7;
+    assert_int_equal(arrest_proto_encode(&m, buf, sizeof(buf)), 13);
+    assert_memory_equal(buf, expect, 13);
+    memcpy(bad, expect, sizeof(bad));
+    bad[4] = 0x05; /* status +5 */
+    assert_int_equal(arrest_proto_decode(bad, sizeof(bad), &m), ARREST_ERR_CORRUPT);
+    bad[4] = 0x00;
+    bad[2] = 0x03; /* op 3 */
+    assert_int_equal(arrest_proto_decode(bad, sizeof(bad), &m), ARREST_ERR_CORRUPT);
 }
 
 /* TIME_RESP bytes written out by hand from the layout table of docs/firmware.md. */
@@ -274,6 +307,7 @@ int main(void)
         cmocka_unit_test(test_layout_sweep_start_cw),
         cmocka_unit_test(test_roundtrip_all),
         cmocka_unit_test(test_every_message_fits_a_frame),
+        cmocka_unit_test(test_config_bytes),
         cmocka_unit_test(test_decode_rejects),
         cmocka_unit_test(test_encode_rejects),
     };

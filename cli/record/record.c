@@ -33,11 +33,13 @@
 #include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
+#include "record_config.h"
 #include "record_scan.h"
 #include "replay_out.h"
 
 #define PROG "arrest-record"
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
+static const char *const config_choices[] = { "get", "set", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define DEFAULT_BAUD 115200L
 /* A record tagged with a sweep id at most this many sweeps behind the current one is late (sent
@@ -74,6 +76,8 @@ typedef struct {
     arrest_strategy_t strategy;
     int jsonl;
     long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
+    const char *config_op; /* --config get|set */
+    const char *config_arg; /* its KEY or KEY=VALUE */
     const char *step_log;  /* --step-log */
 } opts_t;
 
@@ -140,6 +144,11 @@ static void help(void)
 "                         reception time (the radio's clock, estimated over the link)\n"
 "      --step-log FILE    with --scan: one line per antenna step (t_ms sweep bin, CLOCK_MONOTONIC\n"
 "                         ms) to FILE or a FIFO read by a stepper driver\n"
+"Stored configuration of the MCU on the line (instead of a trace; a terminal):\n"
+"      --config get KEY   print KEY=VALUE and the record's generation\n"
+"      --config set KEY=VALUE   set and save it (in force from the MCU's next start); refused\n"
+"                         when out of range, here or by the MCU (keys: docs/firmware.md,\n"
+"                         \"Stored configuration\"); strategy also by name\n"
 "Live tracking (instead of a trace):\n"
 "      --track            per-sweep estimates on the output, as arrest-replay prints them\n"
 "      --eta E --pref DBM   the channel (path-loss exponent, sweep-average power at 1 m), or\n"
@@ -178,10 +187,27 @@ static const baud_t *find_baud(long b)
     return NULL;
 }
 
+/* KEY[=VALUE] with --config, then the one input argument. */
+static void take_positionals(opts_t *o, int argc, char **argv)
+{
+    if (o->config_op != NULL) {
+        if (optind != argc - 2) {
+            usage_error("--config %s needs %s and DEVICE", o->config_op,
+                        strcmp(o->config_op, "set") == 0 ? "KEY=VALUE" : "KEY");
+        }
+        o->config_arg = argv[optind++];
+    }
+    if (optind != argc - 1) {
+        usage_error(optind >= argc ? "missing DEVICE, FILE or - argument"
+                                   : "more than one input argument");
+    }
+    o->input = argv[optind];
+}
+
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
     enum { O_NOACK = 256, O_DURATION, O_STATS, O_LQI, O_TRACK, O_ETA, O_PREF, O_D0, O_PATTERN,
-           O_METHOD, O_STRATEGY, O_FORMAT, O_SAVE, O_SCAN, O_STEPLOG };
+           O_METHOD, O_STRATEGY, O_FORMAT, O_SAVE, O_SCAN, O_STEPLOG, O_CONFIG };
     static const struct option lo[] = {
         { "baud", required_argument, NULL, 'b' },
         { "no-ack", no_argument, NULL, O_NOACK },
@@ -202,6 +228,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "save", required_argument, NULL, O_SAVE },
         { "scan", required_argument, NULL, O_SCAN },
         { "step-log", required_argument, NULL, O_STEPLOG },
+        { "config", required_argument, NULL, O_CONFIG },
         { "help", no_argument, NULL, 'h' },
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 }
@@ -278,6 +305,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         case O_SAVE: o->save = optarg; break;
         case O_SCAN: o->scan_ms = cli_int_opt(PROG, "scan", optarg, 200, 60000L); break;
         case O_STEPLOG: o->step_log = optarg; break;
+        case O_CONFIG:
+            o->config_op = config_choices[cli_choice(PROG, "config", optarg, config_choices)];
+            break;
         case ':':
             if (optopt != 0) {
                 usage_error("option '-%c' needs an argument", optopt);
@@ -291,11 +321,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             usage_error("unknown option '%s'", argv[optind - 1]);
         }
     }
-    if (optind != argc - 1) {
-        usage_error(optind >= argc ? "missing DEVICE, FILE or - argument"
-                                   : "more than one input argument");
-    }
-    o->input = argv[optind];
+    take_positionals(o, argc, argv);
     if (o->step_log != NULL && o->scan_ms == 0) {
         usage_error("--step-log needs --scan");
     }
@@ -1344,6 +1370,30 @@ static int finish(rec_t *r, const opts_t *o, run_t *u)
     return 0;
 }
 
+/* --config: open the device read-write, raw, one request and its answer. */
+static int config_main(rec_t *r, const opts_t *o, run_t *u)
+{
+    int rc = record_config_check(o->config_op, o->config_arg);
+    if (rc != 0) {
+        return rc;
+    }
+    if (open_input(r, o) != 0) {
+        return 1;
+    }
+    if (!r->is_tty || !r->acking) {
+        fprintf(stderr, "%s: --config needs a writable terminal (the MCU's serial line): %s\n",
+                PROG, o->input);
+        return 1;
+    }
+    if (setup_tty(r, o->input, o->baud, &u->saved_tio) != 0) {
+        return 1;
+    }
+    rc = record_config(r->fd, o->config_op, o->config_arg);
+    restore_tty(r, o, u);
+    close(r->fd);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     static opts_t o;
@@ -1356,6 +1406,9 @@ int main(int argc, char **argv)
     parse_opts(argc, argv, &o);
     r.o = &o;
     r.fd = -1;
+    if (o.config_op != NULL) {
+        return config_main(&r, &o, &u);
+    }
     catch_signals();
     k = start(&r, &o, &u, argc, argv);
     if (k < 0) {

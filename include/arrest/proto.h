@@ -43,7 +43,9 @@ typedef enum {
     ARREST_MSG_RANGE_RESULT = 0x06, /**< radio -> controller: its outcome */
     ARREST_MSG_STATUS = 0x07,       /**< either way: state and last error of a module */
     ARREST_MSG_TIME_REQ = 0x08,     /**< controller -> radio: clock probe (also the heartbeat) */
-    ARREST_MSG_TIME_RESP = 0x09     /**< radio -> controller: the probe, stamped by the radio */
+    ARREST_MSG_TIME_RESP = 0x09,    /**< radio -> controller: the probe, stamped by the radio */
+    ARREST_MSG_CONFIG = 0x0A        /**< a host tool <-> an MCU: stored configuration get / set
+                                         and the answer (arrest/store.h) */
 } arrest_msg_id_t;
 
 /** SWEEP_START (7 payload bytes). */
@@ -135,6 +137,20 @@ typedef struct {
                               that stamps RSSI records) */
 } arrest_msg_time_resp_t;
 
+/** CONFIG operations. */
+#define ARREST_CONFIG_GET 0u    /**< ask for a key's value */
+#define ARREST_CONFIG_SET 1u    /**< set a key's value and save the record */
+#define ARREST_CONFIG_ANSWER 2u /**< the answer to either: status, value, generation */
+
+/** CONFIG (11 payload bytes). */
+typedef struct {
+    uint8_t op;          /**< ARREST_CONFIG_* */
+    uint8_t key;         /**< arrest_store_key_t */
+    int8_t status;       /**< answer: ARREST_OK or the arrest_err_t that refused it */
+    uint32_t value_bits; /**< the value as IEEE-754 binary32 bits */
+    uint32_t generation; /**< answer: the stored record's generation (0: none) */
+} arrest_msg_config_t;
+
 /** One message: id plus the fields of that id. */
 typedef struct {
     uint8_t id; /**< arrest_msg_id_t */
@@ -148,6 +164,7 @@ typedef struct {
         arrest_msg_status_t status;
         arrest_msg_time_req_t time_req;
         arrest_msg_time_resp_t time_resp;
+        arrest_msg_config_t config;
     } u;
 } arrest_msg_t;
 

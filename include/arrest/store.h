@@ -27,6 +27,7 @@
 #include <stdint.h>
 
 #include "arrest/platform.h"
+#include "arrest/proto.h"
 #include "arrest/types.h"
 
 #ifdef __cplusplus
@@ -136,6 +137,25 @@ arrest_err_t arrest_store_load(const arrest_platform_t *p, arrest_store_t *s,
  */
 arrest_err_t arrest_store_save(const arrest_platform_t *p, const arrest_store_t *s,
                                uint32_t *generation);
+
+/**
+ * @brief Serve a CONFIG request from the serial link: GET answers the key's value; SET checks the
+ *        value (range), saves the record as the next generation (arrest_store_save()) and only
+ *        then takes it into *s (it is in force from the next start of the application).
+ * @param[in,out] s           the settings in force (the loaded record or the defaults)
+ * @param[in,out] generation  the stored generation
+ * @param[in]     req         the request (op GET or SET)
+ * @param[out]    answer      an ARREST_MSG_CONFIG answer: status, the key's value now, generation
+ * @return ARREST_OK (answer made, whatever its status); ARREST_ERR_NULL; ARREST_ERR_PARAM (the
+ *         request is an answer: no answer is made)
+ */
+arrest_err_t arrest_store_serve(const arrest_platform_t *p, arrest_store_t *s,
+                                uint32_t *generation, const arrest_msg_config_t *req,
+                                arrest_msg_t *answer);
+
+/** @brief A value as binary32 bits and back (the CONFIG message's value field). */
+uint32_t arrest_store_value_bits(double value);
+double arrest_store_bits_value(uint32_t bits);
 
 /** @brief CRC-32 (IEEE 802.3, reflected, initial and final xor 0xFFFFFFFF; "123456789" gives
  *         0xCBF43926). */

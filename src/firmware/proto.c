@@ -113,6 +113,8 @@ size_t arrest_proto_size(uint8_t id)
         return ARREST_PROTO_HDR + 6u;
     case ARREST_MSG_TIME_RESP:
         return ARREST_PROTO_HDR + 10u;
+    case ARREST_MSG_CONFIG:
+        return ARREST_PROTO_HDR + 11u;
     default:
         return 0;
     }
@@ -130,6 +132,8 @@ static int fields_valid(const arrest_msg_t *m)
         return m->u.radio_cfg.channel >= 11u && m->u.radio_cfg.channel <= 26u;
     case ARREST_MSG_RANGE_RESULT:
         return m->u.range_result.status <= ARREST_RANGE_STATUS_MAX;
+    case ARREST_MSG_CONFIG:
+        return m->u.config.op <= ARREST_CONFIG_ANSWER && m->u.config.status <= 0;
     default:
         return 1;
     }
@@ -198,6 +202,13 @@ arrest_err_t arrest_proto_encode(const arrest_msg_t *msg, uint8_t *buf, size_t c
         put_u16(&w, msg->u.time_resp.seq);
         put_u32(&w, msg->u.time_resp.t_ctrl_ms);
         put_u32(&w, msg->u.time_resp.t_radio_ms);
+        break;
+    case ARREST_MSG_CONFIG:
+        put_u8(&w, msg->u.config.op);
+        put_u8(&w, msg->u.config.key);
+        put_i8(&w, msg->u.config.status);
+        put_u32(&w, msg->u.config.value_bits);
+        put_u32(&w, msg->u.config.generation);
         break;
     default: /* ARREST_MSG_STATUS: the only id left after arrest_proto_size() */
         put_u8(&w, msg->u.status.source);
@@ -270,6 +281,13 @@ arrest_err_t arrest_proto_decode(const uint8_t *buf, size_t len, arrest_msg_t *m
         msg->u.time_resp.seq = get_u16(&r);
         msg->u.time_resp.t_ctrl_ms = get_u32(&r);
         msg->u.time_resp.t_radio_ms = get_u32(&r);
+        break;
+    case ARREST_MSG_CONFIG:
+        msg->u.config.op = get_u8(&r);
+        msg->u.config.key = get_u8(&r);
+        msg->u.config.status = get_i8(&r);
+        msg->u.config.value_bits = get_u32(&r);
+        msg->u.config.generation = get_u32(&r);
         break;
     default: /* ARREST_MSG_STATUS */
         msg->u.status.source = get_u8(&r);

@@ -199,10 +199,7 @@ static size_t put_entry(const arrest_store_t *s, uint8_t key, uint8_t *p)
     p[1] = n;
     (void)arrest_store_get(s, key, &v);
     if (n == 4u) {
-        float f = (float)v;
-        uint32_t bits;
-        memcpy(&bits, &f, sizeof(bits));
-        put_u32(p + 2, bits);
+        put_u32(p + 2, arrest_store_value_bits(v));
     } else {
         uint32_t u = (uint32_t)v;
         p[2] = (uint8_t)(u & 0xFFu);
@@ -426,5 +423,61 @@ arrest_err_t arrest_store_save(const arrest_platform_t *p, const arrest_store_t 
         return ARREST_ERR_CORRUPT;
     }
     *generation = gen[0];
+    return ARREST_OK;
+}
+
+/* ------------------------------------------------------------------ over the link */
+
+uint32_t arrest_store_value_bits(double value)
+{
+    float f = (float)value;
+    uint32_t bits;
+    memcpy(&bits, &f, sizeof(bits));
+    return bits;
+}
+
+double arrest_store_bits_value(uint32_t bits)
+{
+    float f;
+    memcpy(&f, &bits, sizeof(f));
+    return (double)f;
+}
+
+arrest_err_t arrest_store_serve(const arrest_platform_t *p, arrest_store_t *s,
+                                uint32_t *generation, const arrest_msg_config_t *req,
+                                arrest_msg_t *answer)
+{
+    arrest_err_t st = ARREST_OK;
+    double v = 0.0;
+    if (s == NULL || generation == NULL || req == NULL || answer == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (req->op != ARREST_CONFIG_GET && req->op != ARREST_CONFIG_SET) {
+        return ARREST_ERR_PARAM;
+    }
+    if (req->op == ARREST_CONFIG_SET) {
+        arrest_store_t next = *s;
+        uint32_t gen = *generation;
+        st = arrest_store_set(&next, req->key, arrest_store_bits_value(req->value_bits));
+        if (st == ARREST_OK) {
+            st = arrest_store_save(p, &next, &gen);
+        }
+        if (st == ARREST_OK) {
+            *s = next;
+            *generation = gen;
+        }
+    }
+    if (st == ARREST_OK) {
+        st = arrest_store_get(s, req->key, &v);
+    } else {
+        (void)arrest_store_get(s, req->key, &v);
+    }
+    memset(answer, 0, sizeof(*answer));
+    answer->id = (uint8_t)ARREST_MSG_CONFIG;
+    answer->u.config.op = ARREST_CONFIG_ANSWER;
+    answer->u.config.key = req->key;
+    answer->u.config.status = (int8_t)(st < -127 ? -127 : st);
+    answer->u.config.value_bits = arrest_store_value_bits(v);
+    answer->u.config.generation = *generation;
     return ARREST_OK;
 }

@@ -351,6 +351,71 @@ static int fault_config(const sil_params_t *p, uint64_t seed, int log)
     return ok ? 0 : 1;
 }
 
+/* One CONFIG request through the link from the radio's side (where a host tool would sit); its
+ * answer, or an answer with status 1 when none came within 2 s. */
+static arrest_msg_config_t config_call(sil_rig_t *g, uint8_t op, uint8_t key, double value)
+{
+    arrest_msg_t m;
+    uint32_t n0 = g->radio.config_answers;
+    uint32_t t_end = g->t_ms + 2000u;
+    memset(&m, 0, sizeof(m));
+    m.id = ARREST_MSG_CONFIG;
+    m.u.config.op = op;
+    m.u.config.key = key;
+    m.u.config.value_bits = arrest_store_value_bits(value);
+    while (sil_radio_send(&g->radio, &m) != ARREST_OK && g->t_ms < t_end) {
+        sil_rig_tick(g);
+    }
+    while (g->radio.config_answers == n0 && g->t_ms < t_end) {
+        sil_rig_tick(g);
+    }
+    if (g->radio.config_answers == n0) {
+        memset(&m.u.config, 0, sizeof(m.u.config));
+        m.u.config.status = 1;
+        return m.u.config;
+    }
+    return g->radio.config;
+}
+
+/* Stored configuration over the serial link while following: SET stand-off 2.5 m is saved
+ * (generation 1), SET eta 9 is refused (out of range) and changes nothing, GET reads 2.5; after
+ * a reset the controller runs with the stand-off 2.5 m. */
+static int fault_config_link(const sil_params_t *p, uint64_t seed, int log)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    arrest_msg_config_t a1, a2, a3;
+    uint32_t d0;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return 1;
+    }
+    g = &f->g;
+    sil_rig_run(g, WARMUP, 60000u);
+    a1 = config_call(g, ARREST_CONFIG_SET, ARREST_KEY_STANDOFF_M, 2.5);
+    a2 = config_call(g, ARREST_CONFIG_SET, ARREST_KEY_ETA, 9.0);
+    a3 = config_call(g, ARREST_CONFIG_GET, ARREST_KEY_STANDOFF_M, 0.0);
+    ok = a1.status == ARREST_OK && a1.generation == 1u &&
+         arrest_store_bits_value(a1.value_bits) == 2.5 && a2.status == ARREST_ERR_RANGE &&
+         a2.generation == 1u && arrest_store_bits_value(a2.value_bits) == 2.0 &&
+         a3.status == ARREST_OK && arrest_store_bits_value(a3.value_bits) == 2.5;
+    sil_rig_reset_controller(g);
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 3u, 60000u);
+    ok = ok && g->ctl.store_gen == 1u && (double)g->ctl.tracker.cfg.standoff_m == 2.5 &&
+         g->st.decisions == d0 + 3u;
+    printf("{\"fault\": \"config-link\", \"seed\": %llu, \"set_standoff\": {\"status\": %d, "
+           "\"generation\": %u}, \"set_eta_9\": {\"status\": %d, \"eta_now\": %.1f}, "
+           "\"get_standoff\": %.2f, \"after_reset_standoff_m\": %.2f, \"passed\": %s}\n",
+           (unsigned long long)seed, a1.status, (unsigned)a1.generation, a2.status,
+           arrest_store_bits_value(a2.value_bits), arrest_store_bits_value(a3.value_bits),
+           (double)g->ctl.tracker.cfg.standoff_m, ok ? "true" : "false");
+    fx_free(f);
+    free(f);
+    return ok ? 0 : 1;
+}
+
 int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int log)
 {
     int all = strcmp(name, "all") == 0;
@@ -376,9 +441,13 @@ int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int lo
         known = 1;
         bad |= fault_config(p, seed, log);
     }
+    if (all || strcmp(name, "config-link") == 0) {
+        known = 1;
+        bad |= fault_config_link(p, seed, log);
+    }
     if (!known) {
         fprintf(stderr, "arrest-sil: unknown fault '%s' (link-cut, hang, radio-reset, "
-                        "late-stepper, config-corrupt, all)\n", name);
+                        "late-stepper, config-corrupt, config-link, all)\n", name);
         return 2;
     }
     return bad;

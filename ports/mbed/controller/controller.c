@@ -172,6 +172,23 @@ static void radio_started(ctl_t *c, const arrest_msg_status_t *st)
     logf_line(c, line);
 }
 
+/* A CONFIG request from a host tool on the link (arrest-record --config): answered at once, or
+ * from the next loop pass when the link is busy. A SET is saved and in force from the next
+ * start. */
+static void config_request(ctl_t *c, const arrest_msg_config_t *req)
+{
+    if (arrest_store_serve(&c->plat, &c->store, &c->store_gen, req, &c->config_answer) !=
+        ARREST_OK) {
+        c->bad_msgs++; /* an answer: not for us */
+        return;
+    }
+    c->config_requests++;
+    if (req->op == ARREST_CONFIG_SET && c->config_answer.u.config.status == ARREST_OK) {
+        c->store_err = ARREST_OK;
+    }
+    c->config_pending = send_msg(c, &c->config_answer) != ARREST_OK;
+}
+
 static void deliver(void *u, const uint8_t *payload, uint16_t len)
 {
     ctl_t *c = u;
@@ -205,6 +222,9 @@ static void deliver(void *u, const uint8_t *payload, uint16_t len)
         if (m.u.status.source == ARREST_STATUS_SRC_APP) {
             radio_started(c, &m.u.status);
         }
+        break;
+    case ARREST_MSG_CONFIG:
+        config_request(c, &m.u.config);
         break;
     default:
         c->bad_msgs++; /* controller -> radio messages never come this way */
@@ -467,6 +487,9 @@ int ctl_step(ctl_t *c)
     }
     if (arrest_link_poll(&c->link) == ARREST_ERR_TIMEOUT) {
         c->link_drops++;
+    }
+    if (c->config_pending) {
+        c->config_pending = send_msg(c, &c->config_answer) != ARREST_OK;
     }
     decided = run_cycle(c);
     if (h->now_ms(h->user) - c->t_beat_ms >= BEAT_MS) {

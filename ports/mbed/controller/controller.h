@@ -110,6 +110,9 @@ typedef struct {
     arrest_store_t store;     /**< the stored configuration in force */
     uint32_t store_gen;       /**< its generation (0: none stored) */
     arrest_err_t store_err;   /**< how loading it went (arrest_store_load()) */
+    arrest_msg_t config_answer; /**< a CONFIG answer the busy link did not take yet */
+    uint8_t config_pending;
+    uint32_t config_requests; /**< CONFIG get/set requests served */
 } ctl_t;
 
 /** @brief The prototype's settings (the values of ports/mbed/controller/mbed_app.json). */
