@@ -40,8 +40,8 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # Both target MCUs have 512 KB of flash. The double build is cross-compiled to prove that it
 # builds strict and free of heap/stdio for the target, not as a configuration anyone flashes (the
 # Cortex-M3 has no FPU, soft-float double code is larger): it has its own budget, 40 KB, since the
-# motion-aware tracker brought it to 36.4 KB. The stored configuration (store.c, 2.0 KB) took the
-# float build past 32 KB (33.9 KB): 36 KB now.
+# motion-aware tracker brought it to 36.4 KB. The stored configuration (store.c, 2.2 KB) took the
+# float build past 32 KB (34.7 KB with the link sessions): 36 KB now.
 ifeq ($(REAL),double)
 CROSS_FLASH_BUDGET ?= 40960
 else
