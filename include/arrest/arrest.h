@@ -21,6 +21,7 @@
 #include "arrest/proto.h"
 #include "arrest/ranging.h"
 #include "arrest/rng.h"
+#include "arrest/antenna.h"
 #include "arrest/scan.h"
 #include "arrest/store.h"
 #include "arrest/speed.h"

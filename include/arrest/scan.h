@@ -6,9 +6,9 @@
  * Consecutive revolutions alternate between counter-clockwise and clockwise, which keeps the
  * wires to the platform from twisting and cancels the stepper's drift.
  *
- * arrest_antenna_t tracks where the antenna points (its bin) and its net rotation since start-up
- * ("twist"), and is shared with the ranging sweep (arrest/ranging.h), which turns the same
- * platform: each revolution, of either module, turns the way that unwinds the twist.
+ * The antenna's position is an arrest_antenna_t (arrest/antenna.h), shared with the ranging
+ * sweep (arrest/ranging.h), which turns the same platform: each revolution, of either module,
+ * turns the way that unwinds the twist.
  *
  * A revolution of duration T (2 s on the prototype) has ARREST_SWEEP_BINS dwell slots of
  * T / ARREST_SWEEP_BINS: slot k lasts from t0 + k T / N to t0 + (k + 1) T / N with the antenna at
@@ -26,7 +26,7 @@
  * t lands in the bin the antenna pointed at, at t, however late the record arrives over the link.
  * Records carry the radio MCU's clock; arrest/clock.h converts it to controller time.
  *
- * sizeof(arrest_antenna_t) = 16 bytes, sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + ARREST_SWEEP_BINS / 8 +
+ * sizeof(arrest_scan_t) = 2 * ARREST_SWEEP_BINS + ARREST_SWEEP_BINS / 8 +
  * 60 bytes, rounded up to 4 (488 at 200 bins, 32-bit MCU).
  * Stack (Cortex-M3, -Os): at most 40 bytes (arrest_scan_poll), plus the stepper callbacks.
  *
@@ -37,6 +37,7 @@
 
 #include <stdint.h>
 
+#include "arrest/antenna.h"
 #include "arrest/platform.h"
 #include "arrest/proto.h"
 #include "arrest/sweep.h"
@@ -49,41 +50,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Where the antenna points. Caller-owned; initialise with arrest_antenna_init(). */
-typedef struct {
-    const arrest_platform_t *plat;
-    int32_t twist;   /**< net steps since init, counter-clockwise positive */
-    uint32_t steps;  /**< steps made in all */
-    uint16_t bin;    /**< current orientation, sweep bin 0..ARREST_SWEEP_BINS-1 */
-    int8_t dir;      /**< direction last given to the driver (0 before the first step) */
-    uint8_t reserved;
-} arrest_antenna_t;
-
-/**
- * @brief Initialise the antenna tracker.
- * @param[out] ant      the tracker (zeroed on error)
- * @param[in]  plat     platform with stepper_dir and stepper_step; must outlive ant
- * @param[in]  home_bin the bin the antenna points at now (ARREST_SWEEP_BINS / 2: 0 degrees,
- *                      straight ahead in R_F)
- * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_RANGE (home_bin)
- */
-arrest_err_t arrest_antenna_init(arrest_antenna_t *ant, const arrest_platform_t *plat,
-                                 uint16_t home_bin);
-
-/**
- * @brief Turn the antenna by n steps in one direction (sets DIR only when it changes).
- * @param[in] dir ARREST_DIR_CCW (bin up) or ARREST_DIR_CW (bin down)
- * @return ARREST_OK, ARREST_ERR_NULL, ARREST_ERR_PARAM (dir)
- */
-arrest_err_t arrest_antenna_step(arrest_antenna_t *ant, int dir, uint32_t n);
-
-/**
- * @brief The direction the next revolution should turn: the one that unwinds the twist;
- *        `preferred` when there is none.
- * @return ARREST_DIR_CW or ARREST_DIR_CCW
- */
-int arrest_antenna_next_dir(const arrest_antenna_t *ant, int preferred);
 
 /** Scan configuration. */
 typedef struct {
