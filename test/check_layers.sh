@@ -3,7 +3,8 @@
 # sim/ uses the library only; cli/ uses the library, sim/ and itself. Each public header states its
 # layer ("Layer: <name>" in its first comment); a source under src/<layer>/ or a header of a layer
 # may include only headers of its own or a lower layer, and src/ never includes sim/ or cli/.
-# Exit 1 with file:line for every include that points up.
+# Exit 1 with file:line for every include that points up, and for every module (src/, sim/,
+# cli/common/) or folder (src/*, cli/*, ports/*) the diagram of docs/architecture.md leaves out.
 set -eu
 cd "$(dirname "$0")/.."
 
@@ -71,7 +72,25 @@ for f in sim/*.c sim/*.h; do
         done
     done
 done
+# docs/architecture.md draws every module and folder the tree has (its first ``` block)
+diagram=$(awk '/^```/ { n++; next } n == 1' docs/architecture.md)
+drawn() { printf '%s\n' "$diagram" | grep -q -w -- "$1"; }
+for f in src/*/*.c src/*/*.h sim/*.c sim/*.h cli/common/*.c; do
+    [ -f "$f" ] || continue
+    m=$(basename "$f"); m=${m%.[ch]}
+    case "$m" in *_priv|*_simd) continue ;; esac # a module's private header
+    if ! drawn "$m"; then
+        echo "docs/architecture.md:1: the diagram does not draw $f ($m)"; echo x >> "$tmp"
+    fi
+done
+for d in src/*/ sim/ cli/*/ ports/*/; do
+    d=${d%/}; b=$(basename "$d")
+    if ! drawn "$b"; then
+        echo "docs/architecture.md:1: the diagram does not draw the folder $d"; echo x >> "$tmp"
+    fi
+done
 if [ -s "$tmp" ] || [ $bad -ne 0 ]; then
     echo "check-layers: FAILED"; exit 1
 fi
-echo "check-layers: $n_checked files, every include points to its own or a lower layer"
+echo "check-layers: $n_checked files, every include points to its own or a lower layer;" \
+    "docs/architecture.md draws every module and folder"
