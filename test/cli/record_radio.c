@@ -333,24 +333,38 @@ static int usage(void)
 
 static int parse(int argc, char **argv)
 {
+    static const struct {
+        const char *name;
+        double *v;
+    } reals[] = {
+        { "--seconds", &opt.seconds }, { "--rate", &opt.rate }, { "--loss", &opt.loss },
+        { "--dup", &opt.dup }, { "--damage", &opt.damage }, { "--pause", &opt.pause_ms },
+        { "--offset", &opt.offset_ms }, { "--drift", &opt.drift_ppm },
+    };
     int i;
     for (i = 1; i + 1 < argc && strcmp(argv[i], "--") != 0; i += 2) {
         const char *k = argv[i], *v = argv[i + 1];
-        double x = atof(v);
-        if (strcmp(k, "--seconds") == 0) opt.seconds = x;
-        else if (strcmp(k, "--rate") == 0) opt.rate = x;
-        else if (strcmp(k, "--loss") == 0) opt.loss = x;
-        else if (strcmp(k, "--dup") == 0) opt.dup = x;
-        else if (strcmp(k, "--damage") == 0) opt.damage = x;
-        else if (strcmp(k, "--pause") == 0) opt.pause_ms = x;
-        else if (strcmp(k, "--offset") == 0) opt.offset_ms = x;
-        else if (strcmp(k, "--drift") == 0) opt.drift_ppm = x;
-        else if (strcmp(k, "--seed") == 0) opt.seed = (unsigned)atol(v);
-        else if (strcmp(k, "--min-rows") == 0) opt.min_rows = atol(v);
-        else if (strcmp(k, "--arrival-min") == 0) opt.arrival_min = atol(v);
-        else if (strcmp(k, "--trace") == 0) opt.trace = v;
-        else if (strcmp(k, "--steplog") == 0) opt.steplog = v;
-        else return -1;
+        size_t j;
+        int found = 0;
+        for (j = 0; j < sizeof(reals) / sizeof(reals[0]); j++) {
+            if (strcmp(k, reals[j].name) == 0) {
+                *reals[j].v = atof(v);
+                found = 1;
+            }
+        }
+        if (strcmp(k, "--seed") == 0) {
+            opt.seed = (unsigned)atol(v);
+        } else if (strcmp(k, "--min-rows") == 0) {
+            opt.min_rows = atol(v);
+        } else if (strcmp(k, "--arrival-min") == 0) {
+            opt.arrival_min = atol(v);
+        } else if (strcmp(k, "--trace") == 0) {
+            opt.trace = v;
+        } else if (strcmp(k, "--steplog") == 0) {
+            opt.steplog = v;
+        } else if (!found) {
+            return -1;
+        }
     }
     if (i >= argc || strcmp(argv[i], "--") != 0 || i + 1 >= argc || opt.trace == NULL ||
         opt.steplog == NULL) {

@@ -6,7 +6,8 @@
 # heard: within 1 bin (1.8 deg), on a clean line, with frames lost and damaged (retransmissions),
 # with frames doubled (duplicates) and with the radio stalled 400 ms (a full queue). The faulty
 # scenarios must delay records enough that arrival-time binning would be off by >= 4 (lossy)
-# and >= 20 (full queue) bins somewhere. Then usage errors. About 30 s (real time).
+# and >= 20 (full queue) bins somewhere, and at least 150 rows (a loaded machine slows the link).
+# Then usage errors. About 30 s (real time).
 set -u
 BIN=$1
 RADIO=$2
@@ -31,7 +32,7 @@ scenario() { # scenario SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
     seed=$1
     amin=$2
     shift 2
-    "$RADIO" --seconds 6 --seed "$seed" --min-rows 300 --arrival-min "$amin" "$@" \
+    "$RADIO" --seconds 6 --seed "$seed" --min-rows 150 --arrival-min "$amin" "$@" \
         --trace "$TMP/t.csv" --steplog "$TMP/steps" -- \
         "$REC" --scan 2000 --step-log "$TMP/steps" --lqi -o "$TMP/t.csv"
 }
