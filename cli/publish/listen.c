@@ -75,10 +75,13 @@ static void help(void)
 "  -h, --help          this help;  -V, --version  version\n"
 "\n"
 "  --robots LIST       robot ids expected (e.g. 0,1,2): the report names those never heard\n"
+"  --end-sweep ID      the last sweep id of every publisher's stream (known from its trace):\n"
+"                      the report counts the sweeps lost after a robot's last received one\n"
 "At exit, stderr gets one line per robot: messages received and losses (gaps in sweep ids; LCM\n"
-"may drop datagrams, reliable DDS should not). Losses before a robot's first and after its last\n"
-"received sweep are not gaps and cannot be counted (no message announces a stream's start or\n"
-"end): the report says so, and names the --robots that sent nothing.\n"
+"may drop datagrams, reliable DDS should not). Losses after a robot's last received sweep are\n"
+"counted against --end-sweep; without it they cannot be (no message announces a stream's end),\n"
+"nor can losses before its first received sweep: the report says so, names the --robots that\n"
+"sent nothing, and with --count says how many of the N messages did not arrive.\n"
 "Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
 "before the count or no message, or a runtime error, 2 usage error, 130 interrupted (SIGINT),\n"
 "143 terminated (SIGTERM); a closed stdout pipe ends it quietly with SIGPIPE's status.\n",
@@ -93,6 +96,7 @@ typedef struct {
     long count;
     double timeout;
     int have_timeout;
+    long end_sweep; /* --end-sweep, -1: not given */
 } opts_t;
 
 /* --robots: the ids expected, for the report (robots never heard of are named) */
@@ -124,7 +128,7 @@ static void parse_robots(const char *arg)
 
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT, O_ROBOTS };
+    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT, O_ROBOTS, O_END };
     static const struct option lo[] = {
         { "dds", no_argument, NULL, O_DDS },
         { "lcm", no_argument, NULL, O_LCM },
@@ -135,6 +139,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "timeout", required_argument, NULL, O_TIMEOUT },
         { "format", required_argument, NULL, O_FORMAT },
         { "robots", required_argument, NULL, O_ROBOTS },
+        { "end-sweep", required_argument, NULL, O_END },
         { "dds-domain", required_argument, NULL, PUBLISH_OPT_DDS_DOMAIN },
         { "dds-topic", required_argument, NULL, PUBLISH_OPT_DDS_TOPIC },
         { "dds-sweep-topic", required_argument, NULL, PUBLISH_OPT_DDS_SWEEP_TOPIC },
@@ -152,6 +157,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     char why[300];
     int c, sources;
     memset(o, 0, sizeof(*o));
+    o->end_sweep = -1;
     publish_opts_init(&o->mw, 1);
     opterr = 0;
     while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
@@ -175,6 +181,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
             break;
         case O_ROBOTS:
             parse_robots(optarg);
+            break;
+        case O_END:
+            o->end_sweep = cli_int_opt(PROG, "end-sweep", optarg, 0, (long)LISTEN_MAX_SWEEP_ID);
             break;
         case O_FORMAT:
             o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
@@ -270,9 +279,10 @@ static void track(int32_t id, int64_t sweep)
     }
 }
 
-/* What the gaps cannot tell (reliability R3): losses at the start and the end of a stream, and
- * robots that sent nothing. */
-static void report_unknown(const char *what)
+/* What the gaps cannot tell (reliability R3): losses at the start of a stream (and at its end
+ * without --end-sweep), and robots that sent nothing; with --count, the messages that did not
+ * arrive in all (if the publishers sent that many). */
+static void report_unknown(const char *what, const opts_t *o, long n)
 {
     int i, j;
     for (j = 0; j < n_expected; j++) {
@@ -284,27 +294,50 @@ static void report_unknown(const char *what)
         }
     }
     if (n_robots > 0) {
-        fprintf(stderr, "%s: not counted: %s lost before a robot's first or after its last "
-                "received sweep (no message announces a stream's start or end)%s\n", PROG, what,
+        fprintf(stderr, "%s: not counted: %s lost before a robot's first%s received sweep (no "
+                "message announces a stream's start%s)%s\n", PROG, what,
+                o->end_sweep < 0 ? " or after its last" : "",
+                o->end_sweep < 0 ? " or end; give --end-sweep" : "",
                 n_expected == 0 ? "; robots that sent nothing are not known (give --robots)"
                                 : "");
     }
+    if (o->count > 0 && n < o->count) {
+        fprintf(stderr, "%s: %ld of the --count %ld %s did not arrive (if the publishers sent "
+                "%ld)\n", PROG, o->count - n, o->count, what, o->count);
+    }
 }
 
-static void report(const char *what)
+/* The sweeps after a robot's last received one, against --end-sweep; "" without it. */
+static const char *tail_note(const robot_t *r, long end, char *buf, size_t cap)
+{
+    if (end < 0) {
+        return "";
+    }
+    if (r->last > (int64_t)end) {
+        snprintf(buf, cap, ", sweeps past --end-sweep %ld", end);
+    } else {
+        snprintf(buf, cap, ", %lld lost at the end (the stream ends at sweep %ld)",
+                 (long long)((int64_t)end - r->last), end);
+    }
+    return buf;
+}
+
+static void report(const char *what, const opts_t *o, long n)
 {
     int i;
+    char tail[96];
     for (i = 0; i < n_robots; i++) {
         const robot_t *r = &robots[i];
         fprintf(stderr, "%s: robot %ld: %lu %s received (sweeps %lld..%lld), %lu lost (gaps in "
-                "sweep ids), %lu out of order\n", PROG, (long)r->id, r->got, what,
-                (long long)r->first, (long long)r->last, r->lost, r->disorder);
+                "sweep ids)%s, %lu out of order\n", PROG, (long)r->id, r->got, what,
+                (long long)r->first, (long long)r->last, r->lost,
+                tail_note(r, o->end_sweep, tail, sizeof(tail)), r->disorder);
     }
     if (too_many_robots) {
         fprintf(stderr, "%s: more than %d robots: losses of the others not counted\n", PROG,
                 MAX_ROBOTS);
     }
-    report_unknown(what);
+    report_unknown(what, o, n);
 }
 
 /* ---- sinks ---- */
@@ -679,7 +712,7 @@ finish:
     if (l.mcap_failed) {
         status = 1;
     }
-    report(o.mw.sweeps ? "sweeps" : "estimates");
+    report(o.mw.sweeps ? "sweeps" : "estimates", &o, l.n);
     if (l.malformed > 0) {
         fprintf(stderr, "%s: %lu malformed Sweep message(s) ignored\n", PROG, l.malformed);
     }

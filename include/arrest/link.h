@@ -51,7 +51,8 @@
  *
  * sizeof(arrest_link_t) = 4 * ARREST_HDLC_MAX_FRAME + 176 bytes on a 32-bit MCU (432 at the
  * default).
- * Stack (Cortex-M3, -Os): arrest_link_input() 112 bytes, plus what the callbacks use.
+ * Stack (Cortex-M3, -Os, -fstack-usage frames): arrest_link_input() 248 bytes (64 + encode_tx 88
+ * + arrest_hdlc_encode 96, re-encoding a frame as SYN on a RESYNC), plus what the callbacks use.
  *
  * Layer: firmware (uses core, CANE, CAST and the platform callbacks).
  */

@@ -124,12 +124,26 @@ fi
 [ $? = 1 ] && grep -q "multicast group" "$T/url.err" && ok || bad "unicast URL: $(cat "$T/url.err")"
 
 # 4. the loss report says what it cannot know (R3; before: 50 publishers, 3,278 of 7,500
-#    estimates arrived, every robot's line said "0 lost" and two robots had no line at all)
+#    estimates arrived, every robot's line said "0 lost" and two robots had no line at all), and
+#    counts the losses at the end of a stream against --end-sweep and --count
 "$L" --lcm-log-read "$T/est.log" --robots 0,5 > /dev/null 2> "$T/rob.err"
 grep -q "robot 5: no estimates received (expected: --robots)" "$T/rob.err" && ok ||
     bad "--robots: the silent robot is not named: $(cat "$T/rob.err")"
 grep -q "not counted: estimates lost before a robot's first or after its last" "$T/rob.err" && ok ||
     bad "the report does not say what it cannot count: $(cat "$T/rob.err")"
+# losses at the end of a stream, against --end-sweep and --count: the trace's sweeps 0..249
+# without 100..109 published (240 of 300), the stream announced to end at sweep 299
+awk -F, '/^#/ || $2 == "sweep" || ($2 < 250 && ($2 < 100 || $2 > 109))' "$T/t.csv" > "$T/cut.csv"
+"$R" $CAL --lcm-log "$T/cut.log" "$T/cut.csv" > /dev/null 2>&1 || bad "--lcm-log (cut) failed"
+"$L" --lcm-log-read "$T/cut.log" --end-sweep 299 --count 300 > /dev/null 2> "$T/end.err"
+rc=$?
+[ "$rc" = 1 ] && ok || bad "--count not reached: exit $rc, expected 1"
+grep -q "robot 0: 240 estimates received (sweeps 0..249), 10 lost (gaps in sweep ids), 50 lost at the end (the stream ends at sweep 299)" "$T/end.err" &&
+    ok || bad "--end-sweep: the tail is not counted: $(cat "$T/end.err")"
+grep -q "60 of the --count 300 estimates did not arrive" "$T/end.err" && ok ||
+    bad "--count: the shortfall is not reported: $(cat "$T/end.err")"
+grep -q "not counted: estimates lost before a robot's first received sweep" "$T/end.err" && ok ||
+    bad "--end-sweep: the report still says the end is not counted: $(cat "$T/end.err")"
 
 echo "test_lcm_hostile: $pass passed, $fails failed"
 [ "$fails" = 0 ]
