@@ -25,6 +25,7 @@
 #include "cliutil.h"
 #include "csv.h"
 #include "emulate_follow.h"
+#include "emulate_jobs.h"
 #include "emulate_sim.h"
 #include "patternfile.h"
 #include "stats.h"
@@ -92,6 +93,7 @@ typedef struct {
     const char *steps;
     const char *cdf;
     int timing;
+    int jobs;       /* -j: worker processes */
     int scan_concurrent;
     int print_channel;
     int pool;
@@ -244,6 +246,8 @@ static void help(void)
 "      --steps FILE        every period as CSV: truth, estimates, errors, commands\n"
 "      --cdf FILE          quantiles 0, 0.5, ..., 100 %% of the distance and the absolute errors\n"
 "      --time              elapsed time and periods per second on stderr\n"
+"  -j, --jobs N            run the settings on N processes, the output byte for byte that of\n"
+"                          one process [1]\n"
 "      --print-channel     print the channel model's parameters for --env, in arrest-synth's\n"
 "                          option syntax, and exit\n"
 "  -h, --help              this help\n"
@@ -325,7 +329,7 @@ enum {
     O_VL = 256, O_RATIO, O_VF, O_DT, O_CHANNEL, O_ENV, O_CALIB, O_EXTRA, O_SENS, O_SAT,
     O_PATTERN, O_CD, O_CDSD, O_CA, O_PERIODS, O_RUNS, O_SEED, O_INIT, O_LSTATIC, O_LTURN,
     O_LMAXTURN, O_LREV, O_LMIN, O_DTH, O_FORMAT, O_STEPS, O_CDF, O_TIME, O_SCAN, O_PRINTCH,
-    O_POOL, O_LEADER, O_STANDOFF, O_PAPER, O_LINKLOSS, O_BINBY, O_CLOCKERR
+    O_POOL, O_LEADER, O_STANDOFF, O_PAPER, O_LINKLOSS, O_BINBY, O_CLOCKERR, O_JOBS
 };
 
 /* Option arguments read after every option is known (ranges, choices that depend on others). */
@@ -428,6 +432,8 @@ static void parse_one(int c, const char *arg, opts_t *o, raw_opts_t *raw)
     case O_STEPS: o->steps = arg; break;
     case O_CDF: o->cdf = arg; break;
     case O_TIME: o->timing = 1; break;
+    case 'j':
+    case O_JOBS: o->jobs = (int)cli_int_opt(PROG, "jobs", arg, 1, 256); break;
     case O_PRINTCH: o->print_channel = 1; break;
     case O_POOL: o->pool = 1; break;
     case O_STANDOFF:
@@ -551,6 +557,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         { "steps", required_argument, NULL, O_STEPS },
         { "cdf", required_argument, NULL, O_CDF },
         { "time", no_argument, NULL, O_TIME },
+        { "jobs", required_argument, NULL, O_JOBS },
         { "scan", required_argument, NULL, O_SCAN },
         { "print-channel", no_argument, NULL, O_PRINTCH },
         { "pool", no_argument, NULL, O_POOL },
@@ -569,7 +576,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
 
     opts_defaults(o, &raw);
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "s:hV", lo, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:j:hV", lo, NULL)) != -1) {
         if (c == '?') {
             if (optopt != 0 && optopt < 256) {
                 usage_error("option '-%c' is unknown or needs an argument", optopt);
@@ -662,6 +669,52 @@ static void acc_free(acc_t *a)
     stats_vec_free(&a->ea);
     stats_vec_free(&a->ev);
     emu_follow_free(&a->fol);
+}
+
+/* -j --pool: one setting's statistics to the parent (the same program: the struct as it is,
+ * then the values of its vectors); 0 or -1 */
+static int vec_save(FILE *f, const stats_vec_t *v)
+{
+    return fwrite(v->v, sizeof(double), v->n, f) == v->n ? 0 : -1;
+}
+
+static int vec_load(FILE *f, stats_vec_t *v)
+{
+    size_t n = v->n;
+    v->v = malloc((n > 0 ? n : 1) * sizeof(double));
+    v->cap = n;
+    if (v->v == NULL) {
+        v->n = v->cap = 0;
+        return -1;
+    }
+    return fread(v->v, sizeof(double), n, f) == n ? 0 : -1;
+}
+
+static int acc_save(FILE *f, const acc_t *a)
+{
+    if (fwrite(a, sizeof(*a), 1, f) != 1 || vec_save(f, &a->dist) != 0 ||
+        vec_save(f, &a->ed) != 0 || vec_save(f, &a->ea) != 0 || vec_save(f, &a->ev) != 0 ||
+        vec_save(f, &a->fol.settle) != 0) {
+        return -1;
+    }
+    return 0;
+}
+
+/* 0; -1 at the end of the file; 1 on a short read or out of memory (nothing kept) */
+static int acc_load(FILE *f, acc_t *a)
+{
+    int bad;
+    if (fread(a, sizeof(*a), 1, f) != 1) {
+        return -1;
+    }
+    a->dist.v = a->ed.v = a->ea.v = a->ev.v = a->fol.settle.v = NULL;
+    bad = vec_load(f, &a->dist) | vec_load(f, &a->ed) | vec_load(f, &a->ea) |
+          vec_load(f, &a->ev) | vec_load(f, &a->fol.settle);
+    if (bad) {
+        acc_free(a);
+        return 1;
+    }
+    return 0;
 }
 
 static void acc_reset(acc_t *a)
@@ -1093,6 +1146,9 @@ typedef struct {
     char err[CSV_MAX_LINE + 512];
     FILE *steps_fp;
     FILE *cdf_fp;
+    FILE *out;      /* the rows: stdout, or a -j worker's file */
+    FILE *cdf_out;  /* --cdf: cdf_fp, or a -j worker's file */
+    FILE *pool_out; /* --pool in a -j worker: each setting's statistics, for the parent */
     int have_calib;
     long total_periods;
 } emu_t;
@@ -1325,50 +1381,131 @@ static int run_setting(emu_t *e, row_t *rw, int strat)
         emu_follow_end_run(&acc->fol);
     }
     e->total_periods += acc->steps;
-    if (o->pool) {
+    if (o->pool && e->pool_out != NULL) {
+        if (rw->feasible && acc_save(e->pool_out, acc) != 0) {
+            cli_write_error(PROG);
+            return 1;
+        }
+    } else if (o->pool) {
         if (rw->feasible) {
             acc_merge(&e->pooled[strat], acc);
             e->pooled_any[strat] = 1;
         }
-    } else if (write_row(stdout, rw, acc, e->cdf_fp) != 0) {
+    } else if (write_row(e->out, rw, acc, e->cdf_out) != 0) {
         cli_write_error(PROG);
         return 1;
     }
     return 0;
 }
 
-/* The grid of settings: v_L^max x (v_F^max or ratio) x controller errors x strategies. */
+/* Item `item` of the grid of settings, v_L^max x (v_F^max or ratio) x controller errors x
+ * strategies, in this order (the strategy varies fastest); its strategy. */
+static int grid_row(const opts_t *o, long item, row_t *rw)
+{
+    long nr = o->have_vf ? o->vf.n : o->ratio.n;
+    long q = item / o->n_strategies;
+    int is = (int)(item % o->n_strategies);
+    int ica = (int)(q % o->ca.n);
+    int icd = (int)(q / o->ca.n % o->cd.n);
+    int ir = (int)(q / o->ca.n / o->cd.n % nr);
+    int iv = (int)(q / o->ca.n / o->cd.n / nr);
+    double vl = o->vl.v[iv];
+    double vf = o->have_vf ? o->vf.v[ir] : round(o->ratio.v[ir] * vl * 1e9) / 1e9;
+    memset(rw, 0, sizeof(*rw));
+    rw->o = o;
+    rw->strategy = strategy_names[o->strategies[is]];
+    rw->vl = vl;
+    rw->vf = vf;
+    rw->ratio = o->have_vf ? vf / vl : o->ratio.v[ir];
+    rw->cd = o->ctrl ? o->cd.v[icd] : NAN;
+    rw->ca = o->ctrl ? o->ca.v[ica] : NAN;
+    rw->feasible = 1;
+    return o->strategies[is];
+}
+
+static long grid_items(const opts_t *o)
+{
+    long nr = o->have_vf ? o->vf.n : o->ratio.n;
+    return (long)o->vl.n * nr * o->cd.n * o->ca.n * o->n_strategies;
+}
+
+/* -j: one item in a worker, into its files (emulate_jobs.h) */
+static int job_item(void *ctx, long item, FILE *const *streams, long *periods)
+{
+    emu_t *e = ctx;
+    row_t rw;
+    int strat = grid_row(&e->o, item, &rw);
+    long before = e->total_periods;
+    int rc;
+    e->out = streams[0];
+    e->acc.steps_fp = e->steps_fp != NULL ? streams[1] : NULL;
+    e->cdf_out = e->cdf_fp != NULL ? streams[2] : NULL;
+    e->pool_out = streams[3];
+    rc = run_setting(e, &rw, strat);
+    *periods = e->total_periods - before;
+    return rc;
+}
+
+/* -j --pool: the settings' statistics in grid order, as one process pools them; 0 or 1 */
+static int pool_load(emu_t *e, FILE *f)
+{
+    acc_t a;
+    rewind(f);
+    for (;;) {
+        int rc = acc_load(f, &a);
+        int is;
+        if (rc != 0) {
+            return rc < 0 ? 0 : 1;
+        }
+        for (is = 0; is < N_STRAT && strcmp(strategy_names[is], a.strategy) != 0; is++) {
+        }
+        if (is < N_STRAT) {
+            acc_merge(&e->pooled[is], &a);
+            e->pooled_any[is] = 1;
+        }
+        acc_free(&a);
+    }
+}
+
+/* Every setting of the grid, in order: here, or on -j worker processes. */
 static int run_grid(emu_t *e)
 {
     const opts_t *o = &e->o;
-    int iv, ir, icd, ica, is;
-    for (iv = 0; iv < o->vl.n; iv++) {
-        int nr = o->have_vf ? o->vf.n : o->ratio.n;
-        for (ir = 0; ir < nr; ir++) {
-            double vl = o->vl.v[iv];
-            double vf = o->have_vf ? o->vf.v[ir] : round(o->ratio.v[ir] * vl * 1e9) / 1e9;
-            for (icd = 0; icd < o->cd.n; icd++) {
-                for (ica = 0; ica < o->ca.n; ica++) {
-                    for (is = 0; is < o->n_strategies; is++) {
-                        row_t rw;
-                        memset(&rw, 0, sizeof(rw));
-                        rw.o = o;
-                        rw.strategy = strategy_names[o->strategies[is]];
-                        rw.vl = vl;
-                        rw.vf = vf;
-                        rw.ratio = o->have_vf ? vf / vl : o->ratio.v[ir];
-                        rw.cd = o->ctrl ? o->cd.v[icd] : NAN;
-                        rw.ca = o->ctrl ? o->ca.v[ica] : NAN;
-                        rw.feasible = 1;
-                        if (run_setting(e, &rw, o->strategies[is]) != 0) {
-                            return 1;
-                        }
-                    }
-                }
+    long n = grid_items(o);
+    long item;
+    FILE *dst[EMU_JOB_STREAMS];
+    long periods = 0;
+    int rc;
+    e->out = stdout;
+    e->cdf_out = e->cdf_fp;
+    if (o->jobs <= 1) {
+        for (item = 0; item < n; item++) {
+            row_t rw;
+            int strat = grid_row(o, item, &rw);
+            if (run_setting(e, &rw, strat) != 0) {
+                return 1;
             }
         }
+        return 0;
     }
-    return 0;
+    dst[0] = stdout;
+    dst[1] = e->steps_fp;
+    dst[2] = e->cdf_fp;
+    dst[3] = o->pool ? tmpfile() : NULL;
+    if (o->pool && dst[3] == NULL) {
+        fprintf(stderr, PROG ": temporary file: %s\n", strerror(errno));
+        return 1;
+    }
+    rc = emu_jobs_run(o->jobs, n, job_item, e, dst, &periods);
+    e->total_periods += periods;
+    if (rc == 0 && o->pool && pool_load(e, dst[3]) != 0) {
+        fprintf(stderr, PROG ": temporary file: read error or out of memory\n");
+        rc = 1;
+    }
+    if (dst[3] != NULL) {
+        fclose(dst[3]);
+    }
+    return rc == 1 ? 1 : 0; /* interrupted: finish() says so */
 }
 
 /* --pool: one row per strategy over every feasible setting. */

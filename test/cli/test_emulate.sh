@@ -11,7 +11,8 @@
 # errors: zero error tracks best; the infeasible Pragmatic design (v_F^max <= v_L^max) reported,
 # not fatal; sweep rows and CSV shape; the channel model's presets equal arrest-synth's; calibration
 # traces without true_aoa_deg; usage errors (exit 2) and unreadable or bad calibration files (exit 1,
-# FILE:LINE). Thresholds are the issue's; every statistic is printed. About 5 s.
+# FILE:LINE); -j N gives the bytes of one process. Thresholds are the issue's; every statistic is
+# printed. About 5 s.
 set -u
 
 EMU=${1:-${EMU:-build/bin/arrest-emulate}}
@@ -85,6 +86,16 @@ check "another seed: another result" sh -c "! cmp -s '$TMP/r1.json' '$TMP/r3.jso
 "$EMU" --channel model --seed 7 --periods 200 > "$TMP/m1.json"
 "$EMU" --channel model --seed 7 --periods 200 > "$TMP/m2.json"
 check "same seed, channel model: identical bytes" cmp "$TMP/m1.json" "$TMP/m2.json"
+# -j N: the settings on N processes, the bytes of one process (rows, --steps, --cdf, --pool)
+G="--seed 3 --runs 2 --periods 150 --vl-max 0.5:1.5:0.5 --scan concurrent"
+"$EMU" $G --steps "$TMP/j1.steps" --cdf "$TMP/j1.cdf" > "$TMP/j1.json"
+"$EMU" $G -j 3 --steps "$TMP/j3.steps" --cdf "$TMP/j3.cdf" > "$TMP/j3.json"
+check "-j 3: the rows, --steps and --cdf bytes of -j 1 ($(wc -l < "$TMP/j1.json") rows)" sh -c \
+    "cmp '$TMP/j1.json' '$TMP/j3.json' && cmp '$TMP/j1.steps' '$TMP/j3.steps' &&
+     cmp '$TMP/j1.cdf' '$TMP/j3.cdf' && test -s '$TMP/j1.json'"
+"$EMU" $G --channel model --pool --format csv > "$TMP/p1.csv"
+"$EMU" $G --channel model --pool --format csv --jobs 2 > "$TMP/p2.csv"
+check "--pool -j 2, channel model: the bytes of one process" cmp "$TMP/p1.csv" "$TMP/p2.csv"
 # the Leader's path (columns run..leader_speed_mps) is the same for every strategy
 for s in optimistic pragmatic baseline; do
     awk -F, -v s="$s" 'NR > 1 && $1 == s { print $6, $7, $8, $10, $11, $12, $13 }' "$TMP/s1.csv" \
@@ -220,6 +231,7 @@ usage() {
     fi
 }
 usage "vf-max" --vf-max 0
+usage "jobs" -j 0
 usage "vf-max" --vf-max -1
 usage "vf-max" --vl-max 1 --vf-max 0:1:0.5
 usage "vl-max" --vl-max 0
