@@ -103,7 +103,16 @@ static void run_listen(const uint8_t *data, size_t size, int sweeps, unsigned lo
         FUZZ_CHECK(robots[i].got >= 1 && robots[i].disorder < robots[i].got);
         FUZZ_CHECK(robots[i].first <= robots[i].last);
     }
-    report(sweeps ? "sweeps" : "estimates");
+    {
+        /* the loss report without --count and --end-sweep, and with both (the tail lines) */
+        opts_t ro;
+        memset(&ro, 0, sizeof(ro));
+        ro.end_sweep = -1;
+        report(sweeps ? "sweeps" : "estimates", &ro, 0);
+        ro.end_sweep = 1000;
+        ro.count = 5;
+        report(sweeps ? "sweeps" : "estimates", &ro, 1);
+    }
     report_lcm(sub);
     publish_lcm_sub_close(sub);
     replay_out_finish(&ls.out);
