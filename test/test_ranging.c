@@ -31,6 +31,8 @@ struct world {
     arrest_ranging_sweep_t rs;
     int dir;
     int32_t pos; /* antenna steps from home, CCW positive */
+    uint32_t n_steps;
+    uint32_t step_t[2 * N]; /* when each step was made */
     mq_t to_radio, to_ctrl;
     uint32_t fail_ctrl_sends; /* make the next n controller sends fail (link busy) */
     uint32_t drop_results;    /* lose the next n RANGE_RESULTs */
@@ -68,6 +70,10 @@ static void w_step(void *u)
 {
     world_t2 *w = u;
     w->pos += w->dir;
+    if (w->n_steps < 2u * N) {
+        w->step_t[w->n_steps] = w->now;
+    }
+    w->n_steps++;
 }
 
 static void mq_push(mq_t *q, const arrest_msg_t *m, uint32_t t)
@@ -295,6 +301,61 @@ static void test_sweep_finds_leader(void **state)
     free(w);
 }
 
+/* 8 orientations: 25-step moves. Paced (200 -> 400 steps/s at 2000 steps/s^2): never two steps
+ * in one millisecond, none closer than 1000/400 ms, each move's first step at least 1000/200 ms
+ * after the previous; the same result as moving in bursts (which put 25 steps in one ms). */
+static void move_run(world_t2 *w, uint16_t max_hz, uint32_t *burst, uint32_t *min_gap,
+                     uint32_t *move_ms)
+{
+    arrest_ranging_config_t cfg;
+    uint32_t i, run = 1, t_first = 0;
+    world_init(w, 54.0, 3.0);
+    assert_int_equal(arrest_ranging_config_default(&cfg), ARREST_OK);
+    cfg.latency_us = (arrest_real_t)LATENCY_US;
+    cfg.orientations = 8;
+    cfg.move_max_hz = max_hz;
+    assert_int_equal(arrest_ranging_sweep_init(&w->rs, &cfg, &w->ant, ctrl_send, w), ARREST_OK);
+    run_sweep(w);
+    assert_int_equal(w->n_steps, N);
+    *burst = 1;
+    *min_gap = UINT32_MAX;
+    for (i = 1; i < w->n_steps; i++) {
+        uint32_t gap = w->step_t[i] - w->step_t[i - 1];
+        run = gap == 0 ? run + 1 : 1;
+        *burst = run > *burst ? run : *burst;
+        *min_gap = gap < *min_gap ? gap : *min_gap;
+    }
+    /* the first move: from its first step to its 25th */
+    t_first = w->step_t[0];
+    *move_ms = w->step_t[N / 8 - 1] - t_first;
+}
+
+static void test_paced_moves(void **state)
+{
+    world_t2 *w = calloc(1, sizeof(*w));
+    uint32_t burst, gap, move_ms, i;
+    arrest_real_t d_paced, a_paced;
+    (void)state;
+    move_run(w, 400, &burst, &gap, &move_ms);
+    assert_int_equal(w->rs.result.err, ARREST_OK);
+    d_paced = w->rs.result.distance_m;
+    a_paced = w->rs.result.angle_deg;
+    assert_int_equal(burst, 1);
+    assert_true(gap >= 3u); /* ceil(1000 / 400) */
+    for (i = 1; i < w->n_steps; i += N / 8) {
+        if (i > 1) {
+            assert_true(w->step_t[i - 1] - w->step_t[i - 2] >= 5u); /* a move's first step */
+        }
+    }
+    print_message("ranging: 25-step move in %u ms, steps >= %u ms apart\n", (unsigned)move_ms,
+                  (unsigned)gap);
+    move_run(w, 0, &burst, &gap, &move_ms);
+    assert_int_equal(burst, N / 8); /* a burst: 25 steps in one ms */
+    assert_int_equal(move_ms, 0);
+    assert_true(w->rs.result.distance_m == d_paced && w->rs.result.angle_deg == a_paced);
+    free(w);
+}
+
 /* Lost REQs, a lost result, a busy link and an implausible echo: retried, still right. */
 static void test_retries_and_outliers(void **state)
 {
@@ -508,6 +569,7 @@ int main(void)
         cmocka_unit_test(test_exchange_edges),
         cmocka_unit_test(test_distance_and_calibration),
         cmocka_unit_test(test_bad_config),
+        cmocka_unit_test(test_paced_moves),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

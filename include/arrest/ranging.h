@@ -178,6 +178,15 @@ typedef struct {
     arrest_real_t latency_us;    /**< calibrated latency subtracted from the TDoA (default 0) */
     arrest_real_t d_min_m;       /**< smallest plausible distance (default 0.05) */
     arrest_real_t d_max_m;       /**< largest plausible distance (default 10: the sonar's reach) */
+    /** the antenna's moves between orientations: a trapezoidal step profile, one step per poll
+     *  at most, from move_start_hz (the motor's start-stop rate) up to move_max_hz at
+     *  move_accel steps/s^2 and down again (defaults 200, 400, 2000: a Nema 17 at the antenna
+     *  platform's light load; set them from the motor's pull-in curve). move_max_hz 0: each
+     *  move in one burst (the earlier behaviour) */
+    uint16_t move_start_hz;
+    uint16_t move_max_hz;
+    uint16_t move_accel;
+    uint16_t reserved;
 } arrest_ranging_config_t;
 
 /** Ranging sweep states. */
@@ -188,7 +197,8 @@ typedef enum {
     ARREST_RSWEEP_WAIT = 3,     /**< waiting for RANGE_RESULT */
     ARREST_RSWEEP_SETTLE = 4,   /**< turned, settling */
     ARREST_RSWEEP_RESTORE = 5,  /**< sending RADIO_CFG (tracking channel) */
-    ARREST_RSWEEP_DONE = 6      /**< result ready */
+    ARREST_RSWEEP_DONE = 6,     /**< result ready */
+    ARREST_RSWEEP_MOVE = 7      /**< turning to the next orientation, step by step */
 } arrest_ranging_sweep_state_t;
 
 /** Outcome of a ranging sweep. */
@@ -221,6 +231,9 @@ typedef struct {
     uint8_t tries;            /**< requests made again at it */
     uint8_t state;            /**< arrest_ranging_sweep_state_t */
     int8_t dir;               /**< direction of this sweep */
+    uint16_t move_n;          /**< steps of the current move */
+    uint16_t move_i;          /**< ... made */
+    uint32_t t_step_ms;       /**< when its last step was made */
 } arrest_ranging_sweep_t;
 
 /** @brief The defaults listed in arrest_ranging_config_t. @return ARREST_OK, ARREST_ERR_NULL */

@@ -5,6 +5,8 @@
 
 #include <string.h>
 
+#include "../core/mathx.h"
+
 #define HAVE_RF 0x01u
 #define HAVE_US 0x02u
 #define US_FIRST 0x04u /* the ultrasound was captured before the RF packet */
@@ -227,6 +229,9 @@ arrest_err_t arrest_ranging_config_default(arrest_ranging_config_t *cfg)
     cfg->latency_us = ARREST_R(0.0);
     cfg->d_min_m = ARREST_R(0.05);
     cfg->d_max_m = ARREST_R(10.0);
+    cfg->move_start_hz = 200u;
+    cfg->move_max_hz = 400u;
+    cfg->move_accel = 2000u;
     return ARREST_OK;
 }
 
@@ -351,16 +356,60 @@ static uint32_t orient_offset(const arrest_ranging_sweep_t *rs, uint32_t j)
     return (j * (uint32_t)ARREST_SWEEP_BINS + o / 2u) / o;
 }
 
-static void advance(arrest_ranging_sweep_t *rs)
+/* The move is over: settle at the next orientation, or restore the channel after the last. */
+static void moved(arrest_ranging_sweep_t *rs)
 {
-    uint32_t steps = orient_offset(rs, (uint32_t)rs->k + 1u) - orient_offset(rs, rs->k);
-    /* the last move brings the antenna back to the start: N steps in all */
-    (void)arrest_antenna_step(rs->ant, rs->dir, steps);
     rs->k++;
     rs->tries = 0;
     rs->t_ms = sweep_now(rs);
     rs->state = (uint8_t)((rs->k < rs->cfg.orientations) ? ARREST_RSWEEP_SETTLE
                                                           : ARREST_RSWEEP_RESTORE);
+}
+
+static void advance(arrest_ranging_sweep_t *rs)
+{
+    uint32_t steps = orient_offset(rs, (uint32_t)rs->k + 1u) - orient_offset(rs, rs->k);
+    /* the last move brings the antenna back to the start: N steps in all */
+    if (rs->cfg.move_max_hz == 0u) {
+        (void)arrest_antenna_step(rs->ant, rs->dir, steps);
+        moved(rs);
+        return;
+    }
+    rs->move_n = (uint16_t)steps;
+    rs->move_i = 0;
+    rs->t_step_ms = sweep_now(rs);
+    rs->state = (uint8_t)ARREST_RSWEEP_MOVE;
+}
+
+/* The interval before step i of an n-step move, ms: the rate sqrt(v0^2 + 2 a m) of the nearer
+ * end of the move (m steps from it), at most the top rate. */
+static uint32_t step_interval_ms(const arrest_ranging_config_t *c, uint32_t i, uint32_t n)
+{
+    uint32_t m = (i < n - 1u - i) ? i : n - 1u - i;
+    arrest_real_t v0 = (arrest_real_t)c->move_start_hz;
+    arrest_real_t v = RSQRT(v0 * v0 + ARREST_R(2.0) * (arrest_real_t)c->move_accel *
+                                          (arrest_real_t)m);
+    uint32_t iv;
+    if (v > (arrest_real_t)c->move_max_hz) {
+        v = (arrest_real_t)c->move_max_hz;
+    }
+    iv = (uint32_t)(ARREST_R(1000.0) / v + ARREST_R(0.999));
+    return iv == 0u ? 1u : iv;
+}
+
+/* One step of the move when it is due (never more than one per poll: no burst). */
+static void move_poll(arrest_ranging_sweep_t *rs)
+{
+    uint32_t now = sweep_now(rs);
+    if (rs->move_i < rs->move_n &&
+        (uint32_t)(now - rs->t_step_ms) >= step_interval_ms(&rs->cfg, rs->move_i, rs->move_n)) {
+        (void)arrest_antenna_step(rs->ant, rs->dir, 1u);
+        rs->move_i++;
+        rs->t_step_ms = now;
+    }
+    if (rs->move_i >= rs->move_n) {
+        moved(rs);
+    }
 }
 
 static void failed(arrest_ranging_sweep_t *rs)
@@ -460,6 +509,9 @@ arrest_err_t arrest_ranging_sweep_poll(arrest_ranging_sweep_t *rs)
         if (send_cfg(rs, rs->cfg.channel_ranging) == ARREST_OK) {
             rs->state = (uint8_t)ARREST_RSWEEP_REQUEST;
         }
+        break;
+    case ARREST_RSWEEP_MOVE:
+        move_poll(rs);
         break;
     case ARREST_RSWEEP_SETTLE:
         if (waited >= rs->cfg.settle_ms) {

@@ -266,7 +266,8 @@ int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t
 {
     sil_world_config_t wc;
     const ctl_hal_t hal = { NULL, h_now, h_delay, h_read, h_write, h_pwm, h_gpio, h_sonar,
-                            h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write };
+                            h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write,
+                            NULL };
     FILE *log = g->log;
     uint8_t flash[sizeof(g->flash)];
     memcpy(flash, g->flash, sizeof(flash)); /* the flash survives: the caller may preset it */

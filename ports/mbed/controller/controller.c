@@ -246,7 +246,7 @@ static CTL_NOINLINE void report_decision(ctl_t *c)
                    "period %lu: %u samples, aoa %.1f deg, d %.2f m, turn %.1f deg, v %.3f m/s"
                    " | rotate %lu ms @%d, forward %lu ms @%d, flags 0x%lx | records %lu"
                    " (refused %lu), obstacle stops %lu, link drops %lu, link-silence stops %lu,"
-                   " timed %lu, skipped bins %lu",
+                   " timed %lu, skipped bins %lu, uart refused %lu, log drops %lu",
                    (unsigned long)r->period, (unsigned)c->cycle.sweep.n_valid,
                    (double)r->aoa_obs_deg, (double)r->d_obs_m, (double)r->turn_deg,
                    (double)r->v_f_cmd_mps, (unsigned long)p->rot_on_ms, p->rot_duty,
@@ -254,7 +254,10 @@ static CTL_NOINLINE void report_decision(ctl_t *c)
                    (unsigned long)(r->flags | (p->flags << 8)), (unsigned long)c->records_in,
                    (unsigned long)c->records_refused, (unsigned long)c->cycle.obstacle_stops,
                    (unsigned long)c->link_drops, (unsigned long)c->cycle.link_stops,
-                   (unsigned long)c->cycle.scan.timed, (unsigned long)c->cycle.scan.skipped);
+                   (unsigned long)c->cycle.scan.timed, (unsigned long)c->cycle.scan.skipped,
+                   (unsigned long)c->link.stats.tx_uart_errors,
+                   (unsigned long)(c->hal->log_dropped != NULL
+                                       ? c->hal->log_dropped(c->hal->user) : 0u));
     logf_line(c, line);
 }
 

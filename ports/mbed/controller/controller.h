@@ -60,6 +60,8 @@ typedef struct {
     /** the configuration flash area (2 x ARREST_STORE_SLOT bytes, arrest/store.h); optional */
     arrest_err_t (*flash_read)(void *user, uint32_t offset, uint8_t *buf, size_t len);
     arrest_err_t (*flash_write)(void *user, uint32_t offset, const uint8_t *data, size_t len);
+    /** log lines the port dropped (its bounded console buffer was full); optional */
+    uint32_t (*log_dropped)(void *user);
 } ctl_hal_t;
 
 /** What a build or a test chooses. ctl_settings_default() gives the prototype's values. */
