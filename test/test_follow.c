@@ -247,6 +247,31 @@ static void test_blend_weight(void **state)
     assert_near(res.blend_w, 1.0, 0);
 }
 
+/* A Leader walking away at 0.3 m/s, inside the static/moving hysteresis band (0.2 .. 0.4 m/s), with
+ * 5 cm of distance noise: its speed is significant, so Blended is Pragmatic (w = 1), not a mix. */
+static void test_blend_weight_slow_walker(void **state)
+{
+    arrest_tracker_t t;
+    arrest_tracker_result_t res;
+    trng_t r = { 777u };
+    world_t w;
+    double v = 0.0, sum = 0.0;
+    int n;
+    (void)state;
+    make(&t, ARREST_STRATEGY_BLENDED, NULL);
+    memset(&w, 0, sizeof(w));
+    w.lx = 2.0;
+    for (n = 0; n < 60; n++) {
+        loop_step(&t, &w, &v, 0.05, &r, &res);
+        w.lx += 0.3;
+        if (n >= 40) {
+            sum += (double)res.blend_w;
+        }
+    }
+    print_message("slow walker: mean Blended weight %.3f\n", sum / 20.0);
+    assert_true(sum / 20.0 > 0.9);
+}
+
 static void test_bad_follow_config(void **state)
 {
     arrest_tracker_t t;
@@ -287,6 +312,7 @@ int main(void)
         cmocka_unit_test(test_no_flip_from_one_sweep),
         cmocka_unit_test(test_filtered_speed),
         cmocka_unit_test(test_blend_weight),
+        cmocka_unit_test(test_blend_weight_slow_walker),
         cmocka_unit_test(test_bad_follow_config),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

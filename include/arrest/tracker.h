@@ -62,8 +62,8 @@ typedef struct {
     arrest_real_t poor_turn_deg;   /**< largest bearing correction one poor sweep may make (default 45) */
     arrest_real_t poor_contrast;   /**< a sweep is poor below this AoA contrast ... (default 0.2) */
     arrest_real_t poor_margin;     /**< ... or this AoA margin (default 0.1) */
-    arrest_real_t vl_alpha;        /**< alpha of the Leader position/velocity filter (default 0.5) */
-    arrest_real_t vl_beta;         /**< beta of that filter (default 0.1) */
+    arrest_real_t vl_alpha;        /**< alpha of the Leader position/velocity filter (default 0.7) */
+    arrest_real_t vl_beta;         /**< beta of that filter (default 0.409) */
     uint8_t stop_safe;             /**< 1: never drive closer than d* - hold_tol to where the Leader
                                         is now within one period (default 1) */
     /* Motion-aware sensing and the robust filter, extensions beyond the paper (docs/model.md,

@@ -100,14 +100,22 @@ arrest_real_t arrest_follow_bearing(arrest_follow_t *f, const arrest_tracker_con
 
 arrest_real_t arrest_follow_weight(const arrest_follow_t *f, const arrest_tracker_config_t *c)
 {
-    arrest_real_t sp = RSQRT(f->v[0] * f->v[0] + f->v[1] * f->v[1]);
-    arrest_real_t w;
-    if (f->is_static || !f->have) {
+    arrest_real_t sp2 = f->v[0] * f->v[0] + f->v[1] * f->v[1];
+    arrest_real_t v_los;
+    arrest_real_t var;
+    if (!f->have) {
         return ARREST_R(0.0);
     }
-    /* 0 at the static threshold, 1 at the moving one: the hysteresis band of the judgement */
-    w = (sp - c->static_on_mps) / (c->static_off_mps - c->static_on_mps);
-    return w < ARREST_R(0.0) ? ARREST_R(0.0) : (w > ARREST_R(1.0) ? ARREST_R(1.0) : w);
+    /* z = |v^| / sigma_v (sigma_v per axis), the Leader speed's significance: 0 up to z = 1, 1
+     * from z = 2 (docs/model.md, "Blended strategy") */
+    arrest_follow_vl(f, c, &v_los, &var);
+    if (sp2 <= var) {
+        return ARREST_R(0.0);
+    }
+    if (sp2 >= ARREST_R(4.0) * var) {
+        return ARREST_R(1.0);
+    }
+    return RSQRT(sp2 / var) - ARREST_R(1.0);
 }
 
 void arrest_follow_count(arrest_follow_t *f, const arrest_tracker_config_t *c, int obs_ok)
@@ -129,8 +137,8 @@ void arrest_follow_count(arrest_follow_t *f, const arrest_tracker_config_t *c, i
 }
 
 uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t *c,
-                               arrest_real_t d_post, arrest_real_t th_post, arrest_real_t *turn_rad,
-                               arrest_real_t *v)
+                               arrest_real_t d_post, arrest_real_t th_post, arrest_real_t lead_m,
+                               arrest_real_t *turn_rad, arrest_real_t *v)
 {
     arrest_real_t err = d_post - c->standoff_m;
     uint32_t i;
@@ -161,9 +169,12 @@ uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t
     }
     if (!f->hold) {
         if (c->stop_safe) {
-            /* stop-safe: were the Leader to stop now, the TrackBot would still end the period no
-             * closer than d* - tol to where it is */
-            arrest_real_t cap = (err + ARREST_R(0.5) * c->hold_tol_m) / c->dt_s;
+            /* stop-safe: were the Leader to have stopped when last observed (lead_m before the
+             * decision instant's estimate, at most d* / 2), the TrackBot would still end the
+             * period no closer than d* - tol / 2 to it */
+            arrest_real_t lead = lead_m < ARREST_R(0.5) * c->standoff_m
+                                     ? lead_m : ARREST_R(0.5) * c->standoff_m;
+            arrest_real_t cap = (err - lead + ARREST_R(0.5) * c->hold_tol_m) / c->dt_s;
             cap = cap > ARREST_R(0.0) ? cap : ARREST_R(0.0);
             *v = *v < cap ? *v : cap;
         }

@@ -34,17 +34,19 @@ arrest_real_t arrest_follow_bearing(arrest_follow_t *f, const arrest_tracker_con
                                     arrest_real_t th_obs, arrest_real_t th_prior,
                                     arrest_real_t d_prior);
 
-/* Blended: the weight of Pragmatic in [0, 1] from the filtered Leader speed. */
+/* Blended: the weight of Pragmatic in [0, 1] from the significance of the filtered Leader speed
+ * (its magnitude over its standard deviation: 0 up to 1, 1 from 2). */
 arrest_real_t arrest_follow_weight(const arrest_follow_t *f, const arrest_tracker_config_t *c);
 
 /* Count this period's miss (or reset on a usable observation) and judge the Leader static. */
 void arrest_follow_count(arrest_follow_t *f, const arrest_tracker_config_t *c, int obs_ok);
 
 /* The final command: mode, hold and dead band from the posterior distance d_post (m) and the
- * bearing th_post (rad) the LQG would turn to; *turn_rad and *v are the LQG's command, changed in
- * place. Returns the arrest_mode_t. */
+ * bearing th_post (rad) the LQG would turn to; lead_m (m, >= 0) is how much nearer the Leader is
+ * if it stopped when last observed (the stop-safe limit); *turn_rad and *v are the LQG's command,
+ * changed in place. Returns the arrest_mode_t. */
 uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t *c,
-                               arrest_real_t d_post, arrest_real_t th_post, arrest_real_t *turn_rad,
-                               arrest_real_t *v);
+                               arrest_real_t d_post, arrest_real_t th_post, arrest_real_t lead_m,
+                               arrest_real_t *turn_rad, arrest_real_t *v);
 
 #endif /* ARREST_FOLLOW_H */

@@ -32,8 +32,8 @@ static void follow_defaults(arrest_tracker_config_t *cfg)
     cfg->poor_turn_deg = ARREST_R(45.0);
     cfg->poor_contrast = ARREST_R(0.2);
     cfg->poor_margin = ARREST_R(0.1);
-    cfg->vl_alpha = ARREST_R(0.4);
-    cfg->vl_beta = ARREST_R(0.1);
+    cfg->vl_alpha = ARREST_R(0.7);
+    cfg->vl_beta = ARREST_R(0.409); /* Kalata's optimal pair: 2 (2 - alpha) - 4 sqrt(1 - alpha) */
     cfg->stop_safe = 1;
 }
 
@@ -485,8 +485,12 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, int verdict, a
     res->v_rel_est_mps = q->x[ARREST_S_V] + q->u[ARREST_S_V];
     v_cmd = clamp_speed(trk, trk->v_l_est + res->v_rel_est_mps, &res->flags);
     if (c->follow) {
-        res->mode = arrest_follow_command(&trk->follow, c, trk->d_post_prev,
-                                          trk->theta_post_prev, &turn, &v_cmd);
+        /* an observation of t_obs < 0 (mid-scan) was carried to now at v_L^e: the Leader is that
+         * much nearer if it stopped then */
+        arrest_real_t lead = trk->v_l_est > ARREST_R(0.0) && res->t_obs_s < ARREST_R(0.0)
+                                 ? -trk->v_l_est * res->t_obs_s : ARREST_R(0.0);
+        res->mode = arrest_follow_command(&trk->follow, c, trk->d_post_prev, trk->theta_post_prev,
+                                          lead, &turn, &v_cmd);
         res->flags |= res->mode << ARREST_TRK_MODE_SHIFT;
         /* the bearing left after the turn actually commanded */
         q->x[ARREST_S_THETA] = arrest_wrap_rad(trk->theta_post_prev - turn);
