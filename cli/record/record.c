@@ -155,7 +155,7 @@ static void help(void)
 "      --d0 M --pref DBM    initial distance: eta from the first sweep by eq. (7)\n"
 "      --pattern FILE     antenna gain pattern angle_deg,gain_db (default: the built-in model)\n"
 "      --method M         basic | cluster | weighted (default weighted)\n"
-"      --strategy S       optimistic | pragmatic | baseline (default pragmatic)\n"
+"      --strategy S       optimistic | pragmatic | baseline | blended (default blended)\n"
 "      --format F         csv (default) | jsonl\n"
 "      --save FILE        also write the trace to FILE\n"
 "  -h, --help             this help;  -V, --version  version\n"
@@ -241,7 +241,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     o->baud = DEFAULT_BAUD;
     o->stats_interval = 60.0;
     o->aoa = aoa;
-    o->strategy = ARREST_STRATEGY_PRAGMATIC;
+    o->strategy = ARREST_STRATEGY_BLENDED;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":b:n:o:qhV", lo, NULL)) != -1) {
         switch (c) {

@@ -56,7 +56,8 @@ static void help(void)
 "  --refine            parabolic sub-bin refinement of the correlation minimum\n"
 "  --compensate        pattern-compensated distance power (docs/model.md)\n"
 "Controller:\n"
-"  --strategy S        optimistic | pragmatic | baseline | blended (default pragmatic)\n"
+"  --strategy S        optimistic | pragmatic | baseline | blended (default blended;\n"
+"                      pragmatic with --paper)\n"
 "  --standoff M        stand-off distance d*, m: the LQR regulates d - d* (default 1)\n"
 "  --paper             the paper's tracker: no stand-off, no following behaviour (hold, turn\n"
 "                      discipline, lost-Leader mode, filtered v_L^e), no innovation gate, no\n"
@@ -103,7 +104,7 @@ typedef struct {
     int compensate;
     arrest_strategy_t strategy;
     double dt, vl, vf;
-    int have_dt, have_vl, have_vf;
+    int have_dt, have_vl, have_vf, have_strategy;
     int mpc;
     int paper;
     double standoff;
@@ -169,6 +170,7 @@ static void parse_one(opts_t *o, int c, char **argv)
     case O_COMP: o->compensate = 1; break;
     case O_STRATEGY:
         o->strategy = cli_parse_strategy(PROG, optarg);
+        o->have_strategy = 1;
         break;
     case O_DT:
         o->dt = cli_real_opt(PROG, "dt", optarg, 0.0, 1, CLI_NO_MAX);
@@ -259,7 +261,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     memset(o, 0, sizeof(*o));
     publish_opts_init(&o->pub, 0); /* publishing */
     o->aoa = aoa;
-    o->strategy = ARREST_STRATEGY_PRAGMATIC;
+    o->strategy = ARREST_STRATEGY_BLENDED;
     o->plot_sweep = -1;
     o->seed = 1;
     o->progress = isatty(STDERR_FILENO);
@@ -271,6 +273,9 @@ static void parse_opts(int argc, char **argv, opts_t *o)
         usage_error(optind >= argc ? "missing TRACE argument" : "more than one TRACE argument");
     }
     o->trace = argv[optind];
+    if (o->paper && !o->have_strategy) {
+        o->strategy = ARREST_STRATEGY_PRAGMATIC; /* the paper's default; Blended is not in it */
+    }
     if (o->calib == NULL && !(o->have_pref && (o->have_d0 || o->have_eta))) {
         usage_error("no calibration: give --calib FILE, --d0 M --pref DBM, or --eta E --pref DBM");
     }
