@@ -605,17 +605,117 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static void say_listening(const opts_t *o)
+{
+    if (o->mw.dds) {
+        char topic[PUBLISH_TOPIC_MAX];
+        fprintf(stderr, "%s: listening on DDS domain %ld, topic %s (%s, %s%s%s)\n", PROG,
+                o->mw.dds_domain, publish_dds_topic(&o->mw, o->mw.sweeps, topic),
+                o->mw.qos_sensor ? "best effort" : "reliable",
+                o->mw.dds_depth > 0 || o->mw.qos_sensor ? "keep-last" : "keep-all",
+                o->mw.dds_transient_local ? ", transient-local" : "",
+                o->mw.dds_security != NULL ? ", DDS Security" : "");
+    } else {
+        fprintf(stderr, "%s: listening on LCM %s, channel %s\n", PROG,
+                o->mw.lcm_url != NULL ? o->mw.lcm_url : "(default URL)",
+                o->mw.sweeps ? o->mw.lcm_sweep_channel : o->mw.lcm_channel);
+    }
+}
+
+/* Poll the subscription in short slices, so that a signal or the deadline is noticed promptly,
+ * until --count, --timeout or a signal; the exit status (*failed: a runtime error). */
+static int listen_loop(listen_t *l, const opts_t *o, void *sub, const publish_sink_t *sink,
+                       int *failed)
+{
+    char err[600];
+    int stop = 0;
+    int status = -1;
+    double end = o->have_timeout ? now_s() + o->timeout : INFINITY;
+    while (!stop && !cli_interrupted) {
+        double left = end - now_s();
+        double slice = left < 0.2 ? left : 0.2;
+        long got;
+        if (left <= 0) {
+            status = o->count > 0 || l->n == 0 ? 1 : 0;
+            break;
+        }
+        got = o->mw.dds ? publish_dds_sub_poll(sub, slice, sink, &stop, err, sizeof(err))
+                        : publish_lcm_sub_poll(sub, slice, sink, &stop, err, sizeof(err));
+        if (got < 0) {
+            fprintf(stderr, "%s: %s: %s\n", PROG, o->mw.dds ? "DDS" : "LCM", err);
+            *failed = 1;
+            return 1;
+        }
+    }
+    if (status < 0) {
+        status = stop ? 0 : 128 + (int)cli_interrupted; /* the count was reached, or a signal */
+    }
+    if (status == 1 && !l->write_error && o->have_timeout && now_s() >= end) {
+        fprintf(stderr, "%s: timeout after %g s: %ld message%s%s\n", PROG, o->timeout, l->n,
+                l->n == 1 ? "" : "s", o->count > 0 ? " (fewer than --count)" : "");
+    }
+    return status;
+}
+
+/* Finish the output and the recording, report what was refused; the exit status. */
+static int finish(listen_t *l, const opts_t *o, void *sub, int status, int failed)
+{
+    char err[600];
+    if (l->write_error) {
+        cli_write_error(PROG);
+        status = 1;
+    } else {
+        if (!l->header_done && !o->mw.sweeps && !failed && replay_out_header(&l->out) != 0) {
+            cli_write_error(PROG);
+            status = 1;
+        }
+        if (replay_out_finish(&l->out) != 0) {
+            cli_write_error(PROG);
+            status = 1;
+        }
+    }
+    if (l->mcap != NULL && publish_mcap_close(l->mcap, err, sizeof(err)) != 0) {
+        fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
+        l->mcap_failed = 1;
+    }
+    if (l->mcap_failed) {
+        status = 1;
+    }
+    report(o->mw.sweeps ? "sweeps" : "estimates", o, l->n);
+    if (l->malformed > 0) {
+        fprintf(stderr, "%s: %lu malformed Sweep message(s) ignored\n", PROG, l->malformed);
+    }
+    if (l->disordered > 0) {
+        fprintf(stderr, "%s: %lu Sweep message(s) not after the last one written (reordered, "
+                "duplicated or a restarted publisher) ignored: a trace's sweeps are in order\n",
+                PROG, l->disordered);
+    }
+    if (l->refused > 0) {
+        fprintf(stderr, "%s: %lu malformed Estimate message(s) ignored (values not finite or "
+                "out of range)\n", PROG, l->refused);
+    }
+    if (sub != NULL && o->mw.lcm) {
+        report_lcm(sub);
+    }
+    if (sub != NULL) {
+        if (o->mw.dds) {
+            publish_dds_sub_close(sub);
+        } else {
+            publish_lcm_sub_close(sub);
+        }
+    }
+    return status;
+}
+
 int main(int argc, char **argv)
 {
     static opts_t o;
     static listen_t l;
     publish_sink_t sink;
-    void *sub = NULL;
+    void *sub;
     char err[600];
-    int stop = 0;
     int failed = 0; /* a runtime error: no header for an empty result */
     int status;
-    double end;
 
     parse_opts(argc, argv, &o);
     cli_catch_signals(); /* SIGINT/SIGTERM stop cleanly (130/143), a closed pipe quietly (141) */
@@ -629,19 +729,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
         return 1;
     }
-
     if (o.log_read != NULL) {
         long got = publish_lcm_log_read(o.log_read, &o.mw, &sink, err, sizeof(err));
         if (got < 0) {
             fprintf(stderr, "%s: %s\n", PROG, err);
-            status = 1;
             failed = 1;
-        } else {
-            status = o.count > 0 && l.n < o.count ? 1 : 0;
         }
-        goto finish;
+        status = got < 0 || (o.count > 0 && l.n < o.count) ? 1 : 0;
+        return cli_exit_status(finish(&l, &o, NULL, status, failed));
     }
-
     sub = o.mw.dds ? publish_dds_sub_open(&o.mw, err, sizeof(err))
                    : publish_lcm_sub_open(&o.mw, err, sizeof(err));
     if (sub == NULL) {
@@ -649,91 +745,7 @@ int main(int argc, char **argv)
         publish_mcap_abort(l.mcap);
         return 1;
     }
-    if (o.mw.dds) {
-        char topic[PUBLISH_TOPIC_MAX];
-        fprintf(stderr, "%s: listening on DDS domain %ld, topic %s (%s, %s%s%s)\n", PROG,
-                o.mw.dds_domain, publish_dds_topic(&o.mw, o.mw.sweeps, topic),
-                o.mw.qos_sensor ? "best effort" : "reliable",
-                o.mw.dds_depth > 0 || o.mw.qos_sensor ? "keep-last" : "keep-all",
-                o.mw.dds_transient_local ? ", transient-local" : "",
-                o.mw.dds_security != NULL ? ", DDS Security" : "");
-    } else {
-        fprintf(stderr, "%s: listening on LCM %s, channel %s\n", PROG,
-                o.mw.lcm_url != NULL ? o.mw.lcm_url : "(default URL)",
-                o.mw.sweeps ? o.mw.lcm_sweep_channel : o.mw.lcm_channel);
-    }
-
-    /* poll in short slices so that a signal or the deadline is noticed promptly */
-    end = o.have_timeout ? now_s() + o.timeout : INFINITY;
-    status = -1;
-    while (!stop && !cli_interrupted) {
-        double left = end - now_s();
-        double slice = left < 0.2 ? left : 0.2;
-        long got;
-        if (left <= 0) {
-            status = o.count > 0 || l.n == 0 ? 1 : 0;
-            break;
-        }
-        got = o.mw.dds ? publish_dds_sub_poll(sub, slice, &sink, &stop, err, sizeof(err))
-                       : publish_lcm_sub_poll(sub, slice, &sink, &stop, err, sizeof(err));
-        if (got < 0) {
-            fprintf(stderr, "%s: %s: %s\n", PROG, o.mw.dds ? "DDS" : "LCM", err);
-            status = 1;
-            failed = 1;
-            break;
-        }
-    }
-    if (status < 0) {
-        status = stop ? 0 : 128 + (int)cli_interrupted; /* the count was reached, or a signal */
-    }
-    if (status == 1 && !l.write_error && o.have_timeout && now_s() >= end) {
-        fprintf(stderr, "%s: timeout after %g s: %ld message%s%s\n", PROG, o.timeout, l.n,
-                l.n == 1 ? "" : "s", o.count > 0 ? " (fewer than --count)" : "");
-    }
-
-finish:
-    if (l.write_error) {
-        cli_write_error(PROG);
-        status = 1;
-    } else {
-        if (!l.header_done && !o.mw.sweeps && !failed && replay_out_header(&l.out) != 0) {
-            cli_write_error(PROG);
-            status = 1;
-        }
-        if (replay_out_finish(&l.out) != 0) {
-            cli_write_error(PROG);
-            status = 1;
-        }
-    }
-    if (l.mcap != NULL && publish_mcap_close(l.mcap, err, sizeof(err)) != 0) {
-        fprintf(stderr, "%s: MCAP: %s\n", PROG, err);
-        l.mcap_failed = 1;
-    }
-    if (l.mcap_failed) {
-        status = 1;
-    }
-    report(o.mw.sweeps ? "sweeps" : "estimates", &o, l.n);
-    if (l.malformed > 0) {
-        fprintf(stderr, "%s: %lu malformed Sweep message(s) ignored\n", PROG, l.malformed);
-    }
-    if (l.disordered > 0) {
-        fprintf(stderr, "%s: %lu Sweep message(s) not after the last one written (reordered, "
-                "duplicated or a restarted publisher) ignored: a trace's sweeps are in order\n",
-                PROG, l.disordered);
-    }
-    if (l.refused > 0) {
-        fprintf(stderr, "%s: %lu malformed Estimate message(s) ignored (values not finite or "
-                "out of range)\n", PROG, l.refused);
-    }
-    if (sub != NULL && o.mw.lcm) {
-        report_lcm(sub);
-    }
-    if (sub != NULL) {
-        if (o.mw.dds) {
-            publish_dds_sub_close(sub);
-        } else {
-            publish_lcm_sub_close(sub);
-        }
-    }
-    return cli_exit_status(status);
+    say_listening(&o);
+    status = listen_loop(&l, &o, sub, &sink, &failed);
+    return cli_exit_status(finish(&l, &o, sub, status, failed));
 }
