@@ -495,17 +495,27 @@ static void json_str(FILE *out, const char *s)
     fputc('"', out);
 }
 
-static void json_mat(FILE *out, const arrest_dare_mat_t *m)
+/* The rows of m, comma-separated, each as OPEN elements CLOSE; an element is printed with fmt
+ * (one %.17g conversion: the exact double) */
+static void mat_rows(FILE *out, const arrest_dare_mat_t *m, const char *open, const char *fmt,
+                     const char *close)
 {
     int i, j;
-    fputc('[', out);
     for (i = 0; i < m->rows; i++) {
-        fputs(i > 0 ? ", [" : "[", out);
+        fputs(i > 0 ? ", " : "", out);
+        fputs(open, out);
         for (j = 0; j < m->cols; j++) {
-            fprintf(out, j > 0 ? ", %.17g" : "%.17g", m->v[i][j]);
+            fputs(j > 0 ? ", " : "", out);
+            fprintf(out, fmt, m->v[i][j]);
         }
-        fputc(']', out);
+        fputs(close, out);
     }
+}
+
+static void json_mat(FILE *out, const arrest_dare_mat_t *m)
+{
+    fputc('[', out);
+    mat_rows(out, m, "[", "%.17g", "]");
     fputc(']', out);
 }
 
@@ -599,15 +609,8 @@ static void comment_mat(FILE *out, const char *name, const arrest_dare_mat_t *m)
 static void macro_gain(FILE *out, const char *prefix, const char *name,
                        const arrest_dare_mat_t *m)
 {
-    int i, j;
     fprintf(out, "#define %s_%s { ", prefix, name);
-    for (i = 0; i < m->rows; i++) {
-        fputs(i > 0 ? ", { " : "{ ", out);
-        for (j = 0; j < m->cols; j++) {
-            fprintf(out, j > 0 ? ", ARREST_R(%.17g)" : "ARREST_R(%.17g)", m->v[i][j]);
-        }
-        fputs(" }", out);
-    }
+    mat_rows(out, m, "{ ", "ARREST_R(%.17g)", " }");
     fputs(" }\n", out);
 }
 
