@@ -5,7 +5,8 @@
  * Blended) and in the paper's (arrest_tracker_config_paper, Pragmatic), and of the floating-point
  * reference AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs
  * both correlations (mean cluster <= mean gap). A last case gives the compensation a motion that
- * moves samples (a Leader crossing at v_L^max, 2 m away). With `-icount shift=0` SysTick advances
+ * moves samples (a Leader crossing at v_L^max, 2 m away), and two cases have two samples in every
+ * bin (each bin's mean then needs a division). With `-icount shift=0` SysTick advances
  * one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction counts
  * (deterministic). Also checks on every pattern that the fast and the reference estimates are the
  * same, and that the default periods measured are the compensated ones.
@@ -61,17 +62,22 @@ static int kept(uint32_t k, int on, int off)
     return 0;
 }
 
+/* samples per kept bin: 1, or 2 (two beacons heard per step: every bin's mean is a division) */
+static int reps = 1;
+
 static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta, int on, int off)
 {
     uint32_t k;
+    int r;
     arrest_sweep_init(s);
     for (k = 0; k < ARREST_SWEEP_BINS; k++) {
         arrest_real_t g = arrest_pattern_gain(p, (arrest_real_t)beta - arrest_sweep_bin_angle(k));
-        int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 + noise();
-        if (!kept(k, on, off)) {
-            continue;
+        for (r = 0; r < reps; r++) {
+            int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 + noise();
+            if (kept(k, on, off)) {
+                arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
+            }
         }
-        arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
     }
 }
 
@@ -113,15 +119,17 @@ int main(void)
 {
     static const struct {
         const char *name;
-        int on, off;
+        int on, off, reps, cross;
     } cases[] = {
-        { "full 200-bin sweep", 200, 0 },
-        { "sparse: 7 on / 15 off (bursty, ~30 deg gaps)", 7, 15 },
-        { "sparse: 4 on / 6 off", 4, 6 },
-        { "sparse: 2 on / 3 off", 2, 3 },
-        { "sparse: 1 on / 1 off (100 clusters)", 1, 1 },
-        { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0 },
-        { "worst case, compensation moving samples", 0, 0 },
+        { "full 200-bin sweep", 200, 0, 1, 0 },
+        { "sparse: 7 on / 15 off (bursty, ~30 deg gaps)", 7, 15, 1, 0 },
+        { "sparse: 4 on / 6 off", 4, 6, 1, 0 },
+        { "sparse: 2 on / 3 off", 2, 3, 1, 0 },
+        { "sparse: 1 on / 1 off (100 clusters)", 1, 1, 1, 0 },
+        { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0, 1, 0 },
+        { "worst case, compensation moving samples", 0, 0, 1, 1 },
+        { "full sweep, 2 samples per bin", 200, 0, 2, 0 },
+        { "worst case, 2 samples per bin", 0, 0, 2, 0 },
     };
     arrest_tracker_config_t cfg;
     arrest_tracker_config_t blended;
@@ -147,8 +155,9 @@ int main(void)
         arrest_aoa_result_t ref;
         arrest_aoa_config_t acfg = ARREST_AOA_CONFIG_INIT;
         unsigned long t_period, t_blend, t_paper, t_fast, t_ref;
-        int cross = i + 1 == sizeof(cases) / sizeof(cases[0]);
+        int cross = cases[i].cross;
         uint16_t moved;
+        reps = cases[i].reps;
         lcg = 12345u; /* every configuration sees the same sweeps */
         t_paper = period(&paper, cases[i].on, cases[i].off, 0, cross, &res);
         lcg = 12345u;

@@ -228,6 +228,79 @@ static void test_clusters_empty_and_full(void **state)
     assert_int_equal(arrest_sweep_clusters(NULL, &cl), ARREST_ERR_NULL);
 }
 
+/* arrest_sweep_mean() is the floating-point sum, in bin order, of sum / count over the valid bins
+ * divided by their number, bit for bit, whatever its inner shortcuts (the integer sum of
+ * one-sample bins, no division for one sample): against the plain expression, on random sweeps
+ * with one or more samples per bin and sums up to beyond the shortcut's limit, and each quotient
+ * of a one-bin sweep. */
+static uint32_t xs_state = 2463534242u;
+static uint32_t xs(void)
+{
+    xs_state ^= xs_state << 13;
+    xs_state ^= xs_state >> 17;
+    xs_state ^= xs_state << 5;
+    return xs_state;
+}
+
+static arrest_real_t plain_mean(const arrest_sweep_t *s)
+{
+    arrest_real_t acc = ARREST_R(0.0);
+    uint32_t i;
+    for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+        if (s->count[i] > 0) {
+            acc += (arrest_real_t)s->sum[i] / (arrest_real_t)s->count[i];
+        }
+    }
+    return acc / (arrest_real_t)s->n_valid;
+}
+
+static void test_mean_is_the_float_sum(void **state)
+{
+    static arrest_sweep_t s;
+    const int32_t lim = (int32_t)(((int32_t)1 << 24) / ARREST_SWEEP_BINS);
+    uint32_t n;
+    uint32_t i;
+    (void)state;
+    for (n = 0; n < 3000; n++) {
+        uint32_t kind = n % 4; /* one sample a bin; 1..4; any count; sums near the limits */
+        arrest_real_t got;
+        memset(&s, 0, sizeof(s));
+        for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+            uint32_t c = (xs() % 3 == 0) ? 0u
+                         : kind == 0 ? 1u
+                         : kind == 1 ? 1u + xs() % 4u
+                                     : 1u + xs() % (kind == 2 ? 65535u : 7u);
+            int32_t v;
+            if (c == 0) {
+                continue;
+            }
+            v = kind == 3 ? (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5
+                          : -(int32_t)(xs() % (100u * c));
+            s.sum[i] = v;
+            s.count[i] = (uint16_t)c;
+            s.n_valid++;
+        }
+        if (s.n_valid == 0) {
+            continue;
+        }
+        assert_int_equal(arrest_sweep_mean(&s, &got), ARREST_OK);
+        assert_true(got == plain_mean(&s));
+    }
+    /* one valid bin: each quotient on its own, every small divisor and random large ones */
+    for (n = 0; n < 400000; n++) {
+        arrest_real_t got;
+        uint32_t c = n < 100000 ? 2u + n % 15u : 2u + xs() % 65534u;
+        int32_t v = n < 100000 ? (int32_t)(n / 15u) - 3334
+                               : (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5;
+        memset(&s, 0, sizeof(s));
+        s.sum[n % ARREST_SWEEP_BINS] = v;
+        s.count[n % ARREST_SWEEP_BINS] = (uint16_t)c;
+        s.n_valid = 1;
+        assert_int_equal(arrest_sweep_mean(&s, &got), ARREST_OK);
+        assert_true(got == (arrest_real_t)v / (arrest_real_t)c);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -241,6 +314,7 @@ int main(void)
         cmocka_unit_test(test_cluster_wraps),
         cmocka_unit_test(test_cluster_weights_sum_to_one),
         cmocka_unit_test(test_clusters_empty_and_full),
+        cmocka_unit_test(test_mean_is_the_float_sum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -558,9 +558,10 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     if (f->need2) {
         f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
         for (m = 0; m < ncls; m++) {
-            /* the weights fall with the length, also when rounded down */
-            cls_dw[m] = (uint32_t)(f->wden / cls_len[m] -
-                                   (m + 1 < ncls ? f->wden / cls_len[m + 1] : 0));
+            /* the weights fall with the length, also when rounded down (wden <= 2^31: the
+             * division in 32 bits, one instruction instead of a 64-bit library call) */
+            uint32_t d = (uint32_t)f->wden;
+            cls_dw[m] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
 #if AOA_SSE2
             cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
 #endif

@@ -86,6 +86,31 @@ arrest_err_t arrest_sweep_add(arrest_sweep_t *sweep, arrest_real_t angle_deg, in
     return arrest_sweep_add_bin(sweep, bin, rssi_dbm);
 }
 
+/* The sum over the bins of sum[i] / count[i] when every valid bin holds one sample of magnitude
+ * at most 2^24 / ARREST_SWEEP_BINS (the usual sweep): then every partial sum is an integer of at
+ * most 2^24, which arrest_real_t represents exactly, so the floating-point sum in any order is the
+ * integer sum: one conversion instead of two conversions, a division and an addition per bin
+ * (about 120 instructions per bin on a core without an FPU). Returns 0 (acc untouched)
+ * otherwise. */
+static int sum_ones(const arrest_sweep_t *sweep, arrest_real_t *acc)
+{
+    const int32_t lim = (int32_t)(((int32_t)1 << 24) / ARREST_SWEEP_BINS);
+    int32_t t = 0;
+    uint32_t i;
+    for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+        int32_t v = sweep->sum[i];
+        if (sweep->count[i] == 0) {
+            continue;
+        }
+        if (sweep->count[i] != 1 || v > lim || v < -lim) {
+            return 0;
+        }
+        t += v;
+    }
+    *acc = (arrest_real_t)t;
+    return 1;
+}
+
 arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_dbm)
 {
     uint32_t i;
@@ -97,9 +122,13 @@ arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_
     if (sweep->n_valid == 0) {
         return ARREST_ERR_EMPTY;
     }
-    for (i = 0; i < ARREST_SWEEP_BINS; i++) {
-        if (sweep->count[i] > 0) {
-            acc += (arrest_real_t)sweep->sum[i] / (arrest_real_t)sweep->count[i];
+    if (!sum_ones(sweep, &acc)) {
+        for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+            if (sweep->count[i] == 1) {
+                acc += (arrest_real_t)sweep->sum[i]; /* x / 1 = x exactly */
+            } else if (sweep->count[i] > 0) {
+                acc += (arrest_real_t)sweep->sum[i] / (arrest_real_t)sweep->count[i];
+            }
         }
     }
     *mean_dbm = acc / (arrest_real_t)sweep->n_valid;
