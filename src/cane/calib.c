@@ -1,10 +1,34 @@
 /*
- * Path-loss calibration: the path-loss exponent of eq. (7) and the pairwise eta of Section VII-A
- * (in their own module: the tracker never calls them, so an estimator image does not carry them).
+ * Path-loss calibration: the power the model gives at a distance, the path-loss exponent of eq. (7)
+ * and the pairwise eta of Section VII-A (in their own module: the tracker never calls them, so an
+ * estimator image does not carry them).
  */
 #include "arrest/distance.h"
 
 #include "../core/mathx.h"
+#include "distance_priv.h"
+
+arrest_err_t arrest_pathloss_power(const arrest_pathloss_t *pl, arrest_real_t d_m,
+                                   arrest_real_t *p_dbm)
+{
+    arrest_err_t err;
+    if (pl == NULL || p_dbm == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    *p_dbm = ARREST_R(0.0);
+    err = arrest_pathloss_check(pl);
+    if (err != ARREST_OK) {
+        return err;
+    }
+    if (!arrest_isfinite(d_m)) {
+        return ARREST_ERR_NONFINITE;
+    }
+    if (d_m <= ARREST_R(0.0)) {
+        return ARREST_ERR_PARAM;
+    }
+    *p_dbm = pl->p_ref_dbm - ARREST_R(10.0) * pl->eta * RLOG10(d_m / pl->d_ref_m);
+    return ARREST_OK;
+}
 
 arrest_err_t arrest_eta_initial(arrest_real_t p_ref_dbm, arrest_real_t p0_dbm, arrest_real_t d0_m,
                                 arrest_real_t d_ref_m, arrest_real_t *eta)

@@ -1,11 +1,13 @@
 /*
- * Distance observations: eq. (6) and the mean power (the calibration of eq. (7): calib.c).
+ * Distance observations: eq. (6) and the mean power (the model's inverse and the calibration of
+ * eq. (7): calib.c).
  */
 #include "arrest/distance.h"
 
 #include "../core/mathx.h"
+#include "distance_priv.h"
 
-static arrest_err_t check_pl(const arrest_pathloss_t *pl)
+arrest_err_t arrest_pathloss_check(const arrest_pathloss_t *pl)
 {
     if (!arrest_isfinite(pl->p_ref_dbm) || !arrest_isfinite(pl->eta) ||
         !arrest_isfinite(pl->d_ref_m)) {
@@ -25,7 +27,7 @@ arrest_err_t arrest_pathloss_distance(const arrest_pathloss_t *pl, arrest_real_t
         return ARREST_ERR_NULL;
     }
     *d_m = ARREST_R(0.0);
-    err = check_pl(pl);
+    err = arrest_pathloss_check(pl);
     if (err != ARREST_OK) {
         return err;
     }
@@ -33,28 +35,6 @@ arrest_err_t arrest_pathloss_distance(const arrest_pathloss_t *pl, arrest_real_t
         return ARREST_ERR_NONFINITE;
     }
     *d_m = pl->d_ref_m * RPOW(ARREST_R(10.0), (pl->p_ref_dbm - p_dbm) / (ARREST_R(10.0) * pl->eta));
-    return ARREST_OK;
-}
-
-arrest_err_t arrest_pathloss_power(const arrest_pathloss_t *pl, arrest_real_t d_m,
-                                   arrest_real_t *p_dbm)
-{
-    arrest_err_t err;
-    if (pl == NULL || p_dbm == NULL) {
-        return ARREST_ERR_NULL;
-    }
-    *p_dbm = ARREST_R(0.0);
-    err = check_pl(pl);
-    if (err != ARREST_OK) {
-        return err;
-    }
-    if (!arrest_isfinite(d_m)) {
-        return ARREST_ERR_NONFINITE;
-    }
-    if (d_m <= ARREST_R(0.0)) {
-        return ARREST_ERR_PARAM;
-    }
-    *p_dbm = pl->p_ref_dbm - ARREST_R(10.0) * pl->eta * RLOG10(d_m / pl->d_ref_m);
     return ARREST_OK;
 }
 
