@@ -5,8 +5,9 @@
  * Blended) and in the paper's (arrest_tracker_config_paper, Pragmatic), and of the floating-point
  * reference AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs
  * both correlations (mean cluster <= mean gap). A last case gives the compensation a motion that
- * moves samples (a Leader crossing at v_L^max, 2 m away), and two cases have two samples in every
- * bin (each bin's mean then needs a division). With `-icount shift=0` SysTick advances
+ * moves samples (a Leader crossing at v_L^max, 2 m away), two cases have two samples in every
+ * bin (each bin's mean then needs a division), and the last one follows a 25 dB power drop through
+ * the gate's rejections and re-initialisation. With `-icount shift=0` SysTick advances
  * one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction counts
  * (deterministic). Also checks on every pattern that the fast and the reference estimates are the
  * same, and that the default periods measured are the compensated ones.
@@ -64,6 +65,8 @@ static int kept(uint32_t k, int on, int off)
 
 /* samples per kept bin: 1, or 2 (two beacons heard per step: every bin's mean is a division) */
 static int reps = 1;
+/* dB taken off every sample (the Leader's power drops: a distance jump) */
+static int weaker = 0;
 
 static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta, int on, int off)
 {
@@ -73,7 +76,7 @@ static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta
     for (k = 0; k < ARREST_SWEEP_BINS; k++) {
         arrest_real_t g = arrest_pattern_gain(p, (arrest_real_t)beta - arrest_sweep_bin_angle(k));
         for (r = 0; r < reps; r++) {
-            int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 + noise();
+            int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 - weaker + noise();
             if (kept(k, on, off)) {
                 arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
             }
@@ -87,39 +90,51 @@ static arrest_sweep_t sw;
 
 /* One measured steady-state period: a first period initialises the state (the Leader at 33.3 deg),
  * the second, measured, sees it at 35.1 deg. timed: the sweep was taken over the last period
- * while the robots moved (arrest_tracker_step_timed); cross: the state is then given a Leader 2 m
- * away crossing at v_L^max, so that the compensation moves samples. The sweep is left as the
- * tracker rewrote it. */
+ * while the robots moved (arrest_tracker_step_timed). kind 1: the state is then given a Leader
+ * 2 m away crossing at v_L^max, so that the compensation moves samples; kind 2: the Leader's power
+ * drops by 25 dB from the second period on (a distance jump: the gate rejects, re-initialises,
+ * then the filter follows at the new distance), JUMP_PERIODS periods measured, the largest
+ * returned and every period's flags in *seen. The sweep is left as the tracker rewrote it. */
+#define JUMP_PERIODS 8
 static unsigned long period(const arrest_tracker_config_t *cfg, int on, int off, int timed,
-                            int cross, arrest_tracker_result_t *res)
+                            int kind, arrest_tracker_result_t *res, uint32_t *seen)
 {
     arrest_sweep_timing_t tm;
     unsigned long t;
+    unsigned long worst = 0;
+    int n;
     arrest_tracker_init(&trk, cfg, &pat);
     make_sweep(&sw, &pat, 33.3, on, off);
     arrest_tracker_step(&trk, &sw, ARREST_R(0.0), 0, res);
-    if (cross) {
+    if (kind == 1) {
         trk.d_post_prev = ARREST_R(2.0);
         trk.vl_xy[0] = ARREST_R(0.0);
         trk.vl_xy[1] = cfg->v_l_max_mps;
     }
-    make_sweep(&sw, &pat, 35.1, on, off);
+    *seen = 0;
+    weaker = kind == 2 ? 25 : 0;
     arrest_motion_timing_revolution(&tm, cfg->dt_s, ARREST_R(0.0), 0, 1);
-    tic();
-    if (timed) {
-        arrest_tracker_step_timed(&trk, &sw, &tm, res->v_f_cmd_mps, 0, res);
-    } else {
-        arrest_tracker_step(&trk, &sw, res->v_f_cmd_mps, 0, res);
+    for (n = 0; n < (kind == 2 ? JUMP_PERIODS : 1); n++) {
+        make_sweep(&sw, &pat, 35.1, on, off);
+        tic();
+        if (timed) {
+            arrest_tracker_step_timed(&trk, &sw, &tm, res->v_f_cmd_mps, 0, res);
+        } else {
+            arrest_tracker_step(&trk, &sw, res->v_f_cmd_mps, 0, res);
+        }
+        t = toc();
+        worst = t > worst ? t : worst;
+        *seen |= res->flags;
     }
-    t = toc();
-    return t;
+    weaker = 0;
+    return worst;
 }
 
 int main(void)
 {
     static const struct {
         const char *name;
-        int on, off, reps, cross;
+        int on, off, reps, kind;
     } cases[] = {
         { "full 200-bin sweep", 200, 0, 1, 0 },
         { "sparse: 7 on / 15 off (bursty, ~30 deg gaps)", 7, 15, 1, 0 },
@@ -130,6 +145,7 @@ int main(void)
         { "worst case, compensation moving samples", 0, 0, 1, 1 },
         { "full sweep, 2 samples per bin", 200, 0, 2, 0 },
         { "worst case, 2 samples per bin", 0, 0, 2, 0 },
+        { "worst, 2 a bin, 25 dB drop (largest of 8)", 0, 0, 2, 2 },
     };
     arrest_tracker_config_t cfg;
     arrest_tracker_config_t blended;
@@ -155,20 +171,24 @@ int main(void)
         arrest_aoa_result_t ref;
         arrest_aoa_config_t acfg = ARREST_AOA_CONFIG_INIT;
         unsigned long t_period, t_blend, t_paper, t_fast, t_ref;
-        int cross = cases[i].cross;
+        int kind = cases[i].kind;
         uint16_t moved;
+        uint32_t seen;
+        uint32_t seen_b;
         reps = cases[i].reps;
         lcg = 12345u; /* every configuration sees the same sweeps */
-        t_paper = period(&paper, cases[i].on, cases[i].off, 0, cross, &res);
+        t_paper = period(&paper, cases[i].on, cases[i].off, 0, kind, &res, &seen);
         lcg = 12345u;
-        t_blend = period(&blended, cases[i].on, cases[i].off, 1, cross, &res);
+        t_blend = period(&blended, cases[i].on, cases[i].off, 1, kind, &res, &seen_b);
         if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
             mismatches++; /* the measured period must be the compensated one */
         }
         lcg = 12345u;
-        t_period = period(&cfg, cases[i].on, cases[i].off, 1, cross, &res);
-        if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
-            mismatches++;
+        t_period = period(&cfg, cases[i].on, cases[i].off, 1, kind, &res, &seen);
+        if ((res.flags & ARREST_TRK_COMPENSATED) == 0 ||
+            (kind == 2 && ((seen | seen_b) & (ARREST_TRK_GATED | ARREST_TRK_REINIT)) !=
+                              (ARREST_TRK_GATED | ARREST_TRK_REINIT))) {
+            mismatches++; /* the jump must have been gated and re-initialised */
         }
         moved = res.n_moved;
         /* the AoA timings: on the sweep the default tracker estimated from (rewritten) */
