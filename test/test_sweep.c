@@ -233,13 +233,10 @@ static void test_clusters_empty_and_full(void **state)
  * one-sample bins, no division for one sample): against the plain expression, on random sweeps
  * with one or more samples per bin and sums up to beyond the shortcut's limit, and each quotient
  * of a one-bin sweep. */
-static uint32_t xs_state = 2463534242u;
+static trng_t xs_rng = { 2463534242u };
 static uint32_t xs(void)
 {
-    xs_state ^= xs_state << 13;
-    xs_state ^= xs_state >> 17;
-    xs_state ^= xs_state << 5;
-    return xs_state;
+    return (uint32_t)(trng_next(&xs_rng) >> 32);
 }
 
 static arrest_real_t plain_mean(const arrest_sweep_t *s)
