@@ -74,7 +74,7 @@ if(ARREST_PATTERN_HEADER)
     target_compile_definitions(${APP_TARGET}
         PRIVATE ARREST_CONTROLLER_PATTERN_HEADER="${ARREST_PATTERN_HEADER}")
 endif()
-target_link_libraries(${APP_TARGET} mbed-os)
+target_link_libraries(${APP_TARGET} mbed-os mbed-events)
 
 mbed_set_post_build(${APP_TARGET})
 

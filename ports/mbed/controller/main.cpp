@@ -51,6 +51,19 @@ DigitalOut sonar_trig(PIN_SONAR_TRIG, 0);
 InterruptIn sonar_echo(PIN_SONAR_ECHO);
 Timer echo_timer;
 Ticker sonar_ticker;
+Timeout sonar_pulse_end;
+
+/* The main loop: ctl_step() every millisecond from an event queue (no sleep-and-poll loop). */
+EventQueue queue(8 * EVENTS_EVENT_SIZE);
+
+/* The console: log lines go into a bounded ring, drained from the loop without blocking it;
+ * a line that does not fit is dropped and counted (log_drops, in the decision report). */
+constexpr size_t LOG_RING = 1024;
+char log_ring[LOG_RING];
+size_t log_head;
+size_t log_len;
+uint32_t log_drops;
+BufferedSerial console(CONSOLE_TX, CONSOLE_RX, MBED_CONF_PLATFORM_STDIO_BAUD_RATE);
 
 /* The HC-SR04's last echo, written by the interrupts. */
 volatile uint32_t echo_width_us;
@@ -75,11 +88,16 @@ uint32_t now_ms()
 
 /* ------------------------------------------------------------------------- HC-SR04 interrupts */
 
+void sonar_trigger_end()
+{
+    sonar_trig = 0;
+}
+
 void sonar_trigger()
 {
+    /* HC-SR04: a 10 us trigger pulse, ended by a timeout interrupt (no busy-wait in here) */
     sonar_trig = 1;
-    wait_us(10); /* HC-SR04: a 10 us trigger pulse */
-    sonar_trig = 0;
+    sonar_pulse_end.attach(&sonar_trigger_end, 10us);
 }
 
 void sonar_rise()
@@ -119,6 +137,9 @@ size_t hal_serial_read(void *, uint8_t *buf, size_t cap)
 
 arrest_err_t hal_serial_write(void *, const uint8_t *data, size_t len)
 {
+    /* into the interrupt-driven 256-byte transmit ring: with the stop-and-wait link at most one
+     * data frame (<= 37 bytes) and a few ACKs are queued, so the ring never fills and the write
+     * returns at once (a full ring would block, and the watchdog would catch a stuck UART) */
     ssize_t n = radio.write(data, len);
     return (n == static_cast<ssize_t>(len)) ? ARREST_OK : ARREST_ERR_STATE;
 }
@@ -165,7 +186,35 @@ void hal_watchdog_kick(void *)
 
 void hal_log(void *, const char *line)
 {
-    printf("%s\n", line);
+    size_t n = strlen(line);
+    size_t i;
+    if (n + 1u > LOG_RING - log_len) {
+        log_drops++;
+        return;
+    }
+    for (i = 0; i <= n; i++) {
+        log_ring[(log_head + log_len + i) % LOG_RING] = i < n ? line[i] : '\n';
+    }
+    log_len += n + 1u;
+}
+
+uint32_t hal_dropped(void *)
+{
+    return log_drops;
+}
+
+/* As much of the ring as the console's transmit buffer takes now. */
+void log_drain()
+{
+    while (log_len > 0u) {
+        size_t chunk = LOG_RING - log_head < log_len ? LOG_RING - log_head : log_len;
+        ssize_t n = console.write(&log_ring[log_head], chunk);
+        if (n <= 0) {
+            return;
+        }
+        log_head = (log_head + static_cast<size_t>(n)) % LOG_RING;
+        log_len -= static_cast<size_t>(n);
+    }
 }
 
 #if DEVICE_FLASH
@@ -217,7 +266,20 @@ const ctl_hal_t hal = {
 #else
     nullptr,          nullptr,
 #endif
+    hal_dropped,
 };
+
+void loop_pass()
+{
+    (void)ctl_step(&ctl);
+    log_drain();
+}
+
+void fail_pass()
+{
+    ctl_fail_tick(&ctl);
+    log_drain();
+}
 
 } // namespace
 
@@ -244,6 +306,7 @@ int main()
      * at 0 and only the jitter is left) */
     set.boot_nonce = static_cast<uint32_t>(time(nullptr)) * 2654435761u ^ us_ticker_read();
 
+    console.set_blocking(false);
     pwm_left.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);
     pwm_right.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);
     pwm_left.write(0.0f);
@@ -257,14 +320,11 @@ int main()
     flash_ok = flash.init() == 0;
 #endif
     if (ctl_init(&ctl, &hal, &set) != ARREST_OK) {
-        for (;;) { /* motors off, the obstacle LED blinking; no watchdog runs */
-            ctl_fail_tick(&ctl);
-            ThisThread::sleep_for(200ms);
-        }
+        /* motors off, the obstacle LED blinking, the reason on the console; no watchdog runs */
+        queue.call_every(200ms, fail_pass);
+    } else {
+        /* one antenna step slot is >= 5 ms: a pass every millisecond */
+        queue.call_every(1ms, loop_pass);
     }
-    for (;;) {
-        (void)ctl_step(&ctl);
-        /* one antenna step slot is 10 ms: poll every millisecond */
-        ThisThread::sleep_for(1ms);
-    }
+    queue.dispatch_forever();
 }
