@@ -271,7 +271,7 @@ static void track(int32_t id, int64_t sweep)
     }
     r->got++;
     if (sweep > r->last) {
-        /* the gap in uint64_t: ids far apart (corrupt messages) must not overflow (reliability B10) */
+        /* the gap in uint64_t: ids far apart (corrupt messages) must not overflow (B10) */
         r->lost += (unsigned long)((uint64_t)sweep - (uint64_t)r->last - 1u);
         r->last = sweep;
     } else {

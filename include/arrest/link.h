@@ -31,9 +31,9 @@
  * session that is not SYN (this end booted, or the peer's session is not the one this end knows)
  * is refused and answered with a RESYNC (a NACK carrying the frame's counter and nonce), on which
  * the sender sends the frame again as SYN; a passive receiver (cfg.passive: a tap or a capture
- * file, which cannot answer) adopts that frame's session instead. A damaged frame (FCS error) is answered with a NACK
- * carrying the number the receiver expects next, which makes the sender retransmit without
- * waiting. The serial line must keep byte order (it does): then every delivered payload is one
+ * file, which cannot answer) adopts that frame's session instead. A damaged frame (FCS error)
+ * is answered with a NACK carrying the number the receiver expects next, which makes the sender
+ * retransmit without waiting. The serial line must keep byte order (it does): then every delivered payload is one
  * that was sent, in order, each at most once per session.
  * Limits (docs/reliability.md): an end that resets forgets the last frame it delivered, so the
  * peer's retransmission of it (its ACK lost in the reset) is delivered again, once; a byte-exact

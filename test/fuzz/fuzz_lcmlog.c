@@ -45,16 +45,7 @@ static void run(const char *path, int sweeps)
         FUZZ_CHECK(robots[i].got >= 1 && robots[i].disorder < robots[i].got);
         FUZZ_CHECK(robots[i].first <= robots[i].last);
     }
-    {
-        /* the loss report without --count and --end-sweep, and with both (the tail lines) */
-        opts_t ro;
-        memset(&ro, 0, sizeof(ro));
-        ro.end_sweep = -1;
-        report(sweeps ? "sweeps" : "estimates", &ro, 0);
-        ro.end_sweep = 1000;
-        ro.count = 5;
-        report(sweeps ? "sweeps" : "estimates", &ro, 1);
-    }
+    fuzz_report(sweeps ? "sweeps" : "estimates");
     replay_out_finish(&ls.out);
     clearerr(stdout);
 }

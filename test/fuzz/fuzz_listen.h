@@ -24,4 +24,16 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     return 0;
 }
 
+/* The loss report without --count and --end-sweep, and with both (the lines of the tail). */
+static void fuzz_report(const char *what)
+{
+    opts_t ro;
+    memset(&ro, 0, sizeof(ro));
+    ro.end_sweep = -1;
+    report(what, &ro, 0);
+    ro.end_sweep = 1000;
+    ro.count = 5;
+    report(what, &ro, 1);
+}
+
 #endif /* ARREST_FUZZ_LISTEN_H */
