@@ -116,14 +116,17 @@ for sc in ('snapshot','concurrent'):
 L.append('')
 L.append('Blended: '+'; '.join(summary)+'.')
 L.append('')
-L.append('Where a row says "no", two causes account for what we saw in the per-period traces (`--steps`): '
-         'with the concurrent scan the sweep describes the geometry over the last period, so the distance '
-         'estimate lags by about v_rel·δt/2 and the TrackBot still closes in after the Leader stopped, ending '
-         'inside d* − 0.3 m, where it cannot back away (the TrackBot never reverses): the stop never counts '
-         'as settled; with an agile Leader (Pragmatic, 5 runs) 12 of the 17 stops not settled '
-         'within 8 periods began with the Leader already closer than d* − 0.3 m, and most of the rest held '
-         'at 1.35–1.45 m where the distance estimate read within the tolerance (the channel-model rows were '
-         'not analysed further). Blended is not the default strategy: it '
-         'misses its target at v_L^max = 0.5 m/s, where the Leader\'s speeds (0.25–0.5 m/s) lie in the '
-         'static/moving hysteresis band and it falls back towards Optimistic.')
+L.append('Blended ' + ('meets its target at every setting above and is the default strategy of '
+         '`arrest-replay` and `arrest-record` (`--paper` keeps Pragmatic).' if all(
+             x.split(', ')[1].startswith('0 above') for x in summary) else
+         'misses its target at a setting above and is not the default strategy.'))
+L.append('')
+L.append('Where a row says "no", what we saw in the per-period traces (`--steps`, `--scan concurrent`, '
+         'Pragmatic, the default tracker): with the agile Leader (20 runs) 56 of the 68 stops not settled '
+         'within 8 periods began with the Leader already closer than d* − 0.3 m (it turned back towards '
+         'the TrackBot, which never reverses, before it stopped), 7 ended inside d* − 0.3 m and 5 held '
+         'beyond d* + 0.3 m; with the channel model and the office calibration (10 runs each) most of them '
+         '(64 of 81, 44 of 59) ended inside d* − 0.3 m: the distance estimate\'s error while closing in '
+         'exceeds what the stop-safe limit leaves (tol/2 and the observation\'s age), although in hold the '
+         'estimate is within 0.1 m of the truth (median −0.07 and −0.02 m).')
 print('\n'.join(L))
