@@ -53,6 +53,38 @@ same() {
     fi
 }
 
+# logger_log_rows OUT ERR REF N: the rows arrest-listen decoded from lcm-logger's log (OUT, its
+# stderr ERR) against the N-row reference REF: same header, every row REF's row of its sweep in
+# REF's order, the loss report's received + lost = the rows missing between the first and last
+# sweep seen, and at least 90 % of N there.
+logger_log_rows() {
+    if [ "$(head -1 "$1")" != "$(head -1 "$3")" ]; then
+        bad "LCM: lcm-logger's log decoded: header differs from the reference"; return
+    fi
+    extra=$(tail -n +2 "$1" | grep -F -x -v -f "$3" | head -3)
+    if [ -n "$extra" ]; then
+        bad "LCM: lcm-logger's log decoded: rows not in the reference: $(echo "$extra" | cut -c1-200)"
+        return
+    fi
+    got=$(($(wc -l < "$1") - 1))
+    # the decoded rows are a subsequence of the reference, in order
+    if ! tail -n +2 "$1" | awk 'NR == FNR { ref[++n] = $0; next }
+            { while (k < n && ref[++k] != $0) {} if (ref[k] != $0) bad = 1 }
+            END { exit bad }' "$3" - ; then
+        bad "LCM: lcm-logger's log decoded: rows out of the reference's order"; return
+    fi
+    first=$(sed -n 2p "$1" | cut -d, -f1); last=$(tail -1 "$1" | cut -d, -f1)
+    lost=$(sed -n 's/.* received (sweeps [0-9]*\.\.[0-9]*), \([0-9]*\) lost.*/\1/p' "$2" | head -1)
+    if [ -z "$lost" ] || [ $((got + lost)) -ne $((last - first + 1)) ]; then
+        bad "LCM: lcm-logger's log: $got rows, loss report '$(head -c 200 "$2")'"; return
+    fi
+    if [ "$got" -lt $(($4 * 9 / 10)) ]; then
+        bad "LCM: lcm-logger recorded only $got of $4 estimates"; return
+    fi
+    [ "$got" -lt "$4" ] && echo "test_publish: note: lcm-logger recorded $got of $4 estimates"
+    ok
+}
+
 # bg NAME command...: start in the background (its stdout/stderr in $T/NAME.out/.err)
 bg() {
     name=$1; shift
@@ -273,7 +305,10 @@ if [ $has_lcm = 1 ]; then
     # 2. lcm-logger records the channel; --lcm-log writes a log directly; both decode to the
     #    same values. Paced (250/s): lcm-logger itself drops messages beyond a few thousand per
     #    second, and some already at 2,000/s on a loaded 2-core machine (3 of 5 runs lost 3 to
-    #    43), 1 of 4 at 500/s.
+    #    43), 1 of 4 at 500/s, and 96 of 3000 at 250/s once at load 18. What lcm-logger did not
+    #    record is not ours to decode: every row decoded from its log must be the reference's
+    #    row of that sweep, in order, the loss report must count exactly the missing sweeps, and
+    #    at least 90 % must be there; a loss is reported on stdout.
     if command -v lcm-logger >/dev/null 2>&1; then
         bg lg lcm-logger --lcm-url="$U" -c ARREST_ESTIMATE -f -q "$T/rec.log"
         bg lm $TO "$L" --lcm --lcm-url "$U" --count 3000 --timeout 60
@@ -286,8 +321,8 @@ if [ $has_lcm = 1 ]; then
         sleep 0.5
         kill -INT "$PID_lg"
         join lg 0
-        expect 0 "3000 estimates received (sweeps 0..2999), 0 lost" -- "$L" --lcm-log-read "$T/rec.log"
-        same "LCM: lcm-logger's log decoded" "$T/out" "$T/mid.ref"
+        expect 0 "" -- "$L" --lcm-log-read "$T/rec.log"
+        logger_log_rows "$T/out" "$T/err" "$T/mid.ref" 3000
     else
         bad "lcm-logger not installed (liblcm-bin)"
     fi
