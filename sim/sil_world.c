@@ -67,7 +67,16 @@ void sil_world_tick(sil_world_t *w)
 
 void sil_world_step(sil_world_t *w, int dir)
 {
+    if (w->slip > 0u) {
+        w->slip--; /* the motor did not follow this pulse */
+        return;
+    }
     w->twist += dir == ARREST_DIR_CCW ? 1 : -1;
+}
+
+int sil_world_index(const sil_world_t *w)
+{
+    return w->twist % ARREST_SWEEP_BINS == 0;
 }
 
 void sil_world_truth(const sil_world_t *w, double *d_m, double *beta_deg)

@@ -43,6 +43,7 @@ typedef struct {
     double odo_m;                /**< distance the chassis drove */
     uint32_t beacons;
     uint32_t received;
+    uint32_t slip;               /**< the stepper misses this many more step pulses (a fault) */
 } sil_world_t;
 
 /** @brief Start: the TrackBot at the origin heading along x, the Leader init_dist_m away at a
@@ -54,6 +55,9 @@ void sil_world_tick(sil_world_t *w);
 
 /** @brief One antenna step made by the stepper driver (dir: ARREST_DIR_CCW or ARREST_DIR_CW). */
 void sil_world_step(sil_world_t *w, int dir);
+
+/** @brief The platform's index sensor: 1 while the antenna points straight ahead. */
+int sil_world_index(const sil_world_t *w);
 
 /** @brief The Leader's distance (m) and bearing in the TrackBot's frame (deg, CCW). */
 void sil_world_truth(const sil_world_t *w, double *d_m, double *beta_deg);

@@ -82,6 +82,10 @@ typedef struct {
     arrest_err_t (*flash_read)(void *user, uint32_t offset, uint8_t *buf, size_t len);
     /** Erase what the range covers and write len bytes at offset (within one slot). Store. */
     arrest_err_t (*flash_write)(void *user, uint32_t offset, const uint8_t *data, size_t len);
+
+    /** The antenna platform's index (home) sensor: 1 while it sees its mark, else 0. Optional;
+     *  antenna (arrest_antenna_set_index()). */
+    int (*index_read)(void *user);
 } arrest_platform_t;
 
 /** Capability bits for arrest_platform_missing(). */
@@ -94,6 +98,7 @@ typedef struct {
 #define ARREST_PLAT_ULTRASONIC 0x040u
 #define ARREST_PLAT_ADC 0x080u
 #define ARREST_PLAT_FLASH 0x100u /**< flash_read and flash_write */
+#define ARREST_PLAT_INDEX 0x200u
 
 /**
  * @brief Which of the capabilities in `need` the platform lacks (a NULL callback).
@@ -116,6 +121,7 @@ static inline uint32_t arrest_platform_missing(const arrest_platform_t *p, uint3
     have |= (p->ultrasonic_mm != NULL) ? ARREST_PLAT_ULTRASONIC : 0u;
     have |= (p->adc_read != NULL) ? ARREST_PLAT_ADC : 0u;
     have |= (p->flash_read != NULL && p->flash_write != NULL) ? ARREST_PLAT_FLASH : 0u;
+    have |= (p->index_read != NULL) ? ARREST_PLAT_INDEX : 0u;
     return need & ~have;
 }
 

@@ -416,6 +416,41 @@ static int fault_config_link(const sil_params_t *p, uint64_t seed, int log)
     return ok ? 0 : 1;
 }
 
+/* ---------------------------------------------------------------- lost steps */
+
+/* The stepper misses 3 step pulses in the middle of a scan: the next pass of the index mark is
+ * seen 3 bins off and the drift flag is set (before: sightings on position, no flag). */
+static int fault_step_loss(const sil_params_t *p, uint64_t seed, int log)
+{
+    fx_t *f = calloc(1, sizeof(*f));
+    sil_rig_t *g;
+    uint32_t seen0, drifts0, d0;
+    int ok;
+    if (f == NULL || fx_init(f, p, seed, log) != 0) {
+        free(f);
+        return 1;
+    }
+    g = &f->g;
+    ok = to_mid_scan(g, ARREST_SWEEP_BINS / 4u) == 0;
+    seen0 = g->ctl.antenna.index_seen;
+    drifts0 = g->ctl.antenna.index_drifts;
+    ok = ok && seen0 >= WARMUP && drifts0 == 0u && g->ctl.antenna.index_drift == 0u;
+    g->world.slip = 3;
+    d0 = g->st.decisions;
+    sil_rig_run(g, d0 + 2u, 20000u);
+    ok = ok && g->ctl.antenna.index_drift == 1u && g->ctl.antenna.index_drifts >= 1u &&
+         (g->ctl.antenna.index_offset == 3 || g->ctl.antenna.index_offset == -3);
+    printf("{\"fault\": \"step-loss\", \"seed\": %llu, \"sightings_before\": %u, "
+           "\"drifts_before\": %u, \"lost_steps\": 3, \"drift_flag\": %u, \"offset_bins\": %d, "
+           "\"passed\": %s}\n",
+           (unsigned long long)seed, (unsigned)seen0, (unsigned)drifts0,
+           (unsigned)g->ctl.antenna.index_drift, (int)g->ctl.antenna.index_offset,
+           ok ? "true" : "false");
+    fx_free(f);
+    free(f);
+    return ok ? 0 : 1;
+}
+
 int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int log)
 {
     int all = strcmp(name, "all") == 0;
@@ -445,9 +480,13 @@ int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int lo
         known = 1;
         bad |= fault_config_link(p, seed, log);
     }
+    if (all || strcmp(name, "step-loss") == 0) {
+        known = 1;
+        bad |= fault_step_loss(p, seed, log);
+    }
     if (!known) {
         fprintf(stderr, "arrest-sil: unknown fault '%s' (link-cut, hang, radio-reset, "
-                        "late-stepper, config-corrupt, config-link, all)\n", name);
+                        "late-stepper, config-corrupt, config-link, step-loss, all)\n", name);
         return 2;
     }
     return bad;

@@ -9,7 +9,7 @@
 /**
  * @brief Run the fault test `name` ("link-cut", "hang", "radio-reset", "late-stepper",
  *        "config-corrupt", "config-link",
- *        "all") on seed `seed`; prints its figures.
+ *        "step-loss", "all") on seed `seed`; prints its figures.
  * @return 0 passed, 1 failed, 2 unknown name
  */
 int sil_fault_run(const char *name, const sil_params_t *p, uint64_t seed, int log);

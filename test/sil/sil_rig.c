@@ -179,6 +179,12 @@ static arrest_err_t h_flash_write(void *u, uint32_t off, const uint8_t *data, si
     return ARREST_OK;
 }
 
+static int h_index(void *u)
+{
+    const sil_rig_t *g = u;
+    return sil_world_index(&g->world);
+}
+
 static void h_log(void *u, const char *line)
 {
     sil_rig_t *g = u;
@@ -267,7 +273,7 @@ int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t
     sil_world_config_t wc;
     const ctl_hal_t hal = { NULL, h_now, h_delay, h_read, h_write, h_pwm, h_gpio, h_sonar,
                             h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write,
-                            NULL };
+                            NULL, h_index };
     FILE *log = g->log;
     uint8_t flash[sizeof(g->flash)];
     memcpy(flash, g->flash, sizeof(flash)); /* the flash survives: the caller may preset it */

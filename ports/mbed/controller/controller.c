@@ -134,6 +134,12 @@ static arrest_err_t plat_ultrasonic_mm(void *u, uint16_t *range_mm)
 
 /* ------------------------------------------------------------------ messages */
 
+static int plat_index_read(void *u)
+{
+    ctl_t *c = u;
+    return c->hal->index_read(c->hal->user);
+}
+
 static arrest_err_t plat_flash_read(void *u, uint32_t off, uint8_t *buf, size_t len)
 {
     ctl_t *c = u;
@@ -246,7 +252,8 @@ static CTL_NOINLINE void report_decision(ctl_t *c)
                    "period %lu: %u samples, aoa %.1f deg, d %.2f m, turn %.1f deg, v %.3f m/s"
                    " | rotate %lu ms @%d, forward %lu ms @%d, flags 0x%lx | records %lu"
                    " (refused %lu), obstacle stops %lu, link drops %lu, link-silence stops %lu,"
-                   " timed %lu, skipped bins %lu, uart refused %lu, log drops %lu",
+                   " timed %lu, skipped bins %lu, uart refused %lu, log drops %lu,"
+                   " index seen %lu drift %u (offset %d)",
                    (unsigned long)r->period, (unsigned)c->cycle.sweep.n_valid,
                    (double)r->aoa_obs_deg, (double)r->d_obs_m, (double)r->turn_deg,
                    (double)r->v_f_cmd_mps, (unsigned long)p->rot_on_ms, p->rot_duty,
@@ -257,7 +264,9 @@ static CTL_NOINLINE void report_decision(ctl_t *c)
                    (unsigned long)c->cycle.scan.timed, (unsigned long)c->cycle.scan.skipped,
                    (unsigned long)c->link.stats.tx_uart_errors,
                    (unsigned long)(c->hal->log_dropped != NULL
-                                       ? c->hal->log_dropped(c->hal->user) : 0u));
+                                       ? c->hal->log_dropped(c->hal->user) : 0u),
+                   (unsigned long)c->antenna.index_seen, (unsigned)c->antenna.index_drift,
+                   (int)c->antenna.index_offset);
     logf_line(c, line);
 }
 
@@ -340,6 +349,9 @@ static void setup_platform(ctl_t *c)
     p->uart_write = plat_uart_write;
     p->motors_pwm = plat_motors_pwm;
     p->ultrasonic_mm = plat_ultrasonic_mm;
+    if (c->hal->index_read != NULL) {
+        p->index_read = plat_index_read;
+    }
     if (c->hal->flash_read != NULL && c->hal->flash_write != NULL) {
         p->flash_read = plat_flash_read;
         p->flash_write = plat_flash_write;
@@ -407,8 +419,12 @@ arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
         err = arrest_link_init(&c->link, &lcfg, &c->plat, deliver, c);
     }
     if (err == ARREST_OK) {
-        /* the antenna starts pointing straight ahead (bin N/2: 0 degrees in R_F) */
+        /* the antenna starts pointing straight ahead (bin N/2: 0 degrees in R_F), where the
+         * index mark is when the platform has one */
         err = arrest_antenna_init(&c->antenna, &c->plat, ARREST_SWEEP_BINS / 2);
+    }
+    if (err == ARREST_OK && c->plat.index_read != NULL) {
+        err = arrest_antenna_set_index(&c->antenna, ARREST_SWEEP_BINS / 2, 1u);
     }
     if (err != ARREST_OK) {
         return fail(c, "link / antenna", err);

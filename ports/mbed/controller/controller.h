@@ -62,6 +62,8 @@ typedef struct {
     arrest_err_t (*flash_write)(void *user, uint32_t offset, const uint8_t *data, size_t len);
     /** log lines the port dropped (its bounded console buffer was full); optional */
     uint32_t (*log_dropped)(void *user);
+    /** the antenna platform's index sensor, 1 at the mark (straight ahead); optional */
+    int (*index_read)(void *user);
 } ctl_hal_t;
 
 /** What a build or a test chooses. ctl_settings_default() gives the prototype's values. */
