@@ -329,6 +329,12 @@ static arrest_err_t setup_tracker(ctl_t *c)
     if (c->store_err == ARREST_OK) {
         tc.standoff_m = c->store.standoff_m;
     }
+    /* The Leader filter for this cycle (scan, then move): alpha 0.4 with Kalata's beta 0.1. The
+     * library's default pair (0.7, 0.409) was chosen for the emulator's timing; in the
+     * software-in-the-loop study it loses the Leader (docs/firmware.md, "Software in the loop":
+     * the pair chosen among 0.4, 0.55, 0.7 on seeds 201-220) */
+    tc.vl_alpha = ARREST_R(0.4);
+    tc.vl_beta = ARREST_R(0.1);
     if (c->set.gains != NULL) {
         tc.gains = *c->set.gains;
         tc.dt_s = tc.gains.dt_s;
