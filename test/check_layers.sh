@@ -4,7 +4,7 @@
 # layer ("Layer: <name>" in its first comment); a source under src/<layer>/ or a header of a layer
 # may include only headers of its own or a lower layer, and src/ never includes sim/ or cli/.
 # Exit 1 with file:line for every include that points up, and for every module (src/, sim/,
-# cli/common/) or folder (src/*, cli/*, ports/*) the diagram of docs/architecture.md leaves out.
+# cli/) or folder (src/*, cli/*, ports/*) the diagram of docs/architecture.md leaves out.
 set -eu
 cd "$(dirname "$0")/.."
 
@@ -75,9 +75,9 @@ done
 # docs/architecture.md draws every module and folder the tree has (its first ``` block)
 diagram=$(awk '/^```/ { n++; next } n == 1' docs/architecture.md)
 drawn() { printf '%s\n' "$diagram" | grep -q -w -- "$1"; }
-for f in src/*/*.c src/*/*.h sim/*.c sim/*.h cli/common/*.c; do
+for f in src/*/*.c src/*/*.h sim/*.c sim/*.h cli/*/*.c; do
     [ -f "$f" ] || continue
-    m=$(basename "$f"); m=${m%.[ch]}
+    m=$(basename "$f"); m=${m%.[ch]}; m=${m#arrest-}
     case "$m" in *_priv|*_simd) continue ;; esac # a module's private header
     if ! drawn "$m"; then
         echo "docs/architecture.md:1: the diagram does not draw $f ($m)"; echo x >> "$tmp"

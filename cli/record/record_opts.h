@@ -1,0 +1,52 @@
+/*
+ * arrest-record's options (docs/record.md): the input and its line settings, the outputs, the
+ * tracker's settings for --track, --scan and --config. rec_parse_opts() fills opts_t or ends the
+ * tool with a usage error (2).
+ */
+#ifndef ARREST_CLI_RECORD_OPTS_H
+#define ARREST_CLI_RECORD_OPTS_H
+
+#include <termios.h>
+
+#include "arrest/arrest.h"
+
+#define DEFAULT_BAUD 115200L
+
+typedef struct {
+    const char *input;
+    const char *output;
+    const char *save;
+    long baud;
+    int have_baud;
+    int no_ack;
+    double duration;
+    int have_duration;
+    unsigned long max_frames;
+    double stats_interval;
+    int quiet;
+    int lqi;
+    int track;
+    double eta, pref, d0;
+    int have_eta, have_pref, have_d0;
+    const char *pattern;
+    arrest_aoa_config_t aoa;
+    arrest_strategy_t strategy;
+    int jsonl;
+    long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
+    const char *config_op; /* --config get|set */
+    const char *config_arg; /* its KEY or KEY=VALUE */
+    const char *step_log;  /* --step-log */
+} opts_t;
+
+typedef struct {
+    long baud;
+    speed_t code;
+} baud_t;
+
+/* The supported rate b, or NULL. */
+const baud_t *rec_find_baud(long b);
+
+/* Parse the command line into o (help and version exit 0, a usage error exits 2). */
+void rec_parse_opts(int argc, char **argv, opts_t *o);
+
+#endif /* ARREST_CLI_RECORD_OPTS_H */
