@@ -109,6 +109,9 @@ arrest_real_t arrest_follow_weight(const arrest_follow_t *f, const arrest_tracke
     /* z = |v^| / sigma_v (sigma_v per axis), the Leader speed's significance: 0 up to z = 1, 1
      * from z = 2 (docs/model.md, "Blended strategy") */
     arrest_follow_vl(f, c, &v_los, &var);
+    /* below 1 mm/s no speed is significant, however small the noise (a noise-free sweep's
+     * innovations vanish, and with them var) */
+    var = var > ARREST_R(1e-6) ? var : ARREST_R(1e-6);
     if (sp2 <= var) {
         return ARREST_R(0.0);
     }
