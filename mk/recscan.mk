@@ -8,7 +8,7 @@
 
 REC_RADIO := $(O)/rec/record_radio
 
-$(REC_RADIO): test/cli/record_radio.c $(LIB) $(wildcard include/arrest/*.h) mk/recscan.mk
+$(REC_RADIO): test/cli/record_radio.c test/cli/pty_raw.h $(LIB) $(wildcard include/arrest/*.h) mk/recscan.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $< $(LIB) $(LDLIBS) -o $@
 

@@ -10,7 +10,8 @@
 #
 # Variables: SIL_SEEDS (first seed, default 1), SIL_RUNS (1), SIL_PERIODS (300), SIL_MIN_P (0.99).
 
-SIL_BIN := $(O)/bin/arrest-sil
+# a test rig, not an installed tool: not in $(O)/bin
+SIL_BIN := $(O)/sil/arrest-sil
 SIL_SRC := $(wildcard test/sil/*.c) ports/mbed/controller/controller.c $(wildcard sim/*.c)
 SIL_HDR := $(wildcard test/sil/*.h) ports/mbed/controller/controller.h $(wildcard sim/*.h)
 SIL_SEEDS ?= 1
@@ -35,7 +36,7 @@ TEST_TARGETS += sil test-sil-faults
 # arrest-record --config against a simulated MCU on a pty (test/cli/record_mcu.c)
 REC_MCU := $(O)/rec/record_mcu
 
-$(REC_MCU): test/cli/record_mcu.c $(LIB) $(wildcard include/arrest/*.h) mk/sil.mk
+$(REC_MCU): test/cli/record_mcu.c test/cli/pty_raw.h $(LIB) $(wildcard include/arrest/*.h) mk/sil.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $< $(LIB) $(LDLIBS) -o $@
 

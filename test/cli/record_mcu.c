@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "pty_raw.h"
 #include "arrest/arrest.h"
 
 static int mfd = -1;
@@ -86,28 +87,7 @@ static void deliver(void *u, const uint8_t *p, uint16_t len)
 
 static int open_pty(char *slave, size_t n)
 {
-    struct termios t;
-    int sfd;
-    mfd = posix_openpt(O_RDWR | O_NOCTTY);
-    if (mfd < 0 || grantpt(mfd) != 0 || unlockpt(mfd) != 0 || ptsname(mfd) == NULL) {
-        perror("record_mcu: pty");
-        return -1;
-    }
-    snprintf(slave, n, "%s", ptsname(mfd));
-    sfd = open(slave, O_RDWR | O_NOCTTY);
-    if (sfd < 0 || tcgetattr(sfd, &t) != 0) {
-        perror(slave);
-        return -1;
-    }
-    t.c_iflag = 0;
-    t.c_oflag = 0;
-    t.c_lflag = 0;
-    t.c_cflag = CS8 | CREAD | CLOCAL;
-    t.c_cc[VMIN] = 1;
-    t.c_cc[VTIME] = 0;
-    tcsetattr(sfd, TCSANOW, &t);
-    fcntl(mfd, F_SETFL, O_NONBLOCK);
-    return sfd;
+    return pty_open_raw(&mfd, slave, n, "record_mcu");
 }
 
 static int serve(pid_t child)

@@ -36,6 +36,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "pty_raw.h"
 #include "arrest/arrest.h"
 #include "arrest/link.h"
 #include "arrest/proto.h"
@@ -373,31 +374,9 @@ static int parse(int argc, char **argv)
     return i + 1;
 }
 
-/* The pty, raw on both ends before the recorder opens it (no echo of the radio's bytes). */
 static int open_pty(char *slave, size_t n)
 {
-    struct termios t;
-    int sfd;
-    mfd = posix_openpt(O_RDWR | O_NOCTTY);
-    if (mfd < 0 || grantpt(mfd) != 0 || unlockpt(mfd) != 0 || ptsname(mfd) == NULL) {
-        perror("record_radio: pty");
-        return -1;
-    }
-    snprintf(slave, n, "%s", ptsname(mfd));
-    sfd = open(slave, O_RDWR | O_NOCTTY);
-    if (sfd < 0 || tcgetattr(sfd, &t) != 0) {
-        perror(slave);
-        return -1;
-    }
-    t.c_iflag = 0;
-    t.c_oflag = 0;
-    t.c_lflag = 0;
-    t.c_cflag = CS8 | CREAD | CLOCAL;
-    t.c_cc[VMIN] = 1;
-    t.c_cc[VTIME] = 0;
-    tcsetattr(sfd, TCSANOW, &t);
-    fcntl(mfd, F_SETFL, O_NONBLOCK);
-    return sfd; /* kept open: the settings stay until the recorder sets its own */
+    return pty_open_raw(&mfd, slave, n, "record_radio");
 }
 
 static void run(pid_t child)

@@ -28,13 +28,23 @@ check() { # check NAME COMMAND...
     fi
     sed 's/^/     /' "$TMP/out" | grep -v 'arrest-record: reading\|arrest-record: interrupted$'
 }
-scenario() { # scenario SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
+scenario_once() { # scenario_once SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
     seed=$1
     amin=$2
     shift 2
     "$RADIO" --seconds 6 --seed "$seed" --min-rows 150 --arrival-min "$amin" "$@" \
         --trace "$TMP/t.csv" --steplog "$TMP/steps" -- \
         "$REC" --scan 2000 --step-log "$TMP/steps" --lqi -o "$TMP/t.csv"
+}
+# A real-time scenario runs once more when it fails: with another build running beside it (load
+# ~2 on 2 cores) 2 of 3 runs of the lossy scenario were clean and one put 2 rows of 819 4 bins
+# off, records that arrived ~67 ms late through a retransmission (the cause, scheduling of the
+# host processes or the clock estimate's bound, is not established). Both runs' figures are
+# printed; a second failure fails the check.
+scenario() { # scenario SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
+    scenario_once "$@" && return 0
+    echo "(first run failed; once more)"
+    scenario_once "$@"
 }
 check "clean line: every row within 1 bin" scenario 1 0
 check "5 % of frames lost, 3 % damaged: within 1 bin" scenario 2 4 --loss 0.05 --damage 0.03
