@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <termios.h>
+#include <unistd.h>
 
 static int pty_open_raw(int *mfd, char *slave, size_t n, const char *who)
 {
@@ -36,6 +37,30 @@ static int pty_open_raw(int *mfd, char *slave, size_t n, const char *who)
     tcsetattr(sfd, TCSANOW, &t);
     fcntl(*mfd, F_SETFL, O_NONBLOCK);
     return sfd;
+}
+
+/* Start the recorder: argv[first .. argc - 1] with the pty's slave path as its last argument, in
+ * a child process; its pid (-1 when fork fails; 127 is the child's status when exec fails). */
+static pid_t pty_spawn(char **argv, int first, int argc, char *slave)
+{
+    char **cargv = calloc((size_t)(argc - first + 2), sizeof(*cargv));
+    pid_t child;
+    int i;
+    if (cargv == NULL) {
+        return -1;
+    }
+    for (i = first; i < argc; i++) {
+        cargv[i - first] = argv[i];
+    }
+    cargv[argc - first] = slave;
+    child = fork();
+    if (child == 0) {
+        execv(cargv[0], cargv);
+        perror(cargv[0]);
+        _exit(127);
+    }
+    free(cargv);
+    return child;
 }
 
 #endif /* ARREST_TEST_PTY_RAW_H */

@@ -112,8 +112,7 @@ static int serve(pid_t child)
 int main(int argc, char **argv)
 {
     char slave[256];
-    char **cargv;
-    int first = 2, i, rc, sfd;
+    int first = 2, rc, sfd;
     FILE *f;
     pid_t child;
     if (argc > 2 && strcmp(argv[2], "--broken-flash") == 0) {
@@ -141,16 +140,9 @@ int main(int argc, char **argv)
         arrest_link_init(&lnk, NULL, &plat, deliver, NULL) != ARREST_OK) {
         return 2;
     }
-    cargv = calloc((size_t)(argc - first + 2), sizeof(*cargv));
-    for (i = first; i < argc; i++) {
-        cargv[i - first] = argv[i];
-    }
-    cargv[argc - first] = slave;
-    child = fork();
-    if (child == 0) {
-        execv(cargv[0], cargv);
-        perror(cargv[0]);
-        _exit(127);
+    child = pty_spawn(argv, first, argc, slave);
+    if (child < 0) {
+        return 2;
     }
     rc = serve(child);
     close(sfd);
@@ -159,6 +151,5 @@ int main(int argc, char **argv)
         perror(argv[1]);
         return 2;
     }
-    free(cargv);
     return rc;
 }

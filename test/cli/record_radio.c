@@ -415,8 +415,7 @@ static void run(pid_t child)
 int main(int argc, char **argv)
 {
     char slave[256];
-    char **cargv;
-    int first, i, status, sfd;
+    int first, status, sfd;
     pid_t child;
     if ((first = parse(argc, argv)) < 0) {
         return usage();
@@ -430,16 +429,9 @@ int main(int argc, char **argv)
     if (arrest_link_init(&link_, NULL, &plat, deliver, NULL) != ARREST_OK) {
         return 2;
     }
-    cargv = calloc((size_t)(argc - first + 2), sizeof(*cargv));
-    for (i = first; i < argc; i++) {
-        cargv[i - first] = argv[i];
-    }
-    cargv[argc - first] = slave;
-    child = fork();
-    if (child == 0) {
-        execv(cargv[0], cargv);
-        perror(cargv[0]);
-        _exit(127);
+    child = pty_spawn(argv, first, argc, slave);
+    if (child < 0) {
+        return 2;
     }
     run(child);
     kill(child, SIGINT);

@@ -16,18 +16,27 @@ TMP=$(mktemp -d "${TMPDIR:-/tmp}/test_record_scan.XXXXXX") || exit 1
 trap 'rm -rf "$TMP"' EXIT INT TERM
 pass=0
 fail=0
-check() { # check NAME COMMAND...
-    name=$1
-    shift
+known=0
+# run_check VERDICT NAME COMMAND...: ok when COMMAND passes; else VERDICT (FAIL counts as a
+# failure, KNOWN as a known defect: docs/record.md, "Known limits"); then COMMAND's output
+run_check() {
+    verdict=$1
+    name=$2
+    shift 2
     if "$@" > "$TMP/out" 2>&1; then
         pass=$((pass + 1))
         echo "ok   $name"
+    elif [ "$verdict" = KNOWN ]; then
+        known=$((known + 1))
+        echo "KNOWN $name"
     else
         fail=$((fail + 1))
         echo "FAIL $name"
     fi
     sed 's/^/     /' "$TMP/out" | grep -v 'arrest-record: reading\|arrest-record: interrupted$'
 }
+check() { run_check FAIL "$@"; }
+known() { run_check KNOWN "$@"; }
 scenario_once() { # scenario_once SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
     seed=$1
     amin=$2
@@ -37,21 +46,6 @@ scenario_once() { # scenario_once SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
         "$REC" --scan 2000 --step-log "$TMP/steps" --lqi -o "$TMP/t.csv"
 }
 scenario() { scenario_once "$@"; }
-# known NAME COMMAND...: a check of a known defect (docs/record.md, "Known limits"): reported as
-# KNOWN when it fails, as ok when it passes; not counted as a failure.
-known=0
-known() {
-    name=$1
-    shift
-    if "$@" > "$TMP/out" 2>&1; then
-        pass=$((pass + 1))
-        echo "ok   $name"
-    else
-        known=$((known + 1))
-        echo "KNOWN $name"
-    fi
-    sed 's/^/     /' "$TMP/out" | grep -v 'arrest-record: reading\|arrest-record: interrupted$'
-}
 check "clean line: every row within 1 bin" scenario 1 0
 # Known defect: with frames lost and damaged, a few records that came ~67 ms late through a
 # retransmission land 4 bins off (2 of ~820 rows, in 3 of 5 runs), beyond the clock estimate's
