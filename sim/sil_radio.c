@@ -53,6 +53,11 @@ static void r_deliver(void *u, const uint8_t *payload, uint16_t len)
     } else if (m.id == ARREST_MSG_CONFIG && m.u.config.op == ARREST_CONFIG_ANSWER) {
         r->config = m.u.config;
         r->config_answers++;
+    } else if (m.id == ARREST_MSG_STATUS && m.u.status.source == ARREST_STATUS_SRC_COUNTER &&
+               m.u.status.state < (uint8_t)ARREST_CTR_COUNT) {
+        r->ctl_counter[m.u.status.state] = m.u.status.value;
+        r->ctl_counter_seen |= 1u << m.u.status.state;
+        r->ctl_reports++;
     } else if (m.id == ARREST_MSG_TIME_REQ) {
         /* a newer probe replaces an answer not yet sent */
         r->time_resp.seq = m.u.time_req.seq;

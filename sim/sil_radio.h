@@ -4,7 +4,7 @@
  * Each received beacon becomes an RSSI record (the radio's clock, a sample counter, the sweep id
  * between SWEEP_START and SWEEP_STOP) in a bounded queue (drop and count when full); a TIME_REQ
  * is answered with TIME_RESP stamped by the radio's clock, before any queued record; after a
- * (re)start it says STATUS "started". Its clock starts at `clock0_ms` and restarts from it on
+ * (re)start it says STATUS "started". It keeps the controller's STATUS counter reports. Its clock starts at `clock0_ms` and restarts from it on
  * sil_radio_reset().
  */
 #ifndef ARREST_SIM_SIL_RADIO_H
@@ -47,6 +47,10 @@ typedef struct {
     uint32_t resets;
     arrest_msg_config_t config;  /**< the last CONFIG answer heard */
     uint32_t config_answers;
+    /** the controller's counters as its last STATUS counter reports gave them (by id) */
+    uint32_t ctl_counter[ARREST_CTR_COUNT];
+    uint32_t ctl_counter_seen;   /**< bit id: that counter was reported */
+    uint32_t ctl_reports;        /**< counter reports heard */
 } sil_radio_t;
 
 /** @brief Start (power on): empty queue, new link, STATUS "started" pending. */

@@ -277,6 +277,88 @@ static void test_decode_rejects(void **state)
     }
 }
 
+/* Counter reports (STATUS source COUNTER): the bytes, the round robin, a refused send. */
+typedef struct {
+    arrest_msg_t got[8];
+    int n;
+    int refuse;
+} ctr_sink_t;
+
+static arrest_err_t ctr_send(void *user, const arrest_msg_t *m)
+{
+    ctr_sink_t *k = user;
+    if (k->refuse) {
+        return ARREST_ERR_STATE;
+    }
+    k->got[k->n++] = *m;
+    return ARREST_OK;
+}
+
+static void test_counter_report(void **state)
+{
+    /* bins_missing (13) = 27: STATUS, source 6, state 13, err 0, value 27 */
+    const uint8_t expect[12] = { 0x01, 0x07, 0x06, 0x0D, 0x00, 0x00, 0x00, 0x00,
+                                 0x1B, 0x00, 0x00, 0x00 };
+    arrest_counter_t ctr[3] = { { ARREST_CTR_BINS_MISSING, 27u },
+                                { ARREST_CTR_LOG_DROPS, 5u },
+                                { ARREST_CTR_INDEX_DRIFT, 1u } };
+    arrest_counter_report_t rep;
+    ctr_sink_t k;
+    uint8_t buf[ARREST_PROTO_MAX];
+    (void)state;
+    memset(&k, 0, sizeof(k));
+    assert_int_equal(arrest_counter_report_init(&rep, 0u), ARREST_ERR_PARAM);
+    assert_int_equal(arrest_counter_report_init(NULL, 100u), ARREST_ERR_NULL);
+    assert_int_equal(arrest_counter_report_init(&rep, 100u), ARREST_OK);
+    assert_int_equal(arrest_counter_report_poll(&rep, 0u, ctr, 0u, ctr_send, &k),
+                     ARREST_ERR_PARAM);
+    assert_int_equal(arrest_counter_report_poll(&rep, 0u, NULL, 3u, ctr_send, &k),
+                     ARREST_ERR_NULL);
+    /* the clock near its wrap: intervals are unsigned differences */
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u, ctr, 3u, ctr_send, &k), 1);
+    assert_int_equal(arrest_proto_encode(&k.got[0], buf, sizeof(buf)), 12);
+    assert_memory_equal(buf, expect, sizeof(expect));
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 99u, ctr, 3u, ctr_send, &k),
+                     0);
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 100u, ctr, 3u, ctr_send, &k),
+                     1);
+    assert_int_equal(k.got[1].u.status.state, ARREST_CTR_LOG_DROPS);
+    assert_int_equal(k.got[1].u.status.value, 5u);
+    /* refused: the same counter at the next poll, not the one after */
+    k.refuse = 1;
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 200u, ctr, 3u, ctr_send, &k),
+                     0);
+    k.refuse = 0;
+    ctr[2].value = 0u;
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 201u, ctr, 3u, ctr_send, &k),
+                     1);
+    assert_int_equal(k.got[2].u.status.state, ARREST_CTR_INDEX_DRIFT);
+    assert_int_equal(k.got[2].u.status.value, 0u);
+    /* after a stall one report, not a burst; then round again to the first */
+    ctr[0].value = 28u;
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 2000u, ctr, 3u, ctr_send, &k),
+                     1);
+    assert_int_equal(arrest_counter_report_poll(&rep, 0xFFFFFFF0u + 2001u, ctr, 3u, ctr_send, &k),
+                     0);
+    assert_int_equal(k.got[3].u.status.state, ARREST_CTR_BINS_MISSING);
+    assert_int_equal(k.got[3].u.status.value, 28u);
+    assert_int_equal(k.n, 4);
+    assert_int_equal(rep.sent, 4u);
+    /* every id has its own name */
+    {
+        uint8_t i, j;
+        assert_null(arrest_counter_name(0u));
+        assert_null(arrest_counter_name((uint8_t)ARREST_CTR_COUNT));
+        for (i = 1u; i < (uint8_t)ARREST_CTR_COUNT; i++) {
+            assert_non_null(arrest_counter_name(i));
+            for (j = 1u; j < i; j++) {
+                assert_string_not_equal(arrest_counter_name(i), arrest_counter_name(j));
+            }
+        }
+        assert_string_equal(arrest_counter_name(ARREST_CTR_BINS_MISSING), "bins_missing");
+    }
+}
+
 static void test_encode_rejects(void **state)
 {
     arrest_msg_t m;
@@ -310,6 +392,7 @@ int main(void)
         cmocka_unit_test(test_config_bytes),
         cmocka_unit_test(test_decode_rejects),
         cmocka_unit_test(test_encode_rejects),
+        cmocka_unit_test(test_counter_report),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -96,6 +96,8 @@ typedef struct {
     unsigned long long records, rows, skipped, malformed, unknown, late, unplaced, other,
         clock_back, id_jumps;
     int warned_version;
+    uint32_t mcu_ctr[ARREST_CTR_COUNT]; /* the MCU's STATUS counter reports: the last value */
+    uint32_t mcu_seen;                  /* bit id: that counter was reported */
 
     /* the sweep */
     int have_sweep;
@@ -220,6 +222,18 @@ static void snapshot(const rec_t *r, counts_t *c)
     c->id_jumps = r->id_jumps;
 }
 
+/* The MCU's own counters, as its last STATUS counter reports gave them (not per interval). */
+static void print_mcu_counters(const rec_t *r)
+{
+    uint8_t id;
+    for (id = 1u; id < (uint8_t)ARREST_CTR_COUNT; id++) {
+        if ((r->mcu_seen >> id) & 1u) {
+            fprintf(stderr, " mcu_%s=%lu", arrest_counter_name(id),
+                    (unsigned long)r->mcu_ctr[id]);
+        }
+    }
+}
+
 static void print_counts(const char *what, double secs, const counts_t *c, const counts_t *base,
                          const rec_t *r)
 {
@@ -252,6 +266,7 @@ static void print_counts(const char *what, double secs, const counts_t *c, const
                 "clock_err_max_ms=%lu", r->rs.timed, r->rs.untimed, r->rs.refused, r->rs.probes,
                 r->rs.answers, (unsigned long)r->rs.err_max_ms);
     }
+    print_mcu_counters(r);
     fputc('\n', stderr);
 }
 
@@ -556,6 +571,14 @@ static void on_payload(void *user, const uint8_t *p, uint16_t len)
         } else {
             r->other++;
         }
+        break;
+    case ARREST_MSG_STATUS:
+        if (m.u.status.source == ARREST_STATUS_SRC_COUNTER &&
+            arrest_counter_name(m.u.status.state) != NULL) {
+            r->mcu_ctr[m.u.status.state] = m.u.status.value;
+            r->mcu_seen |= 1u << m.u.status.state;
+        }
+        r->other++;
         break;
     default: r->other++; break;
     }

@@ -64,6 +64,7 @@
 
 #include "arrest/hdlc.h"
 #include "arrest/platform.h"
+#include "arrest/proto.h"
 #include "arrest/types.h"
 
 #ifndef ARREST_LINK_RTO_MS
@@ -220,6 +221,18 @@ arrest_err_t arrest_link_poll(arrest_link_t *link);
 
 /** @brief 1 while a frame awaits its ACK (arrest_link_send() would return ARREST_ERR_STATE). */
 int arrest_link_busy(const arrest_link_t *link);
+
+/** How many counters arrest_link_counters() gives. */
+#define ARREST_LINK_COUNTERS 5u
+
+/**
+ * @brief The link's counters for a STATUS counter report (arrest/proto.h): uart_tx_drops
+ *        (tx_uart_errors), link_tx_dropped, link_tx_retries, link_rx_lost and link_rx_errors
+ *        (the decoder's FCS errors, runts, aborts, other addresses and overlong frames).
+ * @param[out] out ARREST_LINK_COUNTERS entries
+ * @return ARREST_LINK_COUNTERS, or 0 when link or out is NULL
+ */
+size_t arrest_link_counters(const arrest_link_t *link, arrest_counter_t *out);
 
 #ifdef __cplusplus
 }

@@ -122,6 +122,40 @@ typedef struct {
 #define ARREST_STATUS_SRC_RANGING 3u
 #define ARREST_STATUS_SRC_MOVE 4u
 #define ARREST_STATUS_SRC_APP 5u
+/** A counter report: `state` is the counter's id (arrest_counter_id_t), `err` 0, `value` the
+ *  count since the sender booted (wrapping at 2^32; a flag: 0 or 1). The layout of STATUS is
+ *  unchanged (protocol version 1): a receiver that does not know this source reads it as any
+ *  other STATUS. */
+#define ARREST_STATUS_SRC_COUNTER 6u
+
+/** The counters an MCU reports in STATUS (source ARREST_STATUS_SRC_COUNTER): every place
+ *  where it drops or refuses something, and the antenna's index drift flag. An MCU reports
+ *  those it has (docs/firmware.md, "Counters in STATUS"). */
+typedef enum {
+    ARREST_CTR_LOG_DROPS = 1,         /**< log lines dropped: the console buffer was full */
+    ARREST_CTR_UART_RX_OVERRUNS = 2,  /**< bytes lost on reception: the receive buffer was full */
+    ARREST_CTR_IRQ_MSG_DROPS = 3,     /**< messages from interrupts lost: the queue was full */
+    ARREST_CTR_UART_TX_DROPS = 4,     /**< frames the UART's transmit buffer refused (link
+                                           tx_uart_errors; the link sends them again) */
+    ARREST_CTR_LINK_TX_DROPPED = 5,   /**< frames dropped after the link's retries */
+    ARREST_CTR_LINK_TX_RETRIES = 6,   /**< retransmissions */
+    ARREST_CTR_LINK_RX_LOST = 7,      /**< frames the peer dropped (gaps in its counters) */
+    ARREST_CTR_LINK_RX_ERRORS = 8,    /**< damaged frames: FCS, runt, abort, address, overlong */
+    ARREST_CTR_RECORD_DROPS = 9,      /**< RSSI records dropped: the record queue was full */
+    ARREST_CTR_BEACONS_NOT_LEADER = 10, /**< beacons from another source address, refused */
+    ARREST_CTR_BEACONS_DUPLICATE = 11,  /**< beacons with a sequence number seen before */
+    ARREST_CTR_BEACONS_LOST = 12,     /**< gaps in the Leader's beacon sequence numbers */
+    ARREST_CTR_BINS_MISSING = 13,     /**< scan bins marked missing (a late stepper) */
+    ARREST_CTR_INDEX_DRIFT = 14,      /**< flag: the index mark was last seen off position */
+    ARREST_CTR_INDEX_DRIFTS = 15,     /**< sightings of the index mark off position */
+    ARREST_CTR_RECORDS_REFUSED = 16,  /**< RSSI records the controller did not bin */
+    ARREST_CTR_BAD_MSGS = 17,         /**< messages refused (decoder, or the wrong direction) */
+    ARREST_CTR_COUNT = 18             /**< one past the last id */
+} arrest_counter_id_t;
+
+/** @brief The counter's name as host tools print it ("log_drops", ...), NULL for an unknown
+ *         id. */
+const char *arrest_counter_name(uint8_t id);
 
 /** TIME_REQ (6 payload bytes): sent by the controller; arrest/clock.h. */
 typedef struct {
@@ -172,6 +206,39 @@ typedef struct {
  *  Returning an error (e.g. ARREST_ERR_STATE while the link is busy) makes the caller try again
  *  on its next poll. */
 typedef arrest_err_t (*arrest_proto_send_t)(void *user, const arrest_msg_t *msg);
+
+/** One counter as an MCU reports it. */
+typedef struct {
+    uint8_t id;     /**< arrest_counter_id_t */
+    uint32_t value; /**< its value now */
+} arrest_counter_t;
+
+/** Round-robin counter reports: one STATUS every period_ms, the next counter each time. */
+typedef struct {
+    uint32_t period_ms; /**< between two reports */
+    uint32_t t_last_ms; /**< the last report */
+    uint32_t sent;      /**< reports sent */
+    uint8_t next;       /**< index of the next counter to report */
+    uint8_t started;    /**< 0 until the first report */
+} arrest_counter_report_t;
+
+/** @brief Reports every period_ms (the first at the first poll).
+ *  @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_PARAM (period 0) */
+arrest_err_t arrest_counter_report_init(arrest_counter_report_t *rep, uint32_t period_ms);
+
+/**
+ * @brief Send the next counter's STATUS when a report is due. A refused send (the link busy) is
+ *        tried again at the next poll, with the same counter.
+ * @param rep  the reporter
+ * @param now_ms the sender's clock
+ * @param ctr  the counters, n of them (their values now)
+ * @param send how to send (e.g. arrest_proto_encode + arrest_link_send)
+ * @return 1 when one was sent, 0 when none was due or the send was refused; ARREST_ERR_NULL;
+ *         ARREST_ERR_PARAM (n 0 or above 255)
+ */
+arrest_err_t arrest_counter_report_poll(arrest_counter_report_t *rep, uint32_t now_ms,
+                                        const arrest_counter_t *ctr, size_t n,
+                                        arrest_proto_send_t send, void *user);
 
 /**
  * @brief Encoded length of a message id, header included.

@@ -91,6 +91,7 @@ typedef struct {
     uint32_t t_step_ms;      /**< when the last step was made */
     uint32_t skipped;        /**< bins of this sweep the antenna passed late, without their dwell
                                   (max_step_hz set): marked missing, their records refused */
+    uint32_t skipped_total;  /**< bins marked missing since arrest_scan_init() */
     /** 1 bit per bin: skipped in this revolution */
     uint8_t skip[(ARREST_SWEEP_BINS + 7) / 8];
     /** angle history: when each step of this revolution was made, ms after t0_ms (saturates at

@@ -328,3 +328,23 @@ int arrest_link_busy(const arrest_link_t *link)
 {
     return (link != NULL && link->tx_busy) ? 1 : 0;
 }
+
+size_t arrest_link_counters(const arrest_link_t *link, arrest_counter_t *out)
+{
+    const arrest_hdlc_stats_t *d;
+    if (link == NULL || out == NULL) {
+        return 0;
+    }
+    d = &link->dec.stats;
+    out[0].id = (uint8_t)ARREST_CTR_UART_TX_DROPS;
+    out[0].value = link->stats.tx_uart_errors;
+    out[1].id = (uint8_t)ARREST_CTR_LINK_TX_DROPPED;
+    out[1].value = link->stats.tx_dropped;
+    out[2].id = (uint8_t)ARREST_CTR_LINK_TX_RETRIES;
+    out[2].value = link->stats.tx_retries;
+    out[3].id = (uint8_t)ARREST_CTR_LINK_RX_LOST;
+    out[3].value = link->stats.rx_lost;
+    out[4].id = (uint8_t)ARREST_CTR_LINK_RX_ERRORS;
+    out[4].value = d->fcs_errors + d->runts + d->aborts + d->bad_address + d->overlong;
+    return ARREST_LINK_COUNTERS;
+}

@@ -302,3 +302,77 @@ arrest_err_t arrest_proto_decode(const uint8_t *buf, size_t len, arrest_msg_t *m
     }
     return ARREST_OK;
 }
+
+/* ------------------------------------------------------------------ counter reports */
+
+const char *arrest_counter_name(uint8_t id)
+{
+    static const char *const names[ARREST_CTR_COUNT] = {
+        NULL,
+        "log_drops",
+        "uart_rx_overruns",
+        "irq_msg_drops",
+        "uart_tx_drops",
+        "link_tx_dropped",
+        "link_tx_retries",
+        "link_rx_lost",
+        "link_rx_errors",
+        "record_drops",
+        "beacons_not_leader",
+        "beacons_duplicate",
+        "beacons_lost",
+        "bins_missing",
+        "index_drift",
+        "index_drifts",
+        "records_refused",
+        "bad_msgs",
+    };
+    return id < (uint8_t)ARREST_CTR_COUNT ? names[id] : NULL;
+}
+
+arrest_err_t arrest_counter_report_init(arrest_counter_report_t *rep, uint32_t period_ms)
+{
+    if (rep == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    memset(rep, 0, sizeof(*rep));
+    if (period_ms == 0u) {
+        return ARREST_ERR_PARAM;
+    }
+    rep->period_ms = period_ms;
+    return ARREST_OK;
+}
+
+arrest_err_t arrest_counter_report_poll(arrest_counter_report_t *rep, uint32_t now_ms,
+                                        const arrest_counter_t *ctr, size_t n,
+                                        arrest_proto_send_t send, void *user)
+{
+    arrest_msg_t m;
+    const arrest_counter_t *c;
+    if (rep == NULL || ctr == NULL || send == NULL) {
+        return ARREST_ERR_NULL;
+    }
+    if (n == 0u || n > 255u || rep->period_ms == 0u) {
+        return ARREST_ERR_PARAM;
+    }
+    if (rep->started && (uint32_t)(now_ms - rep->t_last_ms) < rep->period_ms) {
+        return 0;
+    }
+    if (rep->next >= n) {
+        rep->next = 0;
+    }
+    c = &ctr[rep->next];
+    memset(&m, 0, sizeof(m));
+    m.id = (uint8_t)ARREST_MSG_STATUS;
+    m.u.status.source = ARREST_STATUS_SRC_COUNTER;
+    m.u.status.state = c->id;
+    m.u.status.value = c->value;
+    if (send(user, &m) != ARREST_OK) {
+        return 0; /* the same counter at the next poll */
+    }
+    rep->next = (uint8_t)((rep->next + 1u) % n);
+    rep->t_last_ms = now_ms; /* not += period: no burst of reports after a stall */
+    rep->started = 1;
+    rep->sent++;
+    return 1;
+}

@@ -119,6 +119,7 @@ static void check_dwell(arrest_scan_t *scan, uint32_t k)
     b = bin_of_step(scan, k);
     scan->skip[b / 8u] = (uint8_t)(scan->skip[b / 8u] | (1u << (b % 8u)));
     scan->skipped++;
+    scan->skipped_total++;
     if (scan->sweep != NULL && scan->sweep->count[b] > 0u) {
         scan->sweep->n_samples -= scan->sweep->count[b];
         scan->sweep->n_valid--;

@@ -83,6 +83,7 @@ static FILE *out, *expect_fp;
 static struct {
     unsigned long frames, records, rows, crc, framing, noise, duplicates, lost, gaps, skipped,
         malformed, unknown, late, unplaced, other, acks, data_frames;
+    int counters; /* the MCU's STATUS counter reports were sent (--faults) */
 } want;
 
 /* receiver model: frame counters (arrest/link.h) of delivered frames */
@@ -555,6 +556,21 @@ int main(int argc, char **argv)
             m.u.status.value = 3;
             send_msg(&m, P_CLEAN);
             want.other++;
+            /* the radio's counter reports: record_drops 17, then 19 (the last value counts),
+             * index_drift 1 */
+            memset(&m, 0, sizeof(m));
+            m.id = ARREST_MSG_STATUS;
+            m.u.status.source = ARREST_STATUS_SRC_COUNTER;
+            m.u.status.state = ARREST_CTR_RECORD_DROPS;
+            m.u.status.value = 17;
+            send_msg(&m, P_CLEAN);
+            m.u.status.value = 19;
+            send_msg(&m, P_CLEAN);
+            m.u.status.state = ARREST_CTR_INDEX_DRIFT;
+            m.u.status.value = 1;
+            send_msg(&m, P_CLEAN);
+            want.other += 3;
+            want.counters = 1;
             memset(&m, 0, sizeof(m));
             m.id = ARREST_MSG_RANGE_RESULT;
             m.u.range_result.req_id = 9;
@@ -693,6 +709,9 @@ int main(int argc, char **argv)
                 want.frames, want.records, want.rows, want.crc, want.framing, want.noise,
                 want.duplicates, want.lost, want.gaps, want.skipped, want.malformed, want.unknown,
                 want.late, want.unplaced, want.other, want.acks, want.data_frames);
+        if (want.counters) {
+            fprintf(c, "mcu_record_drops=19\nmcu_index_drift=1\n");
+        }
         fclose(c);
     }
     return 0;

@@ -99,6 +99,7 @@ static int fault_link_cut(const sil_params_t *p, uint64_t seed, int log)
     uint32_t t_cut;
     uint32_t t_off;
     uint32_t d0;
+    uint32_t heard;
     int moved;
     int ok;
     if (f == NULL || fx_init(f, p, seed, log) != 0) {
@@ -118,13 +119,16 @@ static int fault_link_cut(const sil_params_t *p, uint64_t seed, int log)
     d0 = g->st.decisions;
     sil_rig_run(g, d0 + 2u, 30000u);
     ok = ok && g->st.decisions == d0 + 2u && g->st.n_valid[d0 + 1u] >= ARREST_SWEEP_BINS / 2u;
+    /* the frames the controller dropped while the line was dead, in its STATUS reports */
+    heard = g->radio.ctl_counter[ARREST_CTR_LINK_TX_DROPPED];
+    ok = ok && heard >= 1u && heard <= g->ctl.link.stats.tx_dropped;
     printf("{\"fault\": \"link-cut\", \"seed\": %llu, \"cut_at_ms\": %u, \"motors_off_after_ms\": "
            "%u, \"limit_ms\": 300, \"link_stops\": %u, \"moved_while_cut\": %s, "
-           "\"samples_2nd_period_after\": %u, \"passed\": %s}\n",
+           "\"samples_2nd_period_after\": %u, \"link_tx_dropped_in_status\": %u, \"passed\": %s}\n",
            (unsigned long long)seed, (unsigned)t_cut, (unsigned)(t_off - t_cut),
            (unsigned)g->ctl.cycle.link_stops, moved ? "true" : "false",
            (unsigned)(g->st.decisions >= d0 + 2u ? g->st.n_valid[d0 + 1u] : 0u),
-           ok ? "true" : "false");
+           (unsigned)heard, ok ? "true" : "false");
     fx_free(f);
     free(f);
     return ok ? 0 : 1;
@@ -235,7 +239,8 @@ static int fault_radio_reset(const sil_params_t *p, uint64_t seed, int log)
  * passed late are marked missing and empty in the decided sweep. Without the limit the steps
  * due go out in one burst (the check can fail). */
 static int late_once(const sil_params_t *p, uint64_t seed, int log, uint32_t max_hz,
-                     uint32_t *burst, uint32_t *gap, uint32_t *skipped, int *empty_ok)
+                     uint32_t *burst, uint32_t *gap, uint32_t *skipped, int *empty_ok,
+                     int *reported_ok)
 {
     fx_t *f = calloc(1, sizeof(*f));
     sil_rig_t *g;
@@ -267,6 +272,13 @@ static int late_once(const sil_params_t *p, uint64_t seed, int log, uint32_t max
         }
     }
     ok = ok && g->st.decisions == d0 + 1u && g->st.wdt_resets == 0u;
+    /* the missing bins reach the radio MCU in the controller's STATUS counter reports (one
+     * counter every 100 ms: the whole set within ~1.2 s) */
+    sil_rig_run(g, UINT32_MAX, 2000u);
+    *reported_ok = (g->radio.ctl_counter_seen >> ARREST_CTR_BINS_MISSING) & 1u &&
+                   g->radio.ctl_counter[ARREST_CTR_BINS_MISSING] ==
+                       g->ctl.cycle.scan.skipped_total &&
+                   g->ctl.cycle.scan.skipped_total >= *skipped;
     fx_free(f);
     free(f);
     return ok ? 0 : -1;
@@ -278,28 +290,31 @@ static int fault_late_stepper(const sil_params_t *p, uint64_t seed, int log)
     uint32_t burst = 0, gap = 0, skipped = 0, burst0 = 0, gap0 = 0, skipped0 = 0;
     uint32_t burst1 = 0, gap1 = 0, skipped1 = 0;
     int empty = 0, empty0 = 0, empty1 = 0;
+    int rep = 0, rep0 = 0, rep1 = 0;
     int ok;
     /* the prototype's 2 s revolution (10 ms per step): the limit lets the scan catch up, the
      * bins it passes in under half a slot are missing */
     q.scan_ms = 2000u;
     q.rotate_ms = 2000u;
     q.translate_ms = 2000u;
-    ok = late_once(&q, seed, log, 400u, &burst, &gap, &skipped, &empty) == 0 && burst == 1u &&
-         gap >= 1000u / 400u && skipped >= 20u && empty;
-    ok = late_once(&q, seed, log, 0u, &burst0, &gap0, &skipped0, &empty0) == 0 && burst0 > 1u &&
-         ok;
+    ok = late_once(&q, seed, log, 400u, &burst, &gap, &skipped, &empty, &rep) == 0 &&
+         burst == 1u && gap >= 1000u / 400u && skipped >= 20u && empty && rep;
+    ok = late_once(&q, seed, log, 0u, &burst0, &gap0, &skipped0, &empty0, &rep0) == 0 &&
+         burst0 > 1u && ok;
     /* the study's 600 ms revolution (3 ms per step, 333 steps/s): 400 steps/s cannot catch up
      * at 1 ms polls, the revolution ends late instead, still without a burst */
-    ok = late_once(p, seed, log, 400u, &burst1, &gap1, &skipped1, &empty1) == 0 &&
-         burst1 == 1u && gap1 >= 1000u / 400u && empty1 && ok;
+    ok = late_once(p, seed, log, 400u, &burst1, &gap1, &skipped1, &empty1, &rep1) == 0 &&
+         burst1 == 1u && gap1 >= 1000u / 400u && empty1 && rep1 && ok;
     printf("{\"fault\": \"late-stepper\", \"seed\": %llu, \"late_ms\": 200, \"max_step_hz\": 400, "
            "\"scan_2000ms\": {\"max_steps_per_ms\": %u, \"min_step_gap_ms\": %u, "
-           "\"bins_missing\": %u, \"missing_bins_empty\": %s, "
+           "\"bins_missing\": %u, \"missing_bins_empty\": %s, \"in_status\": %s, "
            "\"without_limit_max_steps_per_ms\": %u}, \"scan_%ums\": {\"max_steps_per_ms\": %u, "
-           "\"min_step_gap_ms\": %u, \"bins_missing\": %u}, \"passed\": %s}\n",
+           "\"min_step_gap_ms\": %u, \"bins_missing\": %u, \"in_status\": %s}, "
+           "\"passed\": %s}\n",
            (unsigned long long)seed, (unsigned)burst, (unsigned)gap, (unsigned)skipped,
-           empty ? "true" : "false", (unsigned)burst0, (unsigned)p->scan_ms, (unsigned)burst1,
-           (unsigned)gap1, (unsigned)skipped1, ok ? "true" : "false");
+           empty ? "true" : "false", rep ? "true" : "false", (unsigned)burst0,
+           (unsigned)p->scan_ms, (unsigned)burst1, (unsigned)gap1, (unsigned)skipped1,
+           rep1 ? "true" : "false", ok ? "true" : "false");
     return ok ? 0 : 1;
 }
 
@@ -425,6 +440,7 @@ static int fault_step_loss(const sil_params_t *p, uint64_t seed, int log)
     fx_t *f = calloc(1, sizeof(*f));
     sil_rig_t *g;
     uint32_t seen0, drifts0, d0;
+    int flag_heard;
     int ok;
     if (f == NULL || fx_init(f, p, seed, log) != 0) {
         free(f);
@@ -440,12 +456,19 @@ static int fault_step_loss(const sil_params_t *p, uint64_t seed, int log)
     sil_rig_run(g, d0 + 2u, 20000u);
     ok = ok && g->ctl.antenna.index_drift == 1u && g->ctl.antenna.index_drifts >= 1u &&
          (g->ctl.antenna.index_offset == 3 || g->ctl.antenna.index_offset == -3);
+    /* the flag reaches the radio MCU in the controller's STATUS counter reports */
+    sil_rig_run(g, UINT32_MAX, 2000u);
+    flag_heard = ((g->radio.ctl_counter_seen >> ARREST_CTR_INDEX_DRIFT) & 1u) != 0u &&
+                 g->radio.ctl_counter[ARREST_CTR_INDEX_DRIFT] == 1u &&
+                 g->radio.ctl_counter[ARREST_CTR_INDEX_DRIFTS] >= 1u &&
+                 g->radio.ctl_counter[ARREST_CTR_INDEX_DRIFTS] <= g->ctl.antenna.index_drifts;
+    ok = ok && flag_heard;
     printf("{\"fault\": \"step-loss\", \"seed\": %llu, \"sightings_before\": %u, "
            "\"drifts_before\": %u, \"lost_steps\": 3, \"drift_flag\": %u, \"offset_bins\": %d, "
-           "\"passed\": %s}\n",
+           "\"flag_in_status\": %s, \"passed\": %s}\n",
            (unsigned long long)seed, (unsigned)seen0, (unsigned)drifts0,
            (unsigned)g->ctl.antenna.index_drift, (int)g->ctl.antenna.index_offset,
-           ok ? "true" : "false");
+           flag_heard ? "true" : "false", ok ? "true" : "false");
     fx_free(f);
     free(f);
     return ok ? 0 : 1;

@@ -185,6 +185,12 @@ static int h_index(void *u)
     return sil_world_index(&g->world);
 }
 
+static uint32_t h_rx_overruns(void *u)
+{
+    const sil_rig_t *g = u;
+    return g->c_rx.drops;
+}
+
 static void h_log(void *u, const char *line)
 {
     sil_rig_t *g = u;
@@ -273,7 +279,7 @@ int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t
     sil_world_config_t wc;
     const ctl_hal_t hal = { NULL, h_now, h_delay, h_read, h_write, h_pwm, h_gpio, h_sonar,
                             h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write,
-                            NULL, h_index };
+                            NULL, h_index, h_rx_overruns };
     FILE *log = g->log;
     uint8_t flash[sizeof(g->flash)];
     memcpy(flash, g->flash, sizeof(flash)); /* the flash survives: the caller may preset it */

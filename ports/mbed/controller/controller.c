@@ -448,6 +448,7 @@ arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
         return fail(c, "cycle start", err);
     }
     c->t_beat_ms = hal->now_ms(hal->user);
+    (void)arrest_counter_report_init(&c->counters, CTL_COUNTER_MS);
     /* started only once everything is up: an init failure stays in ctl_fail_tick() */
     if (c->set.watchdog_ms > 0u && hal->watchdog_start != NULL) {
         hal->watchdog_start(hal->user, c->set.watchdog_ms);
@@ -463,6 +464,40 @@ void ctl_fail_tick(ctl_t *c)
 }
 
 /* ------------------------------------------------------------------ the loop */
+
+/* The drop counters reported in STATUS, their values now; returns how many. */
+static size_t counters_now(const ctl_t *c, arrest_counter_t *ctr)
+{
+    const ctl_hal_t *h = c->hal;
+    size_t n = arrest_link_counters(&c->link, ctr);
+    ctr[n].id = (uint8_t)ARREST_CTR_LOG_DROPS;
+    ctr[n++].value = h->log_dropped != NULL ? h->log_dropped(h->user) : 0u;
+    if (h->rx_overruns != NULL) {
+        ctr[n].id = (uint8_t)ARREST_CTR_UART_RX_OVERRUNS;
+        ctr[n++].value = h->rx_overruns(h->user);
+    }
+    ctr[n].id = (uint8_t)ARREST_CTR_BINS_MISSING;
+    ctr[n++].value = c->cycle.scan.skipped_total;
+    ctr[n].id = (uint8_t)ARREST_CTR_RECORDS_REFUSED;
+    ctr[n++].value = c->records_refused;
+    ctr[n].id = (uint8_t)ARREST_CTR_BAD_MSGS;
+    ctr[n++].value = c->bad_msgs;
+    if (c->plat.index_read != NULL) {
+        ctr[n].id = (uint8_t)ARREST_CTR_INDEX_DRIFT;
+        ctr[n++].value = c->antenna.index_drift;
+        ctr[n].id = (uint8_t)ARREST_CTR_INDEX_DRIFTS;
+        ctr[n++].value = c->antenna.index_drifts;
+    }
+    return n;
+}
+
+static CTL_NOINLINE void report_counters(ctl_t *c)
+{
+    arrest_counter_t ctr[ARREST_CTR_COUNT];
+    size_t n = counters_now(c, ctr);
+    (void)arrest_counter_report_poll(&c->counters, c->hal->now_ms(c->hal->user), ctr, n,
+                                     send_msg, c);
+}
 
 static int run_cycle(ctl_t *c)
 {
@@ -517,6 +552,7 @@ int ctl_step(ctl_t *c)
         c->config_pending = send_msg(c, &c->config_answer) != ARREST_OK;
     }
     decided = run_cycle(c);
+    report_counters(c);
     if (h->now_ms(h->user) - c->t_beat_ms >= BEAT_MS) {
         c->t_beat_ms += BEAT_MS;
         c->led_heartbeat = (uint8_t)!c->led_heartbeat;

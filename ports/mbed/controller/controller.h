@@ -64,7 +64,12 @@ typedef struct {
     uint32_t (*log_dropped)(void *user);
     /** the antenna platform's index sensor, 1 at the mark (straight ahead); optional */
     int (*index_read)(void *user);
+    /** bytes from the radio MCU the port lost (its receive buffer was full); optional */
+    uint32_t (*rx_overruns)(void *user);
 } ctl_hal_t;
+
+/** One drop counter in STATUS every this many ms (docs/firmware.md, "Counters in STATUS"). */
+#define CTL_COUNTER_MS 100u
 
 /** What a build or a test chooses. ctl_settings_default() gives the prototype's values. */
 typedef struct {
@@ -117,6 +122,7 @@ typedef struct {
     arrest_msg_t config_answer; /**< a CONFIG answer the busy link did not take yet */
     uint8_t config_pending;
     uint32_t config_requests; /**< CONFIG get/set requests served */
+    arrest_counter_report_t counters; /**< the drop counters, in STATUS to the radio MCU */
 } ctl_t;
 
 /** @brief The prototype's settings (the values of ports/mbed/controller/mbed_app.json). */
@@ -134,7 +140,7 @@ arrest_err_t ctl_init(ctl_t *c, const ctl_hal_t *hal, const ctl_settings_t *set)
 
 /**
  * @brief One pass of the main loop: watchdog kick, serial input, link timer, cycle or ranging
- *        sweep, heartbeat LED. Call it every millisecond (one antenna step slot is >= 5 ms).
+ *        sweep, a counter report (one STATUS every CTL_COUNTER_MS), heartbeat LED. Call it every millisecond (one antenna step slot is >= 5 ms).
  * @return 1 when a decision was made in this pass, else 0
  */
 int ctl_step(ctl_t *c);

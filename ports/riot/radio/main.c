@@ -84,6 +84,11 @@
 #ifndef ARREST_RADIO_WDT_MS
 #define ARREST_RADIO_WDT_MS 250
 #endif
+/** One drop counter in a STATUS report every this many ms (docs/firmware.md, "Counters in
+ *  STATUS"): the whole set about once a second. */
+#ifndef ARREST_RADIO_COUNTER_MS
+#define ARREST_RADIO_COUNTER_MS 100
+#endif
 /** Records stay tagged this long past a sweep's duration when its SWEEP_STOP never comes. */
 #define SWEEP_GRACE_MS 500u
 
@@ -133,6 +138,8 @@ typedef struct {
     uint32_t range_results;
     uint32_t rf_captures;
     uint32_t pings;
+    uint32_t peer_reports; /* the controller's STATUS counter reports (not forwarded) */
+    arrest_counter_report_t counters;
 } radio_t;
 
 static radio_t app;
@@ -141,6 +148,7 @@ static msg_t main_queue[MAIN_QUEUE];
 static uint8_t uart_buf[UART_RX_BUF];
 static tsrb_t uart_rb = TSRB_INIT(uart_buf);
 static volatile uint32_t uart_overruns;
+static volatile uint32_t irq_msg_drops; /* msg_send_int() found the main queue full */
 static volatile uint8_t uart_notified;
 
 /* ------------------------------------------------------------------ platform callbacks */
@@ -192,7 +200,9 @@ static void uart_rx_cb(void *arg, uint8_t byte)
         msg_t m;
         m.type = MSG_UART_RX;
         uart_notified = 1;
-        msg_send_int(&m, main_pid); /* when the queue is full, the next poll drains anyway */
+        if (msg_send_int(&m, main_pid) != 1) {
+            irq_msg_drops++; /* the main loop's next pass (<= 2 ms) drains the bytes anyway */
+        }
     }
 }
 
@@ -203,7 +213,9 @@ static void ultrasound_cb(void *arg)
     (void)arg;
     m.type = MSG_ULTRASOUND;
     m.content.value = ztimer_now(ZTIMER_USEC);
-    msg_send_int(&m, main_pid);
+    if (msg_send_int(&m, main_pid) != 1) {
+        irq_msg_drops++; /* the ping's time is lost: the exchange ends NO_PING */
+    }
 }
 #endif
 
@@ -255,6 +267,31 @@ static void queue_record(radio_t *r, const gnrc_netif_hdr_t *hdr, uint16_t seq)
     r->queued++;
 }
 
+/* The drop counters, one STATUS report at a time (after a pending TIME_RESP, before records). */
+static void report_counters(radio_t *r)
+{
+    arrest_counter_t c[ARREST_LINK_COUNTERS + 8u];
+    size_t n = arrest_link_counters(&r->link, c);
+    c[n].id = (uint8_t)ARREST_CTR_UART_RX_OVERRUNS;
+    c[n++].value = uart_overruns;
+    c[n].id = (uint8_t)ARREST_CTR_IRQ_MSG_DROPS;
+    c[n++].value = irq_msg_drops;
+    c[n].id = (uint8_t)ARREST_CTR_RECORD_DROPS;
+    c[n++].value = r->queue_drops;
+    c[n].id = (uint8_t)ARREST_CTR_BEACONS_NOT_LEADER;
+    c[n++].value = r->not_leader;
+    c[n].id = (uint8_t)ARREST_CTR_BEACONS_DUPLICATE;
+    c[n++].value = r->replays;
+    c[n].id = (uint8_t)ARREST_CTR_BEACONS_LOST;
+    c[n++].value = r->beacon_gaps;
+    c[n].id = (uint8_t)ARREST_CTR_BAD_MSGS;
+    c[n++].value = r->bad_msgs;
+    if (!arrest_link_busy(&r->link)) {
+        (void)arrest_counter_report_poll(&r->counters, ztimer_now(ZTIMER_MSEC), c, n, send_msg,
+                                         r);
+    }
+}
+
 static void flush_records(radio_t *r)
 {
     /* a clock probe's answer before any record: its round trip bounds the clock estimate */
@@ -266,6 +303,9 @@ static void flush_records(radio_t *r)
         if (send_msg(r, &m) == ARREST_OK) {
             r->time_pending = 0;
         }
+    }
+    if (r->xchg.state != (uint8_t)ARREST_XCHG_REPORT) {
+        report_counters(r);
     }
     /* a finished exchange's RANGE_RESULT goes first (arrest_ranging_exchange_poll) */
     while (r->q_len > 0u && !arrest_link_busy(&r->link) &&
@@ -330,8 +370,11 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
             r->cfg_errors++;
         }
         break;
+    case ARREST_MSG_STATUS:
+        r->peer_reports++; /* the controller's counters: for a host tool in its place */
+        break;
     default:
-        r->bad_msgs++; /* RSSI, RANGE_RESULT, STATUS travel the other way */
+        r->bad_msgs++; /* RSSI, RANGE_RESULT travel the other way */
         break;
     }
 }
@@ -495,6 +538,9 @@ int main(void)
     }
     if (err == ARREST_OK) {
         err = arrest_ranging_exchange_init(&r->xchg, NULL, &r->plat, send_msg, r);
+    }
+    if (err == ARREST_OK) {
+        err = arrest_counter_report_init(&r->counters, ARREST_RADIO_COUNTER_MS);
     }
     if (err != ARREST_OK) {
         halt(arrest_strerror(err));

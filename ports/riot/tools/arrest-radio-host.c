@@ -225,6 +225,12 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
         break;
     case ARREST_MSG_STATUS:
         h->others++;
+        if (m.u.status.source == ARREST_STATUS_SRC_COUNTER &&
+            arrest_counter_name(m.u.status.state) != NULL) {
+            printf("# %" PRIu32 " COUNTER %s %" PRIu32 "\n", t,
+                   arrest_counter_name(m.u.status.state), m.u.status.value);
+            break;
+        }
         printf("# %" PRIu32 " STATUS source %u state %u err %" PRId32 " value %" PRIu32 "\n", t,
                (unsigned)m.u.status.source, (unsigned)m.u.status.state, m.u.status.err,
                m.u.status.value);
