@@ -25,98 +25,38 @@ static AVX2_FN __m256i loadu256(const void *p)
     return _mm256_loadu_si256((const __m256i *)p);
 }
 
-/* the 32-bit partial sums (<= 0, exact) widened into the 64-bit sums s[0], s[1] */
-static AVX2_FN void widen(__m256i acc, __m256i *s)
-{
-    s[0] = _mm256_add_epi64(s[0], _mm256_cvtepi32_epi64(_mm256_castsi256_si128(acc)));
-    s[1] = _mm256_add_epi64(s[1], _mm256_cvtepi32_epi64(_mm256_extracti128_si256(acc, 1)));
-}
+/* band_group(): x[0 .. 8 GROUP - 1] = base - 4 (the dot products of bearings b0 ..), eight
+ * bearings a 256-bit accumulator, GROUP of them */
+#define BG_NAME band_group
+#define BG_FN AVX2_FN
+#define BG_V __m256i
+#define BG_ACC GROUP
+#define BG_W 8
+#define BG_ZERO() _mm256_setzero_si256()
+#define BG_SET1(v) _mm256_set1_epi32(v)
+#define BG_MADD_ADD(acc, p, h) _mm256_add_epi32(acc, _mm256_madd_epi16(loadu256(p), h))
+#define BG_LO64(a) _mm256_cvtepi32_epi64(_mm256_castsi256_si128(a))
+#define BG_HI64(a) _mm256_cvtepi32_epi64(_mm256_extracti128_si256(a, 1))
+#define BG_ADD64(a, b) _mm256_add_epi64(a, b)
+#define BG_COST(base, s) _mm256_sub_epi64(_mm256_set1_epi64x((long long)(base)), _mm256_slli_epi64(s, 2))
+#define BG_STORE(p, v) _mm256_storeu_si256((__m256i *)(void *)(p), v)
+#include "aoa_band_group.h"
 
-/* x[0 .. 8 GROUP - 1] = base - 4 (the dot products of bearings b0 ..): tap pair t of bearing b
- * meets pr[b + lenp - 2 t]; the taps in chunks of cpair pairs, whose 32-bit sums cannot overflow */
-static AVX2_FN void band_group(const int32_t *pr, const int32_t *hp, uint32_t npair,
-                               uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
-                               uint64_t *x)
-{
-    __m256i s[2 * GROUP];
-    uint32_t k;
-    uint32_t p0;
-    for (k = 0; k < 2 * GROUP; k++) {
-        s[k] = _mm256_setzero_si256();
-    }
-    for (p0 = 0; p0 < npair; p0 += cpair) {
-        __m256i a0 = _mm256_setzero_si256();
-        __m256i a1 = a0;
-        __m256i a2 = a0;
-        __m256i a3 = a0;
-        __m256i a4 = a0;
-        uint32_t pend = npair - p0 < cpair ? npair : p0 + cpair;
-        uint32_t p;
-        for (p = p0; p < pend; p++) {
-            __m256i hv = _mm256_set1_epi32(hp[p]);
-            const int32_t *src = pr + b0 + lenp - 2 * p;
-            a0 = _mm256_add_epi32(a0, _mm256_madd_epi16(loadu256(src), hv));
-            a1 = _mm256_add_epi32(a1, _mm256_madd_epi16(loadu256(src + 8), hv));
-            a2 = _mm256_add_epi32(a2, _mm256_madd_epi16(loadu256(src + 16), hv));
-            a3 = _mm256_add_epi32(a3, _mm256_madd_epi16(loadu256(src + 24), hv));
-            a4 = _mm256_add_epi32(a4, _mm256_madd_epi16(loadu256(src + 32), hv));
-        }
-        widen(a0, &s[0]);
-        widen(a1, &s[2]);
-        widen(a2, &s[4]);
-        widen(a3, &s[6]);
-        widen(a4, &s[8]);
-    }
-    for (k = 0; k < 2 * GROUP; k++) {
-        __m256i c = _mm256_sub_epi64(_mm256_set1_epi64x((long long)base),
-                                     _mm256_slli_epi64(s[k], 2));
-        _mm256_storeu_si256((__m256i *)(void *)(x + 4 * k), c);
-    }
-}
-
-/* band_group() with AVX-512BW: x[0 .. 63] for bearings b0 .., four blocks of sixteen */
-static AVX512_FN void band_group512(const int32_t *pr, const int32_t *hp, uint32_t npair,
-                                    uint32_t cpair, uint32_t b0, uint32_t lenp, int64_t base,
-                                    uint64_t *x)
-{
-    __m512i s[8];
-    uint32_t k;
-    uint32_t p0;
-    for (k = 0; k < 8; k++) {
-        s[k] = _mm512_setzero_si512();
-    }
-    for (p0 = 0; p0 < npair; p0 += cpair) {
-        __m512i a0 = _mm512_setzero_si512();
-        __m512i a1 = a0;
-        __m512i a2 = a0;
-        __m512i a3 = a0;
-        uint32_t pend = npair - p0 < cpair ? npair : p0 + cpair;
-        uint32_t p;
-        for (p = p0; p < pend; p++) {
-            __m512i hv = _mm512_set1_epi32(hp[p]);
-            const int32_t *src = pr + b0 + lenp - 2 * p;
-            a0 = _mm512_add_epi32(a0, _mm512_madd_epi16(_mm512_loadu_si512(src), hv));
-            a1 = _mm512_add_epi32(a1, _mm512_madd_epi16(_mm512_loadu_si512(src + 16), hv));
-            a2 = _mm512_add_epi32(a2, _mm512_madd_epi16(_mm512_loadu_si512(src + 32), hv));
-            a3 = _mm512_add_epi32(a3, _mm512_madd_epi16(_mm512_loadu_si512(src + 48), hv));
-        }
-#define AOA_WIDEN512(A, S)                                                                    \
-    do {                                                                                      \
-        (S)[0] = _mm512_add_epi64((S)[0], _mm512_cvtepi32_epi64(_mm512_castsi512_si256(A)));    \
-        (S)[1] = _mm512_add_epi64((S)[1], _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(A, 1))); \
-    } while (0)
-        AOA_WIDEN512(a0, &s[0]);
-        AOA_WIDEN512(a1, &s[2]);
-        AOA_WIDEN512(a2, &s[4]);
-        AOA_WIDEN512(a3, &s[6]);
-#undef AOA_WIDEN512
-    }
-    for (k = 0; k < 8; k++) {
-        __m512i c = _mm512_sub_epi64(_mm512_set1_epi64((long long)base),
-                                     _mm512_slli_epi64(s[k], 2));
-        _mm512_storeu_si512(x + 8 * k, c);
-    }
-}
+/* band_group512(): the same with AVX-512BW, x[0 .. 63] for bearings b0 .., four blocks of sixteen */
+#define BG_NAME band_group512
+#define BG_FN AVX512_FN
+#define BG_V __m512i
+#define BG_ACC 4
+#define BG_W 16
+#define BG_ZERO() _mm512_setzero_si512()
+#define BG_SET1(v) _mm512_set1_epi32(v)
+#define BG_MADD_ADD(acc, p, h) _mm512_add_epi32(acc, _mm512_madd_epi16(_mm512_loadu_si512(p), h))
+#define BG_LO64(a) _mm512_cvtepi32_epi64(_mm512_castsi512_si256(a))
+#define BG_HI64(a) _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(a, 1))
+#define BG_ADD64(a, b) _mm512_add_epi64(a, b)
+#define BG_COST(base, s) _mm512_sub_epi64(_mm512_set1_epi64((long long)(base)), _mm512_slli_epi64(s, 2))
+#define BG_STORE(p, v) _mm512_storeu_si512(p, v)
+#include "aoa_band_group.h"
 
 /* Bearing b's dot product is the circular convolution sum_i h[i] R[(b + c - i) mod N] of the r'
  * by bin R. With Q[j] = R[(j + c - lenp) mod N] it reads Q[b + lenp - i], and with
@@ -327,11 +267,33 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
     *arg = i;
 }
 
+/* s0, s1 += the squares of e_a = ga + va and e_b = (gb + vb) & km, in pairs by unpack/madd:
+ * every operation stays inside its 128-bit lane, so the upper lane of a 128-bit block loaded by a
+ * cast may hold anything */
+static AVX2_FN __attribute__((always_inline)) inline void add_squares(__m256i ga, __m256i gb,
+                                                                    __m256i va, __m256i vb,
+                                                                    __m256i km, __m256i *s0,
+                                                                    __m256i *s1)
+{
+    __m256i ea = _mm256_add_epi16(ga, va);
+    __m256i eb = _mm256_and_si256(_mm256_add_epi16(gb, vb), km);
+    __m256i lo = _mm256_unpacklo_epi16(ea, eb);
+    __m256i hi = _mm256_unpackhi_epi16(ea, eb);
+    *s0 = _mm256_add_epi32(*s0, _mm256_madd_epi16(lo, lo));
+    *s1 = _mm256_add_epi32(*s1, _mm256_madd_epi16(hi, hi));
+}
+
+/* eight bearings of row r at bin b in the low lane of a 256-bit vector */
+static AVX2_FN __attribute__((always_inline)) inline __m256i load_low(const int16_t *r)
+{
+    return _mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(const void *)r));
+}
+
 /* One pass of the sample correlation over the bearings [0, nb16 * 16) in blocks of sixteen and
  * [nb16 * 16, N) in a block of eight: lane sums tmp += (e_a^2 + e_b^2) for the record pairs of
  * rows g[0..2np-1] (row k: e = g[k][b] + v[k]; mask 0 drops the second row of a lone record).
  * The 256-bit blocks keep their sums in the order of unpack/madd: bearings 0-3, 8-11, 4-7, 12-15
- * (undone once at the end); the 128-bit block in bearing order. */
+ * (undone once at the end); the block of eight, in the low lanes, in bearing order. */
 /* (inlined: a call per pair of records costs as much as the pass over a short sweep) */
 static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *tmp,
                                                                    const int16_t *const *g,
@@ -343,51 +305,31 @@ static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *t
     __m256i vb = _mm256_set1_epi16(v[1]);
     __m256i vc = _mm256_set1_epi16(np > 1 ? v[2] : 0);
     __m256i vd = _mm256_set1_epi16(np > 1 ? v[3] : 0);
-    __m256i km = mask ? _mm256_set1_epi16(-1) : _mm256_setzero_si256();
+    __m256i all = _mm256_set1_epi16(-1);
+    __m256i km = mask ? all : _mm256_setzero_si256();
     for (b = 0; b + 16 <= N; b += 16) {
-        __m256i e0 = _mm256_add_epi16(loadu256(g[0] + b), va);
-        __m256i e1 = _mm256_and_si256(_mm256_add_epi16(loadu256(g[1] + b), vb), km);
-        __m256i lo = _mm256_unpacklo_epi16(e0, e1);
-        __m256i hi = _mm256_unpackhi_epi16(e0, e1);
-        __m256i s0 = _mm256_madd_epi16(lo, lo);
-        __m256i s1 = _mm256_madd_epi16(hi, hi);
+        __m256i s0 = _mm256_setzero_si256();
+        __m256i s1 = s0;
         __m256i *t = (__m256i *)(void *)(tmp + b);
+        add_squares(loadu256(g[0] + b), loadu256(g[1] + b), va, vb, km, &s0, &s1);
         if (np > 1) {
-            __m256i e2 = _mm256_add_epi16(loadu256(g[2] + b), vc);
-            __m256i e3 = _mm256_add_epi16(loadu256(g[3] + b), vd);
-            __m256i lo2 = _mm256_unpacklo_epi16(e2, e3);
-            __m256i hi2 = _mm256_unpackhi_epi16(e2, e3);
-            s0 = _mm256_add_epi32(s0, _mm256_madd_epi16(lo2, lo2));
-            s1 = _mm256_add_epi32(s1, _mm256_madd_epi16(hi2, hi2));
+            add_squares(loadu256(g[2] + b), loadu256(g[3] + b), vc, vd, all, &s0, &s1);
         }
         _mm256_storeu_si256(t, _mm256_add_epi32(loadu256(t), s0));
         _mm256_storeu_si256(t + 1, _mm256_add_epi32(loadu256(t + 1), s1));
     }
     if (b < N) {
         /* N % 16 == 8: the last eight bearings */
-        __m128i e0 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g[0] + b)),
-                                   _mm256_castsi256_si128(va));
-        __m128i e1 = _mm_and_si128(
-            _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g[1] + b)),
-                          _mm256_castsi256_si128(vb)),
-            _mm256_castsi256_si128(km));
-        __m128i lo = _mm_unpacklo_epi16(e0, e1);
-        __m128i hi = _mm_unpackhi_epi16(e0, e1);
-        __m128i s0 = _mm_madd_epi16(lo, lo);
-        __m128i s1 = _mm_madd_epi16(hi, hi);
+        __m256i s0 = _mm256_setzero_si256();
+        __m256i s1 = s0;
         __m128i *t = (__m128i *)(void *)(tmp + b);
+        add_squares(load_low(g[0] + b), load_low(g[1] + b), va, vb, km, &s0, &s1);
         if (np > 1) {
-            __m128i e2 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g[2] + b)),
-                                       _mm256_castsi256_si128(vc));
-            __m128i e3 = _mm_add_epi16(_mm_loadu_si128((const __m128i *)(const void *)(g[3] + b)),
-                                       _mm256_castsi256_si128(vd));
-            __m128i lo2 = _mm_unpacklo_epi16(e2, e3);
-            __m128i hi2 = _mm_unpackhi_epi16(e2, e3);
-            s0 = _mm_add_epi32(s0, _mm_madd_epi16(lo2, lo2));
-            s1 = _mm_add_epi32(s1, _mm_madd_epi16(hi2, hi2));
+            add_squares(load_low(g[2] + b), load_low(g[3] + b), vc, vd, all, &s0, &s1);
         }
-        _mm_storeu_si128(t, _mm_add_epi32(_mm_loadu_si128(t), s0));
-        _mm_storeu_si128(t + 1, _mm_add_epi32(_mm_loadu_si128(t + 1), s1));
+        _mm_storeu_si128(t, _mm_add_epi32(_mm_loadu_si128(t), _mm256_castsi256_si128(s0)));
+        _mm_storeu_si128(t + 1,
+                         _mm_add_epi32(_mm_loadu_si128(t + 1), _mm256_castsi256_si128(s1)));
     }
 }
 
