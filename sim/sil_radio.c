@@ -23,12 +23,7 @@ static arrest_err_t r_write(void *u, const uint8_t *data, size_t len)
 
 static arrest_err_t r_send(sil_radio_t *r, const arrest_msg_t *m)
 {
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(m, buf, sizeof(buf));
-    if (n < 0) {
-        return n;
-    }
-    return arrest_link_send(&r->link, buf, (size_t)n);
+    return arrest_proto_link_send(&r->link, m);
 }
 
 static void r_deliver(void *u, const uint8_t *payload, uint16_t len)

@@ -3,6 +3,7 @@
 #include "testutil.h"
 
 #include "arrest/link.h"
+#include "arrest/proto.h"
 
 /* ---- a simulated 115200 8N1 line in each direction, with impairments */
 
@@ -856,10 +857,77 @@ static void test_bad_args(void **state)
     assert_false(arrest_link_busy(NULL));
 }
 
+/* ---- arrest_proto_link_send(): the same frame as arrest_proto_encode() + arrest_link_send() */
+
+typedef struct {
+    uint8_t b[256];
+    size_t n;
+} capture_t;
+
+static arrest_err_t cap_write(void *user, const uint8_t *data, size_t len)
+{
+    capture_t *c = user;
+    assert_true(c->n + len <= sizeof(c->b));
+    memcpy(c->b + c->n, data, len);
+    c->n += len;
+    return ARREST_OK;
+}
+
+static uint32_t zero_clock(void *user)
+{
+    (void)user;
+    return 0;
+}
+
+static void cap_link(arrest_link_t *l, arrest_platform_t *p, capture_t *c)
+{
+    memset(p, 0, sizeof(*p));
+    memset(c, 0, sizeof(*c));
+    p->user = c;
+    p->clock_ms = zero_clock;
+    p->uart_write = cap_write;
+    assert_int_equal(arrest_link_init(l, NULL, p, NULL, NULL), ARREST_OK);
+}
+
+static void test_proto_link_send(void **state)
+{
+    arrest_link_t l1, l2;
+    arrest_platform_t p1, p2;
+    capture_t c1, c2;
+    arrest_msg_t m, bad;
+    uint8_t enc[ARREST_PROTO_MAX];
+    arrest_err_t n;
+    (void)state;
+    memset(&m, 0, sizeof(m));
+    m.id = (uint8_t)ARREST_MSG_TIME_REQ;
+    m.u.time_req.seq = 0x1234;
+    m.u.time_req.t_ctrl_ms = 987654u;
+    cap_link(&l1, &p1, &c1);
+    cap_link(&l2, &p2, &c2);
+    n = arrest_proto_encode(&m, enc, sizeof(enc));
+    assert_true(n > 0);
+    assert_int_equal(arrest_link_send(&l2, enc, (size_t)n), ARREST_OK);
+    assert_int_equal(arrest_proto_link_send(&l1, &m), ARREST_OK);
+    assert_true(c1.n > (size_t)n);
+    assert_int_equal(c1.n, c2.n);
+    assert_memory_equal(c1.b, c2.b, c1.n);
+    assert_int_equal(arrest_proto_link_send(&l1, &m), ARREST_ERR_STATE); /* one outstanding */
+    /* a message the encoder refuses sends nothing */
+    cap_link(&l1, &p1, &c1);
+    bad = m;
+    bad.id = 0xEE;
+    assert_int_equal(arrest_proto_link_send(&l1, &bad), ARREST_ERR_PARAM);
+    assert_int_equal(c1.n, 0);
+    assert_false(arrest_link_busy(&l1));
+    assert_int_equal(arrest_proto_link_send(NULL, &m), ARREST_ERR_NULL);
+    assert_int_equal(arrest_proto_link_send(&l1, NULL), ARREST_ERR_NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_clean_line),
+        cmocka_unit_test(test_proto_link_send),
         cmocka_unit_test(test_impaired_line_all_delivered),
         cmocka_unit_test(test_lossy_line_bounded_retries),
         cmocka_unit_test(test_timeout_and_retry_bound),

@@ -187,10 +187,7 @@ static void c_motors(void *u, int16_t l, int16_t r)
 static arrest_err_t c_send(void *u, const arrest_msg_t *m)
 {
     tworld_t *w = u;
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(m, buf, sizeof(buf));
-    assert_true(n > 0);
-    return arrest_link_send(&w->ctrl.link, buf, (size_t)n);
+    return arrest_proto_link_send(&w->ctrl.link, m);
 }
 
 /* The bin the antenna pointed at, at true time t (from the step log). */

@@ -128,10 +128,8 @@ static int make_request(const char *op, const char *arg, arrest_msg_t *m,
 /* Send and wait for the answer (the link retransmits); 0, or 1 after a message. */
 static int exchange(cfg_io_t *io, arrest_link_t *link, const arrest_msg_t *m)
 {
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(m, buf, sizeof(buf));
     uint32_t t0 = now_ms(NULL);
-    if (n < 0 || arrest_link_send(link, buf, (size_t)n) != ARREST_OK) {
+    if (arrest_proto_link_send(link, m) != ARREST_OK) {
         fprintf(stderr, "%s: --config: cannot send the request\n", PROG);
         return 1;
     }

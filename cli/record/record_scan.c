@@ -67,9 +67,7 @@ int recscan_init(recscan_t *rs, arrest_link_t *link, uint32_t duration_ms, FILE 
 
 static int send_msg(recscan_t *rs, const arrest_msg_t *m)
 {
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(m, buf, sizeof(buf));
-    if (n <= 0 || arrest_link_send(rs->link, buf, (size_t)n) != ARREST_OK) {
+    if (arrest_proto_link_send(rs->link, m) != ARREST_OK) {
         rs->send_fail++;
         return -1;
     }

@@ -202,7 +202,7 @@ typedef struct {
     } u;
 } arrest_msg_t;
 
-/** A way to send a message to the other MCU (a port: arrest_proto_encode + arrest_link_send).
+/** A way to send a message to the other MCU (e.g. arrest_proto_link_send() over a serial link).
  *  Returning an error (e.g. ARREST_ERR_STATE while the link is busy) makes the caller try again
  *  on its next poll. */
 typedef arrest_err_t (*arrest_proto_send_t)(void *user, const arrest_msg_t *msg);
@@ -239,6 +239,16 @@ arrest_err_t arrest_counter_report_init(arrest_counter_report_t *rep, uint32_t p
 arrest_err_t arrest_counter_report_poll(arrest_counter_report_t *rep, uint32_t now_ms,
                                         const arrest_counter_t *ctr, size_t n,
                                         arrest_proto_send_t send, void *user);
+
+/**
+ * @brief Encode a message and send it over a serial link as one data frame: an
+ *        arrest_proto_send_t whose user pointer is the arrest_link_t (link.h) to send on.
+ * @param[in] link the arrest_link_t
+ * @param[in] msg  the message
+ * @return arrest_proto_encode()'s error, or arrest_link_send()'s result (ARREST_OK when the frame
+ *         was taken; ARREST_ERR_STATE while a frame is outstanding)
+ */
+arrest_err_t arrest_proto_link_send(void *link, const arrest_msg_t *msg);
 
 /**
  * @brief Encoded length of a message id, header included.

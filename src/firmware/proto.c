@@ -5,6 +5,7 @@
 
 #include <string.h>
 
+#include "arrest/link.h"
 #include "arrest/platform.h"
 
 /* Bounded little-endian writer and reader: explicit byte order, no struct overlay. */
@@ -375,4 +376,14 @@ arrest_err_t arrest_counter_report_poll(arrest_counter_report_t *rep, uint32_t n
     rep->started = 1;
     rep->sent++;
     return 1;
+}
+
+arrest_err_t arrest_proto_link_send(void *link, const arrest_msg_t *msg)
+{
+    uint8_t buf[ARREST_PROTO_MAX];
+    arrest_err_t n = arrest_proto_encode(msg, buf, sizeof(buf));
+    if (n < 0) {
+        return n;
+    }
+    return arrest_link_send((arrest_link_t *)link, buf, (size_t)n);
 }

@@ -72,17 +72,12 @@ static void deliver(void *u, const uint8_t *p, uint16_t len)
 {
     arrest_msg_t m;
     arrest_msg_t a;
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n;
     (void)u;
     if (arrest_proto_decode(p, len, &m) != ARREST_OK || m.id != ARREST_MSG_CONFIG ||
         arrest_store_serve(&plat, &store, &gen, &m.u.config, &a) != ARREST_OK) {
         return;
     }
-    n = arrest_proto_encode(&a, buf, sizeof(buf));
-    if (n > 0) {
-        (void)arrest_link_send(&lnk, buf, (size_t)n);
-    }
+    (void)arrest_proto_link_send(&lnk, &a);
 }
 
 static int open_pty(char *slave, size_t n)

@@ -197,8 +197,6 @@ static void hear(double t)
 static void send_next(void)
 {
     arrest_msg_t m;
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n;
     if (arrest_link_busy(&link_)) {
         return;
     }
@@ -214,8 +212,7 @@ static void send_next(void)
     } else {
         return;
     }
-    n = arrest_proto_encode(&m, buf, sizeof(buf));
-    if (n > 0 && arrest_link_send(&link_, buf, (size_t)n) == ARREST_OK) {
+    if (arrest_proto_link_send(&link_, &m) == ARREST_OK) {
         if (m.id == (uint8_t)ARREST_MSG_TIME_RESP) {
             resp_pending = 0;
         } else {

@@ -155,12 +155,7 @@ static arrest_err_t plat_flash_write(void *u, uint32_t off, const uint8_t *data,
 static arrest_err_t send_msg(void *u, const arrest_msg_t *msg)
 {
     ctl_t *c = u;
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(msg, buf, sizeof(buf));
-    if (n < 0) {
-        return n;
-    }
-    return arrest_link_send(&c->link, buf, (size_t)n);
+    return arrest_proto_link_send(&c->link, msg);
 }
 
 /* The radio MCU said it started: its clock began again from 0, so the clock estimate (and the

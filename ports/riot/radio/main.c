@@ -224,12 +224,7 @@ static void ultrasound_cb(void *arg)
 static arrest_err_t send_msg(void *user, const arrest_msg_t *msg)
 {
     radio_t *r = user;
-    uint8_t buf[ARREST_PROTO_MAX];
-    arrest_err_t n = arrest_proto_encode(msg, buf, sizeof(buf));
-    if (n < 0) {
-        return n;
-    }
-    return arrest_link_send(&r->link, buf, (size_t)n);
+    return arrest_proto_link_send(&r->link, msg);
 }
 
 static void queue_record(radio_t *r, const gnrc_netif_hdr_t *hdr, uint16_t seq)

@@ -162,16 +162,13 @@ static void note_record(host_t *h, uint32_t t_radio)
 static void probe_service(host_t *h)
 {
     arrest_msg_t m;
-    uint8_t buf[ARREST_PROTO_MAX];
     uint32_t now = now_ms();
-    arrest_err_t n;
     if (h->probe_ms <= 0 || (h->probed && now - h->t_probe < (uint32_t)h->probe_ms) ||
         arrest_link_busy(&h->link)) {
         return;
     }
     (void)arrest_clock_probe(&h->clock, now, &m);
-    n = arrest_proto_encode(&m, buf, sizeof(buf));
-    if (n > 0 && arrest_link_send(&h->link, buf, (size_t)n) == ARREST_OK) {
+    if (arrest_proto_link_send(&h->link, &m) == ARREST_OK) {
         h->t_probe = now;
         h->probed = 1;
     }
@@ -542,9 +539,7 @@ int main(int argc, char **argv)
         probe_service(&h);
         for (int i = 0; i < n_sched; i++) {
             if (!sched[i].sent && t >= sched[i].at_ms && !arrest_link_busy(&h.link)) {
-                uint8_t buf[ARREST_PROTO_MAX];
-                arrest_err_t n = arrest_proto_encode(&sched[i].msg, buf, sizeof(buf));
-                if (n > 0 && arrest_link_send(&h.link, buf, (size_t)n) == ARREST_OK) {
+                if (arrest_proto_link_send(&h.link, &sched[i].msg) == ARREST_OK) {
                     sched[i].sent = 1;
                     printf("# %" PRIu32 " sent message id %u\n", t, (unsigned)sched[i].msg.id);
                 }
