@@ -363,6 +363,97 @@ static void test_late_stepper(void **state)
     free(g);
 }
 
+/* The ramp a revolution's steps must keep (checked from the step times alone, independently of
+ * the scan's code): a step more than 1000 / v0 ms after the previous one starts a run from
+ * rest, any other continues the run; the j-th step of a run (j >= 1) comes no sooner than 1000 / min(max, sqrt(v0^2 + 2 a j))
+ * ms after the previous one (acceleration), and no sooner than 1000 / sqrt(v0^2 + 2 a r) with r
+ * the steps left in the revolution after it (the stop at its end). Returns the violations. */
+static uint32_t ramp_violations(const uint32_t *t, uint32_t n, uint32_t v0, uint32_t a,
+                                uint32_t max_hz)
+{
+    uint32_t i, j = 0, bad = 0;
+    for (i = 1; i < n; i++) {
+        double dt = (double)(t[i] - t[i - 1u]);
+        double v_acc, v_dec;
+        if (dt * (double)v0 > 1000.0) {
+            j = 0; /* from rest: any rate up to v0 */
+            continue;
+        }
+        j++;
+        v_acc = sqrt((double)v0 * v0 + 2.0 * a * j);
+        v_dec = sqrt((double)v0 * v0 + 2.0 * a * (double)(n - 1u - i));
+        if (dt * (v_acc < (double)max_hz ? v_acc : (double)max_hz) < 1000.0 ||
+            dt * v_dec < 1000.0) {
+            bad++;
+        }
+    }
+    return bad;
+}
+
+/* One revolution of scan_ms from the cycle's start, stalled for stall_ms at slot 50 (0: none);
+ * the step times of the revolution into g->b.step_t; returns its length, ms. */
+static uint32_t ramp_scan(rig_t *g, uint32_t scan_ms, uint32_t stall_ms, int ramp)
+{
+    arrest_cycle_config_t cc = ARREST_CYCLE_CONFIG_INIT;
+    uint32_t t0;
+    cc.scan_ms = scan_ms;
+    cc.max_step_hz = 400u;
+    if (ramp) {
+        cc.ramp_start_hz = 200u;
+        cc.ramp_accel = 2000u;
+    }
+    rig_init(g, &cc);
+    t0 = g->b.now;
+    while (stall_ms > 0u && g->cyc.scan.slot < 50u) {
+        rig_tick(g, 1);
+    }
+    g->b.now += stall_ms;
+    while (g->cyc.phase == ARREST_CYCLE_SCAN && g->cyc.scan.state == ARREST_SCAN_RUNNING) {
+        rig_tick(g, 1);
+    }
+    assert_int_equal(g->cyc.scan.slot, N);
+    assert_int_equal(g->b.steps, N);
+    return g->b.step_t[N - 1u] - t0;
+}
+
+static void test_scan_ramp(void **state)
+{
+    rig_t *g = calloc(1, sizeof(*g));
+    uint32_t len, len0, k, empty = 0, bad0, bad_fast0;
+    (void)state;
+    assert_non_null(g);
+    /* 200 ms late in a 2 s revolution: without the ramp the catch-up starts at 333 steps/s from
+     * rest; with it, the steps keep the ramp, and the bins passed late are still missing */
+    (void)ramp_scan(g, 2000u, 200u, 0);
+    bad0 = ramp_violations(g->b.step_t, N, 200u, 2000u, 400u);
+    assert_true(bad0 > 0u);
+    len = ramp_scan(g, 2000u, 200u, 1);
+    assert_int_equal(ramp_violations(g->b.step_t, N, 200u, 2000u, 400u), 0);
+    assert_true(g->cyc.scan.skipped >= 10u); /* the dwells under 5 ms (half a slot) */
+    for (k = 0; k < N; k++) {
+        if ((g->cyc.scan.skip[k / 8u] >> (k % 8u)) & 1u) {
+            assert_int_equal(g->cyc.sweep.count[k], 0);
+            empty++;
+        }
+    }
+    assert_int_equal(empty, g->cyc.scan.skipped);
+    print_message("failsafe: scan ramp (v0 200, a 2000, max 400 steps/s), 2 s revolution 200 ms "
+                  "late: %u ramp violations without it, 0 with it (%u bins missing, last step "
+                  "at %u ms)\n", (unsigned)bad0, (unsigned)empty, (unsigned)len);
+    /* a 600 ms revolution (333 steps/s, above the start-stop rate): starts and stops on the
+     * ramp, a little late */
+    len0 = ramp_scan(g, 600u, 0u, 0);
+    bad_fast0 = ramp_violations(g->b.step_t, N, 200u, 2000u, 400u);
+    assert_true(bad_fast0 > 0u);
+    len = ramp_scan(g, 600u, 0u, 1);
+    assert_int_equal(ramp_violations(g->b.step_t, N, 200u, 2000u, 400u), 0);
+    assert_int_equal(g->cyc.scan.skipped, 0);
+    print_message("failsafe: 600 ms revolution: %u ramp violations without the ramp (last step "
+                  "at %u ms), 0 with it (last step at %u ms)\n", (unsigned)bad_fast0,
+                  (unsigned)len0, (unsigned)len);
+    free(g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -372,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_ramp),
         cmocka_unit_test(test_heartbeat_and_resend),
         cmocka_unit_test(test_late_stepper),
+        cmocka_unit_test(test_scan_ramp),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

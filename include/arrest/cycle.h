@@ -89,11 +89,14 @@ typedef struct arrest_cycle_config {
     uint32_t ramp_permille_per_ms; /**< motor duty slew: a pulse ramps up at this rate; stops and
                                         reversals go to 0 at once (0: no ramp; default 0) */
     uint32_t max_step_hz;  /**< the scan's step-rate limit (arrest_scan_config_t; default 0) */
+    uint16_t ramp_start_hz; /**< the scan's acceleration ramp: start-stop rate, steps/s (0: none;
+                                 arrest_scan_config_t) */
+    uint16_t ramp_accel;    /**< ... its acceleration, steps/s^2 (0: none) */
 } arrest_cycle_config_t;
 
 #define ARREST_CYCLE_CONFIG_INIT                                                                  \
     { ARREST_CYCLE_SCAN_MS, ARREST_CYCLE_ROTATE_MS, ARREST_CYCLE_TRANSLATE_MS, ARREST_R(4.0),      \
-      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u, 50u, 0u, 0u }
+      ARREST_CYCLE_HEARTBEAT_MS, 3u * ARREST_CYCLE_HEARTBEAT_MS, 0u, 50u, 0u, 0u, 0u, 0u }
 
 /** Decision cycle phases. */
 typedef enum {

@@ -58,12 +58,18 @@ typedef struct {
     uint8_t reserved[3];
     uint32_t max_step_hz; /**< step-rate limit, steps/s, 0..10000 (0: none, the steps due are made
                                at once): at most one step per poll, 1 / max_step_hz after the
-                               last (so no faster than the poll rate). Keep it within the motor's
-                               start-stop (pull-in) rate at the platform's load, so that no step
-                               needs an acceleration ramp */
+                               last (so no faster than the poll rate). Above the motor's
+                               start-stop (pull-in) rate steps need the ramp below */
+    uint16_t ramp_start_hz; /**< acceleration ramp (with max_step_hz): the motor's start-stop
+                                 rate, steps/s, 1..10000 (0: no ramp). A step more than
+                                 1 / ramp_start_hz after the previous one starts from rest */
+    uint16_t ramp_accel;    /**< the ramp's acceleration, steps/s^2 (0: no ramp): step j of a
+                                 run from rest, with d steps after it before the motor may stop,
+                                 comes no sooner than 1 / min(max_step_hz, sqrt(v0^2 + 2 a j),
+                                 sqrt(v0^2 + 2 a d)) after the previous one (docs/firmware.md) */
 } arrest_scan_config_t;
 
-#define ARREST_SCAN_CONFIG_INIT { ARREST_SCAN_DURATION_MS, ARREST_DIR_CCW, { 0, 0, 0 }, 0u }
+#define ARREST_SCAN_CONFIG_INIT { ARREST_SCAN_DURATION_MS, ARREST_DIR_CCW, { 0, 0, 0 }, 0u, 0u, 0u }
 
 /** Scan states. */
 typedef enum {
@@ -92,6 +98,7 @@ typedef struct {
     uint32_t skipped;        /**< bins of this sweep the antenna passed late, without their dwell
                                   (max_step_hz set): marked missing, their records refused */
     uint32_t skipped_total;  /**< bins marked missing since arrest_scan_init() */
+    uint16_t run;            /**< steps made since the motor last started from rest (ramp) */
     /** 1 bit per bin: skipped in this revolution */
     uint8_t skip[(ARREST_SWEEP_BINS + 7) / 8];
     /** angle history: when each step of this revolution was made, ms after t0_ms (saturates at

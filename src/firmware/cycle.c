@@ -113,6 +113,8 @@ arrest_err_t arrest_cycle_init(arrest_cycle_t *c, const arrest_cycle_config_t *c
     }
     scfg.duration_ms = cfg->scan_ms;
     scfg.max_step_hz = cfg->max_step_hz;
+    scfg.ramp_start_hz = cfg->ramp_start_hz;
+    scfg.ramp_accel = cfg->ramp_accel;
     err = arrest_scan_init(&c->scan, &scfg, ant);
     if (err != ARREST_OK) {
         memset(c, 0, sizeof(*c));

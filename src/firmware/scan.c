@@ -24,7 +24,7 @@ arrest_err_t arrest_scan_init(arrest_scan_t *scan, const arrest_scan_config_t *c
         cfg = &def;
     }
     if (cfg->duration_ms == 0u || cfg->duration_ms > SCAN_MAX_DURATION_MS ||
-        cfg->max_step_hz > SCAN_MAX_STEP_HZ ||
+        cfg->max_step_hz > SCAN_MAX_STEP_HZ || cfg->ramp_start_hz > SCAN_MAX_STEP_HZ ||
         (cfg->first_dir != ARREST_DIR_CCW && cfg->first_dir != ARREST_DIR_CW)) {
         return ARREST_ERR_PARAM;
     }
@@ -63,6 +63,7 @@ arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arres
     scan->timed = 0;
     scan->outside = 0;
     scan->skipped = 0;
+    scan->run = 0; /* the motor stands: the first step starts from rest */
     memset(scan->skip, 0, sizeof(scan->skip));
     scan->start_bin = scan->ant->bin;
     scan->t0_ms = now_ms(scan);
@@ -79,18 +80,66 @@ arrest_err_t arrest_scan_start(arrest_scan_t *scan, arrest_sweep_t *sweep, arres
     return ARREST_OK;
 }
 
+/* floor(sqrt(x)), integers only (no floating point in the stepping path). */
+static uint32_t isqrt32(uint32_t x)
+{
+    uint32_t r = 0;
+    uint32_t bit = 1u << 30;
+    while (bit > x) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (x >= r + bit) {
+            x -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return r;
+}
+
+/* The shortest interval before the next step, ms, under the ramp: the trapezoid's rate
+ * min(max, sqrt(v0^2 + 2 a j), sqrt(v0^2 + 2 a d)) with j the steps of this run from rest and d
+ * the steps after this one before the motor may stop (the end of the revolution when the
+ * schedule's own rate is above v0, else the backlog), rounded up to whole ms (never sooner). */
+static uint32_t ramp_interval_ms(const arrest_scan_t *scan, uint32_t due)
+{
+    const arrest_scan_config_t *c = &scan->cfg;
+    uint32_t v0 = c->ramp_start_hz;
+    uint32_t d = (uint32_t)ARREST_SWEEP_BINS - 1u - scan->slot;
+    uint32_t m = scan->run;
+    uint32_t v;
+    if ((uint32_t)ARREST_SWEEP_BINS * 1000u / c->duration_ms <= v0 && due - scan->slot - 1u < d) {
+        d = due - scan->slot - 1u; /* the schedule is within the start-stop rate */
+    }
+    if (d < m) {
+        m = d;
+    }
+    /* v0 <= 10000, 2 a m <= 2 * 65535 * 1024: the sum fits 32 bits */
+    v = isqrt32(v0 * v0 + 2u * (uint32_t)c->ramp_accel * m);
+    if (v > c->max_step_hz) {
+        v = c->max_step_hz;
+    }
+    return (1000u + v - 1u) / v;
+}
+
 /* Steps this poll may make: all that are due without a rate limit; with one, a single step once
  * 1 / max_step_hz has passed since the last (steps within one poll would come microseconds apart,
- * which no rate allows). */
-static uint32_t steps_allowed(const arrest_scan_t *scan, uint32_t now, uint32_t want)
+ * which no rate allows), or the ramp's interval with a ramp. */
+static uint32_t steps_allowed(const arrest_scan_t *scan, uint32_t now, uint32_t due)
 {
     uint32_t since;
     if (scan->cfg.max_step_hz == 0u) {
-        return want;
+        return due - scan->slot;
     }
     since = now - scan->t_step_ms;
     if (since > 1000u) {
         since = 1000u;
+    }
+    if (scan->cfg.ramp_start_hz > 0u && scan->cfg.ramp_accel > 0u) {
+        return (scan->run == 0u || since >= ramp_interval_ms(scan, due)) ? 1u : 0u;
     }
     return (since * scan->cfg.max_step_hz >= 1000u) ? 1u : 0u;
 }
@@ -149,9 +198,14 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
         /* slot index now: floor(elapsed * N / T); elapsed < T <= 600000, N <= 1024: no overflow */
         due = elapsed * (uint32_t)ARREST_SWEEP_BINS / scan->cfg.duration_ms;
     }
-    n = (due > scan->slot) ? steps_allowed(scan, now, due - scan->slot) : 0u;
+    n = (due > scan->slot) ? steps_allowed(scan, now, due) : 0u;
     if (n > 0u) {
         uint16_t e = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
+        uint32_t since = now - scan->t_step_ms;
+        /* a step more than 1 / ramp_start_hz after the last starts a new run from rest */
+        since = since > 1000u ? 1000u : since;
+        scan->run = (uint16_t)((scan->run == 0u || since * scan->cfg.ramp_start_hz > 1000u)
+                                   ? 1u : scan->run + 1u);
         (void)arrest_antenna_step(scan->ant, scan->dir, n);
         for (k = scan->slot; k < scan->slot + n; k++) {
             scan->step_ms[k] = e;

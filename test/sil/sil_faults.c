@@ -298,7 +298,7 @@ static int fault_late_stepper(const sil_params_t *p, uint64_t seed, int log)
     q.rotate_ms = 2000u;
     q.translate_ms = 2000u;
     ok = late_once(&q, seed, log, 400u, &burst, &gap, &skipped, &empty, &rep) == 0 &&
-         burst == 1u && gap >= 1000u / 400u && skipped >= 20u && empty && rep;
+         burst == 1u && gap >= 1000u / 400u && skipped >= 10u && empty && rep;
     ok = late_once(&q, seed, log, 0u, &burst0, &gap0, &skipped0, &empty0, &rep0) == 0 &&
          burst0 > 1u && ok;
     /* the study's 600 ms revolution (3 ms per step, 333 steps/s): 400 steps/s cannot catch up

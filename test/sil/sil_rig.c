@@ -220,6 +220,14 @@ static void rig_settings(sil_rig_t *g, const sil_params_t *p)
     s->cycle.scan_ms = p->scan_ms;
     s->cycle.rotate_ms = p->rotate_ms;
     s->cycle.translate_ms = p->translate_ms;
+    /* the study's fast antenna platform turns at N / scan_ms steps/s (333 at 600 ms), above the
+     * controller's assumed start-stop rate (200): its motor is taken to start and stop at its
+     * revolution's own rate, so that the ramp engages only above it (a catch-up after a stall).
+     * With the controller's 200 steps/s the 600 ms revolution takes 646 ms (docs/firmware.md) */
+    if ((uint32_t)ARREST_SWEEP_BINS * 1000u > (uint32_t)s->cycle.ramp_start_hz * p->scan_ms) {
+        s->cycle.ramp_start_hz =
+            (uint16_t)(((uint32_t)ARREST_SWEEP_BINS * 1000u + p->scan_ms - 1u) / p->scan_ms);
+    }
     /* the whole period: the Leader moves all of it */
     s->cycle.dt_s = (arrest_real_t)(p->scan_ms + p->rotate_ms + p->translate_ms) / ARREST_R(1000.0);
     (void)arrest_move_calib_default(&g->cal);

@@ -46,6 +46,10 @@ void ctl_settings_default(ctl_settings_t *s)
      * queued on the link when the revolution ends are binned for another 150 ms */
     cc.grace_ms = 150u;
     cc.max_step_hz = 400u;
+    /* the scan's ramp: the same assumed Nema 17 figures as the ranging moves (start-stop rate
+     * 200 steps/s, 2000 steps/s^2; docs/firmware.md, "Scan") */
+    cc.ramp_start_hz = 200u;
+    cc.ramp_accel = 2000u;
     cc.ramp_permille_per_ms = 10u;
     s->cycle = cc;
 }

@@ -298,6 +298,8 @@ int main()
     /* refuses a tracker whose dt is not the cycle's 4 s: build with GAINS_DESIGN=prototype */
     set.cycle.grace_ms = MBED_CONF_APP_SCAN_GRACE_MS;
     set.cycle.max_step_hz = MBED_CONF_APP_STEPPER_MAX_HZ;
+    set.cycle.ramp_start_hz = MBED_CONF_APP_STEPPER_RAMP_START_HZ;
+    set.cycle.ramp_accel = MBED_CONF_APP_STEPPER_RAMP_ACCEL;
     set.cycle.ramp_permille_per_ms = MBED_CONF_APP_MOTOR_RAMP_PERMILLE_PER_MS;
     /* the link's boot nonce, a new session on every boot (docs/firmware.md, "Link header"): the
      * LPC1768 has no random generator; its RTC keeps counting through a reset on its own 32 kHz
