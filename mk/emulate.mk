@@ -12,8 +12,8 @@
 
 EMU_BIN := $(O)/bin/arrest-emulate
 EMU_SRC := $(wildcard cli/emulate/*.c) cli/common/csv.c cli/common/patternfile.c \
-    cli/common/cliutil.c cli/common/dare_text.c cli/common/stats.c $(wildcard sim/*.c)
-EMU_HDR := $(wildcard cli/emulate/*.h) cli/common/csv.h cli/common/patternfile.h cli/common/stats.h $(wildcard sim/*.h)
+    cli/common/cliutil.c cli/common/cliopt.c cli/common/dare_text.c cli/common/stats.c $(wildcard sim/*.c)
+EMU_HDR := $(wildcard cli/emulate/*.h) cli/common/csv.h cli/common/patternfile.h cli/common/stats.h cli/common/cliopt.h $(wildcard sim/*.h)
 
 $(EMU_BIN): $(EMU_SRC) $(EMU_HDR) $(HOST_OBJ) $(LIB) $(wildcard include/arrest/*.h) mk/emulate.mk
 	@mkdir -p $(dir $@)

@@ -773,7 +773,7 @@ static void setting_config(emu_t *e, row_t *rw, int strat)
     } else {
         arrest_tracker_config_default(tc, (arrest_strategy_t)strat);
     }
-    if (o->standoff >= 0.0) {
+    if (o->have_standoff) {
         tc->standoff_m = (arrest_real_t)o->standoff;
     }
     tc->dt_s = (arrest_real_t)o->dt;

@@ -28,6 +28,7 @@ typedef struct {
     int n_strategies;
     emu_leader_t leader;
     double standoff;
+    int have_standoff;
     int paper;
     emu_source_t source;
     int ctrl;
@@ -44,6 +45,7 @@ typedef struct {
     int have_ratio;
     range_t cd;
     range_t ca;
+    int have_cd, have_ca;
     double ctrl_sd;
     int have_ctrl_sd;
     double dt;
@@ -62,6 +64,7 @@ typedef struct {
     const char *cdf;
     int timing;
     int jobs;       /* -j: worker processes */
+    int scan_mode; /* concurrent, snapshot */
     int scan_concurrent;
     int print_channel;
     int pool;
