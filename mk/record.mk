@@ -14,8 +14,8 @@ REC_BIN := $(O)/bin/arrest-record
 REC_FEED := $(O)/rec/record_feed
 # The tool and the arrest-replay pieces it shares: the per-sweep output (replay_out), the number
 # parsers (csv), gain-pattern files (patternfile).
-REC_SRC := cli/record/record.c cli/record/record_opts.c cli/record/record_scan.c cli/record/record_config.c cli/common/replay_out.c cli/common/csv.c cli/common/patternfile.c cli/common/cliutil.c
-REC_HDR := cli/record/record_opts.h cli/record/record_scan.h cli/record/record_config.h cli/common/replay_out.h cli/common/csv.h cli/common/patternfile.h
+REC_SRC := cli/record/record.c cli/record/record_opts.c cli/record/record_scan.c cli/record/record_config.c cli/common/replay_out.c cli/common/csv.c cli/common/patternfile.c cli/common/cliutil.c cli/common/cliopt.c
+REC_HDR := cli/record/record_opts.h cli/record/record_scan.h cli/record/record_config.h cli/common/replay_out.h cli/common/csv.h cli/common/patternfile.h cli/common/cliopt.h
 
 REC_DEPS := $(LIB) $(wildcard include/arrest/*.h) $(GAINS_TABLES) mk/record.mk
 

@@ -11,17 +11,19 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cliopt.h"
 #include "cliutil.h"
 #include "record_config.h"
 
 #define PROG "arrest-record"
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 static const char *const config_choices[] = { "get", "set", NULL };
+static const char *const method_choices[] = { "basic", "cluster", "weighted", NULL };
+static const char *const strategy_choices[] = { "optimistic", "pragmatic", "baseline", "blended",
+                                                NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 
 /* ---------------------------------------------------------------- options ---- */
-
-
 
 static const baud_t bauds[] = {
     { 1200, B1200 },       { 2400, B2400 },     { 4800, B4800 },     { 9600, B9600 },
@@ -53,65 +55,7 @@ static const baud_t bauds[] = {
 };
 
 
-static void help(void)
-{
-    size_t i;
-    printf("Usage: %s [OPTIONS] DEVICE|FILE|-\n"
-"Decode the radio MCU's framed serial stream (HDLC frames, link sequence numbers, the message set\n"
-"of docs/firmware.md) and write an RSSI trace (traces/FORMAT.md, \"arrest-trace 1\"), one row per\n"
-"RSSI record as it arrives; or, with --track, feed the records to the tracker and print per-sweep\n"
-"estimates (the columns of arrest-replay). DEVICE is a serial terminal (configured raw, 8N1, no\n"
-"flow control); FILE a capture or a pipe; - standard input.\n"
-"\n"
-"Input:\n"
-"  -b, --baud RATE        line speed of a terminal (default %ld)\n"
-"      --no-ack           do not acknowledge frames on a terminal (listening on a tapped line);\n"
-"                         files and pipes are never acknowledged\n"
-"      --duration S       stop after S seconds (wall clock)\n"
-"  -n, --max-frames N     stop after N good frames\n"
-"Output:\n"
-"  -o, --output FILE      write to FILE instead of standard output\n"
-"      --lqi              add an lqi column to the trace (readers ignore unknown columns)\n"
-"      --stats-interval S counters on stderr every S seconds (default 60; 0: only the total)\n"
-"  -q, --quiet            no periodic counters, no summary (errors are still reported)\n"
-"Reception-time binning (a terminal, acknowledged):\n"
-"      --scan MS          take the controller's place for the scan: revolutions of MS ms\n"
-"                         (200..60000; 2000 on the prototype) with SWEEP_START / SWEEP_STOP,\n"
-"                         TIME_REQ every 100 ms, and every record at the antenna step of its\n"
-"                         reception time (the radio's clock, estimated over the link)\n"
-"      --step-log FILE    with --scan: one line per antenna step (t_ms sweep bin, CLOCK_MONOTONIC\n"
-"                         ms) to FILE or a FIFO read by a stepper driver\n"
-"Stored configuration of the MCU on the line (instead of a trace; a terminal):\n"
-"      --config get KEY   print KEY=VALUE and the record's generation\n"
-"      --config set KEY=VALUE   set and save it (in force from the MCU's next start); refused\n"
-"                         when out of range, here or by the MCU (keys: docs/firmware.md,\n"
-"                         \"Stored configuration\"); strategy also by name\n"
-"Live tracking (instead of a trace):\n"
-"      --track            per-sweep estimates on the output, as arrest-replay prints them\n"
-"      --eta E --pref DBM   the channel (path-loss exponent, sweep-average power at 1 m), or\n"
-"      --d0 M --pref DBM    initial distance: eta from the first sweep by eq. (7)\n"
-"      --pattern FILE     antenna gain pattern angle_deg,gain_db (default: the built-in model)\n"
-"      --method M         basic | cluster | weighted (default weighted)\n"
-"      --strategy S       optimistic | pragmatic | baseline | blended (default blended)\n"
-"      --format F         csv (default) | jsonl\n"
-"      --save FILE        also write the trace to FILE\n"
-"  -h, --help             this help;  -V, --version  version\n"
-"\n"
-"Supported rates:",
-           PROG, DEFAULT_BAUD);
-    for (i = 0; i < sizeof(bauds) / sizeof(bauds[0]); i++) {
-        printf(" %ld", bauds[i].baud);
-    }
-    printf("\n"
-"Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates replays\n"
-"lost gaps skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with\n"
-"--scan also timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
-"Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
-"device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
-"(SIGTERM).\n");
-    exit(0);
-}
-
+static void help(void);
 
 const baud_t *rec_find_baud(long b)
 {
@@ -141,124 +85,121 @@ static void take_positionals(opts_t *o, int argc, char **argv)
     o->input = argv[optind];
 }
 
-void rec_parse_opts(int argc, char **argv, opts_t *o)
+/* --baud: an integer, one of the supported rates */
+static void parse_baud(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    enum { O_NOACK = 256, O_DURATION, O_STATS, O_LQI, O_TRACK, O_ETA, O_PREF, O_D0, O_PATTERN,
-           O_METHOD, O_STRATEGY, O_FORMAT, O_SAVE, O_SCAN, O_STEPLOG, O_CONFIG };
-    static const struct option lo[] = {
-        { "baud", required_argument, NULL, 'b' },
-        { "no-ack", no_argument, NULL, O_NOACK },
-        { "duration", required_argument, NULL, O_DURATION },
-        { "max-frames", required_argument, NULL, 'n' },
-        { "output", required_argument, NULL, 'o' },
-        { "lqi", no_argument, NULL, O_LQI },
-        { "stats-interval", required_argument, NULL, O_STATS },
-        { "quiet", no_argument, NULL, 'q' },
-        { "track", no_argument, NULL, O_TRACK },
-        { "eta", required_argument, NULL, O_ETA },
-        { "pref", required_argument, NULL, O_PREF },
-        { "d0", required_argument, NULL, O_D0 },
-        { "pattern", required_argument, NULL, O_PATTERN },
-        { "method", required_argument, NULL, O_METHOD },
-        { "strategy", required_argument, NULL, O_STRATEGY },
-        { "format", required_argument, NULL, O_FORMAT },
-        { "save", required_argument, NULL, O_SAVE },
-        { "scan", required_argument, NULL, O_SCAN },
-        { "step-log", required_argument, NULL, O_STEPLOG },
-        { "config", required_argument, NULL, O_CONFIG },
-        { "help", no_argument, NULL, 'h' },
-        { "version", no_argument, NULL, 'V' },
-        { NULL, 0, NULL, 0 }
-    };
-    static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
-    int have_format = 0, have_est_opt = 0;
-    long v;
-    int c;
-    memset(o, 0, sizeof(*o));
-    o->baud = DEFAULT_BAUD;
-    o->stats_interval = 60.0;
-    o->aoa = aoa;
-    o->strategy = ARREST_STRATEGY_BLENDED;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, ":b:n:o:qhV", lo, NULL)) != -1) {
-        switch (c) {
-        case 'h':
-            help();
-            break;
-        case 'V':
-            printf("%s (libarrest) %s, %s arrest_real_t, %d bins, protocol version %u\n", PROG,
-                   ARREST_VERSION, ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS,
-                   (unsigned)ARREST_PROTO_VERSION);
-            printf("trace format: arrest-trace 1\n");
-            exit(0);
-        case 'b':
-            v = cli_int_opt(PROG, "baud", optarg, 1, 100000000L);
-            if (rec_find_baud(v) == NULL) {
-                usage_error("--baud: %ld is not a supported rate (see --help)", v);
-            }
-            o->baud = v;
-            o->have_baud = 1;
-            break;
-        case O_NOACK: o->no_ack = 1; break;
-        case O_DURATION:
-            o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_duration = 1;
-            break;
-        case 'n':
-            o->max_frames = (unsigned long)cli_int_opt(PROG, "max-frames", optarg, 1, 2000000000L);
-            break;
-        case 'o': o->output = optarg; break;
-        case O_LQI: o->lqi = 1; break;
-        case O_STATS:
-            o->stats_interval = cli_real_opt(PROG, "stats-interval", optarg, 0.0, 0, CLI_NO_MAX);
-            break;
-        case 'q': o->quiet = 1; break;
-        case O_TRACK: o->track = 1; break;
-        case O_ETA:
-            o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_eta = 1;
-            break;
-        case O_PREF:
-            o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
-            o->have_pref = 1;
-            break;
-        case O_D0:
-            o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_d0 = 1;
-            break;
-        case O_PATTERN: o->pattern = optarg; have_est_opt = 1; break;
-        case O_METHOD:
-            have_est_opt = 1;
-            o->aoa.method = cli_parse_method(PROG, optarg);
-            break;
-        case O_STRATEGY:
-            have_est_opt = 1;
-            o->strategy = cli_parse_strategy(PROG, optarg);
-            break;
-        case O_FORMAT:
-            have_format = 1;
-            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
-            break;
-        case O_SAVE: o->save = optarg; break;
-        case O_SCAN: o->scan_ms = cli_int_opt(PROG, "scan", optarg, 200, 60000L); break;
-        case O_STEPLOG: o->step_log = optarg; break;
-        case O_CONFIG:
-            o->config_op = config_choices[cli_choice(PROG, "config", optarg, config_choices)];
-            break;
-        case ':':
-            if (optopt != 0) {
-                usage_error("option '-%c' needs an argument", optopt);
-            }
-            usage_error("option '%s' needs an argument", argv[optind - 1]);
-        case '?':
-        default:
-            if (optopt != 0) {
-                usage_error("unknown option '-%c'", optopt);
-            }
-            usage_error("unknown option '%s'", argv[optind - 1]);
-        }
+    opts_t *o = base;
+    long v = cli_opt_int(prog, opt, arg);
+    if (rec_find_baud(v) == NULL) {
+        usage_error("--baud: %ld is not a supported rate (see --help)", v);
     }
-    take_positionals(o, argc, argv);
+    o->baud = v;
+}
+
+static void version(void)
+{
+    printf("%s (libarrest) %s, %s arrest_real_t, %d bins, protocol version %u\n", PROG,
+           ARREST_VERSION, ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS,
+           (unsigned)ARREST_PROTO_VERSION);
+    printf("trace format: arrest-trace 1\n");
+}
+
+#define TO(f) CLI_TO(opts_t, f)
+#define SEEN(f) CLI_SEEN(opts_t, f)
+
+/* The options, in the order of --help. */
+static const cli_opt_t options[] = {
+    { .name = "baud", .short_name = 'b', .metavar = "RATE", .def = "115200", .section = "Input:",
+      .type = CLI_CALL, .call = parse_baud, SEEN(have_baud), .min = 1, .max = 100000000L,
+      .help = "line speed of a terminal (the supported rates below)" },
+    { .name = "no-ack", .type = CLI_FLAG, TO(no_ack),
+      .help = "do not acknowledge frames on a terminal (listening on a tapped line);\n"
+              "files and pipes are never acknowledged" },
+    { .name = "duration", .metavar = "S", .type = CLI_REAL, TO(duration), SEEN(have_duration),
+      .lo_open = 1, .hi = CLI_NO_MAX, .help = "stop after S seconds (wall clock), > 0" },
+    { .name = "max-frames", .short_name = 'n', .metavar = "N", .type = CLI_INT, TO(max_frames),
+      .min = 1, .max = 2000000000L, .help = "stop after N good frames" },
+    { .name = "output", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING, TO(output),
+      .section = "Output:", .help = "write to FILE instead of standard output" },
+    { .name = "lqi", .type = CLI_FLAG, TO(lqi),
+      .help = "add an lqi column to the trace (readers ignore unknown columns)" },
+    { .name = "stats-interval", .metavar = "S", .def = "60", .type = CLI_REAL,
+      TO(stats_interval), .hi = CLI_NO_MAX,
+      .help = "counters on stderr every S seconds (0: only the total)" },
+    { .name = "quiet", .short_name = 'q', .type = CLI_FLAG, TO(quiet),
+      .help = "no periodic counters, no summary (errors are still reported)" },
+    { .name = "scan", .metavar = "MS", .type = CLI_INT, TO(scan_ms), .min = 200, .max = 60000L,
+      .section = "Reception-time binning (a terminal, acknowledged):",
+      .help = "take the controller's place for the scan: revolutions of MS ms\n"
+              "(200..60000; 2000 on the prototype) with SWEEP_START / SWEEP_STOP,\n"
+              "TIME_REQ every 100 ms, and every record at the antenna step of its\n"
+              "reception time (the radio's clock, estimated over the link)" },
+    { .name = "step-log", .metavar = "FILE", .type = CLI_STRING, TO(step_log),
+      .help = "with --scan: one line per antenna step (t_ms sweep bin,\n"
+              "CLOCK_MONOTONIC ms) to FILE or a FIFO read by a stepper driver" },
+    { .name = "config", .metavar = "get|set", .type = CLI_CHOICE, .choices = config_choices,
+      TO(config), SEEN(have_config),
+      .section = "Stored configuration of the MCU on the line (instead of a trace; a terminal):",
+      .help = "get KEY: print KEY=VALUE and the record's generation; set KEY=VALUE:\n"
+              "set and save it (in force from the MCU's next start); refused\n"
+              "when out of range, here or by the MCU (keys: docs/firmware.md,\n"
+              "\"Stored configuration\"); strategy also by name" },
+    { .name = "track", .type = CLI_FLAG, TO(track), .section = "Live tracking (instead of a trace):",
+      .help = "per-sweep estimates on the output, as arrest-replay prints them" },
+    { .name = "eta", .metavar = "E", .type = CLI_REAL, TO(eta), SEEN(have_eta), .lo_open = 1,
+      .hi = CLI_NO_MAX,
+      .help = "the channel's path-loss exponent, > 0, with --pref; or --d0" },
+    { .name = "pref", .metavar = "DBM", .type = CLI_REAL, TO(pref), SEEN(have_pref), .lo = -1e9,
+      .hi = CLI_NO_MAX, .help = "the sweep-average received power at 1 m, dBm" },
+    { .name = "d0", .metavar = "M", .type = CLI_REAL, TO(d0), SEEN(have_d0), .lo_open = 1,
+      .hi = CLI_NO_MAX,
+      .help = "initial distance, m, with --pref: eta from the first sweep by eq. (7)" },
+    { .name = "pattern", .metavar = "FILE", .type = CLI_STRING, TO(pattern), SEEN(have_est_opt),
+      .help = "antenna gain pattern angle_deg,gain_db [the built-in model]" },
+    { .name = "method", .metavar = "M", .def = "weighted", .type = CLI_CHOICE,
+      .choices = method_choices, TO(aoa.method), SEEN(have_est_opt),
+      .help = "basic | cluster | weighted" },
+    { .name = "strategy", .metavar = "S", .def = "blended", .type = CLI_CHOICE,
+      .choices = strategy_choices, TO(strategy), SEEN(have_est_opt),
+      .help = "optimistic | pragmatic | baseline | blended" },
+    { .name = "format", .metavar = "F", .def = "csv", .type = CLI_CHOICE, .choices = fmt_choices,
+      TO(jsonl), SEEN(have_format), .help = "csv | jsonl" },
+    { .name = "save", .metavar = "FILE", .type = CLI_STRING, TO(save),
+      .help = "also write the trace to FILE" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static const cli_tool_t tool = { PROG, options, help, version, 25, 1 };
+
+static void help(void)
+{
+    size_t i;
+    printf("Usage: %s [OPTIONS] DEVICE|FILE|-\n"
+"Decode the radio MCU's framed serial stream (HDLC frames, link sequence numbers, the message set\n"
+"of docs/firmware.md) and write an RSSI trace (traces/FORMAT.md, \"arrest-trace 1\"), one row per\n"
+"RSSI record as it arrives; or, with --track, feed the records to the tracker and print per-sweep\n"
+"estimates (the columns of arrest-replay). DEVICE is a serial terminal (configured raw, 8N1, no\n"
+"flow control); FILE a capture or a pipe; - standard input.\n"
+"\n", PROG);
+    cli_opt_help(&tool, stdout);
+    printf("\nSupported rates:");
+    for (i = 0; i < sizeof(bauds) / sizeof(bauds[0]); i++) {
+        printf(" %ld", bauds[i].baud);
+    }
+    printf("\n"
+"Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates replays\n"
+"lost gaps skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with\n"
+"--scan also timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
+"Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
+"device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
+"(SIGTERM).\n");
+}
+
+/* The checks that need every option. */
+static void check_opts(const opts_t *o)
+{
     if (o->step_log != NULL && o->scan_ms == 0) {
         usage_error("--step-log needs --scan");
     }
@@ -280,7 +221,7 @@ void rec_parse_opts(int argc, char **argv, opts_t *o)
             usage_error("--lqi applies to the trace: with --track, give --save FILE");
         }
     } else {
-        if (o->have_eta || o->have_pref || o->have_d0 || have_est_opt || have_format) {
+        if (o->have_eta || o->have_pref || o->have_d0 || o->have_est_opt || o->have_format) {
             usage_error("--eta, --pref, --d0, --pattern, --method, --strategy and --format need "
                         "--track");
         }
@@ -288,5 +229,18 @@ void rec_parse_opts(int argc, char **argv, opts_t *o)
             usage_error("--save needs --track (without it the trace goes to --output)");
         }
     }
+}
+
+void rec_parse_opts(int argc, char **argv, opts_t *o)
+{
+    static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
+    memset(o, 0, sizeof(*o));
+    o->aoa = aoa; /* the library's settings; --method sets one of them */
+    optind = cli_opt_parse(&tool, argc, argv, o, NULL);
+    if (o->have_config) {
+        o->config_op = config_choices[o->config];
+    }
+    take_positionals(o, argc, argv);
+    check_opts(o);
 }
 

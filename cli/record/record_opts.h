@@ -10,8 +10,6 @@
 
 #include "arrest/arrest.h"
 
-#define DEFAULT_BAUD 115200L
-
 typedef struct {
     const char *input;
     const char *output;
@@ -31,8 +29,11 @@ typedef struct {
     const char *pattern;
     arrest_aoa_config_t aoa;
     arrest_strategy_t strategy;
+    int have_est_opt; /* --pattern, --method or --strategy */
     int jsonl;
+    int have_format;
     long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
+    int config, have_config; /* --config get|set: its index */
     const char *config_op; /* --config get|set */
     const char *config_arg; /* its KEY or KEY=VALUE */
     const char *step_log;  /* --step-log */
