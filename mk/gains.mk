@@ -17,7 +17,7 @@ HOST_CFLAGS ?= -std=c99 -D_POSIX_C_SOURCE=200809L -O2 -g -Wall -Wextra -Werror -
     -Wconversion -Wdouble-promotion
 GAINS_TOOL := $(HOSTBIN)/arrest-gains
 GAINS_TOOL_SRC := $(wildcard cli/gains/*.c) cli/common/dare_text.c cli/common/cliutil.c \
-    cli/common/csv.c $(ARREST_HOST_SRC) src/core/types.c
+    cli/common/cliopt.c cli/common/csv.c $(ARREST_HOST_SRC) src/core/types.c
 GAINS_DESIGNS := emulation prototype
 GAINS_TABLES := $(patsubst %,src/cast/gains_%.h,$(GAINS_DESIGNS))
 
@@ -31,7 +31,7 @@ TEST_EXTRA_test_dare = $(O)/cli/common/dare_text.o
 TEST_TARGETS += test-gains check-gains-tables
 
 $(GAINS_TOOL): $(GAINS_TOOL_SRC) $(wildcard cli/gains/*.h) cli/common/dare_text.h cli/common/cliutil.h \
-    cli/common/csv.h $(wildcard src/host/*.h) \
+    cli/common/cliopt.h cli/common/csv.h $(wildcard src/host/*.h) \
     $(ARREST_INC)/arrest/dare.h $(ARREST_INC)/arrest/types.h $(ARREST_INC)/arrest/config.h \
     src/core/mathx.h
 	@mkdir -p $(dir $@)

@@ -5,7 +5,6 @@
  * Exit status: 0 success, 1 refused or unsolvable problem / unreadable file, 2 usage error.
  */
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +13,7 @@
 #include <unistd.h>
 
 #include "arrest/dare.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "dare_text.h"
 
@@ -26,73 +26,7 @@
 /* ---------------------------------------------------------------------------------------- */
 /* Help                                                                                     */
 
-static void usage(FILE *out)
-{
-    fputs("Usage: " PROG " [OPTION]...\n"
-          "Solve the discrete algebraic Riccati equations of an LQG design offline\n"
-          "(structure-preserving doubling, double precision) and print the gains, or emit\n"
-          "the C header of gains that firmware compiles in.\n"
-          "\n"
-          "Problem: an ARREST design (eq. (5), (14), (15) of the paper) or a problem file.\n"
-          "  -p, --preset NAME      a shipped design: 'emulation' (dt 1 s,\n"
-          "                         v_L^max 1 m/s, v_F^max 1.8 m/s) or 'prototype'\n"
-          "                         (dt 4 s, v_F^max 0.10 m/s, v_L^max = v_F^max / 1.8)\n"
-          "      --dt S             or the ARREST model with this delta t, seconds, ...\n"
-          "      --vl-max M/S       ... this Leader speed bound v_L^max, m/s ...\n"
-          "      --vf-max M/S       ... and TrackBot speed bound v_F^max, m/s\n"
-          "                         (default 1.8 x --vl-max)\n"
-          "      --name NAME        design name recorded in the output (default 'custom')\n"
-          "  -s, --strategy S       optimistic, pragmatic or both (default both); it\n"
-          "                         selects S_WW\n"
-          "  -f, --problem FILE     or a general problem from FILE ('-': standard input)\n"
-          "\n"
-          "Output (a readable report on standard output by default):\n"
-          "  -j, --json             JSON on standard output instead of the report\n"
-          "  -o, --emit-header FILE write a C header of the gains to FILE ('-': standard\n"
-          "                         output) instead of the report\n"
-          "      --prefix P         macro prefix of the header (default ARREST_GAINS)\n"
-          "      --print-problem    print the problem in the --problem format and exit\n"
-          "      --max-iter N       cap on doubling steps (default 100)\n"
-          "      --max-residual R   refuse solutions whose relative residual exceeds R\n"
-          "                         (default 1e-8)\n"
-          "  -h, --help             this help, then exit\n"
-          "  -V, --version          version, then exit\n"
-          "\n"
-          "Model: A = [1 -dt 0; 0 1 0; 0 0 1], B = [0 -dt 0; 0 1 0; 0 0 -1], C = I,\n"
-          "Q = diag(10 v_L^max, 0.1, 1), H = I, S_ZZ = I, and S_WW = diag(4, 2, 1)\n"
-          "(optimistic) or [1 v_L^max 0; v_L^max (v_F^max)^2 0; 0 0 0.1] (pragmatic,\n"
-          "which needs v_F^max > v_L^max).\n"
-          "Gains: L = (B'XB + H)^-1 B'XA from the control DARE (A, B, Q, H), u = -L s;\n"
-          "and the Kalman gain in filter form K = P C'(C P C' + S_WW)^-1 from the filter\n"
-          "DARE (A', C', S_ZZ, S_WW), as eq. (4) uses it.\n"
-          "\n"
-          "Problem file: '#' starts a comment; blank lines are ignored. Each matrix is a\n"
-          "line 'NAME ROWS COLS' followed by ROWS lines of COLS numbers, or 'NAME diag N'\n"
-          "followed by one line of N numbers, or 'NAME eye N'. All seven of A (n x n),\n"
-          "B (n x m), C (p x n), Q (n x n), H (m x m), S_ZZ (n x n) and S_WW (p x p) are\n"
-          "required, each dimension 1..8. An optional line 'design NAME' names the\n"
-          "design. Example:\n"
-          "    design scalar-example\n"
-          "    A 1 1\n"
-          "    1\n"
-          "    B 1 1\n"
-          "    -1\n"
-          "    C eye 1\n"
-          "    Q diag 1\n"
-          "    1\n"
-          "    H eye 1\n"
-          "    S_ZZ eye 1\n"
-          "    S_WW eye 1\n"
-          "\n"
-          "Before solving, the problem is refused (exit 1, with the condition named) if\n"
-          "a number is not finite; Q, H, S_ZZ or S_WW is not symmetric; Q or S_ZZ is not\n"
-          "positive semi-definite; H or S_WW is not positive definite; (A, B) or\n"
-          "(A, S_ZZ) is not stabilisable; or (A, C) or (A, Q) is not detectable.\n"
-          "\n"
-          "Exit status: 0 success; 1 refused or unsolvable problem, or a file error;\n"
-          "2 usage error. Documentation: docs/gains.md.\n",
-          out);
-}
+static void usage(void);
 
 /* "PROG: message" + the --help hint on stderr, exit 2 (EXIT_USAGE) */
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
@@ -904,17 +838,6 @@ static void record_command(run_t *run, int argc, char **argv)
     }
 }
 
-enum {
-    OPT_DT = 256,
-    OPT_VL,
-    OPT_VF,
-    OPT_NAME,
-    OPT_PREFIX,
-    OPT_PRINT_PROBLEM,
-    OPT_MAX_ITER,
-    OPT_MAX_RES
-};
-
 static int valid_prefix(const char *p)
 {
     const char *s;
@@ -930,117 +853,144 @@ static int valid_prefix(const char *p)
     return strlen(p) < 64;
 }
 
+/* --prefix: a C identifier */
+static void parse_prefix(const char *prog, const cli_opt_t *opt, const char *arg, void *base);
+
+static const char *const strategy_names[] = { "optimistic", "pragmatic", "both", NULL };
+enum { STRATEGY_BOTH = 2 };
+
 /* The command line. */
 typedef struct {
-    const char *preset, *strategy, *problem, *header, *name, *prefix;
-    int have_dt, have_vl, have_vf, json, print_pb;
+    const char *preset, *problem, *header, *name, *prefix;
+    int strategy; /* in strategy_names */
+    int have_strategy, have_dt, have_vl, have_vf, json, print_pb;
+    double dt, vl, vf;
     arrest_dare_opts_t opts;
 } gopts_t;
 
-/* a finite real; its range is the model's to check (exit 1 with the model's words) */
-static void need_real(const char *name, const char *arg, double *v, int *have)
+#define TO(f) CLI_TO(gopts_t, f)
+#define SEEN(f) CLI_SEEN(gopts_t, f)
+/* dt, v_L^max, v_F^max: any finite real; their range is the model's to check (exit 1 with the
+ * model's words) */
+#define MODEL_REAL .type = CLI_REAL, .lo = -HUGE_VAL, .hi = CLI_NO_MAX
+
+static const cli_opt_t options[] = {
+    { .name = "preset", .short_name = 'p', .metavar = "NAME", .type = CLI_STRING, TO(preset),
+      .help = "a shipped design: 'emulation' (dt 1 s,\n"
+              "v_L^max 1 m/s, v_F^max 1.8 m/s) or 'prototype'\n"
+              "(dt 4 s, v_F^max 0.10 m/s, v_L^max = v_F^max / 1.8)" },
+    { .name = "dt", .metavar = "S", MODEL_REAL, TO(dt), SEEN(have_dt),
+      .help = "or the ARREST model with this delta t, seconds, ..." },
+    { .name = "vl-max", .metavar = "M/S", MODEL_REAL, TO(vl), SEEN(have_vl),
+      .help = "... this Leader speed bound v_L^max, m/s ..." },
+    { .name = "vf-max", .metavar = "M/S", MODEL_REAL, TO(vf), SEEN(have_vf),
+      .help = "... and TrackBot speed bound v_F^max, m/s\n"
+              "[1.8 x --vl-max]" },
+    { .name = "name", .metavar = "NAME", .type = CLI_STRING, TO(name),
+      .help = "design name recorded in the output ['custom']" },
+    { .name = "strategy", .short_name = 's', .metavar = "S", .def = "both", .type = CLI_CHOICE,
+      .choices = strategy_names, TO(strategy), SEEN(have_strategy),
+      .help = "optimistic, pragmatic or both; it\nselects S_WW" },
+    { .name = "problem", .short_name = 'f', .metavar = "FILE", .type = CLI_STRING, TO(problem),
+      .help = "or a general problem from FILE ('-': standard input)" },
+    { .name = "json", .short_name = 'j', .type = CLI_FLAG, TO(json),
+      .section = "\nOutput (a readable report on standard output by default):",
+      .help = "JSON on standard output instead of the report" },
+    { .name = "emit-header", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING,
+      TO(header),
+      .help = "write a C header of the gains to FILE ('-': standard\n"
+              "output) instead of the report" },
+    { .name = "prefix", .metavar = "P", .def = "ARREST_GAINS", .type = CLI_CALL,
+      .call = parse_prefix, .help = "macro prefix of the header" },
+    { .name = "print-problem", .type = CLI_FLAG, TO(print_pb),
+      .help = "print the problem in the --problem format and exit" },
+    { .name = "max-iter", .metavar = "N", .type = CLI_INT, TO(opts.max_iter), .min = 1,
+      .max = 100000, .help = "cap on doubling steps [100]" },
+    { .name = "max-residual", .metavar = "R", .type = CLI_REAL, TO(opts.res_max), .lo_open = 1,
+      .hi = 1e300,
+      .help = "refuse solutions whose relative residual exceeds R\n[1e-8]" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help, then exit" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version, then exit" },
+    { .name = NULL }
+};
+
+static void version(void)
 {
-    *v = cli_real_opt(PROG, name, arg, -HUGE_VAL, 0, CLI_NO_MAX);
-    *have = 1;
+    printf(PROG " (libarrest) " VERSION "\n");
 }
 
-static void bad_option(int opt, char **argv)
+static const cli_tool_t tool = { PROG, options, usage, version, 25, 0 };
+
+static void parse_prefix(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    if (optopt != 0) {
-        char o[2] = { (char)optopt, '\0' };
-        if (opt == ':') {
-            usage_error("option '-%s' needs an argument", o);
-        }
-        usage_error("unknown option '-%s'", o);
+    (void)prog;
+    (void)opt;
+    if (!valid_prefix(arg)) {
+        usage_error("--prefix: '%s' is not a C identifier (letters, digits, _)", arg);
     }
-    if (opt == ':') {
-        usage_error("option '%s' needs an argument", argv[optind - 1]);
-    }
-    usage_error("unknown option '%s'", argv[optind - 1]);
+    ((gopts_t *)base)->prefix = arg;
 }
 
-/* One option of getopt_long. */
-static void parse_one(int opt, const char *arg, gopts_t *g, run_t *run, char **argv)
+static void usage(void)
 {
-    switch (opt) {
-    case 'p': g->preset = arg; break;
-    case OPT_DT: need_real("dt", arg, &run->dt, &g->have_dt); break;
-    case OPT_VL: need_real("vl-max", arg, &run->vl, &g->have_vl); break;
-    case OPT_VF: need_real("vf-max", arg, &run->vf, &g->have_vf); break;
-    case OPT_NAME: g->name = arg; break;
-    case 's':
-        g->strategy = arg;
-        if (strcmp(arg, "optimistic") != 0 && strcmp(arg, "pragmatic") != 0 &&
-            strcmp(arg, "both") != 0) {
-            usage_error("--strategy: '%s' is not optimistic, pragmatic or both", arg);
-        }
-        break;
-    case 'f': g->problem = arg; break;
-    case 'j': g->json = 1; break;
-    case 'o': g->header = arg; break;
-    case OPT_PREFIX:
-        if (!valid_prefix(arg)) {
-            usage_error("--prefix: '%s' is not a C identifier (letters, digits, _)", arg);
-        }
-        g->prefix = arg;
-        break;
-    case OPT_PRINT_PROBLEM: g->print_pb = 1; break;
-    case OPT_MAX_ITER:
-        g->opts.max_iter = (int)cli_int_opt(PROG, "max-iter", arg, 1, 100000);
-        break;
-    case OPT_MAX_RES:
-        g->opts.res_max = cli_real_opt(PROG, "max-residual", arg, 0.0, 1, 1e300);
-        break;
-    case 'h':
-        usage(stdout);
-        exit(0);
-    case 'V':
-        printf(PROG " (libarrest) " VERSION "\n");
-        exit(0);
-    default:
-        bad_option(opt, argv);
-    }
+    fputs("Usage: " PROG " [OPTION]...\n"
+          "Solve the discrete algebraic Riccati equations of an LQG design offline\n"
+          "(structure-preserving doubling, double precision) and print the gains, or emit\n"
+          "the C header of gains that firmware compiles in.\n"
+          "\n"
+          "Problem: an ARREST design (eq. (5), (14), (15) of the paper) or a problem file.\n",
+          stdout);
+    cli_opt_help(&tool, stdout);
+    fputs("\n"
+          "Model: A = [1 -dt 0; 0 1 0; 0 0 1], B = [0 -dt 0; 0 1 0; 0 0 -1], C = I,\n"
+          "Q = diag(10 v_L^max, 0.1, 1), H = I, S_ZZ = I, and S_WW = diag(4, 2, 1)\n"
+          "(optimistic) or [1 v_L^max 0; v_L^max (v_F^max)^2 0; 0 0 0.1] (pragmatic,\n"
+          "which needs v_F^max > v_L^max).\n"
+          "Gains: L = (B'XB + H)^-1 B'XA from the control DARE (A, B, Q, H), u = -L s;\n"
+          "and the Kalman gain in filter form K = P C'(C P C' + S_WW)^-1 from the filter\n"
+          "DARE (A', C', S_ZZ, S_WW), as eq. (4) uses it.\n"
+          "\n"
+          "Problem file: '#' starts a comment; blank lines are ignored. Each matrix is a\n"
+          "line 'NAME ROWS COLS' followed by ROWS lines of COLS numbers, or 'NAME diag N'\n"
+          "followed by one line of N numbers, or 'NAME eye N'. All seven of A (n x n),\n"
+          "B (n x m), C (p x n), Q (n x n), H (m x m), S_ZZ (n x n) and S_WW (p x p) are\n"
+          "required, each dimension 1..8. An optional line 'design NAME' names the\n"
+          "design. Example:\n"
+          "    design scalar-example\n"
+          "    A 1 1\n"
+          "    1\n"
+          "    B 1 1\n"
+          "    -1\n"
+          "    C eye 1\n"
+          "    Q diag 1\n"
+          "    1\n"
+          "    H eye 1\n"
+          "    S_ZZ eye 1\n"
+          "    S_WW eye 1\n"
+          "\n"
+          "Before solving, the problem is refused (exit 1, with the condition named) if\n"
+          "a number is not finite; Q, H, S_ZZ or S_WW is not symmetric; Q or S_ZZ is not\n"
+          "positive semi-definite; H or S_WW is not positive definite; (A, B) or\n"
+          "(A, S_ZZ) is not stabilisable; or (A, C) or (A, Q) is not detectable.\n"
+          "\n"
+          "Exit status: 0 success; 1 refused or unsolvable problem, or a file error;\n"
+          "2 usage error. Documentation: docs/gains.md.\n",
+          stdout);
 }
 
-static void parse_args(int argc, char **argv, gopts_t *g, run_t *run)
+static void parse_args(int argc, char **argv, gopts_t *g)
 {
-    static const struct option longopts[] = {
-        { "preset", required_argument, NULL, 'p' },
-        { "dt", required_argument, NULL, OPT_DT },
-        { "vl-max", required_argument, NULL, OPT_VL },
-        { "vf-max", required_argument, NULL, OPT_VF },
-        { "name", required_argument, NULL, OPT_NAME },
-        { "strategy", required_argument, NULL, 's' },
-        { "problem", required_argument, NULL, 'f' },
-        { "json", no_argument, NULL, 'j' },
-        { "emit-header", required_argument, NULL, 'o' },
-        { "prefix", required_argument, NULL, OPT_PREFIX },
-        { "print-problem", no_argument, NULL, OPT_PRINT_PROBLEM },
-        { "max-iter", required_argument, NULL, OPT_MAX_ITER },
-        { "max-residual", required_argument, NULL, OPT_MAX_RES },
-        { "help", no_argument, NULL, 'h' },
-        { "version", no_argument, NULL, 'V' },
-        { NULL, 0, NULL, 0 },
-    };
     static const arrest_dare_opts_t dopts = ARREST_DARE_OPTS_INIT;
-    int opt;
     memset(g, 0, sizeof(*g));
-    g->prefix = "ARREST_GAINS";
-    g->opts = dopts;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, ":p:s:f:jo:hV", longopts, NULL)) != -1) {
-        parse_one(opt, optarg, g, run, argv);
-    }
-    if (optind < argc) {
-        usage_error("unexpected argument '%s'", argv[optind]);
-    }
+    g->opts = dopts; /* the solver's settings; --max-iter and --max-residual set two */
+    cli_opt_parse(&tool, argc, argv, g, NULL);
 }
 
 /* Which problem: a problem file, a shipped design, or the ARREST model at given speeds. */
 static void choose_problem(const gopts_t *g, run_t *run)
 {
     if (g->problem != NULL) {
-        if (g->preset != NULL || g->have_dt || g->have_vl || g->have_vf || g->strategy != NULL ||
+        if (g->preset != NULL || g->have_dt || g->have_vl || g->have_vf || g->have_strategy ||
             g->name != NULL) {
             usage_error("--problem excludes --preset, --dt, --vl-max, --vf-max, --strategy and "
                         "--name%s",
@@ -1062,9 +1012,9 @@ static void choose_problem(const gopts_t *g, run_t *run)
         if (!g->have_dt || !g->have_vl) {
             usage_error("the ARREST model needs both --dt and --vl-max%s", "");
         }
-        if (!g->have_vf) {
-            run->vf = 1.8 * run->vl;
-        }
+        run->dt = g->dt;
+        run->vl = g->vl;
+        run->vf = g->have_vf ? g->vf : 1.8 * g->vl;
         snprintf(run->design, sizeof run->design, "%s", g->name != NULL ? g->name : "custom");
     } else {
         usage_error("no problem: give --preset, --dt and --vl-max, or --problem%s", "");
@@ -1077,7 +1027,6 @@ static void choose_problem(const gopts_t *g, run_t *run)
 /* The problems to solve: the file's one, or one per strategy of the ARREST model. */
 static int make_jobs(const gopts_t *g, run_t *run, pfile_t *pf)
 {
-    const char *s = g->strategy != NULL ? g->strategy : "both";
     int j;
     if (g->problem != NULL) {
         if (read_problem(g->problem, pf) != 0) {
@@ -1092,11 +1041,11 @@ static int make_jobs(const gopts_t *g, run_t *run, pfile_t *pf)
     }
     run->preset_mode = 1;
     run->njobs = 0;
-    if (strcmp(s, "optimistic") == 0 || strcmp(s, "both") == 0) {
-        run->job[run->njobs++].strategy = "optimistic";
+    if (g->strategy == 0 || g->strategy == STRATEGY_BOTH) {
+        run->job[run->njobs++].strategy = strategy_names[0];
     }
-    if (strcmp(s, "pragmatic") == 0 || strcmp(s, "both") == 0) {
-        run->job[run->njobs++].strategy = "pragmatic";
+    if (g->strategy == 1 || g->strategy == STRATEGY_BOTH) {
+        run->job[run->njobs++].strategy = strategy_names[1];
     }
     if (g->print_pb && run->njobs != 1) {
         usage_error("--print-problem needs --strategy optimistic or pragmatic%s", "");
@@ -1148,7 +1097,7 @@ int main(int argc, char **argv)
     gopts_t g;
     int rc;
 
-    parse_args(argc, argv, &g, &run);
+    parse_args(argc, argv, &g);
     record_command(&run, argc, argv);
     choose_problem(&g, &run);
     rc = make_jobs(&g, &run, &pf);
