@@ -8,8 +8,8 @@
 # prerequisite (make merges the prerequisites of one target).
 
 SYNTH_BIN := $(O)/bin/arrest-synth
-SYNTH_SRC := $(wildcard cli/synth/*.c) $(wildcard sim/synth_*.c) sim/channel.c cli/common/cliutil.c cli/common/csv.c
-SYNTH_HDR := $(wildcard cli/synth/*.h sim/synth_*.h)
+SYNTH_SRC := $(wildcard cli/synth/*.c) $(wildcard sim/synth_*.c) sim/channel.c cli/common/cliutil.c cli/common/cliopt.c cli/common/csv.c
+SYNTH_HDR := $(wildcard cli/synth/*.h sim/synth_*.h) cli/common/cliopt.h
 
 $(SYNTH_BIN): $(SYNTH_SRC) $(SYNTH_HDR) $(LIB) $(wildcard include/arrest/*.h) mk/synth.mk
 	@mkdir -p $(dir $@)

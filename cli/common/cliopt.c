@@ -55,6 +55,16 @@ static void store_int(const char *prog, const cli_opt_t *o, void *p, long v)
 void cli_opt_set(const char *prog, const cli_opt_t *o, const char *arg, void *base)
 {
     char *p = (char *)base + o->off;
+    if (o->size == 0 && o->type != CLI_CALL) { /* no target: the check alone */
+        if (o->type == CLI_INT) {
+            (void)cli_opt_int(prog, o, arg);
+        } else if (o->type == CLI_REAL) {
+            (void)cli_opt_real(prog, o, arg);
+        } else if (o->type == CLI_CHOICE) {
+            (void)cli_choice(prog, o->name, arg, o->choices);
+        }
+        return;
+    }
     switch (o->type) {
     case CLI_FLAG:
         store_int(prog, o, p, 1);
@@ -139,23 +149,27 @@ static void bad_option(const cli_tool_t *t, int c, char **argv)
     cli_usage_error(t->prog, "unknown option '%s'", argv[optind - 1]);
 }
 
-static void set_defaults(const cli_tool_t *t, void *base)
+static void set_defaults(const cli_tool_t *t, void *base, const char **text)
 {
-    const cli_opt_t *o;
-    for (o = t->opts; o->name != NULL; o++) {
-        if (o->def != NULL) {
-            cli_opt_set(t->prog, o, o->def, base);
+    int i;
+    for (i = 0; t->opts[i].name != NULL; i++) {
+        if (t->opts[i].def != NULL) {
+            cli_opt_set(t->prog, &t->opts[i], t->opts[i].def, base);
+        }
+        if (text != NULL) {
+            text[i] = t->opts[i].def;
         }
     }
 }
 
-int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsigned char *given)
+int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsigned char *given,
+                  const char **text)
 {
     static struct option lo[MAX_OPTS + 1];
     static char shorts[3 * MAX_OPTS + 2];
     int c;
     make_getopt(t, lo, shorts);
-    set_defaults(t, base);
+    set_defaults(t, base, text);
     opterr = 0;
 #ifdef __GLIBC__
     optind = 0; /* glibc: a full re-initialisation (a second table in one process) */
@@ -180,6 +194,9 @@ int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsign
         }
         if (given != NULL) {
             given[row] = 1;
+        }
+        if (text != NULL) {
+            text[row] = optarg;
         }
     }
     if (!t->operands && optind < argc) {

@@ -41,7 +41,8 @@ typedef struct cli_opt {
     const char *help;        /**< help text; '\n' starts a line indented under it */
     const char *section;     /**< a heading printed before this option in --help, or NULL */
     cli_opt_type_t type;
-    size_t off, size;        /**< the target in the options struct: CLI_TO(type, field) */
+    size_t off, size;        /**< the target in the options struct: CLI_TO(type, field);
+                                  none (size 0): the argument is checked, not stored */
     size_t seen;             /**< offset + 1 of an int set to 1 when the option is given
                                   (CLI_SEEN(type, field)); 0: none */
     long min, max;           /**< CLI_INT: the range [min, max] */
@@ -69,11 +70,14 @@ typedef struct {
 /**
  * Set every default of the table in base, then parse argv: each given option's argument is
  * checked and stored (a bad one is a usage error, exit 2: "PROG: --NAME: what is wrong"), its
- * seen flag set and given[row] (when given is not NULL) set to 1. An unknown option, a missing
- * argument and (operands 0) an operand are usage errors too.
+ * seen flag set. An unknown option, a missing argument and (operands 0) an operand are usage
+ * errors too. Where not NULL, given[row] is set to 1 for every option given and text[row] is its
+ * value as text: the (last) argument given, else the default (NULL without one); both arrays
+ * have a place for every row.
  * @return the index in argv of the first operand (argc when there is none)
  */
-int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsigned char *given);
+int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsigned char *given,
+                  const char **text);
 
 /** Parse arg as row o would (its type and range) into base; a usage error exits 2. */
 void cli_opt_set(const char *prog, const cli_opt_t *o, const char *arg, void *base);

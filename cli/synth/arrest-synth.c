@@ -13,7 +13,6 @@
  * Exit status: 0 success, 1 runtime error (unreadable pattern file, write error), 2 usage error.
  */
 #include <errno.h>
-#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -23,6 +22,7 @@
 
 #include "arrest/arrest.h"
 #include "arrest/sweep.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "csv.h"
 #include "synth_model.h"
@@ -91,100 +91,169 @@ enum {
     N_OPTS
 };
 
-typedef struct {
-    const char *name;
-    const char *def; /* default value (model options) */
-    const char *arg; /* argument name in --help */
-    const char *help;
-} opt_desc_t;
+static const char *const revs[] = { "ccw", "cw", NULL };
+static const char *const drives[] = { "continuous", "after-scan", NULL };
+static const char *const lmodes[] = { "static", "straight", "random", NULL };
+static const char *const fmodes[] = { "static", "straight", "random", "follow", NULL };
 
-static const opt_desc_t opts[N_OPTS] = {
-    [O_SEED] = { "seed", "1", "N", "random seed, unsigned 64-bit integer" },
-    [O_SWEEPS] = { "sweeps", "300", "N", "tracking mode: number of sweeps (decision periods)" },
-    [O_DT] = { "dt-s", "1", "S", "decision period: time between the starts of two sweeps, s" },
-    [O_SCAN] = { "scan-s", "1", "S", "duration of one 360-degree antenna revolution, s (<= dt)" },
-    [O_BEACON] = { "beacon-hz", "200", "HZ", "Leader's beacon rate, 1/s (period rounded to 1 us)" },
-    [O_FIRST_REV] = { "first-rev", "ccw", "ccw|cw",
-                      "direction of the first revolution; they alternate" },
-    [O_DRIVE] = { "drive", "continuous", "continuous|after-scan",
-                  "the chassis drives during the whole period,\nor only after the scan" },
-    [O_PATTERN] = { "pattern", "model", "FILE",
-                    "antenna gain pattern file (angle_deg,gain_db), or 'model': the built-in\n"
-                    "5 dBi / 70 deg HPBW model at 1 deg" },
-    [O_PREF] = { "p-ref-dbm", "-40", "DBM", "P_ref: sweep-average received power at 1 m, dBm" },
-    [O_ETA] = { "eta", "2", "X", "path-loss exponent (> 0)" },
-    [O_DMIN] = { "d-min-m", "0.1", "M", "smaller distances count as this in the path loss, m" },
-    [O_SIGMA] = { "sigma-db", "2", "DB", "per-sample log-normal shadowing std, dB" },
-    [O_SWEEP_SIGMA] = { "sweep-sigma-db", "0", "DB",
-                        "per-sweep shadowing std (AR(1) over sweeps), dB" },
-    [O_SWEEP_CORR] = { "sweep-corr", "0.9", "RHO",
-      "AR(1) coefficient of the per-sweep shadowing, [0,1]" },
-    [O_RAYS] = { "rays", "none", "LIST",
-                 "multipath rays 'REL_DB:ANGLE_DEG[:sample|sweep],...', at most 8, or\n"
-                 "'none': power relative to the direct ray, dB; arrival offset from the\n"
-                 "Leader's bearing, CCW deg; random phase redrawn every sample or\n"
-                 "every sweep (default sweep)" },
-    [O_NLOS_DB] = { "nlos-db", "0", "DB", "attenuation of the direct ray in NLOS stretches, dB" },
-    [O_NLOS_ENTER] = { "nlos-enter", "0", "P", "per-sweep probability of entering NLOS" },
-    [O_NLOS_EXIT] = { "nlos-exit", "1", "P", "per-sweep probability of leaving NLOS" },
-    [O_SENS] = { "sensitivity-dbm", "-97", "DBM",
-      "radio sensitivity: lower RSSI is lost, integer dBm" },
-    [O_SOFT] = { "soft-db", "0", "DB",
-                 "soft sensitivity edge: loss falls linearly from 1 at the sensitivity to 0\n"
-                 "this many dB above it (0: hard edge)" },
-    [O_SAT] = { "saturation-dbm", "-10", "DBM",
-      "radio saturation: higher RSSI reads as it, integer dBm" },
-    [O_GE_PGB] = { "ge-p-gb", "0", "P", "Gilbert-Elliott loss: P(good -> bad) per antenna step" },
-    [O_GE_PBG] = { "ge-p-bg", "1", "P", "Gilbert-Elliott loss: P(bad -> good) per antenna step" },
-    [O_GE_LG] = { "ge-loss-good", "0", "P", "loss probability of a beacon in the good state" },
-    [O_GE_LB] = { "ge-loss-bad", "1", "P", "loss probability of a beacon in the bad state" },
-    [O_AREA_X] = { "area-x-m", "20", "M", "area (centred on the origin of R_G): width along x, m" },
-    [O_AREA_Y] = { "area-y-m", "20", "M", "area: height along y, m" },
-    [O_INIT_DIST] = { "init-dist-m", "3", "M", "initial TrackBot-Leader distance, m" },
-    [O_INIT_DIR] = { "init-dir-deg", "0", "DEG",
-                     "initial direction TrackBot -> Leader in R_G, CCW deg\n"
-                     "(their midpoint at the centre)" },
-    [O_INIT_BEARING] = { "init-bearing-deg", "random", "DEG|random",
-                         "initial Leader bearing in the TrackBot frame, CCW deg" },
-    [O_L_MODE] = { "leader-mode", "random", "static|straight|random", "Leader motion" },
-    [O_L_HEADING] = { "leader-heading-deg", "random", "DEG|random",
-      "Leader's initial heading in R_G, deg" },
-    [O_L_SPEED] = { "leader-speed-mps", "0.3", "V", "Leader speed (random mode: maximum), m/s" },
-    [O_L_SPEED_MIN] = { "leader-speed-min-mps", "0.3", "V",
-                        "random mode: speeds drawn uniformly in [min, speed], m/s" },
-    [O_L_TURN_P] = { "leader-turn-prob", "0.2", "P", "per-period probability of a random turn" },
-    [O_L_MAX_TURN] = { "leader-max-turn-deg", "90", "DEG",
-      "random turns uniform in [-max, max], deg" },
-    [O_L_REV_P] = { "leader-reverse-prob", "0.02", "P",
-      "per-period probability of a full reversal" },
-    [O_F_MODE] = { "trackbot-mode", "static", "static|straight|random|follow",
-                   "TrackBot's scripted motion (follow: oracle pursuit on the true geometry,\n"
-                   "not the ARREST controller)" },
-    [O_F_SPEED] = { "trackbot-speed-mps", "0.5", "V", "TrackBot speed (follow: maximum), m/s" },
-    [O_F_TURN_P] = { "trackbot-turn-prob", "0.2", "P",
-      "random mode: per-period probability of a turn" },
-    [O_F_MAX_TURN] = { "trackbot-max-turn-deg", "90", "DEG",
-      "random mode: turns uniform in [-max, max]" },
-    [O_F_REV_P] = { "trackbot-reverse-prob", "0.02", "P",
-      "random mode: probability of a reversal" },
-    [O_FOLLOW_DIST] = { "follow-dist-m", "1.5", "M",
-      "follow mode: distance the TrackBot closes to, m" },
-    [O_FOLLOW_NOISE] = { "follow-turn-noise-deg", "0", "DEG",
-      "follow mode: std of the turn error, deg" },
-    [O_OBSTACLE_P] = { "obstacle-prob", "0", "P",
-                       "per-period probability that an obstacle stops the moving TrackBot" },
-    [O_CALIB] = { "calib", "none", "D1,D2,...",
-                  "calibration mode: static pair, calib-sweeps sweeps at each distance (m),\n"
-                  "random bearing per distance; 'none': tracking mode" },
-    [O_CALIB_SWEEPS] = { "calib-sweeps", "5", "K", "calibration mode: sweeps per distance" },
-    [O_ENV] = { "env", NULL, "NAME", "environment preset (open, hallway, office, home), applied\n"
-                                     "before the other options" },
-    [O_OUTPUT] = { "output", NULL, "FILE", "write the trace to FILE instead of standard output" },
-    [O_DUMP_PATTERN] = { "dump-pattern", NULL, NULL,
-                         "write the pattern (see --pattern) in the pattern file format, exit" },
-    [O_HELP] = { "help", NULL, NULL, "this help, exit" },
-    [O_VERSION] = { "version", NULL, NULL, "version, exit" },
+/* What the command line gives: the configuration (the model options that are one field of it;
+ * build_config() does the rest), every option's value as text (echoed into the trace's first
+ * line), and the other options. */
+typedef struct {
+    synth_config_t cfg;
+    const char *text[N_OPTS];
+    const char *env;
+    const char *output;
+    int dump;
+} args_t;
+
+#define TO(f) CLI_TO(args_t, f)
+#define CFG(f) CLI_TO(args_t, cfg.f)
+
+static void help(void);
+static void print_version(void);
+
+/* The options, in the order of --help: the model options first. */
+static const cli_opt_t opts[N_OPTS + 1] = {
+    [O_SEED] = { .name = "seed", .short_name = 's', .metavar = "N", .def = "1", .type = CLI_INT,
+      CFG(seed), .max = LONG_MAX,
+      .section = "Every option takes a value (--name VALUE or --name=VALUE):",
+      .help = "random seed, unsigned 64-bit integer" },
+    [O_SWEEPS] = { .name = "sweeps", .short_name = 'n', .metavar = "N", .def = "300",
+      .type = CLI_INT, CFG(sweeps), .min = 1, .max = 10000000L,
+      .help = "tracking mode: number of sweeps (decision periods)" },
+    [O_DT] = { .name = "dt-s", .metavar = "S", .def = "1", .type = CLI_REAL, .lo_open = 1,
+      .hi = 3600.0, .help = "decision period: time between the starts of two sweeps, s" },
+    [O_SCAN] = { .name = "scan-s", .metavar = "S", .def = "1", .type = CLI_REAL, .lo_open = 1,
+      .hi = 3600.0, .help = "duration of one 360-degree antenna revolution, s (<= dt)" },
+    [O_BEACON] = { .name = "beacon-hz", .metavar = "HZ", .def = "200", .type = CLI_REAL,
+      .lo_open = 1, .hi = 1e6, .help = "Leader's beacon rate, 1/s (period rounded to 1 us)" },
+    [O_FIRST_REV] = { .name = "first-rev", .metavar = "ccw|cw", .def = "ccw", .type = CLI_CHOICE,
+      CFG(first_cw), .choices = revs, .help = "direction of the first revolution; they alternate" },
+    [O_DRIVE] = { .name = "drive", .metavar = "continuous|after-scan", .def = "continuous",
+      .type = CLI_CHOICE, CFG(drive_after_scan), .choices = drives,
+      .help = "the chassis drives during the whole period,\n"
+              "or only after the scan" },
+    [O_PATTERN] = { .name = "pattern", .metavar = "FILE", .def = "model", .type = CLI_STRING,
+      .help = "antenna gain pattern file (angle_deg,gain_db), or 'model': the built-in\n"
+              "5 dBi / 70 deg HPBW model at 1 deg" },
+    [O_PREF] = { .name = "p-ref-dbm", .metavar = "DBM", .def = "-40", .type = CLI_REAL,
+      CFG(p_ref_dbm), .lo = -200.0, .hi = 100.0,
+      .help = "P_ref: sweep-average received power at 1 m, dBm" },
+    [O_ETA] = { .name = "eta", .metavar = "X", .def = "2", .type = CLI_REAL, CFG(eta), .lo_open = 1,
+      .hi = 10.0, .help = "path-loss exponent (> 0)" },
+    [O_DMIN] = { .name = "d-min-m", .metavar = "M", .def = "0.1", .type = CLI_REAL, CFG(d_min_m),
+      .lo_open = 1, .hi = 100.0, .help = "smaller distances count as this in the path loss, m" },
+    [O_SIGMA] = { .name = "sigma-db", .metavar = "DB", .def = "2", .type = CLI_REAL, CFG(sigma_db),
+      .hi = 50.0, .help = "per-sample log-normal shadowing std, dB" },
+    [O_SWEEP_SIGMA] = { .name = "sweep-sigma-db", .metavar = "DB", .def = "0", .type = CLI_REAL,
+      CFG(sweep_sigma_db), .hi = 50.0, .help = "per-sweep shadowing std (AR(1) over sweeps), dB" },
+    [O_SWEEP_CORR] = { .name = "sweep-corr", .metavar = "RHO", .def = "0.9", .type = CLI_REAL,
+      CFG(sweep_corr), .hi = 1.0, .help = "AR(1) coefficient of the per-sweep shadowing, [0,1]" },
+    [O_RAYS] = { .name = "rays", .metavar = "LIST", .def = "none", .type = CLI_STRING,
+      .help = "multipath rays 'REL_DB:ANGLE_DEG[:sample|sweep],...', at most 8, or\n"
+              "'none': power relative to the direct ray, dB; arrival offset from the\n"
+              "Leader's bearing, CCW deg; random phase redrawn every sample or\n"
+              "every sweep (default sweep)" },
+    [O_NLOS_DB] = { .name = "nlos-db", .metavar = "DB", .def = "0", .type = CLI_REAL, CFG(nlos_db),
+      .hi = 100.0, .help = "attenuation of the direct ray in NLOS stretches, dB" },
+    [O_NLOS_ENTER] = { .name = "nlos-enter", .metavar = "P", .def = "0", .type = CLI_REAL,
+      CFG(nlos_enter), .hi = 1.0, .help = "per-sweep probability of entering NLOS" },
+    [O_NLOS_EXIT] = { .name = "nlos-exit", .metavar = "P", .def = "1", .type = CLI_REAL,
+      CFG(nlos_exit), .hi = 1.0, .help = "per-sweep probability of leaving NLOS" },
+    [O_SENS] = { .name = "sensitivity-dbm", .metavar = "DBM", .def = "-97", .type = CLI_INT,
+      CFG(sens_dbm), .min = ARREST_RSSI_MIN_DBM, .max = ARREST_RSSI_MAX_DBM,
+      .help = "radio sensitivity: lower RSSI is lost, integer dBm" },
+    [O_SOFT] = { .name = "soft-db", .metavar = "DB", .def = "0", .type = CLI_REAL, CFG(soft_db),
+      .hi = 50.0,
+      .help = "soft sensitivity edge: loss falls linearly from 1 at the sensitivity to 0\n"
+              "this many dB above it (0: hard edge)" },
+    [O_SAT] = { .name = "saturation-dbm", .metavar = "DBM", .def = "-10", .type = CLI_INT,
+      CFG(sat_dbm), .min = ARREST_RSSI_MIN_DBM, .max = ARREST_RSSI_MAX_DBM,
+      .help = "radio saturation: higher RSSI reads as it, integer dBm" },
+    [O_GE_PGB] = { .name = "ge-p-gb", .metavar = "P", .def = "0", .type = CLI_REAL, CFG(ge_p_gb),
+      .hi = 1.0, .help = "Gilbert-Elliott loss: P(good -> bad) per antenna step" },
+    [O_GE_PBG] = { .name = "ge-p-bg", .metavar = "P", .def = "1", .type = CLI_REAL, CFG(ge_p_bg),
+      .hi = 1.0, .help = "Gilbert-Elliott loss: P(bad -> good) per antenna step" },
+    [O_GE_LG] = { .name = "ge-loss-good", .metavar = "P", .def = "0", .type = CLI_REAL,
+      CFG(ge_loss_good), .hi = 1.0, .help = "loss probability of a beacon in the good state" },
+    [O_GE_LB] = { .name = "ge-loss-bad", .metavar = "P", .def = "1", .type = CLI_REAL,
+      CFG(ge_loss_bad), .hi = 1.0, .help = "loss probability of a beacon in the bad state" },
+    [O_AREA_X] = { .name = "area-x-m", .metavar = "M", .def = "20", .type = CLI_REAL, CFG(area_x_m),
+      .lo_open = 1, .hi = 10000.0,
+      .help = "area (centred on the origin of R_G): width along x, m" },
+    [O_AREA_Y] = { .name = "area-y-m", .metavar = "M", .def = "20", .type = CLI_REAL, CFG(area_y_m),
+      .lo_open = 1, .hi = 10000.0, .help = "area: height along y, m" },
+    [O_INIT_DIST] = { .name = "init-dist-m", .metavar = "M", .def = "3", .type = CLI_REAL,
+      CFG(init_dist_m), .lo_open = 1, .hi = 10000.0,
+      .help = "initial TrackBot-Leader distance, m" },
+    [O_INIT_DIR] = { .name = "init-dir-deg", .metavar = "DEG", .def = "0", .type = CLI_REAL,
+      CFG(init_dir_deg), .lo = -1e6, .hi = 1e6,
+      .help = "initial direction TrackBot -> Leader in R_G, CCW deg\n"
+              "(their midpoint at the centre)" },
+    [O_INIT_BEARING] = { .name = "init-bearing-deg", .metavar = "DEG|random", .def = "random",
+      .type = CLI_STRING, .lo = -1e6, .hi = 1e6,
+      .help = "initial Leader bearing in the TrackBot frame, CCW deg" },
+    [O_L_MODE] = { .name = "leader-mode", .metavar = "static|straight|random", .def = "random",
+      .type = CLI_CHOICE, CFG(leader.mode), .choices = lmodes, .help = "Leader motion" },
+    [O_L_HEADING] = { .name = "leader-heading-deg", .metavar = "DEG|random", .def = "random",
+      .type = CLI_STRING, .lo = -1e6, .hi = 1e6, .help = "Leader's initial heading in R_G, deg" },
+    [O_L_SPEED] = { .name = "leader-speed-mps", .metavar = "V", .def = "0.3", .type = CLI_REAL,
+      CFG(leader.speed_mps), .hi = 100.0, .help = "Leader speed (random mode: maximum), m/s" },
+    [O_L_SPEED_MIN] = { .name = "leader-speed-min-mps", .metavar = "V", .def = "0.3",
+      .type = CLI_REAL, CFG(leader.speed_min_mps), .hi = 100.0,
+      .help = "random mode: speeds drawn uniformly in [min, speed], m/s" },
+    [O_L_TURN_P] = { .name = "leader-turn-prob", .metavar = "P", .def = "0.2", .type = CLI_REAL,
+      CFG(leader.turn_prob), .hi = 1.0, .help = "per-period probability of a random turn" },
+    [O_L_MAX_TURN] = { .name = "leader-max-turn-deg", .metavar = "DEG", .def = "90",
+      .type = CLI_REAL, CFG(leader.max_turn_deg), .hi = 180.0,
+      .help = "random turns uniform in [-max, max], deg" },
+    [O_L_REV_P] = { .name = "leader-reverse-prob", .metavar = "P", .def = "0.02", .type = CLI_REAL,
+      CFG(leader.reverse_prob), .hi = 1.0, .help = "per-period probability of a full reversal" },
+    [O_F_MODE] = { .name = "trackbot-mode", .metavar = "static|straight|random|follow",
+      .def = "static", .type = CLI_CHOICE, CFG(trackbot.mode), .choices = fmodes,
+      .help = "TrackBot's scripted motion (follow: oracle pursuit on the true geometry,\n"
+              "not the ARREST controller)" },
+    [O_F_SPEED] = { .name = "trackbot-speed-mps", .metavar = "V", .def = "0.5", .type = CLI_REAL,
+      CFG(trackbot.speed_mps), .hi = 100.0, .help = "TrackBot speed (follow: maximum), m/s" },
+    [O_F_TURN_P] = { .name = "trackbot-turn-prob", .metavar = "P", .def = "0.2", .type = CLI_REAL,
+      CFG(trackbot.turn_prob), .hi = 1.0, .help = "random mode: per-period probability of a turn" },
+    [O_F_MAX_TURN] = { .name = "trackbot-max-turn-deg", .metavar = "DEG", .def = "90",
+      .type = CLI_REAL, CFG(trackbot.max_turn_deg), .hi = 180.0,
+      .help = "random mode: turns uniform in [-max, max]" },
+    [O_F_REV_P] = { .name = "trackbot-reverse-prob", .metavar = "P", .def = "0.02",
+      .type = CLI_REAL, CFG(trackbot.reverse_prob), .hi = 1.0,
+      .help = "random mode: probability of a reversal" },
+    [O_FOLLOW_DIST] = { .name = "follow-dist-m", .metavar = "M", .def = "1.5", .type = CLI_REAL,
+      CFG(follow_dist_m), .hi = 10000.0,
+      .help = "follow mode: distance the TrackBot closes to, m" },
+    [O_FOLLOW_NOISE] = { .name = "follow-turn-noise-deg", .metavar = "DEG", .def = "0",
+      .type = CLI_REAL, CFG(follow_noise_deg), .hi = 180.0,
+      .help = "follow mode: std of the turn error, deg" },
+    [O_OBSTACLE_P] = { .name = "obstacle-prob", .metavar = "P", .def = "0", .type = CLI_REAL,
+      CFG(obstacle_prob), .hi = 1.0,
+      .help = "per-period probability that an obstacle stops the moving TrackBot" },
+    [O_CALIB] = { .name = "calib", .metavar = "D1,D2,...", .def = "none", .type = CLI_STRING,
+      .help = "calibration mode: static pair, calib-sweeps sweeps at each distance (m),\n"
+              "random bearing per distance; 'none': tracking mode" },
+    [O_CALIB_SWEEPS] = { .name = "calib-sweeps", .metavar = "K", .def = "5", .type = CLI_INT,
+      CFG(calib_sweeps), .min = 1, .max = 1000000L,
+      .help = "calibration mode: sweeps per distance" },
+    [O_ENV] = { .name = "env", .metavar = "NAME", .type = CLI_STRING, TO(env),
+      .section = "\nOther options:",
+      .help = "environment preset (open, hallway, office, home), applied\n"
+              "before the other options" },
+    [O_OUTPUT] = { .name = "output", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING,
+      TO(output), .help = "write the trace to FILE instead of standard output" },
+    [O_DUMP_PATTERN] = { .name = "dump-pattern", .type = CLI_FLAG, TO(dump),
+      .help = "write the pattern (see --pattern) in the pattern file format, exit" },
+    [O_HELP] = { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help, exit" },
+    [O_VERSION] = { .name = "version", .short_name = 'V', .type = CLI_VERSION,
+      .help = "version, exit" },
+    [N_OPTS] = { .name = NULL },
 };
+
+static const cli_tool_t tool = { PROG, opts, help, print_version, 26, 0 };
 
 /* ---- environment presets (docs/channel-model.md, "Environment presets") --------------------- */
 
@@ -248,7 +317,7 @@ static const preset_t presets[] = {
 
 /* ---- helpers --------------------------------------------------------------------------------- */
 
-static const char *val[N_MODEL_OPTS];
+static args_t args;
 
 static int find_opt(const char *name, size_t len)
 {
@@ -261,7 +330,8 @@ static int find_opt(const char *name, size_t len)
     return -1;
 }
 
-static void apply_preset(const char *name)
+/* The preset's values, for every model option the command line does not give. */
+static void apply_preset(const char *name, const unsigned char *given)
 {
     size_t i;
     for (i = 0; i < N_PRESETS; i++) {
@@ -274,7 +344,10 @@ static void apply_preset(const char *name)
                     fprintf(stderr, PROG ": internal error: preset option %s\n", *s);
                     exit(1);
                 }
-                val[o] = eq + 1;
+                if (!given[o]) {
+                    args.text[o] = eq + 1;
+                    cli_opt_set(PROG, &opts[o], eq + 1, &args);
+                }
             }
             return;
         }
@@ -282,42 +355,20 @@ static void apply_preset(const char *name)
     usage_error("unknown environment '%s' (open, hallway, office, home)", name);
 }
 
-static double num(int o, double lo, double hi)
+/* A model option's value as a real, checked against its row's range. */
+static double num(int o)
 {
-    return cli_real_opt(PROG, opts[o].name, val[o], lo, 0, hi);
-}
-
-/* A number that must be strictly positive (and at most hi). */
-static double pos(int o, double hi)
-{
-    return cli_real_opt(PROG, opts[o].name, val[o], 0.0, 1, hi);
-}
-
-static long integer(int o, long lo, long hi)
-{
-    return cli_int_opt(PROG, opts[o].name, val[o], lo, hi);
-}
-
-static int choice(int o, const char *const *names)
-{
-    int i;
-    for (i = 0; names[i] != NULL; i++) {
-        if (strcmp(val[o], names[i]) == 0) {
-            return i;
-        }
-    }
-    usage_error("invalid value '%s' for --%s", val[o], opts[o].name);
-    return -1;
+    return cli_opt_real(PROG, &opts[o], args.text[o]);
 }
 
 /* "random" or a finite angle */
 static int angle_or_random(int o, double *deg)
 {
-    if (strcmp(val[o], "random") == 0) {
+    if (strcmp(args.text[o], "random") == 0) {
         *deg = 0.0;
         return 1;
     }
-    *deg = num(o, -1e6, 1e6);
+    *deg = num(o);
     return 0;
 }
 
@@ -326,130 +377,114 @@ static double parse_number_token(const char *s, size_t n, int o)
     char buf[64];
     double v;
     if (n == 0 || n >= sizeof(buf)) {
-        usage_error("invalid list '%s' for --%s", val[o], opts[o].name);
+        usage_error("invalid list '%s' for --%s", args.text[o], opts[o].name);
     }
     memcpy(buf, s, n);
     buf[n] = '\0';
     if (csv_parse_double(buf, &v) != 0) {
-        usage_error("invalid number in '%s' for --%s", val[o], opts[o].name);
+        usage_error("invalid number in '%s' for --%s", args.text[o], opts[o].name);
     }
     return v;
 }
 
-static void parse_rays(synth_config_t *c)
+/* The items of the comma-separated list of option o ("none": no item), at most max of them
+ * ("more than WHAT"): their starts and ends. */
+static int split_list(int o, const char **start, const char **end, int max, const char *what)
 {
-    const char *s = val[O_RAYS];
-    c->n_rays = 0;
+    const char *s = args.text[o];
+    int n = 0;
     if (strcmp(s, "none") == 0) {
-        return;
+        return 0;
     }
     for (;;) {
-        const char *end = strchr(s, ',');
-        const char *c1;
-        const char *c2;
-        size_t n;
-        synth_ray_t *r;
-        if (end == NULL) {
-            end = s + strlen(s);
+        const char *e = strchr(s, ',');
+        if (n == max) {
+            usage_error("more than %s in '%s' for --%s", what, args.text[o], opts[o].name);
         }
-        if (c->n_rays == SYNTH_MAX_RAYS) {
-            usage_error("more than 8 rays in '%s' for --%s", val[O_RAYS], opts[O_RAYS].name);
+        start[n] = s;
+        end[n] = e != NULL ? e : s + strlen(s);
+        n++;
+        if (e == NULL) {
+            return n;
         }
-        r = &c->rays[c->n_rays];
-        c1 = memchr(s, ':', (size_t)(end - s));
-        if (c1 == NULL) {
-            usage_error("ray without ':ANGLE_DEG' in '%s' for --%s", val[O_RAYS],
-                        opts[O_RAYS].name);
+        s = e + 1;
+    }
+}
+
+/* One ray REL_DB:ANGLE_DEG[:sample|sweep] between s and end. */
+static void parse_ray(const char *s, const char *end, synth_ray_t *r)
+{
+    const char *c1 = memchr(s, ':', (size_t)(end - s));
+    const char *c2;
+    size_t n;
+    if (c1 == NULL) {
+        usage_error("ray without ':ANGLE_DEG' in '%s' for --%s", args.text[O_RAYS],
+                    opts[O_RAYS].name);
+    }
+    c2 = memchr(c1 + 1, ':', (size_t)(end - c1 - 1));
+    r->rel_db = parse_number_token(s, (size_t)(c1 - s), O_RAYS);
+    n = (size_t)((c2 != NULL ? c2 : end) - c1 - 1);
+    r->angle_deg = parse_number_token(c1 + 1, n, O_RAYS);
+    r->per_sample = 0;
+    if (c2 != NULL) {
+        size_t m = (size_t)(end - c2 - 1);
+        if (m == 6 && strncmp(c2 + 1, "sample", 6) == 0) {
+            r->per_sample = 1;
+        } else if (!(m == 5 && strncmp(c2 + 1, "sweep", 5) == 0)) {
+            usage_error("ray phase mode must be 'sample' or 'sweep' in '%s' for --%s",
+                        args.text[O_RAYS], opts[O_RAYS].name);
         }
-        c2 = memchr(c1 + 1, ':', (size_t)(end - c1 - 1));
-        r->rel_db = parse_number_token(s, (size_t)(c1 - s), O_RAYS);
-        n = (size_t)((c2 != NULL ? c2 : end) - c1 - 1);
-        r->angle_deg = parse_number_token(c1 + 1, n, O_RAYS);
-        r->per_sample = 0;
-        if (c2 != NULL) {
-            size_t m = (size_t)(end - c2 - 1);
-            if (m == 6 && strncmp(c2 + 1, "sample", 6) == 0) {
-                r->per_sample = 1;
-            } else if (!(m == 5 && strncmp(c2 + 1, "sweep", 5) == 0)) {
-                usage_error("ray phase mode must be 'sample' or 'sweep' in '%s' for --%s",
-                            val[O_RAYS], opts[O_RAYS].name);
-            }
-        }
-        if (r->rel_db < -100.0 || r->rel_db > 30.0 || fabs(r->angle_deg) > 1e6) {
-            usage_error("ray out of range (REL_DB in [-100, 30]) in '%s' for --%s", val[O_RAYS],
-                        opts[O_RAYS].name);
-        }
-        c->n_rays++;
-        if (*end == '\0') {
-            break;
-        }
-        s = end + 1;
+    }
+    if (r->rel_db < -100.0 || r->rel_db > 30.0 || fabs(r->angle_deg) > 1e6) {
+        usage_error("ray out of range (REL_DB in [-100, 30]) in '%s' for --%s", args.text[O_RAYS],
+                    opts[O_RAYS].name);
+    }
+}
+
+static void parse_rays(synth_config_t *c)
+{
+    const char *start[SYNTH_MAX_RAYS];
+    const char *end[SYNTH_MAX_RAYS];
+    int i;
+    c->n_rays = split_list(O_RAYS, start, end, SYNTH_MAX_RAYS, "8 rays");
+    for (i = 0; i < c->n_rays; i++) {
+        parse_ray(start[i], end[i], &c->rays[i]);
     }
 }
 
 static void parse_calib(synth_config_t *c)
 {
-    const char *s = val[O_CALIB];
-    c->n_calib = 0;
-    if (strcmp(s, "none") == 0) {
-        return;
-    }
-    for (;;) {
-        const char *end = strchr(s, ',');
-        double d;
-        if (end == NULL) {
-            end = s + strlen(s);
-        }
-        if (c->n_calib == SYNTH_MAX_CALIB) {
-            usage_error("more than 64 distances in '%s' for --%s", val[O_CALIB],
-                        opts[O_CALIB].name);
-        }
-        d = parse_number_token(s, (size_t)(end - s), O_CALIB);
+    const char *start[SYNTH_MAX_CALIB];
+    const char *end[SYNTH_MAX_CALIB];
+    int i;
+    c->n_calib = split_list(O_CALIB, start, end, SYNTH_MAX_CALIB, "64 distances");
+    for (i = 0; i < c->n_calib; i++) {
+        double d = parse_number_token(start[i], (size_t)(end[i] - start[i]), O_CALIB);
         if (!(d > 0.0) || d > 10000.0) {
             usage_error("calibration distances must be within (0, 10000] m: '%s' for --%s",
-                        val[O_CALIB], opts[O_CALIB].name);
+                        args.text[O_CALIB], opts[O_CALIB].name);
         }
-        c->calib_d_m[c->n_calib++] = d;
-        if (*end == '\0') {
-            break;
-        }
-        s = end + 1;
+        c->calib_d_m[i] = d;
     }
 }
 
-static void parse_agent(synth_agent_t *a, int mode, int speed, int turn_p, int max_turn, int rev_p,
-                        const char *const *modes)
+/* The turn and reversal probabilities of an agent add up to at most 1. */
+static void check_agent(const synth_agent_t *a, int turn_p, int rev_p)
 {
-    a->mode = (synth_move_t)choice(mode, modes);
-    a->speed_mps = num(speed, 0.0, 100.0);
-    a->turn_prob = num(turn_p, 0.0, 1.0);
-    a->max_turn_deg = num(max_turn, 0.0, 180.0);
-    a->reverse_prob = num(rev_p, 0.0, 1.0);
     if (a->turn_prob + a->reverse_prob > 1.0) {
         usage_error("--%s plus --%s exceeds 1", opts[turn_p].name, opts[rev_p].name);
     }
 }
 
-/* Every model option to a validated configuration; usage errors exit 2. */
+/* The configuration, from the model options parsed into c: the conversions (periods to us, the
+ * lists, the angles that may be random) and the checks that involve several options; usage
+ * errors exit 2. */
 static void build_config(synth_config_t *c)
 {
-    static const char *const revs[] = { "ccw", "cw", NULL };
-    static const char *const drives[] = { "continuous", "after-scan", NULL };
-    static const char *const lmodes[] = { "static", "straight", "random", NULL };
-    static const char *const fmodes[] = { "static", "straight", "random", "follow", NULL };
-    double dt;
-    double scan;
-    double hz;
-    memset(c, 0, sizeof(*c));
-
-    c->seed = (uint64_t)integer(O_SEED, 0, LONG_MAX);
-    c->sweeps = integer(O_SWEEPS, 1, 10000000L);
-    dt = pos(O_DT, 3600.0);
-    scan = pos(O_SCAN, 3600.0);
-    hz = pos(O_BEACON, 1e6);
+    double dt = num(O_DT);
     c->dt_us = (int64_t)llround(dt * 1e6);
-    c->scan_us = (int64_t)llround(scan * 1e6);
-    c->beacon_us = (int64_t)llround(1e6 / hz);
+    c->scan_us = (int64_t)llround(num(O_SCAN) * 1e6);
+    c->beacon_us = (int64_t)llround(1e6 / num(O_BEACON));
     if (c->dt_us < 1 || c->scan_us < 1 || c->beacon_us < 1) {
         usage_error("--%s, --%s and 1/--beacon-hz must be at least 1 us", opts[O_DT].name,
                     opts[O_SCAN].name);
@@ -457,53 +492,21 @@ static void build_config(synth_config_t *c)
     if (c->scan_us > c->dt_us) {
         usage_error("--%s must not exceed --%s", opts[O_SCAN].name, opts[O_DT].name);
     }
-    c->first_cw = choice(O_FIRST_REV, revs);
-    c->drive_after_scan = choice(O_DRIVE, drives);
     if (c->drive_after_scan && c->scan_us >= c->dt_us) {
         usage_error("--drive after-scan needs --%s < --%s", opts[O_SCAN].name, opts[O_DT].name);
     }
-
-    c->p_ref_dbm = num(O_PREF, -200.0, 100.0);
-    c->eta = pos(O_ETA, 10.0);
-    c->d_min_m = pos(O_DMIN, 100.0);
-    c->sigma_db = num(O_SIGMA, 0.0, 50.0);
-    c->sweep_sigma_db = num(O_SWEEP_SIGMA, 0.0, 50.0);
-    c->sweep_corr = num(O_SWEEP_CORR, 0.0, 1.0);
     parse_rays(c);
-    c->nlos_db = num(O_NLOS_DB, 0.0, 100.0);
-    c->nlos_enter = num(O_NLOS_ENTER, 0.0, 1.0);
-    c->nlos_exit = num(O_NLOS_EXIT, 0.0, 1.0);
-
-    c->sens_dbm = (int)integer(O_SENS, ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
-    c->sat_dbm = (int)integer(O_SAT, ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM);
     if (c->sat_dbm < c->sens_dbm) {
         usage_error("--%s must not be below --%s", opts[O_SAT].name, opts[O_SENS].name);
     }
-    c->soft_db = num(O_SOFT, 0.0, 50.0);
-
-    c->ge_p_gb = num(O_GE_PGB, 0.0, 1.0);
-    c->ge_p_bg = num(O_GE_PBG, 0.0, 1.0);
-    c->ge_loss_good = num(O_GE_LG, 0.0, 1.0);
-    c->ge_loss_bad = num(O_GE_LB, 0.0, 1.0);
-
-    c->area_x_m = pos(O_AREA_X, 10000.0);
-    c->area_y_m = pos(O_AREA_Y, 10000.0);
-    c->init_dist_m = pos(O_INIT_DIST, 10000.0);
-    c->init_dir_deg = num(O_INIT_DIR, -1e6, 1e6);
     c->init_bearing_random = angle_or_random(O_INIT_BEARING, &c->init_bearing_deg);
     c->leader_heading_random = angle_or_random(O_L_HEADING, &c->leader_heading_deg);
-    parse_agent(&c->leader, O_L_MODE, O_L_SPEED, O_L_TURN_P, O_L_MAX_TURN, O_L_REV_P, lmodes);
-    c->leader.speed_min_mps = num(O_L_SPEED_MIN, 0.0, 100.0);
+    check_agent(&c->leader, O_L_TURN_P, O_L_REV_P);
     if (c->leader.speed_min_mps > c->leader.speed_mps) {
         usage_error("--%s must not exceed --%s", opts[O_L_SPEED_MIN].name, opts[O_L_SPEED].name);
     }
-    parse_agent(&c->trackbot, O_F_MODE, O_F_SPEED, O_F_TURN_P, O_F_MAX_TURN, O_F_REV_P, fmodes);
-    c->follow_dist_m = num(O_FOLLOW_DIST, 0.0, 10000.0);
-    c->follow_noise_deg = num(O_FOLLOW_NOISE, 0.0, 180.0);
-    c->obstacle_prob = num(O_OBSTACLE_P, 0.0, 1.0);
-
+    check_agent(&c->trackbot, O_F_TURN_P, O_F_REV_P);
     parse_calib(c);
-    c->calib_sweeps = integer(O_CALIB_SWEEPS, 1, 1000000L);
     if ((double)c->n_calib * (double)c->calib_sweeps > 10000000.0) {
         usage_error("more than 10000000 calibration sweeps (--%s x --%s)", opts[O_CALIB].name,
                     opts[O_CALIB_SWEEPS].name);
@@ -538,32 +541,20 @@ static void check_echoable(void)
     int i;
     for (i = 0; i < N_MODEL_OPTS; i++) {
         const char *s;
-        if (val[i][0] == '\0') {
+        if (args.text[i][0] == '\0') {
             usage_error("empty value for --%s", opts[i].name);
         }
-        for (s = val[i]; *s != '\0'; s++) {
+        for (s = args.text[i]; *s != '\0'; s++) {
             if (strchr(" \t\n\r\"'\\$`;&|<>()*?[]{}#~", *s) != NULL) {
-                usage_error("value '%s' for --%s has blanks or shell characters", val[i],
+                usage_error("value '%s' for --%s has blanks or shell characters", args.text[i],
                             opts[i].name);
             }
         }
     }
 }
 
-/* Help text, its continuation lines indented under the first. */
-static void put_indented(const char *s)
-{
-    for (; *s != '\0'; s++) {
-        putchar(*s);
-        if (*s == '\n') {
-            printf("%26s", "");
-        }
-    }
-}
-
 static void help(void)
 {
-    int i;
     size_t p;
     printf("Usage: " PROG " [OPTION]...\n"
            "Write a synthetic ARREST RSSI trace (format \"arrest-trace 1\", traces/FORMAT.md) to\n"
@@ -571,42 +562,8 @@ static void help(void)
            "path loss with the antenna pattern, log-normal shadowing, coherent multipath rays,\n"
            "NLOS stretches, Gilbert-Elliott bursty loss, sensitivity and saturation, integer dBm.\n"
            "The output is synthetic, not measured; the same options give the same bytes.\n"
-           "Calibration spins for arrest-pattern: " PROG " --spin [OPTIONS] (--spin --help).\n\n"
-           "Every option takes a value (--name VALUE or --name=VALUE):\n");
-    for (i = 0; i < N_OPTS; i++) {
-        char left[64];
-        if (opts[i].arg != NULL) {
-            snprintf(left, sizeof(left), "  --%s %s", opts[i].name, opts[i].arg);
-        } else {
-            snprintf(left, sizeof(left), "  --%s", opts[i].name);
-        }
-        if (i == O_OUTPUT) {
-            snprintf(left, sizeof(left), "  -o, --%s %s", opts[i].name, opts[i].arg);
-        } else if (i == O_HELP) {
-            snprintf(left, sizeof(left), "  -h, --help");
-        } else if (i == O_VERSION) {
-            snprintf(left, sizeof(left), "  -V, --version");
-        } else if (i == O_SEED) {
-            snprintf(left, sizeof(left), "  -s, --%s %s", opts[i].name, opts[i].arg);
-        } else if (i == O_SWEEPS) {
-            snprintf(left, sizeof(left), "  -n, --%s %s", opts[i].name, opts[i].arg);
-        }
-        if (i == N_MODEL_OPTS) {
-            printf("\nOther options:\n");
-        }
-        fputs(left, stdout);
-        p = strlen(left);
-        if (p < 26) {
-            printf("%*s", (int)(26 - p), "");
-        } else {
-            printf("\n%26s", "");
-        }
-        put_indented(opts[i].help);
-        if (i < N_MODEL_OPTS) {
-            printf(" [%s]", opts[i].def);
-        }
-        putchar('\n');
-    }
+           "Calibration spins for arrest-pattern: " PROG " --spin [OPTIONS] (--spin --help).\n\n");
+    cli_opt_help(&tool, stdout);
     printf("\nEnvironment presets (--env; explicit options override them):\n");
     for (p = 0; p < N_PRESETS; p++) {
         const char *const *s;
@@ -634,7 +591,7 @@ static void build_echo(char *buf, size_t n)
     int i;
     size_t p = (size_t)snprintf(buf, n, PROG);
     for (i = 0; i < N_MODEL_OPTS && p < n; i++) {
-        p += (size_t)snprintf(buf + p, n - p, " --%s %s", opts[i].name, val[i]);
+        p += (size_t)snprintf(buf + p, n - p, " --%s %s", opts[i].name, args.text[i]);
     }
     if (p >= n) {
         usage_error("the option values are too long for the trace's first line (%lu bytes)",
@@ -642,82 +599,26 @@ static void build_echo(char *buf, size_t n)
     }
 }
 
-/* What the command line asks beyond the model values (val[]). */
-typedef struct {
-    const char *env;
-    const char *output;
-    int dump;
-} args_t;
-
 static void print_version(void)
 {
     printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
-    exit(0);
 }
 
-/* Two passes: the preset first, so that explicit options override it wherever they stand. */
-static void parse_args(int argc, char **argv, args_t *g)
+/* The command line; a preset (--env) fills the model options it does not give. */
+static void parse_args(int argc, char **argv)
 {
-    static struct option longopts[N_OPTS + 1];
-    int i;
-    int c;
-    memset(g, 0, sizeof(*g));
-    for (i = 0; i < N_OPTS; i++) {
-        longopts[i].name = opts[i].name;
-        longopts[i].has_arg = opts[i].arg != NULL ? required_argument : no_argument;
-        longopts[i].flag = NULL;
-        longopts[i].val = 1000 + i;
-    }
-    for (i = 0; i < N_MODEL_OPTS; i++) {
-        val[i] = opts[i].def;
-    }
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "+s:n:o:hV", longopts, NULL)) != -1) {
-        if (c == 1000 + O_ENV) {
-            g->env = optarg;
-        }
-    }
-    if (g->env != NULL) {
-        apply_preset(g->env);
-    }
-#ifdef __GLIBC__
-    optind = 0; /* glibc: a full re-initialisation */
-#else
-    optind = 1;
-#endif
-    while ((c = getopt_long(argc, argv, "+s:n:o:hV", longopts, NULL)) != -1) {
-        int o = c - 1000;
-        if (c == 's') {
-            val[O_SEED] = optarg;
-        } else if (c == 'n') {
-            val[O_SWEEPS] = optarg;
-        } else if (c == 'o' || o == O_OUTPUT) {
-            g->output = optarg;
-        } else if (c == 'h' || o == O_HELP) {
-            help();
-            exit(0);
-        } else if (c == 'V' || o == O_VERSION) {
-            print_version();
-        } else if (c == '?') { /* getopt's own message would carry argv[0], the build path */
-            if (optopt != 0 && optopt < 1000) {
-                usage_error("option '-%c' is unknown or needs an argument", optopt);
-            }
-            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
-        } else if (o >= 0 && o < N_MODEL_OPTS) {
-            val[o] = optarg;
-        } else if (o == O_DUMP_PATTERN) {
-            g->dump = 1;
-        }
-    }
-    if (optind < argc) {
-        usage_error("unexpected argument '%s'", argv[optind]);
+    unsigned char given[N_OPTS];
+    memset(given, 0, sizeof(given));
+    cli_opt_parse(&tool, argc, argv, &args, given, args.text);
+    if (args.env != NULL) {
+        apply_preset(args.env, given);
     }
 }
 
 /* --dump-pattern: the pattern in the trace pattern format. */
 static int dump_pattern(synth_pattern_t *pat, FILE *out)
 {
-    int model = strcmp(val[O_PATTERN], "model") == 0;
+    int model = strcmp(args.text[O_PATTERN], "model") == 0;
     int rc = fprintf(out,
                      "# antenna gain pattern (arrest-trace 1 pattern format): %s%s\n"
                      "# generator=\"" PROG " --dump-pattern --pattern %s\"\n",
@@ -725,7 +626,7 @@ static int dump_pattern(synth_pattern_t *pat, FILE *out)
                              "at 1 deg, rounded to 0.001 dB (a model of the data sheet, not a "
                              "measurement)"
                            : "normalised to a 0 dB maximum, from ",
-                     model ? "" : val[O_PATTERN], val[O_PATTERN]) < 0;
+                     model ? "" : args.text[O_PATTERN], args.text[O_PATTERN]) < 0;
     rc = rc || synth_pattern_write(pat, out) != 0;
     synth_pattern_free(pat);
     if (rc || fflush(out) != 0 || ferror(out) || (out != stdout && fclose(out) != 0)) {
@@ -771,8 +672,7 @@ static int write_header(FILE *out, const args_t *g, const synth_config_t *cfg,
 
 int main(int argc, char **argv)
 {
-    args_t g;
-    synth_config_t cfg;
+    synth_config_t *cfg = &args.cfg;
     synth_pattern_t pat;
     char err[600];
     FILE *out = stdout;
@@ -780,35 +680,36 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(argv[1], "--spin") == 0) {
         return synth_spin_main(argc - 1, argv + 1); /* calibration spins: their own options */
     }
-    parse_args(argc, argv, &g);
+    parse_args(argc, argv);
     check_echoable();
-    build_config(&cfg);
-    cfg.stop = &cli_interrupted;
-    if (strcmp(val[O_PATTERN], "model") == 0) {
+    build_config(cfg);
+    cfg->stop = &cli_interrupted;
+    if (strcmp(args.text[O_PATTERN], "model") == 0) {
         if (synth_pattern_model(&pat) != 0) {
             fprintf(stderr, PROG ": out of memory\n");
             return 1;
         }
-    } else if (synth_pattern_load(&pat, val[O_PATTERN], err, sizeof(err)) != 0) {
+    } else if (synth_pattern_load(&pat, args.text[O_PATTERN], err, sizeof(err)) != 0) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
-    if (g.output != NULL && strcmp(g.output, "-") != 0) {
-        out = fopen(g.output, "w");
+    if (args.output != NULL && strcmp(args.output, "-") != 0) {
+        out = fopen(args.output, "w");
         if (out == NULL) {
-            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", g.output, strerror(errno));
+            fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", args.output,
+                    strerror(errno));
             synth_pattern_free(&pat);
             return 1;
         }
     }
-    if (g.dump) {
+    if (args.dump) {
         return dump_pattern(&pat, out);
     }
-    if (write_header(out, &g, &cfg, &pat) != 0) {
+    if (write_header(out, &args, cfg, &pat) != 0) {
         return 1;
     }
     cli_catch_signals();
-    if (synth_run(&cfg, &pat, out, err, sizeof(err)) != 0) {
+    if (synth_run(cfg, &pat, out, err, sizeof(err)) != 0) {
         if (!cli_epipe()) { /* a closed pipe: quiet, SIGPIPE's status */
             fprintf(stderr, PROG ": %s: %s\n", err, strerror(errno));
         }
@@ -817,7 +718,7 @@ int main(int argc, char **argv)
     }
     synth_pattern_free(&pat);
     if (out != stdout && fclose(out) != 0) {
-        fprintf(stderr, PROG ": %s: write error: %s\n", g.output, strerror(errno));
+        fprintf(stderr, PROG ": %s: write error: %s\n", args.output, strerror(errno));
         return 1;
     }
     if (cli_interrupted) {

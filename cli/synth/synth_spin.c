@@ -11,12 +11,13 @@
  */
 #include "synth_spin.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "arrest/arrest.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "synth_pattern.h"
 #include "synth_rng.h"
@@ -36,34 +37,7 @@ typedef struct {
     int dump;
 } spin_t;
 
-static void help(void)
-{
-    printf("Usage: arrest-synth --spin [OPTIONS]\n"
-"Synthetic calibration spins (traces/FORMAT.md, docs/pattern.md): revolutions of the antenna\n"
-"next to a Leader at a known bearing, alternating CCW/CW, for arrest-pattern.\n"
-"  --seed N             random seed (default 1)\n"
-"  --revs N             revolutions (default 4)\n"
-"  --samples N          beacons per revolution before loss (default 75)\n"
-"  --coverage-deg D     degrees turned per revolution, 30 .. 360 (default 345)\n"
-"  --rev-s S            duration of a revolution, s (default 1)\n"
-"  --bearing-deg B      Leader bearing in R_F, or 'random' (default random)\n"
-"  --drift-deg D        std of a random change of the bearing between revolutions (default 0)\n"
-"  --pattern P          asym (default: an asymmetric 18 dB front-to-back panel) | model |\n"
-"                       a pattern file angle_deg,gain_db\n"
-"  --rays LIST          multipath 'REL_DB:ANGLE_DEG,...' (offset from the Leader's bearing;\n"
-"                       phases redrawn every revolution) or 'none' (default -9:115,-13:-150)\n"
-"  --sigma-db S         per-sample shadowing std, dB (default 2)\n"
-"  --level-dbm L        RSSI at boresight, dBm (default -50)\n"
-"  --level-sigma-db S   per-revolution level change std, dB (default 1)\n"
-"  --loss P             beacon loss probability (default 0.05)\n"
-"  --dup P              probability that a row is written twice (default 0.02)\n"
-"  --yaw-noise-deg S    std of the true orientation about the reported one (default 1)\n"
-"  --dist-m M           TrackBot-Leader distance, m (true_d_m; default 2)\n"
-"  --first-rev ccw|cw   direction of the first revolution (default ccw)\n"
-"  -o, --output FILE    write to FILE (default standard output)\n"
-"  --dump-pattern       write the pattern in use (pattern file format) and exit\n");
-    exit(0);
-}
+static void help(void);
 
 static void parse_rays(spin_t *s)
 {
@@ -96,109 +70,101 @@ static void parse_rays(spin_t *s)
     }
 }
 
-static long int_opt(const char *name, const char *arg, long lo, long hi)
+/* a probability below 1 */
+static void parse_prob(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    double v = cli_real_opt(PROG, name, arg, (double)lo, 0, CLI_NO_MAX);
-    if (v != floor(v) || v > (double)hi) {
-        cli_usage_error(PROG, "--%s %s: an integer in [%ld, %ld]", name, arg, lo, hi);
+    double v = cli_opt_real(prog, opt, arg);
+    if (v >= 1.0) {
+        cli_usage_error(prog, "--%s %s: a probability below 1", opt->name, arg);
     }
-    return (long)v;
+    memcpy((char *)base + opt->off, &v, sizeof(v));
 }
 
-static double prob_opt(const char *name, const char *arg)
+/* a bearing in [-180, 180), or random */
+static void parse_bearing(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    double v = cli_real_opt(PROG, name, arg, 0.0, 0, CLI_NO_MAX);
-    if (v >= 1.0) {
-        cli_usage_error(PROG, "--%s %s: a probability below 1", name, arg);
+    spin_t *s = base;
+    s->bearing_random = strcmp(arg, "random") == 0;
+    if (!s->bearing_random) {
+        s->bearing = cli_opt_real(prog, opt, arg);
+        if (s->bearing >= 180) {
+            cli_usage_error(prog, "--bearing-deg %s: in [-180, 180) or random", arg);
+        }
     }
-    return v;
+}
+
+static const char *const first_rev_names[] = { "ccw", "cw", NULL };
+
+#define TO(f) CLI_TO(spin_t, f)
+#define NONNEG(f) .type = CLI_REAL, TO(f), .hi = CLI_NO_MAX
+#define PROB(f) .type = CLI_CALL, .call = parse_prob, TO(f), .hi = CLI_NO_MAX
+
+static const cli_opt_t options[] = {
+    { .name = "seed", .metavar = "N", .def = "1", .type = CLI_INT, TO(seed),
+      .max = 2147483647L, .help = "random seed" },
+    { .name = "revs", .metavar = "N", .def = "4", .type = CLI_INT, TO(revs), .min = 1,
+      .max = 10000, .help = "revolutions" },
+    { .name = "samples", .metavar = "N", .def = "75", .type = CLI_INT, TO(samples), .min = 1,
+      .max = 100000, .help = "beacons per revolution before loss" },
+    { .name = "coverage-deg", .metavar = "D", .def = "345", .type = CLI_REAL, TO(coverage),
+      .lo = 30, .hi = 360, .help = "degrees turned per revolution, 30 .. 360" },
+    { .name = "rev-s", .metavar = "S", .def = "1", .type = CLI_REAL, TO(rev_s), .lo_open = 1,
+      .hi = CLI_NO_MAX, .help = "duration of a revolution, s" },
+    { .name = "bearing-deg", .metavar = "B", .def = "random", .type = CLI_CALL,
+      .call = parse_bearing, .lo = -180, .hi = CLI_NO_MAX,
+      .help = "Leader bearing in R_F, or 'random'" },
+    { .name = "drift-deg", .metavar = "D", .def = "0", NONNEG(drift),
+      .help = "std of a random change of the bearing between revolutions" },
+    { .name = "pattern", .metavar = "P", .def = "asym", .type = CLI_STRING, TO(pattern),
+      .help = "asym (an asymmetric 18 dB front-to-back panel) | model |\n"
+              "a pattern file angle_deg,gain_db" },
+    { .name = "rays", .metavar = "LIST", .def = "-9:115,-13:-150", .type = CLI_STRING, TO(rays),
+      .help = "multipath 'REL_DB:ANGLE_DEG,...' (offset from the Leader's bearing;\n"
+              "phases redrawn every revolution) or 'none'" },
+    { .name = "sigma-db", .metavar = "S", .def = "2", NONNEG(sigma),
+      .help = "per-sample shadowing std, dB" },
+    { .name = "level-dbm", .metavar = "L", .def = "-50", .type = CLI_REAL, TO(level), .lo = -120,
+      .hi = CLI_NO_MAX, .help = "RSSI at boresight, dBm" },
+    { .name = "level-sigma-db", .metavar = "S", .def = "1", NONNEG(level_sigma),
+      .help = "per-revolution level change std, dB" },
+    { .name = "loss", .metavar = "P", .def = "0.05", PROB(loss),
+      .help = "beacon loss probability, in [0, 1)" },
+    { .name = "dup", .metavar = "P", .def = "0.02", PROB(dup),
+      .help = "probability that a row is written twice, in [0, 1)" },
+    { .name = "yaw-noise-deg", .metavar = "S", .def = "1", NONNEG(yaw_noise),
+      .help = "std of the true orientation about the reported one" },
+    { .name = "dist-m", .metavar = "M", .def = "2", .type = CLI_REAL, TO(dist), .lo_open = 1,
+      .hi = CLI_NO_MAX, .help = "TrackBot-Leader distance, m (true_d_m)" },
+    { .name = "first-rev", .metavar = "ccw|cw", .def = "ccw", .type = CLI_CHOICE,
+      .choices = first_rev_names, TO(first_cw), .help = "direction of the first revolution" },
+    { .name = "output", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING, TO(output),
+      .help = "write to FILE [standard output]" },
+    { .name = "dump-pattern", .type = CLI_FLAG, TO(dump),
+      .help = "write the pattern in use (pattern file format) and exit" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static void version(void)
+{
+    printf(PROG " (libarrest) %s\n", ARREST_VERSION);
+}
+
+static const cli_tool_t tool = { PROG, options, help, version, 26, 0 };
+
+static void help(void)
+{
+    printf("Usage: arrest-synth --spin [OPTIONS]\n"
+"Synthetic calibration spins (traces/FORMAT.md, docs/pattern.md): revolutions of the antenna\n"
+"next to a Leader at a known bearing, alternating CCW/CW, for arrest-pattern.\n");
+    cli_opt_help(&tool, stdout);
 }
 
 static void parse(int argc, char **argv, spin_t *s)
 {
-    enum { O_SEED = 256, O_REVS, O_SAMPLES, O_COV, O_REVS_S, O_BEARING, O_DRIFT, O_PATTERN,
-           O_RAYS, O_SIGMA, O_LEVEL, O_LSIGMA, O_LOSS, O_DUP, O_YAW, O_DIST, O_FIRST, O_DUMP };
-    static const struct option lo[] = {
-        { "seed", 1, NULL, O_SEED }, { "revs", 1, NULL, O_REVS }, { "samples", 1, NULL, O_SAMPLES },
-        { "coverage-deg", 1, NULL, O_COV }, { "rev-s", 1, NULL, O_REVS_S },
-        { "bearing-deg", 1, NULL, O_BEARING }, { "drift-deg", 1, NULL, O_DRIFT },
-        { "pattern", 1, NULL, O_PATTERN }, { "rays", 1, NULL, O_RAYS },
-        { "sigma-db", 1, NULL, O_SIGMA },
-        { "level-dbm", 1, NULL, O_LEVEL }, { "level-sigma-db", 1, NULL, O_LSIGMA },
-        { "loss", 1, NULL, O_LOSS }, { "dup", 1, NULL, O_DUP }, { "yaw-noise-deg", 1, NULL, O_YAW },
-        { "dist-m", 1, NULL, O_DIST }, { "first-rev", 1, NULL, O_FIRST },
-        { "dump-pattern", 0, NULL, O_DUMP }, { "output", 1, NULL, 'o' }, { "help", 0, NULL, 'h' },
-        { NULL, 0, NULL, 0 }
-    };
-    int c;
     memset(s, 0, sizeof(*s));
-    s->seed = 1;
-    s->revs = 4;
-    s->samples = 75;
-    s->coverage = 345;
-    s->rev_s = 1;
-    s->bearing_random = 1;
-    s->sigma = 2;
-    s->level = -50;
-    s->level_sigma = 1;
-    s->loss = 0.05;
-    s->dup = 0.02;
-    s->yaw_noise = 1;
-    s->dist = 2;
-    s->pattern = "asym";
-    s->rays = "-9:115,-13:-150";
-    while ((c = getopt_long(argc, argv, "o:h", lo, NULL)) != -1) {
-        switch (c) {
-        case O_SEED: s->seed = (unsigned long long)int_opt("seed", optarg, 0, 2147483647L); break;
-        case O_REVS: s->revs = int_opt("revs", optarg, 1, 10000); break;
-        case O_SAMPLES: s->samples = int_opt("samples", optarg, 1, 100000); break;
-        case O_COV:
-            s->coverage = cli_real_opt(PROG, "coverage-deg", optarg, 30, 0, CLI_NO_MAX);
-            if (s->coverage > 360) {
-                cli_usage_error(PROG, "--coverage-deg %s: at most 360", optarg);
-            }
-            break;
-        case O_REVS_S: s->rev_s = cli_real_opt(PROG, "rev-s", optarg, 0, 1, CLI_NO_MAX); break;
-        case O_BEARING:
-            s->bearing_random = strcmp(optarg, "random") == 0;
-            if (!s->bearing_random) {
-                s->bearing = cli_real_opt(PROG, "bearing-deg", optarg, -180, 0, CLI_NO_MAX);
-                if (s->bearing >= 180) {
-                    cli_usage_error(PROG, "--bearing-deg %s: in [-180, 180) or random", optarg);
-                }
-            }
-            break;
-        case O_DRIFT: s->drift = cli_real_opt(PROG, "drift-deg", optarg, 0, 0, CLI_NO_MAX); break;
-        case O_PATTERN: s->pattern = optarg; break;
-        case O_RAYS: s->rays = optarg; break;
-        case O_SIGMA: s->sigma = cli_real_opt(PROG, "sigma-db", optarg, 0, 0, CLI_NO_MAX); break;
-        case O_LEVEL:
-            s->level = cli_real_opt(PROG, "level-dbm", optarg, -120, 0, CLI_NO_MAX);
-            break;
-        case O_LSIGMA:
-            s->level_sigma = cli_real_opt(PROG, "level-sigma-db", optarg, 0, 0, CLI_NO_MAX);
-            break;
-        case O_LOSS: s->loss = prob_opt("loss", optarg); break;
-        case O_DUP: s->dup = prob_opt("dup", optarg); break;
-        case O_YAW:
-            s->yaw_noise = cli_real_opt(PROG, "yaw-noise-deg", optarg, 0, 0, CLI_NO_MAX);
-            break;
-        case O_DIST: s->dist = cli_real_opt(PROG, "dist-m", optarg, 0, 1, CLI_NO_MAX); break;
-        case O_FIRST:
-            if (strcmp(optarg, "ccw") != 0 && strcmp(optarg, "cw") != 0) {
-                cli_usage_error(PROG, "--first-rev %s: ccw or cw", optarg);
-            }
-            s->first_cw = strcmp(optarg, "cw") == 0;
-            break;
-        case O_DUMP: s->dump = 1; break;
-        case 'o': s->output = optarg; break;
-        case 'h': help(); break;
-        default: cli_usage_error(PROG, "unknown option");
-        }
-    }
-    if (optind != argc) {
-        cli_usage_error(PROG, "unexpected argument '%s'", argv[optind]);
-    }
+    cli_opt_parse(&tool, argc, argv, s, NULL, NULL);
     parse_rays(s);
 }
 
