@@ -85,6 +85,7 @@ include mk/follow.mk
 include mk/linkdelay.mk
 include mk/recscan.mk
 include mk/install.mk
+include mk/opts.mk
 include mk/tests.mk
 include mk/help.mk
 

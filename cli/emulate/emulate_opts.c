@@ -370,6 +370,6 @@ static void opts_finish(opts_t *o)
 void emu_parse_opts(int argc, char **argv, opts_t *o)
 {
     memset(o, 0, sizeof(*o));
-    cli_opt_parse(&tool, argc, argv, o, NULL);
+    cli_opt_parse(&tool, argc, argv, o, NULL, NULL);
     opts_finish(o);
 }

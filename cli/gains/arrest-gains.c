@@ -1,6 +1,6 @@
 /*
- * arrest-gains: solve the LQG Riccati equations offline (src/host/dare_*.c) and print the gains, or emit
- * the C header that firmware compiles in. See `arrest-gains --help` and docs/gains.md.
+ * arrest-gains: solve the LQG Riccati equations offline (src/host/dare_*.c) and print the gains,
+ * or emit the C header that firmware compiles in. See `arrest-gains --help` and docs/gains.md.
  *
  * Exit status: 0 success, 1 refused or unsolvable problem / unreadable file, 2 usage error.
  */
@@ -983,7 +983,7 @@ static void parse_args(int argc, char **argv, gopts_t *g)
     static const arrest_dare_opts_t dopts = ARREST_DARE_OPTS_INIT;
     memset(g, 0, sizeof(*g));
     g->opts = dopts; /* the solver's settings; --max-iter and --max-residual set two */
-    cli_opt_parse(&tool, argc, argv, g, NULL);
+    cli_opt_parse(&tool, argc, argv, g, NULL, NULL);
 }
 
 /* Which problem: a problem file, a shipped design, or the ARREST model at given speeds. */

@@ -144,7 +144,8 @@ static const cli_opt_t options[] = {
               "set and save it (in force from the MCU's next start); refused\n"
               "when out of range, here or by the MCU (keys: docs/firmware.md,\n"
               "\"Stored configuration\"); strategy also by name" },
-    { .name = "track", .type = CLI_FLAG, TO(track), .section = "Live tracking (instead of a trace):",
+    { .name = "track", .type = CLI_FLAG, TO(track),
+      .section = "Live tracking (instead of a trace):",
       .help = "per-sweep estimates on the output, as arrest-replay prints them" },
     { .name = "eta", .metavar = "E", .type = CLI_REAL, TO(eta), SEEN(have_eta), .lo_open = 1,
       .hi = CLI_NO_MAX,
@@ -236,7 +237,7 @@ void rec_parse_opts(int argc, char **argv, opts_t *o)
     static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
     memset(o, 0, sizeof(*o));
     o->aoa = aoa; /* the library's settings; --method sets one of them */
-    optind = cli_opt_parse(&tool, argc, argv, o, NULL);
+    optind = cli_opt_parse(&tool, argc, argv, o, NULL, NULL);
     if (o->have_config) {
         o->config_op = config_choices[o->config];
     }

@@ -10,19 +10,29 @@
 
 #include "arrest/arrest.h"
 
+/* The command line, in the groups of --help; have_X: --X was given. */
 typedef struct {
-    const char *input;
-    const char *output;
-    const char *save;
+    /* input */
+    const char *input; /* DEVICE, FILE or - */
     long baud;
     int have_baud;
     int no_ack;
     double duration;
     int have_duration;
     unsigned long max_frames;
+    /* output */
+    const char *output;
+    int lqi;
     double stats_interval;
     int quiet;
-    int lqi;
+    /* reception-time binning */
+    long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
+    const char *step_log;  /* --step-log */
+    /* stored configuration */
+    int config, have_config; /* --config get|set: its index */
+    const char *config_op; /* --config get|set */
+    const char *config_arg; /* its KEY or KEY=VALUE */
+    /* live tracking */
     int track;
     double eta, pref, d0;
     int have_eta, have_pref, have_d0;
@@ -32,11 +42,7 @@ typedef struct {
     int have_est_opt; /* --pattern, --method or --strategy */
     int jsonl;
     int have_format;
-    long scan_ms;          /* --scan: revolution duration (0: records place themselves) */
-    int config, have_config; /* --config get|set: its index */
-    const char *config_op; /* --config get|set */
-    const char *config_arg; /* its KEY or KEY=VALUE */
-    const char *step_log;  /* --step-log */
+    const char *save;
 } opts_t;
 
 typedef struct {
