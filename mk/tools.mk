@@ -1,6 +1,6 @@
 # mk/tools.mk: host tools in cli/<tool>/ over cli/common/ (arrest-replay ...) and their end-to-end tests.
 BIN := $(O)/bin
-CLI_COMMON := $(O)/cli/common/csv.o $(O)/cli/common/stats.o $(O)/cli/common/patternfile.o $(O)/cli/common/replay_out.o $(O)/cli/common/cliutil.o \
+CLI_COMMON := $(O)/cli/common/csv.o $(O)/cli/common/stats.o $(O)/cli/common/patternfile.o $(O)/cli/common/replay_out.o $(O)/cli/common/cliutil.o $(O)/cli/common/cliopt.o \
     $(O)/cli/common/trace.o $(O)/cli/common/dare_text.o
 
 $(O)/cli/%.o: cli/%.c $(wildcard cli/*/*.h sim/*.h) $(wildcard include/arrest/*.h) $(GAINS_TABLES)

@@ -7,13 +7,13 @@
  * trace better mirrored or rotated.
  */
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "arrest/arrest.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "patternfile.h"
 #include "pattern_learn.h"
@@ -22,38 +22,9 @@
 
 #define PROG "arrest-pattern"
 #define MAX_FILES 64
-#define DEFAULT_SMOOTH_DEG 20.0
 /* --check: a variant is better when its residual is lower by this much, dB, and by 5 % */
 #define CHECK_MARGIN_DB 0.25
 #define CHECK_MIN_ROT_DEG 3.0
-
-static void help(void)
-{
-    printf("Usage: %s --calib SPIN.csv [--calib MORE.csv ...] --out PATTERN.csv [OPTIONS]\n"
-"       %s --check PATTERN.csv TRACE.csv\n"
-"Learn the antenna's normalised gain pattern from calibration spins (traces/FORMAT.md): gain\n"
-"against the Leader's offset from boresight (true_aoa_deg - angle_deg), each revolution's level\n"
-"fitted, circular smoothing, gaps interpolated on the circle, maximum 0 dB, written at 1 degree.\n"
-"Validation on stderr: per-revolution residual, coverage, and the leave-one-revolution-out angle\n"
-"error of the tracker's correlation with a pattern learnt from the other revolutions.\n"
-"\n"
-"  --calib FILE      calibration spin (repeatable; '-' reads standard input once)\n"
-"  --out FILE        the learnt pattern, angle_deg,gain_db ('-': standard output)\n"
-"  --smooth DEG      full width at half maximum of the circular Gaussian smoothing, degrees\n"
-"                    (default %g; 0.5 .. 90)\n"
-"  --bearing MODE    known (default: true_aoa_deg of every row) | DEG: the Leader stood at\n"
-"                    this bearing in R_F, CCW degrees, for every row (a recorded spin has no\n"
-"                    true_aoa_deg) | unknown: it stood still somewhere; revolutions are aligned\n"
-"                    among themselves and the offset is 0 at the learnt maximum\n"
-"  --report FILE     the validation as JSON\n"
-"  --plot FILE       polar plot of the pattern over the samples (gnuplot; .svg or .png)\n"
-"  --check PATTERN TRACE  does PATTERN fit TRACE (with true_aoa_deg) better mirrored or\n"
-"                    rotated? Exit 3 with a warning when it does\n"
-"  -h, --help        this help;  -V, --version  version\n"
-"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error,\n"
-"3 (--check) the pattern fits better mirrored or rotated.\n", PROG, PROG, DEFAULT_SMOOTH_DEG);
-    exit(0);
-}
 
 typedef struct {
     const char *files[MAX_FILES];
@@ -65,73 +36,111 @@ typedef struct {
     double bearing;    /* its value */
 } opts_t;
 
-static void parse_opts(int argc, char **argv, opts_t *o)
+/* --calib FILE, repeatable */
+static void add_calib(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    enum { O_CALIB = 256, O_OUT, O_SMOOTH, O_BEARING, O_REPORT, O_PLOT, O_CHECK };
-    static const struct option lo[] = {
-        { "calib", required_argument, NULL, O_CALIB }, { "out", required_argument, NULL, O_OUT },
-        { "smooth", required_argument, NULL, O_SMOOTH },
-        { "bearing", required_argument, NULL, O_BEARING },
-        { "report", required_argument, NULL, O_REPORT },
-        { "plot", required_argument, NULL, O_PLOT },
-        { "check", required_argument, NULL, O_CHECK }, { "help", no_argument, NULL, 'h' },
-        { "version", no_argument, NULL, 'V' }, { NULL, 0, NULL, 0 }
-    };
-    int c;
-    memset(o, 0, sizeof(*o));
-    o->smooth = DEFAULT_SMOOTH_DEG;
-    opterr = 0; /* getopt's own message would carry argv[0], a path */
-    while ((c = getopt_long(argc, argv, "o:hV", lo, NULL)) != -1) {
-        switch (c) {
-        case O_CALIB:
-            if (o->nfiles == MAX_FILES) {
-                cli_usage_error(PROG, "at most %d --calib files", MAX_FILES);
-            }
-            o->files[o->nfiles++] = optarg;
-            break;
-        case 'o':
-        case O_OUT: o->out = optarg; break;
-        case O_SMOOTH:
-            o->smooth = strcmp(optarg, "auto") == 0 ? 0
-                                                    : cli_real_opt(PROG, "smooth", optarg, 0.5, 0,
-                                                                   CLI_NO_MAX);
-            if (o->smooth > 90) {
-                cli_usage_error(PROG, "--smooth %s: at most 90 degrees", optarg);
-            }
-            break;
-        case O_BEARING:
-            o->unknown = strcmp(optarg, "unknown") == 0;
-            o->fixed = !o->unknown && strcmp(optarg, "known") != 0;
-            if (o->fixed) {
-                o->bearing = cli_real_opt(PROG, "bearing", optarg, -180.0, 0, CLI_NO_MAX);
-                if (o->bearing >= 180.0) {
-                    cli_usage_error(PROG, "--bearing %s: known, unknown or a bearing in "
-                                          "[-180, 180)", optarg);
-                }
-            }
-            break;
-        case O_REPORT: o->report = optarg; break;
-        case O_PLOT: o->plot = optarg; break;
-        case O_CHECK: o->check = optarg; break;
-        case 'h': help(); break;
-        case 'V':
-            printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
-            exit(0);
-        default:
-            cli_usage_error(PROG, "option '%s' is unknown or needs an argument", argv[optind - 1]);
+    opts_t *o = base;
+    (void)opt;
+    if (o->nfiles == MAX_FILES) {
+        cli_usage_error(prog, "at most %d --calib files", MAX_FILES);
+    }
+    o->files[o->nfiles++] = arg;
+}
+
+/* --smooth auto|DEG, DEG in [0.5, 90] */
+static void parse_smooth(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
+{
+    opts_t *o = base;
+    o->smooth = strcmp(arg, "auto") == 0 ? 0 : cli_opt_real(prog, opt, arg);
+    if (o->smooth > 90) {
+        cli_usage_error(prog, "--smooth %s: at most 90 degrees", arg);
+    }
+}
+
+/* --bearing known|unknown|DEG, DEG in [-180, 180) */
+static void parse_bearing(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
+{
+    opts_t *o = base;
+    o->unknown = strcmp(arg, "unknown") == 0;
+    o->fixed = !o->unknown && strcmp(arg, "known") != 0;
+    if (o->fixed) {
+        o->bearing = cli_opt_real(prog, opt, arg);
+        if (o->bearing >= 180.0) {
+            cli_usage_error(prog, "--bearing %s: known, unknown or a bearing in [-180, 180)", arg);
         }
     }
+}
+
+#define TO(f) CLI_TO(opts_t, f)
+
+static const cli_opt_t options[] = {
+    { .name = "calib", .metavar = "FILE", .type = CLI_CALL, .call = add_calib,
+      .help = "calibration spin (repeatable; '-' reads standard input once)" },
+    { .name = "out", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING, TO(out),
+      .help = "the learnt pattern, angle_deg,gain_db ('-': standard output)" },
+    { .name = "smooth", .metavar = "DEG", .def = "20", .type = CLI_CALL, .call = parse_smooth,
+      .lo = 0.5, .hi = CLI_NO_MAX,
+      .help = "full width at half maximum of the circular Gaussian smoothing, degrees\n"
+              "(0.5 .. 90; auto: chosen among 8 .. 48 by cross-validation)" },
+    { .name = "bearing", .metavar = "MODE", .def = "known", .type = CLI_CALL,
+      .call = parse_bearing, .lo = -180.0, .hi = CLI_NO_MAX,
+      .help = "known: true_aoa_deg of every row | DEG: the Leader stood at\n"
+              "this bearing in R_F, CCW degrees, for every row (a recorded spin has no\n"
+              "true_aoa_deg) | unknown: it stood still somewhere; revolutions are aligned\n"
+              "among themselves and the offset is 0 at the learnt maximum" },
+    { .name = "report", .metavar = "FILE", .type = CLI_STRING, TO(report),
+      .help = "the validation as JSON" },
+    { .name = "plot", .metavar = "FILE", .type = CLI_STRING, TO(plot),
+      .help = "polar plot of the pattern over the samples (gnuplot; .svg or .png)" },
+    { .name = "check", .metavar = "PATTERN", .type = CLI_STRING, TO(check),
+      .help = "with one operand TRACE: does PATTERN fit TRACE (with true_aoa_deg)\n"
+              "better mirrored or rotated? Exit 3 with a warning when it does" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static void help(void);
+
+static void version(void)
+{
+    printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
+}
+
+static const cli_tool_t tool = { PROG, options, help, version, 24, 1 };
+
+static void help(void)
+{
+    printf("Usage: %s --calib SPIN.csv [--calib MORE.csv ...] --out PATTERN.csv [OPTIONS]\n"
+"       %s --check PATTERN.csv TRACE.csv\n"
+"Learn the antenna's normalised gain pattern from calibration spins (traces/FORMAT.md): gain\n"
+"against the Leader's offset from boresight (true_aoa_deg - angle_deg), each revolution's level\n"
+"fitted, circular smoothing, gaps interpolated on the circle, maximum 0 dB, written at 1 degree.\n"
+"Validation on stderr: per-revolution residual, coverage, and the leave-one-revolution-out angle\n"
+"error of the tracker's correlation with a pattern learnt from the other revolutions.\n"
+"\n", PROG, PROG);
+    cli_opt_help(&tool, stdout);
+    printf(
+"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error,\n"
+"3 (--check) the pattern fits better mirrored or rotated.\n");
+}
+
+static void parse_opts(int argc, char **argv, opts_t *o)
+{
+    int first; /* the first operand */
+    memset(o, 0, sizeof(*o));
+    first = cli_opt_parse(&tool, argc, argv, o, NULL, NULL);
     if (o->check != NULL) {
-        if (optind + 1 != argc || o->nfiles || o->out || o->report || o->plot || o->unknown) {
+        if (first + 1 != argc || o->nfiles || o->out || o->report || o->plot || o->unknown) {
             cli_usage_error(PROG, "--check PATTERN.csv TRACE.csv takes exactly one trace, "
                                   "no other option");
         }
-        o->files[o->nfiles++] = argv[optind];
+        o->files[o->nfiles++] = argv[first];
         return;
     }
-    if (optind != argc) {
+    if (first != argc) {
         cli_usage_error(PROG, "unexpected argument '%s' (calibration files go after --calib)",
-                        argv[optind]);
+                        argv[first]);
     }
     if (o->nfiles == 0 || o->out == NULL) {
         cli_usage_error(PROG, "need --calib FILE and --out FILE");
