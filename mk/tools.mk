@@ -21,7 +21,7 @@ tools: $(TOOLS)
 test-cli: tools
 	@sh test/cli/test_replay.sh $(BIN)
 
-$(BIN)/arrest-sizes: $(O)/cli/sizes/sizes.o $(O)/cli/common/cliutil.o $(O)/cli/common/csv.o $(LIB)
+$(BIN)/arrest-sizes: $(O)/cli/sizes/sizes.o $(O)/cli/common/cliutil.o $(O)/cli/common/cliopt.o $(O)/cli/common/csv.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) -o $@
 

@@ -185,6 +185,10 @@ int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsign
         o = &t->opts[row];
         if (o->type == CLI_HELP || o->type == CLI_VERSION) {
             (o->type == CLI_HELP ? t->help : t->version)();
+            if (fflush(stdout) != 0 || ferror(stdout)) {
+                cli_write_error(t->prog); /* nothing on a closed pipe: SIGPIPE's status */
+                exit(cli_exit_status(1));
+            }
             exit(0);
         }
         cli_opt_set(t->prog, o, optarg, base);

@@ -61,8 +61,9 @@ typedef struct cli_opt {
 typedef struct {
     const char *prog;        /**< "arrest-x": the prefix of every message */
     const cli_opt_t *opts;   /**< the table, ended by a row whose name is NULL */
-    void (*help)(void);      /**< prints --help on stdout (the parser exits 0 after it) */
-    void (*version)(void);   /**< prints --version on stdout (the parser exits 0 after it) */
+    void (*help)(void);      /**< prints --help on stdout (the parser exits 0 after it, or 1
+                                  after a write error) */
+    void (*version)(void);   /**< prints --version on stdout (likewise) */
     int help_col;            /**< the column of the help texts in --help */
     int operands;            /**< 0: an operand is a usage error; 1: the tool takes them */
 } cli_tool_t;

@@ -1,45 +1,41 @@
 /* arrest-sizes: print the size of every caller-owned state struct of this build (docs/model.md). */
-#include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "arrest/arrest.h"
+#include "cliopt.h"
 #include "cliutil.h"
 
 #define PROG "arrest-sizes"
 
-static void parse_opts(int argc, char **argv)
+static void help(void);
+
+static void version(void)
 {
-    static const struct option lo[] = {
-        { "help", no_argument, NULL, 'h' }, { "version", no_argument, NULL, 'V' },
-        { NULL, 0, NULL, 0 }
-    };
-    int c;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
-        if (c == 'h') {
-            printf("Usage: %s [OPTION]...\n"
-                   "Print the size in bytes of every caller-owned state struct of this build of\n"
-                   "libarrest (real type and bins as configured; docs/model.md).\n\n"
-                   "  -h, --help     this help\n  -V, --version  version\n\n"
-                   "Exit status: 0 success, 1 write error, 2 usage error.\n", PROG);
-            exit(cli_exit_status(fflush(stdout) != 0 ? 1 : 0));
-        }
-        if (c == 'V') {
-            printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
-                   ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
-            exit(0);
-        }
-        cli_usage_error(PROG, "option '%s' is unknown", argv[optind - 1]);
-    }
-    if (optind < argc) {
-        cli_usage_error(PROG, "unexpected argument '%s'", argv[optind]);
-    }
+    printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
+           ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+}
+
+static const cli_opt_t options[] = {
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static const cli_tool_t tool = { PROG, options, help, version, 19, 0 };
+
+static void help(void)
+{
+    printf("Usage: %s [OPTION]...\n"
+           "Print the size in bytes of every caller-owned state struct of this build of\n"
+           "libarrest (real type and bins as configured; docs/model.md).\n\n", PROG);
+    cli_opt_help(&tool, stdout);
+    printf("\nExit status: 0 success, 1 write error, 2 usage error.\n");
 }
 
 int main(int argc, char **argv)
 {
-    parse_opts(argc, argv);
+    cli_opt_parse(&tool, argc, argv, NULL, NULL, NULL);
     cli_catch_signals();
     printf("libarrest %s, arrest_real_t = %s, %d bins\n", ARREST_VERSION,
            ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
