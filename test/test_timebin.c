@@ -437,7 +437,7 @@ static void run_scenario(const scenario_t *sc, uint64_t seed, uint32_t *arrival_
                   (unsigned)w->radio.link.stats.tx_dropped,
                   (unsigned)w->ctrl.link.stats.tx_retries,
                   (unsigned)w->radio.link.stats.tx_retries, (unsigned)w->arrival_max,
-                  (int)((w->cyc.clock.hi_us - w->cyc.clock.lo_us) / 1000));
+                  (int)((w->cyc.clock.cur.hi_us - w->cyc.clock.cur.lo_us) / 1000));
     /* the whole chain ran: scans, decisions, records timed */
     assert_true(w->cyc.periods >= 9u);
     assert_true(w->timed > 1000u);

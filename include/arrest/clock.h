@@ -75,16 +75,19 @@ typedef struct {
     uint32_t resets;    /**< inconsistent answers (a clock jumped): estimate restarted */
 } arrest_clock_stats_t;
 
+/** An interval of the offset radio - controller, and the controller time it holds at. */
+typedef struct {
+    int64_t lo_us;  /**< the offset is > lo_us (microseconds) at t_ms */
+    int64_t hi_us;  /**< ... and < hi_us (kept in us so that the drift widening of a 100 ms
+                         heartbeat, 0.02 ms, is not rounded up to 1 ms) */
+    uint32_t t_ms;  /**< controller time of the interval */
+} arrest_clock_interval_t;
+
 /** The estimator. Caller-owned; initialise with arrest_clock_init(). */
 typedef struct {
     arrest_clock_config_t cfg;
-    int64_t lo_us;           /**< offset radio - controller is > lo_us (microseconds) at t_ref_ms */
-    int64_t hi_us;           /**< ... and < hi_us (kept in us so that the drift widening of a
-                                  100 ms heartbeat, 0.02 ms, is not rounded up to 1 ms) */
-    int64_t anchor_lo_us;    /**< the interval at the drift baseline's start */
-    int64_t anchor_hi_us;
-    uint32_t t_ref_ms;       /**< controller time of the interval */
-    uint32_t t_anchor_ms;    /**< controller time of the anchor */
+    arrest_clock_interval_t cur;    /**< the offset now (at cur.t_ms) */
+    arrest_clock_interval_t anchor; /**< the interval at the drift baseline's start */
     int32_t drift_ppm_est;   /**< drift estimate, ppm (radio faster: positive); 0 until known */
     uint32_t drift_ppm_err;  /**< its bound, ppm (0 until known) */
     uint16_t seq;            /**< seq of the next probe */

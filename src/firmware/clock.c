@@ -81,12 +81,10 @@ arrest_err_t arrest_clock_probe(arrest_clock_t *clk, uint32_t now_ms, arrest_msg
 
 static void restart(arrest_clock_t *clk, int64_t lo, int64_t hi, uint32_t now_ms)
 {
-    clk->lo_us = lo;
-    clk->hi_us = hi;
-    clk->t_ref_ms = now_ms;
-    clk->anchor_lo_us = lo;
-    clk->anchor_hi_us = hi;
-    clk->t_anchor_ms = now_ms;
+    clk->cur.lo_us = lo;
+    clk->cur.hi_us = hi;
+    clk->cur.t_ms = now_ms;
+    clk->anchor = clk->cur;
     clk->drift_known = 0;
     clk->drift_ppm_est = 0;
     clk->drift_ppm_err = 0;
@@ -96,14 +94,14 @@ static void restart(arrest_clock_t *clk, int64_t lo, int64_t hi, uint32_t now_ms
 /* Drift from the interval centres at the anchor and now: est +- err, ppm. */
 static void update_drift(arrest_clock_t *clk)
 {
-    uint32_t base = clk->t_ref_ms - clk->t_anchor_ms;
+    uint32_t base = clk->cur.t_ms - clk->anchor.t_ms;
     int64_t dsum;
     int64_t width;
     if (base < ARREST_CLOCK_DRIFT_BASE_MS) {
         return;
     }
-    dsum = (clk->lo_us + clk->hi_us) - (clk->anchor_lo_us + clk->anchor_hi_us);
-    width = (clk->hi_us - clk->lo_us) + (clk->anchor_hi_us - clk->anchor_lo_us);
+    dsum = (clk->cur.lo_us + clk->cur.hi_us) - (clk->anchor.lo_us + clk->anchor.hi_us);
+    width = (clk->cur.hi_us - clk->cur.lo_us) + (clk->anchor.hi_us - clk->anchor.lo_us);
     /* centre difference dsum / 2 us over base ms, in ppm (1 us / 1 ms = 1000 ppm); bound: half
      * the summed widths over the baseline */
     clk->drift_ppm_est = clamp32(dsum * 500 / (int64_t)base);
@@ -130,15 +128,15 @@ arrest_err_t arrest_clock_answer(arrest_clock_t *clk, const arrest_msg_time_resp
     hi = ((int64_t)s32(resp->t_radio_ms - resp->t_ctrl_ms) + 1) * 1000;
     clk->stats.answers++;
     if (clk->valid) {
-        uint32_t age = now_ms - clk->t_ref_ms;
+        uint32_t age = now_ms - clk->cur.t_ms;
         if (age < CLOCK_MAX_AGE_LIMIT) {
             int64_t w = widen_us(clk, age);
-            int64_t n_lo = (lo > clk->lo_us - w) ? lo : clk->lo_us - w;
-            int64_t n_hi = (hi < clk->hi_us + w) ? hi : clk->hi_us + w;
+            int64_t n_lo = (lo > clk->cur.lo_us - w) ? lo : clk->cur.lo_us - w;
+            int64_t n_hi = (hi < clk->cur.hi_us + w) ? hi : clk->cur.hi_us + w;
             if (n_lo < n_hi) {
-                clk->lo_us = n_lo;
-                clk->hi_us = n_hi;
-                clk->t_ref_ms = now_ms;
+                clk->cur.lo_us = n_lo;
+                clk->cur.hi_us = n_hi;
+                clk->cur.t_ms = now_ms;
                 update_drift(clk);
                 return ARREST_OK;
             }
@@ -152,7 +150,7 @@ arrest_err_t arrest_clock_answer(arrest_clock_t *clk, const arrest_msg_time_resp
 /* 1 when there is an estimate not older than max_age_ms; its age in *age. */
 static int usable(const arrest_clock_t *clk, uint32_t now_ms, uint32_t *age)
 {
-    *age = now_ms - clk->t_ref_ms;
+    *age = now_ms - clk->cur.t_ms;
     return clk->valid && *age <= clk->cfg.max_age_ms;
 }
 
@@ -168,8 +166,8 @@ arrest_err_t arrest_clock_offset(const arrest_clock_t *clk, uint32_t now_ms, int
         return ARREST_ERR_STATE;
     }
     w = widen_us(clk, age);
-    *lo_ms = clamp32(floor_div(clk->lo_us - w, 1000));
-    *hi_ms = clamp32(ceil_div(clk->hi_us + w, 1000));
+    *lo_ms = clamp32(floor_div(clk->cur.lo_us - w, 1000));
+    *hi_ms = clamp32(ceil_div(clk->cur.hi_us + w, 1000));
     return ARREST_OK;
 }
 
@@ -204,8 +202,8 @@ arrest_err_t arrest_clock_to_local(const arrest_clock_t *clk, uint32_t t_radio_m
     }
     /* the widening is for the distance between t_ref and the reading's instant (or now, if
      * larger): bound that distance from the unwidened interval first */
-    local_of(t_radio_ms, clk->lo_us, clk->hi_us, &t0, &e0);
-    dist = t0 - clk->t_ref_ms;
+    local_of(t_radio_ms, clk->cur.lo_us, clk->cur.hi_us, &t0, &e0);
+    dist = t0 - clk->cur.t_ms;
     if (dist >= 0x80000000u) {
         dist = 0u - dist;
     }
@@ -215,7 +213,7 @@ arrest_err_t arrest_clock_to_local(const arrest_clock_t *clk, uint32_t t_radio_m
     }
     w = widen_us(clk, span + 1u);
     w = widen_us(clk, span + 1u + (uint32_t)(w / 1000) + 1u);
-    local_of(t_radio_ms, clk->lo_us - w, clk->hi_us + w, t_ms, &e0);
+    local_of(t_radio_ms, clk->cur.lo_us - w, clk->cur.hi_us + w, t_ms, &e0);
     if (err_ms != NULL) {
         *err_ms = e0;
     }

@@ -161,7 +161,7 @@ static void on_deliver(void *user, const uint8_t *payload, uint16_t len)
     if (msg.id == ARREST_MSG_TIME_RESP) {
         e = arrest_clock_answer(&s->clock, &msg.u.time_resp, s->now_ms);
         FUZZ_CHECK(e == ARREST_OK || e == ARREST_ERR_RANGE);
-        FUZZ_CHECK(!s->clock.valid || s->clock.lo_us < s->clock.hi_us);
+        FUZZ_CHECK(!s->clock.valid || s->clock.cur.lo_us < s->clock.cur.hi_us);
     }
     if (msg.id == ARREST_MSG_RSSI) {
         uint32_t t;
