@@ -71,8 +71,7 @@ arrest_err_t arrest_dare_arrest_problem(arrest_dare_strategy_t strategy, double 
                                         arrest_dare_fault_t *fault)
 {
     arrest_dare_fault_t local;
-    arrest_dare_fault_t *f = fault != NULL ? fault : &local;
-    dare_fault_clear(f);
+    arrest_dare_fault_t *f = dare_fault_use(fault, &local);
     if (pb == NULL) {
         return ARREST_ERR_NULL;
     }

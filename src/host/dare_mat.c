@@ -20,6 +20,13 @@ void dare_fault_clear(arrest_dare_fault_t *f)
     f->value[1] = 0.0;
 }
 
+arrest_dare_fault_t *dare_fault_use(arrest_dare_fault_t *fault, arrest_dare_fault_t *local)
+{
+    arrest_dare_fault_t *f = fault != NULL ? fault : local;
+    dare_fault_clear(f);
+    return f;
+}
+
 void dare_fault_set(arrest_dare_fault_t *f, arrest_dare_reason_t why, const char *what, int row,
                     int col, double v0, double v1)
 {

@@ -29,6 +29,8 @@ typedef struct {
 
 /* dare_mat.c */
 void dare_fault_clear(arrest_dare_fault_t *f);
+/* The optional fault out-parameter: the caller's, or local where it passed NULL; cleared. */
+arrest_dare_fault_t *dare_fault_use(arrest_dare_fault_t *fault, arrest_dare_fault_t *local);
 void dare_fault_set(arrest_dare_fault_t *f, arrest_dare_reason_t why, const char *what, int row,
                     int col, double v0, double v1);
 void dare_mzero(mat_t *m, int rows, int cols);
@@ -59,6 +61,8 @@ arrest_err_t dare_check_opts(const arrest_dare_opts_t *o, arrest_dare_fault_t *f
 
 /* dare_solve.c */
 void dare_report_clear(arrest_dare_report_t *rep);
+/* The optional report out-parameter: the caller's, or local where it passed NULL; cleared. */
+arrest_dare_report_t *dare_report_use(arrest_dare_report_t *rep, arrest_dare_report_t *local);
 void dare_lqg_zero(arrest_dare_lqg_t *out, int n, int m, int p);
 
 /* dare_design.c */

@@ -142,6 +142,13 @@ void dare_report_clear(arrest_dare_report_t *rep)
     rep->rho = 0.0;
 }
 
+arrest_dare_report_t *dare_report_use(arrest_dare_report_t *rep, arrest_dare_report_t *local)
+{
+    arrest_dare_report_t *r = rep != NULL ? rep : local;
+    dare_report_clear(r);
+    return r;
+}
+
 /*
  * SDA (Chu, Fan, Lin, Wang, Int. J. Control 2004; Lin and Xu, SIAM J. Matrix Anal. Appl. 2006):
  *   A_0 = A, G_0 = B R^-1 B', H_0 = Q, W_k = I + G_k H_k,
@@ -272,8 +279,7 @@ arrest_err_t arrest_dare_check(const arrest_dare_mat_t *a, const arrest_dare_mat
                                arrest_dare_fault_t *fault)
 {
     arrest_dare_fault_t local;
-    arrest_dare_fault_t *f = fault != NULL ? fault : &local;
-    dare_fault_clear(f);
+    arrest_dare_fault_t *f = dare_fault_use(fault, &local);
     if (a == NULL || b == NULL || q == NULL || r == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -286,8 +292,7 @@ arrest_err_t arrest_dare_solve(const arrest_dare_mat_t *a, const arrest_dare_mat
                                arrest_dare_report_t *rep)
 {
     arrest_dare_report_t local;
-    arrest_dare_report_t *rp = rep != NULL ? rep : &local;
-    dare_report_clear(rp);
+    arrest_dare_report_t *rp = dare_report_use(rep, &local);
     if (x == NULL) {
         return ARREST_ERR_NULL;
     }
