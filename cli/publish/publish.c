@@ -6,6 +6,7 @@
 #include "publish.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -299,43 +300,62 @@ static int64_t to_ns(double t_s)
     return (int64_t)ns;
 }
 
+/* The fields both messages begin with (publish.h): the robot, the sweep and its time */
+#define STAMP(m, robot, row)                                                                 \
+    ((m)->robot_id = (robot), (m)->sweep_id = (int64_t)(row)->sweep, (m)->t_s = (row)->t_s,   \
+     (m)->t_ns = to_ns((row)->t_s))
+
+/* The Estimate fields that carry a tracker result's real fields: one table for both directions */
+typedef struct {
+    size_t msg; /* offset of a double in publish_estimate_t */
+    size_t res; /* offset of an arrest_real_t in arrest_tracker_result_t */
+} real_field_t;
+
+#define REAL_FIELD(m, r) { offsetof(publish_estimate_t, m), offsetof(arrest_tracker_result_t, r) }
+static const real_field_t real_fields[] = {
+    REAL_FIELD(d_obs_m, d_obs_m),
+    REAL_FIELD(aoa_obs_deg, aoa_obs_deg),
+    REAL_FIELD(p_mean_dbm, p_mean_dbm),
+    REAL_FIELD(d_e_m, d_e_m),
+    REAL_FIELD(v_rel_obs_mps, speed.v_rel_mps),
+    REAL_FIELD(d_prior_m, x_prior[0]),
+    REAL_FIELD(v_rel_prior_mps, x_prior[1]),
+    REAL_FIELD(theta_prior_deg, x_prior[2]),
+    REAL_FIELD(d_post_m, x_post[0]),
+    REAL_FIELD(v_rel_post_mps, x_post[1]),
+    REAL_FIELD(theta_post_deg, x_post[2]),
+    REAL_FIELD(v_l_est_mps, v_l_est_mps),
+    REAL_FIELD(v_rel_next_mps, v_rel_est_mps),
+    REAL_FIELD(turn_deg, turn_deg),
+    REAL_FIELD(v_f_cmd_mps, v_f_cmd_mps),
+    REAL_FIELD(duration_s, duration_s),
+    REAL_FIELD(mean_cluster_deg, aoa.mean_cluster_deg),
+    REAL_FIELD(mean_gap_deg, aoa.mean_gap_deg),
+    REAL_FIELD(contrast, aoa.contrast),
+    REAL_FIELD(margin, aoa.margin),
+    REAL_FIELD(aoa_basic_deg, aoa.basic_deg),
+    REAL_FIELD(aoa_cluster_deg, aoa.cluster_deg),
+    REAL_FIELD(blend, aoa.blend),
+    REAL_FIELD(cost_min, aoa.cost_min),
+    REAL_FIELD(cost_mean, aoa.cost_mean),
+};
+#undef REAL_FIELD
+#define N_REAL_FIELDS (sizeof(real_fields) / sizeof(real_fields[0]))
+
 void publish_estimate_from_row(publish_estimate_t *m, const replay_row_t *row, int32_t robot_id,
                                int32_t method, int32_t strategy)
 {
     const arrest_tracker_result_t *r = row->res;
+    size_t i;
     memset(m, 0, sizeof(*m));
-    m->robot_id = robot_id;
-    m->sweep_id = (int64_t)row->sweep;
-    m->t_s = row->t_s;
-    m->t_ns = to_ns(row->t_s);
+    STAMP(m, robot_id, row);
     m->period = (int32_t)r->period;
-    m->d_obs_m = (double)r->d_obs_m;
-    m->aoa_obs_deg = (double)r->aoa_obs_deg;
-    m->p_mean_dbm = (double)r->p_mean_dbm;
-    m->d_e_m = (double)r->d_e_m;
-    m->v_rel_obs_mps = (double)r->speed.v_rel_mps;
-    m->d_prior_m = (double)r->x_prior[0];
-    m->v_rel_prior_mps = (double)r->x_prior[1];
-    m->theta_prior_deg = (double)r->x_prior[2];
-    m->d_post_m = (double)r->x_post[0];
-    m->v_rel_post_mps = (double)r->x_post[1];
-    m->theta_post_deg = (double)r->x_post[2];
-    m->v_l_est_mps = (double)r->v_l_est_mps;
-    m->v_rel_next_mps = (double)r->v_rel_est_mps;
-    m->turn_deg = (double)r->turn_deg;
-    m->v_f_cmd_mps = (double)r->v_f_cmd_mps;
-    m->duration_s = (double)r->duration_s;
+    for (i = 0; i < N_REAL_FIELDS; i++) {
+        *(double *)(void *)((char *)m + real_fields[i].msg) =
+            (double)*(const arrest_real_t *)(const void *)((const char *)r + real_fields[i].res);
+    }
     m->n_valid = (int32_t)r->aoa.n_valid;
     m->n_clusters = (int32_t)r->aoa.n_clusters;
-    m->mean_cluster_deg = (double)r->aoa.mean_cluster_deg;
-    m->mean_gap_deg = (double)r->aoa.mean_gap_deg;
-    m->contrast = (double)r->aoa.contrast;
-    m->margin = (double)r->aoa.margin;
-    m->aoa_basic_deg = (double)r->aoa.basic_deg;
-    m->aoa_cluster_deg = (double)r->aoa.cluster_deg;
-    m->blend = (double)r->aoa.blend;
-    m->cost_min = (double)r->aoa.cost_min;
-    m->cost_mean = (double)r->aoa.cost_mean;
     m->flags = (int32_t)r->flags;
     m->obs_err = (int32_t)r->obs_err;
     m->method = method;
@@ -352,40 +372,20 @@ void publish_estimate_from_row(publish_estimate_t *m, const replay_row_t *row, i
 void publish_estimate_to_row(const publish_estimate_t *m, arrest_tracker_result_t *res,
                              replay_row_t *row)
 {
+    size_t i;
     memset(res, 0, sizeof(*res));
     memset(row, 0, sizeof(*row));
     res->period = (uint32_t)m->period;
     res->flags = (uint32_t)m->flags;
     res->obs_err = (arrest_err_t)m->obs_err;
     res->aoa.aoa_deg = (arrest_real_t)m->aoa_obs_deg;
-    res->aoa.basic_deg = (arrest_real_t)m->aoa_basic_deg;
-    res->aoa.cluster_deg = (arrest_real_t)m->aoa_cluster_deg;
-    res->aoa.blend = (arrest_real_t)m->blend;
+    for (i = 0; i < N_REAL_FIELDS; i++) {
+        *(arrest_real_t *)(void *)((char *)res + real_fields[i].res) =
+            (arrest_real_t)*(const double *)(const void *)((const char *)m + real_fields[i].msg);
+    }
     res->aoa.n_valid = (uint16_t)m->n_valid;
     res->aoa.n_clusters = (uint16_t)m->n_clusters;
-    res->aoa.mean_cluster_deg = (arrest_real_t)m->mean_cluster_deg;
-    res->aoa.mean_gap_deg = (arrest_real_t)m->mean_gap_deg;
-    res->aoa.cost_min = (arrest_real_t)m->cost_min;
-    res->aoa.cost_mean = (arrest_real_t)m->cost_mean;
-    res->aoa.contrast = (arrest_real_t)m->contrast;
-    res->aoa.margin = (arrest_real_t)m->margin;
-    res->p_mean_dbm = (arrest_real_t)m->p_mean_dbm;
-    res->d_obs_m = (arrest_real_t)m->d_obs_m;
-    res->aoa_obs_deg = (arrest_real_t)m->aoa_obs_deg;
-    res->d_e_m = (arrest_real_t)m->d_e_m;
-    res->speed.v_rel_mps = (arrest_real_t)m->v_rel_obs_mps;
     res->speed.v_l_next_mps = (arrest_real_t)m->v_l_est_mps;
-    res->x_prior[0] = (arrest_real_t)m->d_prior_m;
-    res->x_prior[1] = (arrest_real_t)m->v_rel_prior_mps;
-    res->x_prior[2] = (arrest_real_t)m->theta_prior_deg;
-    res->x_post[0] = (arrest_real_t)m->d_post_m;
-    res->x_post[1] = (arrest_real_t)m->v_rel_post_mps;
-    res->x_post[2] = (arrest_real_t)m->theta_post_deg;
-    res->v_l_est_mps = (arrest_real_t)m->v_l_est_mps;
-    res->v_rel_est_mps = (arrest_real_t)m->v_rel_next_mps;
-    res->turn_deg = (arrest_real_t)m->turn_deg;
-    res->v_f_cmd_mps = (arrest_real_t)m->v_f_cmd_mps;
-    res->duration_s = (arrest_real_t)m->duration_s;
     row->sweep = (long)m->sweep_id;
     row->t_s = m->t_s;
     row->res = res;
@@ -402,10 +402,7 @@ void publish_sweep_from(publish_sweep_t *m, const replay_row_t *row, const arres
 {
     uint32_t k;
     memset(m, 0, sizeof(*m));
-    m->robot_id = robot_id;
-    m->sweep_id = (int64_t)row->sweep;
-    m->t_s = row->t_s;
-    m->t_ns = to_ns(row->t_s);
+    STAMP(m, robot_id, row);
     m->t_first_s = t_first_s;
     m->n_bins = PUBLISH_BINS;
     m->first_bin_deg = (double)arrest_sweep_bin_angle(0);
