@@ -186,8 +186,8 @@ static void test_no_flip_from_one_sweep(void **state)
 }
 
 /* A Leader walking straight away at 0.5 m/s, distance observations with 0.3 m of noise: the
- * filtered v_L^e settles at the true speed, with a variance, and scatters far less than the raw
- * estimate of eq. (13). */
+ * filter's velocity settles at the true speed (v_L^e is vl_persist of it), with a variance, and
+ * scatters far less than the raw estimate of eq. (13). */
 static void test_filtered_speed(void **state)
 {
     arrest_tracker_t t;
@@ -204,7 +204,8 @@ static void test_filtered_speed(void **state)
         loop_step(&t, &w, &v, 0.3, &r, &res);
         w.lx += 0.5;
         if (n >= 100) {
-            double f = (double)res.v_l_est_mps - 0.5;
+            /* v_L^e predicts the period ahead: vl_persist of the filtered (present) velocity */
+            double f = (double)res.v_l_est_mps / (double)t.cfg.vl_persist - 0.5;
             double raw = (double)res.speed.v_l_next_mps - 0.5;
             s1 += f;
             q1 += f * f;

@@ -64,6 +64,9 @@ typedef struct {
     arrest_real_t poor_margin;     /**< ... or this AoA margin (default 0.1) */
     arrest_real_t vl_alpha;        /**< alpha of the Leader position/velocity filter (default 0.7) */
     arrest_real_t vl_beta;         /**< beta of that filter (default 0.409) */
+    arrest_real_t vl_persist;      /**< fraction of the Leader's filtered velocity it keeps over the
+                                        period ahead: v_L^e = vl_persist x the filtered one, in
+                                        (0, 1] (default 0.8) */
     uint8_t stop_safe;             /**< 1: never drive closer than d* - hold_tol to where the Leader
                                         is now within one period (default 1) */
     /* Motion-aware sensing and the robust filter, extensions beyond the paper (docs/model.md,

@@ -3,6 +3,7 @@
  */
 #include "arrest/tracker.h"
 
+#include <stddef.h>
 #include <string.h>
 
 #include "../core/mathx.h"
@@ -34,22 +35,38 @@ static void follow_defaults(arrest_tracker_config_t *cfg)
     cfg->poor_margin = ARREST_R(0.1);
     cfg->vl_alpha = ARREST_R(0.7);
     cfg->vl_beta = ARREST_R(0.409); /* Kalata's optimal pair: 2 (2 - alpha) - 4 sqrt(1 - alpha) */
+    cfg->vl_persist = ARREST_R(0.8);
     cfg->stop_safe = 1;
 }
 
-/* The following behaviour's parameters: finite, and in their ranges. */
-static arrest_err_t follow_check(const arrest_tracker_config_t *c)
+/* The configuration's real parameters that must be finite, by offset (one loop, not one call
+ * site each: the estimator's flash budget) */
+#define CFG_OFF(m) (uint16_t)offsetof(arrest_tracker_config_t, m)
+static const uint16_t finite_off[] = {
+    CFG_OFF(dt_s), CFG_OFF(v_f_max_mps), CFG_OFF(mpc_eps_m), CFG_OFF(pathloss.p_ref_dbm),
+    CFG_OFF(pathloss.eta), CFG_OFF(pathloss.d_ref_m), CFG_OFF(gate_chi2), CFG_OFF(sigma_p_db),
+    CFG_OFF(sigma_aoa_deg), CFG_OFF(v_l_max_mps), CFG_OFF(v_f_limit_x), CFG_OFF(standoff_m),
+    CFG_OFF(lost_decay), CFG_OFF(search_turn_deg), CFG_OFF(hold_tol_m), CFG_OFF(hold_band_deg),
+    CFG_OFF(static_on_mps), CFG_OFF(static_off_mps), CFG_OFF(poor_turn_deg),
+    CFG_OFF(poor_contrast), CFG_OFF(poor_margin), CFG_OFF(vl_alpha), CFG_OFF(vl_beta),
+    CFG_OFF(vl_persist)
+};
+
+static int config_finite(const arrest_tracker_config_t *c)
 {
-    const arrest_real_t v[] = { c->standoff_m, c->lost_decay, c->search_turn_deg, c->hold_tol_m,
-                                c->hold_band_deg, c->static_on_mps, c->static_off_mps,
-                                c->poor_turn_deg, c->poor_contrast, c->poor_margin, c->vl_alpha,
-                                c->vl_beta };
     uint32_t i;
-    for (i = 0; i < sizeof(v) / sizeof(v[0]); i++) {
-        if (!arrest_isfinite(v[i])) {
-            return ARREST_ERR_NONFINITE;
+    for (i = 0; i < sizeof(finite_off) / sizeof(finite_off[0]); i++) {
+        if (!arrest_isfinite(*(const arrest_real_t *)(const void *)((const char *)c +
+                                                                    finite_off[i]))) {
+            return 0;
         }
     }
+    return 1;
+}
+
+/* The following behaviour's parameters in their ranges (finite: config_finite). */
+static arrest_err_t follow_check(const arrest_tracker_config_t *c)
+{
     if (c->standoff_m < ARREST_R(0.0) || c->standoff_m > ARREST_R(ARREST_D_LIMIT_M)) {
         return ARREST_ERR_PARAM;
     }
@@ -63,7 +80,8 @@ static arrest_err_t follow_check(const arrest_tracker_config_t *c)
         c->static_on_mps < ARREST_R(0.0) || c->static_off_mps < c->static_on_mps ||
         c->poor_turn_deg <= ARREST_R(0.0) || c->poor_turn_deg > ARREST_R(180.0) ||
         !(c->vl_alpha > ARREST_R(0.0) && c->vl_alpha < ARREST_R(1.0)) ||
-        !(c->vl_beta > ARREST_R(0.0) && c->vl_beta < ARREST_R(2.0) * c->vl_alpha)) {
+        !(c->vl_beta > ARREST_R(0.0) && c->vl_beta < ARREST_R(2.0) * c->vl_alpha) ||
+        !(c->vl_persist > ARREST_R(0.0) && c->vl_persist <= ARREST_R(1.0))) {
         return ARREST_ERR_PARAM;
     }
     return ARREST_OK;
@@ -152,12 +170,7 @@ arrest_err_t arrest_tracker_init(arrest_tracker_t *trk, const arrest_tracker_con
     if (cfg == NULL || pattern == NULL) {
         return ARREST_ERR_NULL;
     }
-    if (!arrest_isfinite(c->dt_s) || !arrest_isfinite(c->v_f_max_mps) ||
-        !arrest_isfinite(c->mpc_eps_m) || !arrest_isfinite(c->pathloss.p_ref_dbm) ||
-        !arrest_isfinite(c->pathloss.eta) || !arrest_isfinite(c->pathloss.d_ref_m) ||
-        !arrest_isfinite(c->gate_chi2) || !arrest_isfinite(c->sigma_p_db) ||
-        !arrest_isfinite(c->sigma_aoa_deg) || !arrest_isfinite(c->v_l_max_mps) ||
-        !arrest_isfinite(c->v_f_limit_x)) {
+    if (!config_finite(c)) {
         return ARREST_ERR_NONFINITE;
     }
     if ((c->v_f_limit_x != ARREST_R(0.0) && !(c->v_f_limit_x >= ARREST_R(1.0))) ||
@@ -423,6 +436,8 @@ static void estimate(arrest_tracker_t *trk, arrest_err_t obs_err, arrest_real_t 
         /* the filtered v_L^e replaces the raw one of eq. (13) (Blended: weighted) */
         arrest_real_t v_los;
         arrest_follow_vl(&trk->follow, c, &v_los, &res->v_l_var);
+        /* the velocity of the period ahead: a manoeuvring Leader keeps vl_persist of it */
+        v_los *= c->vl_persist;
         trk->v_l_est = c->strategy == ARREST_STRATEGY_BLENDED ? res->blend_w * v_los : v_los;
     }
 }
@@ -485,10 +500,10 @@ static void step_lqg(arrest_tracker_t *trk, arrest_err_t obs_err, int verdict, a
     res->v_rel_est_mps = q->x[ARREST_S_V] + q->u[ARREST_S_V];
     v_cmd = clamp_speed(trk, trk->v_l_est + res->v_rel_est_mps, &res->flags);
     if (c->follow) {
-        /* an observation of t_obs < 0 (mid-scan) was carried to now at v_L^e: the Leader is that
-         * much nearer if it stopped then */
+        /* an observation of t_obs < 0 (mid-scan) was carried to now at the Leader's present
+         * velocity, v_L^e / vl_persist: the Leader is that much nearer if it stopped then */
         arrest_real_t lead = trk->v_l_est > ARREST_R(0.0) && res->t_obs_s < ARREST_R(0.0)
-                                 ? -trk->v_l_est * res->t_obs_s : ARREST_R(0.0);
+                                 ? -trk->v_l_est / c->vl_persist * res->t_obs_s : ARREST_R(0.0);
         res->mode = arrest_follow_command(&trk->follow, c, trk->d_post_prev, trk->theta_post_prev,
                                           lead, &turn, &v_cmd);
         res->flags |= res->mode << ARREST_TRK_MODE_SHIFT;
