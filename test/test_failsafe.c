@@ -338,10 +338,24 @@ static void late_scan(rig_t *g, uint32_t max_hz, uint32_t *min_gap, uint32_t *bu
     assert_int_equal(g->cyc.scan.slot, N);
 }
 
+/* The bins marked missing: every one empty in the sweep; returns how many. */
+static uint32_t missing_bins_empty(const rig_t *g)
+{
+    uint32_t k, empty = 0;
+    for (k = 0; k < N; k++) {
+        if ((g->cyc.scan.skip[k / 8u] >> (k % 8u)) & 1u) {
+            assert_int_equal(g->cyc.sweep.count[k], 0);
+            empty++;
+        }
+    }
+    assert_int_equal(empty, g->cyc.scan.skipped);
+    return empty;
+}
+
 static void test_late_stepper(void **state)
 {
     rig_t *g = calloc(1, sizeof(*g));
-    uint32_t gap, burst, k, empty = 0;
+    uint32_t gap, burst, empty;
     (void)state;
     assert_non_null(g);
     late_scan(g, 0, &gap, &burst);
@@ -351,13 +365,7 @@ static void test_late_stepper(void **state)
     assert_true(gap >= 3u); /* 400 steps/s, 1 ms polls: one step per 3 ms at most */
     assert_int_equal(burst, 1);
     assert_true(g->cyc.scan.skipped >= 20u);
-    for (k = 0; k < N; k++) {
-        if ((g->cyc.scan.skip[k / 8u] >> (k % 8u)) & 1u) {
-            assert_int_equal(g->cyc.sweep.count[k], 0);
-            empty++;
-        }
-    }
-    assert_int_equal(empty, g->cyc.scan.skipped);
+    empty = missing_bins_empty(g);
     print_message("failsafe: 200 ms late, 400 steps/s: no burst (steps >= %u ms apart), %u bins "
                   "marked missing\n", (unsigned)gap, (unsigned)empty);
     free(g);
@@ -419,7 +427,7 @@ static uint32_t ramp_scan(rig_t *g, uint32_t scan_ms, uint32_t stall_ms, int ram
 static void test_scan_ramp(void **state)
 {
     rig_t *g = calloc(1, sizeof(*g));
-    uint32_t len, len0, k, empty = 0, bad0, bad_fast0;
+    uint32_t len, len0, empty, bad0, bad_fast0;
     (void)state;
     assert_non_null(g);
     /* 200 ms late in a 2 s revolution: without the ramp the catch-up starts at 333 steps/s from
@@ -430,13 +438,7 @@ static void test_scan_ramp(void **state)
     len = ramp_scan(g, 2000u, 200u, 1);
     assert_int_equal(ramp_violations(g->b.step_t, N, 200u, 2000u, 400u), 0);
     assert_true(g->cyc.scan.skipped >= 10u); /* the dwells under 5 ms (half a slot) */
-    for (k = 0; k < N; k++) {
-        if ((g->cyc.scan.skip[k / 8u] >> (k % 8u)) & 1u) {
-            assert_int_equal(g->cyc.sweep.count[k], 0);
-            empty++;
-        }
-    }
-    assert_int_equal(empty, g->cyc.scan.skipped);
+    empty = missing_bins_empty(g);
     print_message("failsafe: scan ramp (v0 200, a 2000, max 400 steps/s), 2 s revolution 200 ms "
                   "late: %u ramp violations without it, 0 with it (%u bins missing, last step "
                   "at %u ms)\n", (unsigned)bad0, (unsigned)empty, (unsigned)len);
