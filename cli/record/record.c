@@ -1109,7 +1109,7 @@ static int config_main(rec_t *r, const opts_t *o, run_t *u)
     if (setup_tty(r, o->input, o->baud, &u->saved_tio) != 0) {
         return 1;
     }
-    rc = record_config(r->fd, o->config_op, o->config_arg);
+    rc = record_config(r->fd, o->config_op, o->config_arg, boot_nonce());
     restore_tty(r, o, u);
     close(r->fd);
     return rc;

@@ -164,10 +164,11 @@ int record_config_check(const char *op, const char *arg)
     return make_request(op, arg, &m, &ki);
 }
 
-int record_config(int fd, const char *op, const char *arg)
+int record_config(int fd, const char *op, const char *arg, uint32_t boot_nonce)
 {
     static cfg_io_t io;
     static arrest_link_t link;
+    arrest_link_config_t lcfg = ARREST_LINK_CONFIG_INIT;
     arrest_platform_t plat;
     const arrest_store_keyinfo_t *ki = NULL;
     arrest_msg_t m;
@@ -181,7 +182,10 @@ int record_config(int fd, const char *op, const char *arg)
     plat.user = &io;
     plat.clock_ms = now_ms;
     plat.uart_write = write_all;
-    if (arrest_link_init(&link, NULL, &plat, deliver, &io) != ARREST_OK) {
+    /* a new session on every run: with the same nonce as the run before, an MCU still running
+     * would take the request for a stale frame of the old session and drop it */
+    lcfg.boot_nonce = boot_nonce;
+    if (arrest_link_init(&link, &lcfg, &plat, deliver, &io) != ARREST_OK) {
         return 1;
     }
     rc = exchange(&io, &link, &m);

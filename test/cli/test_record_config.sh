@@ -40,6 +40,11 @@ grep -q "refused by the MCU" "$T/err" && echo "ok   the refusal is reported" \
     && pass=$((pass + 1)) || { echo "FAIL refusal message"; fail=$((fail + 1)); }
 check "and nothing changed" 0 "standoff_m=2.5 (generation 2)" \
     "$MCU" "$F" -- "$REC" --config get standoff_m
+# two runs against one MCU that keeps running: each run is a new link session (its own nonce);
+# with the same nonce the MCU took the second run's request for a stale frame and dropped it
+check "a second run against the same running MCU is answered" 0 "standoff_m=2.5 (generation 2)" \
+    "$MCU" "$F" -- /bin/sh -c '"$0" --config get standoff_m "$1" > /dev/null &&
+        "$0" --config get standoff_m "$1"' "$REC"
 check "not a terminal" 1 - "$REC" --config get standoff_m /dev/null
 echo "test_record_config: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -26,6 +26,10 @@ FEATURES_REQUIRED += periph_hwrng
 USEMODULE += tsrb
 # Hardware watchdog where the board has one (the CC2538 does; native does not)
 FEATURES_OPTIONAL += periph_wdt
+# The stored configuration (tracking channel, Leader and TrackBot addresses) in two flash pages
+# (radio_io.c); reserved at link time where the flash is in the address space (the CC2538)
+FEATURES_REQUIRED += periph_flashpage
+FEATURES_OPTIONAL += periph_flashpage_in_address_space
 
 # UART to the controller MCU (115200 8N1). The OpenMotes have one UART: on the boards it carries
 # the HDLC link and stdio is switched off; on native it is the tty given with -c, and stdio

@@ -51,8 +51,10 @@
 #include "arrest/platform.h"
 #include "arrest/proto.h"
 #include "arrest/ranging.h"
+#include "arrest/store.h"
 
 #include "arrest_riot.h"
+#include "radio_io.h"
 
 /** UART to the controller MCU (make variable RADIO_UART). */
 #ifndef ARREST_RADIO_UART
@@ -140,6 +142,12 @@ typedef struct {
     uint32_t pings;
     uint32_t peer_reports; /* the controller's STATUS counter reports (not forwarded) */
     arrest_counter_report_t counters;
+    /* the stored configuration (arrest/store.h): channel and addresses */
+    arrest_store_t store;
+    uint32_t store_gen;
+    arrest_err_t store_err;
+    arrest_msg_t config_answer; /* a CONFIG answer the busy link did not take yet */
+    uint8_t config_pending;
 } radio_t;
 
 static radio_t app;
@@ -159,11 +167,12 @@ static uint32_t plat_clock_ms(void *user)
     return ztimer_now(ZTIMER_MSEC);
 }
 
+/* Into the transmit ring, drained by its own thread: the main thread never waits for the line
+ * (radio_io.c). A frame that does not fit is refused whole; the link sends it again. */
 static arrest_err_t plat_uart_write(void *user, const uint8_t *data, size_t len)
 {
     (void)user;
-    uart_write(UART_DEV(ARREST_RADIO_UART), data, len);
-    return ARREST_OK;
+    return radio_tx_write(data, len);
 }
 
 static arrest_err_t plat_radio_channel(void *user, uint8_t channel)
@@ -289,6 +298,9 @@ static void report_counters(radio_t *r)
 
 static void flush_records(radio_t *r)
 {
+    if (r->config_pending && !arrest_link_busy(&r->link)) {
+        r->config_pending = send_msg(r, &r->config_answer) != ARREST_OK;
+    }
     /* a clock probe's answer before any record: its round trip bounds the clock estimate */
     if (r->time_pending && !arrest_link_busy(&r->link)) {
         arrest_msg_t m;
@@ -367,6 +379,16 @@ static void deliver(void *user, const uint8_t *payload, uint16_t len)
         break;
     case ARREST_MSG_STATUS:
         r->peer_reports++; /* the controller's counters: for a host tool in its place */
+        break;
+    case ARREST_MSG_CONFIG:
+        /* a host tool on the link (arrest-record --config): the radio's keys are in force from
+         * the next start */
+        if (arrest_store_serve(&r->plat, &r->store, &r->store_gen, &m.u.config,
+                               &r->config_answer) != ARREST_OK) {
+            r->bad_msgs++;
+        } else {
+            r->config_pending = 1;
+        }
         break;
     default:
         r->bad_msgs++; /* RSSI, RANGE_RESULT travel the other way */
@@ -475,11 +497,43 @@ static void report(const radio_t *r)
            " qdrop %" PRIu32 " sent %" PRIu32 " acked %" PRIu32 " retries %" PRIu32
            " dropped %" PRIu32 " rx_msgs %" PRIu32 " ranging %" PRIu32 " (rf %" PRIu32
            " ping %" PRIu32 ") uart_ovr %" PRIu32 " not_leader %" PRIu32 " replays %" PRIu32
-           " time_reqs %" PRIu32 "\n",
+           " time_reqs %" PRIu32 " tx_ring_drops %" PRIu32 " tx_ring_max %u\n",
            (unsigned)r->channel, r->beacons, r->beacon_gaps, r->queued, r->queue_drops, r->sent,
            r->link.stats.tx_acked, r->link.stats.tx_retries, r->link.stats.tx_dropped,
            r->link.stats.rx_delivered, r->range_results, r->rf_captures, r->pings,
-           (uint32_t)uart_overruns, r->not_leader, r->replays, r->time_reqs);
+           (uint32_t)uart_overruns, r->not_leader, r->replays, r->time_reqs, radio_tx_drops(),
+           radio_tx_high_water());
+}
+
+/* The stored configuration (periph_flashpage, radio_io.c): a valid record's tracking channel,
+ * Leader and TrackBot addresses replace the compiled-in ones; an erased area keeps them; anything
+ * else keeps them with a warning on stdio (native). The settings served over CONFIG start from
+ * the ones in force, so that a SET of one key stores the others as they are. */
+static void setup_store(radio_t *r)
+{
+    r->plat.flash_read = radio_flash_read;
+    r->plat.flash_write = radio_flash_write;
+    r->store_err = radio_flash_available() ? arrest_store_load(&r->plat, &r->store, &r->store_gen)
+                                           : ARREST_ERR_EMPTY;
+    if (r->store_err == ARREST_OK) {
+        r->leader[0] = (uint8_t)(r->store.leader_addr >> 8);
+        r->leader[1] = (uint8_t)(r->store.leader_addr & 0xFFu);
+        return;
+    }
+    if (r->store_err != ARREST_ERR_EMPTY && ARREST_RADIO_REPORT) {
+        printf("arrest_radio: warning: stored configuration unusable (%s): compiled-in defaults\n",
+               arrest_strerror(r->store_err));
+    }
+    {
+        uint8_t a[GNRC_NETIF_L2ADDR_MAXLEN];
+        (void)arrest_store_default(&r->store);
+        r->store.channel = ARREST_CHANNEL_TRACKING;
+        r->store.leader_addr = (uint16_t)((r->leader[0] << 8) | r->leader[1]);
+        if (gnrc_netif_addr_from_str(ARREST_RIOT_TRACKBOT_ADDR, a) != 2) {
+            halt("TRACKBOT_ADDR is not a short address");
+        }
+        r->store.trackbot_addr = (uint16_t)((a[0] << 8) | a[1]);
+    }
 }
 
 int main(void)
@@ -508,8 +562,16 @@ int main(void)
         }
         memcpy(r->leader, a, sizeof(r->leader));
     }
-    if (arrest_riot_set_short_addr(r->netif, ARREST_RIOT_TRACKBOT_ADDR) != ARREST_OK) {
-        halt("cannot set TRACKBOT_ADDR");
+    setup_store(r);
+    {
+        /* "hh:hh" without the printf family (it would take ~3 KB of the board's flash) */
+        static const char hex[] = "0123456789abcdef";
+        uint16_t v = r->store.trackbot_addr;
+        char own[6] = { hex[(v >> 12) & 0xFu], hex[(v >> 8) & 0xFu], ':', hex[(v >> 4) & 0xFu],
+                        hex[v & 0xFu], '\0' };
+        if (arrest_riot_set_short_addr(r->netif, own) != ARREST_OK) {
+            halt("cannot set TRACKBOT_ADDR");
+        }
     }
 
     r->plat.user = r;
@@ -519,8 +581,8 @@ int main(void)
     r->plat.radio_power = plat_radio_power;
     r->plat.radio_send = plat_radio_send;
 
-    if (plat_radio_channel(r, ARREST_CHANNEL_TRACKING) != ARREST_OK) {
-        halt("cannot tune to channel 26");
+    if (plat_radio_channel(r, r->store.channel) != ARREST_OK) {
+        halt("cannot tune to the tracking channel");
     }
     (void)plat_radio_power(r, ARREST_RADIO_POWER_DBM); /* socket_zep has no transmit power */
 
@@ -542,6 +604,9 @@ int main(void)
     }
     if (uart_init(UART_DEV(ARREST_RADIO_UART), ARREST_RADIO_BAUD, uart_rx_cb, NULL) != UART_OK) {
         halt("cannot open the UART (native: start with -c <tty>)");
+    }
+    if (radio_tx_start(UART_DEV(ARREST_RADIO_UART)) != 0) {
+        halt("cannot start the UART transmit thread");
     }
 #ifdef ARREST_RADIO_US_PIN
     if (gpio_init_int(ARREST_RADIO_US_PIN, GPIO_IN, ARREST_RADIO_US_FLANK, ultrasound_cb, NULL) !=
