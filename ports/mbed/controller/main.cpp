@@ -50,6 +50,11 @@ PwmOut pwm_right(PIN_MOTOR_R_PWM);
 DigitalOut sonar_trig(PIN_SONAR_TRIG, 0);
 InterruptIn sonar_echo(PIN_SONAR_ECHO);
 Timer echo_timer;
+
+/* The antenna platform's index sensor (pins.h; used with index-sensor 1). Its interrupt latches
+ * the edge into the mark, so that a mark narrower than a step is not missed between two reads. */
+InterruptIn index_in(PIN_INDEX, MBED_CONF_APP_INDEX_ACTIVE_HIGH ? PullDown : PullUp);
+volatile bool index_latched;
 Ticker sonar_ticker;
 Timeout sonar_pulse_end;
 
@@ -112,6 +117,11 @@ void sonar_fall()
     echo_width_us = static_cast<uint32_t>(echo_timer.elapsed_time().count());
     echo_time_ms = now_ms();
     echo_seen = true;
+}
+
+void index_edge()
+{
+    index_latched = true;
 }
 
 /* ------------------------------------------------------------------------- ctl_hal_t */
@@ -203,6 +213,15 @@ uint32_t hal_dropped(void *)
     return log_drops;
 }
 
+/* 1 at the mark: the pin's level now, or an edge latched since the last read (read after every
+ * step by the library, which looks for the rising edge of this value) */
+int hal_index_read(void *)
+{
+    bool latched = core_util_atomic_exchange_bool(&index_latched, false);
+    bool level = index_in.read() == (MBED_CONF_APP_INDEX_ACTIVE_HIGH ? 1 : 0);
+    return (latched || level) ? 1 : 0;
+}
+
 /* As much of the ring as the console's transmit buffer takes now. */
 void log_drain()
 {
@@ -257,7 +276,8 @@ arrest_err_t hal_flash_write(void *, uint32_t off, const uint8_t *data, size_t l
 }
 #endif
 
-const ctl_hal_t hal = {
+/* not const: index_read is cleared when no index sensor is fitted (index-sensor 0) */
+ctl_hal_t hal = {
     nullptr,          hal_now_ms,       hal_delay_us,       hal_serial_read,   hal_serial_write,
     hal_pwm_write,    hal_gpio_write,   hal_sonar_read,     hal_watchdog_start, hal_watchdog_kick,
     hal_log,
@@ -266,7 +286,8 @@ const ctl_hal_t hal = {
 #else
     nullptr,          nullptr,
 #endif
-    hal_dropped,
+    hal_dropped,      hal_index_read,
+    nullptr, /* rx_overruns: BufferedSerial drops a full receive buffer's bytes uncounted */
 };
 
 void loop_pass()
@@ -314,6 +335,15 @@ int main()
     pwm_left.write(0.0f);
     pwm_right.write(0.0f);
 
+    if (MBED_CONF_APP_INDEX_SENSOR) {
+        if (MBED_CONF_APP_INDEX_ACTIVE_HIGH) {
+            index_in.rise(&index_edge);
+        } else {
+            index_in.fall(&index_edge);
+        }
+    } else {
+        hal.index_read = nullptr;
+    }
     sonar_echo.rise(&sonar_rise);
     sonar_echo.fall(&sonar_fall);
     sonar_ticker.attach(&sonar_trigger, std::chrono::milliseconds(MBED_CONF_APP_SONAR_PERIOD_MS));

@@ -11,6 +11,10 @@
  *   HC-SR04 (front bumper, 5 V)             p11 = TRIG, p12 = ECHO (the LPC1768's pins are
  *                                           5 V tolerant; ECHO must be on port 0 or 2 for
  *                                           InterruptIn: p12 is P0.17)
+ *   Antenna index (home) sensor (optional)  p8 = OUT (P0.6, InterruptIn: port 0), active low
+ *                                           with the internal pull-up (a Hall switch such as
+ *                                           the A3144 or an open-collector slot sensor) unless
+ *                                           index-active-high; the mark straight ahead
  *   Console (decisions, counters)           USBTX/USBRX (the mbed's USB serial, 115200)
  *   LEDs                                    LED1 heartbeat, LED2 RSSI record, LED3 motors on,
  *                                           LED4 obstacle stop
@@ -38,6 +42,8 @@
 
 #define PIN_SONAR_TRIG p11
 #define PIN_SONAR_ECHO p12
+
+#define PIN_INDEX p8
 
 #define PIN_LED_HEARTBEAT LED1
 #define PIN_LED_RSSI LED2
