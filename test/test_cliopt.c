@@ -68,8 +68,31 @@ static const cli_opt_t t_table[] = {
     { .name = NULL }
 };
 
-static const cli_tool_t t_tool = { "t", t_table, t_help, t_version, 24, 1 };
-static const cli_tool_t t_tool_no_operands = { "t", t_table, t_help, t_version, 24, 0 };
+static const cli_tool_t t_tool = { .prog = "t", .opts = t_table, .help = t_help,
+                                  .version = t_version, .help_col = 24, .operands = 1 };
+static const cli_tool_t t_tool_no_operands = { .prog = "t", .opts = t_table, .help = t_help,
+                                  .version = t_version, .help_col = 24 };
+
+/* options another module parses: --extra N (code 1000) adds N to twice, a negative N is refused */
+static const struct option more_long[] = { { "extra", required_argument, NULL, 1000 },
+                                           { NULL, 0, NULL, 0 } };
+
+static int more_parse(void *base, int code, const char *arg, char *why, size_t n)
+{
+    long v;
+    if (code != 1000) {
+        return 1;
+    }
+    if (cli_check_int("extra", arg, 0, 100, &v, why, n) != 0) {
+        return -1;
+    }
+    ((t_opts_t *)base)->twice += (int)v;
+    return 0;
+}
+
+static const cli_tool_t t_tool_more = { .prog = "t", .opts = t_table, .help = t_help,
+                                        .version = t_version, .help_col = 24, .more = more_long,
+                                        .more_parse = more_parse };
 
 static int parse(const cli_tool_t *t, int argc, const char **argv, t_opts_t *o,
                  unsigned char *given)
@@ -227,6 +250,18 @@ static void test_refusals(void **state)
     refused(&t_tool, "--checked", "0.5", "--checked: 0.5 must be >= 1");
 }
 
+static void test_more(void **state)
+{
+    const char *argv[] = { "t", "--extra", "5", "-f", "--extra=7", NULL };
+    t_opts_t o;
+    (void)state;
+    assert_int_equal(parse(&t_tool_more, 5, argv, &o, NULL), 5);
+    assert_int_equal(o.twice, 12);
+    assert_int_equal(o.flag, 1);
+    refused(&t_tool_more, "--extra", "-1", "--extra: '-1' is not an integer in [0, 100]");
+    refused(&t_tool, "--extra", "1", "unknown option '--extra'");
+}
+
 static void test_help_version_exit_0(void **state)
 {
     const char *h[] = { "t", "-f", "--help", "--bogus", NULL };
@@ -285,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_given),
         cmocka_unit_test(test_text_and_untouched),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_more),
         cmocka_unit_test(test_help_version_exit_0),
         cmocka_unit_test(test_help_lines),
         cmocka_unit_test(test_row_checks),

@@ -35,6 +35,16 @@ long cli_opt_int(const char *prog, const cli_opt_t *o, const char *arg)
 static void store_int(const char *prog, const cli_opt_t *o, void *p, long v)
 {
     switch (o->size) {
+    case sizeof(int8_t): {
+        int8_t x = (int8_t)v;
+        memcpy(p, &x, sizeof(x));
+        break;
+    }
+    case sizeof(int16_t): {
+        int16_t x = (int16_t)v;
+        memcpy(p, &x, sizeof(x));
+        break;
+    }
     case sizeof(int32_t): {
         int32_t x = (int32_t)v;
         memcpy(p, &x, sizeof(x));
@@ -98,7 +108,11 @@ static void make_getopt(const cli_tool_t *t, struct option *lo, char *shorts)
     int i;
     size_t k = 0;
     int n = cli_opt_count(t->opts);
-    if (n >= MAX_OPTS) {
+    int m = 0;
+    while (t->more != NULL && t->more[m].name != NULL) {
+        m++;
+    }
+    if (n + m >= MAX_OPTS) {
         fprintf(stderr, "%s: internal error: more than %d options\n", t->prog, MAX_OPTS - 1);
         exit(1);
     }
@@ -117,14 +131,17 @@ static void make_getopt(const cli_tool_t *t, struct option *lo, char *shorts)
         }
     }
     shorts[k] = '\0';
-    memset(&lo[n], 0, sizeof(lo[n]));
+    for (i = 0; i < m; i++) {
+        lo[n + i] = t->more[i]; /* their codes: 1000 and above */
+    }
+    memset(&lo[n + m], 0, sizeof(lo[n + m]));
 }
 
 /* The row of getopt's answer c: a long option's (256 + row) or a short one's. */
 static int find_row(const cli_tool_t *t, int c)
 {
     int i;
-    if (c >= 256) {
+    if (c >= 256 && c < 256 + MAX_OPTS) {
         return c - 256;
     }
     for (i = 0; t->opts[i].name != NULL; i++) {
@@ -179,6 +196,16 @@ int cli_opt_parse(const cli_tool_t *t, int argc, char **argv, void *base, unsign
     while ((c = getopt_long(argc, argv, shorts, lo, NULL)) != -1) {
         int row = c == '?' || c == ':' ? -1 : find_row(t, c);
         const cli_opt_t *o;
+        if (row < 0 && c >= 1000 && t->more_parse != NULL) {
+            char why[512];
+            int rc = t->more_parse(base, c, optarg, why, sizeof(why));
+            if (rc < 0) {
+                cli_usage_error(t->prog, "%s", why);
+            }
+            if (rc == 0) {
+                continue;
+            }
+        }
         if (row < 0) {
             bad_option(t, c, argv);
         }

@@ -9,6 +9,7 @@
 #ifndef ARREST_CLI_CLIOPT_H
 #define ARREST_CLI_CLIOPT_H
 
+#include <getopt.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -66,6 +67,12 @@ typedef struct {
     void (*version)(void);   /**< prints --version on stdout (likewise) */
     int help_col;            /**< the column of the help texts in --help */
     int operands;            /**< 0: an operand is a usage error; 1: the tool takes them */
+    /** Options another module declares and parses (the publishing options of
+     *  cli/publish/publish.h): their getopt_long entries, NULL-terminated, codes 1000 and up ... */
+    const struct option *more;
+    /** ... and their parser: 0 handled, -1 a bad argument (why: "--NAME: ..."), 1 not one of
+     *  them. NULL: none. */
+    int (*more_parse)(void *base, int code, const char *arg, char *why, size_t n);
 } cli_tool_t;
 
 /**

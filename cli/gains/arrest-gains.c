@@ -919,7 +919,8 @@ static void version(void)
     printf(PROG " (libarrest) " VERSION "\n");
 }
 
-static const cli_tool_t tool = { PROG, options, usage, version, 25, 0 };
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = usage,
+                                  .version = version, .help_col = 25 };
 
 static void parse_prefix(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {

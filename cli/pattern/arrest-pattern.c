@@ -107,7 +107,8 @@ static void version(void)
     printf(PROG " (libarrest) %s\ntrace format: arrest-trace 1\n", ARREST_VERSION);
 }
 
-static const cli_tool_t tool = { PROG, options, help, version, 24, 1 };
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 24, .operands = 1 };
 
 static void help(void)
 {

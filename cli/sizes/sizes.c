@@ -22,7 +22,8 @@ static const cli_opt_t options[] = {
     { .name = NULL }
 };
 
-static const cli_tool_t tool = { PROG, options, help, version, 19, 0 };
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 19 };
 
 static void help(void)
 {

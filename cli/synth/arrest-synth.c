@@ -253,7 +253,8 @@ static const cli_opt_t opts[N_OPTS + 1] = {
     [N_OPTS] = { .name = NULL },
 };
 
-static const cli_tool_t tool = { PROG, opts, help, print_version, 26, 0 };
+static const cli_tool_t tool = { .prog = PROG, .opts = opts, .help = help,
+                                  .version = print_version, .help_col = 26 };
 
 /* ---- environment presets (docs/channel-model.md, "Environment presets") --------------------- */
 

@@ -151,7 +151,8 @@ static void version(void)
     printf(PROG " (libarrest) %s\n", ARREST_VERSION);
 }
 
-static const cli_tool_t tool = { PROG, options, help, version, 26, 0 };
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 26 };
 
 static void help(void)
 {
