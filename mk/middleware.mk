@@ -113,8 +113,8 @@ $(O)/cli/publish/listen.o: cli/publish/listen.c $(MW_CLI_DEPS) cli/common/csv.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(MW_BIN)/arrest-listen: $(O)/cli/publish/listen.o $(O)/cli/common/replay_out.o $(O)/cli/common/csv.o $(O)/cli/common/cliutil.o $(MW_REPLAY_OBJ) \
-    $(LIB)
+$(MW_BIN)/arrest-listen: $(O)/cli/publish/listen.o $(O)/cli/common/replay_out.o $(O)/cli/common/csv.o \
+    $(O)/cli/common/cliutil.o $(O)/cli/common/cliopt.o $(MW_REPLAY_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@
 

@@ -126,37 +126,8 @@ int cli_exit_status(int status)
     return status;
 }
 
-arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg)
-{
-    if (strcmp(arg, "basic") == 0) {
-        return ARREST_AOA_BASIC;
-    }
-    if (strcmp(arg, "cluster") == 0) {
-        return ARREST_AOA_CLUSTER;
-    }
-    if (strcmp(arg, "weighted") != 0) {
-        cli_usage_error(prog, "--method: '%s' is not basic, cluster or weighted", arg);
-    }
-    return ARREST_AOA_WEIGHTED;
-}
-
-arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg)
-{
-    if (strcmp(arg, "optimistic") == 0) {
-        return ARREST_STRATEGY_OPTIMISTIC;
-    }
-    if (strcmp(arg, "pragmatic") == 0) {
-        return ARREST_STRATEGY_PRAGMATIC;
-    }
-    if (strcmp(arg, "blended") == 0) {
-        return ARREST_STRATEGY_BLENDED;
-    }
-    if (strcmp(arg, "baseline") != 0) {
-        cli_usage_error(prog, "--strategy: '%s' is not optimistic, pragmatic, baseline or blended",
-                        arg);
-    }
-    return ARREST_STRATEGY_BASELINE;
-}
+const char *const cli_method_names[] = { "basic", "cluster", "weighted", NULL };
+const char *const cli_strategy_names[] = { "optimistic", "pragmatic", "baseline", "blended", NULL };
 
 int cli_choice(const char *prog, const char *opt, const char *arg, const char *const *choices)
 {

@@ -38,10 +38,11 @@ double cli_real_opt(const char *prog, const char *name, const char *arg, double 
  * "--OPT: 'ARG' is not A or B" (A, B or C ...). */
 int cli_choice(const char *prog, const char *opt, const char *arg, const char *const *choices);
 
-/* --method basic|cluster|weighted and --strategy optimistic|pragmatic|baseline; a usage error
- * otherwise. */
-arrest_aoa_method_t cli_parse_method(const char *prog, const char *arg);
-arrest_strategy_t cli_parse_strategy(const char *prog, const char *arg);
+/* The names of arrest_aoa_method_t (basic, cluster, weighted) and of arrest_strategy_t
+ * (optimistic, pragmatic, baseline, blended), in the enums' order, NULL-terminated: the
+ * choices of every tool's --method and --strategy. */
+extern const char *const cli_method_names[];
+extern const char *const cli_strategy_names[];
 
 /* ---- signals and closed pipes, as coreutils behave (docs/install.md, "Conventions") ---- */
 

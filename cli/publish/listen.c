@@ -19,6 +19,7 @@
 #include <time.h>
 
 #include "arrest/arrest.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "csv.h"
 #include "publish.h"
@@ -32,63 +33,6 @@ static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define LISTEN_MAX_SWEEP_ID 2000000000LL
 
 
-static void help(void)
-{
-    printf("Usage: %s --dds|--lcm|--lcm-log-read FILE [OPTIONS]\n"
-"Receive what arrest-replay --publish sends and print it on stdout: Estimate messages as the same\n"
-"CSV columns (or JSON Lines) arrest-replay writes, Sweep messages (--sweeps) as a trace.\n"
-"Run it on loopback or in a private network namespace only (test/cli/netns.sh).\n"
-"This build: middleware %s.\n"
-"\n"
-"Source (one of):\n"
-"  --dds               subscribe over Cyclone DDS\n"
-"  --lcm               subscribe over LCM\n"
-"  --lcm-log-read FILE decode an LCM event log (lcm-logger's, or arrest-replay --lcm-log's;\n"
-"                      - reads it from standard input)\n"
-"Selection:\n"
-"  --sweeps            the Sweep topic/channel instead of Estimate: print a trace\n"
-"                      (t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle[,truth]) that\n"
-"                      arrest-replay replays to the same estimates\n"
-"  --robot-id ID       only this robot's messages (default: all; give it when several robots\n"
-"                      publish, the output has no robot column)\n"
-"  --count N           stop after N messages (exit 0)\n"
-"  --timeout S         give up S seconds after start (exit 1 if --count was not reached, or no\n"
-"                      message came; default: wait for ever)\n"
-"DDS:\n"
-"  --dds-domain N      domain (default %d)\n"
-"  --dds-topic NAME    Estimate topic (default %s)\n"
-"  --dds-sweep-topic NAME  Sweep topic (default %s)\n"
-"  --dds-depth N       reader history keep-last N (default 0: keep all)\n"
-"  --dds-transient-local  also receive the history of a transient-local writer (late joining)\n",
-           PROG, publish_compiled(), PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT,
-           PUBLISH_DDS_SWEEP_TOPIC_DEFAULT);
-    publish_help_dds_mode(stdout);
-    printf("LCM:\n"
-"  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's own,\n"
-"                      udpm://239.255.76.67:7667?ttl=0)\n"
-"  --lcm-channel NAME  Estimate channel (default %s)\n"
-"  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
-"Output:\n"
-"  --mcap FILE         also record the messages received to an MCAP file (docs/mcap.md)\n"
-"  --format F          csv (default) | jsonl; the CSV header comes with the first message (it\n"
-"                      has the error columns when the publisher's trace had ground truth)\n"
-"  -h, --help          this help;  -V, --version  version\n"
-"\n"
-"  --robots LIST       robot ids expected (e.g. 0,1,2): the report names those never heard\n"
-"  --end-sweep ID      the last sweep id of every publisher's stream (known from its trace):\n"
-"                      the report counts the sweeps lost after a robot's last received one\n"
-"At exit, stderr gets one line per robot: messages received and losses (gaps in sweep ids; LCM\n"
-"may drop datagrams, reliable DDS should not). Losses after a robot's last received sweep are\n"
-"counted against --end-sweep; without it they cannot be (no message announces a stream's end),\n"
-"nor can losses before its first received sweep: the report says so, names the --robots that\n"
-"sent nothing, and with --count says how many of the N messages did not arrive.\n"
-"Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
-"before the count or no message, or a runtime error, 2 usage error, 130 interrupted (SIGINT),\n"
-"143 terminated (SIGTERM); a closed stdout pipe ends it quietly with SIGPIPE's status.\n",
-           PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
-    exit(0);
-}
-
 typedef struct {
     publish_opts_t mw;
     const char *log_read;
@@ -96,17 +40,21 @@ typedef struct {
     long count;
     double timeout;
     int have_timeout;
-    long end_sweep; /* --end-sweep, -1: not given */
+    long end_sweep;
+    int have_end_sweep;
 } opts_t;
 
 /* --robots: the ids expected, for the report (robots never heard of are named) */
 static int32_t expected[MAX_ROBOTS];
 static int n_expected;
 
-static void parse_robots(const char *arg)
+static void parse_robots(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
     char buf[32];
     const char *p = arg;
+    (void)prog;
+    (void)opt;
+    (void)base;
     for (;;) {
         size_t len = strcspn(p, ",");
         long v;
@@ -126,87 +74,120 @@ static void parse_robots(const char *arg)
     }
 }
 
+/* the options shared with arrest-replay (cli/publish/publish.h), as this tool names them */
+static const struct option publish_long[] = {
+    { "sweeps", no_argument, NULL, PUBLISH_OPT_SWEEPS },
+    { "robot-id", required_argument, NULL, PUBLISH_OPT_ROBOT },
+    { "dds-domain", required_argument, NULL, PUBLISH_OPT_DDS_DOMAIN },
+    { "dds-topic", required_argument, NULL, PUBLISH_OPT_DDS_TOPIC },
+    { "dds-sweep-topic", required_argument, NULL, PUBLISH_OPT_DDS_SWEEP_TOPIC },
+    { "dds-depth", required_argument, NULL, PUBLISH_OPT_DDS_DEPTH },
+    { "dds-transient-local", no_argument, NULL, PUBLISH_OPT_DDS_TL },
+    { "lcm-url", required_argument, NULL, PUBLISH_OPT_LCM_URL },
+    { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL },
+    { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL },
+    PUBLISH_DDS_MODE_LONG_OPTIONS,
+    { "mcap", required_argument, NULL, PUBLISH_OPT_MCAP },
+    { NULL, 0, NULL, 0 }
+};
+
+static int parse_publish(void *base, int code, const char *arg, char *why, size_t n)
+{
+    return publish_opt(&((opts_t *)base)->mw, code, arg, why, n);
+}
+
+#define TO(f) CLI_TO(opts_t, f)
+
+static const cli_opt_t options[] = {
+    { .name = "dds", .type = CLI_FLAG, TO(mw.dds), .section = "Source (one of):",
+      .help = "subscribe over Cyclone DDS" },
+    { .name = "lcm", .type = CLI_FLAG, TO(mw.lcm), .help = "subscribe over LCM" },
+    { .name = "lcm-log-read", .metavar = "FILE", .type = CLI_STRING, TO(log_read),
+      .help = "decode an LCM event log (lcm-logger's, or arrest-replay --lcm-log's;\n"
+              "- reads it from standard input)" },
+    { .name = "count", .metavar = "N", .type = CLI_INT, TO(count), .min = 1, .max = 2000000000L,
+      .section = "Selection (and --sweeps, --robot-id below):",
+      .help = "stop after N messages (exit 0)" },
+    { .name = "timeout", .metavar = "S", .type = CLI_REAL, TO(timeout),
+      CLI_SEEN(opts_t, have_timeout), .lo_open = 1, .hi = CLI_NO_MAX,
+      .help = "give up S seconds after start (exit 1 if --count was not reached, or no\n"
+              "message came) [wait for ever]" },
+    { .name = "format", .metavar = "F", .def = "csv", .type = CLI_CHOICE, .choices = fmt_choices,
+      TO(jsonl), .section = "Output (and --mcap below):",
+      .help = "csv | jsonl; the CSV header comes with the first message (it\n"
+              "has the error columns when the publisher's trace had ground truth)" },
+    { .name = "robots", .metavar = "LIST", .type = CLI_CALL, .call = parse_robots,
+      .section = "Report:",
+      .help = "robot ids expected (e.g. 0,1,2): the report names those never heard" },
+    { .name = "end-sweep", .metavar = "ID", .type = CLI_INT, TO(end_sweep),
+      CLI_SEEN(opts_t, have_end_sweep), .max = (long)LISTEN_MAX_SWEEP_ID,
+      .help = "the last sweep id of every publisher's stream (known from its trace):\n"
+              "the report counts the sweeps lost after a robot's last received one" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static void help(void);
+
+static void version(void)
+{
+    printf("%s (libarrest) %s, %s arrest_real_t, middleware: %s\n", PROG, ARREST_VERSION,
+           ARREST_REAL_IS_DOUBLE ? "double" : "float", publish_compiled());
+}
+
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 22, .more = publish_long,
+                                  .more_parse = parse_publish };
+
+static void help(void)
+{
+    printf("Usage: %s --dds|--lcm|--lcm-log-read FILE [OPTIONS]\n"
+"Receive what arrest-replay --publish sends and print it on stdout: Estimate messages as the same\n"
+"CSV columns (or JSON Lines) arrest-replay writes, Sweep messages (--sweeps) as a trace.\n"
+"Run it on loopback or in a private network namespace only (test/cli/netns.sh).\n"
+"This build: middleware %s.\n"
+"\n", PROG, publish_compiled());
+    cli_opt_help(&tool, stdout);
+    printf("Selection, shared with arrest-replay:\n"
+"  --sweeps            the Sweep topic/channel instead of Estimate: print a trace\n"
+"                      (t_s,sweep,angle_deg,rssi_dbm,v_f_mps,turn_deg,obstacle[,truth]) that\n"
+"                      arrest-replay replays to the same estimates\n"
+"  --robot-id ID       only this robot's messages (default: all; give it when several robots\n"
+"                      publish, the output has no robot column)\n"
+"DDS:\n"
+"  --dds-domain N      domain (default %d)\n"
+"  --dds-topic NAME    Estimate topic (default %s)\n"
+"  --dds-sweep-topic NAME  Sweep topic (default %s)\n"
+"  --dds-depth N       reader history keep-last N (default 0: keep all)\n"
+"  --dds-transient-local  also receive the history of a transient-local writer (late joining)\n",
+           PUBLISH_DDS_DOMAIN_DEFAULT, PUBLISH_DDS_TOPIC_DEFAULT, PUBLISH_DDS_SWEEP_TOPIC_DEFAULT);
+    publish_help_dds_mode(stdout);
+    printf("LCM:\n"
+"  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's own,\n"
+"                      udpm://239.255.76.67:7667?ttl=0)\n"
+"  --lcm-channel NAME  Estimate channel (default %s)\n"
+"  --lcm-sweep-channel NAME  Sweep channel (default %s)\n"
+"Output, shared with arrest-replay:\n"
+"  --mcap FILE         also record the messages received to an MCAP file (docs/mcap.md)\n"
+"\n"
+"At exit, stderr gets one line per robot: messages received and losses (gaps in sweep ids; LCM\n"
+"may drop datagrams, reliable DDS should not). Losses after a robot's last received sweep are\n"
+"counted against --end-sweep; without it they cannot be (no message announces a stream's end),\n"
+"nor can losses before its first received sweep: the report says so, names the --robots that\n"
+"sent nothing, and with --count says how many of the N messages did not arrive.\n"
+"Exit status: 0 count reached (or end of log / --timeout after at least one message), 1 timeout\n"
+"before the count or no message, or a runtime error, 2 usage error, 130 interrupted (SIGINT),\n"
+"143 terminated (SIGTERM); a closed stdout pipe ends it quietly with SIGPIPE's status.\n",
+           PUBLISH_LCM_CHANNEL_DEFAULT, PUBLISH_LCM_SWEEP_CHANNEL_DEFAULT);
+}
+
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    enum { O_DDS = 256, O_LCM, O_LOGREAD, O_COUNT, O_TIMEOUT, O_FORMAT, O_ROBOTS, O_END };
-    static const struct option lo[] = {
-        { "dds", no_argument, NULL, O_DDS },
-        { "lcm", no_argument, NULL, O_LCM },
-        { "lcm-log-read", required_argument, NULL, O_LOGREAD },
-        { "sweeps", no_argument, NULL, PUBLISH_OPT_SWEEPS },
-        { "robot-id", required_argument, NULL, PUBLISH_OPT_ROBOT },
-        { "count", required_argument, NULL, O_COUNT },
-        { "timeout", required_argument, NULL, O_TIMEOUT },
-        { "format", required_argument, NULL, O_FORMAT },
-        { "robots", required_argument, NULL, O_ROBOTS },
-        { "end-sweep", required_argument, NULL, O_END },
-        { "dds-domain", required_argument, NULL, PUBLISH_OPT_DDS_DOMAIN },
-        { "dds-topic", required_argument, NULL, PUBLISH_OPT_DDS_TOPIC },
-        { "dds-sweep-topic", required_argument, NULL, PUBLISH_OPT_DDS_SWEEP_TOPIC },
-        { "dds-depth", required_argument, NULL, PUBLISH_OPT_DDS_DEPTH },
-        { "dds-transient-local", no_argument, NULL, PUBLISH_OPT_DDS_TL },
-        { "lcm-url", required_argument, NULL, PUBLISH_OPT_LCM_URL },
-        { "lcm-channel", required_argument, NULL, PUBLISH_OPT_LCM_CHANNEL },
-        { "lcm-sweep-channel", required_argument, NULL, PUBLISH_OPT_LCM_SWEEP_CHANNEL },
-        PUBLISH_DDS_MODE_LONG_OPTIONS,
-        { "mcap", required_argument, NULL, PUBLISH_OPT_MCAP },
-        { "help", no_argument, NULL, 'h' },
-        { "version", no_argument, NULL, 'V' },
-        { NULL, 0, NULL, 0 }
-    };
-    char why[300];
-    int c, sources;
+    int sources;
     memset(o, 0, sizeof(*o));
-    o->end_sweep = -1;
-    publish_opts_init(&o->mw, 1);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
-        switch (c) {
-        case 'h':
-            help();
-            break;
-        case 'V':
-            printf("%s (libarrest) %s, %s arrest_real_t, middleware: %s\n", PROG, ARREST_VERSION,
-                   ARREST_REAL_IS_DOUBLE ? "double" : "float", publish_compiled());
-            exit(0);
-        case O_DDS: o->mw.dds = 1; break;
-        case O_LCM: o->mw.lcm = 1; break;
-        case O_LOGREAD: o->log_read = optarg; break;
-        case O_COUNT:
-            o->count = cli_int_opt(PROG, "count", optarg, 1, 2000000000L);
-            break;
-        case O_TIMEOUT:
-            o->timeout = cli_real_opt(PROG, "timeout", optarg, 0.0, 1, CLI_NO_MAX);
-            o->have_timeout = 1;
-            break;
-        case O_ROBOTS:
-            parse_robots(optarg);
-            break;
-        case O_END:
-            o->end_sweep = cli_int_opt(PROG, "end-sweep", optarg, 0, (long)LISTEN_MAX_SWEEP_ID);
-            break;
-        case O_FORMAT:
-            o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
-            break;
-        case '?':
-        default: {
-            int rc = c == '?' ? 1 : publish_opt(&o->mw, c, optarg, why, sizeof(why));
-            if (rc == 0) {
-                break;
-            }
-            if (rc < 0) {
-                usage_error("%s", why);
-            }
-            if (optopt != 0) {
-                usage_error("option '-%c' is unknown or needs an argument", optopt);
-            }
-            usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
-        }
-        }
-    }
-    if (optind != argc) {
-        usage_error("unexpected argument '%s'", argv[optind]);
-    }
+    publish_opts_init(&o->mw, 1); /* the module's defaults for a listener */
+    cli_opt_parse(&tool, argc, argv, o, NULL, NULL);
     sources = o->mw.dds + o->mw.lcm + (o->log_read != NULL);
     if (sources != 1) {
         usage_error(sources ? "give only one of --dds, --lcm, --lcm-log-read"
@@ -296,8 +277,8 @@ static void report_unknown(const char *what, const opts_t *o, long n)
     if (n_robots > 0) {
         fprintf(stderr, "%s: not counted: %s lost before a robot's first%s received sweep (no "
                 "message announces a stream's start%s)%s\n", PROG, what,
-                o->end_sweep < 0 ? " or after its last" : "",
-                o->end_sweep < 0 ? " or end; give --end-sweep" : "",
+                !o->have_end_sweep ? " or after its last" : "",
+                !o->have_end_sweep ? " or end; give --end-sweep" : "",
                 n_expected == 0 ? "; robots that sent nothing are not known (give --robots)"
                                 : "");
     }
@@ -331,7 +312,7 @@ static void report(const char *what, const opts_t *o, long n)
         fprintf(stderr, "%s: robot %ld: %lu %s received (sweeps %lld..%lld), %lu lost (gaps in "
                 "sweep ids)%s, %lu out of order\n", PROG, (long)r->id, r->got, what,
                 (long long)r->first, (long long)r->last, r->lost,
-                tail_note(r, o->end_sweep, tail, sizeof(tail)), r->disorder);
+                tail_note(r, o->have_end_sweep ? o->end_sweep : -1, tail, sizeof(tail)), r->disorder);
     }
     if (too_many_robots) {
         fprintf(stderr, "%s: more than %d robots: losses of the others not counted\n", PROG,

@@ -18,9 +18,6 @@
 #define PROG "arrest-record"
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 static const char *const config_choices[] = { "get", "set", NULL };
-static const char *const method_choices[] = { "basic", "cluster", "weighted", NULL };
-static const char *const strategy_choices[] = { "optimistic", "pragmatic", "baseline", "blended",
-                                                NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 
 /* ---------------------------------------------------------------- options ---- */
@@ -158,10 +155,10 @@ static const cli_opt_t options[] = {
     { .name = "pattern", .metavar = "FILE", .type = CLI_STRING, TO(pattern), SEEN(have_est_opt),
       .help = "antenna gain pattern angle_deg,gain_db [the built-in model]" },
     { .name = "method", .metavar = "M", .def = "weighted", .type = CLI_CHOICE,
-      .choices = method_choices, TO(aoa.method), SEEN(have_est_opt),
+      .choices = cli_method_names, TO(aoa.method), SEEN(have_est_opt),
       .help = "basic | cluster | weighted" },
     { .name = "strategy", .metavar = "S", .def = "blended", .type = CLI_CHOICE,
-      .choices = strategy_choices, TO(strategy), SEEN(have_est_opt),
+      .choices = cli_strategy_names, TO(strategy), SEEN(have_est_opt),
       .help = "optimistic | pragmatic | baseline | blended" },
     { .name = "format", .metavar = "F", .def = "csv", .type = CLI_CHOICE, .choices = fmt_choices,
       TO(jsonl), SEEN(have_format), .help = "csv | jsonl" },
@@ -172,7 +169,8 @@ static const cli_opt_t options[] = {
     { .name = NULL }
 };
 
-static const cli_tool_t tool = { PROG, options, help, version, 25, 1 };
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 25, .operands = 1 };
 
 static void help(void)
 {

@@ -18,6 +18,7 @@
 #include "arrest/arrest.h"
 #include "arrest/dare.h"
 #include "dare_text.h"
+#include "cliopt.h"
 #include "cliutil.h"
 #include "csv.h"
 #include "patternfile.h"
@@ -32,67 +33,6 @@ static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
 #define CALIB_MAX_SWEEPS 4096
 
-
-static void help(void)
-{
-    arrest_gains_t g;
-    arrest_gains_builtin(ARREST_STRATEGY_OPTIMISTIC, &g);
-    printf("Usage: %s [OPTIONS] TRACE.csv|-\n"
-"Replay an RSSI trace (traces/FORMAT.md) through the ARREST estimator and controller and write,\n"
-"for every sweep, the observations, the LQG estimate and the command, as CSV (default) or JSON\n"
-"Lines on stdout. With ground truth in the trace, error columns are added.\n"
-"\n"
-"Calibration (one of):\n"
-"  --calib FILE        calibration trace (sweeps at known distances, true_d_m column): eta and\n"
-"                      P_ref by the pairwise method of Section VII-A\n"
-"  --d0 M --pref DBM   initial distance and sweep-average power at 1 m: eta from the first\n"
-"                      sweep by eq. (7)\n"
-"  --eta E --pref DBM  give the channel directly\n"
-"Estimator:\n"
-"  --pattern FILE      antenna gain pattern angle_deg,gain_db (default: built-in model of a 5 dBi,\n"
-"                      70 degree HPBW panel)\n"
-"  --method M          basic | cluster | weighted (default weighted), Section V-B\n"
-"  --metric M          l2 (sum of squares, default) | l1\n"
-"  --refine            parabolic sub-bin refinement of the correlation minimum\n"
-"  --compensate        pattern-compensated distance power (docs/model.md)\n"
-"Controller:\n"
-"  --strategy S        optimistic | pragmatic | baseline | blended (default blended;\n"
-"                      pragmatic with --paper)\n"
-"  --standoff M        stand-off distance d*, m: the LQR regulates d - d* (default 1)\n"
-"  --paper             the paper's tracker: no stand-off, no following behaviour (hold, turn\n"
-"                      discipline, lost-Leader mode, filtered v_L^e), no innovation gate, no\n"
-"                      floor-code handling, wide plausibility limits (docs/model.md)\n"
-"  --dt S              decision period of the state update, s (default %g, the built-in design)\n"
-"  --vl-max M/S        Leader's top speed, m/s (default %g)\n"
-"  --vf-max M/S        TrackBot's top speed, m/s (default 1.8 x --vl-max)\n"
-"                      Giving any of --dt/--vl-max/--vf-max solves the Riccati equations at\n"
-"                      start-up; otherwise the compiled-in %s gains are used.\n"
-"  --mpc               enable Multipath Angle Correction (Section IX-E); --seed N seeds it\n"
-"  --no-turns          the TrackBot does not rotate its chassis (a standing or hand-carried\n"
-"                      antenna): every period's turn is 0. Without it, a trace with no turn_deg\n"
-"                      column is replayed as if every commanded turn was made (warned)\n"
-"Output:\n"
-"  --format F          csv (default) | jsonl\n"
-"  --truth             print an error summary (P50/P90/P99/max, within 1 m / 40 deg / 1 m/s)\n"
-"                      to stderr; needs ground-truth columns\n"
-"  --rate X            pace by the trace's timestamps: 1 real time, 2 twice as fast, 0 as fast\n"
-"                      as possible (default 0)\n"
-"  --loop              start again at the end of the file (not with stdin); Ctrl-C stops\n"
-"  --start S           skip sweeps that begin earlier than S seconds after the first row\n"
-"  --duration S        stop after sweeps beginning more than S seconds after --start\n"
-"  --progress          progress on stderr (default when stderr is a terminal)\n"
-"  --plot-sweep N      draw sweep N (polar: RSSI against the fitted, shifted pattern) with\n"
-"                      gnuplot to --plot-out FILE (.svg or .png; default sweep-N.svg) and stop\n"
-"  -h, --help          this help;  -V, --version  version\n",
-           PROG, (double)g.dt_s, (double)g.v_l_max_mps, arrest_gains_builtin_design());
-    publish_help(stdout); /* publishing */
-    printf("\n"
-"Output columns: %s\n"
-"  (+ %s with ground truth)\n"
-"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error.\n",
-           replay_columns(), replay_truth_columns());
-    exit(0);
-}
 
 typedef struct {
     const char *trace;
@@ -118,161 +58,161 @@ typedef struct {
     int have_duration;
     int progress;
     long plot_sweep;
+    int have_plot;
     const char *plot_out;
     int no_turns;
     publish_opts_t pub; /* publishing */
 } opts_t;
 
+static const char *const metric_choices[] = { "l2", "l1", NULL }; /* arrest_aoa_metric_t */
 
-enum { O_D0 = 256, O_PREF, O_ETA, O_CALIB, O_METHOD, O_METRIC, O_REFINE, O_COMP, O_STRATEGY,
-       O_DT, O_VL, O_VF, O_MPC, O_SEED, O_FORMAT, O_TRUTH, O_RATE, O_LOOP, O_START, O_DURATION,
-       O_PROGRESS, O_PLOT, O_PLOTOUT, O_PATTERN, O_NOTURNS, O_PAPER, O_STANDOFF };
-
-/* One option c (its argument optarg) into o; argv for the message of an unknown one. */
-static void parse_one(opts_t *o, int c, char **argv)
+/* --rate: 0 (no pacing) or at least a thousandth of real time (1/rate stays a time) */
+static void parse_rate(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
 {
-    char why[300];
-    switch (c) {
-    case 'h':
-        help();
-        break;
-    case 'V':
-        printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
-               ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
-        exit(0);
-    case O_PATTERN: o->pattern = optarg; break;
-    case O_CALIB: o->calib = optarg; break;
-    case O_D0:
-        o->d0 = cli_real_opt(PROG, "d0", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_d0 = 1;
-        break;
-    case O_PREF:
-        o->pref = cli_real_opt(PROG, "pref", optarg, -1e9, 0, CLI_NO_MAX);
-        o->have_pref = 1;
-        break;
-    case O_ETA:
-        o->eta = cli_real_opt(PROG, "eta", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_eta = 1;
-        break;
-    case O_METHOD:
-        o->aoa.method = cli_parse_method(PROG, optarg);
-        break;
-    case O_METRIC:
-        if (strcmp(optarg, "l2") == 0) {
-            o->aoa.metric = ARREST_METRIC_L2SQ;
-        } else if (strcmp(optarg, "l1") == 0) {
-            o->aoa.metric = ARREST_METRIC_L1;
-        } else {
-            usage_error("--metric: '%s' is not l2 or l1", optarg);
-        }
-        break;
-    case O_REFINE: o->aoa.refine = 1; break;
-    case O_COMP: o->compensate = 1; break;
-    case O_STRATEGY:
-        o->strategy = cli_parse_strategy(PROG, optarg);
-        o->have_strategy = 1;
-        break;
-    case O_DT:
-        o->dt = cli_real_opt(PROG, "dt", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_dt = 1;
-        break;
-    case O_VL:
-        o->vl = cli_real_opt(PROG, "vl-max", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_vl = 1;
-        break;
-    case O_VF:
-        o->vf = cli_real_opt(PROG, "vf-max", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_vf = 1;
-        break;
-    case O_MPC: o->mpc = 1; break;
-    case O_PAPER: o->paper = 1; break;
-    case O_STANDOFF:
-        o->standoff = cli_real_opt(PROG, "standoff", optarg, 0.0, 0, ARREST_D_LIMIT_M);
-        o->have_standoff = 1;
-        break;
-    case O_SEED:
-        o->seed = (unsigned long)cli_int_opt(PROG, "seed", optarg, 0, 2147483647L);
-        break;
-    case O_FORMAT:
-        o->jsonl = cli_choice(PROG, "format", optarg, fmt_choices);
-        break;
-    case O_TRUTH: o->truth = 1; break;
-    case O_RATE:
-        /* 0: no pacing; else at least a thousandth of real time (1/rate stays a time) */
-        o->rate = cli_real_opt(PROG, "rate", optarg, 0.0, 0, 1e6);
-        if (o->rate > 0 && o->rate < 1e-3) {
-            usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", optarg);
-        }
-        break;
-    case O_LOOP: o->loop = 1; break;
-    case O_START: o->start = cli_real_opt(PROG, "start", optarg, 0.0, 0, CLI_NO_MAX); break;
-    case O_DURATION:
-        o->duration = cli_real_opt(PROG, "duration", optarg, 0.0, 1, CLI_NO_MAX);
-        o->have_duration = 1;
-        break;
-    case O_PROGRESS: o->progress = 1; break;
-    case O_PLOT: o->plot_sweep = cli_int_opt(PROG, "plot-sweep", optarg, 0, 2000000000L); break;
-    case O_PLOTOUT: o->plot_out = optarg; break;
-    case O_NOTURNS: o->no_turns = 1; break;
-    case '?':
-    default:
-        /* ---- publishing: options of cli/publish/publish.h ---- */
-        if (c != '?') {
-            int prc = publish_opt(&o->pub, c, optarg, why, sizeof(why));
-            if (prc < 0) {
-                usage_error("%s", why);
-            }
-            if (prc == 0) {
-                break;
-            }
-        }
-        /* ---- end publishing ---- */
-        if (optopt != 0) {
-            usage_error("option '-%c' is unknown or needs an argument", optopt);
-        }
-        usage_error("option '%s' is unknown or needs an argument", argv[optind - 1]);
+    opts_t *o = base;
+    o->rate = cli_opt_real(prog, opt, arg);
+    if (o->rate > 0 && o->rate < 1e-3) {
+        usage_error("--rate: %s is neither 0 nor in [0.001, 1e6]", arg);
     }
+}
+
+/* the publishing options (cli/publish/publish.h) */
+static int parse_publish(void *base, int code, const char *arg, char *why, size_t n)
+{
+    return publish_opt(&((opts_t *)base)->pub, code, arg, why, n);
+}
+
+static const struct option publish_long[] = { PUBLISH_REPLAY_LONG_OPTIONS, { NULL, 0, NULL, 0 } };
+
+#define TO(f) CLI_TO(opts_t, f)
+#define SEEN(f) CLI_SEEN(opts_t, f)
+/* a real > 0 */
+#define POSITIVE .type = CLI_REAL, .lo_open = 1, .hi = CLI_NO_MAX
+
+static const cli_opt_t options[] = {
+    { .name = "calib", .metavar = "FILE", .type = CLI_STRING, TO(calib),
+      .section = "Calibration (one of --calib, --d0 with --pref, --eta with --pref):",
+      .help = "calibration trace (sweeps at known distances, true_d_m column): eta and\n"
+              "P_ref by the pairwise method of Section VII-A" },
+    { .name = "d0", .metavar = "M", POSITIVE, TO(d0), SEEN(have_d0),
+      .help = "initial distance, m: eta from the first sweep by eq. (7)" },
+    { .name = "pref", .metavar = "DBM", .type = CLI_REAL, TO(pref), SEEN(have_pref), .lo = -1e9,
+      .hi = CLI_NO_MAX, .help = "sweep-average received power at 1 m, dBm" },
+    { .name = "eta", .metavar = "E", POSITIVE, TO(eta), SEEN(have_eta),
+      .help = "the path-loss exponent: give the channel directly" },
+    { .name = "pattern", .metavar = "FILE", .type = CLI_STRING, TO(pattern),
+      .section = "Estimator:",
+      .help = "antenna gain pattern angle_deg,gain_db [built-in model of a 5 dBi,\n"
+              "70 degree HPBW panel]" },
+    { .name = "method", .metavar = "M", .def = "weighted", .type = CLI_CHOICE,
+      .choices = cli_method_names, TO(aoa.method),
+      .help = "basic | cluster | weighted, Section V-B" },
+    { .name = "metric", .metavar = "M", .def = "l2", .type = CLI_CHOICE, .choices = metric_choices,
+      TO(aoa.metric), .help = "l2 (sum of squares) | l1" },
+    { .name = "refine", .type = CLI_FLAG, TO(aoa.refine),
+      .help = "parabolic sub-bin refinement of the correlation minimum" },
+    { .name = "compensate", .type = CLI_FLAG, TO(compensate),
+      .help = "pattern-compensated distance power (docs/model.md)" },
+    { .name = "strategy", .metavar = "S", .def = "blended", .type = CLI_CHOICE,
+      .choices = cli_strategy_names, TO(strategy), SEEN(have_strategy), .section = "Controller:",
+      .help = "optimistic | pragmatic | baseline | blended\n(pragmatic with --paper)" },
+    { .name = "standoff", .metavar = "M", .type = CLI_REAL, TO(standoff), SEEN(have_standoff),
+      .hi = ARREST_D_LIMIT_M,
+      .help = "stand-off distance d*, m: the LQR regulates d - d* [1; --paper: 0]" },
+    { .name = "paper", .type = CLI_FLAG, TO(paper),
+      .help = "the paper's tracker: no stand-off, no following behaviour (hold, turn\n"
+              "discipline, lost-Leader mode, filtered v_L^e), no innovation gate, no\n"
+              "floor-code handling, wide plausibility limits (docs/model.md)" },
+    { .name = "dt", .metavar = "S", POSITIVE, TO(dt), SEEN(have_dt),
+      .help = "decision period of the state update, s [the compiled-in design's]" },
+    { .name = "vl-max", .metavar = "M/S", POSITIVE, TO(vl), SEEN(have_vl),
+      .help = "Leader's top speed, m/s [the compiled-in design's]" },
+    { .name = "vf-max", .metavar = "M/S", POSITIVE, TO(vf), SEEN(have_vf),
+      .help = "TrackBot's top speed, m/s [1.8 x --vl-max]\n"
+              "Giving any of --dt/--vl-max/--vf-max solves the Riccati equations at\n"
+              "start-up; otherwise the compiled-in gains are used (below)." },
+    { .name = "mpc", .type = CLI_FLAG, TO(mpc),
+      .help = "enable Multipath Angle Correction (Section IX-E); --seed N seeds it" },
+    { .name = "seed", .metavar = "N", .def = "1", .type = CLI_INT, TO(seed), .max = 2147483647L,
+      .help = "the seed of --mpc" },
+    { .name = "no-turns", .type = CLI_FLAG, TO(no_turns),
+      .help = "the TrackBot does not rotate its chassis (a standing or hand-carried\n"
+              "antenna): every period's turn is 0. Without it, a trace with no turn_deg\n"
+              "column is replayed as if every commanded turn was made (warned)" },
+    { .name = "format", .metavar = "F", .def = "csv", .type = CLI_CHOICE, .choices = fmt_choices,
+      TO(jsonl), .section = "Output:", .help = "csv | jsonl" },
+    { .name = "truth", .type = CLI_FLAG, TO(truth),
+      .help = "print an error summary (P50/P90/P99/max, within 1 m / 40 deg / 1 m/s)\n"
+              "to stderr; needs ground-truth columns" },
+    { .name = "rate", .metavar = "X", .def = "0", .type = CLI_CALL, .call = parse_rate,
+      .hi = 1e6,
+      .help = "pace by the trace's timestamps: 1 real time, 2 twice as fast, 0 as fast\n"
+              "as possible" },
+    { .name = "loop", .type = CLI_FLAG, TO(loop),
+      .help = "start again at the end of the file (not with stdin); Ctrl-C stops" },
+    { .name = "start", .metavar = "S", .def = "0", .type = CLI_REAL, TO(start), .hi = CLI_NO_MAX,
+      .help = "skip sweeps that begin earlier than S seconds after the first row" },
+    { .name = "duration", .metavar = "S", POSITIVE, TO(duration), SEEN(have_duration),
+      .help = "stop after sweeps beginning more than S seconds after --start" },
+    { .name = "progress", .type = CLI_FLAG, TO(progress),
+      .help = "progress on stderr [on when stderr is a terminal]" },
+    { .name = "plot-sweep", .metavar = "N", .type = CLI_INT, TO(plot_sweep), SEEN(have_plot),
+      .max = 2000000000L,
+      .help = "draw sweep N (polar: RSSI against the fitted, shifted pattern) with\n"
+              "gnuplot to --plot-out FILE and stop" },
+    { .name = "plot-out", .metavar = "FILE", .type = CLI_STRING, TO(plot_out),
+      .help = "the plot of --plot-sweep, .svg or .png [sweep-N.svg]" },
+    { .name = "help", .short_name = 'h', .type = CLI_HELP, .help = "this help" },
+    { .name = "version", .short_name = 'V', .type = CLI_VERSION, .help = "version" },
+    { .name = NULL }
+};
+
+static void help(void);
+
+static void version(void)
+{
+    printf("%s (libarrest) %s, %s arrest_real_t, %d bins\n", PROG, ARREST_VERSION,
+           ARREST_REAL_IS_DOUBLE ? "double" : "float", ARREST_SWEEP_BINS);
+}
+
+static const cli_tool_t tool = { .prog = PROG, .opts = options, .help = help,
+                                  .version = version, .help_col = 22, .operands = 1,
+                                  .more = publish_long, .more_parse = parse_publish };
+
+static void help(void)
+{
+    arrest_gains_t g;
+    arrest_gains_builtin(ARREST_STRATEGY_OPTIMISTIC, &g);
+    printf("Usage: %s [OPTIONS] TRACE.csv|-\n"
+"Replay an RSSI trace (traces/FORMAT.md) through the ARREST estimator and controller and write,\n"
+"for every sweep, the observations, the LQG estimate and the command, as CSV (default) or JSON\n"
+"Lines on stdout. With ground truth in the trace, error columns are added.\n"
+"\n", PROG);
+    cli_opt_help(&tool, stdout);
+    printf("The compiled-in gains: the %s design, dt %g s, v_L^max %g m/s.\n",
+           arrest_gains_builtin_design(), (double)g.dt_s, (double)g.v_l_max_mps);
+    publish_help(stdout); /* publishing */
+    printf("\n"
+"Output columns: %s\n"
+"  (+ %s with ground truth)\n"
+"Exit status: 0 success, 1 bad input data or I/O error (FILE:LINE: message), 2 usage error.\n",
+           replay_columns(), replay_truth_columns());
 }
 
 static void parse_opts(int argc, char **argv, opts_t *o)
 {
-    static const struct option lo[] = {
-        { "pattern", required_argument, NULL, O_PATTERN }, { "d0", required_argument, NULL, O_D0 },
-        { "pref", required_argument, NULL, O_PREF },       { "eta", required_argument, NULL, O_ETA },
-        { "calib", required_argument, NULL, O_CALIB },     { "method", required_argument, NULL, O_METHOD },
-        { "metric", required_argument, NULL, O_METRIC },   { "refine", no_argument, NULL, O_REFINE },
-        { "compensate", no_argument, NULL, O_COMP },       { "strategy", required_argument, NULL, O_STRATEGY },
-        { "dt", required_argument, NULL, O_DT },           { "vl-max", required_argument, NULL, O_VL },
-        { "vf-max", required_argument, NULL, O_VF },       { "mpc", no_argument, NULL, O_MPC },
-        { "seed", required_argument, NULL, O_SEED },       { "format", required_argument, NULL, O_FORMAT },
-        { "truth", no_argument, NULL, O_TRUTH },           { "rate", required_argument, NULL, O_RATE },
-        { "loop", no_argument, NULL, O_LOOP },             { "start", required_argument, NULL, O_START },
-        { "duration", required_argument, NULL, O_DURATION }, { "progress", no_argument, NULL, O_PROGRESS },
-        { "plot-sweep", required_argument, NULL, O_PLOT }, { "plot-out", required_argument, NULL, O_PLOTOUT },
-        { "no-turns", no_argument, NULL, O_NOTURNS },
-        { "paper", no_argument, NULL, O_PAPER },           { "standoff", required_argument, NULL, O_STANDOFF },
-        { "help", no_argument, NULL, 'h' },                { "version", no_argument, NULL, 'V' },
-        PUBLISH_REPLAY_LONG_OPTIONS, /* publishing */
-        { NULL, 0, NULL, 0 }
-    };
     static const arrest_aoa_config_t aoa = ARREST_AOA_CONFIG_INIT;
     char why[300];
-    int c;
+    int first; /* the first operand */
     memset(o, 0, sizeof(*o));
-    publish_opts_init(&o->pub, 0); /* publishing */
-    o->aoa = aoa;
-    o->strategy = ARREST_STRATEGY_BLENDED;
-    o->plot_sweep = -1;
-    o->seed = 1;
+    publish_opts_init(&o->pub, 0); /* publishing: the module's defaults */
+    o->aoa = aoa;                  /* the library's settings; three options set some of them */
     o->progress = isatty(STDERR_FILENO);
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "hV", lo, NULL)) != -1) {
-        parse_one(o, c, argv);
+    first = cli_opt_parse(&tool, argc, argv, o, NULL, NULL);
+    if (first != argc - 1) {
+        usage_error(first >= argc ? "missing TRACE argument" : "more than one TRACE argument");
     }
-    if (optind != argc - 1) {
-        usage_error(optind >= argc ? "missing TRACE argument" : "more than one TRACE argument");
-    }
-    o->trace = argv[optind];
+    o->trace = argv[first];
     if (o->paper && !o->have_strategy) {
         o->strategy = ARREST_STRATEGY_PRAGMATIC; /* the paper's default; Blended is not in it */
     }
@@ -291,7 +231,7 @@ static void parse_opts(int argc, char **argv, opts_t *o)
     if (o->loop && strcmp(o->trace, "-") == 0) {
         usage_error("--loop needs a file, not stdin");
     }
-    if (o->plot_out != NULL && o->plot_sweep < 0) {
+    if (o->plot_out != NULL && !o->have_plot) {
         usage_error("--plot-out needs --plot-sweep");
     }
     if (publish_opts_check(&o->pub, why, sizeof(why)) != 0) { /* publishing */
@@ -621,7 +561,7 @@ static int replay_sweep(replay_t *r)
     }
     r->rows = r->tr.rows;
     rel = r->loop_t_offset + acc->t_first - r->t_origin;
-    if (r->o.plot_sweep < 0) {
+    if (!r->o.have_plot) {
         if (r->o.have_duration && rel >= r->o.start + r->o.duration - 1e-9) {
             stop_requested = 2; /* the window is over: stop, as if the trace ended */
             return R_STOP;
@@ -654,7 +594,7 @@ static int replay_sweep(replay_t *r)
         return R_DONE;
     }
     r->last_cmd_v = (double)res.v_f_cmd_mps;
-    if (r->o.plot_sweep >= 0) {
+    if (r->o.have_plot) {
         if (acc->id == r->o.plot_sweep) {
             r->status = replay_plot_sweep(&acc->sw, &r->pattern, &res, trace_sweep_true_aoa(acc),
                                           r->o.plot_out, acc->id, PROG);
@@ -689,7 +629,7 @@ static int replay_pass(replay_t *r)
     }
     if (first) {
         replay_out_init(&r->out, stdout, r->o.jsonl, r->has_truth, r->o.rate > 0);
-        if (r->o.plot_sweep < 0 && replay_out_header(&r->out) != 0) {
+        if (!r->o.have_plot && replay_out_header(&r->out) != 0) {
             return R_WRITE_ERROR;
         }
     }
@@ -708,7 +648,7 @@ static int replay_pass(replay_t *r)
         return R_DONE;
     }
     r->rows = r->tr.rows;
-    if (r->o.plot_sweep >= 0) {
+    if (r->o.have_plot) {
         fprintf(stderr, "%s: %s: no sweep %ld in the trace\n", PROG, r->tr.r.name, r->o.plot_sweep);
         r->status = 1;
         return R_DONE;
@@ -743,7 +683,7 @@ static int finish(replay_t *r)
         fprintf(stderr, "\r%s: %lu sweeps, %lu rows, done%s\n", PROG, r->sweeps_out, r->rows,
                 cli_interrupted ? " (interrupted)" : "");
     }
-    if (r->o.truth && r->o.plot_sweep < 0) {
+    if (r->o.truth && !r->o.have_plot) {
         if (!r->has_truth) {
             fprintf(stderr, "%s: --truth: the trace has no ground-truth columns\n", PROG);
         } else {
@@ -774,7 +714,7 @@ int main(int argc, char **argv)
         return 1;
     }
     setup_tracker(&r);
-    if (r.o.plot_sweep < 0 &&
+    if (!r.o.have_plot &&
         publish_open(&r.pub, &r.o.pub, (int32_t)r.cfg.aoa.method, (int32_t)r.cfg.strategy,
                      PROG) != 0) {
         return 1;
