@@ -24,6 +24,7 @@ typedef struct {
 } t_opts_t;
 
 static const char *const modes[] = { "slow", "fast", "auto", NULL };
+static const char *const modes_help[] = { "slowly", "quickly,\nwith care", "by itself" };
 
 /* a CLI_CALL: the argument's length, times two */
 static void twice_len(const char *prog, const cli_opt_t *opt, const char *arg, void *base)
@@ -57,7 +58,7 @@ static const cli_opt_t t_table[] = {
     { .name = "name", .short_name = 'o', .metavar = "FILE", .type = CLI_STRING, TO(name),
       .help = "a string, two lines:\nthe second" },
     { .name = "mode", .metavar = "M", .def = "auto", .type = CLI_CHOICE, .choices = modes,
-      TO(mode), .help = "slow | fast | auto" },
+      .choice_help = modes_help, TO(mode), .help = "how" },
     { .name = "flag", .short_name = 'f', .type = CLI_FLAG, TO(flag), .help = "a flag" },
     { .name = "a-rather-long-option", .metavar = "ARG", .type = CLI_CALL, .call = twice_len,
       .help = "its help on the next line" },
@@ -286,7 +287,11 @@ static void test_help_lines(void **state)
         "      --x X             a real in (0, 1] [0.5]\n"
         "  -o, --name FILE       a string, two lines:\n"
         "                        the second\n"
-        "      --mode M          slow | fast | auto [auto]\n"
+        "      --mode M          how [auto]\n"
+        "                        slow: slowly\n"
+        "                        fast: quickly,\n"
+        "                          with care\n"
+        "                        auto: by itself\n"
         "  -f, --flag            a flag\n"
         "      --a-rather-long-option ARG\n"
         "                        its help on the next line\n"

@@ -247,6 +247,17 @@ static void put_indented(FILE *out, const char *s, int col)
     }
 }
 
+/* The choices of o with what each means, one "NAME: TEXT" a line, continued 2 further in. */
+static void put_choices(FILE *out, const cli_opt_t *o, int col)
+{
+    int i;
+    for (i = 0; o->choice_help != NULL && o->choices[i] != NULL; i++) {
+        fprintf(out, "%*s%s: ", col, "", o->choices[i]);
+        put_indented(out, o->choice_help[i], col + 2);
+        fputc('\n', out);
+    }
+}
+
 void cli_opt_help(const cli_tool_t *t, FILE *out)
 {
     const cli_opt_t *o;
@@ -275,5 +286,6 @@ void cli_opt_help(const cli_tool_t *t, FILE *out)
             fprintf(out, " [%s]", o->def);
         }
         fputc('\n', out);
+        put_choices(out, o, t->help_col);
     }
 }

@@ -50,6 +50,9 @@ typedef struct cli_opt {
     double lo, hi;           /**< CLI_REAL: the range (hi = CLI_NO_MAX: no upper bound) */
     int lo_open;             /**< CLI_REAL: lo itself is refused */
     const char *const *choices; /**< CLI_CHOICE: the names, NULL-terminated */
+    const char *const *choice_help; /**< CLI_CHOICE: what each name means, one text per name
+                                         ('\n' continues it), listed under the help; NULL:
+                                         the help text says it */
     cli_opt_call_t call;     /**< CLI_CALL */
 } cli_opt_t;
 

@@ -35,7 +35,7 @@
 
 #define PROG "arrest-emulate"
 #define usage_error(...) cli_usage_error(PROG, __VA_ARGS__)
-#define strategy_names emu_strategy_names
+#define strategy_names cli_strategy_names
 #define env_names emu_env_names
 /* the channel draws kept for reuse across settings (emu_cache_t), bytes */
 #define EMU_CACHE_BYTES ((size_t)1 << 30)

@@ -22,11 +22,9 @@ static const char *const fmt_choices[] = { "json", "csv", NULL };
 static const char *const scan_choices[] = { "concurrent", "snapshot", NULL };
 static const char *const channel_choices[] = { "calib", "model", NULL };
 static const char *const binby_choices[] = { "reception", "arrival", NULL };
-const char *const emu_strategy_names[N_STRAT] = { "optimistic", "pragmatic", "baseline",
-                                                   "blended" };
 static const char *const leader_names[] = { "random", "stopgo", "straight", "blackout", NULL };
 const char *const emu_env_names[4] = { "open", "hallway", "office", "home" };
-#define strategy_names emu_strategy_names
+#define strategy_names cli_strategy_names
 #define env_names emu_env_names
 
 /* ---- options --------------------------------------------------------------------------------- */
@@ -160,6 +158,30 @@ static void parse_strategies(const char *prog, const cli_opt_t *opt, const char 
 }
 
 
+/* what each choice of --channel, --scan, --bin-by and --leader means, in their order */
+static const char *const channel_help[] = {
+    "the Section VII-A interpolation of calibration samples",
+    "arrest-synth's channel model (docs/channel-model.md)"
+};
+static const char *const scan_help[] = {
+    "the sweep used at t_n was taken over the last period\n"
+    "while both robots moved (Section IV: the TrackBot scans for\n"
+    "the next decision while it executes the current one)",
+    "every sample of the sweep sees the geometry at t_n"
+};
+static const char *const binby_help[] = {
+    "the step of its reception time",
+    "the step current when it arrives (the paper's prototype)"
+};
+static const char *const leader_help[] = {
+    "the random path below",
+    "the random path for 10-30 s, then a stop of 5-20 s,\n"
+    "repeatedly",
+    "the first heading and speed for ever",
+    "the random path, no beacon received in periods 50-59\n"
+    "of every 60"
+};
+
 #define TO(f) CLI_TO(opts_t, f)
 #define SEEN(f) CLI_SEEN(opts_t, f)
 
@@ -193,9 +215,8 @@ static const cli_opt_t options[] = {
               "(arrest_dare_arrest_gains); Pragmatic needs v_F^max > v_L^max and is\n"
               "reported as infeasible otherwise." },
     { .name = "channel", .metavar = "C", .def = "calib", .section = "Observations (one of):",
-      .type = CLI_CHOICE, .choices = channel_choices, TO(source),
-      .help = "calib: the Section VII-A interpolation of calibration samples;\n"
-              "model: arrest-synth's channel model (docs/channel-model.md)" },
+      .type = CLI_CHOICE, .choices = channel_choices, .choice_help = channel_help, TO(source),
+      .help = "where the sweeps come from" },
     { .name = "env", .metavar = "NAME", .def = "open", .type = CLI_STRING, TO(env),
       .help = "open, hallway, office, home: the environment of the default\n"
               "calibration trace and of the channel model preset" },
@@ -215,11 +236,8 @@ static const cli_opt_t options[] = {
       .help = "antenna gain pattern angle_deg,gain_db, for the tracker and the\n"
               "channel model [built-in model: 5 dBi, 70 deg HPBW]" },
     { .name = "scan", .metavar = "MODE", .def = "snapshot", .type = CLI_CHOICE,
-      .choices = scan_choices, TO(scan_mode),
-      .help = "concurrent: the sweep used at t_n was taken over the last period\n"
-              "while both robots moved (Section IV: the TrackBot scans for the next\n"
-              "decision while it executes the current one); snapshot: every sample\n"
-              "of the sweep sees the geometry at t_n" },
+      .choices = scan_choices, .choice_help = scan_help, TO(scan_mode),
+      .help = "the geometry the sweep of a decision sees" },
     { .name = "link-loss", .metavar = "P", .type = CLI_REAL, TO(link.loss), SEEN(link.on),
       .hi = 0.9,
       .help = "model the serial link between the radio MCU and the controller\n"
@@ -228,10 +246,8 @@ static const cli_opt_t options[] = {
               "try retransmitted after 50 ms, dropped after 5), P = probability\n"
               "that a try is lost, in [0, 0.9] [no link model]" },
     { .name = "bin-by", .metavar = "B", .def = "reception", .type = CLI_CHOICE,
-      .choices = binby_choices, TO(link.by_arrival), SEEN(have_binby),
-      .help = "with --link-loss: reception: the controller bins each record at the\n"
-              "antenna step of its reception time; arrival: at the step current\n"
-              "when it arrives (the paper's prototype)" },
+      .choices = binby_choices, .choice_help = binby_help, TO(link.by_arrival), SEEN(have_binby),
+      .help = "with --link-loss: the antenna step a record is binned at" },
     { .name = "clock-err-ms", .metavar = "E", .def = "2", .type = CLI_REAL,
       TO(link.clock_err_ms), SEEN(have_clock_err), .hi = 1000.0,
       .help = "with --bin-by reception: the clock estimate's error, uniform in\n"
@@ -258,11 +274,8 @@ static const cli_opt_t options[] = {
     { .name = "leader-static", .type = CLI_FLAG, TO(leader_static),
       .help = "the Leader never moves (gains still use --vl-max)" },
     { .name = "leader", .metavar = "S", .def = "random", .type = CLI_CHOICE,
-      .choices = leader_names, TO(leader),
-      .help = "random: the random path below; stopgo: the random path for 10-30 s,\n"
-              "then a stop of 5-20 s, repeatedly; straight: the first heading and\n"
-              "speed for ever; blackout: the random path, no beacon received in\n"
-              "periods 50-59 of every 60" },
+      .choices = leader_names, .choice_help = leader_help, TO(leader),
+      .help = "the Leader's path" },
     { .name = "leader-turn-prob", .metavar = "P", .def = "0.3", .type = CLI_REAL, TO(l_turn_p),
       .hi = 1.0, .help = "per-period probability of a random turn" },
     { .name = "leader-max-turn-deg", .metavar = "DEG", .def = "90", .type = CLI_REAL,

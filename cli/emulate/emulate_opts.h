@@ -12,8 +12,7 @@
 #define MAX_VALUES 10000
 #define N_STRAT 4
 
-/* the names of arrest_strategy_t and emu_leader_t, in their order; the --env presets */
-extern const char *const emu_strategy_names[N_STRAT];
+/* the --env presets (the names of arrest_strategy_t: cli_strategy_names of cliutil.h) */
 extern const char *const emu_env_names[4];
 
 /* A value or a range LO:HI:STEP, expanded. */
