@@ -262,9 +262,9 @@ static void print_counts(const char *what, double secs, const counts_t *c, const
         fprintf(stderr, " sweeps=%llu", r->sweeps_stepped);
     }
     if (r->scanning && base == &zero) {
-        fprintf(stderr, " timed=%llu untimed=%llu outside=%llu probes=%llu answers=%llu "
-                "clock_err_max_ms=%lu", r->rs.timed, r->rs.untimed, r->rs.refused, r->rs.probes,
-                r->rs.answers, (unsigned long)r->rs.err_max_ms);
+        fprintf(stderr, " timed=%llu untimed=%llu imprecise=%llu outside=%llu probes=%llu "
+                "answers=%llu clock_err_max_ms=%lu", r->rs.timed, r->rs.untimed, r->rs.imprecise,
+                r->rs.refused, r->rs.probes, r->rs.answers, (unsigned long)r->rs.err_max_ms);
     }
     print_mcu_counters(r);
     fputc('\n', stderr);

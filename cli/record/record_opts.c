@@ -190,7 +190,7 @@ static void help(void)
     printf("\n"
 "Counters (stderr, key=value): bytes frames records rows crc framing noise duplicates replays\n"
 "lost gaps skipped_steps malformed unknown late unplaced other acks clock_back id_jumps; with\n"
-"--scan also timed untimed outside probes answers clock_err_max_ms (docs/record.md).\n"
+"--scan also timed untimed imprecise outside probes answers clock_err_max_ms (docs/record.md).\n"
 "Exit status: 0 success (end of input, --duration, --max-frames), 1 runtime error (unreadable\n"
 "device, read or write error), 2 usage error, 130 interrupted (SIGINT), 143 terminated\n"
 "(SIGTERM).\n");

@@ -53,6 +53,10 @@ int recscan_init(recscan_t *rs, arrest_link_t *link, uint32_t duration_ms, FILE 
     rs->plat.stepper_dir = dir_cb;
     rs->plat.stepper_step = step_cb;
     sc.duration_ms = duration_ms;
+    rs->err_limit_ms = duration_ms / ARREST_SWEEP_BINS;
+    if (rs->err_limit_ms < RECSCAN_MIN_ERR_MS) {
+        rs->err_limit_ms = RECSCAN_MIN_ERR_MS;
+    }
     /* a late poll (the host is not a real-time system) catches up at 400 steps/s, as the mbed
      * port, instead of a burst of steps within one millisecond, in which the 1 ms angle history
      * could not tell the steps apart; bins passed too fast are marked missing (arrest/scan.h) */
@@ -139,6 +143,10 @@ int recscan_record(recscan_t *rs, const arrest_msg_rssi_t *m, uint32_t now_ms, u
     uint32_t err;
     if (arrest_clock_to_local(&rs->clock, m->timestamp_ms, now_ms, &t, &err) != ARREST_OK) {
         rs->untimed++;
+        return 1;
+    }
+    if (err > rs->err_limit_ms) {
+        rs->imprecise++; /* e.g. before a first clean round trip: it could land bins off */
         return 1;
     }
     if (arrest_scan_record_at(&rs->scan, m, t) != ARREST_OK ||

@@ -20,6 +20,10 @@
 #define RECSCAN_PROBE_MS 100u /* TIME_REQ period: the controller's heartbeat */
 #define RECSCAN_STEP_HZ 400u  /* step-rate limit (the mbed port's) */
 #define RECSCAN_GRACE_MS 150u /* the sweep stays open this long after its last step (mbed port) */
+/* A record gets a row only when the clock puts its instant within one bin's time (MS / bins),
+ * and never asks for less than this: the two clocks' 1 ms resolution alone bounds the offset to
+ * about +-2 ms */
+#define RECSCAN_MIN_ERR_MS 3u
 
 /* What recscan_poll() reports. */
 enum { RECSCAN_NONE = 0, RECSCAN_STARTED = 1, RECSCAN_CLOSED = 2 };
@@ -40,8 +44,9 @@ typedef struct {
     arrest_msg_t start_msg, stop_msg;
     int probed;
     uint32_t t_probe;
-    unsigned long long timed, untimed, refused, probes, answers, send_fail;
+    unsigned long long timed, untimed, imprecise, refused, probes, answers, send_fail;
     uint32_t err_max_ms;    /* largest clock bound of a timed record */
+    uint32_t err_limit_ms;  /* a record whose time is less certain gets no row (imprecise) */
 } recscan_t;
 
 /**
@@ -64,8 +69,9 @@ void recscan_answer(recscan_t *rs, const arrest_msg_time_resp_t *resp, uint32_t 
 
 /**
  * One RSSI record without a step index: its bin by reception time.
- * @return 0 and *bin; 1 no clock estimate yet (untimed); 2 refused (heard outside the revolution,
- *         or of another sweep)
+ * @return 0 and *bin; 1 no clock estimate yet (untimed), or one whose bound for this record is
+ *         wider than err_limit_ms (imprecise); 2 refused (heard outside the revolution, or of
+ *         another sweep)
  */
 int recscan_record(recscan_t *rs, const arrest_msg_rssi_t *m, uint32_t now_ms, uint16_t *bin);
 

@@ -16,27 +16,19 @@ TMP=$(mktemp -d "${TMPDIR:-/tmp}/test_record_scan.XXXXXX") || exit 1
 trap 'rm -rf "$TMP"' EXIT INT TERM
 pass=0
 fail=0
-known=0
-# run_check VERDICT NAME COMMAND...: ok when COMMAND passes; else VERDICT (FAIL counts as a
-# failure, KNOWN as a known defect: docs/record.md, "Known limits"); then COMMAND's output
-run_check() {
-    verdict=$1
-    name=$2
-    shift 2
+# check NAME COMMAND...: ok when COMMAND passes, else FAIL; then COMMAND's output
+check() {
+    name=$1
+    shift
     if "$@" > "$TMP/out" 2>&1; then
         pass=$((pass + 1))
         echo "ok   $name"
-    elif [ "$verdict" = KNOWN ]; then
-        known=$((known + 1))
-        echo "KNOWN $name"
     else
         fail=$((fail + 1))
         echo "FAIL $name"
     fi
     sed 's/^/     /' "$TMP/out" | grep -v 'arrest-record: reading\|arrest-record: interrupted$'
 }
-check() { run_check FAIL "$@"; }
-known() { run_check KNOWN "$@"; }
 scenario_once() { # scenario_once SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
     seed=$1
     amin=$2
@@ -47,11 +39,10 @@ scenario_once() { # scenario_once SEED MIN_ARRIVAL_BINS RADIO_OPTIONS...
 }
 scenario() { scenario_once "$@"; }
 check "clean line: every row within 1 bin" scenario 1 0
-# Known defect: with frames lost and damaged, a few records that came ~67 ms late through a
-# retransmission land 4 bins off (2 of ~820 rows, in 3 of 5 runs), beyond the clock estimate's
-# own bound (27 ms at most in those runs): the lossy link's effect on the clock estimate or the
-# scan's angle history is not found yet.
-known "5 % of frames lost, 3 % damaged: within 1 bin" scenario 2 4 --loss 0.05 --damage 0.03
+# With frames lost and damaged, a TIME_REQ or its answer is sometimes retransmitted at the start:
+# the first clock estimate is then +-25 ms wide until a clean round trip; records whose time is
+# less certain than one bin get no row (imprecise) instead of a row up to 3 bins off.
+check "5 % of frames lost, 3 % damaged: within 1 bin" scenario 2 4 --loss 0.05 --damage 0.03
 check "10 % of frames doubled: within 1 bin" scenario 3 0 --dup 0.1
 check "radio stalled 400 ms (queue full), 2 % lost, 1 % damaged, 2 % doubled: within 1 bin" \
     scenario 4 20 --pause 400 --loss 0.02 --damage 0.01 --dup 0.02
@@ -66,5 +57,5 @@ check "--scan on a file: exit 2" usage --scan 2000 "$TMP/empty"
 check "--step-log without --scan: exit 2" usage --step-log "$TMP/s" "$TMP/empty"
 check "--scan with --no-ack: exit 2" usage --scan 2000 --no-ack "$TMP/empty"
 check "--scan 100 (below 200 ms): exit 2" usage --scan 100 "$TMP/empty"
-echo "test_record_scan: $pass passed, $fail failed, $known known (a defect, docs/record.md)"
+echo "test_record_scan: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
