@@ -1,6 +1,6 @@
 /*
- * One declarative option table per tool (STYLE.md, CLI conventions): each option's name, short
- * form, argument, default, range check and --help line are written once, in a cli_opt_t row.
+ * One declarative option table per tool (docs/install.md, "Conventions"): each option's name,
+ * short form, argument, default, range check and --help line are written once, in a cli_opt_t row.
  * From the table cli_opt_parse() makes the getopt_long table, sets the defaults, parses every
  * argument through the checked parsers of cliutil.h (same messages, exit 2) into the tool's
  * options struct, and cli_opt_help() prints the option lines of --help (the tool's prose,
@@ -16,7 +16,7 @@
 /** What an option takes and where it goes. */
 typedef enum {
     CLI_FLAG,    /**< no argument: the int target is set to 1 */
-    CLI_INT,     /**< an integer in [lo, hi] (cli_int_opt), into an integer of any width */
+    CLI_INT,     /**< an integer in [min, max] (cli_int_opt), into an integer of 1 to 8 bytes */
     CLI_REAL,    /**< a finite real, > lo (lo_open) or >= lo, and <= hi (cli_real_opt), a double */
     CLI_STRING,  /**< the argument itself, into a const char * */
     CLI_CHOICE,  /**< the index of the argument in choices (cli_choice), into an integer */
