@@ -69,6 +69,7 @@ include mk/gains.mk
 include mk/synth.mk
 include mk/emulate.mk
 include mk/sil.mk
+include mk/silriot.mk
 include mk/firmware.mk
 include mk/middleware.mk
 include mk/record.mk

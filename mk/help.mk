@@ -48,6 +48,8 @@ help:
 	'  sil, test-sil-faults the controller'"'"'s logic in the loop with a simulated radio MCU and the' \
 	'                       emulator'"'"'s world (docs/firmware.md); its fault tests' \
 	'  test-record-config   arrest-record --config get|set against a simulated MCU on a pty' \
+	'  sil-riot             (RIOTBASE=...) the controller'"'"'s logic in real time against the RIOT' \
+	'                       native radio and beacon over socket_zep, in a private namespace' \
 	'Long runs (not in make test)' \
 	'  fuzz, fuzz-long, fuzz-build   libFuzzer targets (docs/reliability.md)' \
 	'  soak, load           long fault and load runs' \
