@@ -44,19 +44,21 @@ static void step_cb(void *user)
 
 int recscan_init(recscan_t *rs, arrest_link_t *link, uint32_t duration_ms, FILE *steplog)
 {
+    /* what the scan uses: the host's clock, and a stepper that writes the step log */
+    static const arrest_platform_t plat = {
+        .clock_ms = clock_cb, .stepper_dir = dir_cb, .stepper_step = step_cb
+    };
     arrest_scan_config_t sc = ARREST_SCAN_CONFIG_INIT;
     memset(rs, 0, sizeof(*rs));
     rs->link = link;
     rs->steplog = steplog;
+    rs->plat = plat;
     rs->plat.user = rs;
-    rs->plat.clock_ms = clock_cb;
-    rs->plat.stepper_dir = dir_cb;
-    rs->plat.stepper_step = step_cb;
-    sc.duration_ms = duration_ms;
     rs->err_limit_ms = duration_ms / ARREST_SWEEP_BINS;
     if (rs->err_limit_ms < RECSCAN_MIN_ERR_MS) {
         rs->err_limit_ms = RECSCAN_MIN_ERR_MS;
     }
+    sc.duration_ms = duration_ms;
     /* a late poll (the host is not a real-time system) catches up at 400 steps/s, as the mbed
      * port, instead of a burst of steps within one millisecond, in which the 1 ms angle history
      * could not tell the steps apart; bins passed too fast are marked missing (arrest/scan.h) */

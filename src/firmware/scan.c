@@ -177,13 +177,43 @@ static void check_dwell(arrest_scan_t *scan, uint32_t k)
     }
 }
 
+/* The slot the revolution should have reached at elapsed ms: floor(elapsed * N / T), all of them
+ * once T has passed (elapsed < T <= 600000 and N <= 1024: no overflow) */
+static uint32_t slot_due(const arrest_scan_t *scan, uint32_t elapsed)
+{
+    if (elapsed >= scan->cfg.duration_ms) {
+        return ARREST_SWEEP_BINS;
+    }
+    return elapsed * (uint32_t)ARREST_SWEEP_BINS / scan->cfg.duration_ms;
+}
+
+/* n steps now, elapsed ms into the revolution: the run of the ramp, the motor, the angle history
+ * and the dwell check of each slot passed */
+static void make_steps(arrest_scan_t *scan, uint32_t now, uint32_t elapsed, uint32_t n)
+{
+    uint16_t e = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
+    uint32_t since = now - scan->t_step_ms;
+    uint32_t k;
+    /* a step more than 1 / ramp_start_hz after the last starts a new run from rest */
+    since = since > 1000u ? 1000u : since;
+    scan->run = (uint16_t)((scan->run == 0u || since * scan->cfg.ramp_start_hz > 1000u)
+                               ? 1u : scan->run + 1u);
+    (void)arrest_antenna_step(scan->ant, scan->dir, n);
+    for (k = scan->slot; k < scan->slot + n; k++) {
+        scan->step_ms[k] = e;
+        if (scan->cfg.max_step_hz > 0u) {
+            check_dwell(scan, k);
+        }
+    }
+    scan->slot = (uint16_t)(scan->slot + n);
+    scan->t_step_ms = now;
+}
+
 arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
 {
     uint32_t now;
     uint32_t elapsed;
     uint32_t due;
-    uint32_t n;
-    uint32_t k;
     if (scan == NULL || scan->ant == NULL) {
         return ARREST_ERR_NULL;
     }
@@ -192,29 +222,12 @@ arrest_err_t arrest_scan_poll(arrest_scan_t *scan)
     }
     now = now_ms(scan);
     elapsed = (uint32_t)(now - scan->t0_ms);
-    if (elapsed >= scan->cfg.duration_ms) {
-        due = ARREST_SWEEP_BINS;
-    } else {
-        /* slot index now: floor(elapsed * N / T); elapsed < T <= 600000, N <= 1024: no overflow */
-        due = elapsed * (uint32_t)ARREST_SWEEP_BINS / scan->cfg.duration_ms;
-    }
-    n = (due > scan->slot) ? steps_allowed(scan, now, due) : 0u;
-    if (n > 0u) {
-        uint16_t e = (uint16_t)(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);
-        uint32_t since = now - scan->t_step_ms;
-        /* a step more than 1 / ramp_start_hz after the last starts a new run from rest */
-        since = since > 1000u ? 1000u : since;
-        scan->run = (uint16_t)((scan->run == 0u || since * scan->cfg.ramp_start_hz > 1000u)
-                                   ? 1u : scan->run + 1u);
-        (void)arrest_antenna_step(scan->ant, scan->dir, n);
-        for (k = scan->slot; k < scan->slot + n; k++) {
-            scan->step_ms[k] = e;
-            if (scan->cfg.max_step_hz > 0u) {
-                check_dwell(scan, k);
-            }
+    due = slot_due(scan, elapsed);
+    if (due > scan->slot) {
+        uint32_t n = steps_allowed(scan, now, due);
+        if (n > 0u) {
+            make_steps(scan, now, elapsed, n);
         }
-        scan->slot = (uint16_t)(scan->slot + n);
-        scan->t_step_ms = now;
     }
     if (scan->slot >= ARREST_SWEEP_BINS) {
         scan->state = (uint8_t)ARREST_SCAN_DONE;
