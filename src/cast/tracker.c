@@ -16,11 +16,22 @@ static int strategy_known(arrest_strategy_t s)
            s == ARREST_STRATEGY_BASELINE || s == ARREST_STRATEGY_BLENDED;
 }
 
+/* The switches of the extensions beyond the paper (docs/model.md), on in the default
+ * configuration, off in the paper's: stand-off, following behaviour, motion compensation, the
+ * robust filter's gate and floor/saturation codes, the plausibility limit of v_F */
+static void extensions(arrest_tracker_config_t *cfg, uint8_t on)
+{
+    cfg->standoff_m = on ? ARREST_R(1.0) : ARREST_R(0.0);
+    cfg->follow = on;
+    cfg->motion_comp = on;
+    cfg->gate = on;
+    cfg->drop_codes = on;
+    cfg->v_f_limit_x = on ? ARREST_R(2.0) : ARREST_R(0.0);
+}
+
 /* docs/model.md, "Following behaviour": the defaults and why */
 static void follow_defaults(arrest_tracker_config_t *cfg)
 {
-    cfg->standoff_m = ARREST_R(1.0);
-    cfg->follow = 1;
     cfg->lost_k1 = 2;
     cfg->lost_k2 = 5;
     cfg->lost_k3 = 10;
@@ -123,15 +134,12 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
     cfg->gains = g;
     cfg->seed = 1u;
     follow_defaults(cfg);
-    cfg->motion_comp = 1;
-    cfg->gate = 1;
-    cfg->drop_codes = 1;
+    extensions(cfg, 1);
     cfg->reinit_after = 3;
     cfg->gate_chi2 = ARREST_R(10.828); /* chi^2 quantile 0.999, 1 degree of freedom */
     cfg->sigma_p_db = ARREST_R(3.0);
     cfg->sigma_aoa_deg = ARREST_R(0.0); /* the bearing is not gated (docs/model.md) */
     cfg->v_l_max_mps = g.v_l_max_mps;
-    cfg->v_f_limit_x = ARREST_R(2.0);
     cfg->rssi_floor_dbm = ARREST_RSSI_MIN_DBM;
     cfg->rssi_sat_dbm = ARREST_RSSI_MAX_DBM;
     return ARREST_OK;
@@ -147,12 +155,7 @@ arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_st
         memset(cfg, 0, sizeof(*cfg));
         return ARREST_ERR_PARAM; /* not in the paper */
     }
-    cfg->standoff_m = ARREST_R(0.0);
-    cfg->follow = 0;
-    cfg->motion_comp = 0;
-    cfg->gate = 0;
-    cfg->drop_codes = 0;
-    cfg->v_f_limit_x = ARREST_R(0.0);
+    extensions(cfg, 0);
     return ARREST_OK;
 }
 
