@@ -39,11 +39,10 @@ arrest_err_t arrest_ranging_exchange_init(arrest_ranging_exchange_t *x,
     if (cfg->rdy_timeout_ms == 0u || cfg->ping_timeout_ms == 0u) {
         return ARREST_ERR_PARAM;
     }
-    x->cfg = *cfg;
-    x->plat = plat;
-    x->send = send;
-    x->send_user = send_user;
-    x->state = (uint8_t)ARREST_XCHG_IDLE;
+    /* the exchange is these fields, the rest zero (GCC builds it in place: 24 B of stack) */
+    *x = (arrest_ranging_exchange_t){ .cfg = *cfg, .plat = plat, .send = send,
+                                      .send_user = send_user,
+                                      .state = (uint8_t)ARREST_XCHG_IDLE };
     return ARREST_OK;
 }
 
