@@ -1,5 +1,5 @@
 /*
- * Small pieces every host tool shares (STYLE.md, CLI conventions).
+ * Small pieces every host tool shares (the conventions of docs/install.md, "Conventions").
  */
 #ifndef ARREST_CLI_CLIUTIL_H
 #define ARREST_CLI_CLIUTIL_H
