@@ -41,9 +41,11 @@ CROSS_OBJ := $(patsubst $(ARREST_DIR)/src/%.c,$(CROSS_O)/obj/%.o,$(ARREST_SRC))
 # builds strict and free of heap/stdio for the target, not as a configuration anyone flashes (the
 # Cortex-M3 has no FPU, soft-float double code is larger): it has its own budget, 40 KB, since the
 # motion-aware tracker brought it to 36.4 KB. The stored configuration (store.c, 2.2 KB) took the
-# float build past 32 KB (34.7 KB with the link sessions): 36 KB now.
+# float build past 32 KB (34.7 KB with the link sessions): 36 KB now. The drop counters in STATUS,
+# the scan's acceleration ramp and arrest_proto_link_send took the double build from 40,389 to
+# 41,370 bytes (float 35,467 to 36,264): the double budget is 44 KB now.
 ifeq ($(REAL),double)
-CROSS_FLASH_BUDGET ?= 40960
+CROSS_FLASH_BUDGET ?= 45056
 else
 CROSS_FLASH_BUDGET ?= 36864
 endif
