@@ -3,6 +3,8 @@
  * unknown key at generation 0xFFFFFFFF. */
 #include "testutil.h"
 
+#include "simflash.h"
+
 #include "arrest/store.h"
 
 static const uint8_t REC_DEFAULT[57] = {
@@ -139,40 +141,25 @@ static void test_set_ranges(void **state)
 
 /* Two flash slots: erased -> EMPTY; saves alternate; the newest valid wins; a corrupted newest
  * falls back to the older; both corrupted -> CORRUPT with the defaults. */
-typedef struct {
-    uint8_t mem[2 * ARREST_STORE_SLOT];
-    uint32_t writes;
-} flash_t;
-
+/* the flash callbacks of the platform: the shared simulated flash (test/simflash.h) */
 static arrest_err_t f_read(void *u, uint32_t off, uint8_t *buf, size_t len)
 {
-    flash_t *f = u;
-    if (off + len > sizeof(f->mem)) {
-        return ARREST_ERR_RANGE;
-    }
-    memcpy(buf, f->mem + off, len);
-    return ARREST_OK;
+    return simflash_read(u, off, buf, len);
 }
 
 static arrest_err_t f_write(void *u, uint32_t off, const uint8_t *d, size_t len)
 {
-    flash_t *f = u;
-    uint32_t slot = off / ARREST_STORE_SLOT;
-    memset(f->mem + slot * ARREST_STORE_SLOT, 0xFF, ARREST_STORE_SLOT); /* erase */
-    memcpy(f->mem + off, d, len);
-    f->writes++;
-    return ARREST_OK;
+    return simflash_write(u, off, d, len);
 }
 
 static void test_flash_slots(void **state)
 {
-    flash_t f;
+    simflash_t f;
     arrest_platform_t p;
     arrest_store_t s, t;
     uint32_t gen = 0;
     (void)state;
-    memset(&f, 0xFF, sizeof(f.mem));
-    f.writes = 0;
+    simflash_erase(&f);
     memset(&p, 0, sizeof(p));
     p.user = &f;
     p.flash_read = f_read;

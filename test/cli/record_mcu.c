@@ -22,10 +22,11 @@
 #include <unistd.h>
 
 #include "pty_raw.h"
+#include "../simflash.h"
 #include "arrest/arrest.h"
 
 static int mfd = -1;
-static uint8_t flash[2 * ARREST_STORE_SLOT];
+static simflash_t flash;
 static int broken;
 static arrest_platform_t plat;
 static arrest_link_t lnk;
@@ -49,23 +50,13 @@ static arrest_err_t uart_cb(void *u, const uint8_t *d, size_t n)
 static arrest_err_t f_read(void *u, uint32_t off, uint8_t *b, size_t n)
 {
     (void)u;
-    if (off + n > sizeof(flash)) {
-        return ARREST_ERR_RANGE;
-    }
-    memcpy(b, flash + off, n);
-    return ARREST_OK;
+    return simflash_read(&flash, off, b, n);
 }
 
 static arrest_err_t f_write(void *u, uint32_t off, const uint8_t *d, size_t n)
 {
-    uint32_t slot = off / ARREST_STORE_SLOT;
     (void)u;
-    if (broken || slot > 1u) {
-        return ARREST_ERR_STATE;
-    }
-    memset(flash + slot * ARREST_STORE_SLOT, 0xFF, ARREST_STORE_SLOT);
-    memcpy(flash + off, d, n);
-    return ARREST_OK;
+    return broken ? ARREST_ERR_STATE : simflash_write(&flash, off, d, n);
 }
 
 static void deliver(void *u, const uint8_t *p, uint16_t len)
@@ -119,10 +110,10 @@ int main(int argc, char **argv)
         return 2;
     }
     first++;
-    memset(flash, 0xFF, sizeof(flash));
+    simflash_erase(&flash);
     if ((f = fopen(argv[1], "rb")) != NULL) {
-        if (fread(flash, 1, sizeof(flash), f) != sizeof(flash)) {
-            memset(flash, 0xFF, sizeof(flash));
+        if (fread(flash.mem, 1, sizeof(flash.mem), f) != sizeof(flash.mem)) {
+            simflash_erase(&flash);
         }
         fclose(f);
     }
@@ -141,8 +132,8 @@ int main(int argc, char **argv)
     }
     rc = serve(child);
     close(sfd);
-    if ((f = fopen(argv[1], "wb")) == NULL || fwrite(flash, 1, sizeof(flash), f) != sizeof(flash) ||
-        fclose(f) != 0) {
+    if ((f = fopen(argv[1], "wb")) == NULL ||
+        fwrite(flash.mem, 1, sizeof(flash.mem), f) != sizeof(flash.mem) || fclose(f) != 0) {
         perror(argv[1]);
         return 2;
     }

@@ -33,7 +33,7 @@ static int fx_init(fx_t *f, const sil_params_t *p, uint64_t seed, int log)
         return -1;
     }
     f->g.log = log ? stderr : NULL;
-    memset(f->g.flash, 0xFF, sizeof(f->g.flash)); /* erased */
+    simflash_erase(&f->g.flash); /* erased */
     if (sil_rig_init(&f->g, p, seed, &f->leader, &f->chan, &f->spat) != 0) {
         synth_pattern_free(&f->spat);
         return -1;
@@ -347,8 +347,8 @@ static int fault_config(const sil_params_t *p, uint64_t seed, int log)
     used_err = g->ctl.store_err;
     used_standoff = (double)g->ctl.tracker.cfg.standoff_m;
     ok = ok && used_err == ARREST_OK && used_standoff == 2.0 && g->warnings == 0u;
-    g->flash[20] ^= 0x10u; /* inside the record's entries: slot 0 */
-    g->flash[ARREST_STORE_SLOT + 20] ^= 0x10u;
+    g->flash.mem[20] ^= 0x10u; /* inside the record's entries: slot 0 */
+    g->flash.mem[ARREST_STORE_SLOT + 20] ^= 0x10u;
     sil_rig_reset_controller(g);
     d0 = g->st.decisions;
     sil_rig_run(g, d0 + 5u, 60000u);

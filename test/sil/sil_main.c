@@ -132,7 +132,7 @@ static int run_one(const opts_t *o, uint64_t seed, sil_rig_t *g, double *pool, l
         return -1;
     }
     g->log = o->log ? stderr : NULL;
-    memset(g->flash, 0xFF, sizeof(g->flash)); /* erased: the build's settings */
+    simflash_erase(&g->flash); /* erased: the build's settings */
     if (sil_rig_init(g, &o->p, seed, &leader, &chan, &spat) != 0) {
         synth_pattern_free(&spat);
         return -1;

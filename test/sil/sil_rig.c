@@ -157,26 +157,14 @@ static void h_wdt_kick(void *u)
 
 static arrest_err_t h_flash_read(void *u, uint32_t off, uint8_t *buf, size_t len)
 {
-    sil_rig_t *g = u;
-    if (off > sizeof(g->flash) || len > sizeof(g->flash) - off) {
-        return ARREST_ERR_RANGE;
-    }
-    memcpy(buf, g->flash + off, len);
-    return ARREST_OK;
+    const sil_rig_t *g = u;
+    return simflash_read(&g->flash, off, buf, len);
 }
 
-/* Erases the slot the write starts in, then programs the bytes. */
 static arrest_err_t h_flash_write(void *u, uint32_t off, const uint8_t *data, size_t len)
 {
     sil_rig_t *g = u;
-    uint32_t slot = off / ARREST_STORE_SLOT;
-    if (slot > 1u || len > ARREST_STORE_SLOT - (off - slot * ARREST_STORE_SLOT)) {
-        return ARREST_ERR_RANGE;
-    }
-    memset(g->flash + slot * ARREST_STORE_SLOT, 0xFF, ARREST_STORE_SLOT);
-    memcpy(g->flash + off, data, len);
-    g->flash_writes++;
-    return ARREST_OK;
+    return simflash_write(&g->flash, off, data, len);
 }
 
 static int h_index(void *u)
@@ -289,11 +277,10 @@ int sil_rig_init(sil_rig_t *g, const sil_params_t *p, uint64_t seed, emu_setup_t
                             h_wdt_start, h_wdt_kick, h_log, h_flash_read, h_flash_write,
                             NULL, h_index, h_rx_overruns };
     FILE *log = g->log;
-    uint8_t flash[sizeof(g->flash)];
-    memcpy(flash, g->flash, sizeof(flash)); /* the flash survives: the caller may preset it */
+    simflash_t flash = g->flash; /* the flash survives: the caller may preset it */
     memset(g, 0, sizeof(*g));
     g->log = log;
-    memcpy(g->flash, flash, sizeof(flash));
+    g->flash = flash;
     if (synth_channel_preset(p->env, chan) != 0) {
         fprintf(stderr, "sil: unknown channel preset '%s'\n", p->env);
         return -1;

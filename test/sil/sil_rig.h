@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "../simflash.h"
 #include "controller.h"
 #include "sil_radio.h"
 #include "sil_world.h"
@@ -71,8 +72,7 @@ typedef struct {
     double d_th_m;
     FILE *log;               /**< the controller's log lines (NULL: dropped) */
     uint32_t warnings;       /**< log lines starting "warning:" */
-    uint8_t flash[2 * ARREST_STORE_SLOT]; /**< the configuration flash area */
-    uint32_t flash_writes;
+    simflash_t flash;            /**< the configuration flash area */
     sil_stats_t st;
 } sil_rig_t;
 

@@ -25,6 +25,7 @@
 #include <time.h>
 
 #include "../cli/pty_raw.h"
+#include "../simflash.h"
 #include "controller.h"
 
 #define PROG "arrest-sil-riot"
@@ -32,7 +33,7 @@
 
 typedef struct {
     int mfd;
-    uint8_t flash[2 * ARREST_STORE_SLOT];
+    simflash_t flash;
     uint32_t n_valid[MAX_DEC];
     uint32_t timed[MAX_DEC];
     uint32_t records[MAX_DEC];
@@ -95,23 +96,14 @@ static void h_log(void *u, const char *line)
 
 static arrest_err_t h_flash_read(void *u, uint32_t off, uint8_t *buf, size_t len)
 {
-    rig_t *g = u;
-    if (off > sizeof(g->flash) || len > sizeof(g->flash) - off) {
-        return ARREST_ERR_RANGE;
-    }
-    memcpy(buf, g->flash + off, len);
-    return ARREST_OK;
+    const rig_t *g = u;
+    return simflash_read(&g->flash, off, buf, len);
 }
 
 static arrest_err_t h_flash_write(void *u, uint32_t off, const uint8_t *data, size_t len)
 {
     rig_t *g = u;
-    if (off % ARREST_STORE_SLOT != 0u || off >= sizeof(g->flash) || len > ARREST_STORE_SLOT) {
-        return ARREST_ERR_RANGE;
-    }
-    memset(g->flash + off, 0xFF, ARREST_STORE_SLOT);
-    memcpy(g->flash + off, data, len);
-    return ARREST_OK;
+    return simflash_write(&g->flash, off, data, len);
 }
 
 static volatile sig_atomic_t stop;
@@ -204,7 +196,7 @@ int main(int argc, char **argv)
         return 2;
     }
     (void)pty_spawn; /* pty_raw.h's, for the recorder's tests */
-    memset(g.flash, 0xFF, sizeof(g.flash));
+    simflash_erase(&g.flash);
     if (pty_open_raw(&g.mfd, slave, sizeof(slave), PROG) < 0 ||
         (unlink(link_path), symlink(slave, link_path)) != 0 || settings(&set, &gains) != 0) {
         fprintf(stderr, PROG ": cannot set up the serial line or the settings\n");
