@@ -24,7 +24,55 @@ namespace {
 
 /* ------------------------------------------------------------------------- hardware */
 
-BufferedSerial radio(PIN_RADIO_TX, PIN_RADIO_RX, 115200);
+/* The radio UART through two rings of this file (512 bytes in, 256 out, as BufferedSerial had),
+ * filled and drained by the UART's own interrupts (UnbufferedSerial, whose read and write take no
+ * lock and may run in an interrupt).
+ * Not BufferedSerial: when its receive buffer is full it stops reading, and the UART then loses
+ * bytes in hardware, uncounted; here a byte that finds the receive ring full is dropped and
+ * counted (uart_rx_overruns in STATUS). */
+UnbufferedSerial radio(PIN_RADIO_TX, PIN_RADIO_RX, 115200);
+constexpr uint32_t RX_RING = 512; /* powers of two: the indices run freely */
+constexpr uint32_t TX_RING = 256;
+uint8_t rx_ring[RX_RING];
+volatile uint32_t rx_head;     /* written by the receive interrupt only */
+volatile uint32_t rx_tail;     /* written by the main loop only */
+volatile uint32_t rx_overruns; /* bytes the receive ring refused */
+uint8_t tx_ring[TX_RING];
+volatile uint32_t tx_head;     /* written by the main loop, in a critical section */
+volatile uint32_t tx_tail;     /* written by the transmit interrupt (or its priming call) */
+volatile bool tx_irq_on;
+
+void radio_rx_irq()
+{
+    while (radio.readable()) {
+        uint8_t c;
+        (void)radio.read(&c, 1);
+        uint32_t h = rx_head;
+        if (h - rx_tail >= RX_RING) {
+            rx_overruns = rx_overruns + 1u;
+        } else {
+            rx_ring[h % RX_RING] = c;
+            rx_head = h + 1u;
+        }
+    }
+}
+
+/* as many bytes as the UART takes; off when the ring is empty (called in a critical section or
+ * from the transmit interrupt) */
+void radio_tx_irq()
+{
+    uint32_t t = tx_tail;
+    while (t != tx_head && radio.writeable()) {
+        uint8_t c = tx_ring[t % TX_RING];
+        (void)radio.write(&c, 1);
+        t++;
+    }
+    tx_tail = t;
+    if (t == tx_head && tx_irq_on) {
+        radio.attach(nullptr, SerialBase::TxIrq);
+        tx_irq_on = false;
+    }
+}
 
 DigitalOut step_pin(PIN_STEPPER_STEP, 0);
 DigitalOut dir_pin(PIN_STEPPER_DIR, 0);
@@ -138,20 +186,42 @@ void hal_delay_us(void *, uint32_t us)
 
 size_t hal_serial_read(void *, uint8_t *buf, size_t cap)
 {
-    if (!radio.readable()) {
-        return 0;
+    uint32_t head = rx_head;
+    uint32_t t = rx_tail;
+    size_t n = 0;
+    while (n < cap && t != head) {
+        buf[n++] = rx_ring[t % RX_RING];
+        t++;
     }
-    ssize_t n = radio.read(buf, cap);
-    return n > 0 ? static_cast<size_t>(n) : 0u;
+    rx_tail = t;
+    return n;
 }
 
 arrest_err_t hal_serial_write(void *, const uint8_t *data, size_t len)
 {
-    /* into the interrupt-driven 256-byte transmit ring: with the stop-and-wait link at most one
-     * data frame (<= 37 bytes) and a few ACKs are queued, so the ring never fills and the write
-     * returns at once (a full ring would block, and the watchdog would catch a stuck UART) */
-    ssize_t n = radio.write(data, len);
-    return (n == static_cast<ssize_t>(len)) ? ARREST_OK : ARREST_ERR_STATE;
+    /* into the transmit ring, whole or not at all: with the stop-and-wait link at most one data
+     * frame (<= 37 bytes) and a few ACKs are queued, so it never fills; a refused write is
+     * counted by the link and sent again (ARREST_ERR_STATE) */
+    core_util_critical_section_enter();
+    bool fits = TX_RING - (tx_head - tx_tail) >= len;
+    if (fits) {
+        for (size_t i = 0; i < len; i++) {
+            tx_ring[(tx_head + i) % TX_RING] = data[i];
+        }
+        tx_head = tx_head + static_cast<uint32_t>(len);
+        radio_tx_irq(); /* the UART may be idle: start it (its interrupt comes on emptying) */
+        if (tx_tail != tx_head && !tx_irq_on) {
+            tx_irq_on = true;
+            radio.attach(&radio_tx_irq, SerialBase::TxIrq);
+        }
+    }
+    core_util_critical_section_exit();
+    return fits ? ARREST_OK : ARREST_ERR_STATE;
+}
+
+uint32_t hal_rx_overruns(void *)
+{
+    return rx_overruns;
 }
 
 void hal_pwm_write(void *, int channel, uint16_t permille)
@@ -287,7 +357,7 @@ ctl_hal_t hal = {
     nullptr,          nullptr,
 #endif
     hal_dropped,      hal_index_read,
-    nullptr, /* rx_overruns: BufferedSerial drops a full receive buffer's bytes uncounted */
+    hal_rx_overruns,
 };
 
 void loop_pass()
@@ -330,6 +400,7 @@ int main()
     set.boot_nonce = static_cast<uint32_t>(time(nullptr)) * 2654435761u ^ us_ticker_read();
 
     console.set_blocking(false);
+    radio.attach(&radio_rx_irq, SerialBase::RxIrq);
     pwm_left.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);
     pwm_right.period_us(MBED_CONF_APP_MOTOR_PWM_PERIOD_US);
     pwm_left.write(0.0f);
