@@ -224,6 +224,124 @@ AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int
     return 1;
 }
 
+AVX2_FN uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t margin)
+{
+    /* bin b is out when (b - (arg - margin)) mod N <= 2 margin */
+    const __m256i step = _mm256_set1_epi32(8);
+    const __m256i nn = _mm256_set1_epi32((int)N);
+    const __m256i wide = _mm256_set1_epi32((int)(2 * margin)); /* < N: a signed compare */
+    __m256i d = _mm256_sub_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+                                 _mm256_set1_epi32((int)((arg + N - margin) % N)));
+    __m256i mn = _mm256_set1_epi32(-1);
+    uint32_t m[8];
+    uint32_t b;
+    uint32_t i;
+    for (b = 0; b < N; b += 8) {
+        /* d = b - lo, brought into [0, N) */
+        __m256i neg = _mm256_cmpgt_epi32(_mm256_setzero_si256(), d);
+        __m256i dd = _mm256_add_epi32(d, _mm256_and_si256(neg, nn));
+        __m256i keep = _mm256_cmpgt_epi32(dd, wide); /* more than margin away */
+        __m256i v = _mm256_or_si256(loadu256(stored + b), _mm256_andnot_si256(keep, mn));
+        mn = _mm256_min_epu32(mn, v);
+        d = _mm256_add_epi32(d, step);
+    }
+    _mm256_storeu_si256((__m256i *)(void *)m, mn);
+    for (i = 1; i < 8; i++) {
+        m[0] = m[i] < m[0] ? m[i] : m[0];
+    }
+    return m[0];
+}
+
+#define WORDS ((N + 63) / 64)
+
+/* m's bits by bin, one word per 64 bins: pv[k] = m[k - 1], nx[k] = m[k + 1] (circularly) */
+static void neighbours(const uint64_t *m, uint64_t *pv, uint64_t *nx)
+{
+    const uint32_t top = (N - 1) % 64; /* bin N - 1 in the last word */
+    uint32_t i;
+    for (i = 0; i < WORDS; i++) {
+        uint64_t below = i > 0 ? m[i - 1] >> 63 : (m[WORDS - 1] >> top) & 1u;
+        uint64_t above = i + 1 < WORDS ? m[i + 1] << 63 : (m[0] & 1u) << top;
+        pv[i] = (m[i] << 1) | below;
+        nx[i] = (m[i] >> 1) | above;
+    }
+    pv[WORDS - 1] &= top == 63 ? ~0ull : (2ull << top) - 1u;
+}
+
+/* the set bits of m in ascending order into out; returns their number */
+static uint32_t bits_of(const uint64_t *m, uint16_t *out)
+{
+    uint32_t n = 0;
+    uint32_t i;
+    for (i = 0; i < WORDS; i++) {
+        uint64_t w = m[i];
+        while (w != 0) {
+            out[n++] = (uint16_t)(64 * i + (uint32_t)__builtin_ctzll(w));
+            w &= w - 1u;
+        }
+    }
+    return n;
+}
+
+AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
+                                     int32_t *qmin, int32_t *qmax, bin_t *start, bin_t *len,
+                                     uint32_t *ncl)
+{
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i one = _mm256_set1_epi32(1);
+    __m256i lo = _mm256_set1_epi32(INT32_MAX);
+    __m256i hi = _mm256_set1_epi32(INT32_MIN);
+    __m256i many = zero;
+    uint64_t v[WORDS] = { 0 };
+    uint64_t pv[WORDS];
+    uint64_t nx[WORDS];
+    uint16_t st[N / 2 + 1];
+    uint16_t en[N / 2 + 1];
+    int32_t l[8];
+    int32_t u[8];
+    uint32_t b;
+    uint32_t n;
+    uint32_t i;
+    for (b = 0; b < N; b += 8) {
+        __m256i c = _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(count + b)));
+        __m256i ok = _mm256_cmpgt_epi32(c, zero);
+        __m256i q = _mm256_and_si256(_mm256_slli_epi32(loadu256(sum + b), 7), ok);
+        many = _mm256_or_si256(many, _mm256_cmpgt_epi32(c, one));
+        _mm256_storeu_si256((__m256i *)(void *)(q7 + b), q);
+        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(lo, q, ok));
+        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(hi, q, ok));
+        v[b / 64] |= (uint64_t)(uint32_t)_mm256_movemask_ps(_mm256_castsi256_ps(ok)) << (b % 64);
+    }
+    if (!_mm256_testz_si256(many, many)) {
+        return 0;
+    }
+    neighbours(v, pv, nx);
+    for (i = 0; i < WORDS; i++) {
+        pv[i] = v[i] & ~pv[i]; /* cluster starts */
+        nx[i] = v[i] & ~nx[i]; /* cluster ends */
+    }
+    n = bits_of(pv, st);
+    if (n == 0 || bits_of(nx, en) != n) {
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        /* a cluster through bin 0 (the first end comes before the first start) starts last */
+        uint32_t e = en[0] >= st[0] ? en[i] : (i + 1 < n ? en[i + 1] : en[0] + N);
+        start[i] = (bin_t)st[i];
+        len[i] = (bin_t)(e - st[i] + 1u);
+    }
+    *ncl = n;
+    _mm256_storeu_si256((__m256i *)(void *)l, lo);
+    _mm256_storeu_si256((__m256i *)(void *)u, hi);
+    for (i = 1; i < 8; i++) {
+        l[0] = l[i] < l[0] ? l[i] : l[0];
+        u[0] = u[i] > u[0] ? u[i] : u[0];
+    }
+    *qmin = l[0];
+    *qmax = u[0];
+    return 1;
+}
+
 AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
                                   uint64_t *best, uint32_t *arg, int64_t *sum)
 {

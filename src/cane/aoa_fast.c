@@ -120,6 +120,12 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
         /* the bins more than ARREST_AOA_MARGIN_BINS from the minimum: arg + M + 1 on, N - 2M - 1
          * of them round the circle */
         uint32_t n = N - 2 * ARREST_AOA_MARGIN_BINS - 1;
+#if AOA_SSE2 && ARREST_AOA_X86
+        if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+            runner = arrest_aoa_runner_avx2(stored, t->arg, ARREST_AOA_MARGIN_BINS);
+            n = 0;
+        }
+#endif
         for (b = (t->arg + ARREST_AOA_MARGIN_BINS + 1) % N; b < N && n > 0; b++, n--) {
             runner = stored[b] < runner ? stored[b] : runner;
         }
@@ -338,7 +344,8 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
         f->u.cl.start[0] = 0;
         f->u.cl.len[0] = (bin_t)N;
         f->ncl = 1;
-    } else if (f->nv > 0) {
+    } else if (f->nv > 0 && !AOA_CLUSTERS_FAST(sweep, q7, &f->qmin, &f->qmax, f->u.cl.start,
+                                                f->u.cl.len, &f->ncl)) {
         uint32_t start = 0;
         uint32_t i;
         int prev_valid = 0; /* bin start - 1 is missing */

@@ -21,12 +21,6 @@
 #else
 #error "NCLS in aoa_priv.h must grow with ARREST_SWEEP_BINS"
 #endif
-/* a bin index or a cluster length in the smallest type that holds it (stack: the cluster table) */
-#if ARREST_SWEEP_BINS <= 255
-typedef uint8_t bin_t;
-#else
-typedef uint16_t bin_t;
-#endif
 
 /* The SSE2 kernels (aoa_sse2.c) exist where SSE2 does and the bins come in blocks of 8. */
 #if defined(__SSE2__) && !defined(ARREST_NO_SIMD) && ARREST_SWEEP_BINS % 8 == 0
@@ -88,8 +82,13 @@ arrest_simd_t arrest_aoa_simd_level(void);
 #define AOA_MEANS_FAST(sw, q, lo, hi)                       \
     (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2 &&        \
      arrest_aoa_means_avx2((sw)->sum, (sw)->count, q, lo, hi))
+/* a sweep with gaps whose valid bins have one sample each: the means and clusters with AVX2 */
+#define AOA_CLUSTERS_FAST(sw, q, lo, hi, st, ln, n)                         \
+    (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2 &&                         \
+     arrest_aoa_clusters_avx2((sw)->sum, (sw)->count, q, lo, hi, st, ln, n))
 #else
 #define AOA_MEANS_FAST(sw, q, lo, hi) 0
+#define AOA_CLUSTERS_FAST(sw, q, lo, hi, st, ln, n) 0
 #define AOA_LEVEL() ARREST_SIMD_SSE2 /* SSE2 without the GNU built-ins: compiled in, always taken */
 #endif
 

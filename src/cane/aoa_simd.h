@@ -14,6 +14,13 @@
 #define ARREST_AOA_X86 0
 #endif
 
+/* a bin index or a cluster length in the smallest type that holds it (stack: the cluster table) */
+#if ARREST_SWEEP_BINS <= 255
+typedef uint8_t bin_t;
+#else
+typedef uint16_t bin_t;
+#endif
+
 #if ARREST_AOA_X86
 /* The band path's cost curve of a sweep without gaps, every bearing at once, from the bins' means
  * q7 and their maximum (r' = q7 - qmax must fit int16): a[b] = 4 sum r'^2 + g2sum
@@ -42,10 +49,22 @@ void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j0, const
 int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7, int32_t *qmin,
                           int32_t *qmax);
 
+/* arrest_aoa_means_avx2() for a sweep with gaps (n_valid < N) whose valid bins have one sample
+ * each (q7 = 128 sum there, 0 at the missing bins), and its clusters on the circle in the order
+ * of their starts from bin 0 (as the portable walk): start[i], len[i], *ncl of them. 0 (the
+ * caller walks) when a bin has more than one sample or no bin starts a cluster. */
+int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
+                             int32_t *qmin, int32_t *qmax, bin_t *start, bin_t *len,
+                             uint32_t *ncl);
+
 /* A stored curve's first minimum (best, arg), the sum of a[b] >> sh and, unless curve is NULL,
  * curve[b] = a[b] >> shift (the low 32 bits); every a[b] < 2^63. */
 void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
                           uint64_t *best, uint32_t *arg, int64_t *sum);
+
+/* The smallest stored[b] over the bins b more than `margin` bins (circularly) from `arg`,
+ * UINT32_MAX when there is none; the scalar runner-up search of summarise_fast. */
+uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t margin);
 
 /* The sample correlation for every bearing at once (the contract of aoa.c's costs_all_sse2):
  * c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2), at most `per`
