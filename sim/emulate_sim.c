@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "emu_fastmath.h"
 #include "emulate_sim.h"
 #include "synth_rng.h"
 
@@ -79,15 +80,23 @@ static void plan_phase(const emu_setup_t *s, phase_t *ph, agent_t *l, synth_rng_
     }
 }
 
-/* The Leader in the TrackBot's frame R_F (inverse of eq. (1)): distance and bearing, given the
- * cosine and sine of the TrackBot's heading. */
-static void relative_cs(const agent_t *f, const agent_t *l, double c, double sn, double *d,
-                        double *beta_deg)
+/* The Leader in the TrackBot's frame R_F (inverse of eq. (1)), given the cosine and sine of the
+ * TrackBot's heading. */
+static void relative_xy(const agent_t *f, const agent_t *l, double c, double sn, double *xr,
+                        double *yr)
 {
     double dx = l->x - f->x;
     double dy = l->y - f->y;
-    double xr = c * dx + sn * dy;
-    double yr = -sn * dx + c * dy;
+    *xr = c * dx + sn * dy;
+    *yr = -sn * dx + c * dy;
+}
+
+/* relative_xy() as distance and bearing */
+static void relative_cs(const agent_t *f, const agent_t *l, double c, double sn, double *d,
+                        double *beta_deg)
+{
+    double xr, yr;
+    relative_xy(f, l, c, sn, &xr, &yr);
     *d = sqrt(xr * xr + yr * yr);
     *beta_deg = synth_wrap_deg(atan2(yr, xr) / DEG);
 }
@@ -121,45 +130,49 @@ static void calib_draws(synth_rng_t *pick, synth_rng_t *noise, double *uz)
     }
 }
 
-/* lround(x) for 0 <= x < 2^52, without the call: x - floor(x) is exact there */
-static long round_pos(double x)
-{
-    long t;
-    if (!(x >= 0.0 && x < 4503599627370496.0)) {
-        return lround(x);
-    }
-    t = (long)x;
-    return t + (x - (double)t >= 0.5);
-}
 
-/* floor(x), but for the sign of a zero result, without the call; |x| < 2^52 */
-static double floor_fast(double x)
-{
-    double t;
-    if (!(x > -4503599627370496.0 && x < 4503599627370496.0)) {
-        return floor(x);
-    }
-    t = (double)(long)x;
-    return t > x ? t - 1.0 : t;
-}
 
-/* The nearest calibration distance to d (the first of equals) */
+/* The nearest calibration distance to d, the first of equals: the index that a scan keeping the
+ * first strictly smaller fabs(dist_m[i] - d) returns. The distances ascend and rounding is
+ * monotone, so dist_m[i] - d does not decrease with i: with p the first distance >= d, the
+ * nearest is p, or p - 1 and any run of equal differences just before it. */
 static int calib_nearest(const emu_calib_t *c, double d)
 {
-    int di = 0;
-    int i;
-    for (i = 1; i < c->n_dist; i++) {
-        if (fabs(c->dist_m[i] - d) < fabs(c->dist_m[di] - d)) {
-            di = i;
+    const double *a = c->dist_m;
+    int lo = 0;
+    int hi = c->n_dist;
+    int j;
+    if (d != d) {
+        return 0; /* NaN: no difference is smaller than the first */
+    }
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (a[mid] >= d) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
         }
     }
-    return di;
+    if (lo == 0) {
+        return 0;
+    }
+    if (lo < c->n_dist && fabs(a[lo] - d) < fabs(a[lo - 1] - d)) {
+        return lo;
+    }
+    for (j = lo - 1; j > 0 && fabs(a[j - 1] - d) == fabs(a[j] - d); j--) {
+    }
+    return j;
 }
 
+
+
+
 /* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
- * random calibration sample (or lost slot) at the nearest measured distance and relative angle of
- * that bin's configuration; uz holds the two draws of every bin (calib_draws()). */
-static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const double *beta_deg,
+ * random calibration sample (or lost slot) at the nearest measured distance and relative angle
+ * (rb, emu_rel_bin()) of that bin's configuration; uz holds the two draws of every bin
+ * (calib_draws()). The path loss by emu_log10_approx(), libm's log10() where the floor of a
+ * sample would depend on the difference. */
+static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int *rb,
                              const double *uz, int *rssi, unsigned char *valid)
 {
     const emu_calib_t *c = s->calib;
@@ -172,26 +185,30 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const doub
     double sigma = sqrt(s->extra_noise_var_db2);
     double d_last = NAN;
     double lp = 0.0;
+    double ratio = 1.0;
+    int lp_exact = 1;
     int di = 0;
     int k;
     for (k = 0; k < NB; k++) {
         double d = d_m[k];
-        double phi = -180.0 + (double)k * (360.0 / (double)NB);
-        double w = synth_wrap_deg(beta_deg[k] - phi);
-        long b = round_pos((w + 180.0) / (360.0 / (double)NB));
         double u = uz[2 * k];
         double z = uz[2 * k + 1];
         int cell;
         long total;
         long idx;
         double r;
+        double f;
         if (!(d == d_last)) { /* a snapshot has one distance: its neighbour and path loss once */
             double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) */
             d_last = d;
             di = calib_nearest(c, d);
-            lp = 10.0 * c->eta * log10(de / c->dist_m[di]);
+            ratio = de / c->dist_m[di];
+            /* the approximation's error, 10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB, 1000 times
+             * below the margin while |eta| <= 100 and |log10| <= 1e3 */
+            lp_exact = !(fabs(c->eta) <= 100.0);
+            lp = 10.0 * c->eta * (lp_exact ? log10(ratio) : emu_log10_approx(ratio));
         }
-        cell = di * NB + (int)(b >= 0 && b < NB ? b : (b == NB ? 0 : ((b % NB) + NB) % NB));
+        cell = di * NB + rb[k];
         total = (long)count[cell] + (long)lost[cell];
         idx = (long)(u * (double)total);
         valid[k] = 0;
@@ -199,7 +216,14 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const doub
         if (total == 0 || idx >= count[cell]) {
             continue; /* a lost slot: the beacon is not received */
         }
-        r = floor_fast((double)val[first[cell] + idx] - lp + sigma * z + 0.5);
+        r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
+        f = r - emu_floor(r);
+        if (!lp_exact && !(f >= EMU_FLOOR_MARGIN && f <= 1.0 - EMU_FLOOR_MARGIN)) {
+            lp = 10.0 * c->eta * log10(ratio);
+            lp_exact = 1;
+            r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
+        }
+        r = emu_floor(r);
         if (r < sens) {
             continue;
         }
@@ -380,10 +404,13 @@ static arrest_err_t run_ctrl(const emu_setup_t *s, run_t *R, double d, double be
 }
 
 /* The geometry each bin of period n's sweep saw: the snapshot at t_n, or with a concurrent scan
- * the robots' positions when the antenna was at that bin during the last period. */
+ * the robots' positions when the antenna was at that bin during the last period. Distances dk
+ * and, for the channel model, bearings bk; for the calibration pool the relative-angle bins rb
+ * (emu_rel_bin()) instead of the bearings. */
 static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d, double beta,
-                         double *dk, double *bk)
+                         double *dk, double *bk, int *rb)
 {
+    int pool = s->source == EMU_SRC_CALIB;
     int moving = s->scan_concurrent && n > 0;
     /* the headings of the last period's straight segments: the same for every bin */
     double cf = moving ? cos(R->f0.h_deg * DEG) : 0.0;
@@ -402,11 +429,21 @@ static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d,
             fa.y += R->f0.v * tau * sf;
             la.x += R->l0.v * tau * cl;
             la.y += R->l0.v * tau * sl;
-            relative_cs(&fa, &la, cf, sf, &dk[k], &bk[k]);
+            if (pool) {
+                double xr, yr;
+                relative_xy(&fa, &la, cf, sf, &xr, &yr);
+                dk[k] = sqrt(xr * xr + yr * yr);
+                rb[k] = emu_rel_bin_xy(yr, xr, k);
+            } else {
+                relative_cs(&fa, &la, cf, sf, &dk[k], &bk[k]);
+            }
         } else {
             dk[k] = d;
             bk[k] = beta;
         }
+    }
+    if (pool && !moving) {
+        emu_rel_bins_snapshot(beta, rb);
     }
 }
 
@@ -438,9 +475,10 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
     unsigned char valid[NB];
     double dk[NB];
     double bk[NB];
+    int rb[NB];
     int k;
     const double *draws = R->draws != NULL ? R->draws + (size_t)n * period_len(s) : R->buf;
-    run_geometry(s, R, n, d, beta, dk, bk);
+    run_geometry(s, R, n, d, beta, dk, bk, rb);
     if (R->draws == NULL) {
         if (s->source == EMU_SRC_CALIB) {
             calib_draws(&R->r_pick, &R->r_noise, R->buf);
@@ -449,7 +487,7 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
         }
     }
     if (s->source == EMU_SRC_CALIB) {
-        sweep_from_calib(s, dk, bk, draws, rssi, valid);
+        sweep_from_calib(s, dk, rb, draws, rssi, valid);
     } else {
         (void)synth_channel_sweep_rec(&R->ch, draws, n, dk, bk, rssi, valid);
     }
@@ -457,13 +495,20 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
     if (s->link.on) {
         run_link(s, R, n, dark, rssi, valid, st);
     }
-    for (k = 0; k < NB && !dark && !s->link.on; k++) {
-        if (valid[k]) {
+    if (!dark && !s->link.on) {
+        /* one sample per bin at most: what arrest_sweep_add_bin() would make of them, without
+         * its checks per bin (the bins and the clamped values are in range) */
+        uint16_t nv = 0;
+        for (k = 0; k < NB; k++) {
             int v = rssi[k];
             v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
             v = v > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v;
-            (void)arrest_sweep_add_bin(&R->sw, (uint16_t)k, (int16_t)v);
+            R->sw.sum[k] = valid[k] ? v : 0;
+            R->sw.count[k] = valid[k];
+            nv = (uint16_t)(nv + valid[k]);
         }
+        R->sw.n_valid = nv;
+        R->sw.n_samples = nv;
     }
     st->n_valid = R->sw.n_valid;
     if (s->scan_concurrent && n > 0) {
