@@ -87,6 +87,7 @@ include mk/linkdelay.mk
 include mk/recscan.mk
 include mk/install.mk
 include mk/opts.mk
+include mk/emufast.mk
 include mk/tests.mk
 include mk/help.mk
 

@@ -1,0 +1,9 @@
+# mk/emufast.mk: arrest-emulate's screened approximations (sim/emu_fastmath.h).
+#
+#   UNIT_TESTS += test_emu_fastmath   their error bounds against libm, and the screened bins
+#                                     against libm's (test/test_emu_fastmath.c, ~2 s)
+#
+# Included before mk/tests.mk (it appends to UNIT_TESTS).
+
+UNIT_TESTS += test_emu_fastmath
+TEST_EXTRA_test_emu_fastmath := sim/synth_rng.c sim/synth_pattern.c
