@@ -7,3 +7,4 @@
 
 UNIT_TESTS += test_emu_fastmath
 TEST_EXTRA_test_emu_fastmath := sim/synth_rng.c sim/synth_pattern.c
+$(O)/test/test_emu_fastmath: sim/emu_fastmath.h sim/synth_pattern.h sim/synth_rng.h

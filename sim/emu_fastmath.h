@@ -36,15 +36,13 @@ static inline double emu_atan2_approx(double y, double x)
     double mn = ax > ay ? ay : ax;
     double t = mn / mx;
     double t2 = t * t;
-    double p = -0.0040545651725167695;
-    p = p * t2 + 0.021862955417685015;
-    p = p * t2 - 0.0559123328585665;
-    p = p * t2 + 0.09642198761529948;
-    p = p * t2 - 0.13908630674356964;
-    p = p * t2 + 0.19946566051627296;
-    p = p * t2 - 0.3332986084610091;
-    p = p * t2 + 0.9999993356082612;
-    p *= t;
+    double t4 = t2 * t2;
+    /* Estrin's scheme: a short chain of dependent operations */
+    double p01 = 0.9999993356082612 - 0.3332986084610091 * t2;
+    double p23 = 0.19946566051627296 - 0.13908630674356964 * t2;
+    double p45 = 0.09642198761529948 - 0.0559123328585665 * t2;
+    double p67 = 0.021862955417685015 - 0.0040545651725167695 * t2;
+    double p = (p01 + t4 * p23 + (t4 * t4) * (p45 + t4 * p67)) * t;
     if (ay > ax) {
         p = pi / 2.0 - p;
     }
@@ -65,7 +63,7 @@ static inline double emu_log10_approx(double y)
     const double log10e = 0.43429448190325182765;
     uint64_t bits;
     int e;
-    double m, s, s2, q;
+    double m, s, s2, s4, q;
     memcpy(&bits, &y, sizeof(bits));
     e = (int)((bits >> 52) & 0x7ff);
     if ((bits >> 63) != 0 || e == 0 || e == 0x7ff) {
@@ -80,14 +78,10 @@ static inline double emu_log10_approx(double y)
     }
     s = (m - 1.0) / (m + 1.0);
     s2 = s * s;
-    q = 1.0 / 15.0;
-    q = q * s2 + 1.0 / 13.0;
-    q = q * s2 + 1.0 / 11.0;
-    q = q * s2 + 1.0 / 9.0;
-    q = q * s2 + 1.0 / 7.0;
-    q = q * s2 + 1.0 / 5.0;
-    q = q * s2 + 1.0 / 3.0;
-    q = q * s2 + 1.0;
+    s4 = s2 * s2;
+    /* Estrin's scheme */
+    q = (1.0 + s2 * (1.0 / 3.0)) + s4 * (1.0 / 5.0 + s2 * (1.0 / 7.0)) +
+        (s4 * s4) * ((1.0 / 9.0 + s2 * (1.0 / 11.0)) + s4 * (1.0 / 13.0 + s2 * (1.0 / 15.0)));
     return (2.0 * s * q + (double)e * ln2) * log10e;
 }
 

@@ -186,7 +186,7 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int 
     double d_last = NAN;
     double lp = 0.0;
     double ratio = 1.0;
-    int lp_exact = 1;
+    int lp_state = 0; /* lp for ratio: 0 not yet, 1 approximate, 2 exact */
     int di = 0;
     int k;
     for (k = 0; k < NB; k++) {
@@ -203,10 +203,7 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int 
             d_last = d;
             di = calib_nearest(c, d);
             ratio = de / c->dist_m[di];
-            /* the approximation's error, 10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB, 1000 times
-             * below the margin while |eta| <= 100 and |log10| <= 1e3 */
-            lp_exact = !(fabs(c->eta) <= 100.0);
-            lp = 10.0 * c->eta * (lp_exact ? log10(ratio) : emu_log10_approx(ratio));
+            lp_state = 0;
         }
         cell = di * NB + rb[k];
         total = (long)count[cell] + (long)lost[cell];
@@ -216,11 +213,17 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int 
         if (total == 0 || idx >= count[cell]) {
             continue; /* a lost slot: the beacon is not received */
         }
+        if (lp_state == 0) {
+            /* the approximation's error, 10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB, 1000 times
+             * below the margin while |eta| <= 100 and |log10| <= 1e3 */
+            lp_state = fabs(c->eta) <= 100.0 ? 1 : 2;
+            lp = 10.0 * c->eta * (lp_state == 1 ? emu_log10_approx(ratio) : log10(ratio));
+        }
         r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
         f = r - emu_floor(r);
-        if (!lp_exact && !(f >= EMU_FLOOR_MARGIN && f <= 1.0 - EMU_FLOOR_MARGIN)) {
+        if (lp_state == 1 && !(f >= EMU_FLOOR_MARGIN && f <= 1.0 - EMU_FLOOR_MARGIN)) {
             lp = 10.0 * c->eta * log10(ratio);
-            lp_exact = 1;
+            lp_state = 2;
             r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
         }
         r = emu_floor(r);
