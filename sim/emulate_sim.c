@@ -170,10 +170,10 @@ static int calib_nearest(const emu_calib_t *c, double d)
 /* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
  * random calibration sample (or lost slot) at the nearest measured distance and relative angle
  * (rb, emu_rel_bin()) of that bin's configuration; uz holds the two draws of every bin
- * (calib_draws()). The path loss by emu_log10_approx(), libm's log10() where the floor of a
- * sample would depend on the difference. */
-static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int *rb,
-                             const double *uz, int *rssi, unsigned char *valid)
+ * (calib_draws()). With several distances (not a snapshot) the path loss by emu_log10_approx(),
+ * libm's log10() where the floor of a sample would depend on the difference. */
+static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d_m,
+                             const int *rb, const double *uz, int *rssi, unsigned char *valid)
 {
     const emu_calib_t *c = s->calib;
     const int *count = c->count;
@@ -215,8 +215,9 @@ static void sweep_from_calib(const emu_setup_t *s, const double *d_m, const int 
         }
         if (lp_state == 0) {
             /* the approximation's error, 10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB, 1000 times
-             * below the margin while |eta| <= 100 and |log10| <= 1e3 */
-            lp_state = fabs(c->eta) <= 100.0 ? 1 : 2;
+             * below the margin while |eta| <= 100 and |log10| <= 1e3; a snapshot has one
+             * distance: libm's value at once */
+            lp_state = !snapshot && fabs(c->eta) <= 100.0 ? 1 : 2;
             lp = 10.0 * c->eta * (lp_state == 1 ? emu_log10_approx(ratio) : log10(ratio));
         }
         r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
@@ -490,7 +491,7 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
         }
     }
     if (s->source == EMU_SRC_CALIB) {
-        sweep_from_calib(s, dk, rb, draws, rssi, valid);
+        sweep_from_calib(s, !(s->scan_concurrent && n > 0), dk, rb, draws, rssi, valid);
     } else {
         (void)synth_channel_sweep_rec(&R->ch, draws, n, dk, bk, rssi, valid);
     }
