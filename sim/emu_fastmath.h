@@ -85,7 +85,7 @@ static inline double emu_log10_approx(double y)
     return (2.0 * s * q + (double)e * ln2) * log10e;
 }
 
-/** lround(x) for 0 <= x < 2^52 without the call (x - floor(x) is exact there); lround() elsewhere */
+/** lround(x) for 0 <= x < 2^52 without the call (x - floor(x) is exact there), else lround() */
 static inline long emu_round_pos(double x)
 {
     long t;
