@@ -13,10 +13,12 @@
 
 #define N ARREST_SWEEP_BINS
 #define NC (ARREST_SWEEP_BINS / 2)
-/* distinct cluster lengths of one sweep: NCLS lengths need 1 + 2 + ... + NCLS bins */
-#if ARREST_SWEEP_BINS < 210
-#define NCLS 20
-#elif ARREST_SWEEP_BINS < 528
+/* distinct cluster lengths of one sweep: the sample path runs on sweeps with gaps, where every
+ * cluster is followed by at least one missing bin, so NCLS lengths need 1 + 2 + ... + NCLS bins
+ * and NCLS gaps, NCLS (NCLS + 3) / 2 bins in all (a sweep without gaps is one cluster) */
+#if ARREST_SWEEP_BINS < 209
+#define NCLS 18
+#elif ARREST_SWEEP_BINS < 560
 #define NCLS 32
 #else
 #error "NCLS in aoa_priv.h must grow with ARREST_SWEEP_BINS"

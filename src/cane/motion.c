@@ -54,20 +54,13 @@ static arrest_real_t atan2_bins(arrest_real_t y, arrest_real_t x)
     return y < ARREST_R(0.0) ? -r : r;
 }
 
-/* ln x for x > 0 to about 2e-5: x = m 2^e, m in [0.5, 1), ln m by the atanh series. */
+/* ln x for x > 0 (normal) to about 2e-5: x = m 2^e, m in [0.5, 1), ln m by the atanh series. */
 static arrest_real_t ln_fast(arrest_real_t x)
 {
-    int32_t e = 0;
+    int e = 0;
     arrest_real_t u;
     arrest_real_t u2;
-    while (x >= ARREST_R(1.0)) {
-        x *= ARREST_R(0.5);
-        e++;
-    }
-    while (x < ARREST_R(0.5)) {
-        x *= ARREST_R(2.0);
-        e--;
-    }
+    x = RFREXP(x, &e); /* exact: the same m and e as halving or doubling x until m is in range */
     u = (x - ARREST_R(1.0)) / (x + ARREST_R(1.0));
     u2 = u * u;
     return (arrest_real_t)e * ARREST_R(0.6931471806) +

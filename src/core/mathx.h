@@ -19,6 +19,7 @@
 #define RFABS(x) fabs(x)
 #define RFLOOR(x) floor(x)
 #define RFMOD(x, y) fmod((x), (y))
+#define RFREXP(x, e) frexp((x), (e))
 #else
 #define RSQRT(x) sqrtf(x)
 #define RSIN(x) sinf(x)
@@ -29,6 +30,7 @@
 #define RFABS(x) fabsf(x)
 #define RFLOOR(x) floorf(x)
 #define RFMOD(x, y) fmodf((x), (y))
+#define RFREXP(x, e) frexpf((x), (e))
 #endif
 
 #endif /* ARREST_MATHX_H */
