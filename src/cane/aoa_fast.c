@@ -151,204 +151,70 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
     return (num >= 0) ? (num + den / 2) / den : -((-num + den / 2) / den);
 }
 
-/* The costs of eight neighbouring bearings b .. b + 7 from the packed sample records (one pass
- * over the records serves all eight: each record is loaded and unpacked once, and the per-group
- * work is shared). The records come in groups (clusters of one length L_m, ascending); S_m, the
- * sum of (2 r' - g)^2 over group m, gives eq. (9)'s cost c1 = sum_m S_m and eq. (10)'s
- * c2 = sum_m w[m] S_m (w NULL: c2 = 0). A record is (-r') << 16 | offset with r' in 1/128 dB, and
- * g0 the pattern row of bearing b (g0 + j that of b + j; g_q holds the pattern twice, so
- * b + j >= N reads inside it), so e = g0[offset] + 2 (-r') = g - 2 r' in 1/256 dB,
- * e^2 <= emax2 < 2^31. The squares of at most `per` records (per * emax2 < 2^32) are summed in
- * 32 bits, one register and one multiply-accumulate per bearing; each such run then adds to c1
- * and, times w[m], to c2 (a 32 x 32 -> 64-bit multiply-accumulate). c[2 j], c[2 j + 1]: c1, c2
- * of bearing b + j. */
-#define AOA_NB 8
-#define AOA_STEP8()                                                \
+/* The costs of two neighbouring bearings b, b + 1 from the packed sample records (one pass over
+ * the records serves both: each record is loaded and unpacked once, and the per-group work is
+ * shared). The records come in groups (clusters of one length L_m, ascending); T_m, the running
+ * sum of (2 r' - g)^2 up to the end of group m, gives eq. (9)'s cost c1 = T_M and eq. (10)'s
+ * c2 = sum_m w_m (T_m - T_(m-1)) = sum_m dw[m] T_m with dw[m] = w_m - w_(m+1) >= 0
+ * (w_(M+1) = 0), one multiply per group and bearing (skipped when dw is NULL). A record is
+ * (-r') << 16 | offset with r' in 1/128 dB, and g0 the pattern row of bearing b (g0 + 1 that of
+ * b + 1; g_q holds the pattern twice, so b + 1 = N reads inside it), so
+ * e = g0[offset] + 2 (-r') = g - 2 r' in 1/256 dB, |e| < 2^16, e^2 < 2^31. Unrolled by four with
+ * each group's remainder entered in the middle of the loop (Duff's device): the compiler at -Os
+ * would not unroll, and a remainder loop per group costs more than the group's samples when the
+ * clusters are short. c[0], c[1]: c1, c2 of b; c[2], c[3]: those of b + 1. */
+#define AOA_STEP2()                                                \
     do {                                                           \
         uint32_t r_ = *p++;                                        \
-        const int16_t *q_ = g0 + (r_ & 0xFFFFu);                   \
-        uint32_t n_ = r_ >> 15;                                    \
-        uint32_t e_;                                               \
-        e_ = (uint32_t)q_[0] + n_;                                 \
-        a[0] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[1] + n_;                                 \
-        a[1] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[2] + n_;                                 \
-        a[2] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[3] + n_;                                 \
-        a[3] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[4] + n_;                                 \
-        a[4] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[5] + n_;                                 \
-        a[5] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[6] + n_;                                 \
-        a[6] += e_ * e_;                                          \
-        e_ = (uint32_t)q_[7] + n_;                                 \
-        a[7] += e_ * e_;                                          \
+        uint32_t o_ = r_ & 0xFFFFu;                                \
+        int32_t n_ = (int32_t)(r_ >> 15);                          \
+        int32_t e0_ = g0[o_] + n_;                                 \
+        int32_t e1_ = g1[o_] + n_;                                 \
+        t0 += (int64_t)e0_ * e0_;                                  \
+        t1 += (int64_t)e1_ * e1_;                                  \
     } while (0)
 
-/* One run of k records (1 <= k <= per, p advanced past them): their squares for the eight
- * bearings summed in 32 bits, then c[2 j] += the sum and c[2 j + 1] += w * the sum. On ARMv7-M
- * in assembly: the compiler keeps the sums in memory; here all fourteen registers hold the
- * loop's values, and the 64-bit additions (multiply-accumulates by 1 and by w) reuse the ones
- * the loop is done with. */
-#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
-static void run8(const int16_t *g0, const uint32_t **pp, uint32_t k, uint32_t w, uint64_t *c)
+static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
+                                   const uint32_t *dw, uint32_t ncls, int64_t c[4])
 {
-    const uint32_t *p = *pp;
-    const uint32_t *end = p + k;
-    const int16_t *g = g0;
-    uint32_t a0;
-    uint32_t a1;
-    uint32_t a2;
-    uint32_t a3;
-    uint32_t a4;
-    uint32_t a5;
-    uint32_t a6;
-    uint32_t a7;
-    uint32_t r_;
-    uint32_t q_;
-    uint32_t e_;
-    /* volatile: its effect is the stores to c, which the outputs do not show */
-    __asm__ volatile(
-        "mov %[a0], #0\n\t"
-        "mov %[a1], %[a0]\n\t"
-        "mov %[a2], %[a0]\n\t"
-        "mov %[a3], %[a0]\n\t"
-        "mov %[a4], %[a0]\n\t"
-        "mov %[a5], %[a0]\n\t"
-        "mov %[a6], %[a0]\n\t"
-        "mov %[a7], %[a0]\n\t"
-        "1:\n\t"
-        "ldr %[r], [%[p]], #4\n\t"
-        "uxth %[q], %[r]\n\t"
-        "add %[q], %[g], %[q], lsl #1\n\t"
-        "ldrsh %[e], [%[q]]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a0], %[e], %[e], %[a0]\n\t"
-        "ldrsh %[e], [%[q], #2]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a1], %[e], %[e], %[a1]\n\t"
-        "ldrsh %[e], [%[q], #4]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a2], %[e], %[e], %[a2]\n\t"
-        "ldrsh %[e], [%[q], #6]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a3], %[e], %[e], %[a3]\n\t"
-        "ldrsh %[e], [%[q], #8]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a4], %[e], %[e], %[a4]\n\t"
-        "ldrsh %[e], [%[q], #10]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a5], %[e], %[e], %[a5]\n\t"
-        "ldrsh %[e], [%[q], #12]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a6], %[e], %[e], %[a6]\n\t"
-        "ldrsh %[e], [%[q], #14]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "mla %[a7], %[e], %[e], %[a7]\n\t"
-        "cmp %[p], %[end]\n\t"
-        "bne 1b\n\t"
-        "ldr %[q], %[cp]\n\t"
-        "ldr %[e], %[wm]\n\t"
-        "mov %[g], #1\n\t"
-        "ldrd %[r], %[end], [%[q], #0]\n\t"
-        "umlal %[r], %[end], %[a0], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #0]\n\t"
-        "ldrd %[r], %[end], [%[q], #8]\n\t"
-        "umlal %[r], %[end], %[a0], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #8]\n\t"
-        "ldrd %[r], %[end], [%[q], #16]\n\t"
-        "umlal %[r], %[end], %[a1], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #16]\n\t"
-        "ldrd %[r], %[end], [%[q], #24]\n\t"
-        "umlal %[r], %[end], %[a1], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #24]\n\t"
-        "ldrd %[r], %[end], [%[q], #32]\n\t"
-        "umlal %[r], %[end], %[a2], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #32]\n\t"
-        "ldrd %[r], %[end], [%[q], #40]\n\t"
-        "umlal %[r], %[end], %[a2], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #40]\n\t"
-        "ldrd %[r], %[end], [%[q], #48]\n\t"
-        "umlal %[r], %[end], %[a3], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #48]\n\t"
-        "ldrd %[r], %[end], [%[q], #56]\n\t"
-        "umlal %[r], %[end], %[a3], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #56]\n\t"
-        "ldrd %[r], %[end], [%[q], #64]\n\t"
-        "umlal %[r], %[end], %[a4], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #64]\n\t"
-        "ldrd %[r], %[end], [%[q], #72]\n\t"
-        "umlal %[r], %[end], %[a4], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #72]\n\t"
-        "ldrd %[r], %[end], [%[q], #80]\n\t"
-        "umlal %[r], %[end], %[a5], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #80]\n\t"
-        "ldrd %[r], %[end], [%[q], #88]\n\t"
-        "umlal %[r], %[end], %[a5], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #88]\n\t"
-        "ldrd %[r], %[end], [%[q], #96]\n\t"
-        "umlal %[r], %[end], %[a6], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #96]\n\t"
-        "ldrd %[r], %[end], [%[q], #104]\n\t"
-        "umlal %[r], %[end], %[a6], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #104]\n\t"
-        "ldrd %[r], %[end], [%[q], #112]\n\t"
-        "umlal %[r], %[end], %[a7], %[g]\n\t"
-        "strd %[r], %[end], [%[q], #112]\n\t"
-        "ldrd %[r], %[end], [%[q], #120]\n\t"
-        "umlal %[r], %[end], %[a7], %[e]\n\t"
-        "strd %[r], %[end], [%[q], #120]"
-        : [p] "+r"(p), [g] "+r"(g), [end] "+r"(end), [a0] "=&r"(a0), [a1] "=&r"(a1),
-          [a2] "=&r"(a2), [a3] "=&r"(a3), [a4] "=&r"(a4), [a5] "=&r"(a5), [a6] "=&r"(a6),
-          [a7] "=&r"(a7), [r] "=&r"(r_), [q] "=&r"(q_), [e] "=&r"(e_)
-        : [cp] "m"(c), [wm] "m"(w)
-        : "cc", "memory");
-    *pp = p;
-}
-#else
-static void run8(const int16_t *g0, const uint32_t **pp, uint32_t k, uint32_t w, uint64_t *c)
-{
-    const uint32_t *p = *pp;
-    const uint32_t *end = p + k;
-    uint32_t a[AOA_NB];
-    uint32_t j;
-    memset(a, 0, sizeof(a));
-    if (k & 1u) {
-        goto odd_;
-    }
-    do {
-        AOA_STEP8();
-    odd_:
-        AOA_STEP8();
-    } while (p != end);
-    for (j = 0; j < AOA_NB; j++) {
-        c[2 * j] += a[j];
-        c[2 * j + 1] += (uint64_t)a[j] * w;
-    }
-    *pp = p;
-}
-#endif
-
-static AOA_NOINLINE void costs_at8(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
-                                   const uint32_t *w, uint32_t ncls, uint32_t per, int64_t *cs)
-{
-    uint64_t *c = (uint64_t *)cs; /* the sums modulo 2^64: exact, they stay below 2^63 */
+    const int16_t *g1 = g0 + 1;
     const uint32_t *p = rec;
+    int64_t t0 = 0;
+    int64_t t1 = 0;
     uint32_t m;
-    memset(c, 0, 2 * AOA_NB * sizeof(c[0]));
+    c[1] = 0;
+    c[3] = 0;
     for (m = 0; m < ncls; m++) {
-        uint32_t left = cnt[m]; /* >= 1: a group is never empty */
-        uint32_t wm = w != NULL ? w[m] : 0u;
-        do {
-            uint32_t k = left < per ? left : per;
-            run8(g0, &p, k, wm, c);
-            left -= k;
-        } while (left > 0);
+        uint32_t n = cnt[m]; /* >= 1: a group is never empty */
+        const uint32_t *end = p + n;
+        switch (n & 3u) {
+        case 0:
+            do {
+                AOA_STEP2();
+                /* fall through */
+            case 3:
+                AOA_STEP2();
+                /* fall through */
+            case 2:
+                AOA_STEP2();
+                /* fall through */
+            case 1:
+                AOA_STEP2();
+            } while (p != end);
+            break;
+        default:
+            break;
+        }
+        if (dw != NULL) {
+            /* through memory: the unrolled loop above needs every register */
+            c[1] = (int64_t)((uint64_t)c[1] + (uint64_t)t0 * dw[m]);
+            c[3] = (int64_t)((uint64_t)c[3] + (uint64_t)t1 * dw[m]);
+        }
     }
+    c[0] = t0;
+    c[2] = t1;
 }
-#undef AOA_STEP8
+#undef AOA_STEP2
 
 #define AOA_STEP(TERM)                                            \
     do {                                                          \
@@ -360,7 +226,7 @@ static AOA_NOINLINE void costs_at8(const int16_t *g0, const uint32_t *rec, const
 
 /* the same for the L1 metric, |e| per term, not unrolled (a non-default option: small code) */
 static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *cnt,
-                        const uint32_t *w, uint32_t ncls, int64_t *c1, int64_t *c2)
+                        const uint32_t *dw, uint32_t ncls, int64_t *c1, int64_t *c2)
 {
     const uint32_t *p = rec;
     int64_t t = 0;
@@ -368,12 +234,11 @@ static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *
     uint32_t m;
     for (m = 0; m < ncls; m++) {
         uint32_t n = cnt[m];
-        int64_t t0 = t;
         while (n-- > 0) {
             AOA_STEP(AOA_ABS);
         }
-        if (w != NULL) {
-            a2 += (uint64_t)(t - t0) * w[m];
+        if (dw != NULL) {
+            a2 += (uint64_t)t * dw[m];
         }
     }
     *c1 = t;
@@ -434,8 +299,8 @@ typedef struct {
             bin_t len[NC];   /* per cluster: length */
         } cl;                /* the clusters, until the costs (sample path: until the records) */
         struct {
-            uint32_t w[NCLS];  /* per group: eq. (10)'s weight D / length */
-            int64_t c[16];     /* c1, c2 of bearings b .. b + 7 */
+            uint32_t dw[NCLS]; /* per group: eq. (10)'s weight D / length less the next group's */
+            int64_t c[4];      /* c1, c2 of bearings b and b + 1 */
         } sp;                  /* the sample path, once its records are made */
         struct {
             curve_summary_t s1;
@@ -681,28 +546,32 @@ static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest
 #endif
 
 /* The sample path: for every bearing the partial sums S_m of the groups give eq. (9)'s cost
- * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at8, arrest_aoa_costs_all_sse2). */
+ * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at2, arrest_aoa_costs_all_sse2). */
 /* (not inlined: its frame and the band path's stay off the estimate's; docs/performance.md) */
 static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f,
                                       arrest_aoa_work_t *work)
 {
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
-    uint32_t *cls_w = f->u.sp.w; /* (the clusters' storage, once the records are made) */
+    uint32_t *cls_dw = f->u.sp.dw; /* (the clusters' storage, once the records are made) */
+#if AOA_SSE2
+    uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
+#endif
     uint32_t *rec = work->s.rec;
     uint32_t ncls = fast_records(f, rec, cls_len, cls_cnt);
-    /* records whose squares a uint32 holds: 0 < emax2 < 2^31 (|2 r'| <= 2 * 147 dB * 128,
-     * 0 < |g| < 2^15) */
-    uint32_t per = 0xFFFFFFFFu / ((uint32_t)f->emax2 | 1u);
     uint32_t m;
     uint32_t b;
     uint32_t nb;
     if (f->need2) {
         f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
         for (m = 0; m < ncls; m++) {
-            /* wden <= 2^31: the division in 32 bits, one instruction instead of a 64-bit
-             * library call */
-            cls_w[m] = (uint32_t)f->wden / cls_len[m];
+            /* the weights fall with the length, also when rounded down (wden <= 2^31: the
+             * division in 32 bits, one instruction instead of a 64-bit library call) */
+            uint32_t d = (uint32_t)f->wden;
+            cls_dw[m] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
+#if AOA_SSE2
+            cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
+#endif
         }
         /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
         f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
@@ -715,29 +584,26 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     }
 #endif
     for (b = 0; b < N; b += nb) {
-        /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b0 + j; the last pass
-         * of an N not a multiple of AOA_NB starts at N - AOA_NB and keeps the bearings from b */
+        /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b + j */
         int64_t *c = f->u.sp.c;
-        uint32_t b0 = b;
         uint32_t j;
         nb = 1;
         if (f->l1) {
-            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_w : NULL, ncls, &c[0],
+            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c[0],
                         &c[1]);
         } else {
-            b0 = b + AOA_NB <= N ? b : N - AOA_NB;
-            costs_at8(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? cls_w : NULL, ncls, per, c);
-            nb = b0 + AOA_NB - b;
+            costs_at2(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, c);
+            nb = b + 1 < N ? 2u : 1u;
         }
-        for (j = b - b0; j < b - b0 + nb; j++) {
+        for (j = 0; j < nb; j++) {
             if (f->need1) {
-                track_add(&f->t1, b0 + j, c[2 * j]);
+                track_add(&f->t1, b + j, c[2 * j]);
             }
             if (f->need2) {
-                track_add(&f->t2, b0 + j, c[2 * j + 1]);
+                track_add(&f->t2, b + j, c[2 * j + 1]);
             }
-            work->curve[b0 + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
-                                            : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
+            work->curve[b + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
+                                           : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
         }
     }
 }
