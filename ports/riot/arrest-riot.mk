@@ -38,6 +38,8 @@ ifneq (,$(filter native native32 native64,$(BOARD)))
   # between instances); the hello lets the dispatcher know a node that only listens.
   USEMODULE += socket_zep
   USEMODULE += socket_zep_hello
+  # the idle sleep without RIOT native's lost wake-up (modules/arrest_native_idle)
+  USEMODULE += arrest_native_idle
 endif
 ifeq (openmote-b,$(BOARD))
   # the OpenMote-B's default radio is the AT86RF215; the prototype's is the CC2538's own
