@@ -5,8 +5,8 @@
 #        real time against the RIOT native radio and beacon over socket_zep, inside a private
 #        network namespace (test/silriot/sil-riot.sh); ~26 s plus the native builds; output in
 #        $(O)/sil-riot/. Without RIOTBASE: skipped with a message. Not in make test: it needs an
-#        SDK checkout, runs in real time and is not reliable (the RIOT native beacon stalled in 4
-#        of 6 runs, docs/firmware.md).
+#        SDK checkout and runs in real time, so it fails on an overloaded machine (15 of 15 passed
+#        at load 1.6-4.6 once the native idle sleep stopped losing signals, docs/firmware.md).
 
 SIL_RIOT_BIN := $(O)/sil/arrest-sil-riot
 
