@@ -36,6 +36,7 @@ static long fill(csv_reader_t *r)
         ssize_t n = read(r->fd, r->data + r->in_end, CSV_READ_BUF - r->in_end);
         if (n > 0) {
             r->in_end += (size_t)n;
+            r->data[r->in_end] = '\0'; /* the sentinel (csv.h) */
             return (long)n;
         }
         if (n == 0) {
@@ -52,6 +53,7 @@ static long fill(csv_reader_t *r)
 int csv_open(csv_reader_t *r, const char *path)
 {
     memset(r, 0, offsetof(csv_reader_t, data));
+    r->data[0] = '\0'; /* the sentinel of an empty block */
     r->strict_eol = 1;
     r->at_start = 1;
     if (strcmp(path, "-") == 0) {
@@ -116,6 +118,7 @@ int csv_next_raw(csv_reader_t *r, const char **line, size_t *len)
                     r->in_base += r->in_pos;
                     r->in_pos = 0;
                     r->in_end = avail;
+                    r->data[r->in_end] = '\0'; /* the sentinel, if nothing more comes */
                 }
                 if (fill(r) != -1) {
                     continue;

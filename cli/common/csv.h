@@ -23,7 +23,9 @@
 #define CSV_MAX_FIELDS 64
 /** Size of the block read at once, bytes (at least CSV_MAX_LINE + 3). */
 #define CSV_READ_BUF (256 * 1024)
-/** Bytes after the block that may be read (never used) by word-wise field comparisons. */
+/** Bytes after the block that may be read (never used) by word-wise field comparisons. The first
+ * of them, data[in_end], is a NUL sentinel once anything was read: a scanner of the block's
+ * bytes that stops at a NUL stops before the end of the data read. */
 #define CSV_READ_SLACK 32
 
 typedef struct {

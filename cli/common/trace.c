@@ -71,6 +71,10 @@ static int map_header(trace_reader_t *t, FILE *warn, const char *prog)
         }
     }
     t->has_truth = t->c.td >= 0 || t->c.ta >= 0 || t->c.tv >= 0;
+    t->std = r->nfield == 10;
+    for (k = 0; k < 10; k++) {
+        t->std = t->std && *slot(&t->c, k) == k; /* the standard order, traces/FORMAT.md */
+    }
     memset(t->kind, K_OTHER, sizeof(t->kind));
     t->kind[CSV_MAX_FIELDS] = K_MANY;
     for (k = 0; k < 10; k++) {
@@ -209,7 +213,7 @@ static TRACE_INLINE int memo_hit(const trace_field_memo_t *m, const char *q, con
         return 0;
     }
     q += m->len;
-    return q == e || *q == ',';
+    return q == e || *q == ',' || *q == '\n' || *q == '\r'; /* the caller checks what ends it */
 }
 
 static inline void memo_keep(trace_field_memo_t *m, const char *f, const char *q, double v, long l)
@@ -244,29 +248,6 @@ static inline void memo_keep(trace_field_memo_t *m, const char *f, const char *q
     m->l = l;
 }
 
-/* an optional number field, compared with the row before first: 1 present, 0 empty, -1 not a
- * number the fast path takes */
-static TRACE_INLINE int opt_number(trace_field_memo_t *m, const char **qp, const char *e, double *v)
-{
-    const char *q = *qp;
-    const char *f = q;
-    if (memo_hit(m, q, e)) {
-        *v = m->v;
-        *qp = q + m->len;
-        return 1;
-    }
-    if (q == e || *q == ',') {
-        return 0;
-    }
-    q = scan_number(q, e, v);
-    if (q == NULL) {
-        return -1;
-    }
-    memo_keep(m, f, q, *v, 0);
-    *qp = q;
-    return 1;
-}
-
 /* The optional columns outside their ranges (traces/FORMAT.md): the first as an index into
  * range_names (its column in trace_cols_t), or -1. A turn outside [-180, 180) is not a rotation
  * the tracker can apply (reliability R5); ground truth beyond the tracker's own limits would
@@ -297,14 +278,338 @@ static int row_range(const trace_row_t *row)
     return -1;
 }
 
+/* 1 when the optional column of kind K accepts V: the ranges of row_range, obstacle 0 or 1 (K is
+ * a constant where this is inlined) */
+static TRACE_INLINE int opt_in_range(int k, double v)
+{
+    switch (k) {
+    case K_TURN:
+    case K_TA:
+        return v >= -180.0 && v < 180.0;
+    case K_VF:
+    case K_TV:
+        return fabs(v) <= ARREST_V_LIMIT_MPS;
+    case K_TD:
+        return v >= 0.0 && v <= ARREST_D_LIMIT_M;
+    default: /* K_OBSTACLE */
+        return v == 0.0 || v == 1.0;
+    }
+}
+
+/* The optional number field of kind K at q, compared with the row before first: *has 1 present,
+ * 0 empty; returns the field's end, or NULL when it is not a number the fast path takes or is out
+ * of its column's range. A value is kept for the next row only once it has passed the range
+ * check, so a repeated field needs none. */
+static TRACE_INLINE const char *opt_field_fast(trace_reader_t *t, int k, const char *q,
+                                               const char *e, double *v, int *has)
+{
+    trace_field_memo_t *m = &t->memo[k];
+    const char *f = q;
+    if (memo_hit(m, q, e)) {
+        *v = m->v;
+        *has = 1;
+        return q + m->len;
+    }
+    if (q == e || *q == ',') {
+        *has = 0;
+        return q;
+    }
+    q = scan_number(q, e, v);
+    if (q == NULL || !opt_in_range(k, *v)) {
+        return NULL;
+    }
+    memo_keep(m, f, q, *v, 0);
+    *has = 1;
+    return q;
+}
+
+/* the sweep id: the row before's text again, or an integer of at most 10 digits <= 2e9 */
+static TRACE_INLINE const char *sweep_fast(trace_reader_t *t, const char *q, const char *e,
+                                           trace_row_t *row)
+{
+    trace_field_memo_t *m = &t->memo[K_SWEEP];
+    const char *f = q;
+    uint64_t u;
+    if (memo_hit(m, q, e)) {
+        row->sweep = m->l;
+        return q + m->len;
+    }
+    q = scan_uint(q, 10, &u);
+    if (q == NULL || u > 2000000000u) {
+        return NULL;
+    }
+    row->sweep = (long)u;
+    memo_keep(m, f, q, 0.0, row->sweep);
+    return q;
+}
+
+/* after a field: the next one's start, or NULL at the end of the line or an unexpected byte */
+static TRACE_INLINE const char *next_field(const char *q)
+{
+    return q != NULL && *q == ',' ? q + 1 : NULL;
+}
+
+/* The field at q as a key of the text tables: its length up to the comma that ends it (1..7)
+ * and its bytes zero-padded in *key; 0 when no comma follows within 8 bytes or the field is
+ * empty. Reads 8 bytes from q. The bytes before the comma may run over the line's end: such a
+ * text is never kept (a kept text is a number up to its comma), so it never matches. */
+static TRACE_INLINE unsigned text_key(const char *q, uint64_t *key)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && defined(__GNUC__)
+    uint64_t w, x, z;
+    unsigned n;
+    memcpy(&w, q, sizeof(w));
+    x = w ^ 0x2C2C2C2C2C2C2C2Cull; /* commas become zero bytes */
+    /* the high bit of the lowest zero byte (higher flags may be false; the lowest is exact) */
+    z = (x - 0x0101010101010101ull) & ~x & 0x8080808080808080ull;
+    if (z == 0) {
+        return 0;
+    }
+    n = (unsigned)__builtin_ctzll(z) >> 3;
+    *key = w & ((1ull << (8u * n)) - 1u); /* n <= 7 */
+    return n;
+#else
+    (void)q;
+    *key = 0;
+    return 0; /* no tables: every field parsed */
+#endif
+}
+
+static TRACE_INLINE trace_text_memo_t *text_slot(trace_text_memo_t *tab, int bits, uint64_t key)
+{
+    return &tab[(key * 0x9E3779B97F4A7C15ull) >> (64 - bits)];
+}
+
+/* sin and cos of A degrees, as the sweep's circular mean of the true angle takes them */
+static void aoa_sincos(double a, double *s, double *c)
+{
+    double x = a * TRACE_PI / 180.0;
+    *s = sin(x);
+    *c = cos(x);
+}
+
+/* angle_deg, through the table of texts seen before: the value and its bin (row->bin1) */
+static TRACE_INLINE const char *angle_fast(trace_reader_t *t, const char *q, const char *e,
+                                           trace_row_t *row)
+{
+    uint64_t key = 0;
+    unsigned n = text_key(q, &key);
+    trace_text_memo_t *m = text_slot(t->angles, TRACE_ANGLE_BITS, key);
+    const char *end;
+    uint16_t bin;
+    if (n != 0 && m->len == n && m->w == key) {
+        row->angle_deg = m->v;
+        row->bin1 = m->bin1;
+        return q + n;
+    }
+    end = scan_number(q, e, &row->angle_deg);
+    if (n == 0 || end != q + n) {
+        return end; /* not kept; bin1 0: add_row bins it */
+    }
+    m->w = key;
+    m->len = n;
+    m->v = row->angle_deg;
+    m->bin1 = arrest_sweep_bin_of((arrest_real_t)row->angle_deg, &bin) == ARREST_OK ? bin + 1u : 0u;
+    row->bin1 = m->bin1;
+    return end;
+}
+
+/* rssi_dbm: [-]digits within the radio's range */
+static TRACE_INLINE const char *rssi_fast(const char *q, trace_row_t *row)
+{
+    uint64_t u;
+    int neg = *q == '-';
+    q = scan_uint(q + neg, 6, &u);
+    if (q == NULL) {
+        return NULL;
+    }
+    row->rssi_dbm = neg ? -(long)u : (long)u;
+    if (row->rssi_dbm < ARREST_RSSI_MIN_DBM || row->rssi_dbm > ARREST_RSSI_MAX_DBM) {
+        return NULL;
+    }
+    return q;
+}
+
+/* true_aoa_deg, through the table of texts seen before: the value, its sin and cos */
+static TRACE_INLINE const char *aoa_fast(trace_reader_t *t, const char *q, const char *e,
+                                         trace_row_t *row)
+{
+    uint64_t key = 0;
+    unsigned n;
+    trace_text_memo_t *m;
+    const char *end;
+    if (q == e || *q == ',') {
+        return q;
+    }
+    n = text_key(q, &key);
+    m = text_slot(t->aoas, TRACE_AOA_BITS, key);
+    if (n != 0 && m->len == n && m->w == key) {
+        row->true_aoa = m->v; /* kept only in range */
+        row->aoa_sin = m->s;
+        row->aoa_cos = m->c;
+        row->has_sincos = 1;
+        row->has_aoa = 1;
+        return q + n;
+    }
+    end = scan_number(q, e, &row->true_aoa);
+    if (end == NULL || !opt_in_range(K_TA, row->true_aoa)) {
+        return NULL;
+    }
+    row->has_aoa = 1;
+    if (n != 0 && end == q + n) {
+        m->w = key;
+        m->len = n;
+        m->v = row->true_aoa;
+        aoa_sincos(m->v, &m->s, &m->c);
+        row->aoa_sin = m->s;
+        row->aoa_cos = m->c;
+        row->has_sincos = 1;
+    }
+    return end;
+}
+
+/* v_f_mps, turn_deg, obstacle and true_d_m of the standard order: the row before's text again
+ * (one comparison of up to 32 bytes), or field by field, kept when all four pass */
+static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, const char *e,
+                                          trace_row_t *row, double *obstacle)
+{
+    trace_span_memo_t *m = &t->span;
+    const char *f = q;
+    uint64_t w[4];
+    size_t n;
+    int j;
+    memcpy(w, q, sizeof(w)); /* the read block has CSV_READ_SLACK bytes after it */
+    if (m->len != 0 &&
+        (((w[0] ^ m->w[0]) & m->mask[0]) | ((w[1] ^ m->w[1]) & m->mask[1]) |
+         ((w[2] ^ m->w[2]) & m->mask[2]) | ((w[3] ^ m->w[3]) & m->mask[3])) == 0 &&
+        q[m->len] == ',') {
+        row->vf = m->vf;
+        row->turn = m->turn;
+        *obstacle = m->obstacle;
+        row->true_d = m->td;
+        row->has_vf = m->has_vf;
+        row->has_turn = m->has_turn;
+        row->has_obstacle = m->has_obstacle;
+        row->has_d = m->has_d;
+        return q + m->len;
+    }
+    q = next_field(opt_field_fast(t, K_VF, q, e, &row->vf, &row->has_vf));
+    q = q ? next_field(opt_field_fast(t, K_TURN, q, e, &row->turn, &row->has_turn)) : NULL;
+    q = q ? next_field(opt_field_fast(t, K_OBSTACLE, q, e, obstacle, &row->has_obstacle)) : NULL;
+    q = q ? opt_field_fast(t, K_TD, q, e, &row->true_d, &row->has_d) : NULL;
+    n = q != NULL ? (size_t)(q - f) : 0;
+    m->len = n <= 32 ? n : 0;
+    if (m->len != 0) { /* the first n bytes from f (a text of numbers and commas, no line end) */
+        for (j = 0; j < 4; j++) {
+            size_t b = n > 8u * (size_t)j ? n - 8u * (size_t)j : 0;
+            m->mask[j] = b >= 8 ? ~0ull : (1ull << (8 * b)) - 1u;
+            m->w[j] = w[j] & m->mask[j];
+        }
+        m->vf = row->vf;
+        m->turn = row->turn;
+        m->obstacle = *obstacle;
+        m->td = row->true_d;
+        m->has_vf = row->has_vf;
+        m->has_turn = row->has_turn;
+        m->has_obstacle = row->has_obstacle;
+        m->has_d = row->has_d;
+    }
+    return q;
+}
+
+/* The fields of a row in the standard column order (traces/FORMAT.md, what the writers emit):
+ * straight-line code, no dispatch by column. Returns the end of the last field or NULL. */
+static TRACE_INLINE const char *std_fields(trace_reader_t *t, const char *q, const char *e,
+                                           trace_row_t *row, double *obstacle)
+{
+    q = next_field(scan_number(q, e, &row->t_s));
+    q = q ? next_field(sweep_fast(t, q, e, row)) : NULL;
+    q = q ? next_field(angle_fast(t, q, e, row)) : NULL;
+    q = q ? next_field(rssi_fast(q, row)) : NULL;
+    q = q ? next_field(span_fast(t, q, e, row, obstacle)) : NULL;
+    q = q ? next_field(aoa_fast(t, q, e, row)) : NULL;
+    return q ? opt_field_fast(t, K_TV, q, e, &row->true_vl, &row->has_vl) : NULL;
+}
+
+/* The fields of a row in any column order, by the kind of each; returns the end of the last
+ * field, or NULL when the row is not for the fast path. */
+static const char *any_fields(trace_reader_t *t, const char *q, const char *e, trace_row_t *row,
+                              double *obstacle)
+{
+    int i;
+    for (i = 0;; i++) {
+        switch (t->kind[i]) {
+        case K_OTHER:
+            while (q < e && *q != ',') {
+                if (*q == '\0') {
+                    return NULL;
+                }
+                q++;
+            }
+            break;
+        case K_T:
+            q = scan_number(q, e, &row->t_s);
+            break;
+        case K_ANGLE:
+            q = angle_fast(t, q, e, row);
+            break;
+        case K_SWEEP:
+            q = sweep_fast(t, q, e, row);
+            break;
+        case K_RSSI:
+            q = rssi_fast(q, row);
+            break;
+        case K_TA:
+            q = aoa_fast(t, q, e, row);
+            break;
+        case K_VF:
+            q = opt_field_fast(t, K_VF, q, e, &row->vf, &row->has_vf);
+            break;
+        case K_TURN:
+            q = opt_field_fast(t, K_TURN, q, e, &row->turn, &row->has_turn);
+            break;
+        case K_OBSTACLE:
+            q = opt_field_fast(t, K_OBSTACLE, q, e, obstacle, &row->has_obstacle);
+            break;
+        case K_TD:
+            q = opt_field_fast(t, K_TD, q, e, &row->true_d, &row->has_d);
+            break;
+        case K_TV:
+            q = opt_field_fast(t, K_TV, q, e, &row->true_vl, &row->has_vl);
+            break;
+        default: /* K_MANY: a field after the most a row may have */
+            return NULL;
+        }
+        if (q == NULL || *q != ',') {
+            break; /* the end of the line, or something a field cannot end with */
+        }
+        q++;
+    }
+    return i < t->c.max_index ? NULL : q;
+}
+
+/* The checks of a parsed row across fields and rows; 1 accepts it (the reader's state updated) */
+static TRACE_INLINE int row_accept(trace_reader_t *t, trace_row_t *row, double obstacle)
+{
+    if (row->angle_deg < -180.0 || row->angle_deg >= 180.0 || row->t_s < t->prev_t ||
+        row->sweep < t->prev_sweep) {
+        return 0;
+    }
+    row->obstacle = row->has_obstacle && obstacle == 1.0;
+    t->rows++;
+    t->prev_t = row->t_s;
+    t->prev_sweep = row->sweep;
+    return 1;
+}
+
 /* Returns 1 with *row and the reader's state what the general path would have made of the line;
- * 0 (nothing changed but *row) when the general path must read it. */
+ * 0 (nothing changed but *row and the kept fields, which are exact) when the general path must
+ * read it. */
 static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row)
 {
     const char *e = p + n - 1; /* the '\n' */
-    const char *q = p;
+    const char *q;
     double obstacle = 0.0;
-    int i;
     if (n < 2 || *e != '\n' || t->r.at_start) {
         return 0; /* no end of line (last line, overlong), empty line, first line */
     }
@@ -314,116 +619,37 @@ static int fast_row(trace_reader_t *t, const char *p, size_t n, trace_row_t *row
     if (e == p || (size_t)(e - p) > CSV_MAX_LINE || *p == ' ' || *p == '\t' || *p == '#') {
         return 0; /* blank, overlong, comment, or a first field to trim */
     }
-    for (i = 0;; i++) {
-        int h;
-        switch (t->kind[i]) {
-        case K_OTHER:
-            while (q < e && *q != ',') {
-                if (*q == '\0') {
-                    return 0;
-                }
-                q++;
-            }
-            break;
-        case K_T:
-            q = scan_number(q, e, &row->t_s);
-            if (q == NULL) {
-                return 0;
-            }
-            break;
-        case K_ANGLE:
-            q = scan_number(q, e, &row->angle_deg);
-            if (q == NULL) {
-                return 0;
-            }
-            break;
-        case K_SWEEP: {
-            trace_field_memo_t *m = &t->memo[K_SWEEP];
-            if (memo_hit(m, q, e)) {
-                row->sweep = m->l;
-                q += m->len;
-            } else {
-                const char *f = q;
-                uint64_t u;
-                q = scan_uint(q, 10, &u);
-                if (q == NULL || u > 2000000000u) {
-                    return 0;
-                }
-                row->sweep = (long)u;
-                memo_keep(m, f, q, 0.0, row->sweep);
-            }
-            break;
-        }
-        case K_RSSI: {
-            uint64_t u;
-            int neg = *q == '-';
-            q = scan_uint(q + neg, 6, &u);
-            if (q == NULL) {
-                return 0;
-            }
-            row->rssi_dbm = neg ? -(long)u : (long)u;
-            if (row->rssi_dbm < ARREST_RSSI_MIN_DBM || row->rssi_dbm > ARREST_RSSI_MAX_DBM) {
-                return 0;
-            }
-            break;
-        }
-        case K_TA:
-            if (q != e && *q != ',') {
-                q = scan_number(q, e, &row->true_aoa);
-                if (q == NULL) {
-                    return 0;
-                }
-                row->has_aoa = 1;
-            }
-            break;
-        case K_VF:
-            if ((h = opt_number(&t->memo[K_VF], &q, e, &row->vf)) < 0) {
-                return 0;
-            }
-            row->has_vf = h;
-            break;
-        case K_TURN:
-            if ((h = opt_number(&t->memo[K_TURN], &q, e, &row->turn)) < 0) {
-                return 0;
-            }
-            row->has_turn = h;
-            break;
-        case K_OBSTACLE:
-            if ((h = opt_number(&t->memo[K_OBSTACLE], &q, e, &obstacle)) < 0) {
-                return 0;
-            }
-            row->has_obstacle = h;
-            break;
-        case K_TD:
-            if ((h = opt_number(&t->memo[K_TD], &q, e, &row->true_d)) < 0) {
-                return 0;
-            }
-            row->has_d = h;
-            break;
-        case K_TV:
-            if ((h = opt_number(&t->memo[K_TV], &q, e, &row->true_vl)) < 0) {
-                return 0;
-            }
-            row->has_vl = h;
-            break;
-        default: /* K_MANY: a field after the most a row may have */
-            return 0;
-        }
-        if (*q != ',') {
-            break; /* the end of the line, or something a field cannot end with */
-        }
-        q++;
-    }
-    if (q != e || i < t->c.max_index || row->angle_deg < -180.0 || row->angle_deg >= 180.0 ||
-        row->t_s < t->prev_t || row->sweep < t->prev_sweep ||
-        (row->has_obstacle && obstacle != 0.0 && obstacle != 1.0) || row_range(row) >= 0) {
+    q = t->std ? std_fields(t, p, e, row, &obstacle) : any_fields(t, p, e, row, &obstacle);
+    return q == e && row_accept(t, row, obstacle);
+}
+
+/* fast_row for the standard column order, straight from the read block: the line's end is where
+ * the last field ends (no search for it first). The scanners stop at the sentinel byte after the
+ * block's data (csv.h) at the latest. Returns the line's length with its end of line, which the
+ * caller consumes, or 0 (nothing consumed; *row and the kept fields as for fast_row). */
+static size_t std_line(trace_reader_t *t, trace_row_t *row)
+{
+    csv_reader_t *r = &t->r;
+    const char *p = r->data + r->in_pos;
+    const char *end = r->data + r->in_end; /* the sentinel, never a field's byte */
+    const char *q;
+    double obstacle = 0.0;
+    size_t n;
+    if (p == end) {
         return 0;
     }
-    row->obstacle = row->has_obstacle && obstacle == 1.0;
-    t->rows++;
-    t->prev_t = row->t_s;
-    t->prev_sweep = row->sweep;
-    return 1;
+    q = std_fields(t, p, end, row, &obstacle);
+    if (q == NULL || (size_t)(q - p) > CSV_MAX_LINE) {
+        return 0;
+    }
+    if (*q == '\n') {
+        n = (size_t)(q - p) + 1;
+    } else if (*q == '\r' && q[1] == '\n') {
+        n = (size_t)(q - p) + 2;
+    } else {
+        return 0; /* the sentinel (a line over the block's end), or a byte no field ends with */
+    }
+    return row_accept(t, row, obstacle) ? n : 0;
 }
 
 /* csv_fail for the first optional column out of range (row_range), else 1. */
@@ -450,6 +676,15 @@ int trace_next_row(trace_reader_t *t, trace_row_t *row)
     double v;
     static const trace_row_t zero_row;
     *row = zero_row; /* (memset here is a slow `rep stos` on x86) */
+    if (t->std && !r->at_start) {
+        size_t n = std_line(t, row);
+        if (n != 0) {
+            r->in_pos += n; /* what csv_next_raw would have returned */
+            r->line++;
+            return 1;
+        }
+        *row = zero_row;
+    }
     for (;;) {
         const char *line;
         size_t n;
@@ -539,7 +774,9 @@ static int add_row(trace_reader_t *t, trace_sweep_t *s, const trace_row_t *row)
     }
     s->rows++;
     s->t_last = row->t_s;
-    e = arrest_sweep_add(&s->sw, (arrest_real_t)row->angle_deg, (int16_t)row->rssi_dbm);
+    /* arrest_sweep_add is arrest_sweep_bin_of, then arrest_sweep_add_bin */
+    e = row->bin1 != 0 ? arrest_sweep_add_bin(&s->sw, (uint16_t)(row->bin1 - 1u), (int16_t)row->rssi_dbm)
+                       : arrest_sweep_add(&s->sw, (arrest_real_t)row->angle_deg, (int16_t)row->rssi_dbm);
     if (e != ARREST_OK) {
         return csv_fail(&t->r, "sample refused: %s", arrest_strerror(e));
     }
@@ -548,8 +785,12 @@ static int add_row(trace_reader_t *t, trace_sweep_t *s, const trace_row_t *row)
         s->n_d++;
     }
     if (row->has_aoa) {
-        s->sum_s += sin(row->true_aoa * TRACE_PI / 180.0);
-        s->sum_c += cos(row->true_aoa * TRACE_PI / 180.0);
+        double sn = row->aoa_sin, cs = row->aoa_cos;
+        if (!row->has_sincos) {
+            aoa_sincos(row->true_aoa, &sn, &cs);
+        }
+        s->sum_s += sn;
+        s->sum_c += cs;
         s->n_a++;
     }
     if (row->has_vl) {

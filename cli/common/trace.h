@@ -28,6 +28,9 @@ typedef struct {
     int has_vf, has_turn, has_obstacle, has_d, has_aoa, has_vl;
     double vf, turn, true_d, true_aoa, true_vl;
     int obstacle;
+    unsigned bin1;          /* the bin of angle_deg plus 1 when known (trace.c); 0 not known */
+    int has_sincos;         /* aoa_sin, aoa_cos hold sin and cos of true_aoa (trace.c) */
+    double aoa_sin, aoa_cos;
 } trace_row_t;
 
 /** One sweep: the binned samples, the per-sweep columns of its first row, the mean truth. */
@@ -52,13 +55,40 @@ typedef struct {
     long l;
 } trace_field_memo_t;
 
+/** A field's text seen on an earlier row and what it gave (trace.c): angle_deg and true_aoa_deg
+ * take a few values again and again, though rarely the row before's. */
+typedef struct {
+    uint64_t w;       /* the text, zero-padded */
+    uint32_t len;     /* 1..7; 0: nothing kept */
+    uint32_t bin1;    /* angle_deg: the bin plus 1, 0 when the library refuses the angle */
+    double v;
+    double s, c;      /* true_aoa_deg: sin and cos of v degrees */
+} trace_text_memo_t;
+
+/** The fields from v_f_mps to true_d_m of the standard column order, as last parsed (trace.c). */
+typedef struct {
+    uint64_t w[4];    /* the bytes, commas included, zero-padded */
+    uint64_t mask[4];
+    size_t len;       /* 1..32; 0: nothing kept */
+    double vf, turn, obstacle, td;
+    int has_vf, has_turn, has_obstacle, has_d;
+} trace_span_memo_t;
+
+/** Entries of the angle_deg and true_aoa_deg memo tables: 2^bits each. */
+#define TRACE_ANGLE_BITS 9
+#define TRACE_AOA_BITS 11
+
 typedef struct {
     trace_cols_t c;
     trace_field_memo_t memo[11];        /* by kind of field (trace.c) */
     unsigned char kind[CSV_MAX_FIELDS + 1]; /* what field i of a row is (trace.c), from the header */
+    trace_span_memo_t span;
+    trace_text_memo_t angles[1u << TRACE_ANGLE_BITS]; /* direct-mapped by a hash of the text */
+    trace_text_memo_t aoas[1u << TRACE_AOA_BITS];
     double prev_t;
     long prev_sweep;
     int has_truth;          /* any of true_d_m, true_aoa_deg, true_v_l_mps */
+    int std;                /* the header is the ten columns in the order of traces/FORMAT.md */
     unsigned long rows;     /* data rows read */
     trace_row_t pending;    /* first row of the next sweep, read ahead */
     int have_pending;
