@@ -88,6 +88,7 @@ include mk/recscan.mk
 include mk/install.mk
 include mk/opts.mk
 include mk/emufast.mk
+include mk/replay.mk
 include mk/tests.mk
 include mk/help.mk
 

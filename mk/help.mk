@@ -31,6 +31,7 @@ help:
 	'  check-gains-tables   the committed gain tables are what arrest-gains writes' \
 	'  check-hdlc-vectors   the committed HDLC vectors are what their generator writes' \
 	'  test-cli, test-traces, test-csv-parse, test-replay-double   arrest-replay end to end' \
+	'  test-trace-parse     trace reader: fast path against general path, strtod' \
 	'  test-gains, test-synth, test-emulate, test-record, test-pattern   each tool end to end' \
 	'  test-publish, test-publish-nomw, test-ros2, test-fastdds, test-security, test-lcm-hostile' \
 	'                       publishing, in a private network namespace' \

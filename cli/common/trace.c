@@ -481,8 +481,8 @@ static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, cons
     memcpy(w, q, sizeof(w)); /* the read block has CSV_READ_SLACK bytes after it */
     if (m->len != 0 &&
         (((w[0] ^ m->w[0]) & m->mask[0]) | ((w[1] ^ m->w[1]) & m->mask[1]) |
-         ((w[2] ^ m->w[2]) & m->mask[2]) | ((w[3] ^ m->w[3]) & m->mask[3])) == 0 &&
-        q[m->len] == ',') {
+         ((w[2] ^ m->w[2]) & m->mask[2]) | ((w[3] ^ m->w[3]) & m->mask[3])) == 0) {
+        /* (the caller checks that a comma follows: a longer true_d_m goes the general way) */
         row->vf = m->vf;
         row->turn = m->turn;
         *obstacle = m->obstacle;
@@ -676,7 +676,7 @@ int trace_next_row(trace_reader_t *t, trace_row_t *row)
     double v;
     static const trace_row_t zero_row;
     *row = zero_row; /* (memset here is a slow `rep stos` on x86) */
-    if (t->std && !r->at_start) {
+    if (t->std && !r->at_start && !t->general_only) {
         size_t n = std_line(t, row);
         if (n != 0) {
             r->in_pos += n; /* what csv_next_raw would have returned */
@@ -692,7 +692,7 @@ int trace_next_row(trace_reader_t *t, trace_row_t *row)
         if (rc <= 0) {
             return rc;
         }
-        if (fast_row(t, line, n, row)) {
+        if (!t->general_only && fast_row(t, line, n, row)) {
             return 1;
         }
         rc = csv_cook(r, line, n);

@@ -89,6 +89,7 @@ typedef struct {
     long prev_sweep;
     int has_truth;          /* any of true_d_m, true_aoa_deg, true_v_l_mps */
     int std;                /* the header is the ten columns in the order of traces/FORMAT.md */
+    int general_only;       /* tests: 1 reads every line by the general path (set after open) */
     unsigned long rows;     /* data rows read */
     trace_row_t pending;    /* first row of the next sweep, read ahead */
     int have_pending;

@@ -6,7 +6,9 @@
  * message; every sweep holds between 1 and its row count of samples, the bins' counts add up to
  * n_samples, sweep ids strictly increase and times do not go backwards; the truth means are NaN
  * or finite; the tracker accepts every sweep the reader returns (or refuses a non-finite speed)
- * and its result is finite with a speed command in [0, v_F^max].
+ * and its result is finite with a speed command in [0, v_F^max]. The same input read again with
+ * every line through the reader's general path (general_only) gives the same sweeps bit for bit
+ * and the same end (the same message): the fast path is an exact shortcut.
  */
 #include <math.h>
 
@@ -14,6 +16,23 @@
 #include "trace.h"
 
 static arrest_pattern_t pattern;
+static trace_reader_t tg; /* the general path's reader */
+static trace_sweep_t sg;
+
+/* the sweep of the general path equals the fast path's (a fresh memset in add_row: no padding) */
+static int same_sweep(const trace_sweep_t *a, const trace_sweep_t *b)
+{
+    return a->id == b->id && a->rows == b->rows && memcmp(&a->sw, &b->sw, sizeof(a->sw)) == 0 &&
+           memcmp(&a->t_first, &b->t_first, sizeof(double)) == 0 &&
+           memcmp(&a->t_last, &b->t_last, sizeof(double)) == 0 && a->has_vf == b->has_vf &&
+           a->has_turn == b->has_turn && memcmp(&a->vf, &b->vf, sizeof(double)) == 0 &&
+           memcmp(&a->turn, &b->turn, sizeof(double)) == 0 && a->obstacle == b->obstacle &&
+           memcmp(&a->sum_d, &b->sum_d, sizeof(double)) == 0 &&
+           memcmp(&a->sum_s, &b->sum_s, sizeof(double)) == 0 &&
+           memcmp(&a->sum_c, &b->sum_c, sizeof(double)) == 0 &&
+           memcmp(&a->sum_v, &b->sum_v, sizeof(double)) == 0 && a->n_d == b->n_d &&
+           a->n_a == b->n_a && a->n_v == b->n_v;
+}
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
@@ -53,6 +72,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     }
     FUZZ_CHECK(tr.c.t >= 0 && tr.c.sweep >= 0 && tr.c.angle >= 0 && tr.c.rssi >= 0);
+    FUZZ_CHECK(trace_open(&tg, path, NULL, "fuzz_trace") == 0);
+    tg.general_only = 1;
     FUZZ_CHECK(arrest_tracker_config_default(&cfg, ARREST_STRATEGY_PRAGMATIC) == ARREST_OK);
     FUZZ_CHECK(arrest_tracker_init(&trk, &cfg, &pattern) == ARREST_OK);
     while ((rc = trace_next_sweep(&tr, &sw)) == 1) {
@@ -60,6 +81,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         arrest_tracker_result_t res;
         arrest_err_t e;
         double t;
+        FUZZ_CHECK(trace_next_sweep(&tg, &sg) == 1 && same_sweep(&sw, &sg));
         FUZZ_CHECK(sw.rows >= 1);
         FUZZ_CHECK(sw.id > prev_id);
         FUZZ_CHECK(sw.t_first >= prev_t && sw.t_last >= sw.t_first);
@@ -96,6 +118,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check_result(&trk, &res);
     }
     FUZZ_CHECK(rc == 0 || rc == -1);
+    FUZZ_CHECK(trace_next_sweep(&tg, &sg) == rc && tg.r.line == tr.r.line);
+    FUZZ_CHECK(rc == 0 || strcmp(tg.r.err, tr.r.err) == 0);
+    trace_close(&tg);
     if (rc < 0) {
         FUZZ_CHECK(strncmp(tr.r.err, path, strlen(path)) == 0);
         FUZZ_CHECK(tr.r.err[strlen(path)] == ':');
