@@ -225,6 +225,39 @@ fail:
     return -1;
 }
 
+/* The largest k < n - 1 with a[k] <= x, for a[0] <= x < a[n - 1] (a strictly increasing): the
+ * answer is unique, so it does not depend on how it is found. First the guess of an even grid
+ * (the built-in model's 1 degree), checked and moved by at most two points; bisection on the
+ * rest when the grid is uneven. */
+static size_t pattern_segment(const double *a, size_t n, double x)
+{
+    double g = (x - a[0]) / (a[n - 1] - a[0]) * (double)(n - 1);
+    size_t lo = 0;
+    size_t hi = n - 1;
+    if (g >= 0.0 && g < (double)(n - 1)) {
+        size_t k = (size_t)g;
+        int moves;
+        for (moves = 0; moves < 2 && k + 1 < n - 1 && a[k + 1] <= x; moves++) {
+            k++;
+        }
+        for (moves = 0; moves < 2 && k > 0 && a[k] > x; moves++) {
+            k--;
+        }
+        if (a[k] <= x && (k + 1 == n - 1 || a[k + 1] > x)) {
+            return k;
+        }
+    }
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (a[mid] <= x) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return lo;
+}
+
 double synth_pattern_gain(const synth_pattern_t *p, double offset_deg)
 {
     double x = synth_wrap_deg(offset_deg);
@@ -244,17 +277,7 @@ double synth_pattern_gain(const synth_pattern_t *p, double offset_deg)
             x += 360.0;
         }
     } else {
-        /* largest k with a[k] <= x, k < n - 1 */
-        size_t lo = 0;
-        size_t hi = n - 1;
-        while (hi - lo > 1) {
-            size_t mid = lo + (hi - lo) / 2;
-            if (a[mid] <= x) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        size_t lo = pattern_segment(a, n, x);
         x0 = a[lo];
         y0 = p->gain_db[lo];
         x1 = a[lo + 1];
