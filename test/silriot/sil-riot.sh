@@ -47,6 +47,14 @@ EOS
 rc=0
 timeout $((SECONDS_RUN + 30)) unshare -rn sh "$OUT/run.sh" || rc=$?
 cat "$OUT/result.json"
+# The beacon reports once a second until it is stopped: fewer reports than the run's seconds
+# (less 3 for its start 0.6 s after the controller's and the first second) mean it stopped
+# sending on its way, also after the controller's last decision.
+reports=$(grep -c '^arrest_beacon: sent' "$OUT/beacon.log" || true)
+if [ "$reports" -lt $((SECONDS_RUN - 3)) ]; then
+    echo "sil-riot: $OUT/beacon.log: $reports reports in $SECONDS_RUN s: the beacon stopped" >&2
+    [ $rc -ne 0 ] || rc=1
+fi
 [ $rc -eq 0 ] && echo "sil-riot: passed (output in $OUT)" >&2 ||
     echo "sil-riot: FAILED (exit $rc; output in $OUT)" >&2
 exit $rc
