@@ -174,6 +174,7 @@ static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
         t1 += (int64_t)e1_ * e1_;                                  \
     } while (0)
 
+#if !(defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__))
 static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
                                    const uint32_t *dw, uint32_t ncls, int64_t c[4])
 {
@@ -214,7 +215,137 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
     c[0] = t0;
     c[2] = t1;
 }
+#endif
 #undef AOA_STEP2
+
+#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
+/* The same costs for four bearings b .. b + 3 a pass, on ARMv7-M in assembly (the compiler keeps
+ * part of the state on the stack): the four 64-bit running sums T of eq. (9) in eight registers
+ * (one multiply-accumulate per record and bearing, as costs_at2), the groups walked inside the
+ * loop (their counts, weights and the costs through memory operands), and eq. (10)'s
+ * c2 += dw[m] T_m as one 32 x 32 + 64 multiply-accumulate plus one multiply per bearing and group
+ * (T dw modulo 2^64). Every register holds a value of the loop: the per-group work of two bearings
+ * is shared by four. ncls >= 1; c[2 j], c[2 j + 1]: c1, c2 of bearing b + j. */
+#define AOA_NB 4
+static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
+                                   const uint32_t *dw, uint32_t ncls, int64_t c[8])
+{
+    const uint32_t *p = rec;
+    const uint16_t *cntp = cnt;
+    const uint32_t *dwp = dw;
+    uint32_t left = ncls;
+    int64_t *cp = c;
+    uint32_t t0l;
+    uint32_t t0h;
+    uint32_t t1l;
+    uint32_t t1h;
+    uint32_t t2l;
+    uint32_t t2h;
+    uint32_t t3l;
+    uint32_t t3h;
+    uint32_t r_;
+    uint32_t q_;
+    uint32_t e_;
+    uint32_t end_;
+    c[1] = 0;
+    c[3] = 0;
+    c[5] = 0;
+    c[7] = 0;
+    /* volatile: its results are the stores to c, which the outputs do not show */
+    __asm__ volatile(
+        "mov %[t0l], #0\n\t"
+        "mov %[t0h], %[t0l]\n\t"
+        "mov %[t1l], %[t0l]\n\t"
+        "mov %[t1h], %[t0l]\n\t"
+        "mov %[t2l], %[t0l]\n\t"
+        "mov %[t2h], %[t0l]\n\t"
+        "mov %[t3l], %[t0l]\n\t"
+        "mov %[t3h], %[t0l]\n\t"
+        "1:\n\t"
+        "ldr %[q], %[cntp]\n\t"
+        "ldrh %[r], [%[q]], #2\n\t"
+        "str %[q], %[cntp]\n\t"
+        "add %[end], %[p], %[r], lsl #2\n\t"
+        "tst %[r], #1\n\t"
+        "bne 3f\n\t"
+        "2:\n\t"
+        "ldr %[r], [%[p]], #4\n\t"
+        "uxth %[q], %[r]\n\t"
+        "add %[q], %[g], %[q], lsl #1\n\t"
+        "ldrsh %[e], [%[q]]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t0l], %[t0h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #2]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t1l], %[t1h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #4]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t2l], %[t2h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #6]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t3l], %[t3h], %[e], %[e]\n\t"
+        "3:\n\t"
+        "ldr %[r], [%[p]], #4\n\t"
+        "uxth %[q], %[r]\n\t"
+        "add %[q], %[g], %[q], lsl #1\n\t"
+        "ldrsh %[e], [%[q]]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t0l], %[t0h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #2]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t1l], %[t1h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #4]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t2l], %[t2h], %[e], %[e]\n\t"
+        "ldrsh %[e], [%[q], #6]\n\t"
+        "add %[e], %[e], %[r], lsr #15\n\t"
+        "smlal %[t3l], %[t3h], %[e], %[e]\n\t"
+        "cmp %[p], %[end]\n\t"
+        "bne 2b\n\t"
+        "ldr %[q], %[dwp]\n\t"
+        "cmp %[q], #0\n\t"
+        "beq 4f\n\t"
+        "ldr %[e], [%[q]], #4\n\t"
+        "str %[q], %[dwp]\n\t"
+        "ldr %[q], %[cp]\n\t"
+        "ldrd %[r], %[end], [%[q], #8]\n\t"
+        "umlal %[r], %[end], %[t0l], %[e]\n\t"
+        "mla %[end], %[t0h], %[e], %[end]\n\t"
+        "strd %[r], %[end], [%[q], #8]\n\t"
+        "ldrd %[r], %[end], [%[q], #24]\n\t"
+        "umlal %[r], %[end], %[t1l], %[e]\n\t"
+        "mla %[end], %[t1h], %[e], %[end]\n\t"
+        "strd %[r], %[end], [%[q], #24]\n\t"
+        "ldrd %[r], %[end], [%[q], #40]\n\t"
+        "umlal %[r], %[end], %[t2l], %[e]\n\t"
+        "mla %[end], %[t2h], %[e], %[end]\n\t"
+        "strd %[r], %[end], [%[q], #40]\n\t"
+        "ldrd %[r], %[end], [%[q], #56]\n\t"
+        "umlal %[r], %[end], %[t3l], %[e]\n\t"
+        "mla %[end], %[t3h], %[e], %[end]\n\t"
+        "strd %[r], %[end], [%[q], #56]\n\t"
+        "4:\n\t"
+        "ldr %[r], %[left]\n\t"
+        "subs %[r], %[r], #1\n\t"
+        "str %[r], %[left]\n\t"
+        "bne 1b\n\t"
+        "ldr %[q], %[cp]\n\t"
+        "strd %[t0l], %[t0h], [%[q], #0]\n\t"
+        "strd %[t1l], %[t1h], [%[q], #16]\n\t"
+        "strd %[t2l], %[t2h], [%[q], #32]\n\t"
+        "strd %[t3l], %[t3h], [%[q], #48]"
+        : [p] "+r"(p), [t0l] "=&r"(t0l), [t0h] "=&r"(t0h), [t1l] "=&r"(t1l), [t1h] "=&r"(t1h),
+          [t2l] "=&r"(t2l), [t2h] "=&r"(t2h), [t3l] "=&r"(t3l), [t3h] "=&r"(t3h),
+          [r] "=&r"(r_), [q] "=&r"(q_), [e] "=&r"(e_), [end] "=&r"(end_), [cntp] "+m"(cntp),
+          [dwp] "+m"(dwp), [left] "+m"(left)
+        : [g] "r"(g0), [cp] "m"(cp)
+        : "cc", "memory");
+}
+#define AOA_COSTS(g, rec, cnt, dw, ncls, c) costs_at4(g, rec, cnt, dw, ncls, c)
+#else
+#define AOA_NB 2
+#define AOA_COSTS(g, rec, cnt, dw, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
+#endif
 
 #define AOA_STEP(TERM)                                            \
     do {                                                          \
@@ -300,7 +431,7 @@ typedef struct {
         } cl;                /* the clusters, until the costs (sample path: until the records) */
         struct {
             uint32_t dw[NCLS]; /* per group: eq. (10)'s weight D / length less the next group's */
-            int64_t c[4];      /* c1, c2 of bearings b and b + 1 */
+            int64_t c[8];      /* c1, c2 of bearings b .. b + 3 */
         } sp;                  /* the sample path, once its records are made */
         struct {
             curve_summary_t s1;
@@ -584,26 +715,29 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     }
 #endif
     for (b = 0; b < N; b += nb) {
-        /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b + j */
+        /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b0 + j; the last pass
+         * of an N not a multiple of AOA_NB starts at N - AOA_NB and keeps the bearings from b */
         int64_t *c = f->u.sp.c;
+        uint32_t b0 = b;
         uint32_t j;
         nb = 1;
         if (f->l1) {
             costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c[0],
                         &c[1]);
         } else {
-            costs_at2(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, c);
-            nb = b + 1 < N ? 2u : 1u;
+            b0 = b + AOA_NB <= N ? b : N - AOA_NB;
+            AOA_COSTS(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, c);
+            nb = b0 + AOA_NB - b;
         }
-        for (j = 0; j < nb; j++) {
+        for (j = b - b0; j < b - b0 + nb; j++) {
             if (f->need1) {
-                track_add(&f->t1, b + j, c[2 * j]);
+                track_add(&f->t1, b0 + j, c[2 * j]);
             }
             if (f->need2) {
-                track_add(&f->t2, b + j, c[2 * j + 1]);
+                track_add(&f->t2, b0 + j, c[2 * j + 1]);
             }
-            work->curve[b + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
-                                           : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
+            work->curve[b0 + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
+                                            : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
         }
     }
 }

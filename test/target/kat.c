@@ -345,6 +345,104 @@ static void synth(arrest_sweep_t *sw, const arrest_pattern_t *pat, arrest_real_t
     }
 }
 
+/* The sample path of the fast AoA (sweeps with gaps, many cluster lengths), which the Cortex-M3
+ * runs through its own assembly loop: 16 sweeps of random clusters (1..13 bins on, 1..20 off),
+ * some spanning the whole RSSI range (samples at -126 dBm and one at +19), some with up to three
+ * samples a bin, the weighted and the cluster method; per sweep both curves' bins (exact) and the
+ * reported minimum cost. */
+static const char *const aoas_basic[16] = {
+    "aoas.basic.00",
+    "aoas.basic.01",
+    "aoas.basic.02",
+    "aoas.basic.03",
+    "aoas.basic.04",
+    "aoas.basic.05",
+    "aoas.basic.06",
+    "aoas.basic.07",
+    "aoas.basic.08",
+    "aoas.basic.09",
+    "aoas.basic.10",
+    "aoas.basic.11",
+    "aoas.basic.12",
+    "aoas.basic.13",
+    "aoas.basic.14",
+    "aoas.basic.15",
+};
+static const char *const aoas_cluster[16] = {
+    "aoas.cluster.00",
+    "aoas.cluster.01",
+    "aoas.cluster.02",
+    "aoas.cluster.03",
+    "aoas.cluster.04",
+    "aoas.cluster.05",
+    "aoas.cluster.06",
+    "aoas.cluster.07",
+    "aoas.cluster.08",
+    "aoas.cluster.09",
+    "aoas.cluster.10",
+    "aoas.cluster.11",
+    "aoas.cluster.12",
+    "aoas.cluster.13",
+    "aoas.cluster.14",
+    "aoas.cluster.15",
+};
+static const char *const aoas_cmin[16] = {
+    "aoas.cmin.00",
+    "aoas.cmin.01",
+    "aoas.cmin.02",
+    "aoas.cmin.03",
+    "aoas.cmin.04",
+    "aoas.cmin.05",
+    "aoas.cmin.06",
+    "aoas.cmin.07",
+    "aoas.cmin.08",
+    "aoas.cmin.09",
+    "aoas.cmin.10",
+    "aoas.cmin.11",
+    "aoas.cmin.12",
+    "aoas.cmin.13",
+    "aoas.cmin.14",
+    "aoas.cmin.15",
+};
+
+static void kat_aoa_samples(kat_sink_t *s, const arrest_pattern_t *pat)
+{
+    static arrest_sweep_t sw;
+    static arrest_aoa_work_t work;
+    arrest_rng_t rng;
+    uint32_t n;
+    for (n = 0; n < 16u; n++) {
+        arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
+        arrest_aoa_result_t res;
+        arrest_real_t beta = (arrest_real_t)(int32_t)(n * 47u % 360u) - ARREST_R(180.0);
+        uint32_t k = 0;
+        arrest_rng_seed(&rng, 100u + n);
+        (void)arrest_sweep_init(&sw);
+        while (k < ARREST_SWEEP_BINS) {
+            uint32_t on = 1u + arrest_rng_next(&rng) % 13u;
+            uint32_t off = 1u + arrest_rng_next(&rng) % 20u;
+            for (; on > 0 && k < ARREST_SWEEP_BINS; on--, k++) {
+                arrest_real_t g = arrest_pattern_gain(pat, beta - arrest_sweep_bin_angle(k));
+                uint32_t reps = n % 4u == 2u ? 1u + arrest_rng_next(&rng) % 3u : 1u;
+                for (; reps > 0; reps--) {
+                    int32_t v = (int32_t)(g - ARREST_R(50.0)) +
+                                (int32_t)(arrest_rng_next(&rng) % 5u) - 2;
+                    if (n % 4u == 1u) {
+                        v = k == 40u ? 19 : -126 + (int32_t)(arrest_rng_next(&rng) % 3u);
+                    }
+                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
+                }
+            }
+            k += off;
+        }
+        cfg.method = n % 4u == 3u ? ARREST_AOA_CLUSTER : ARREST_AOA_WEIGHTED;
+        (void)arrest_aoa_estimate_ws(&sw, pat, &cfg, &work, &res);
+        s->i(s, aoas_basic[n], (int32_t)(res.basic_deg * ARREST_R(10.0)));
+        s->i(s, aoas_cluster[n], (int32_t)(res.cluster_deg * ARREST_R(10.0)));
+        s->r(s, aoas_cmin[n], R(res.cost_min));
+    }
+}
+
 static void kat_aoa_distance(kat_sink_t *s, const arrest_pattern_t *pat)
 {
     static arrest_sweep_t sw;
@@ -690,6 +788,7 @@ void kat_run(kat_sink_t *s)
     kat_link(s);
     kat_scan(s);
     kat_aoa_distance(s, &pat);
+    kat_aoa_samples(s, &pat);
     kat_lqg(s);
     kat_tracker(s, &pat);
     kat_ranging_move(s);
