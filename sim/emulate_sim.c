@@ -135,23 +135,29 @@ static void calib_draws(synth_rng_t *pick, synth_rng_t *noise, double *uz)
 /* The nearest calibration distance to d, the first of equals: the index that a scan keeping the
  * first strictly smaller fabs(dist_m[i] - d) returns. The distances ascend and rounding is
  * monotone, so dist_m[i] - d does not decrease with i: with p the first distance >= d, the
- * nearest is p, or p - 1 and any run of equal differences just before it. */
-static int calib_nearest(const emu_calib_t *c, double d)
+ * nearest is p, or p - 1 and any run of equal differences just before it. *p_hint: the p of
+ * the last call (a concurrent scan's distance moves little from step to step), checked, else
+ * bisection; -1 at first. */
+static int calib_nearest(const emu_calib_t *c, double d, int *p_hint)
 {
     const double *a = c->dist_m;
-    int lo = 0;
+    int lo = *p_hint;
     int hi = c->n_dist;
     int j;
     if (d != d) {
         return 0; /* NaN: no difference is smaller than the first */
     }
-    while (lo < hi) {
-        int mid = (lo + hi) / 2;
-        if (a[mid] >= d) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
+    if (!(lo >= 0 && lo <= hi && (lo == hi || a[lo] >= d) && (lo == 0 || a[lo - 1] < d))) {
+        lo = 0;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (a[mid] >= d) {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
         }
+        *p_hint = lo;
     }
     if (lo == 0) {
         return 0;
@@ -163,9 +169,6 @@ static int calib_nearest(const emu_calib_t *c, double d)
     }
     return j;
 }
-
-
-
 
 /* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
  * random calibration sample (or lost slot) at the nearest measured distance and relative angle
@@ -187,6 +190,7 @@ static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d
     double lp = 0.0;
     double ratio = 1.0;
     int lp_state = 0; /* lp for ratio: 0 not yet, 1 approximate, 2 exact */
+    int p_hint = -1;
     int di = 0;
     int k;
     for (k = 0; k < NB; k++) {
@@ -201,7 +205,7 @@ static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d
         if (!(d == d_last)) { /* a snapshot has one distance: its neighbour and path loss once */
             double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) */
             d_last = d;
-            di = calib_nearest(c, d);
+            di = calib_nearest(c, d, &p_hint);
             ratio = de / c->dist_m[di];
             lp_state = 0;
         }
