@@ -408,7 +408,7 @@ static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, u
             x = y;
             y = t;
         }
-        d = d / x * len_of[m];
+        d = (uint64_t)((uint32_t)d / x) * len_of[m]; /* d <= 2^31 here: a 32-bit division */
     }
     if (d <= limit) {
         return (int64_t)d;
