@@ -7,7 +7,9 @@
  * both correlations (mean cluster <= mean gap). A last case gives the compensation a motion that
  * moves samples (a Leader crossing at v_L^max, 2 m away), two cases have two samples in every
  * bin (each bin's mean then needs a division), and the last one follows a 25 dB power drop through
- * the gate's rejections and re-initialisation. With `-icount shift=0` SysTick advances
+ * the gate's rejections and re-initialisation; the last spans the RSSI range (the integer terms at
+ * their largest: an AoA cost that depended on the values would show; the tracker may gate such a
+ * sweep, so its period is not required to be the compensated one). With `-icount shift=0` SysTick advances
  * one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction counts
  * (deterministic). Also checks on every pattern that the fast and the reference estimates are the
  * same, and that the default periods measured are the compensated ones.
@@ -67,6 +69,9 @@ static int kept(uint32_t k, int on, int off)
 static int reps = 1;
 /* dB taken off every sample (the Leader's power drops: a distance jump) */
 static int weaker = 0;
+/* samples across the whole RSSI range: every kept bin near the floor, one near saturation (the
+ * integer path's terms at their largest) */
+static int wide = 0;
 
 static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta, int on, int off)
 {
@@ -77,6 +82,9 @@ static void make_sweep(arrest_sweep_t *s, const arrest_pattern_t *p, double beta
         arrest_real_t g = arrest_pattern_gain(p, (arrest_real_t)beta - arrest_sweep_bin_angle(k));
         for (r = 0; r < reps; r++) {
             int32_t v = (int32_t)floorf((float)g + 0.5f) - 55 - weaker + noise();
+            if (wide) {
+                v = k == 40u ? ARREST_RSSI_MAX_DBM - 1 : ARREST_RSSI_MIN_DBM + 3 + noise();
+            }
             if (kept(k, on, off)) {
                 arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
             }
@@ -146,6 +154,7 @@ int main(void)
         { "full sweep, 2 samples per bin", 200, 0, 2, 0 },
         { "worst case, 2 samples per bin", 0, 0, 2, 0 },
         { "worst, 2 a bin, 25 dB drop (largest of 8)", 0, 0, 2, 2 },
+        { "worst, 2 a bin, samples across the RSSI range", 0, 0, 2, 3 },
     };
     arrest_tracker_config_t cfg;
     arrest_tracker_config_t blended;
@@ -176,16 +185,17 @@ int main(void)
         uint32_t seen;
         uint32_t seen_b;
         reps = cases[i].reps;
+        wide = kind == 3;
         lcg = 12345u; /* every configuration sees the same sweeps */
         t_paper = period(&paper, cases[i].on, cases[i].off, 0, kind, &res, &seen);
         lcg = 12345u;
         t_blend = period(&blended, cases[i].on, cases[i].off, 1, kind, &res, &seen_b);
-        if ((res.flags & ARREST_TRK_COMPENSATED) == 0) {
+        if ((res.flags & ARREST_TRK_COMPENSATED) == 0 && kind != 3) {
             mismatches++; /* the measured period must be the compensated one */
         }
         lcg = 12345u;
         t_period = period(&cfg, cases[i].on, cases[i].off, 1, kind, &res, &seen);
-        if ((res.flags & ARREST_TRK_COMPENSATED) == 0 ||
+        if (((res.flags & ARREST_TRK_COMPENSATED) == 0 && kind != 3) ||
             (kind == 2 && ((seen | seen_b) & (ARREST_TRK_GATED | ARREST_TRK_REINIT)) !=
                               (ARREST_TRK_GATED | ARREST_TRK_REINIT))) {
             mismatches++; /* the jump must have been gated and re-initialised */
