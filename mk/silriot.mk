@@ -5,7 +5,7 @@
 #        real time against the RIOT native radio and beacon over socket_zep, inside a private
 #        network namespace (test/silriot/sil-riot.sh); ~26 s plus the native builds; output in
 #        $(O)/sil-riot/. Without RIOTBASE: skipped with a message. Not in make test: it needs an
-#        SDK checkout and runs in real time, so it fails on an overloaded machine (15 of 15 passed
+#        SDK checkout and runs in real time, so it fails on an overloaded machine (25 of 25 passed
 #        at load 1.6-4.6 once the native idle sleep stopped losing signals, docs/firmware.md).
 
 SIL_RIOT_BIN := $(O)/sil/arrest-sil-riot
