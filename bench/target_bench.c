@@ -25,12 +25,20 @@
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
 
+/* BENCH_PROFILE=k builds the profile image of case k (bench/target_profile.sh): only its
+ * default Blended period, with tic and toc out of line so that an instruction trace finds them */
+#ifdef BENCH_PROFILE
+#define BENCH_MARK __attribute__((noinline))
+#else
+#define BENCH_MARK
+#endif
+
 static uint32_t t0;
-static void tic(void)
+static BENCH_MARK void tic(void)
 {
     t0 = SYST_CVR;
 }
-static unsigned long toc(void)
+static BENCH_MARK unsigned long toc(void)
 {
     return (unsigned long)((t0 - SYST_CVR) & 0x00FFFFFFu) * 40ul;
 }
@@ -138,24 +146,47 @@ static unsigned long period(const arrest_tracker_config_t *cfg, int on, int off,
     return worst;
 }
 
+static const struct {
+    const char *name;
+    int on, off, reps, kind;
+} cases[] = {
+    { "full 200-bin sweep", 200, 0, 1, 0 },
+    { "sparse: 7 on / 15 off (bursty, ~30 deg gaps)", 7, 15, 1, 0 },
+    { "sparse: 4 on / 6 off", 4, 6, 1, 0 },
+    { "sparse: 2 on / 3 off", 2, 3, 1, 0 },
+    { "sparse: 1 on / 1 off (100 clusters)", 1, 1, 1, 0 },
+    { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0, 1, 0 },
+    { "worst case, compensation moving samples", 0, 0, 1, 1 },
+    { "full sweep, 2 samples per bin", 200, 0, 2, 0 },
+    { "worst case, 2 samples per bin", 0, 0, 2, 0 },
+    { "worst, 2 a bin, 25 dB drop (largest of 8)", 0, 0, 2, 2 },
+    { "worst, 2 a bin, samples across the RSSI range", 0, 0, 2, 3 },
+};
+
+#ifdef BENCH_PROFILE
 int main(void)
 {
-    static const struct {
-        const char *name;
-        int on, off, reps, kind;
-    } cases[] = {
-        { "full 200-bin sweep", 200, 0, 1, 0 },
-        { "sparse: 7 on / 15 off (bursty, ~30 deg gaps)", 7, 15, 1, 0 },
-        { "sparse: 4 on / 6 off", 4, 6, 1, 0 },
-        { "sparse: 2 on / 3 off", 2, 3, 1, 0 },
-        { "sparse: 1 on / 1 off (100 clusters)", 1, 1, 1, 0 },
-        { "sparse: cluster lengths 1..13 + 9 (worst case)", 0, 0, 1, 0 },
-        { "worst case, compensation moving samples", 0, 0, 1, 1 },
-        { "full sweep, 2 samples per bin", 200, 0, 2, 0 },
-        { "worst case, 2 samples per bin", 0, 0, 2, 0 },
-        { "worst, 2 a bin, 25 dB drop (largest of 8)", 0, 0, 2, 2 },
-        { "worst, 2 a bin, samples across the RSSI range", 0, 0, 2, 3 },
-    };
+    arrest_tracker_config_t blended;
+    arrest_tracker_result_t res;
+    uint32_t seen;
+    unsigned long t;
+    SYST_RVR = 0x00FFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 5u;
+    arrest_pattern_model(&pat);
+    arrest_tracker_config_default(&blended, ARREST_STRATEGY_BLENDED);
+    reps = cases[BENCH_PROFILE].reps;
+    wide = cases[BENCH_PROFILE].kind == 3;
+    lcg = 12345u;
+    t = period(&blended, cases[BENCH_PROFILE].on, cases[BENCH_PROFILE].off, 1,
+               cases[BENCH_PROFILE].kind, &res, &seen);
+    printf("bench-target-profile: %s, default Blended: %lu instructions\n",
+           cases[BENCH_PROFILE].name, t);
+    return 0;
+}
+#else
+int main(void)
+{
     arrest_tracker_config_t cfg;
     arrest_tracker_config_t blended;
     arrest_tracker_config_t paper;
@@ -229,3 +260,4 @@ int main(void)
            worst <= 200000ul ? "met" : "NOT met");
     return mismatches;
 }
+#endif

@@ -4,6 +4,8 @@
 #   make bench-host     estimator throughput on this machine: every SIMD path of the fast path
 #                       against the reference and the numpy batched-FFT peer (bench/), medians
 #   make bench-target   instructions per decision period on a Cortex-M3 (QEMU -icount)
+#   make bench-target-profile  the same by function for one case (BENCH_PROFILE_CASE, 0-based;
+#                       default the worst), from QEMU's instruction trace (bench/target_profile.sh)
 #   make bench-replay   arrest-replay end to end on a generated trace of BENCH_SWEEPS sweeps,
 #                       against the previous version (BENCH_BASE_REV) timed alternately
 #   make bench-publish  estimates/s published over DDS (reliable) and LCM to one arrest-listen,
@@ -46,7 +48,7 @@ $(BENCH_O)/linestamp: bench/linestamp.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -D_POSIX_C_SOURCE=200809L -O2 -Wall -Wextra $< -o $@
 
-.PHONY: bench bench-host bench-target bench-replay bench-machine bench-publish bench-footprint
+.PHONY: bench bench-host bench-target bench-target-profile bench-replay bench-machine bench-publish bench-footprint
 bench-machine:
 	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
 
@@ -55,6 +57,15 @@ bench-host: bench-machine $(BENCH_O)/bench_host
 
 bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
+
+BENCH_PROFILE_CASE ?= 9
+bench-target-profile: bench-machine $(CROSS_LIB)
+	@CROSS_CC="$(CROSS_CC)" NM="$(CROSS_NM)" QEMU="$(QEMU)" QEMU_FLAGS="$(QEMU_FLAGS)" \
+	    PYTHON="$(PYTHON)" CROSS_FLAGS="-std=c99 -Wall -Wextra $(CROSS_ARCH) -O2 \
+	    -ffunction-sections -fdata-sections $(REALDEF) -I$(ARREST_INC) -I$(GEN) \
+	    bench/target_bench.c test/target/startup.c $(CROSS_LIB) -lm -nostartfiles -T $(TARGET_LD) \
+	    --specs=nano.specs --specs=rdimon.specs -u _printf_float -Wl,--gc-sections" \
+	    sh bench/target_profile.sh $(BENCH_PROFILE_CASE) $(CROSS_O)/bench
 
 # the previous version timed alternately by bench-replay (a git revision; "" = none)
 BENCH_BASE_REV ?= f56e077
