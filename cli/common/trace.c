@@ -380,12 +380,24 @@ static TRACE_INLINE trace_text_memo_t *text_slot(trace_text_memo_t *tab, int bit
     return &tab[(key * 0x9E3779B97F4A7C15ull) >> (64 - bits)];
 }
 
-/* sin and cos of A degrees, as the sweep's circular mean of the true angle takes them */
-static void aoa_sincos(double a, double *s, double *c)
+/* sin and cos of A degrees (in [-180, 180)), as the sweep's circular mean of the true angle takes
+ * them: sin(A * pi / 180) and cos(A * pi / 180), computed once per value in the slot of its
+ * hundredth of a degree (the writers' precision; the true angle drifts, so the slots in use stay
+ * close together) and kept with the value's bits */
+static void aoa_sincos(trace_reader_t *t, double a, double *s, double *c)
 {
-    double x = a * TRACE_PI / 180.0;
-    *s = sin(x);
-    *c = cos(x);
+    long i = (long)(a * 100.0 + 18000.5);
+    trace_sincos_t *e = &t->sincos[i < 0 ? 0 : i >= TRACE_SINCOS_SLOTS ? TRACE_SINCOS_SLOTS - 1 : i];
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof(bits));
+    if ((e->key ^ TRACE_SINCOS_EMPTY) != bits) {
+        double x = a * TRACE_PI / 180.0;
+        e->key = bits ^ TRACE_SINCOS_EMPTY;
+        e->s = sin(x);
+        e->c = cos(x);
+    }
+    *s = e->s;
+    *c = e->c;
 }
 
 /* angle_deg, through the table of texts seen before: the value and its bin (row->bin1) */
@@ -460,7 +472,7 @@ static TRACE_INLINE const char *aoa_fast(trace_reader_t *t, const char *q, const
         m->w = key;
         m->len = n;
         m->v = row->true_aoa;
-        aoa_sincos(m->v, &m->s, &m->c);
+        aoa_sincos(t, m->v, &m->s, &m->c);
         row->aoa_sin = m->s;
         row->aoa_cos = m->c;
         row->has_sincos = 1;
@@ -787,7 +799,7 @@ static int add_row(trace_reader_t *t, trace_sweep_t *s, const trace_row_t *row)
     if (row->has_aoa) {
         double sn = row->aoa_sin, cs = row->aoa_cos;
         if (!row->has_sincos) {
-            aoa_sincos(row->true_aoa, &sn, &cs);
+            aoa_sincos(t, row->true_aoa, &sn, &cs);
         }
         s->sum_s += sn;
         s->sum_c += cs;

@@ -74,6 +74,17 @@ typedef struct {
     int has_vf, has_turn, has_obstacle, has_d;
 } trace_span_memo_t;
 
+/** sin and cos of a true_aoa_deg value (trace.c). */
+typedef struct {
+    uint64_t key;     /* the bits of the value XOR TRACE_SINCOS_EMPTY: 0 (a NaN's bits) is empty */
+    double s, c;
+} trace_sincos_t;
+
+/** A NaN's bits: never those of a value (true_aoa_deg is finite). */
+#define TRACE_SINCOS_EMPTY 0x7FF8DEADBEEF0001ull
+/** Slots of the sin/cos table: one per hundredth of a degree over [-180, 180). */
+#define TRACE_SINCOS_SLOTS 36000
+
 /** Entries of the angle_deg and true_aoa_deg memo tables: 2^bits each. */
 #define TRACE_ANGLE_BITS 9
 #define TRACE_AOA_BITS 11
@@ -85,6 +96,7 @@ typedef struct {
     trace_span_memo_t span;
     trace_text_memo_t angles[1u << TRACE_ANGLE_BITS]; /* direct-mapped by a hash of the text */
     trace_text_memo_t aoas[1u << TRACE_AOA_BITS];
+    trace_sincos_t sincos[TRACE_SINCOS_SLOTS];
     double prev_t;
     long prev_sweep;
     int has_truth;          /* any of true_d_m, true_aoa_deg, true_v_l_mps */
