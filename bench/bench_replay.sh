@@ -3,7 +3,8 @@
 # read from a file, CSV written to /dev/null, RUNS timed runs; the previous version (the tools of
 # git revision BASE_REV, built once from `git archive` into OUT/base-REV) is timed alternately in
 # the same run, so that the ratio means something on a shared machine. Prints medians, sweeps/s,
-# rows/s, the ratio and the verdict against 20,000 sweeps/s, and the peak RSS of one run.
+# rows/s, the ratio and the verdict against 60,000 sweeps/s (the second round's target; the first
+# round's was 20,000), and the peak RSS of one run.
 #
 # Usage: bench/bench_replay.sh BINDIR OUTDIR SWEEPS RUNS [BASE_REV]   (BASE_REV "" = no baseline)
 set -eu
@@ -62,8 +63,8 @@ awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" '
     { nw[NR] = $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
     END {
         m = median(nw, NR)
-        printf "bench-replay: %d sweeps, %d rows (synthetic), CSV to /dev/null: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s; peak RSS %s kB; target >= 20000 sweeps/s: %s\n", \
-            n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6, rss, (n / (m / 1000.0) >= 20000) ? "met" : "NOT met"
+        printf "bench-replay: %d sweeps, %d rows (synthetic), CSV to /dev/null: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s; peak RSS %s kB; target >= 60000 sweeps/s: %s\n", \
+            n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6, rss, (n / (m / 1000.0) >= 60000) ? "met" : "NOT met"
         if (nb > 0) {
             mb = median(bs, nb)
             printf "bench-replay: previous version (%s), alternating: median %d ms = %.0f sweeps/s; ratio %.2fx (median of per-run ratios %.2fx)\n", \

@@ -68,7 +68,7 @@ bench-target-profile: bench-machine $(CROSS_LIB)
 	    sh bench/target_profile.sh $(BENCH_PROFILE_CASE) $(CROSS_O)/bench
 
 # the previous version timed alternately by bench-replay (a git revision; "" = none)
-BENCH_BASE_REV ?= f56e077
+BENCH_BASE_REV ?= 6c02819
 bench-replay: bench-machine tools
 	@sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) "$(BENCH_BASE_REV)"
 
