@@ -129,7 +129,14 @@ static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
  * with '\n' (or "\r\n"), a byte that ends every number, so the scanners need no bound. (Plain
  * digit loops: the lengths repeat from row to row, so their branches predict well and the next
  * field's address is known early; word-at-a-time digit scanning measured slower, its field ends
- * being a chain of dependent computations.) */
+ * being a chain of dependent computations.)
+ * The standard column order (traces/FORMAT.md) has straight-line code of its own, which reads
+ * from the block without finding the line's end first (std_line: where the last field ends; the
+ * block's NUL sentinel bounds every scanner). angle_deg and true_aoa_deg, which take a few texts
+ * again and again but seldom the row before's, go through direct-mapped tables of whole texts
+ * (with the angle's bin and the true angle's sin and cos); v_f_mps..true_d_m is compared as one
+ * span. A value is kept only once it has passed its column's checks, so a repeated text needs
+ * none. Every kept result is what the general path computes from the same bytes. */
 
 static const double pow10d[16] = { 1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15 };
