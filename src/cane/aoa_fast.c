@@ -219,6 +219,23 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
 #undef AOA_STEP2
 
 #if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
+/* one record for the four bearings: e = g[offset + j] + 2 (-r'), T_j += e^2 */
+#define AOA_REC4 \
+    "ldr %[r], [%[p]], #4\n\t" \
+    "uxth %[q], %[r]\n\t" \
+    "add %[q], %[g], %[q], lsl #1\n\t" \
+    "ldrsh %[e], [%[q]]\n\t" \
+    "add %[e], %[e], %[r], lsr #15\n\t" \
+    "smlal %[t0l], %[t0h], %[e], %[e]\n\t" \
+    "ldrsh %[e], [%[q], #2]\n\t" \
+    "add %[e], %[e], %[r], lsr #15\n\t" \
+    "smlal %[t1l], %[t1h], %[e], %[e]\n\t" \
+    "ldrsh %[e], [%[q], #4]\n\t" \
+    "add %[e], %[e], %[r], lsr #15\n\t" \
+    "smlal %[t2l], %[t2h], %[e], %[e]\n\t" \
+    "ldrsh %[e], [%[q], #6]\n\t" \
+    "add %[e], %[e], %[r], lsr #15\n\t" \
+    "smlal %[t3l], %[t3h], %[e], %[e]\n\t"
 /* The same costs for four bearings b .. b + 3 a pass, on ARMv7-M in assembly (the compiler keeps
  * part of the state on the stack): the four 64-bit running sums T of eq. (9) in eight registers
  * (one multiply-accumulate per record and bearing, as costs_at2), the groups walked inside the
@@ -269,37 +286,9 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "tst %[r], #1\n\t"
         "bne 3f\n\t"
         "2:\n\t"
-        "ldr %[r], [%[p]], #4\n\t"
-        "uxth %[q], %[r]\n\t"
-        "add %[q], %[g], %[q], lsl #1\n\t"
-        "ldrsh %[e], [%[q]]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t0l], %[t0h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #2]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t1l], %[t1h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #4]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t2l], %[t2h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #6]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t3l], %[t3h], %[e], %[e]\n\t"
+        AOA_REC4
         "3:\n\t"
-        "ldr %[r], [%[p]], #4\n\t"
-        "uxth %[q], %[r]\n\t"
-        "add %[q], %[g], %[q], lsl #1\n\t"
-        "ldrsh %[e], [%[q]]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t0l], %[t0h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #2]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t1l], %[t1h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #4]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t2l], %[t2h], %[e], %[e]\n\t"
-        "ldrsh %[e], [%[q], #6]\n\t"
-        "add %[e], %[e], %[r], lsr #15\n\t"
-        "smlal %[t3l], %[t3h], %[e], %[e]\n\t"
+        AOA_REC4
         "cmp %[p], %[end]\n\t"
         "bne 2b\n\t"
         "ldr %[q], %[dwp]\n\t"
@@ -341,6 +330,7 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         : [g] "r"(g0), [cp] "m"(cp)
         : "cc", "memory");
 }
+#undef AOA_REC4
 #define AOA_COSTS(g, rec, cnt, dw, ncls, c) costs_at4(g, rec, cnt, dw, ncls, c)
 #else
 #define AOA_NB 2
