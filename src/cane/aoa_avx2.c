@@ -185,6 +185,22 @@ AVX2_FN void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j
     }
 }
 
+/* *qmin, *qmax: the smallest of lo's lanes and the largest of hi's */
+static AVX2_FN void minmax_out(__m256i lo, __m256i hi, int32_t *qmin, int32_t *qmax)
+{
+    int32_t l[8];
+    int32_t u[8];
+    uint32_t i;
+    _mm256_storeu_si256((__m256i *)(void *)l, lo);
+    _mm256_storeu_si256((__m256i *)(void *)u, hi);
+    for (i = 1; i < 8; i++) {
+        l[0] = l[i] < l[0] ? l[i] : l[0];
+        u[0] = u[i] > u[0] ? u[i] : u[0];
+    }
+    *qmin = l[0];
+    *qmax = u[0];
+}
+
 AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
                                   int32_t *qmin, int32_t *qmax)
 {
@@ -192,10 +208,7 @@ AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int
     __m256i ok = _mm256_set1_epi16(-1);
     __m256i lo = _mm256_set1_epi32(INT32_MAX);
     __m256i hi = _mm256_set1_epi32(INT32_MIN);
-    int32_t l[8];
-    int32_t u[8];
     uint32_t b;
-    uint32_t i;
     for (b = 0; b + 16 <= N; b += 16) {
         ok = _mm256_and_si256(ok, _mm256_cmpeq_epi16(loadu256(count + b), one));
     }
@@ -213,14 +226,7 @@ AVX2_FN int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int
         lo = _mm256_min_epi32(lo, q);
         hi = _mm256_max_epi32(hi, q);
     }
-    _mm256_storeu_si256((__m256i *)(void *)l, lo);
-    _mm256_storeu_si256((__m256i *)(void *)u, hi);
-    for (i = 1; i < 8; i++) {
-        l[0] = l[i] < l[0] ? l[i] : l[0];
-        u[0] = u[i] > u[0] ? u[i] : u[0];
-    }
-    *qmin = l[0];
-    *qmax = u[0];
+    minmax_out(lo, hi, qmin, qmax);
     return 1;
 }
 
@@ -297,8 +303,6 @@ AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, 
     uint64_t nx[WORDS];
     uint16_t st[N / 2 + 1];
     uint16_t en[N / 2 + 1];
-    int32_t l[8];
-    int32_t u[8];
     uint32_t b;
     uint32_t n;
     uint32_t i;
@@ -331,14 +335,7 @@ AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, 
         len[i] = (bin_t)(e - st[i] + 1u);
     }
     *ncl = n;
-    _mm256_storeu_si256((__m256i *)(void *)l, lo);
-    _mm256_storeu_si256((__m256i *)(void *)u, hi);
-    for (i = 1; i < 8; i++) {
-        l[0] = l[i] < l[0] ? l[i] : l[0];
-        u[0] = u[i] > u[0] ? u[i] : u[0];
-    }
-    *qmin = l[0];
-    *qmax = u[0];
+    minmax_out(lo, hi, qmin, qmax);
     return 1;
 }
 
