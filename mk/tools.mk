@@ -59,9 +59,9 @@ demo: deps
 	@echo "== harder environments: make demo DEMO_ENV=office | hallway | home"
 
 # the CSV number parser's fast path is exact (same double as strtod)
-$(O)/test/csv_parse_check: test/cli/csv_parse_check.c $(O)/cli/common/csv.o
+$(O)/test/csv_parse_check: test/cli/csv_parse_check.c test/cli/xorshift.h $(O)/cli/common/csv.o
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TOOL) $^ -lm -o $@
+	$(CC) $(CFLAGS_TOOL) $(filter-out %.h,$^) -lm -o $@
 test-cli: test-csv-parse
 .PHONY: test-csv-parse
 test-csv-parse: $(O)/test/csv_parse_check

@@ -14,15 +14,8 @@
 
 #include "csv.h"
 
-static uint64_t x = 88172645463325252ull;
-
-static uint64_t next(void)
-{
-    x ^= x << 13;
-    x ^= x >> 7;
-    x ^= x << 17;
-    return x;
-}
+#define XORSHIFT_SEED 88172645463325252ull
+#include "xorshift.h"
 
 static unsigned long nfmt;
 static unsigned long badfmt;

@@ -19,15 +19,8 @@
 
 #define TC_PI 3.14159265358979323846
 
-static uint64_t x = 0x9E3779B97F4A7C15ull;
-
-static uint64_t next(void)
-{
-    x ^= x << 13;
-    x ^= x >> 7;
-    x ^= x << 17;
-    return x;
-}
+#define XORSHIFT_SEED 0x9E3779B97F4A7C15ull
+#include "xorshift.h"
 
 static double uniform(void)
 {
