@@ -3,8 +3,10 @@
  * tracker runs: the sweep's means in 1/128 dB, its clusters, then the cost curves of eq. (9) and
  * (10) in exact integers by one of two layouts (the band layout for dense sweeps, the sample
  * records grouped by cluster length otherwise), tracked online for their argmin and figures. The
- * portable C is what the Cortex-M3 runs; on x86 hosts the sample layout and the curve scans go
- * through aoa_sse2.c and aoa_avx2.c, chosen at run time, with the same integers.
+ * portable C is what the Cortex-M3 runs, except the sample layout's correlation, which ARMv7-M
+ * cores run in assembly (costs_at4); on x86 hosts the sample layout, the means, the clusters and
+ * the curve scans go through aoa_sse2.c and aoa_avx2.c, chosen at run time; all with the same
+ * integers.
  */
 #include "arrest/aoa.h"
 
