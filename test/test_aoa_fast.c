@@ -199,6 +199,32 @@ static void test_noisy_sparse_vectors(void **state)
 }
 
 /* repeated hits (averages that are not integers), saturation and floor values, extreme spans */
+/* A sweep whose n_valid counts samples its bins do not hold (a caller's struct written by hand
+ * or corrupted): refused on every path, not estimated (the sample path's loops need a cluster) */
+static void test_inconsistent_sweep(void **state)
+{
+    arrest_pattern_t p;
+    arrest_sweep_t s;
+    arrest_aoa_work_t w;
+    arrest_aoa_result_t r;
+    arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
+    int level;
+    (void)state;
+    test_pattern_asym(&p);
+    arrest_sweep_init(&s);
+    s.n_valid = 12;
+    for (level = ARREST_SIMD_PORTABLE; level <= ARREST_SIMD_AVX512; level++) {
+        if (arrest_aoa_simd((arrest_simd_t)level) != (arrest_simd_t)level) {
+            continue;
+        }
+        cfg.method = ARREST_AOA_WEIGHTED;
+        assert_int_equal(arrest_aoa_estimate_ws(&s, &p, &cfg, &w, &r), ARREST_ERR_EMPTY);
+        cfg.method = ARREST_AOA_CLUSTER;
+        assert_int_equal(arrest_aoa_estimate_ws(&s, &p, &cfg, &w, &r), ARREST_ERR_EMPTY);
+    }
+    arrest_aoa_simd(ARREST_SIMD_AUTO);
+}
+
 static void test_repeated_and_extreme(void **state)
 {
     arrest_pattern_t p;
@@ -356,6 +382,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_noise_free_all_bins),
         cmocka_unit_test(test_noisy_sparse_vectors),
+        cmocka_unit_test(test_inconsistent_sweep),
         cmocka_unit_test(test_repeated_and_extreme),
         cmocka_unit_test(test_band_shapes),
         cmocka_unit_test(test_all_patterns_of_few_samples),

@@ -244,7 +244,8 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
  * loop (their counts, weights and the costs through memory operands), and eq. (10)'s
  * c2 += dw[m] T_m as one 32 x 32 + 64 multiply-accumulate plus one multiply per bearing and group
  * (T dw modulo 2^64). Every register holds a value of the loop: the per-group work of two bearings
- * is shared by four. ncls >= 1; c[2 j], c[2 j + 1]: c1, c2 of bearing b + j. */
+ * is shared by four. ncls >= 1 and every group has a record (arrest_aoa_estimate_ws refuses a
+ * sweep without a cluster); c[2 j], c[2 j + 1]: c1, c2 of bearing b + j. */
 #define AOA_NB 4
 static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
                                    const uint32_t *dw, uint32_t ncls, int64_t c[8])
@@ -815,8 +816,8 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
     mu = (f.ncl && f.nv < N) ? (arrest_real_t)(N - f.nv) / (arrest_real_t)f.ncl : ARREST_R(0.0);
     res->mean_cluster_deg = lam * step;
     res->mean_gap_deg = mu * step;
-    if (f.nv == 0) {
-        return ARREST_ERR_EMPTY;
+    if (f.nv == 0 || f.ncl == 0) {
+        return ARREST_ERR_EMPTY; /* ncl 0: n_valid counts samples the bins do not hold */
     }
     if (f.nv < ARREST_AOA_MIN_VALID) {
         return ARREST_ERR_TOO_FEW;
