@@ -143,8 +143,7 @@ arrest_simd_t arrest_aoa_simd(arrest_simd_t want);
  *                     cluster counts, which are filled whenever sweep is not NULL)
  * @return ARREST_OK, ARREST_ERR_NULL (work NULL included), ARREST_ERR_PARAM (method or metric),
  *         ARREST_ERR_EMPTY (no valid sample, or an n_valid that counts samples no bin holds),
- *         ARREST_ERR_TOO_FEW (fewer than
- *         ARREST_AOA_MIN_VALID), ARREST_ERR_FLAT (all samples equal)
+ *         ARREST_ERR_TOO_FEW (fewer than ARREST_AOA_MIN_VALID), ARREST_ERR_FLAT (all samples equal)
  */
 arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                     const arrest_aoa_config_t *cfg, arrest_aoa_work_t *work,
