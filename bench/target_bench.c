@@ -9,10 +9,10 @@
  * bin (each bin's mean then needs a division), and the last one follows a 25 dB power drop through
  * the gate's rejections and re-initialisation; the last spans the RSSI range (the integer terms at
  * their largest: an AoA cost that depended on the values would show; the tracker may gate such a
- * sweep, so its period is not required to be the compensated one). With `-icount shift=0` SysTick advances
- * one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction counts
- * (deterministic). Also checks on every pattern that the fast and the reference estimates are the
- * same, and that the default periods measured are the compensated ones.
+ * sweep, so its period is not required to be the compensated one). With `-icount shift=0`
+ * SysTick advances one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction
+ * counts (deterministic). Also checks on every pattern that the fast and the reference estimates
+ * are the same, and that the default periods measured are the compensated ones.
  */
 #include <math.h>
 #include <stdint.h>

@@ -74,7 +74,9 @@ def main():
     a = charged.most_common(25)
     b = own.most_common(25)
     for i in range(max(len(a), len(b))):
-        left = '%-40s %9d %5.1f%%' % (a[i][0], a[i][1], 100.0 * a[i][1] / total) if i < len(a) else ' ' * 57
+        left = ' ' * 57
+        if i < len(a):
+            left = '%-40s %9d %5.1f%%' % (a[i][0], a[i][1], 100.0 * a[i][1] / total)
         right = '%-34s %9d' % b[i] if i < len(b) else ''
         print('  ' + left + '   ' + right)
     return 0

@@ -48,7 +48,8 @@ $(BENCH_O)/linestamp: bench/linestamp.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -D_POSIX_C_SOURCE=200809L -O2 -Wall -Wextra $< -o $@
 
-.PHONY: bench bench-host bench-target bench-target-profile bench-replay bench-machine bench-publish bench-footprint
+.PHONY: bench bench-host bench-target bench-target-profile bench-replay bench-machine
+.PHONY: bench-publish bench-footprint
 bench-machine:
 	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
 

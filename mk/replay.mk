@@ -6,7 +6,8 @@
 #                           in lockstep: rows bit for bit, the same messages, numbers equal to
 #                           strtod's. Part of test-cli, about 4 s.
 
-$(O)/test/trace_check: test/cli/trace_check.c test/cli/xorshift.h $(O)/cli/common/trace.o $(O)/cli/common/csv.o $(LIB)
+$(O)/test/trace_check: test/cli/trace_check.c test/cli/xorshift.h $(O)/cli/common/trace.o \
+    $(O)/cli/common/csv.o $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) $(filter-out %.h,$^) -lm -o $@
 test-cli: test-trace-parse

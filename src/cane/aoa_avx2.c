@@ -307,7 +307,8 @@ AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, 
     uint32_t n;
     uint32_t i;
     for (b = 0; b < N; b += 8) {
-        __m256i c = _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(count + b)));
+        __m128i c16 = _mm_loadu_si128((const __m128i *)(const void *)(count + b));
+        __m256i c = _mm256_cvtepu16_epi32(c16);
         __m256i ok = _mm256_cmpgt_epi32(c, zero);
         __m256i q = _mm256_and_si256(_mm256_slli_epi32(loadu256(sum + b), 7), ok);
         many = _mm256_or_si256(many, _mm256_cmpgt_epi32(c, one));
