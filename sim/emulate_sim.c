@@ -579,7 +579,7 @@ static void run_move(const emu_setup_t *s, run_t *R, const emu_step_t *st)
     double v = st->v_f_cmd_mps;
     agent_t *f = &R->f;
     agent_t *l = &R->l;
-    v = v < 0.0 ? 0.0 : (v > s->vf_max_mps ? s->vf_max_mps : v);
+    v = v < -s->vf_max_mps ? -s->vf_max_mps : (v > s->vf_max_mps ? s->vf_max_mps : v);
     f->h_deg = synth_wrap_deg(f->h_deg + st->turn_deg);
     f->v = v;
     R->f0 = *f;

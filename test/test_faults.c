@@ -201,7 +201,11 @@ static void check_period(const arrest_tracker_t *t, const arrest_tracker_result_
     assert_true(arrest_isfinite(res->turn_deg) && arrest_isfinite(res->v_l_est_mps));
     assert_true(arrest_isfinite(res->v_rel_est_mps) && arrest_isfinite(res->d_obs_m));
     assert_true(res->turn_deg >= ARREST_R(-180.0) && res->turn_deg <= ARREST_R(180.0));
-    assert_true(res->v_f_cmd_mps >= ARREST_R(0.0) && res->v_f_cmd_mps <= t->cfg.v_f_max_mps);
+    assert_true(res->v_f_cmd_mps >= -t->cfg.v_f_max_mps &&
+                res->v_f_cmd_mps <= t->cfg.v_f_max_mps);
+    /* backwards only to back away from a Leader held too close, when the TrackBot may reverse */
+    assert_true(res->v_f_cmd_mps >= ARREST_R(0.0) ||
+                (t->cfg.reverse && res->mode == ARREST_MODE_HOLD));
     assert_true(arrest_isfinite(t->v_l_est) && arrest_isfinite(t->d_post_prev));
     assert_true(res->mode <= ARREST_MODE_SEARCH);
     assert_true(t->cfg.follow || res->mode == ARREST_MODE_TRACK);

@@ -89,6 +89,48 @@ static void test_arrive_and_hold(void **state)
     }
 }
 
+/* A static Leader only 0.4 m ahead (it stopped nearer than the estimate said): the TrackBot
+ * backs away, straight, to within the tolerance of d*, then holds still; a TrackBot that may not
+ * reverse stands where it is. */
+static void test_back_away(void **state)
+{
+    int rev, n;
+    (void)state;
+    for (rev = 0; rev <= 1; rev++) {
+        arrest_tracker_t t;
+        arrest_tracker_config_t c;
+        arrest_tracker_result_t res;
+        world_t w;
+        double v = 0.0, d, b;
+        int backs = 0;
+        memset(&w, 0, sizeof(w));
+        w.lx = 0.4;
+        assert_int_equal(arrest_tracker_config_default(&c, ARREST_STRATEGY_PRAGMATIC), ARREST_OK);
+        assert_int_equal(c.reverse, 1);
+        c.reverse = (uint8_t)rev;
+        assert_int_equal(arrest_tracker_init(&t, &c, &pat), ARREST_OK);
+        for (n = 0; n < 20; n++) {
+            loop_step(&t, &w, &v, 0.0, NULL, &res);
+            assert_true((double)res.v_f_cmd_mps >= -(double)c.v_f_max_mps);
+            if (res.v_f_cmd_mps < ARREST_R(0.0)) {
+                assert_int_equal(res.mode, ARREST_MODE_HOLD);
+                assert_near(res.turn_deg, 0.0, 0);
+                backs++;
+            }
+        }
+        world_relative(&w, &d, &b);
+        assert_int_equal(res.mode, ARREST_MODE_HOLD);
+        assert_near(res.v_f_cmd_mps, 0.0, 0);
+        if (rev) {
+            assert_true(backs >= 1 && backs <= 3);
+            assert_true(fabs(d - 1.0) <= (double)c.hold_tol_m);
+        } else {
+            assert_int_equal(backs, 0);
+            assert_true(d < 0.5);
+        }
+    }
+}
+
 /* In hold the TrackBot turns only when the bearing leaves the dead band. */
 static void test_dead_band(void **state)
 {
@@ -308,6 +350,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_arrive_and_hold),
+        cmocka_unit_test(test_back_away),
         cmocka_unit_test(test_dead_band),
         cmocka_unit_test(test_lost_leader),
         cmocka_unit_test(test_no_flip_from_one_sweep),

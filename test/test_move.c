@@ -76,8 +76,20 @@ static void test_plan_translation(void **state)
     assert_int_equal(arrest_move_plan(&cal, &cyc, 0, ARREST_R(0.0), ARREST_R(4.0), &p), ARREST_OK);
     assert_int_equal(p.fwd_on_ms, 0);
     assert_int_equal(p.fwd_duty, 0);
-    assert_int_equal(arrest_move_plan(&cal, &cyc, 0, ARREST_R(-0.1), ARREST_R(4.0), &p), ARREST_OK);
-    assert_int_equal(p.fwd_on_ms, 0);
+    /* backwards: the forward plan of the same speed with the duty and the distance negated */
+    {
+        arrest_move_plan_t fw;
+        assert_int_equal(arrest_move_plan(&cal, &cyc, 0, ARREST_R(0.1), ARREST_R(4.0), &fw),
+                         ARREST_OK);
+        assert_int_equal(arrest_move_plan(&cal, &cyc, 0, ARREST_R(-0.1), ARREST_R(4.0), &p),
+                         ARREST_OK);
+        assert_true(fw.fwd_duty > 0);
+        assert_int_equal(p.fwd_duty, -fw.fwd_duty);
+        assert_int_equal(p.fwd_on_ms, fw.fwd_on_ms);
+        assert_near(p.dist_m, -fw.dist_m, 0);
+        assert_near(arrest_move_speed(&cal, p.fwd_duty), -arrest_move_speed(&cal, fw.fwd_duty), 0);
+        assert_near(arrest_move_speed(&cal, INT16_MIN), -arrest_move_speed(&cal, 1000), 0);
+    }
     /* a dead zone: below 30 % duty the wheels do not turn, 5 cm/s there */
     cal.n_points = 3;
     cal.fwd_duty[0] = 300;
@@ -392,6 +404,47 @@ static void test_obstacle_stop(void **state)
     free(g);
 }
 
+/* A backwards pulse is not stopped by the front range finder (it looks the other way): both
+ * sides get the negative duty for the plan's on-time, and v_F of the next decision is negative. */
+static void test_reverse_pulse(void **state)
+{
+    rig_t *g = calloc(1, sizeof(*g));
+    uint32_t t0 = 0;
+    uint32_t k;
+    int on = 0;
+    int decisions = 0;
+    (void)state;
+    rig_init(g);
+    g->rb.obstacle_from = t0;
+    g->rb.obstacle_to = t0 + 100000;
+    g->rb.now = t0;
+    assert_int_equal(arrest_cycle_start(&g->cyc), ARREST_OK);
+    while (decisions < 1) {
+        decisions += rig_tick(g);
+    }
+    /* the decision's plan, replaced by a backwards one before its translation window (4 s) */
+    assert_int_equal(arrest_move_plan(&g->cyc.cal, &g->cyc.cfg, 0, ARREST_R(-0.05), ARREST_R(4.0),
+                                      &g->cyc.plan), ARREST_OK);
+    assert_true(g->cyc.plan.fwd_duty < 0);
+    while (g->rb.now <= t0 + 6000) {
+        assert_int_equal(rig_tick(g), 0);
+    }
+    for (k = 0; k < g->rb.nev; k++) {
+        const mev_t *e = &g->rb.ev[k];
+        if (e->l != 0 && e->l == e->r) {
+            assert_int_equal(e->l, g->cyc.plan.fwd_duty);
+            assert_int_equal(e->t, t0 + 4000);
+            on++;
+        }
+    }
+    assert_int_equal(on, 1);
+    assert_int_equal(g->cyc.obstacle_stops, 0);
+    assert_int_equal(g->cyc.fwd_driven_ms, g->cyc.plan.fwd_on_ms);
+    assert_near(g->cyc.v_f_mps, (double)g->cyc.plan.dist_m / 4.0, 1e-6);
+    assert_true(g->cyc.v_f_mps < ARREST_R(0.0));
+    free(g);
+}
+
 static void test_cycle_config(void **state)
 {
     rig_t *g = calloc(1, sizeof(*g));
@@ -425,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_calib_checks),
         cmocka_unit_test(test_cycle_timing),
         cmocka_unit_test(test_obstacle_stop),
+        cmocka_unit_test(test_reverse_pulse),
         cmocka_unit_test(test_cycle_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -71,11 +71,11 @@ typedef struct {
     uint32_t rot_on_ms;     /**< rotation pulse, ms (0: no rotation) */
     uint32_t fwd_on_ms;     /**< forward pulse, ms (0: no translation) */
     int16_t rot_duty;       /**< permille */
-    int16_t fwd_duty;       /**< permille */
+    int16_t fwd_duty;       /**< permille, both sides; negative: backwards */
     int8_t rot_dir;         /**< ARREST_DIR_CCW, ARREST_DIR_CW, 0 */
     uint8_t reserved[3];
     arrest_real_t turn_deg; /**< the turn this plan makes, degrees, counter-clockwise positive */
-    arrest_real_t dist_m;   /**< the distance this plan drives, m */
+    arrest_real_t dist_m;   /**< the distance this plan drives, m; negative: backwards */
     uint32_t flags;         /**< ARREST_MOVE_* */
 } arrest_move_plan_t;
 
@@ -94,7 +94,8 @@ arrest_err_t arrest_move_calib_check(const arrest_move_calib_t *cal);
 
 /**
  * @brief Forward speed at a duty: piecewise-linear in the table; 0 below the first duty, the top
- *        speed above the last.
+ *        speed above the last; a negative duty drives backwards at minus the speed of its
+ *        magnitude (reverse assumed as fast as forward).
  * @return the speed, m/s (0 for NULL)
  */
 arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty);
@@ -104,7 +105,8 @@ arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty);
  * @param[in]  cal        the calibration (checked)
  * @param[in]  cyc        the cycle timing (its windows bound the pulses)
  * @param[in]  turn_deg   chassis turn, degrees, counter-clockwise positive, finite
- * @param[in]  v_mps      forward speed the tracker asks for (<= 0: no translation)
+ * @param[in]  v_mps      speed the tracker asks for (0: no translation; negative: backwards,
+ *                        the same plan with the duty negated)
  * @param[in]  duration_s for this long (the tracker's delta t), s, >= 0
  * @param[out] plan       the plan (a stop plan on error)
  * @return ARREST_OK; ARREST_ERR_NULL; ARREST_ERR_NONFINITE; ARREST_ERR_PARAM (calibration, or a

@@ -69,6 +69,9 @@ typedef struct {
                                         (0, 1] (default 0.8) */
     uint8_t stop_safe;             /**< 1: never drive closer than d* - hold_tol to where the Leader
                                         is now within one period (default 1) */
+    uint8_t reverse;               /**< 1: the TrackBot may back away: holding more than hold_tol
+                                        inside d*, it reverses to d*; the stop-safe limit then
+                                        leaves out the observation's age (default 1) */
     /* Motion-aware sensing and the robust filter, extensions beyond the paper (docs/model.md,
      * "Motion during the scan" and "Robust filter"); the paper mode turns them off. */
     uint8_t motion_comp;           /**< 1: timed sweeps referred to one instant, observation moved

@@ -175,7 +175,8 @@ uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t
             /* stop-safe: were the Leader to have stopped when last observed (lead_m before the
              * decision instant's estimate, at most d* / 2), the TrackBot would still end the
              * period no closer than d* - tol / 2 to it */
-            arrest_real_t lead = lead_m < ARREST_R(0.5) * c->standoff_m
+            arrest_real_t lead = c->reverse ? ARREST_R(0.0)
+                                 : lead_m < ARREST_R(0.5) * c->standoff_m
                                      ? lead_m : ARREST_R(0.5) * c->standoff_m;
             arrest_real_t cap = (err - lead + ARREST_R(0.5) * c->hold_tol_m) / c->dt_s;
             cap = cap > ARREST_R(0.0) ? cap : ARREST_R(0.0);
@@ -183,7 +184,12 @@ uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t
         }
         return ARREST_MODE_TRACK;
     }
+    /* more than tol inside d* (the Leader stopped nearer than the estimate said): back away to
+     * d*, straight, when the TrackBot may reverse; otherwise stand */
     *v = ARREST_R(0.0);
+    if (c->reverse && err < -c->hold_tol_m) {
+        *v = err / c->dt_s > -c->v_f_max_mps ? err / c->dt_s : -c->v_f_max_mps;
+    }
     *turn_rad = RFABS(th_post) > arrest_deg2rad(c->hold_band_deg) ? th_post : ARREST_R(0.0);
     return ARREST_MODE_HOLD;
 }

@@ -48,6 +48,7 @@ static void follow_defaults(arrest_tracker_config_t *cfg)
     cfg->vl_beta = ARREST_R(0.409); /* Kalata's optimal pair: 2 (2 - alpha) - 4 sqrt(1 - alpha) */
     cfg->vl_persist = ARREST_R(0.8);
     cfg->stop_safe = 1;
+    cfg->reverse = 1;
 }
 
 /* The configuration's real parameters that must be finite, by offset (one loop, not one call

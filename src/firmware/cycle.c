@@ -291,7 +291,7 @@ static void start_translation(arrest_cycle_t *c, uint32_t now)
     if (c->link_lost) {
         return;
     }
-    if (obstacle_ahead(c)) {
+    if (c->plan.fwd_duty > 0 && obstacle_ahead(c)) {
         c->obstacle = 1;
         c->obstacle_stops++;
         return;
@@ -357,7 +357,7 @@ arrest_err_t arrest_cycle_poll(arrest_cycle_t *c)
             if (silent || reached(now, c->t_motor_ms + c->plan.fwd_on_ms) ||
                 reached(now, t_end)) {
                 end_pulse(c, now, &c->fwd_driven_ms);
-            } else if (obstacle_ahead(c)) {
+            } else if (c->plan.fwd_duty > 0 && obstacle_ahead(c)) {
                 /* Section VI-A: stop at once when something is closer than 10 cm */
                 end_pulse(c, now, &c->fwd_driven_ms);
                 c->obstacle = 1;

@@ -66,6 +66,11 @@ arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty)
         return ARREST_R(0.0);
     }
     n = cal->n_points;
+    if (duty < 0) {
+        /* backwards: as fast as forwards at the same duty (assumed, docs/firmware.md) */
+        return -arrest_move_speed(cal, duty < -ARREST_DUTY_FULL ? (int16_t)ARREST_DUTY_FULL
+                                                                 : (int16_t)-duty);
+    }
     if (duty < cal->fwd_duty[0]) {
         return ARREST_R(0.0); /* below the first point the motors do not turn the wheels */
     }
@@ -162,9 +167,10 @@ arrest_err_t arrest_move_plan(const arrest_move_calib_t *cal, const arrest_cycle
         }
     }
 
-    /* translation: the distance of the command, within the window */
-    dist = (v_mps > ARREST_R(0.0) && duration_s > ARREST_R(0.0)) ? v_mps * duration_s
-                                                                  : ARREST_R(0.0);
+    /* translation: the distance of the command, within the window; a negative speed backs the
+     * chassis away (the same plan, both sides' duties negated) */
+    dist = (v_mps != ARREST_R(0.0) && duration_s > ARREST_R(0.0)) ? RFABS(v_mps) * duration_s
+                                                                   : ARREST_R(0.0);
     win_s = (arrest_real_t)cyc->translate_ms * ARREST_R(0.001);
     if (dist > ARREST_R(0.0)) {
         arrest_real_t v_need = dist / win_s;
@@ -191,6 +197,9 @@ arrest_err_t arrest_move_plan(const arrest_move_calib_t *cal, const arrest_cycle
             plan->fwd_duty = 0; /* rounded into the dead zone: no translation */
             plan->fwd_on_ms = 0;
             plan->dist_m = ARREST_R(0.0);
+        } else if (v_mps < ARREST_R(0.0)) {
+            plan->fwd_duty = (int16_t)-plan->fwd_duty;
+            plan->dist_m = -plan->dist_m;
         }
     }
     return ARREST_OK;
