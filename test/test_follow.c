@@ -131,6 +131,34 @@ static void test_back_away(void **state)
     }
 }
 
+/* In hold the distance is the mean of the sweeps since it began: one sweep far too near does not
+ * back the TrackBot away; a Leader that really is nearer does, once the mean says so. */
+static void test_hold_mean(void **state)
+{
+    arrest_tracker_t t;
+    arrest_tracker_result_t res;
+    int n, backs = 0;
+    (void)state;
+    make(&t, ARREST_STRATEGY_PRAGMATIC, NULL);
+    for (n = 0; n < 12; n++) {
+        assert_int_equal(arrest_tracker_step_obs(&t, ARREST_R(1.0), ARREST_R(0.0), ARREST_R(0.0),
+                                                 0, &res), ARREST_OK);
+    }
+    assert_int_equal(res.mode, ARREST_MODE_HOLD);
+    assert_int_equal(arrest_tracker_step_obs(&t, ARREST_R(0.4), ARREST_R(0.0), ARREST_R(0.0), 0,
+                                             &res), ARREST_OK);
+    assert_int_equal(res.mode, ARREST_MODE_HOLD);
+    assert_near(res.v_f_cmd_mps, 0.0, 0);
+    for (n = 0; n < 40 && backs == 0; n++) { /* now it stands at 0.5 m */
+        assert_int_equal(arrest_tracker_step_obs(&t, ARREST_R(0.5), ARREST_R(0.0), ARREST_R(0.0),
+                                                 0, &res), ARREST_OK);
+        assert_int_equal(res.mode, ARREST_MODE_HOLD);
+        backs = res.v_f_cmd_mps < ARREST_R(0.0);
+    }
+    assert_int_equal(backs, 1);
+    assert_true(n > 3); /* the mean took several sweeps to leave the tolerance */
+}
+
 /* In hold the TrackBot turns only when the bearing leaves the dead band. */
 static void test_dead_band(void **state)
 {
@@ -351,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_arrive_and_hold),
         cmocka_unit_test(test_back_away),
+        cmocka_unit_test(test_hold_mean),
         cmocka_unit_test(test_dead_band),
         cmocka_unit_test(test_lost_leader),
         cmocka_unit_test(test_no_flip_from_one_sweep),

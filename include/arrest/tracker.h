@@ -110,6 +110,9 @@ typedef struct {
     arrest_real_t v[2];      /**< Leader velocity in R_F, m/s */
     arrest_real_t inn_var;   /**< running mean of the squared position innovation, m^2 per axis */
     arrest_real_t th_last;   /**< last observed bearing, carried into the current frame, rad */
+    arrest_real_t d_hold;    /**< mean observed distance while holding, carried for the
+                                  TrackBot's own travel, m */
+    uint8_t n_hold;          /**< observations in d_hold (saturates) */
     uint8_t limited;         /**< 1: the last observed bearing was limited */
     uint8_t have;            /**< 0: no position yet */
     uint8_t is_static;       /**< 1: the Leader is judged static */

@@ -38,6 +38,7 @@ void arrest_follow_predict(arrest_follow_t *f, arrest_real_t turn_rad, arrest_re
     f->v[0] = c * vx + s * vy;
     f->v[1] = -s * vx + c * vy;
     f->th_last = arrest_wrap_rad(f->th_last - turn_rad);
+    f->d_hold -= v_f * dt; /* in hold it drives only straight, towards or away */
 }
 
 void arrest_follow_update(arrest_follow_t *f, const arrest_tracker_config_t *c, arrest_real_t d_m,
@@ -57,6 +58,11 @@ void arrest_follow_update(arrest_follow_t *f, const arrest_tracker_config_t *c, 
     f->v[1] += c->vl_beta / c->dt_s * iy;
     /* running mean (1/8) of the squared innovation per axis */
     f->inn_var += ARREST_R(0.125) * (ARREST_R(0.5) * (ix * ix + iy * iy) - f->inn_var);
+    if (f->hold) {
+        /* a static Leader and a still TrackBot: every sweep sees the same distance */
+        f->n_hold = f->n_hold < UINT8_MAX ? (uint8_t)(f->n_hold + 1u) : f->n_hold;
+        f->d_hold += (d_m - f->d_hold) / (arrest_real_t)f->n_hold;
+    }
 }
 
 void arrest_follow_vl(const arrest_follow_t *f, const arrest_tracker_config_t *c,
@@ -164,13 +170,17 @@ uint32_t arrest_follow_command(arrest_follow_t *f, const arrest_tracker_config_t
         return ARREST_MODE_PREDICT;
     }
     /* arrival and hold, with hysteresis: closer than d* + tol at a static Leader; leave when the
-     * Leader moves or is more than twice the tolerance beyond d* */
+     * Leader moves or is more than twice the tolerance beyond d*; in hold the distance is the
+     * mean of the sweeps since it began */
     if (f->hold) {
+        err = f->n_hold > 0 ? f->d_hold - c->standoff_m : err;
         f->hold = f->is_static && err <= ARREST_R(2.0) * c->hold_tol_m;
     } else {
         f->hold = f->is_static && err <= c->hold_tol_m;
     }
     if (!f->hold) {
+        f->n_hold = 0;
+        f->d_hold = ARREST_R(0.0);
         if (c->stop_safe) {
             /* stop-safe: were the Leader to have stopped when last observed (lead_m before the
              * decision instant's estimate, at most d* / 2), the TrackBot would still end the
