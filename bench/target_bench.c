@@ -161,6 +161,10 @@ static const struct {
     { "worst case, 2 samples per bin", 0, 0, 2, 0 },
     { "worst, 2 a bin, 25 dB drop (largest of 8)", 0, 0, 2, 2 },
     { "worst, 2 a bin, samples across the RSSI range", 0, 0, 2, 3 },
+    { "worst case, 3 samples per bin", 0, 0, 3, 0 },
+    { "worst, 3 a bin, 25 dB drop (largest of 8)", 0, 0, 3, 2 },
+    { "worst case, 4 samples per bin", 0, 0, 4, 0 },
+    { "worst case, 8 samples per bin", 0, 0, 8, 0 },
 };
 
 #ifdef BENCH_PROFILE

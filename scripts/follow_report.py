@@ -121,15 +121,16 @@ L.append('Blended ' + ('meets its target at every setting above and is the defau
              x.split(', ')[1].startswith('0 above') for x in summary) else
          'misses its target at a setting above and is not the default strategy.'))
 L.append('')
-L.append('Where a row says "no", or a turn figure is above 5 %, what we saw in the per-period traces '
-         '(`--steps`, `--scan concurrent`, Pragmatic, the default tracker, 20 runs each). *Channel model:* '
-         '522 of the 2,907 hold periods at a stopped Leader had |d − d*| > 0.3 m, 312 of them inside '
-         'd* − 0.3 m; the distance estimate there was right (median error −0.01 m): they are arrivals '
-         'and back-offs still under way, the hold\'s mean distance needing a few sweeps when the '
-         'sweep-to-sweep scatter at 1 m (±0.3–0.4 m) is as large as the tolerance. *Office calibration:* '
-         '254 of the 258 such periods were inside d* − 0.3 m, in the first hold period after an '
-         'arrival that overshot while turning by 50–120° on short-range bearings (multipath), before '
-         'one period of backing away. *Turns > 90° while moving* are mostly right: the agile Leader\'s '
-         'true bearing is beyond 90° in 10.0 % of its moving periods, and 416 of the 498 such turns '
-         'were towards a Leader that was behind; in the office 18.6 % and 432 of 654.')
+L.append('Where a row says "no", or a turn figure is above 5 %, what we saw in the per-period '
+         'traces (`--steps`, `--scan concurrent`, Pragmatic, the default tracker, 20 runs '
+         'each). *Channel model:* 522 of the 2,907 hold periods at a stopped Leader had |d − '
+         'd*| > 0.3 m, 312 of them inside d* − 0.3 m; the distance estimate there was right '
+         "(median error −0.01 m): they are arrivals and back-offs still under way, the hold's "
+         'mean distance needing a few sweeps when the sweep-to-sweep scatter at 1 m (±0.3–0.4 '
+         'm) is as large as the tolerance. *Office calibration:* 254 of the 258 such periods '
+         'were inside d* − 0.3 m, in the first hold period after an arrival that overshot '
+         'while turning by 50–120° on short-range bearings (multipath), before one period of '
+         "backing away. *Turns > 90° while moving* are mostly right: the agile Leader's true "
+         'bearing is beyond 90° in 10.0 % of its moving periods, and 416 of the 498 such turns'
+         ' were towards a Leader that was behind; in the office 18.6 % and 432 of 654.')
 print('\n'.join(L))

@@ -230,7 +230,7 @@ static void test_clusters_empty_and_full(void **state)
 
 /* arrest_sweep_mean() is the floating-point sum, in bin order, of sum / count over the valid bins
  * divided by their number, bit for bit, whatever its inner shortcuts (the integer sum of
- * one-sample bins, no division for one sample): against the plain expression, on random sweeps
+ * the doubled means of one- and two-sample bins, no division for one sample): against the plain expression, on random sweeps
  * with one or more samples per bin and sums up to beyond the shortcut's limit, and each quotient
  * of a one-bin sweep. */
 static trng_t xs_rng = { 2463534242u };
@@ -259,20 +259,23 @@ static void test_mean_is_the_float_sum(void **state)
     uint32_t i;
     (void)state;
     for (n = 0; n < 3000; n++) {
-        uint32_t kind = n % 4; /* one sample a bin; 1..4; any count; sums near the limits */
+        /* one sample a bin; 1..4; any count; sums near the limits; 1..2 near the limits */
+        uint32_t kind = n % 5;
         arrest_real_t got;
         memset(&s, 0, sizeof(s));
         for (i = 0; i < ARREST_SWEEP_BINS; i++) {
             uint32_t c = (xs() % 3 == 0) ? 0u
                          : kind == 0 ? 1u
                          : kind == 1 ? 1u + xs() % 4u
+                         : kind == 4 ? 1u + xs() % 2u
                                      : 1u + xs() % (kind == 2 ? 65535u : 7u);
             int32_t v;
             if (c == 0) {
                 continue;
             }
             v = kind == 3 ? (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5
-                          : -(int32_t)(xs() % (100u * c));
+                : kind == 4 ? (int32_t)(xs() % (uint32_t)(lim + 11)) - lim / 2 - 5
+                            : -(int32_t)(xs() % (100u * c));
             s.sum[i] = v;
             s.count[i] = (uint16_t)c;
             s.n_valid++;

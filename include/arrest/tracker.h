@@ -153,7 +153,7 @@ typedef struct {
 #define ARREST_TRK_PREDICT_ONLY 0x02u /**< no usable observation: prediction only (see obs_err) */
 #define ARREST_TRK_NO_STATE 0x04u     /**< no state yet (no observation ever): command is stop */
 #define ARREST_TRK_EXTERNAL 0x08u     /**< the observation came from another sensing modality */
-#define ARREST_TRK_CLAMP_LOW 0x10u    /**< speed command limited to 0 (the robot never reverses) */
+#define ARREST_TRK_CLAMP_LOW 0x10u    /**< speed command limited to 0 (backwards only in hold) */
 #define ARREST_TRK_CLAMP_HIGH 0x20u   /**< speed command limited to v_F^max */
 #define ARREST_TRK_RANDOMISED 0x40u   /**< Multipath Angle Correction chose a random heading */
 #define ARREST_TRK_MODE_SHIFT 8       /**< bits 8-10 of the flags: the arrest_mode_t of the period, so

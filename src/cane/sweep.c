@@ -86,28 +86,29 @@ arrest_err_t arrest_sweep_add(arrest_sweep_t *sweep, arrest_real_t angle_deg, in
     return arrest_sweep_add_bin(sweep, bin, rssi_dbm);
 }
 
-/* The sum over the bins of sum[i] / count[i] when every valid bin holds one sample of magnitude
- * at most 2^24 / ARREST_SWEEP_BINS (the usual sweep): then every partial sum is an integer of at
- * most 2^24, which arrest_real_t represents exactly, so the floating-point sum in any order is the
- * integer sum: one conversion instead of two conversions, a division and an addition per bin
- * (about 120 instructions per bin on a core without an FPU). Returns 0 (acc untouched)
- * otherwise. */
-static int sum_ones(const arrest_sweep_t *sweep, arrest_real_t *acc)
+/* The sum over the bins of sum[i] / count[i] when every valid bin holds one or two samples and
+ * |sum[i]| <= 2^23 / ARREST_SWEEP_BINS (the usual sweeps): every mean is then a multiple of 1/2,
+ * every partial sum of them one of magnitude at most 2^23, which arrest_real_t represents
+ * exactly, so the floating-point sum in any order is half the integer sum of the doubled means:
+ * one conversion instead of two conversions, a division and an addition per bin (about 120
+ * instructions per bin on a core without an FPU). Returns 0 (acc untouched) otherwise. */
+static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
 {
-    const int32_t lim = (int32_t)(((int32_t)1 << 24) / ARREST_SWEEP_BINS);
+    const int32_t lim = (int32_t)(((int32_t)1 << 23) / ARREST_SWEEP_BINS);
     int32_t t = 0;
     uint32_t i;
     for (i = 0; i < ARREST_SWEEP_BINS; i++) {
         int32_t v = sweep->sum[i];
-        if (sweep->count[i] == 0) {
+        uint16_t n = sweep->count[i];
+        if (n == 0) {
             continue;
         }
-        if (sweep->count[i] != 1 || v > lim || v < -lim) {
+        if (n > 2 || v > lim || v < -lim) {
             return 0;
         }
-        t += v;
+        t += n == 1 ? 2 * v : v;
     }
-    *acc = (arrest_real_t)t;
+    *acc = (arrest_real_t)t * ARREST_R(0.5);
     return 1;
 }
 
@@ -122,7 +123,7 @@ arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_
     if (sweep->n_valid == 0) {
         return ARREST_ERR_EMPTY;
     }
-    if (!sum_ones(sweep, &acc)) {
+    if (!sum_small(sweep, &acc)) {
         for (i = 0; i < ARREST_SWEEP_BINS; i++) {
             if (sweep->count[i] == 1) {
                 acc += (arrest_real_t)sweep->sum[i]; /* x / 1 = x exactly */

@@ -29,24 +29,33 @@ static void extensions(arrest_tracker_config_t *cfg, uint8_t on)
     cfg->v_f_limit_x = on ? ARREST_R(2.0) : ARREST_R(0.0);
 }
 
-/* docs/model.md, "Following behaviour": the defaults and why */
+/* docs/model.md, "Following behaviour": the defaults and why. The real ones lie contiguously
+ * from lost_decay to vl_persist (checked below), so one copy sets them (the estimator's flash). */
+static const arrest_real_t follow_real_defaults[] = {
+    ARREST_R(0.5),   /* lost_decay */
+    ARREST_R(60.0),  /* search_turn_deg */
+    ARREST_R(0.3),   /* hold_tol_m */
+    ARREST_R(20.0),  /* hold_band_deg */
+    ARREST_R(0.2),   /* static_on_mps */
+    ARREST_R(0.4),   /* static_off_mps */
+    ARREST_R(45.0),  /* poor_turn_deg */
+    ARREST_R(0.2),   /* poor_contrast */
+    ARREST_R(0.1),   /* poor_margin */
+    ARREST_R(0.7),   /* vl_alpha */
+    ARREST_R(0.409), /* vl_beta: Kalata's optimal pair, 2 (2 - alpha) - 4 sqrt(1 - alpha) */
+    ARREST_R(0.8)    /* vl_persist */
+};
+typedef char follow_defaults_contiguous[(offsetof(arrest_tracker_config_t, vl_persist) -
+                                         offsetof(arrest_tracker_config_t, lost_decay) ==
+                                         sizeof(follow_real_defaults) - sizeof(arrest_real_t))
+                                            ? 1 : -1];
+
 static void follow_defaults(arrest_tracker_config_t *cfg)
 {
     cfg->lost_k1 = 2;
     cfg->lost_k2 = 5;
     cfg->lost_k3 = 10;
-    cfg->lost_decay = ARREST_R(0.5);
-    cfg->search_turn_deg = ARREST_R(60.0);
-    cfg->hold_tol_m = ARREST_R(0.3);
-    cfg->hold_band_deg = ARREST_R(20.0);
-    cfg->static_on_mps = ARREST_R(0.2);
-    cfg->static_off_mps = ARREST_R(0.4);
-    cfg->poor_turn_deg = ARREST_R(45.0);
-    cfg->poor_contrast = ARREST_R(0.2);
-    cfg->poor_margin = ARREST_R(0.1);
-    cfg->vl_alpha = ARREST_R(0.7);
-    cfg->vl_beta = ARREST_R(0.409); /* Kalata's optimal pair: 2 (2 - alpha) - 4 sqrt(1 - alpha) */
-    cfg->vl_persist = ARREST_R(0.8);
+    memcpy(&cfg->lost_decay, follow_real_defaults, sizeof(follow_real_defaults));
     cfg->stop_safe = 1;
     cfg->reverse = 1;
 }
