@@ -52,7 +52,11 @@ static void check_result(const arrest_tracker_t *trk, const arrest_tracker_resul
     FUZZ_CHECK(arrest_isfinite(res->turn_deg) && arrest_isfinite(res->v_l_est_mps));
     FUZZ_CHECK(arrest_isfinite(res->v_rel_est_mps) && arrest_isfinite(res->d_obs_m));
     FUZZ_CHECK(arrest_isfinite(res->aoa_obs_deg) && arrest_isfinite(res->p_mean_dbm));
-    FUZZ_CHECK(res->v_f_cmd_mps >= ARREST_R(0.0) && res->v_f_cmd_mps <= trk->cfg.v_f_max_mps);
+    FUZZ_CHECK(res->v_f_cmd_mps >= -trk->cfg.v_f_max_mps &&
+               res->v_f_cmd_mps <= trk->cfg.v_f_max_mps);
+    /* backwards only to back away from a Leader held too close */
+    FUZZ_CHECK(res->v_f_cmd_mps >= ARREST_R(0.0) ||
+               (trk->cfg.reverse && res->mode == ARREST_MODE_HOLD));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

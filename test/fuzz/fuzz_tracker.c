@@ -74,7 +74,10 @@ static void check_result(const arrest_tracker_t *t, const arrest_tracker_result_
     FUZZ_CHECK(arrest_isfinite(r->v_l_est_mps) && arrest_isfinite(r->v_rel_est_mps));
     FUZZ_CHECK(arrest_isfinite(r->turn_deg));
     FUZZ_CHECK(r->turn_deg >= ARREST_R(-180.0) && r->turn_deg <= ARREST_R(180.0));
-    FUZZ_CHECK(r->v_f_cmd_mps >= ARREST_R(0.0) && r->v_f_cmd_mps <= t->cfg.v_f_max_mps);
+    FUZZ_CHECK(r->v_f_cmd_mps >= -t->cfg.v_f_max_mps && r->v_f_cmd_mps <= t->cfg.v_f_max_mps);
+    /* backwards only to back away from a Leader held too close */
+    FUZZ_CHECK(r->v_f_cmd_mps >= ARREST_R(0.0) ||
+               (t->cfg.reverse && r->mode == ARREST_MODE_HOLD));
     FUZZ_CHECK(r->duration_s == t->cfg.dt_s);
     if (r->obs_err != ARREST_OK) {
         FUZZ_CHECK(r->flags & ARREST_TRK_PREDICT_ONLY);
