@@ -58,19 +58,11 @@ arrest_err_t arrest_move_calib_check(const arrest_move_calib_t *cal)
     return ARREST_OK;
 }
 
-arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty)
+/* The forward table at a duty >= 0 (cal checked by the caller). */
+static arrest_real_t forward_speed(const arrest_move_calib_t *cal, int16_t duty)
 {
     uint32_t i;
-    uint32_t n;
-    if (cal == NULL || cal->n_points < 2u || cal->n_points > ARREST_MOVE_CAL_MAX) {
-        return ARREST_R(0.0);
-    }
-    n = cal->n_points;
-    if (duty < 0) {
-        /* backwards: as fast as forwards at the same duty (assumed, docs/firmware.md) */
-        return -arrest_move_speed(cal, duty < -ARREST_DUTY_FULL ? (int16_t)ARREST_DUTY_FULL
-                                                                 : (int16_t)-duty);
-    }
+    uint32_t n = cal->n_points;
     if (duty < cal->fwd_duty[0]) {
         return ARREST_R(0.0); /* below the first point the motors do not turn the wheels */
     }
@@ -87,6 +79,19 @@ arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty)
         }
     }
     return cal->fwd_speed_mps[n - 1u];
+}
+
+arrest_real_t arrest_move_speed(const arrest_move_calib_t *cal, int16_t duty)
+{
+    if (cal == NULL || cal->n_points < 2u || cal->n_points > ARREST_MOVE_CAL_MAX) {
+        return ARREST_R(0.0);
+    }
+    if (duty < 0) {
+        /* backwards: as fast as forwards at the same duty (assumed, docs/firmware.md) */
+        return -forward_speed(cal, duty < -ARREST_DUTY_FULL ? (int16_t)ARREST_DUTY_FULL
+                                                             : (int16_t)-duty);
+    }
+    return forward_speed(cal, duty);
 }
 
 /* The inverse of arrest_move_speed on the table, rounded to a whole permille (v within the
