@@ -525,7 +525,7 @@ static void test_missing_fraction(void **state)
 }
 
 /* The Leader jumps behind the TrackBot: the estimates follow within a few periods, for every
- * strategy; the command never leaves [0, v_F^max] on the way. */
+ * strategy; the command never leaves [-v_F^max, v_F^max] on the way (negative only in hold). */
 static void test_leader_jumps(void **state)
 {
     arrest_strategy_t s;

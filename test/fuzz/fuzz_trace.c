@@ -6,7 +6,8 @@
  * message; every sweep holds between 1 and its row count of samples, the bins' counts add up to
  * n_samples, sweep ids strictly increase and times do not go backwards; the truth means are NaN
  * or finite; the tracker accepts every sweep the reader returns (or refuses a non-finite speed)
- * and its result is finite with a speed command in [0, v_F^max]. The same input read again with
+ * and its result is finite with a speed command in [0, v_F^max] (or backwards, down to -v_F^max,
+ * in hold with reverse). The same input read again with
  * every line through the reader's general path (general_only) gives the same sweeps bit for bit
  * and the same end (the same message): the fast path is an exact shortcut.
  */

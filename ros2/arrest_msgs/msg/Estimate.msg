@@ -33,7 +33,7 @@ float64 v_rel_next_mps  # v_rel^e[n+1] = v_rel^e[n] + u_2, m/s
 
 # command for PRICE: rotate by turn_deg, then drive at v_f_cmd_mps for duration_s
 float64 turn_deg  # chassis rotation, deg
-float64 v_f_cmd_mps  # forward speed, m/s, in [0, v_F^max]
+float64 v_f_cmd_mps  # forward speed, m/s, in [0, v_F^max]; < 0: backing away in hold
 float64 duration_s  # drive time (delta t), s
 
 # quality figures of the angle estimate (arrest/aoa.h)
