@@ -13,7 +13,8 @@
  * Invariants (abort on violation): every step returns ARREST_OK, or ARREST_ERR_NONFINITE /
  * ARREST_ERR_RANGE exactly when the speed is not finite / beyond ARREST_V_LIMIT_MPS (and then
  * leaves the state untouched); every result and the tracker's state are finite; the command is in
- * [0, v_F^max] (or backwards, down to -v_F^max, in hold with reverse) and the turn in [-180, 180]; a period whose observation was not used says so
+ * [0, v_F^max] (or backwards, down to -v_F^max, in hold with reverse) and the turn in
+ * [-180, 180]; a period whose observation was not used says so
  * (obs_err != ARREST_OK and ARREST_TRK_PREDICT_ONLY); the AoA quality figures are in [0, 1].
  */
 #include <math.h>
