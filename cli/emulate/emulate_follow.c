@@ -93,6 +93,8 @@ void emu_follow_step(emu_follow_t *f, const emu_step_t *st)
         end_stop(f);
         f->moving++;
         f->turn90 += fabs(st->turn_deg) > 90.0;
+        /* a large turn the truth did not call for: the Leader was in front */
+        f->turn90_ahead += fabs(st->turn_deg) > 90.0 && fabs(st->true_aoa_deg) <= 90.0;
         f->err_sum += fabs(st->true_d_m - f->standoff_m);
     }
     step_blackout(f, st);
@@ -121,6 +123,7 @@ int emu_follow_merge(emu_follow_t *p, const emu_follow_t *a)
     p->turn45 += a->turn45;
     p->moving += a->moving;
     p->turn90 += a->turn90;
+    p->turn90_ahead += a->turn90_ahead;
     p->err_sum += a->err_sum;
     p->events += a->events;
     p->reacquired += a->reacquired;
@@ -176,8 +179,9 @@ void emu_follow_json(const emu_follow_t *f, char *buf, size_t len)
     } else if (n < len) {
         n += (size_t)snprintf(buf + n, len - n,
                               ",\"moving\":{\"periods\":%ld,\"turn_gt90_frac\":%s,"
-                              "\"dist_err_standoff_mean_m\":%.6g}",
+                              "\"turn_gt90_ahead_frac\":%s,\"dist_err_standoff_mean_m\":%.6g}",
                               f->moving, frac(a, sizeof(a), f->turn90, f->moving),
+                              frac(b, sizeof(b), f->turn90_ahead, f->moving),
                               f->err_sum / (double)f->moving);
     }
     if (n < len && f->events == 0) {

@@ -32,6 +32,7 @@ typedef struct {
     /* Leader moving */
     long moving;
     long turn90;
+    long turn90_ahead; /* ... of them with the Leader truly within 90 deg of the heading */
     double err_sum;
     /* blackouts */
     int in_dark;

@@ -331,6 +331,7 @@ static void help(void)
 "periods without a usable observation and with the speed command limited to v_F^max.\n"
 "Following figures: standoff_m; stopped (Leader stopped: settle_periods_p90 and, from settling\n"
 "on, within_0.3m_frac, v_cmd_zero_frac, turn_gt45_frac), moving (turn_gt90_frac,\n"
+"turn_gt90_ahead_frac = those with the Leader truly within 90 deg ahead,\n"
 "dist_err_standoff_mean_m = mean |d - d*|), blackout (events, reacquired_within_5_frac,\n"
 "max_drift_m), each null when not applicable. Optimistic's speed error is \"n/a\": it\n"
 "assumes a static Leader and estimates no speed.\n"
