@@ -18,8 +18,8 @@
 ARREST_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 
 ARREST_CORE_NAMES := types strerror rng
-ARREST_CANE_NAMES := sweep sweep_stats pattern pattern_load distance calib aoa aoa_ref aoa_fast aoa_sse2 aoa_avx2 motion motion_timing
-ARREST_CAST_NAMES := speed lqg lqg_model gains tracker follow observe
+ARREST_CANE_NAMES := sweep sweep_stats pattern pattern_load distance calib aoa aoa_once aoa_ref aoa_fast aoa_sse2 aoa_avx2 motion motion_timing
+ARREST_CAST_NAMES := speed lqg lqg_model gains tracker paper follow observe
 ARREST_FW_NAMES := frames hdlc link proto clock antenna scan ranging move cycle store
 ARREST_HOST_NAMES := dare_mat dare_eig dare_check dare_solve dare_design
 

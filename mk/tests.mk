@@ -39,16 +39,18 @@ check-install: $(LIB)
 	    $$(PKG_CONFIG_PATH=$(CURDIR)/$(O)/install-check/lib/pkgconfig pkg-config --cflags --libs arrest) \
 	    -o $(O)/install-check/t && $(O)/install-check/t && echo "check-install: installed headers, library and arrest.pc work"
 
-# Every variant the issue asks for. Each is a recursive make with its own O.
+# Every variant the issue asks for. Each is a recursive make with its own O, building on both
+# cores (VARIANT_JOBS; the tests of a variant still run one after the other).
+VARIANT_JOBS ?= -j2
 variants:
-	$(MAKE) O=build unit check-symbols check-install
-	$(MAKE) O=build/double REAL=double unit check-symbols check-install
-	$(MAKE) O=build/double REAL=double MIDDLEWARE=0 test-replay-double
-	$(MAKE) O=build/clang CC=clang lib check-symbols
-	$(MAKE) O=build/nosimd EXTRA_CFLAGS=-DARREST_NO_SIMD unit
-	$(MAKE) O=build/double REAL=double cross
-	$(MAKE) O=build/clang-double CC=clang REAL=double lib
-	$(MAKE) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
+	$(MAKE) $(VARIANT_JOBS) O=build unit check-symbols check-install
+	$(MAKE) $(VARIANT_JOBS) O=build/double REAL=double unit check-symbols check-install
+	$(MAKE) $(VARIANT_JOBS) O=build/double REAL=double MIDDLEWARE=0 test-replay-double
+	$(MAKE) $(VARIANT_JOBS) O=build/clang CC=clang lib check-symbols
+	$(MAKE) $(VARIANT_JOBS) O=build/nosimd EXTRA_CFLAGS=-DARREST_NO_SIMD unit
+	$(MAKE) $(VARIANT_JOBS) O=build/double REAL=double cross
+	$(MAKE) $(VARIANT_JOBS) O=build/clang-double CC=clang REAL=double lib
+	$(MAKE) $(VARIANT_JOBS) O=build/asan OPT="-O1 -g" SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" unit
 
 # Fragments append their own end-to-end targets to TEST_TARGETS (test-gains, test-synth ...).
 TEST_TARGETS += test-cli

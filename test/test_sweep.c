@@ -229,10 +229,10 @@ static void test_clusters_empty_and_full(void **state)
 }
 
 /* arrest_sweep_mean() is the floating-point sum, in bin order, of sum / count over the valid bins
- * divided by their number, bit for bit, whatever its inner shortcuts (the integer sum of
- * the doubled means of one- and two-sample bins, no division for one sample): against the plain expression, on random sweeps
- * with one or more samples per bin and sums up to beyond the shortcut's limit, and each quotient
- * of a one-bin sweep. */
+ * divided by their number, bit for bit, whatever its inner shortcuts (the integer sum of the
+ * doubled means of one- and two-sample bins; each other quotient by an integer division): against
+ * the plain expression, on random sweeps with one or more samples per bin and sums up to beyond
+ * the shortcut's limit, and each quotient of a one-bin sweep. */
 static trng_t xs_rng = { 2463534242u };
 static uint32_t xs(void)
 {
@@ -286,12 +286,16 @@ static void test_mean_is_the_float_sum(void **state)
         assert_int_equal(arrest_sweep_mean(&s, &got), ARREST_OK);
         assert_true(got == plain_mean(&s));
     }
-    /* one valid bin: each quotient on its own, every small divisor and random large ones */
-    for (n = 0; n < 400000; n++) {
+    /* one valid bin: each quotient on its own (the integer quotient's range is 1 <= count < 64,
+     * 0 < |sum| < 2^24): every divisor below 64 with small sums, with sums of every magnitude
+     * up to 2^24, and random large divisors */
+    for (n = 0; n < 600000; n++) {
         arrest_real_t got;
-        uint32_t c = n < 100000 ? 2u + n % 15u : 2u + xs() % 65534u;
-        int32_t v = n < 100000 ? (int32_t)(n / 15u) - 3334
-                               : (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5;
+        uint32_t c = n < 400000 ? 1u + n % 63u : 1u + xs() % 65535u;
+        int32_t v = n < 200000   ? (int32_t)(n / 63u) - 1588
+                    : n < 400000 ? (int32_t)(xs() >> (xs() % 32u)) % (1 << 24) *
+                                       ((xs() & 1u) ? 1 : -1)
+                                 : (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5;
         memset(&s, 0, sizeof(s));
         s.sum[n % ARREST_SWEEP_BINS] = v;
         s.count[n % ARREST_SWEEP_BINS] = (uint16_t)c;

@@ -154,10 +154,3 @@ arrest_simd_t arrest_aoa_simd(arrest_simd_t want)
     return ARREST_SIMD_PORTABLE;
 #endif
 }
-
-arrest_err_t arrest_aoa_estimate(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
-                                 const arrest_aoa_config_t *cfg, arrest_aoa_result_t *res)
-{
-    arrest_aoa_work_t work;
-    return arrest_aoa_estimate_ws(sweep, pattern, cfg, &work, res);
-}

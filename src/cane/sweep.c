@@ -3,6 +3,7 @@
  */
 #include "arrest/sweep.h"
 
+#include <limits.h>
 #include <string.h>
 
 #include "../core/mathx.h"
@@ -112,6 +113,37 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
     return 1;
 }
 
+#if !ARREST_REAL_IS_DOUBLE && defined(__GNUC__) && UINT_MAX == 0xFFFFFFFFu
+/* (float)s / (float)n, for 0 < |s| < 2^24 (exact as a float) and 1 <= n < 64: the correctly
+ * rounded quotient, as IEEE division gives it, by one 32-bit integer division (an instruction on
+ * cores that have it; the soft-float division takes about 120). The numerator normalised to
+ * bit 31 makes the quotient q 26 bits or more (n < 64): its top 24 are the significand, the rest
+ * round it to nearest. No such quotient is a tie: one that ends at its 25th bit is t / 2^j with
+ * t an integer below 2^24, a float itself. So the dropped bits at half or above (with a
+ * remainder, then, above half) round up. */
+static float quot_small(int32_t s, uint32_t n)
+{
+    uint32_t a = s < 0 ? (uint32_t)-s : (uint32_t)s;
+    uint32_t la = (uint32_t)__builtin_clz(a);
+    uint32_t q = (a << la) / n;
+    uint32_t drop = 8u - (uint32_t)__builtin_clz(q); /* q's bits less 24: 2..8 */
+    uint32_t m = (q >> drop) + ((q >> (drop - 1u)) & 1u);
+    uint32_t bits;
+    float f;
+    /* s / n = m 2^(drop - la), m in [2^23, 2^24]: the exponent field drop - la + 23 + 127, less
+     * one for m's leading bit (a carry to 2^24 moves into the exponent) */
+    bits = ((drop + 149u - la) << 23) + m;
+    bits |= s < 0 ? 0x80000000u : 0u;
+    memcpy(&f, &bits, sizeof(f));
+    return f;
+}
+#define QUOT_SMALL_OK(s, n) \
+    ((uint32_t)(n) - 1u < 63u && (s) != 0 && (s) > -(1 << 24) && (s) < (1 << 24))
+#else
+#define quot_small(s, n) ((arrest_real_t)(s) / (arrest_real_t)(n))
+#define QUOT_SMALL_OK(s, n) 0
+#endif
+
 arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_dbm)
 {
     uint32_t i;
@@ -125,8 +157,8 @@ arrest_err_t arrest_sweep_mean(const arrest_sweep_t *sweep, arrest_real_t *mean_
     }
     if (!sum_small(sweep, &acc)) {
         for (i = 0; i < ARREST_SWEEP_BINS; i++) {
-            if (sweep->count[i] == 1) {
-                acc += (arrest_real_t)sweep->sum[i]; /* x / 1 = x exactly */
+            if (QUOT_SMALL_OK(sweep->sum[i], sweep->count[i])) {
+                acc += quot_small(sweep->sum[i], sweep->count[i]);
             } else if (sweep->count[i] > 0) {
                 acc += (arrest_real_t)sweep->sum[i] / (arrest_real_t)sweep->count[i];
             }

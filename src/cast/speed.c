@@ -67,8 +67,3 @@ arrest_err_t arrest_speed_pragmatic_xy(arrest_real_t d_m, arrest_real_t theta_ra
     return ARREST_OK;
 }
 
-arrest_err_t arrest_speed_pragmatic(arrest_real_t d_m, arrest_real_t theta_rad, arrest_real_t d_e,
-                                    arrest_real_t v_f, arrest_real_t dt, arrest_speed_obs_t *out)
-{
-    return arrest_speed_pragmatic_xy(d_m, theta_rad, d_e, ARREST_R(0.0), v_f, dt, out);
-}

@@ -9,24 +9,12 @@
 #include "../core/mathx.h"
 #include "observe.h"
 #include "follow.h"
+#include "extensions.h"
 
 static int strategy_known(arrest_strategy_t s)
 {
     return s == ARREST_STRATEGY_OPTIMISTIC || s == ARREST_STRATEGY_PRAGMATIC ||
            s == ARREST_STRATEGY_BASELINE || s == ARREST_STRATEGY_BLENDED;
-}
-
-/* The switches of the extensions beyond the paper (docs/model.md), on in the default
- * configuration, off in the paper's: stand-off, following behaviour, motion compensation, the
- * robust filter's gate and floor/saturation codes, the plausibility limit of v_F */
-static void extensions(arrest_tracker_config_t *cfg, uint8_t on)
-{
-    cfg->standoff_m = on ? ARREST_R(1.0) : ARREST_R(0.0);
-    cfg->follow = on;
-    cfg->motion_comp = on;
-    cfg->gate = on;
-    cfg->drop_codes = on;
-    cfg->v_f_limit_x = on ? ARREST_R(2.0) : ARREST_R(0.0);
 }
 
 /* docs/model.md, "Following behaviour": the defaults and why. The real ones lie contiguously
@@ -144,7 +132,7 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
     cfg->gains = g;
     cfg->seed = 1u;
     follow_defaults(cfg);
-    extensions(cfg, 1);
+    arrest_tracker_extensions(cfg, 1);
     cfg->reinit_after = 3;
     cfg->gate_chi2 = ARREST_R(10.828); /* chi^2 quantile 0.999, 1 degree of freedom */
     cfg->sigma_p_db = ARREST_R(3.0);
@@ -152,20 +140,6 @@ arrest_err_t arrest_tracker_config_default(arrest_tracker_config_t *cfg, arrest_
     cfg->v_l_max_mps = g.v_l_max_mps;
     cfg->rssi_floor_dbm = ARREST_RSSI_MIN_DBM;
     cfg->rssi_sat_dbm = ARREST_RSSI_MAX_DBM;
-    return ARREST_OK;
-}
-
-arrest_err_t arrest_tracker_config_paper(arrest_tracker_config_t *cfg, arrest_strategy_t strategy)
-{
-    arrest_err_t err = arrest_tracker_config_default(cfg, strategy);
-    if (err != ARREST_OK) {
-        return err;
-    }
-    if (strategy == ARREST_STRATEGY_BLENDED) {
-        memset(cfg, 0, sizeof(*cfg));
-        return ARREST_ERR_PARAM; /* not in the paper */
-    }
-    extensions(cfg, 0);
     return ARREST_OK;
 }
 

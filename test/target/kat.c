@@ -1,9 +1,9 @@
 /*
  * Known-answer vectors run on the host and on the Cortex-M3 target: HDLC (CRC, the committed
  * vectors of the independent Python implementation, the stream rules), the message set, the link
- * over a deterministic lossy line, the scan, AoA on a built-in synthetic sweep, distance, the
- * LQG and tracker steps, ranging distance, the movement translator, the clock estimator and the
- * decision cycle with records binned by reception time.
+ * over a deterministic lossy line, the scan, the sweep's mean, AoA on a built-in synthetic sweep,
+ * distance, the LQG and tracker steps, ranging distance, the movement translator, the clock
+ * estimator and the decision cycle with records binned by reception time.
  * C99, no heap, no stdio: the same source builds for both.
  */
 #include "kat.h"
@@ -776,6 +776,43 @@ static void kat_cycle(kat_sink_t *s, const arrest_pattern_t *pat)
     s->r(s, "cyc.aoa_obs", R(cyc.res.aoa_obs_deg));
 }
 
+/* The sweep's mean power against the plain floating-point expression, bit for bit, on this
+ * machine's own arithmetic (the target's soft-float division against the integer quotients of
+ * arrest_sweep_mean): 200 sweeps of every count 1..63 and some larger, sums of every magnitude.
+ * Reports the number of sweeps whose mean differs (0). */
+static void kat_sweep_mean(kat_sink_t *s)
+{
+    static arrest_sweep_t sw;
+    uint32_t x = 2463534242u;
+    int32_t bad = 0;
+    uint32_t n;
+    uint32_t k;
+    for (n = 0; n < 200u; n++) {
+        arrest_real_t acc = ARREST_R(0.0);
+        arrest_real_t got;
+        memset(&sw, 0, sizeof(sw));
+        for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+            uint32_t c;
+            int32_t v;
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            c = (k + n) % 7u == 0 ? 0u : (n % 4u == 3u) ? 1u + x % 65535u : 1u + (x + k) % 63u;
+            v = -(int32_t)((x >> 7) >> (x % 24u)) % (1 << 24);
+            if (c == 0) {
+                continue;
+            }
+            sw.sum[k] = v;
+            sw.count[k] = (uint16_t)c;
+            sw.n_valid++;
+            acc += (arrest_real_t)v / (arrest_real_t)c;
+        }
+        (void)arrest_sweep_mean(&sw, &got);
+        bad += got == acc / (arrest_real_t)sw.n_valid ? 0 : 1;
+    }
+    s->i(s, "sweep.mean_differs", bad);
+}
+
 void kat_run(kat_sink_t *s)
 {
     static arrest_pattern_t pat;
@@ -787,6 +824,7 @@ void kat_run(kat_sink_t *s)
     kat_proto(s);
     kat_link(s);
     kat_scan(s);
+    kat_sweep_mean(s);
     kat_aoa_distance(s, &pat);
     kat_aoa_samples(s, &pat);
     kat_lqg(s);
