@@ -51,10 +51,11 @@ $(BENCH_O)/linestamp: bench/linestamp.c
 .PHONY: bench bench-host bench-target bench-target-profile bench-replay bench-machine
 .PHONY: bench-publish bench-footprint
 bench-machine:
-	@echo "== machine: $$(uname -srm); $$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); $$(nproc) cores; load $$(cut -d' ' -f1-3 /proc/loadavg)"
+	@sh bench/machine.sh
 
 bench-host: bench-machine $(BENCH_O)/bench_host
-	@$(BENCH_O)/bench_host $(BENCH_RUNS) "$(PYTHON) bench/aoa_numpy_peer.py" $(BENCH_O)
+	@sh bench/machine.sh run $(BENCH_O)/bench_host $(BENCH_RUNS) "$(PYTHON) bench/aoa_numpy_peer.py" \
+	    $(BENCH_O)
 
 bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
@@ -71,7 +72,8 @@ bench-target-profile: bench-machine $(CROSS_LIB)
 # the previous version timed alternately by bench-replay (a git revision; "" = none)
 BENCH_BASE_REV ?= 6c02819
 bench-replay: bench-machine tools
-	@sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) "$(BENCH_BASE_REV)"
+	@sh bench/machine.sh run sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) \
+	    "$(BENCH_BASE_REV)"
 
 # Every DDS/LCM process runs inside one private network namespace (the script re-executes
 # itself through test/cli/netns.sh): never on the machine's network.
