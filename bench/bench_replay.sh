@@ -1,6 +1,7 @@
 #!/bin/sh
 # bench_replay.sh: arrest-replay end to end (target 4): a synthetic trace of SWEEPS sweeps
-# read from a file, CSV written to /dev/null, RUNS timed runs; the previous version (the tools of
+# read from a file, CSV written to /dev/null, RUNS timed runs, each also with --threads 0 (the
+# trace read by one thread); the previous version (the tools of
 # git revision BASE_REV, built once from `git archive` into OUT/base-REV) is timed alternately in
 # the same run, so that the ratio means something on a shared machine. Prints medians, sweeps/s,
 # rows/s, the ratio and the verdict against 60,000 sweeps/s (the second round's target; the first
@@ -45,13 +46,24 @@ ms() { s=$(date +%s%N); "$@" > /dev/null; e=$(date +%s%N); echo $(( (e - s) / 10
 i=0
 while [ $i -lt "$RUNS" ]; do
     t_new=$(ms "$BIN/arrest-replay" --eta 2 --pref -40 "$TRACE")
+    t_one=$(ms "$BIN/arrest-replay" --threads 0 --eta 2 --pref -40 "$TRACE")
     t_base=-
     if [ -n "$BASE" ]; then
         t_base=$(ms "$BASE" --eta 2 --pref -40 "$TRACE")
     fi
-    echo "$t_new $t_base" >> "$OUT/replay-times.txt"
+    echo "$t_new $t_base $t_one" >> "$OUT/replay-times.txt"
     i=$((i + 1))
 done
+# the threads change nothing: the whole output of both, byte for byte
+"$BIN/arrest-replay" --eta 2 --pref -40 --truth "$TRACE" > "$OUT/replay-out-2.csv" 2>&1
+"$BIN/arrest-replay" --threads 0 --eta 2 --pref -40 --truth "$TRACE" > "$OUT/replay-out-1.csv" 2>&1
+if cmp -s "$OUT/replay-out-2.csv" "$OUT/replay-out-1.csv"; then
+    echo "bench-replay: output and --truth summary with 2 reader threads and with one: the same bytes"
+    rm -f "$OUT/replay-out-2.csv" "$OUT/replay-out-1.csv"
+else
+    echo "bench-replay: FAILED: the output with 2 reader threads differs from one thread's ($OUT/replay-out-*.csv)"
+    exit 1
+fi
 rss=-
 if [ -x /usr/bin/time ]; then
     rss=$( { /usr/bin/time -f '%M' "$BIN/arrest-replay" --eta 2 --pref -40 "$TRACE" > /dev/null; } 2>&1 | tail -1)
@@ -60,11 +72,14 @@ awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" '
     function median(a, k,   i, j, t) {
         for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
         return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2 }
-    { nw[NR] = $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
+    { nw[NR] = $1; one[NR] = $3; ro[NR] = $3 / $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
     END {
         m = median(nw, NR)
         printf "bench-replay: %d sweeps, %d rows (synthetic), CSV to /dev/null: median %d ms over %d runs = %.0f sweeps/s, %.2f M rows/s; peak RSS %s kB; target >= 60000 sweeps/s: %s\n", \
             n, rows, m, NR, n / (m / 1000.0), rows / (m / 1000.0) / 1e6, rss, (n / (m / 1000.0) >= 60000) ? "met" : "NOT met"
+        mo = median(one, NR)
+        printf "bench-replay: the same with --threads 0 (one thread), alternating: median %d ms = %.0f sweeps/s; the default (2 reader threads) is %.2fx (median of per-run ratios %.2fx)\n", \
+            mo, n / (mo / 1000.0), mo / m, median(ro, NR)
         if (nb > 0) {
             mb = median(bs, nb)
             printf "bench-replay: previous version (%s), alternating: median %d ms = %.0f sweeps/s; ratio %.2fx (median of per-run ratios %.2fx)\n", \

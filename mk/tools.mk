@@ -11,15 +11,17 @@ $(O)/sim/%.o: sim/%.c $(wildcard sim/*.h) $(wildcard include/arrest/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_TOOL) -c $< -o $@
 
-$(BIN)/arrest-replay: $(O)/cli/replay/replay.o $(CLI_COMMON) $(MW_REPLAY_OBJ) $(HOST_OBJ) $(LIB)
+$(BIN)/arrest-replay: $(O)/cli/replay/replay.o $(O)/cli/common/trace_par.o $(CLI_COMMON) $(MW_REPLAY_OBJ) \
+    $(HOST_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_TOOL) $^ $(LDLIBS) $(MW_LDLIBS) -o $@
+	$(CC) $(CFLAGS_TOOL) -pthread $^ $(LDLIBS) $(MW_LDLIBS) -o $@
 
 TOOLS += $(BIN)/arrest-replay
 tools: $(TOOLS)
 
 test-cli: tools
 	@sh test/cli/test_replay.sh $(BIN)
+	@sh test/cli/test_replay_threads.sh $(BIN)
 
 $(BIN)/arrest-sizes: $(O)/cli/sizes/sizes.o $(O)/cli/common/cliutil.o $(O)/cli/common/cliopt.o $(O)/cli/common/csv.o $(LIB)
 	@mkdir -p $(dir $@)

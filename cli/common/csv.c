@@ -33,7 +33,14 @@ int csv_fail(csv_reader_t *r, const char *fmt, ...)
 static long fill(csv_reader_t *r)
 {
     for (;;) {
-        ssize_t n = read(r->fd, r->data + r->in_end, CSV_READ_BUF - r->in_end);
+        size_t want = CSV_READ_BUF - r->in_end;
+        ssize_t n;
+        if (r->in_limit != 0) {
+            unsigned long long at = r->in_base + r->in_end;
+            unsigned long long left = r->in_limit > at ? r->in_limit - at : 0;
+            want = left < want ? (size_t)left : want;
+        }
+        n = want > 0 ? read(r->fd, r->data + r->in_end, want) : 0;
         if (n > 0) {
             r->in_end += (size_t)n;
             r->data[r->in_end] = '\0'; /* the sentinel (csv.h) */
@@ -91,6 +98,23 @@ void csv_close(csv_reader_t *r)
 long csv_tell(const csv_reader_t *r)
 {
     return (long)(r->in_base + r->in_pos);
+}
+
+int csv_seek(csv_reader_t *r, unsigned long long off, unsigned long line, unsigned long long limit)
+{
+    if (r->fp == NULL || r->fp == stdin || lseek(r->fd, (off_t)off, SEEK_SET) != (off_t)off) {
+        return csv_fail(r, "cannot seek to byte %llu", off);
+    }
+    r->in_base = off;
+    r->in_pos = 0;
+    r->in_end = 0;
+    r->data[0] = '\0';
+    r->in_eof = 0;
+    r->in_errno = 0;
+    r->in_limit = limit;
+    r->at_start = 0;
+    r->line = line;
+    return 0;
 }
 
 int csv_next_raw(csv_reader_t *r, const char **line, size_t *len)

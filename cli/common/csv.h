@@ -47,6 +47,7 @@ typedef struct {
     int in_errno;              /* errno of a failed read(2), 0 if none */
     size_t in_pos, in_end;
     unsigned long long in_base; /* file offset of data[0] */
+    unsigned long long in_limit; /* 0, or the file offset where this reader's input ends (csv_seek) */
     char data[CSV_READ_BUF + CSV_READ_SLACK]; /* last: csv_open does not clear it */
 } csv_reader_t;
 
@@ -69,6 +70,11 @@ int csv_cook(csv_reader_t *r, const char *line, size_t len);
 
 /* Bytes of the input consumed so far (the position after the last line read). */
 long csv_tell(const csv_reader_t *r);
+
+/* Go on reading a regular file at byte OFF, as if LINE lines came before it, and end the input at
+ * byte LIMIT (0: at the end of the file): for readers of one part of a file (trace_par.c).
+ * Returns 0, or -1 (r->err set) when the file cannot seek there. */
+int csv_seek(csv_reader_t *r, unsigned long long off, unsigned long line, unsigned long long limit);
 
 /* Set r->err to "FILE:LINE: <printf message>" and return -1. */
 int csv_fail(csv_reader_t *r, const char *fmt, ...)

@@ -26,6 +26,7 @@
 #include "replay_out.h"
 #include "stats.h"
 #include "trace.h"
+#include "trace_par.h"
 
 #define PROG "arrest-replay"
 static const char *const fmt_choices[] = { "csv", "jsonl", NULL };
@@ -61,6 +62,7 @@ typedef struct {
     int have_plot;
     const char *plot_out;
     int no_turns;
+    long threads;
     publish_opts_t pub; /* publishing */
 } opts_t;
 
@@ -156,6 +158,9 @@ static const cli_opt_t options[] = {
       .help = "stop after sweeps beginning more than S seconds after --start" },
     { .name = "progress", .type = CLI_FLAG, TO(progress),
       .help = "progress on stderr [on when stderr is a terminal]" },
+    { .name = "threads", .metavar = "N", .def = "2", .type = CLI_INT, TO(threads), .max = 8,
+      .help = "threads that read a trace file of 8 MB or more, part by part, while\n"
+              "the estimator runs; the output is the same with any N. 0: one thread" },
     { .name = "plot-sweep", .metavar = "N", .type = CLI_INT, TO(plot_sweep), SEEN(have_plot),
       .max = 2000000000L,
       .help = "draw sweep N (polar: RSSI against the fitted, shifted pattern) with\n"
@@ -332,6 +337,7 @@ typedef struct {
     opts_t o;
     arrest_pattern_t pattern;
     trace_reader_t tr;
+    trace_par_t par;        /* --threads: the trace read in parts (trace_par.h) */
     trace_sweep_t acc;
     arrest_tracker_t trk;
     arrest_tracker_config_t cfg;
@@ -485,7 +491,7 @@ static void show_progress(replay_t *r)
 {
     double tn = now_s();
     if (tn >= r->next_progress) {
-        long pos = r->tr.r.fp != stdin ? csv_tell(&r->tr.r) : -1;
+        long pos = r->tr.r.fp != stdin ? trace_par_tell(&r->par) : -1;
         if (r->file_size > 0 && pos >= 0) {
             fprintf(stderr, "\r%s: %lu sweeps, %lu rows, %.1f%%   ", PROG, r->sweeps_out, r->rows,
                     100.0 * (double)pos / (double)r->file_size);
@@ -633,12 +639,18 @@ static int replay_pass(replay_t *r)
             return R_WRITE_ERROR;
         }
     }
-    while (!STOPPED && (rc = trace_next_sweep(&r->tr, &r->acc)) == 1) {
+    /* not for --plot-sweep and --duration, which stop inside the trace: the reader's count of
+     * rows (--progress) is then that of the rows read ahead */
+    (void)trace_par_start(&r->par, &r->tr, r->o.trace,
+                          r->o.have_plot || r->o.have_duration ? 0 : (int)r->o.threads,
+                          TRACE_PAR_MIN_FILE);
+    while (!STOPPED && (rc = trace_par_next_sweep(&r->par, &r->acc)) == 1) {
         k = replay_sweep(r);
         if (k != R_NEXT) {
             break;
         }
     }
+    trace_par_stop(&r->par);
     if (k == R_DONE || k == R_WRITE_ERROR) {
         return k;
     }

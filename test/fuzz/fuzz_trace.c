@@ -9,16 +9,22 @@
  * and its result is finite with a speed command in [0, v_F^max] (or backwards, down to -v_F^max,
  * in hold with reverse). The same input read again with
  * every line through the reader's general path (general_only) gives the same sweeps bit for bit
- * and the same end (the same message): the fast path is an exact shortcut.
+ * and the same end (the same message): the fast path is an exact shortcut. And read by three
+ * threads in parts of 1 KB (trace_par.c, as arrest-replay --threads reads a large file): the same
+ * sweeps, the same end, the same message and row count.
  */
 #include <math.h>
 
 #include "fuzz_common.h"
 #include "trace.h"
+#include "trace_par.h"
 
 static arrest_pattern_t pattern;
 static trace_reader_t tg; /* the general path's reader */
 static trace_sweep_t sg;
+static trace_reader_t tq; /* the reader of the threads' fallback */
+static trace_par_t par;
+static trace_sweep_t sq;
 
 /* the sweep of the general path equals the fast path's (a fresh memset in add_row: no padding) */
 static int same_sweep(const trace_sweep_t *a, const trace_sweep_t *b)
@@ -41,6 +47,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argv;
     fuzz_keep_stderr();
     arrest_pattern_model(&pattern);
+    setenv("ARREST_TRACE_PART", "1024", 1); /* small parts, for a file of any size */
     return 0;
 }
 
@@ -79,6 +86,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(tr.c.t >= 0 && tr.c.sweep >= 0 && tr.c.angle >= 0 && tr.c.rssi >= 0);
     FUZZ_CHECK(trace_open(&tg, path, NULL, "fuzz_trace") == 0);
     tg.general_only = 1;
+    FUZZ_CHECK(trace_open(&tq, path, NULL, "fuzz_trace") == 0);
+    (void)trace_par_start(&par, &tq, path, 3, 0);
     FUZZ_CHECK(arrest_tracker_config_default(&cfg, ARREST_STRATEGY_PRAGMATIC) == ARREST_OK);
     FUZZ_CHECK(arrest_tracker_init(&trk, &cfg, &pattern) == ARREST_OK);
     while ((rc = trace_next_sweep(&tr, &sw)) == 1) {
@@ -87,6 +96,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         arrest_err_t e;
         double t;
         FUZZ_CHECK(trace_next_sweep(&tg, &sg) == 1 && same_sweep(&sw, &sg));
+        FUZZ_CHECK(trace_par_next_sweep(&par, &sq) == 1 && same_sweep(&sw, &sq));
         FUZZ_CHECK(sw.rows >= 1);
         FUZZ_CHECK(sw.id > prev_id);
         FUZZ_CHECK(sw.t_first >= prev_t && sw.t_last >= sw.t_first);
@@ -126,6 +136,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(trace_next_sweep(&tg, &sg) == rc && tg.r.line == tr.r.line);
     FUZZ_CHECK(rc == 0 || strcmp(tg.r.err, tr.r.err) == 0);
     trace_close(&tg);
+    FUZZ_CHECK(trace_par_next_sweep(&par, &sq) == rc && tq.rows == tr.rows);
+    FUZZ_CHECK(rc == 0 || strcmp(tq.r.err, tr.r.err) == 0);
+    trace_par_stop(&par);
+    trace_close(&tq);
     if (rc < 0) {
         FUZZ_CHECK(strncmp(tr.r.err, path, strlen(path)) == 0);
         FUZZ_CHECK(tr.r.err[strlen(path)] == ':');
