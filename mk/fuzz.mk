@@ -30,6 +30,8 @@ FUZZ_O ?= build/fuzz
 FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_SMOKE_SECONDS ?= 5
+# the instrumented builds on both cores (the runs themselves are timed, one after the other)
+FUZZ_JOBS ?= -j2
 # -fno-sanitize-recover: an UBSan report aborts, so libFuzzer keeps the input as a crash
 FUZZ_SAN := -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
     -fno-omit-frame-pointer
@@ -113,7 +115,7 @@ FUZZ_RUN = sh test/fuzz/run.sh --bin $(FUZZ_O)/fuzz --work $(FUZZ_O)/work
 fuzz-build:
 	@command -v $(FUZZ_CC) >/dev/null 2>&1 || { echo "fuzz: needs $(FUZZ_CC) and" \
 	    "libclang-rt-14-dev (make deps)"; exit 1; }
-	@$(FUZZ_MAKE) $(FUZZ_BINS)
+	@$(FUZZ_MAKE) $(FUZZ_JOBS) $(FUZZ_BINS)
 
 fuzz: fuzz-build
 	@$(FUZZ_RUN) --seconds $(FUZZ_SECONDS) $(FUZZ_TARGETS)

@@ -57,6 +57,7 @@ TEST_TARGETS += test-cli
 
 test: deps
 	$(MAKE) variants
+	$(MAKE) $(VARIANT_JOBS) tools
 	$(MAKE) $(TEST_TARGETS)
 
 # The double build through the replay's end-to-end tests too (expected outputs are the float
