@@ -227,7 +227,6 @@ int trace_par_start(trace_par_t *p, trace_reader_t *ser, const char *path, int n
     int i;
     memset(p, 0, sizeof(*p));
     p->ser = ser;
-    p->path = path;
     p->serial = 1;
     p->last_t = -INFINITY;
     p->last_sweep = -1;

@@ -29,7 +29,6 @@ typedef struct trace_par_worker trace_par_worker_t;
 
 typedef struct {
     trace_reader_t *ser;          /* the caller's reader: the header, the name, the fallback */
-    const char *path;
     int nthreads;
     int nslot;
     unsigned long long *bound;    /* part k is [bound[k], bound[k + 1]) */
