@@ -220,8 +220,7 @@ static size_t make_bounds(trace_par_t *p, unsigned long long start, unsigned lon
     return n;
 }
 
-int trace_par_start(trace_par_t *p, trace_reader_t *ser, const char *path, int nthreads,
-                    unsigned long long min_file)
+int trace_par_start(trace_par_t *p, trace_reader_t *ser, int nthreads, unsigned long long min_file)
 {
     struct stat sb;
     int i;
@@ -274,7 +273,7 @@ int trace_par_start(trace_par_t *p, trace_reader_t *ser, const char *path, int n
         trace_par_worker_t *w = &p->worker[i];
         w->p = p;
         w->tr = malloc(sizeof(*w->tr));
-        if (w->tr == NULL || trace_open(w->tr, path, NULL, "") != 0) {
+        if (w->tr == NULL || trace_open(w->tr, ser->r.name, NULL, "") != 0) {
             if (w->tr != NULL) {
                 trace_close(w->tr);
             }

@@ -50,12 +50,12 @@ typedef struct {
     int started;
 } trace_par_t;
 
-/* Start reading the trace that SER has opened (its header read, nothing else) with NTHREADS
- * worker threads, when it is a regular file of at least TRACE_PAR_MIN_FILE bytes (min_file 0:
- * any size) and NTHREADS > 0; otherwise every sweep comes from SER. Returns 0, or -1 when the
+/* Start reading the trace that SER has opened (its header read, nothing else; the workers open
+ * the file it names) with NTHREADS worker threads, when it is a regular file of at least MIN_FILE
+ * bytes (arrest-replay: TRACE_PAR_MIN_FILE; 0: any size) and NTHREADS > 0; otherwise every
+ * sweep comes from SER. Returns 0, or -1 when the
  * threads cannot be started (nothing started; SER reads on). */
-int trace_par_start(trace_par_t *p, trace_reader_t *ser, const char *path, int nthreads,
-                    unsigned long long min_file);
+int trace_par_start(trace_par_t *p, trace_reader_t *ser, int nthreads, unsigned long long min_file);
 
 /* As trace_next_sweep(p->ser, s): 1 a sweep, 0 the end, -1 an error (p->ser->r.err). After the
  * end or an error, p->ser->rows counts the data rows read, as trace_next_sweep leaves it. */

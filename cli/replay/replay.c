@@ -641,7 +641,7 @@ static int replay_pass(replay_t *r)
     }
     /* not for --plot-sweep and --duration, which stop inside the trace: the reader's count of
      * rows (--progress) is then that of the rows read ahead */
-    (void)trace_par_start(&r->par, &r->tr, r->o.trace,
+    (void)trace_par_start(&r->par, &r->tr,
                           r->o.have_plot || r->o.have_duration ? 0 : (int)r->o.threads,
                           TRACE_PAR_MIN_FILE);
     while (!STOPPED && (rc = trace_par_next_sweep(&r->par, &r->acc)) == 1) {

@@ -87,7 +87,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(trace_open(&tg, path, NULL, "fuzz_trace") == 0);
     tg.general_only = 1;
     FUZZ_CHECK(trace_open(&tq, path, NULL, "fuzz_trace") == 0);
-    (void)trace_par_start(&par, &tq, path, 3, 0);
+    (void)trace_par_start(&par, &tq, 3, 0);
     FUZZ_CHECK(arrest_tracker_config_default(&cfg, ARREST_STRATEGY_PRAGMATIC) == ARREST_OK);
     FUZZ_CHECK(arrest_tracker_init(&trk, &cfg, &pattern) == ARREST_OK);
     while ((rc = trace_next_sweep(&tr, &sw)) == 1) {
