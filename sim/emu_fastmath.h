@@ -43,13 +43,10 @@ static inline double emu_atan2_approx(double y, double x)
     double p45 = 0.09642198761529948 - 0.0559123328585665 * t2;
     double p67 = 0.021862955417685015 - 0.0040545651725167695 * t2;
     double p = (p01 + t4 * p23 + (t4 * t4) * (p45 + t4 * p67)) * t;
-    if (ay > ax) {
-        p = pi / 2.0 - p;
-    }
-    if (x < 0.0) {
-        p = pi - p;
-    }
-    return y < 0.0 ? -p : p;
+    /* the octant by selects, not branches: the signs of a scan's bearings change from bin to bin */
+    double p1 = ay > ax ? pi / 2.0 - p : p;
+    double p2 = x < 0.0 ? pi - p1 : p1;
+    return y < 0.0 ? -p2 : p2;
 }
 
 /**
@@ -62,7 +59,7 @@ static inline double emu_log10_approx(double y)
     const double ln2 = 0.69314718055994530942;
     const double log10e = 0.43429448190325182765;
     uint64_t bits;
-    int e;
+    int e, hi;
     double m, s, s2, s4, q;
     memcpy(&bits, &y, sizeof(bits));
     e = (int)((bits >> 52) & 0x7ff);
@@ -72,10 +69,10 @@ static inline double emu_log10_approx(double y)
     e -= 1023;
     bits = (bits & UINT64_C(0x000fffffffffffff)) | UINT64_C(0x3ff0000000000000);
     memcpy(&m, &bits, sizeof(m));
-    if (m > 1.4142135623730951) {
-        m *= 0.5;
-        e++;
-    }
+    /* by selects: ratios near 1 fall on either side from bin to bin */
+    hi = m > 1.4142135623730951;
+    m = hi ? m * 0.5 : m;
+    e += hi;
     s = (m - 1.0) / (m + 1.0);
     s2 = s * s;
     s4 = s2 * s2;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "emu_fastmath.h"
+#include "emu_scan.h"
 #include "emulate_sim.h"
 #include "synth_rng.h"
 
@@ -241,6 +242,96 @@ static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d
     }
 }
 
+/* One bin of sweep_from_calib() with libm's path loss (what the screened value gives), for a bin
+ * whose sample samples_moving() could not decide: the sample idx of cell, or a lost slot. */
+static void calib_bin_exact(const emu_setup_t *s, int cell, long idx, double ratio, double z,
+                            int *rssi, unsigned char *valid)
+{
+    const emu_calib_t *c = s->calib;
+    double lp = 10.0 * c->eta * log10(ratio);
+    double r = (double)c->val[c->first[cell] + idx] - lp + sqrt(s->extra_noise_var_db2) * z + 0.5;
+    r = emu_floor(r);
+    *valid = 0;
+    *rssi = 0;
+    if (r < (double)s->sens_dbm) {
+        return;
+    }
+    r = r > (double)s->sat_dbm ? (double)s->sat_dbm : r;
+    *valid = 1;
+    *rssi = (int)r;
+}
+
+/* sweep_from_calib()'s samples in stages: the nearest distance and the ratio bin by bin
+ * (calib_nearest() keeps its hint), the drawn sample of each bin, then the path loss (a
+ * snapshot's one distance: libm's; a concurrent scan's distance per bin: emu_log10_approx()) and
+ * the floors of every bin at once (sim/emu_scan.h), without a branch on the lost slots; a bin
+ * whose floor is not certain is done again by calib_bin_exact(). */
+static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m,
+                           const int *rb, const double *uz, int *rssi, unsigned char *valid)
+{
+    const emu_calib_t *c = s->calib;
+    int cell[NB];
+    long idx[NB];
+    double ratio[NB];
+    double lp[NB];
+    int sv[NB];
+    double z[NB];
+    unsigned char ok[NB];
+    unsigned char redo[NB];
+    double d_last = NAN;
+    double ratio_last = 1.0;
+    int di = 0;
+    int p_hint = -1;
+    int k;
+    static const int16_t none = 0;
+    const int16_t *val = c->n_val > 0 ? c->val : &none;
+    if (!snapshot && !(fabs(c->eta) <= 100.0)) {
+        sweep_from_calib(s, 0, d_m, rb, uz, rssi, valid); /* outside the approximation's bound */
+        return;
+    }
+    for (k = 0; k < NB; k++) {
+        double d = d_m[k];
+        int ce, o, v;
+        long n, total, i;
+        if (!(d == d_last)) {
+            double de = d < 0.1 ? 0.1 : d;
+            d_last = d;
+            di = calib_nearest(c, d, &p_hint);
+            ratio_last = de / c->dist_m[di];
+        }
+        ce = di * NB + rb[k];
+        n = c->count[ce];
+        total = n + (long)c->lost[ce];
+        i = (long)(uz[2 * k] * (double)total);
+        /* a lost slot (else) reads the first sample instead, then drops it: no branch, which
+         * the lost slots, at random, would mispredict */
+        o = (total != 0) & (i < n);
+        v = val[(c->first[ce] + i) & -(long)o];
+        ok[k] = (unsigned char)o;
+        sv[k] = v & -o;
+        z[k] = uz[2 * k + 1];
+        cell[k] = ce;
+        idx[k] = i;
+        ratio[k] = ratio_last;
+    }
+    if (snapshot) {
+        /* one distance: libm's path loss, as sweep_from_calib() takes it */
+        double lp0 = 10.0 * c->eta * log10(ratio[0]);
+        for (k = 0; k < NB; k++) {
+            lp[k] = lp0;
+        }
+    } else {
+        emu_scan_pathloss(ratio, 10.0 * c->eta, lp);
+    }
+    emu_scan_floor(sv, ok, lp, z, sqrt(s->extra_noise_var_db2), (double)s->sens_dbm,
+                   (double)s->sat_dbm, rssi, valid, redo);
+    for (k = 0; k < NB; k++) {
+        if (redo[k]) {
+            calib_bin_exact(s, cell[k], idx[k], ratio[k], z[k], &rssi[k], &valid[k]);
+        }
+    }
+}
+
 /* ---- the draws of a run, once for every setting and strategy of the same seed ------------- */
 
 /* Doubles of one period's draws */
@@ -411,6 +502,27 @@ static arrest_err_t run_ctrl(const emu_setup_t *s, run_t *R, double d, double be
                                    res);
 }
 
+/* run_geometry() of a concurrent scan for the calibration pool: the distances and the
+ * relative-angle bins of every bin at once (sim/emu_scan.h). */
+static void geometry_pool_moving(const emu_setup_t *s, const run_t *R, long n, double cf,
+                                 double sf, double cl, double sl, double *dk, int *rb)
+{
+    emu_scan_geo_t g;
+    g.f0x = R->f0.x;
+    g.f0y = R->f0.y;
+    g.f0v = R->f0.v;
+    g.l0x = R->l0.x;
+    g.l0y = R->l0.y;
+    g.l0v = R->l0.v;
+    g.cf = cf;
+    g.sf = sf;
+    g.cl = cl;
+    g.sl = sl;
+    g.dt_s = s->dt_s;
+    g.odd = (n & 1) != 0;
+    emu_scan_geometry(&g, dk, rb);
+}
+
 /* The geometry each bin of period n's sweep saw: the snapshot at t_n, or with a concurrent scan
  * the robots' positions when the antenna was at that bin during the last period. Distances dk
  * and, for the channel model, bearings bk; for the calibration pool the relative-angle bins rb
@@ -426,6 +538,10 @@ static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d,
     double cl = moving ? cos(R->l0.h_deg * DEG) : 0.0;
     double sl = moving ? sin(R->l0.h_deg * DEG) : 0.0;
     int k;
+    if (pool && moving) {
+        geometry_pool_moving(s, R, n, cf, sf, cl, sl, dk, rb);
+        return;
+    }
     for (k = 0; k < NB; k++) {
         if (moving) {
             /* bin k was visited at step j of the revolution that took the last period, while
@@ -437,14 +553,7 @@ static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d,
             fa.y += R->f0.v * tau * sf;
             la.x += R->l0.v * tau * cl;
             la.y += R->l0.v * tau * sl;
-            if (pool) {
-                double xr, yr;
-                relative_xy(&fa, &la, cf, sf, &xr, &yr);
-                dk[k] = sqrt(xr * xr + yr * yr);
-                rb[k] = emu_rel_bin_xy(yr, xr, k);
-            } else {
-                relative_cs(&fa, &la, cf, sf, &dk[k], &bk[k]);
-            }
+            relative_cs(&fa, &la, cf, sf, &dk[k], &bk[k]);
         } else {
             dk[k] = d;
             bk[k] = beta;
@@ -495,7 +604,7 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
         }
     }
     if (s->source == EMU_SRC_CALIB) {
-        sweep_from_calib(s, !(s->scan_concurrent && n > 0), dk, rb, draws, rssi, valid);
+        samples_staged(s, !(s->scan_concurrent && n > 0), dk, rb, draws, rssi, valid);
     } else {
         (void)synth_channel_sweep_rec(&R->ch, draws, n, dk, bk, rssi, valid);
     }

@@ -27,6 +27,7 @@
 #include "emulate_follow.h"
 #include "emulate_opts.h"
 #include "emulate_jobs.h"
+#include "emu_scan.h"
 #include "emulate_sim.h"
 #include "patternfile.h"
 #include "stats.h"
@@ -1030,6 +1031,9 @@ int main(int argc, char **argv)
     struct timespec t0;
 
     emu_parse_opts(argc, argv, &e.o);
+    /* the concurrent scan's bins four at a time where the CPU can (the same results);
+     * ARREST_EMU_PORTABLE set: the portable loops (the tests compare the two) */
+    emu_scan_select(getenv("ARREST_EMU_PORTABLE") != NULL);
     cli_catch_signals();
     clock_gettime(CLOCK_MONOTONIC, &t0);
     if (e.o.print_channel) {

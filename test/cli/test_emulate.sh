@@ -93,6 +93,22 @@ G="--seed 3 --runs 2 --periods 150 --vl-max 0.5:1.5:0.5 --scan concurrent"
 check "-j 3: the rows, --steps and --cdf bytes of -j 1 ($(wc -l < "$TMP/j1.json") rows)" sh -c \
     "cmp '$TMP/j1.json' '$TMP/j3.json' && cmp '$TMP/j1.steps' '$TMP/j3.steps' &&
      cmp '$TMP/j1.cdf' '$TMP/j3.cdf' && test -s '$TMP/j1.json'"
+# the concurrent scan's bins four at a time (AVX2, where the CPU has it) and one at a time: the
+# same bytes (sim/emu_scan.h), for a concurrent and a snapshot scan, the paper's tracker and ours
+ARREST_EMU_PORTABLE=1 "$EMU" $G --steps "$TMP/jp.steps" --cdf "$TMP/jp.cdf" > "$TMP/jp.json"
+"$EMU" --paper -s optimistic,pragmatic --seed 5 --runs 2 --periods 150 --scan concurrent \
+    --vl-max 2 --vf-ratio 1.2:2.4:0.6 --pool --env office --format csv > "$TMP/pc1.csv"
+ARREST_EMU_PORTABLE=1 "$EMU" --paper -s optimistic,pragmatic --seed 5 --runs 2 --periods 150 \
+    --scan concurrent --vl-max 2 --vf-ratio 1.2:2.4:0.6 --pool --env office --format csv \
+    > "$TMP/pc2.csv"
+"$EMU" -s blended --seed 6 --runs 2 --periods 150 --leader stopgo --env home \
+    --steps "$TMP/ps1.steps" > "$TMP/ps1.json"
+ARREST_EMU_PORTABLE=1 "$EMU" -s blended --seed 6 --runs 2 --periods 150 --leader stopgo \
+    --env home --steps "$TMP/ps2.steps" > "$TMP/ps2.json"
+check "the bins four at a time and one at a time: the same bytes (rows, --steps, --cdf)" sh -c \
+    "cmp '$TMP/j1.json' '$TMP/jp.json' && cmp '$TMP/j1.steps' '$TMP/jp.steps' &&
+     cmp '$TMP/j1.cdf' '$TMP/jp.cdf' && cmp '$TMP/pc1.csv' '$TMP/pc2.csv' &&
+     cmp '$TMP/ps1.json' '$TMP/ps2.json' && cmp '$TMP/ps1.steps' '$TMP/ps2.steps'"
 "$EMU" $G --channel model --pool --format csv > "$TMP/p1.csv"
 "$EMU" $G --channel model --pool --format csv --jobs 2 > "$TMP/p2.csv"
 check "--pool -j 2, channel model: the bytes of one process" cmp "$TMP/p1.csv" "$TMP/p2.csv"
