@@ -7,6 +7,7 @@
 #include "emu_scan.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "emu_fastmath.h"
 
@@ -132,6 +133,14 @@ static AVX2_FN __m256d cmp_lt(__m256d a, __m256d b)
 
 #define C(v) _mm256_set1_pd(v)
 
+/* the four bytes (0 or 1, lane 0 first) of a four-lane mask from movemask */
+static const unsigned char mask_bytes[16][4] = {
+    { 0, 0, 0, 0 }, { 1, 0, 0, 0 }, { 0, 1, 0, 0 }, { 1, 1, 0, 0 },
+    { 0, 0, 1, 0 }, { 1, 0, 1, 0 }, { 0, 1, 1, 0 }, { 1, 1, 1, 0 },
+    { 0, 0, 0, 1 }, { 1, 0, 0, 1 }, { 0, 1, 0, 1 }, { 1, 1, 0, 1 },
+    { 0, 0, 1, 1 }, { 1, 0, 1, 1 }, { 0, 1, 1, 1 }, { 1, 1, 1, 1 }
+};
+
 /* emu_atan2_approx() on four lanes */
 static AVX2_FN __m256d atan2_v(__m256d y, __m256d x)
 {
@@ -160,54 +169,79 @@ static AVX2_FN __m256d atan2_v(__m256d y, __m256d x)
     return sel(cmp_lt(y, _mm256_setzero_pd()), _mm256_xor_pd(p2, sign), p2);
 }
 
-/* geo_bin() for bins k .. k + 3; returns the mask of the certain ones */
-static AVX2_FN int geo_4(const emu_scan_geo_t *g, int k, double *xr, double *yr, double *dk,
-                         int *rb)
+/* geo_bin() in three passes over the bins, four at a time: the Leader in the TrackBot's frame
+ * (x, y, dk), the bearing (beta, degrees), the rounding (rb, the certain ones). Passes of short
+ * chains let the core overlap many bins; one pass per bin would wait on its divisions. */
+static AVX2_FN void geo_frame(const emu_scan_geo_t *g, double *xr, double *yr, double *dk)
+{
+    const __m256d f0v = C(g->f0v), l0v = C(g->l0v), cf = C(g->cf), sf = C(g->sf);
+    const __m256d cl = C(g->cl), sl = C(g->sl), nsf = C(-g->sf), dt = C(g->dt_s);
+    const double *tf = tau_frac[g->odd != 0];
+    int k;
+    for (k = 0; k < NB; k += 4) {
+        __m256d tau = _mm256_mul_pd(_mm256_loadu_pd(tf + k), dt);
+        __m256d fx = _mm256_add_pd(C(g->f0x), _mm256_mul_pd(_mm256_mul_pd(f0v, tau), cf));
+        __m256d fy = _mm256_add_pd(C(g->f0y), _mm256_mul_pd(_mm256_mul_pd(f0v, tau), sf));
+        __m256d lx = _mm256_add_pd(C(g->l0x), _mm256_mul_pd(_mm256_mul_pd(l0v, tau), cl));
+        __m256d ly = _mm256_add_pd(C(g->l0y), _mm256_mul_pd(_mm256_mul_pd(l0v, tau), sl));
+        __m256d dx = _mm256_sub_pd(lx, fx);
+        __m256d dy = _mm256_sub_pd(ly, fy);
+        __m256d x = _mm256_add_pd(_mm256_mul_pd(cf, dx), _mm256_mul_pd(sf, dy));
+        __m256d y = _mm256_add_pd(_mm256_mul_pd(nsf, dx), _mm256_mul_pd(cf, dy));
+        _mm256_storeu_pd(xr + k, x);
+        _mm256_storeu_pd(yr + k, y);
+        _mm256_storeu_pd(dk + k,
+                         _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y))));
+    }
+}
+
+static AVX2_FN void geo_bearing(const double *xr, const double *yr, double *beta)
+{
+    int k;
+    for (k = 0; k < NB; k += 4) {
+        /* the product with the reciprocal, not the quotient: beta only feeds the rounding,
+         * whose margin (EMU_BIN_MARGIN, 1e-3 bins) is ten million times the difference (an ulp,
+         * ~1e-14 bins); the rounding is then libm's as with geo_bin() */
+        _mm256_storeu_pd(beta + k, _mm256_mul_pd(atan2_v(_mm256_loadu_pd(yr + k),
+                                                         _mm256_loadu_pd(xr + k)),
+                                                 C(180.0 / 3.14159265358979323846)));
+    }
+}
+
+static AVX2_FN void geo_round(const double *beta, int *rb, unsigned char *redo)
 {
     const __m256d half = C(0.5);
     const __m256d c180 = C(180.0);
     const __m256d c360 = C(360.0);
     const __m256d zero = _mm256_setzero_pd();
-    __m128i kv = _mm_setr_epi32(k, k + 1, k + 2, k + 3);
-    __m256d tau = _mm256_mul_pd(_mm256_loadu_pd(&tau_frac[g->odd != 0][k]), C(g->dt_s));
-    __m256d fx = _mm256_add_pd(C(g->f0x), _mm256_mul_pd(_mm256_mul_pd(C(g->f0v), tau), C(g->cf)));
-    __m256d fy = _mm256_add_pd(C(g->f0y), _mm256_mul_pd(_mm256_mul_pd(C(g->f0v), tau), C(g->sf)));
-    __m256d lx = _mm256_add_pd(C(g->l0x), _mm256_mul_pd(_mm256_mul_pd(C(g->l0v), tau), C(g->cl)));
-    __m256d ly = _mm256_add_pd(C(g->l0y), _mm256_mul_pd(_mm256_mul_pd(C(g->l0v), tau), C(g->sl)));
-    __m256d dx = _mm256_sub_pd(lx, fx);
-    __m256d dy = _mm256_sub_pd(ly, fy);
-    __m256d x = _mm256_add_pd(_mm256_mul_pd(C(g->cf), dx), _mm256_mul_pd(C(g->sf), dy));
-    __m256d y = _mm256_add_pd(_mm256_mul_pd(C(-g->sf), dx), _mm256_mul_pd(C(g->cf), dy));
-    /* beta and q by products with the reciprocals, not quotients: they only feed the rounding,
-     * whose margin (EMU_BIN_MARGIN, 1e-3 bins) is ten million times the difference (an ulp each,
-     * ~1e-14 bins); the rounding is then libm's as with geo_bin() */
-    __m256d beta = _mm256_mul_pd(atan2_v(y, x), C(180.0 / 3.14159265358979323846));
-    __m256d phi =
-        _mm256_add_pd(C(-180.0), _mm256_mul_pd(_mm256_cvtepi32_pd(kv), C(360.0 / (double)NB)));
-    __m256d yw = _mm256_add_pd(_mm256_sub_pd(beta, phi), c180);
-    __m256d w1 = _mm256_add_pd(yw, c360);
-    __m256d w1f = sel(cmp_ge(w1, c360), _mm256_sub_pd(w1, c360), w1);
-    __m256d in = _mm256_and_pd(cmp_ge(yw, zero), cmp_lt(yw, c360));
-    __m256d w = sel(in, yw, sel(cmp_lt(yw, zero), w1f, _mm256_sub_pd(yw, c360)));
-    __m256d q =
-        _mm256_mul_pd(_mm256_add_pd(_mm256_sub_pd(w, c180), c180), C((double)NB / 360.0));
-    __m256d inr = _mm256_and_pd(_mm256_and_pd(cmp_gt(yw, C(-360.0)), cmp_lt(yw, C(720.0))),
-                                _mm256_and_pd(cmp_ge(q, zero), cmp_lt(q, C(1e9))));
-    __m256d qc = _mm256_and_pd(inr, q);
-    __m256d td = _mm256_cvtepi32_pd(_mm256_cvttpd_epi32(qc));
-    __m256d f = _mm256_sub_pd(qc, td);
-    __m256d bd = _mm256_add_pd(td, _mm256_and_pd(cmp_ge(f, half), C(1.0)));
-    __m128i bi = _mm256_cvttpd_epi32(bd);
-    __m256d fm = _mm256_andnot_pd(C(-0.0), _mm256_sub_pd(f, half));
-    __m256d sure = _mm256_and_pd(_mm256_and_pd(inr, _mm256_cmp_pd(bd, C((double)NB), _CMP_LE_OQ)),
-                                 cmp_ge(fm, C(EMU_BIN_MARGIN)));
-    bi = _mm_andnot_si128(_mm_cmpeq_epi32(bi, _mm_set1_epi32(NB)), bi);
-    _mm_storeu_si128((__m128i *)(void *)(rb + k), bi);
-    _mm256_storeu_pd(dk + k,
-                     _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y))));
-    _mm256_storeu_pd(xr + k, x);
-    _mm256_storeu_pd(yr + k, y);
-    return _mm256_movemask_pd(sure);
+    int k;
+    for (k = 0; k < NB; k += 4) {
+        __m256d phi = _mm256_add_pd(
+            C(-180.0), _mm256_mul_pd(_mm256_cvtepi32_pd(_mm_setr_epi32(k, k + 1, k + 2, k + 3)),
+                                     C(360.0 / (double)NB)));
+        __m256d yw = _mm256_add_pd(_mm256_sub_pd(_mm256_loadu_pd(beta + k), phi), c180);
+        __m256d w1 = _mm256_add_pd(yw, c360);
+        __m256d w1f = sel(cmp_ge(w1, c360), _mm256_sub_pd(w1, c360), w1);
+        __m256d in = _mm256_and_pd(cmp_ge(yw, zero), cmp_lt(yw, c360));
+        __m256d w = sel(in, yw, sel(cmp_lt(yw, zero), w1f, _mm256_sub_pd(yw, c360)));
+        /* (the product with N / 360 as beta's above) */
+        __m256d q =
+            _mm256_mul_pd(_mm256_add_pd(_mm256_sub_pd(w, c180), c180), C((double)NB / 360.0));
+        __m256d inr = _mm256_and_pd(_mm256_and_pd(cmp_gt(yw, C(-360.0)), cmp_lt(yw, C(720.0))),
+                                    _mm256_and_pd(cmp_ge(q, zero), cmp_lt(q, C(1e9))));
+        __m256d qc = _mm256_and_pd(inr, q);
+        __m256d td = _mm256_cvtepi32_pd(_mm256_cvttpd_epi32(qc));
+        __m256d f = _mm256_sub_pd(qc, td);
+        __m256d bd = _mm256_add_pd(td, _mm256_and_pd(cmp_ge(f, half), C(1.0)));
+        __m128i bi = _mm256_cvttpd_epi32(bd);
+        __m256d fm = _mm256_andnot_pd(C(-0.0), _mm256_sub_pd(f, half));
+        __m256d sure =
+            _mm256_and_pd(_mm256_and_pd(inr, _mm256_cmp_pd(bd, C((double)NB), _CMP_LE_OQ)),
+                          cmp_ge(fm, C(EMU_BIN_MARGIN)));
+        bi = _mm_andnot_si128(_mm_cmpeq_epi32(bi, _mm_set1_epi32(NB)), bi);
+        _mm_storeu_si128((__m128i *)(void *)(rb + k), bi);
+        memcpy(redo + k, mask_bytes[~_mm256_movemask_pd(sure) & 15], 4);
+    }
 }
 
 /* emu_log10_approx() on four lanes, times eta10 */
@@ -273,26 +307,18 @@ static AVX2_FN void floor_4(const int *sv, const unsigned char *ok, const double
     __m256d rs = sel(cmp_gt(fl, sat), sat, fl);
     __m256d sure = _mm256_and_pd(_mm256_and_pd(inr, cmp_ge(f, C(EMU_FLOOR_MARGIN))),
                                  _mm256_cmp_pd(f, C(1.0 - EMU_FLOOR_MARGIN), _CMP_LE_OQ));
-    int mg = _mm256_movemask_pd(good);
-    int mr = _mm256_movemask_pd(_mm256_andnot_pd(sure, okm));
-    int i;
     _mm_storeu_si128((__m128i *)(void *)(rssi + k), _mm256_cvttpd_epi32(_mm256_and_pd(good, rs)));
-    for (i = 0; i < 4; i++) {
-        valid[k + i] = (unsigned char)((mg >> i) & 1);
-        redo[k + i] = (unsigned char)((mr >> i) & 1);
-    }
+    memcpy(valid + k, mask_bytes[_mm256_movemask_pd(good)], 4);
+    memcpy(redo + k, mask_bytes[_mm256_movemask_pd(_mm256_andnot_pd(sure, okm))], 4);
 }
 
 static AVX2_FN void geometry_avx2(const emu_scan_geo_t *g, double *xr, double *yr, double *dk,
                                   int *rb, unsigned char *redo)
 {
-    int k, i;
-    for (k = 0; k < NB; k += 4) {
-        int sure = geo_4(g, k, xr, yr, dk, rb);
-        for (i = 0; i < 4; i++) {
-            redo[k + i] = (unsigned char)!((sure >> i) & 1);
-        }
-    }
+    double beta[NB];
+    geo_frame(g, xr, yr, dk);
+    geo_bearing(xr, yr, beta);
+    geo_round(beta, rb, redo);
 }
 
 static AVX2_FN void pathloss_avx2(const double *ratio, double eta10, double *lp)

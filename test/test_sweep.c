@@ -232,7 +232,8 @@ static void test_clusters_empty_and_full(void **state)
  * divided by their number, bit for bit, whatever its inner shortcuts (the integer sum of the
  * doubled means of one- and two-sample bins; each other quotient by an integer division): against
  * the plain expression, on random sweeps with one or more samples per bin and sums up to beyond
- * the shortcut's limit, and each quotient of a one-bin sweep. */
+ * the shortcut's limit (and anything in the sums of empty bins), and each quotient of a one-bin
+ * sweep. */
 static trng_t xs_rng = { 2463534242u };
 static uint32_t xs(void)
 {
@@ -271,6 +272,8 @@ static void test_mean_is_the_float_sum(void **state)
                                      : 1u + xs() % (kind == 2 ? 65535u : 7u);
             int32_t v;
             if (c == 0) {
+                /* an empty bin's sum counts for nothing, whatever it holds */
+                s.sum[i] = n % 2 ? (int32_t)xs() : 0;
                 continue;
             }
             v = kind == 3 ? (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5

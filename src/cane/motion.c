@@ -201,6 +201,19 @@ arrest_err_t arrest_motion_drop_codes(arrest_sweep_t *sweep, int16_t floor_dbm, 
     }
     for (k = 0; k < NB; k++) {
         int32_t c = (int32_t)sweep->count[k];
+#if ARREST_PREDICTED_BRANCHES
+        /* by selects (mathx.h); a drop is rare, its branch predictable */
+        int32_t in = c != 0;
+        int32_t drop = in & (sweep->sum[k] <= (int32_t)floor_dbm * c);
+        ns = (uint16_t)(ns + (in & !drop & (sweep->sum[k] >= (int32_t)sat_dbm * c)));
+        if (drop) {
+            sweep->n_samples -= (uint32_t)c;
+            sweep->sum[k] = 0;
+            sweep->count[k] = 0;
+            sweep->n_valid--;
+            nd++;
+        }
+#else
         if (c == 0) {
             continue;
         }
@@ -213,6 +226,7 @@ arrest_err_t arrest_motion_drop_codes(arrest_sweep_t *sweep, int16_t floor_dbm, 
         } else if (sweep->sum[k] >= (int32_t)sat_dbm * c) {
             ns++;
         }
+#endif
     }
     if (dropped != NULL) {
         *dropped = nd;

@@ -96,8 +96,27 @@ arrest_err_t arrest_sweep_add(arrest_sweep_t *sweep, arrest_real_t angle_deg, in
 static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
 {
     const int32_t lim = (int32_t)(((int32_t)1 << 23) / ARREST_SWEEP_BINS);
-    int32_t t = 0;
     uint32_t i;
+#if ARREST_PREDICTED_BRANCHES
+    /* by selects (mathx.h): the sum wraps harmlessly in uint32 until `bad` discards it */
+    uint32_t u = 0;
+    uint32_t bad = 0;
+    for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+        int32_t v = sweep->sum[i];
+        uint32_t n = sweep->count[i];
+        uint32_t in = n != 0u;
+        bad |= in & ((n > 2u) | (v > lim) | (v < -lim));
+        u += ((uint32_t)v & (0u - in)) << (n == 1u);
+    }
+    if (bad) {
+        return 0;
+    }
+    /* |t| <= 2^24: back to a signed value without an out-of-range conversion */
+    *acc = (u <= 0x7FFFFFFFu ? (arrest_real_t)(int32_t)u : -(arrest_real_t)(int32_t)(0u - u)) *
+           ARREST_R(0.5);
+    return 1;
+#else
+    int32_t t = 0;
     for (i = 0; i < ARREST_SWEEP_BINS; i++) {
         int32_t v = sweep->sum[i];
         uint16_t n = sweep->count[i];
@@ -111,6 +130,7 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
     }
     *acc = (arrest_real_t)t * ARREST_R(0.5);
     return 1;
+#endif
 }
 
 #if !ARREST_REAL_IS_DOUBLE && defined(__GNUC__) && UINT_MAX == 0xFFFFFFFFu

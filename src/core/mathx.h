@@ -9,6 +9,16 @@
 
 #include "arrest/types.h"
 
+/* 1 on cores that predict branches (x86 and AArch64 hosts): a bin loop whose branch depends on
+ * data that falls at random (a sweep's empty bins) loses more to mispredictions than a few selects
+ * cost, so such loops take selects there. 0 elsewhere (Cortex-M3: no prediction, and the
+ * instructions are what counts), where they skip the empty bins. The results are the same. */
+#if defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
+#define ARREST_PREDICTED_BRANCHES 1
+#else
+#define ARREST_PREDICTED_BRANCHES 0
+#endif
+
 #if ARREST_REAL_IS_DOUBLE
 #define RSQRT(x) sqrt(x)
 #define RSIN(x) sin(x)
