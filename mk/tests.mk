@@ -4,6 +4,9 @@
 # objects); list it in UNIT_TESTS. Tests run from the repository root (vectors under test/vectors).
 
 UNIT_TESTS += test_types test_sweep test_aoa test_pattern test_frames test_speed test_distance test_lqg test_tracker test_aoa_fast
+# test_predicted: the bin loops by selects (hosts) against those that skip empty bins (Cortex-M3)
+UNIT_TESTS += test_predicted
+$(O)/test/test_predicted: src/cane/sweep.c src/cane/motion.c src/core/mathx.h
 
 TEST_BIN := $(patsubst %,$(O)/test/%,$(UNIT_TESTS))
 TEST_LDLIBS := -lcmocka -lm

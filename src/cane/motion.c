@@ -103,6 +103,75 @@ static int32_t div256(int32_t a)
     return a >= 0 ? a / 256 : -((-a + 255) / 256);
 }
 
+#if ARREST_PREDICTED_BRANCHES
+/* trunc(d f / span) for f = 0, 1, 2, ... by increments (no division per step): |d| f / span =
+ * qd f + floor(rd f / span) with qd, rd the quotient and remainder of |d| / span, the floor
+ * kept as q and the remainder acc, which grows by rd < span a step, wrapping at most once */
+typedef struct {
+    int32_t q;   /* floor(|d| f / span) */
+    int32_t acc; /* (rd f) mod span */
+    int32_t qd, rd, span, neg;
+} lin_t;
+
+static void lin_init(lin_t *l, int32_t d, int32_t span)
+{
+    int32_t ad = d < 0 ? -d : d; /* |d| <= 2^24: the knots' differences (1/256 bin, 1/256 dB) */
+    l->q = 0;
+    l->acc = 0;
+    l->qd = ad / span;
+    l->rd = ad % span;
+    l->span = span;
+    l->neg = d < 0;
+}
+
+static int32_t lin_value(const lin_t *l)
+{
+    return l->neg ? -l->q : l->q;
+}
+
+static void lin_step(lin_t *l)
+{
+    int32_t wrap;
+    l->acc += l->rd;
+    wrap = l->acc >= l->span;
+    l->acc -= wrap ? l->span : 0;
+    l->q += l->qd + wrap;
+}
+
+/* segment() below on a core that predicts branches (mathx.h): the interpolations by lin_t, the
+ * bins in their order of the revolution by increments, the empty bins by selects (they add
+ * nothing: div256(128) = 0). The same sums and counts. */
+static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t *tm, uint32_t ja,
+                        uint32_t jb, const int32_t a[2], const int32_t b[2], uint32_t *sum,
+                        uint32_t *cnt)
+{
+    int32_t span = jb > ja ? (int32_t)(jb - ja) : 1;
+    int32_t dir = tm->dir > 0 ? 1 : -1;
+    int32_t k = (int32_t)(tm->dir > 0 ? (tm->first_bin + ja) % NB : (tm->first_bin + NB - ja) % NB);
+    uint32_t nmoved = 0;
+    uint32_t j;
+    lin_t l0;
+    lin_t l1;
+    lin_init(&l0, b[0] - a[0], span);
+    lin_init(&l1, b[1] - a[1], span);
+    for (j = ja; j <= jb; j++) {
+        int32_t c = (int32_t)sweep->count[k];
+        int32_t sh = a[0] + lin_value(&l0);
+        int32_t cr = a[1] + lin_value(&l1);
+        int32_t to = (k + div256(sh + 128)) % NB;
+        to += to < 0 ? NB : 0;
+        nmoved += (uint32_t)(c != 0 && to != k);
+        sum[to] = (uint32_t)((int32_t)sum[to] + (c != 0 ? sweep->sum[k] : 0) +
+                             div256(cr * c + 128));
+        cnt[to] += (uint32_t)c;
+        lin_step(&l0);
+        lin_step(&l1);
+        k += dir;
+        k = k == NB ? 0 : (k < 0 ? NB - 1 : k);
+    }
+    return (uint16_t)nmoved;
+}
+#else
 /* Refer the samples of the steps [ja, jb] (bins of tm) into sum/cnt by the corrections linear
  * between the knots (sa, ca) at ja and (sb, cb) at jb; returns the samples' bins moved. */
 static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t *tm, uint32_t ja,
@@ -131,6 +200,7 @@ static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t
     }
     return nmoved;
 }
+#endif
 
 arrest_err_t arrest_motion_rewrite(arrest_sweep_t *sweep, const arrest_sweep_timing_t *tm,
                                    const arrest_motion_t *m, arrest_real_t eta,

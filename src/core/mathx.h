@@ -13,10 +13,12 @@
  * data that falls at random (a sweep's empty bins) loses more to mispredictions than a few selects
  * cost, so such loops take selects there. 0 elsewhere (Cortex-M3: no prediction, and the
  * instructions are what counts), where they skip the empty bins. The results are the same. */
+#ifndef ARREST_PREDICTED_BRANCHES /* (test_predicted compiles the other code too) */
 #if defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
 #define ARREST_PREDICTED_BRANCHES 1
 #else
 #define ARREST_PREDICTED_BRANCHES 0
+#endif
 #endif
 
 #if ARREST_REAL_IS_DOUBLE
