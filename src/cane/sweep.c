@@ -8,6 +8,13 @@
 
 #include "../core/mathx.h"
 
+#if ARREST_PREDICTED_BRANCHES && defined(__SSE2__) && !defined(ARREST_NO_SIMD)
+#include <emmintrin.h>
+#define SWEEP_SSE2 1
+#else
+#define SWEEP_SSE2 0
+#endif
+
 arrest_err_t arrest_sweep_init(arrest_sweep_t *sweep)
 {
     if (sweep == NULL) {
@@ -101,7 +108,58 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
     /* by selects (mathx.h): the sum wraps harmlessly in uint32 until `bad` discards it */
     uint32_t u = 0;
     uint32_t bad = 0;
-    for (i = 0; i < ARREST_SWEEP_BINS; i++) {
+    i = 0;
+#if SWEEP_SSE2
+    {
+        /* eight bins at a time: the same sum, lane by lane, and the same tests */
+        const __m128i vlim = _mm_set1_epi32(lim);
+        const __m128i vnlim = _mm_set1_epi32(-lim);
+        const __m128i one16 = _mm_set1_epi16(1);
+        const __m128i two16 = _mm_set1_epi16(2);
+        const __m128i zero = _mm_setzero_si128();
+        __m128i acc4 = zero;
+        __m128i bad4 = zero;
+        for (; i + 8 <= ARREST_SWEEP_BINS; i += 8) {
+            __m128i n = _mm_loadu_si128((const __m128i *)(const void *)(sweep->count + i));
+            __m128i in16 = _mm_xor_si128(_mm_cmpeq_epi16(n, zero), _mm_set1_epi16(-1));
+            __m128i gt2 = _mm_xor_si128(_mm_cmpeq_epi16(_mm_subs_epu16(n, two16), zero),
+                                        _mm_set1_epi16(-1));
+            __m128i eq1 = _mm_cmpeq_epi16(n, one16);
+            {
+                /* the 16-bit masks widened to the two halves' 32-bit lanes */
+                __m128i in_lo = _mm_unpacklo_epi16(in16, in16);
+                __m128i in_hi = _mm_unpackhi_epi16(in16, in16);
+                __m128i gt_lo = _mm_unpacklo_epi16(gt2, gt2);
+                __m128i gt_hi = _mm_unpackhi_epi16(gt2, gt2);
+                __m128i e1_lo = _mm_unpacklo_epi16(eq1, eq1);
+                __m128i e1_hi = _mm_unpackhi_epi16(eq1, eq1);
+                __m128i v_lo = _mm_loadu_si128((const __m128i *)(const void *)(sweep->sum + i));
+                __m128i v_hi =
+                    _mm_loadu_si128((const __m128i *)(const void *)(sweep->sum + i + 4));
+                __m128i out_lo = _mm_or_si128(_mm_cmpgt_epi32(v_lo, vlim),
+                                              _mm_cmplt_epi32(v_lo, vnlim));
+                __m128i out_hi = _mm_or_si128(_mm_cmpgt_epi32(v_hi, vlim),
+                                              _mm_cmplt_epi32(v_hi, vnlim));
+                bad4 = _mm_or_si128(bad4, _mm_and_si128(in_lo, _mm_or_si128(gt_lo, out_lo)));
+                bad4 = _mm_or_si128(bad4, _mm_and_si128(in_hi, _mm_or_si128(gt_hi, out_hi)));
+                /* (v & in) << (n == 1): v once where the bin is in, once more where n == 1 */
+                acc4 = _mm_add_epi32(acc4, _mm_add_epi32(_mm_and_si128(v_lo, in_lo),
+                                                         _mm_and_si128(v_lo, e1_lo)));
+                acc4 = _mm_add_epi32(acc4, _mm_add_epi32(_mm_and_si128(v_hi, in_hi),
+                                                         _mm_and_si128(v_hi, e1_hi)));
+            }
+        }
+        {
+            uint32_t l[4];
+            uint32_t b[4];
+            _mm_storeu_si128((__m128i *)(void *)l, acc4);
+            _mm_storeu_si128((__m128i *)(void *)b, bad4);
+            u = l[0] + l[1] + l[2] + l[3];
+            bad = b[0] | b[1] | b[2] | b[3];
+        }
+    }
+#endif
+    for (; i < ARREST_SWEEP_BINS; i++) {
         int32_t v = sweep->sum[i];
         uint32_t n = sweep->count[i];
         uint32_t in = n != 0u;
