@@ -152,37 +152,98 @@ AVX2_FN void arrest_aoa_band_gaps_avx2(const int16_t *h, uint32_t lenp, int16_t 
     band_dots(h, lenp, rb, c, chunk, const1 - 4 * (int64_t)floor_q * sum_r, wide, a);
 }
 
-/* a[b] += p[o + b] - p[o - l + b] for b < n, four at a time (p: the periodic prefix sum) */
-static AVX2_FN void add_windows(const int64_t *p, uint32_t o, uint32_t l, uint32_t n, uint64_t *a)
+/* a[b] += the sum of the terms t[off[i] + b], i < n, minus those of t[neg[i] + b], i < nn, for
+ * every bearing b: sixteen bearings a pass over the terms, in four registers */
+static AVX2_FN void add_shifted(const int64_t *t, const uint16_t *off, uint32_t n,
+                                const uint16_t *neg, uint32_t nn, int64_t base, uint64_t *a)
 {
-    uint32_t b = 0;
-    for (; b + 4 <= n; b += 4) {
-        __m256i w = _mm256_sub_epi64(loadu256(p + o + b), loadu256(p + o - l + b));
-        _mm256_storeu_si256((__m256i *)(void *)(a + b), _mm256_add_epi64(loadu256(a + b), w));
+    uint32_t b;
+    uint32_t i;
+    for (b = 0; b + 16 <= N; b += 16) {
+        __m256i s0 = _mm256_set1_epi64x(base);
+        __m256i s1 = s0, s2 = s0, s3 = s0;
+        for (i = 0; i < n; i++) {
+            const int64_t *q = t + off[i] + b;
+            s0 = _mm256_add_epi64(s0, loadu256(q));
+            s1 = _mm256_add_epi64(s1, loadu256(q + 4));
+            s2 = _mm256_add_epi64(s2, loadu256(q + 8));
+            s3 = _mm256_add_epi64(s3, loadu256(q + 12));
+        }
+        for (i = 0; i < nn; i++) {
+            const int64_t *q = t + neg[i] + b;
+            s0 = _mm256_sub_epi64(s0, loadu256(q));
+            s1 = _mm256_sub_epi64(s1, loadu256(q + 4));
+            s2 = _mm256_sub_epi64(s2, loadu256(q + 8));
+            s3 = _mm256_sub_epi64(s3, loadu256(q + 12));
+        }
+        _mm256_storeu_si256((__m256i *)(void *)(a + b), _mm256_add_epi64(loadu256(a + b), s0));
+        _mm256_storeu_si256((__m256i *)(void *)(a + b + 4),
+                            _mm256_add_epi64(loadu256(a + b + 4), s1));
+        _mm256_storeu_si256((__m256i *)(void *)(a + b + 8),
+                            _mm256_add_epi64(loadu256(a + b + 8), s2));
+        _mm256_storeu_si256((__m256i *)(void *)(a + b + 12),
+                            _mm256_add_epi64(loadu256(a + b + 12), s3));
     }
-    for (; b < n; b++) {
-        a[b] += (uint64_t)(p[o + b] - p[o - l + b]);
+    for (; b < N; b++) {
+        int64_t v = base;
+        for (i = 0; i < n; i++) {
+            v += t[off[i] + b];
+        }
+        for (i = 0; i < nn; i++) {
+            v -= t[neg[i] + b];
+        }
+        a[b] += (uint64_t)v;
     }
 }
 
 AVX2_FN void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j0,
                                      const uint16_t *len, uint32_t ncl, uint64_t *a)
 {
-    /* p[i] = sum_{j < i} g^2[j mod N] over two turns: a window ending at bin j (inclusive) of
-     * length l <= N is p[j + 1 + N] - p[j + 1 + N - l], with j + 1 + N - l >= 1 */
-    int64_t p[2 * N + 1];
+    /* The sum of g^2 over the bins a sweep's clusters meet at bearing b. Cluster m meets the
+     * pattern bins j0 - l + 1 .. j0 + b (mod N): with t the prefix sum over three turns, the
+     * window t[j0 + 1 + N + b] - t[j0 + 1 + N - l + b] (no wrap for b < N). When the sweep misses
+     * fewer bins than it has clusters twice over, the same sum is the whole turn's less the
+     * missing bins' own terms, g^2 over two turns at j0 + 1 + b for each bin between clusters
+     * (one load a bin instead of two a cluster). Exact integers either way. */
+    int64_t t[3 * N + 1];
+    uint16_t hi[N];
+    uint16_t lo[N];
+    uint32_t nval = 0;
     uint32_t i;
     uint32_t m;
-    for (i = 0; i <= N; i++) {
-        p[i] = g2_prefix[i];
-        p[N + i] = g2_prefix[N] + g2_prefix[i];
-    }
     for (m = 0; m < ncl; m++) {
-        uint32_t j = j0[m];
-        /* bearings 0 .. N - j - 1 end their window at j + b, the rest at j + b - N */
-        add_windows(p, j + 1 + N, len[m], N - j, a);
-        add_windows(p, N + 1, len[m], j, a + (N - j));
+        nval += len[m];
     }
+    if (N - nval < 2u * ncl) {
+        /* g^2 over two turns; the missing bins follow each cluster up to the next one's start */
+        uint32_t nm = 0;
+        for (i = 0; i < N; i++) {
+            t[i] = g2_prefix[i + 1] - g2_prefix[i];
+        }
+        memcpy(t + N, t, N * sizeof(t[0]));
+        for (m = 0; m < ncl; m++) {
+            /* the bins after cluster m meet the pattern bins before its window: j0 - l, ... */
+            uint32_t next = m + 1 < ncl ? m + 1 : 0;
+            uint32_t gap = ((uint32_t)j0[m] + 2u * N - len[m] - j0[next]) % N; /* bins between */
+            uint32_t g;
+            for (g = 0; g < gap; g++) {
+                lo[nm++] = (uint16_t)(((uint32_t)j0[m] + 2u * N - len[m] - g) % N);
+            }
+        }
+        add_shifted(t, lo, 0, lo, nm, g2_prefix[N], a);
+        return;
+    }
+    for (i = 0; i < N; i++) {
+        t[i] = g2_prefix[i];
+        t[N + i] = g2_prefix[N] + g2_prefix[i];
+        t[2 * N + i] = 2 * g2_prefix[N] + g2_prefix[i];
+    }
+    t[3 * N] = 3 * g2_prefix[N];
+    for (m = 0; m < ncl; m++) {
+        hi[m] = (uint16_t)((uint32_t)j0[m] + 1u + N);
+        lo[m] = (uint16_t)((uint32_t)j0[m] + 1u + N - len[m]);
+    }
+    add_shifted(t, hi, ncl, lo, ncl, 0, a);
 }
 
 /* *qmin, *qmax: the smallest of lo's lanes and the largest of hi's */
