@@ -87,10 +87,11 @@ static int geo_bin(const emu_scan_geo_t *g, int k, double *xr, double *yr, doubl
     return inr && b <= NB && fabs(f - 0.5) >= EMU_BIN_MARGIN;
 }
 
-static void floor_bins(const int *sv, const unsigned char *ok, const double *lp,
-                       const double *z, double sigma, double sens, double sat, int *rssi,
-                       unsigned char *valid, unsigned char *redo)
+static int floor_bins(const int *sv, const unsigned char *ok, const double *lp,
+                      const double *z, double sigma, double sens, double sat, int *rssi,
+                      unsigned char *valid, unsigned char *redo)
 {
+    int nredo = 0;
     int k;
     for (k = 0; k < NB; k++) {
         double r = (double)sv[k] - lp[k] + sigma * z[k] + 0.5;
@@ -104,7 +105,25 @@ static void floor_bins(const int *sv, const unsigned char *ok, const double *lp,
         rssi[k] = good ? (int)(fl > sat ? sat : fl) : 0;
         redo[k] = (unsigned char)(ok[k] &&
                                   !(inr && f >= EMU_FLOOR_MARGIN && f <= 1.0 - EMU_FLOOR_MARGIN));
+        nredo += redo[k];
     }
+    return nredo;
+}
+
+static int fill_bins(const int *rssi, const unsigned char *valid, int lo, int hi, int32_t *sum,
+                     uint16_t *count)
+{
+    int nv = 0;
+    int k;
+    for (k = 0; k < NB; k++) {
+        int v = rssi[k];
+        v = v < lo ? lo : v;
+        v = v > hi ? hi : v;
+        sum[k] = valid[k] ? v : 0;
+        count[k] = valid[k];
+        nv += valid[k];
+    }
+    return nv;
 }
 
 /* ---- AVX2 ---------------------------------------------------------------------------------- */
@@ -284,9 +303,9 @@ static AVX2_FN __m256d pathloss_4(__m256d v, __m256d eta10)
 }
 
 /* floor_bins() for bins k .. k + 3 */
-static AVX2_FN void floor_4(const int *sv, const unsigned char *ok, const double *lp,
-                            const double *z, __m256d sigma, __m256d sens, __m256d sat, int k,
-                            int *rssi, unsigned char *valid, unsigned char *redo)
+static AVX2_FN int floor_4(const int *sv, const unsigned char *ok, const double *lp,
+                           const double *z, __m256d sigma, __m256d sens, __m256d sat, int k,
+                           int *rssi, unsigned char *valid, unsigned char *redo)
 {
     const __m256d one = C(1.0);
     __m256d r = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_cvtepi32_pd(_mm_loadu_si128(
@@ -308,8 +327,10 @@ static AVX2_FN void floor_4(const int *sv, const unsigned char *ok, const double
     __m256d sure = _mm256_and_pd(_mm256_and_pd(inr, cmp_ge(f, C(EMU_FLOOR_MARGIN))),
                                  _mm256_cmp_pd(f, C(1.0 - EMU_FLOOR_MARGIN), _CMP_LE_OQ));
     _mm_storeu_si128((__m128i *)(void *)(rssi + k), _mm256_cvttpd_epi32(_mm256_and_pd(good, rs)));
+    int mr = _mm256_movemask_pd(_mm256_andnot_pd(sure, okm));
     memcpy(valid + k, mask_bytes[_mm256_movemask_pd(good)], 4);
-    memcpy(redo + k, mask_bytes[_mm256_movemask_pd(_mm256_andnot_pd(sure, okm))], 4);
+    memcpy(redo + k, mask_bytes[mr], 4);
+    return mr;
 }
 
 static AVX2_FN void geometry_avx2(const emu_scan_geo_t *g, double *xr, double *yr, double *dk,
@@ -329,14 +350,44 @@ static AVX2_FN void pathloss_avx2(const double *ratio, double eta10, double *lp)
     }
 }
 
-static AVX2_FN void floor_avx2(const int *sv, const unsigned char *ok, const double *lp,
-                               const double *z, double sigma, double sens, double sat, int *rssi,
-                               unsigned char *valid, unsigned char *redo)
+static AVX2_FN int floor_avx2(const int *sv, const unsigned char *ok, const double *lp,
+                              const double *z, double sigma, double sens, double sat, int *rssi,
+                              unsigned char *valid, unsigned char *redo)
 {
+    int nredo = 0;
     int k;
     for (k = 0; k < NB; k += 4) {
-        floor_4(sv, ok, lp, z, C(sigma), C(sens), C(sat), k, rssi, valid, redo);
+        nredo += __builtin_popcount(
+            (unsigned)floor_4(sv, ok, lp, z, C(sigma), C(sens), C(sat), k, rssi, valid, redo));
     }
+    return nredo;
+}
+
+/* fill_bins() eight bins at a time */
+static AVX2_FN int fill_avx2(const int *rssi, const unsigned char *valid, int lo, int hi,
+                             int32_t *sum, uint16_t *count)
+{
+    const __m256i vlo = _mm256_set1_epi32(lo);
+    const __m256i vhi = _mm256_set1_epi32(hi);
+    int nv = 0;
+    int k;
+    for (k = 0; k + 8 <= NB; k += 8) {
+        __m128i b8 = _mm_loadl_epi64((const __m128i *)(const void *)(valid + k));
+        __m256i m = _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_cvtepu8_epi32(b8));
+        __m256i v = _mm256_loadu_si256((const __m256i *)(const void *)(rssi + k));
+        v = _mm256_min_epi32(_mm256_max_epi32(v, vlo), vhi);
+        _mm256_storeu_si256((__m256i *)(void *)(sum + k), _mm256_and_si256(v, m));
+        _mm_storeu_si128((__m128i *)(void *)(count + k), _mm_cvtepu8_epi16(b8));
+        nv += __builtin_popcount((unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(m)));
+    }
+    for (; k < NB; k++) {
+        int v = rssi[k] < lo ? lo : rssi[k];
+        v = v > hi ? hi : v;
+        sum[k] = valid[k] ? v : 0;
+        count[k] = valid[k];
+        nv += valid[k];
+    }
+    return nv;
 }
 #endif /* EMU_SCAN_X86 */
 
@@ -379,15 +430,25 @@ void emu_scan_pathloss(const double *ratio, double eta10, double *lp)
     }
 }
 
-void emu_scan_floor(const int *sv, const unsigned char *ok, const double *lp,
-                    const double *z, double sigma, double sens, double sat, int *rssi,
-                    unsigned char *valid, unsigned char *redo)
+int emu_scan_floor(const int *sv, const unsigned char *ok, const double *lp,
+                   const double *z, double sigma, double sens, double sat, int *rssi,
+                   unsigned char *valid, unsigned char *redo)
 {
 #if EMU_SCAN_X86
     if (use_avx2) {
-        floor_avx2(sv, ok, lp, z, sigma, sens, sat, rssi, valid, redo);
-        return;
+        return floor_avx2(sv, ok, lp, z, sigma, sens, sat, rssi, valid, redo);
     }
 #endif
-    floor_bins(sv, ok, lp, z, sigma, sens, sat, rssi, valid, redo);
+    return floor_bins(sv, ok, lp, z, sigma, sens, sat, rssi, valid, redo);
+}
+
+int emu_scan_fill(const int *rssi, const unsigned char *valid, int lo, int hi, int32_t *sum,
+                  uint16_t *count)
+{
+#if EMU_SCAN_X86
+    if (use_avx2) {
+        return fill_avx2(rssi, valid, lo, hi, sum, count);
+    }
+#endif
+    return fill_bins(rssi, valid, lo, hi, sum, count);
 }

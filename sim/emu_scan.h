@@ -9,6 +9,8 @@
 #ifndef ARREST_SIM_EMU_SCAN_H
 #define ARREST_SIM_EMU_SCAN_H
 
+#include <stdint.h>
+
 #include "arrest/arrest.h"
 
 /** Both robots' straight segments over the revolution (the last period) */
@@ -48,9 +50,19 @@ void emu_scan_pathloss(const double *ratio, double eta10, double *lp);
  *        rssi 0. redo[k] = 1 where ok[k] but the floor lies within EMU_FLOOR_MARGIN of the sum
  *        (lp is approximate) or the sum outside (-1e9, 1e9): the caller decides those bins with
  *        libm's path loss.
+ * @return the number of bins with redo[k] = 1
  */
-void emu_scan_floor(const int *sv, const unsigned char *ok, const double *lp,
-                    const double *z, double sigma, double sens, double sat, int *rssi,
-                    unsigned char *valid, unsigned char *redo);
+int emu_scan_floor(const int *sv, const unsigned char *ok, const double *lp,
+                   const double *z, double sigma, double sens, double sat, int *rssi,
+                   unsigned char *valid, unsigned char *redo);
+
+/**
+ * @brief A sweep's sums and counts from one sample a bin at most (what arrest_sweep_add_bin()
+ *        makes of them, without its checks): sum[k] = rssi[k] clamped to [lo, hi] where
+ *        valid[k], else 0; count[k] = valid[k] (0 or 1).
+ * @return the number of valid bins
+ */
+int emu_scan_fill(const int *rssi, const unsigned char *valid, int lo, int hi, int32_t *sum,
+                  uint16_t *count);
 
 #endif /* ARREST_SIM_EMU_SCAN_H */

@@ -269,9 +269,9 @@ static void calib_bin_exact(const emu_setup_t *s, int cell, long idx, double rat
 static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m,
                            const int *rb, const double *uz, int *rssi, unsigned char *valid)
 {
+    static const int16_t none = 0;
     const emu_calib_t *c = s->calib;
-    int cell[NB];
-    long idx[NB];
+    const int16_t *val = c->n_val > 0 ? c->val : &none;
     double ratio[NB];
     double lp[NB];
     int sv[NB];
@@ -283,17 +283,15 @@ static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m
     int di = 0;
     int p_hint = -1;
     int k;
-    static const int16_t none = 0;
-    const int16_t *val = c->n_val > 0 ? c->val : &none;
     if (!snapshot && !(fabs(c->eta) <= 100.0)) {
         sweep_from_calib(s, 0, d_m, rb, uz, rssi, valid); /* outside the approximation's bound */
         return;
     }
     for (k = 0; k < NB; k++) {
-        double d = d_m[k];
         int ce, o, v;
         long n, total, i;
-        if (!(d == d_last)) {
+        if (!(d_m[snapshot ? 0 : k] == d_last)) { /* a snapshot: d_m[0] only */
+            double d = d_m[snapshot ? 0 : k];
             double de = d < 0.1 ? 0.1 : d;
             d_last = d;
             di = calib_nearest(c, d, &p_hint);
@@ -310,8 +308,6 @@ static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m
         ok[k] = (unsigned char)o;
         sv[k] = v & -o;
         z[k] = uz[2 * k + 1];
-        cell[k] = ce;
-        idx[k] = i;
         ratio[k] = ratio_last;
     }
     if (snapshot) {
@@ -323,11 +319,18 @@ static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m
     } else {
         emu_scan_pathloss(ratio, 10.0 * c->eta, lp);
     }
-    emu_scan_floor(sv, ok, lp, z, sqrt(s->extra_noise_var_db2), (double)s->sens_dbm,
-                   (double)s->sat_dbm, rssi, valid, redo);
+    if (emu_scan_floor(sv, ok, lp, z, sqrt(s->extra_noise_var_db2), (double)s->sens_dbm,
+                       (double)s->sat_dbm, rssi, valid, redo) == 0) {
+        return;
+    }
+    p_hint = -1;
     for (k = 0; k < NB; k++) {
         if (redo[k]) {
-            calib_bin_exact(s, cell[k], idx[k], ratio[k], z[k], &rssi[k], &valid[k]);
+            /* the bin's cell and slot again (the same values) */
+            int ce = calib_nearest(c, d_m[snapshot ? 0 : k], &p_hint) * NB + rb[k];
+            long total = (long)c->count[ce] + (long)c->lost[ce];
+            calib_bin_exact(s, ce, (long)(uz[2 * k] * (double)total), ratio[k], z[k], &rssi[k],
+                            &valid[k]);
         }
     }
 }
@@ -542,6 +545,11 @@ static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d,
         geometry_pool_moving(s, R, n, cf, sf, cl, sl, dk, rb);
         return;
     }
+    if (pool) {
+        dk[0] = d; /* a snapshot's one distance (samples_staged() reads no other) */
+        emu_rel_bins_snapshot(beta, rb);
+        return;
+    }
     for (k = 0; k < NB; k++) {
         if (moving) {
             /* bin k was visited at step j of the revolution that took the last period, while
@@ -593,7 +601,6 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
     double dk[NB];
     double bk[NB];
     int rb[NB];
-    int k;
     const double *draws = R->draws != NULL ? R->draws + (size_t)n * period_len(s) : R->buf;
     run_geometry(s, R, n, d, beta, dk, bk, rb);
     if (R->draws == NULL) {
@@ -615,17 +622,10 @@ static arrest_err_t run_sweep(const emu_setup_t *s, run_t *R, long n, double d, 
     if (!dark && !s->link.on) {
         /* one sample per bin at most: what arrest_sweep_add_bin() would make of them, without
          * its checks per bin (the bins and the clamped values are in range) */
-        uint16_t nv = 0;
-        for (k = 0; k < NB; k++) {
-            int v = rssi[k];
-            v = v < ARREST_RSSI_MIN_DBM ? ARREST_RSSI_MIN_DBM : v;
-            v = v > ARREST_RSSI_MAX_DBM ? ARREST_RSSI_MAX_DBM : v;
-            R->sw.sum[k] = valid[k] ? v : 0;
-            R->sw.count[k] = valid[k];
-            nv = (uint16_t)(nv + valid[k]);
-        }
-        R->sw.n_valid = nv;
-        R->sw.n_samples = nv;
+        int nv = emu_scan_fill(rssi, valid, ARREST_RSSI_MIN_DBM, ARREST_RSSI_MAX_DBM, R->sw.sum,
+                               R->sw.count);
+        R->sw.n_valid = (uint16_t)nv;
+        R->sw.n_samples = (uint32_t)nv;
     }
     st->n_valid = R->sw.n_valid;
     if (s->scan_concurrent && n > 0) {

@@ -2,7 +2,8 @@
  * arrest-emulate's concurrent-scan stages (sim/emu_scan.h): the geometry, the path loss and the
  * floors of a revolution's bins, by the AVX2 code (where the CPU has it) and by the portable
  * loops, against the per-bin computation they replace: the robots' positions at each bin's step,
- * relative_xy(), sqrt and emu_rel_bin_xy(); emu_log10_approx(); emu_floor(). Random revolutions,
+ * relative_xy(), sqrt and emu_rel_bin_xy(); emu_log10_approx(); emu_floor(); the sweep's sums and
+ * counts as the emulator filled them bin by bin. Random revolutions,
  * robots that meet, bearings placed on the rounding steps, sums on integers.
  */
 #include "testutil.h"
@@ -177,8 +178,15 @@ static void test_floor(void **state)
             }
         }
         for (pass = 0; pass < 2; pass++) {
+            int nredo = 0;
+            int got;
             emu_scan_select(pass == 0);
-            emu_scan_floor(sv, ok, lp, z, sigma, sens, sat, rssi[pass], valid[pass], redo[pass]);
+            got = emu_scan_floor(sv, ok, lp, z, sigma, sens, sat, rssi[pass], valid[pass],
+                                 redo[pass]);
+            for (k = 0; k < NBINS; k++) {
+                nredo += redo[pass][k];
+            }
+            wrong[pass] += got != nredo;
             for (k = 0; k < NBINS; k++) {
                 double s = (double)sv[k] - lp[k] + sigma * z[k] + 0.5;
                 double fl = emu_floor(s);
@@ -204,12 +212,53 @@ static void test_floor(void **state)
     assert_int_equal(wrong[1], 0);
 }
 
+static void test_fill(void **state)
+{
+    synth_rng_t r;
+    long i;
+    long wrong[2] = { 0, 0 };
+    int pass;
+    (void)state;
+    synth_rng_seed(&r, 20261218, 14);
+    for (i = 0; i < 20000; i++) {
+        int rssi[NBINS];
+        unsigned char valid[NBINS];
+        int32_t sum[NBINS];
+        uint16_t count[NBINS];
+        int lo = -128 + (int)(20.0 * synth_rng_uniform(&r));
+        int hi = 127 - (int)(20.0 * synth_rng_uniform(&r));
+        int k;
+        for (k = 0; k < NBINS; k++) {
+            rssi[k] = -200 + (int)(400.0 * synth_rng_uniform(&r));
+            valid[k] = synth_rng_uniform(&r) < 0.7;
+        }
+        for (pass = 0; pass < 2; pass++) {
+            int nv = 0;
+            int got;
+            emu_scan_select(pass == 0);
+            memset(sum, 0x55, sizeof(sum));
+            memset(count, 0x55, sizeof(count));
+            got = emu_scan_fill(rssi, valid, lo, hi, sum, count);
+            for (k = 0; k < NBINS; k++) {
+                int v = rssi[k] < lo ? lo : (rssi[k] > hi ? hi : rssi[k]);
+                wrong[pass] += sum[k] != (valid[k] ? v : 0) || count[k] != valid[k];
+                nv += valid[k];
+            }
+            wrong[pass] += got != nv;
+        }
+    }
+    print_message("sums and counts: %ld and %ld of 4e6 bins differ\n", wrong[0], wrong[1]);
+    assert_int_equal(wrong[0], 0);
+    assert_int_equal(wrong[1], 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_geometry),
         cmocka_unit_test(test_pathloss),
         cmocka_unit_test(test_floor),
+        cmocka_unit_test(test_fill),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
