@@ -4,11 +4,13 @@
  * same sweep means, floor codes and motion-compensated sweeps, bit for bit, on random sweeps with
  * empty bins at random, random motions and timings in both directions. The other code is
  * src/cane/sweep.c and src/cane/motion.c compiled here once more with the switch at 0 and the
- * public names prefixed ref_.
+ * public names prefixed ref_. And the AVX2 means and clusters of sweeps with gaps and several
+ * samples a bin against the portable code's arithmetic.
  */
 #include "testutil.h"
 
 #include "arrest/arrest.h"
+#include "../src/cane/aoa_simd.h"
 
 #define ARREST_PREDICTED_BRANCHES 0
 #define arrest_sweep_add ref_sweep_add
@@ -138,11 +140,106 @@ static void test_rewrite(void **state)
     assert_int_equal(differ, 0);
 }
 
+#if ARREST_AOA_X86
+/* arrest_aoa_clusters_avx2() against the bins' means and the circular walk of the portable code,
+ * on sweeps with gaps whose bins hold one or many samples (the counts of a motion-compensated
+ * sweep, and counts of 256 k with odd sums: means halfway between two 1/128 dB steps) */
+static void test_clusters_avx2(void **state)
+{
+    static const uint16_t counts[] = { 1, 1, 1, 2, 3, 256, 512, 768, 1000, 65535 };
+    static arrest_sweep_t sw;
+    uint32_t n;
+    long differ = 0;
+    long ties = 0;
+    (void)state;
+    if (arrest_aoa_simd(ARREST_SIMD_AUTO) < ARREST_SIMD_AVX2) {
+        skip();
+    }
+    for (n = 0; n < 20000; n++) {
+        int32_t q7[ARREST_SWEEP_BINS];
+        int32_t want[ARREST_SWEEP_BINS];
+        bin_t st[ARREST_SWEEP_BINS], ln[ARREST_SWEEP_BINS];
+        uint32_t wst[ARREST_SWEEP_BINS], wln[ARREST_SWEEP_BINS];
+        int32_t qmin = 0, qmax = 0, wmin = INT32_MAX, wmax = INT32_MIN;
+        uint32_t ncl = 0, wn = 0, k, start;
+        uint32_t loss = 5 + draw(80);
+        memset(&sw, 0, sizeof(sw));
+        for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+            if (draw(100) < loss) {
+                continue;
+            }
+            sw.count[k] = counts[draw(sizeof(counts) / sizeof(counts[0]))];
+            sw.sum[k] = (int32_t)sw.count[k] * (-100 + (int32_t)draw(60)) + (int32_t)draw(64) - 32;
+            sw.n_valid++;
+        }
+        if (sw.n_valid == 0 || sw.n_valid == ARREST_SWEEP_BINS) {
+            continue;
+        }
+        for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+            int32_t num = 256 * sw.sum[k];
+            int32_t den = 2 * (int32_t)sw.count[k];
+            if (sw.count[k] == 0) {
+                continue;
+            }
+            want[k] = num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
+            ties += den > 2 && num % den != 0 && (2 * (num % den)) % den == 0;
+            wmin = want[k] < wmin ? want[k] : wmin;
+            wmax = want[k] > wmax ? want[k] : wmax;
+        }
+        /* the walk: from the first bin that starts a cluster, around the circle */
+        for (start = 0; start < ARREST_SWEEP_BINS; start++) {
+            if (sw.count[start] > 0 &&
+                sw.count[(start + ARREST_SWEEP_BINS - 1) % ARREST_SWEEP_BINS] == 0) {
+                break;
+            }
+        }
+        for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+            uint32_t i = (start + k) % ARREST_SWEEP_BINS;
+            uint32_t p = (i + ARREST_SWEEP_BINS - 1) % ARREST_SWEEP_BINS;
+            if (sw.count[i] > 0 && (k == 0 || sw.count[p] == 0)) {
+                wst[wn] = i;
+                wln[wn++] = 0;
+            }
+            if (sw.count[i] > 0) {
+                wln[wn - 1]++;
+            }
+        }
+        if (!arrest_aoa_clusters_avx2(sw.sum, sw.count, q7, &qmin, &qmax, st, ln, &ncl)) {
+            differ++;
+            continue;
+        }
+        differ += qmin != wmin || qmax != wmax || ncl != wn;
+        for (k = 0; k < ARREST_SWEEP_BINS; k++) {
+            differ += sw.count[k] > 0 && q7[k] != want[k];
+        }
+        /* the same clusters, in the order of their starts from bin 0 */
+        for (k = 0; k < wn && ncl == wn; k++) {
+            uint32_t j;
+            int found = 0;
+            for (j = 0; j < ncl; j++) {
+                found |= st[j] == wst[k] && ln[j] == wln[k];
+            }
+            differ += !found;
+        }
+        for (k = 0; k + 1 < ncl; k++) {
+            differ += st[k] >= st[k + 1];
+        }
+    }
+    print_message("AVX2 means and clusters: %ld differences in 20000 sweeps (%ld means halfway)\n",
+                  differ, ties);
+    assert_true(ties > 0);
+    assert_int_equal(differ, 0);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mean_and_codes),
         cmocka_unit_test(test_rewrite),
+#if ARREST_AOA_X86
+        cmocka_unit_test(test_clusters_avx2),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

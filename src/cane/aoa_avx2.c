@@ -367,19 +367,34 @@ AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, 
     uint32_t b;
     uint32_t n;
     uint32_t i;
+    int32_t qlo;
+    int32_t qhi;
     for (b = 0; b < N; b += 8) {
         __m128i c16 = _mm_loadu_si128((const __m128i *)(const void *)(count + b));
         __m256i c = _mm256_cvtepu16_epi32(c16);
         __m256i ok = _mm256_cmpgt_epi32(c, zero);
-        __m256i q = _mm256_and_si256(_mm256_slli_epi32(loadu256(sum + b), 7), ok);
+        __m256i single = _mm256_cmpeq_epi32(c, one);
+        __m256i q = _mm256_and_si256(_mm256_slli_epi32(loadu256(sum + b), 7), single);
         many = _mm256_or_si256(many, _mm256_cmpgt_epi32(c, one));
         _mm256_storeu_si256((__m256i *)(void *)(q7 + b), q);
-        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(lo, q, ok));
-        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(hi, q, ok));
+        lo = _mm256_min_epi32(lo, _mm256_blendv_epi8(lo, q, single));
+        hi = _mm256_max_epi32(hi, _mm256_blendv_epi8(hi, q, single));
         v[b / 64] |= (uint64_t)(uint32_t)_mm256_movemask_ps(_mm256_castsi256_ps(ok)) << (b % 64);
     }
+    minmax_out(lo, hi, &qlo, &qhi);
     if (!_mm256_testz_si256(many, many)) {
-        return 0;
+        /* the bins of several samples (a motion-compensated sweep): round(128 sum / count),
+         * half away from zero, as the portable code (q7_of) */
+        for (b = 0; b < N; b++) {
+            if (count[b] > 1) {
+                int64_t num = 256 * (int64_t)sum[b];
+                int64_t den = 2 * (int64_t)count[b];
+                int32_t q = (int32_t)(num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den));
+                q7[b] = q;
+                qlo = q < qlo ? q : qlo;
+                qhi = q > qhi ? q : qhi;
+            }
+        }
     }
     neighbours(v, pv, nx);
     for (i = 0; i < WORDS; i++) {
@@ -397,7 +412,8 @@ AVX2_FN int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, 
         len[i] = (bin_t)(e - st[i] + 1u);
     }
     *ncl = n;
-    minmax_out(lo, hi, qmin, qmax);
+    *qmin = qlo;
+    *qmax = qhi;
     return 1;
 }
 

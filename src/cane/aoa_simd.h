@@ -49,10 +49,11 @@ void arrest_aoa_gaps_g2_avx2(const int64_t *g2_prefix, const uint16_t *j0, const
 int arrest_aoa_means_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7, int32_t *qmin,
                           int32_t *qmax);
 
-/* arrest_aoa_means_avx2() for a sweep with gaps (n_valid < N) whose valid bins have one sample
- * each (q7 = 128 sum there, 0 at the missing bins), and its clusters on the circle in the order
- * of their starts from bin 0 (as the portable walk): start[i], len[i], *ncl of them. 0 (the
- * caller walks) when a bin has more than one sample or no bin starts a cluster. */
+/* The bins' means in 1/128 dB of a sweep with gaps (n_valid < N): q7 = 128 sum where a bin has
+ * one sample, round(128 sum / count) half away from zero where it has more (as the portable
+ * code), 0 at the missing bins; their extremes; and the clusters on the circle in the order of
+ * their starts from bin 0 (as the portable walk): start[i], len[i], *ncl of them. 0 (the caller
+ * walks) when no bin starts a cluster. */
 int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, int32_t *q7,
                              int32_t *qmin, int32_t *qmax, bin_t *start, bin_t *len,
                              uint32_t *ncl);
