@@ -1,7 +1,8 @@
 /*
- * arrest-emulate: a concurrent scan's geometry and calibration samples, every bin of a revolution
- * at once (docs/performance.md, "Emulation and studies"). The values are those of the per-bin
- * computation bit for bit: the same operations in the same order, selects instead of branches, and
+ * arrest-emulate: a sweep from the calibration pool, every bin of a revolution at once: a
+ * concurrent scan's geometry and path loss, every scan's floors and sums (docs/performance.md,
+ * "Emulation: a revolution's bins at once"). The values are those of the per-bin computation bit
+ * for bit: the same operations in the same order, selects instead of branches, and
  * libm's decision wherever a screened approximation of emu_fastmath.h is not certain. AVX2 (four
  * bins per instruction) on x86-64 CPUs that have it, portable loops elsewhere; emu_scan_select()
  * chooses, and test_emu_scan compares the two with each other and with the per-bin computation.

@@ -335,6 +335,8 @@ static void help(void)
 "dist_err_standoff_mean_m = mean |d - d*|), blackout (events, reacquired_within_5_frac,\n"
 "max_drift_m), each null when not applicable. Optimistic's speed error is \"n/a\": it\n"
 "assumes a static Leader and estimates no speed.\n"
+"Environment: ARREST_EMU_PORTABLE (any value): the calibration pool's sweeps by the portable\n"
+"loops instead of AVX2 (the same results, slower).\n"
 "docs/emulation.md.\n"
 "Exit status: 0 success, 1 runtime error (FILE:LINE: message), 2 usage error.\n");
 }
