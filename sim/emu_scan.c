@@ -24,9 +24,11 @@
 #endif
 
 static int use_avx2; /* set by emu_scan_select() before any thread starts */
+#if EMU_SCAN_X86
 /* ((double)j + 0.5) / N of bin k's step j, counter-clockwise [0] and clockwise [1] revolutions:
  * the quotients of geo_bin(), once (emu_scan_select()) */
 static double tau_frac[2][NB];
+#endif
 
 void emu_scan_select(int portable)
 {
