@@ -243,7 +243,7 @@ static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d
 }
 
 /* One bin of sweep_from_calib() with libm's path loss (what the screened value gives), for a bin
- * whose sample samples_moving() could not decide: the sample idx of cell, or a lost slot. */
+ * whose floor samples_staged() could not decide: the sample idx of cell. */
 static void calib_bin_exact(const emu_setup_t *s, int cell, long idx, double ratio, double z,
                             int *rssi, unsigned char *valid)
 {
@@ -529,7 +529,7 @@ static void geometry_pool_moving(const emu_setup_t *s, const run_t *R, long n, d
 /* The geometry each bin of period n's sweep saw: the snapshot at t_n, or with a concurrent scan
  * the robots' positions when the antenna was at that bin during the last period. Distances dk
  * and, for the channel model, bearings bk; for the calibration pool the relative-angle bins rb
- * (emu_rel_bin()) instead of the bearings. */
+ * (emu_rel_bin()) instead of the bearings, and of a snapshot's one distance dk[0] only. */
 static void run_geometry(const emu_setup_t *s, const run_t *R, long n, double d, double beta,
                          double *dk, double *bk, int *rb)
 {
