@@ -290,13 +290,16 @@ static AVX2_FN __m256d pathloss_4(__m256d v, __m256d eta10)
     s = _mm256_div_pd(_mm256_sub_pd(m, one), _mm256_add_pd(m, one));
     s2 = _mm256_mul_pd(s, s);
     s4 = _mm256_mul_pd(s2, s2);
-    q = _mm256_add_pd(
-        _mm256_add_pd(_mm256_add_pd(one, _mm256_mul_pd(s2, C(1.0 / 3.0))),
-                      _mm256_mul_pd(s4, _mm256_add_pd(C(1.0 / 5.0), _mm256_mul_pd(s2, C(1.0 / 7.0))))),
-        _mm256_mul_pd(_mm256_mul_pd(s4, s4),
-                      _mm256_add_pd(_mm256_add_pd(C(1.0 / 9.0), _mm256_mul_pd(s2, C(1.0 / 11.0))),
-                                    _mm256_mul_pd(s4, _mm256_add_pd(C(1.0 / 13.0),
-                                                                    _mm256_mul_pd(s2, C(1.0 / 15.0)))))));
+    {
+        /* emu_log10_approx()'s Estrin scheme: (A + s4 B) + s4^2 (C + s4 D) */
+        __m256d qa = _mm256_add_pd(one, _mm256_mul_pd(s2, C(1.0 / 3.0)));
+        __m256d qb = _mm256_add_pd(C(1.0 / 5.0), _mm256_mul_pd(s2, C(1.0 / 7.0)));
+        __m256d qc = _mm256_add_pd(C(1.0 / 9.0), _mm256_mul_pd(s2, C(1.0 / 11.0)));
+        __m256d qd = _mm256_add_pd(C(1.0 / 13.0), _mm256_mul_pd(s2, C(1.0 / 15.0)));
+        q = _mm256_add_pd(_mm256_add_pd(qa, _mm256_mul_pd(s4, qb)),
+                          _mm256_mul_pd(_mm256_mul_pd(s4, s4),
+                                        _mm256_add_pd(qc, _mm256_mul_pd(s4, qd))));
+    }
     r = _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(C(2.0), s), q),
                                     _mm256_mul_pd(ed, C(0.69314718055994530942))),
                       C(0.43429448190325182765));
@@ -310,9 +313,8 @@ static AVX2_FN int floor_4(const int *sv, const unsigned char *ok, const double 
                            int *rssi, unsigned char *valid, unsigned char *redo)
 {
     const __m256d one = C(1.0);
-    __m256d r = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_cvtepi32_pd(_mm_loadu_si128(
-                                                              (const __m128i *)(const void *)(sv + k))),
-                                                          _mm256_loadu_pd(lp + k)),
+    __m256d s = _mm256_cvtepi32_pd(_mm_loadu_si128((const __m128i *)(const void *)(sv + k)));
+    __m256d r = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(s, _mm256_loadu_pd(lp + k)),
                                             _mm256_mul_pd(sigma, _mm256_loadu_pd(z + k))),
                               C(0.5));
     __m256d inr = _mm256_and_pd(cmp_gt(r, C(-1e9)), cmp_lt(r, C(1e9)));

@@ -171,79 +171,8 @@ static int calib_nearest(const emu_calib_t *c, double d, int *p_hint)
     return j;
 }
 
-/* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
- * random calibration sample (or lost slot) at the nearest measured distance and relative angle
- * (rb, emu_rel_bin()) of that bin's configuration; uz holds the two draws of every bin
- * (calib_draws()). With several distances (not a snapshot) the path loss by emu_log10_approx(),
- * libm's log10() where the floor of a sample would depend on the difference. */
-static void sweep_from_calib(const emu_setup_t *s, int snapshot, const double *d_m,
-                             const int *rb, const double *uz, int *rssi, unsigned char *valid)
-{
-    const emu_calib_t *c = s->calib;
-    const int *count = c->count;
-    const int *lost = c->lost;
-    const long *first = c->first;
-    const int16_t *val = c->val;
-    double sens = (double)s->sens_dbm;
-    double sat = (double)s->sat_dbm;
-    double sigma = sqrt(s->extra_noise_var_db2);
-    double d_last = NAN;
-    double lp = 0.0;
-    double ratio = 1.0;
-    int lp_state = 0; /* lp for ratio: 0 not yet, 1 approximate, 2 exact */
-    int p_hint = -1;
-    int di = 0;
-    int k;
-    for (k = 0; k < NB; k++) {
-        double d = d_m[k];
-        double u = uz[2 * k];
-        double z = uz[2 * k + 1];
-        int cell;
-        long total;
-        long idx;
-        double r;
-        double f;
-        if (!(d == d_last)) { /* a snapshot has one distance: its neighbour and path loss once */
-            double de = d < 0.1 ? 0.1 : d; /* as the channel model's d_min: no log(0) */
-            d_last = d;
-            di = calib_nearest(c, d, &p_hint);
-            ratio = de / c->dist_m[di];
-            lp_state = 0;
-        }
-        cell = di * NB + rb[k];
-        total = (long)count[cell] + (long)lost[cell];
-        idx = (long)(u * (double)total);
-        valid[k] = 0;
-        rssi[k] = 0;
-        if (total == 0 || idx >= count[cell]) {
-            continue; /* a lost slot: the beacon is not received */
-        }
-        if (lp_state == 0) {
-            /* the approximation's error, 10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB, 1000 times
-             * below the margin while |eta| <= 100 and |log10| <= 1e3; a snapshot has one
-             * distance: libm's value at once */
-            lp_state = !snapshot && fabs(c->eta) <= 100.0 ? 1 : 2;
-            lp = 10.0 * c->eta * (lp_state == 1 ? emu_log10_approx(ratio) : log10(ratio));
-        }
-        r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
-        f = r - emu_floor(r);
-        if (lp_state == 1 && !(f >= EMU_FLOOR_MARGIN && f <= 1.0 - EMU_FLOOR_MARGIN)) {
-            lp = 10.0 * c->eta * log10(ratio);
-            lp_state = 2;
-            r = (double)val[first[cell] + idx] - lp + sigma * z + 0.5;
-        }
-        r = emu_floor(r);
-        if (r < sens) {
-            continue;
-        }
-        r = r > sat ? sat : r;
-        valid[k] = 1;
-        rssi[k] = (int)r;
-    }
-}
-
-/* One bin of sweep_from_calib() with libm's path loss (what the screened value gives), for a bin
- * whose floor samples_staged() could not decide: the sample idx of cell. */
+/* One bin of samples_staged() with libm's path loss (what the screened value gives), for a bin
+ * whose floor it could not decide: the sample idx of cell. */
 static void calib_bin_exact(const emu_setup_t *s, int cell, long idx, double ratio, double z,
                             int *rssi, unsigned char *valid)
 {
@@ -261,11 +190,14 @@ static void calib_bin_exact(const emu_setup_t *s, int cell, long idx, double rat
     *rssi = (int)r;
 }
 
-/* sweep_from_calib()'s samples in stages: the nearest distance and the ratio bin by bin
- * (calib_nearest() keeps its hint), the drawn sample of each bin, then the path loss (a
- * snapshot's one distance: libm's; a concurrent scan's distance per bin: emu_log10_approx()) and
- * the floors of every bin at once (sim/emu_scan.h), without a branch on the lost slots; a bin
- * whose floor is not certain is done again by calib_bin_exact(). */
+/* Section VII-A: r^e = r^s - 10 eta log10(d / d_near) + N(0, sigma^2) for every antenna step, r^s a
+ * random calibration sample (or lost slot) at the nearest measured distance and relative angle
+ * (rb, emu_rel_bin()) of that bin's configuration; uz holds the two draws of every bin
+ * (calib_draws()). In stages: the nearest distance and the ratio bin by bin (calib_nearest()
+ * keeps its hint), the drawn sample of each bin, then the path loss (libm's for a snapshot's one
+ * distance; emu_log10_approx() for a concurrent scan's distance per bin) and the floors of every
+ * bin at once (sim/emu_scan.h), without a branch on the lost slots; a bin whose floor the
+ * approximation does not decide is done again by calib_bin_exact(), with libm's log10(). */
 static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m,
                            const int *rb, const double *uz, int *rssi, unsigned char *valid)
 {
@@ -283,10 +215,6 @@ static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m
     int di = 0;
     int p_hint = -1;
     int k;
-    if (!snapshot && !(fabs(c->eta) <= 100.0)) {
-        sweep_from_calib(s, 0, d_m, rb, uz, rssi, valid); /* outside the approximation's bound */
-        return;
-    }
     for (k = 0; k < NB; k++) {
         int ce, o, v;
         long n, total, i;
@@ -310,11 +238,11 @@ static void samples_staged(const emu_setup_t *s, int snapshot, const double *d_m
         z[k] = uz[2 * k + 1];
         ratio[k] = ratio_last;
     }
-    if (snapshot) {
-        /* one distance: libm's path loss, as sweep_from_calib() takes it */
-        double lp0 = 10.0 * c->eta * log10(ratio[0]);
+    if (snapshot || !(fabs(c->eta) <= 100.0)) {
+        /* libm's path loss, once a distance: a snapshot's one distance, or an eta beyond the
+         * approximation's bound (10 |eta| EMU_LOG10_ERR |log10| < 1e-9 dB needs |eta| <= 100) */
         for (k = 0; k < NB; k++) {
-            lp[k] = lp0;
+            lp[k] = k > 0 && ratio[k] == ratio[k - 1] ? lp[k - 1] : 10.0 * c->eta * log10(ratio[k]);
         }
     } else {
         emu_scan_pathloss(ratio, 10.0 * c->eta, lp);
