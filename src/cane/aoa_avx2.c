@@ -460,142 +460,215 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
     *arg = i;
 }
 
-/* s0, s1 += the squares of e_a = ga + va and e_b = (gb + vb) & km, in pairs by unpack/madd:
- * every operation stays inside its 128-bit lane, so the upper lane of a 128-bit block loaded by a
- * cast may hold anything */
-static AVX2_FN __attribute__((always_inline)) inline void add_squares(__m256i ga, __m256i gb,
-                                                                    __m256i va, __m256i vb,
-                                                                    __m256i km, __m256i *s0,
-                                                                    __m256i *s1)
-{
-    __m256i ea = _mm256_add_epi16(ga, va);
-    __m256i eb = _mm256_and_si256(_mm256_add_epi16(gb, vb), km);
-    __m256i lo = _mm256_unpacklo_epi16(ea, eb);
-    __m256i hi = _mm256_unpackhi_epi16(ea, eb);
-    *s0 = _mm256_add_epi32(*s0, _mm256_madd_epi16(lo, lo));
-    *s1 = _mm256_add_epi32(*s1, _mm256_madd_epi16(hi, hi));
-}
+/* The sample correlation by pairs of records of adjacent bins. Records k and k + 1 of a cluster
+ * lie at pattern offsets o and o - 1 (mod N), so for bearing b their pattern values are
+ * g[o + b] and g[o + b - 1]: pg[o + b] with pg[j] = g[j] | g[j - 1] << 16 (one 32-bit lane a
+ * bearing). e = pg[o + b] + (v_a | v_b << 16) in 16-bit lanes and one pmaddwd e * e give
+ * e_a^2 + e_b^2 for eight consecutive bearings from one load. A cluster of odd length leaves a
+ * lone record, read from pl[j] = g[j] (the upper half 0) with v_b = 0. */
+typedef struct {
+    const uint32_t *p; /* pg or pl + the first record's offset o */
+    uint32_t v;        /* v_a | v_b << 16 (v_b 0 for a lone record) */
+} sample_pair_t;
 
-/* eight bearings of row r at bin b in the low lane of a 256-bit vector */
-static AVX2_FN __attribute__((always_inline)) inline __m256i load_low(const int16_t *r)
+/* pg[j] = g_q[j] | g_q[j - 1] << 16 and pl[j] = pg[2N + j] = g_q[j] (as unsigned 16 bits) for
+ * j in [0, 2N), g_q[-1] being g_q[2N - 1] (= g[N - 1]) */
+static AVX2_FN void pair_tables(const int16_t *gq, uint32_t *pg)
 {
-    return _mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(const void *)r));
-}
-
-/* One pass of the sample correlation over the bearings [0, nb16 * 16) in blocks of sixteen and
- * [nb16 * 16, N) in a block of eight: lane sums tmp += (e_a^2 + e_b^2) for the record pairs of
- * rows g[0..2np-1] (row k: e = g[k][b] + v[k]; mask 0 drops the second row of a lone record).
- * The 256-bit blocks keep their sums in the order of unpack/madd: bearings 0-3, 8-11, 4-7, 12-15
- * (undone once at the end); the block of eight, in the low lanes, in bearing order. */
-/* (inlined: a call per pair of records costs as much as the pass over a short sweep) */
-static AVX2_FN __attribute__((always_inline)) inline void pass_pairs(uint32_t *tmp,
-                                                                   const int16_t *const *g,
-                                                                   const int16_t *v, int np,
-                                                                   int mask)
-{
-    uint32_t b;
-    __m256i va = _mm256_set1_epi16(v[0]);
-    __m256i vb = _mm256_set1_epi16(v[1]);
-    __m256i vc = _mm256_set1_epi16(np > 1 ? v[2] : 0);
-    __m256i vd = _mm256_set1_epi16(np > 1 ? v[3] : 0);
-    __m256i all = _mm256_set1_epi16(-1);
-    __m256i km = mask ? all : _mm256_setzero_si256();
-    for (b = 0; b + 16 <= N; b += 16) {
-        __m256i s0 = _mm256_setzero_si256();
-        __m256i s1 = s0;
-        __m256i *t = (__m256i *)(void *)(tmp + b);
-        add_squares(loadu256(g[0] + b), loadu256(g[1] + b), va, vb, km, &s0, &s1);
-        if (np > 1) {
-            add_squares(loadu256(g[2] + b), loadu256(g[3] + b), vc, vd, all, &s0, &s1);
-        }
-        _mm256_storeu_si256(t, _mm256_add_epi32(loadu256(t), s0));
-        _mm256_storeu_si256(t + 1, _mm256_add_epi32(loadu256(t + 1), s1));
+    uint32_t *pl = pg + 2 * N;
+    uint32_t j;
+    for (j = 0; j < 8; j++) {
+        uint32_t prev = j > 0 ? j - 1 : 2 * N - 1;
+        pl[j] = (uint32_t)(uint16_t)gq[j];
+        pg[j] = pl[j] | (uint32_t)(uint16_t)gq[prev] << 16;
     }
-    if (b < N) {
-        /* N % 16 == 8: the last eight bearings */
-        __m256i s0 = _mm256_setzero_si256();
-        __m256i s1 = s0;
-        __m128i *t = (__m128i *)(void *)(tmp + b);
-        add_squares(load_low(g[0] + b), load_low(g[1] + b), va, vb, km, &s0, &s1);
-        if (np > 1) {
-            add_squares(load_low(g[2] + b), load_low(g[3] + b), vc, vd, all, &s0, &s1);
-        }
-        _mm_storeu_si128(t, _mm_add_epi32(_mm_loadu_si128(t), _mm256_castsi256_si128(s0)));
-        _mm_storeu_si128(t + 1,
-                         _mm_add_epi32(_mm_loadu_si128(t + 1), _mm256_castsi256_si128(s1)));
+    for (j = 8; j < 2 * N; j += 8) {
+        __m256i a =
+            _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(gq + j)));
+        __m256i p =
+            _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(gq + j - 1)));
+        _mm256_storeu_si256((__m256i *)(void *)(pl + j), a);
+        _mm256_storeu_si256((__m256i *)(void *)(pg + j),
+                            _mm256_or_si256(a, _mm256_slli_epi32(p, 16)));
     }
 }
 
-/* c1 += tmp, c2 += w tmp in 64-bit lanes (tmp < 2^32, w < 2^31), tmp cleared; the order of tmp */
-static AVX2_FN void flush(uint32_t *tmp, uint32_t w, int weighted, uint64_t *c1, uint64_t *c2)
+/* The items of the clusters start[0 .. n - 1] of length len (records in bin order, r' = q7 -
+ * qmax, v = -2 r'): each cluster's pairs, its lone last record when len is odd, the pattern
+ * offset of bin i being (N/2 - i) mod N; tab = pg, tab + 2N = pl. Returns their count. */
+static uint32_t group_items(const uint32_t *tab, const int32_t *q7, int32_t qmax,
+                            const uint16_t *start, uint32_t n, uint32_t len, sample_pair_t *it)
 {
+    uint32_t nit = 0;
+    uint32_t c;
+    uint32_t k;
+    for (c = 0; c < n; c++) {
+        uint32_t bin = start[c];
+        uint32_t o = bin <= N / 2 ? N / 2 - bin : N + N / 2 - bin;
+        for (k = 0; k + 1 < len; k += 2) {
+            uint32_t next = bin + 1 == N ? 0 : bin + 1;
+            uint32_t va = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
+            uint32_t vb = (uint32_t)(2 * (qmax - q7[next])) & 0xFFFFu;
+            it[nit].p = tab + o;
+            it[nit].v = va | vb << 16;
+            nit++;
+            bin = next + 1 == N ? 0 : next + 1;
+            o = o >= 2 ? o - 2 : o + N - 2;
+        }
+        if (k < len) {
+            it[nit].p = tab + 2 * N + o;
+            it[nit].v = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
+            nit++;
+        }
+    }
+    return nit;
+}
+
+/* t[0 .. N - 1] += the e^2 lane sums of the n (1 to 4) items it[0 .. n - 1] */
+static AVX2_FN __attribute__((always_inline)) inline void pass_items(uint32_t *t,
+                                                                   const sample_pair_t *it, int n)
+{
+    const uint32_t *p0 = it[0].p;
+    const uint32_t *p1 = n > 1 ? it[1].p : p0;
+    const uint32_t *p2 = n > 2 ? it[2].p : p0;
+    const uint32_t *p3 = n > 3 ? it[3].p : p0;
+    __m256i v0 = _mm256_set1_epi32((int)it[0].v);
+    __m256i v1 = _mm256_set1_epi32(n > 1 ? (int)it[1].v : 0);
+    __m256i v2 = _mm256_set1_epi32(n > 2 ? (int)it[2].v : 0);
+    __m256i v3 = _mm256_set1_epi32(n > 3 ? (int)it[3].v : 0);
     uint32_t b;
-    __m256i wv = _mm256_set1_epi64x((long long)w);
     for (b = 0; b < N; b += 8) {
-        __m256i t = loadu256(tmp + b);
-        __m256i lo = _mm256_cvtepu32_epi64(_mm256_castsi256_si128(t));
-        __m256i hi = _mm256_cvtepu32_epi64(_mm256_extracti128_si256(t, 1));
-        __m256i *d1 = (__m256i *)(void *)(c1 + b);
-        _mm256_storeu_si256(d1, _mm256_add_epi64(loadu256(d1), lo));
-        _mm256_storeu_si256(d1 + 1, _mm256_add_epi64(loadu256(d1 + 1), hi));
-        if (weighted) {
-            __m256i *d2 = (__m256i *)(void *)(c2 + b);
-            _mm256_storeu_si256(d2, _mm256_add_epi64(loadu256(d2), _mm256_mul_epu32(lo, wv)));
-            _mm256_storeu_si256(d2 + 1,
-                                _mm256_add_epi64(loadu256(d2 + 1), _mm256_mul_epu32(hi, wv)));
+        __m256i *d = (__m256i *)(void *)(t + b);
+        __m256i e0 = _mm256_add_epi16(loadu256(p0 + b), v0);
+        __m256i acc = _mm256_add_epi32(loadu256(d), _mm256_madd_epi16(e0, e0));
+        if (n > 1) {
+            __m256i e1 = _mm256_add_epi16(loadu256(p1 + b), v1);
+            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e1, e1));
         }
-        _mm256_storeu_si256((__m256i *)(void *)(tmp + b), _mm256_setzero_si256());
+        if (n > 2) {
+            __m256i e2 = _mm256_add_epi16(loadu256(p2 + b), v2);
+            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e2, e2));
+        }
+        if (n > 3) {
+            __m256i e3 = _mm256_add_epi16(loadu256(p3 + b), v3);
+            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e3, e3));
+        }
+        _mm256_storeu_si256(d, acc);
     }
 }
 
-/* bearing order from the order of the sums: in a block of 16 the quads come as 0, 2, 1, 3 */
-static AVX2_FN void unpermute(uint64_t *c)
+/* c2 += wt * t in 64-bit lanes (c2 = when `first`): for each eight bearings b .. b + 7 the even
+ * ones at c2[b .. b + 3], the odd ones at c2[b + 4 .. b + 7] (pmuludq takes each 64-bit lane's
+ * low half) */
+static AVX2_FN void weigh(const uint32_t *t, uint32_t wt, uint64_t *c2, int first)
+{
+    __m256i wv = _mm256_set1_epi64x((long long)wt);
+    uint32_t b;
+    for (b = 0; b < N; b += 8) {
+        __m256i s = loadu256(t + b);
+        __m256i *d = (__m256i *)(void *)(c2 + b);
+        __m256i ev = _mm256_mul_epu32(s, wv);
+        __m256i od = _mm256_mul_epu32(_mm256_srli_epi64(s, 32), wv);
+        if (!first) {
+            ev = _mm256_add_epi64(loadu256(d), ev);
+            od = _mm256_add_epi64(loadu256(d + 1), od);
+        }
+        _mm256_storeu_si256(d, ev);
+        _mm256_storeu_si256(d + 1, od);
+    }
+}
+
+/* c1 += t widened to 64 bits (c1 = when `first`); t cleared */
+static AVX2_FN void widen(uint32_t *t, uint64_t *c1, int first)
 {
     uint32_t b;
-    for (b = 0; b + 16 <= N; b += 16) {
-        __m256i t1 = loadu256(c + b + 4);
-        __m256i t2 = loadu256(c + b + 8);
-        _mm256_storeu_si256((__m256i *)(void *)(c + b + 4), t2);
-        _mm256_storeu_si256((__m256i *)(void *)(c + b + 8), t1);
+    for (b = 0; b < N; b += 8) {
+        __m256i s = loadu256(t + b);
+        __m256i *d = (__m256i *)(void *)(c1 + b);
+        __m256i lo = _mm256_cvtepu32_epi64(_mm256_castsi256_si128(s));
+        __m256i hi = _mm256_cvtepu32_epi64(_mm256_extracti128_si256(s, 1));
+        if (!first) {
+            lo = _mm256_add_epi64(loadu256(d), lo);
+            hi = _mm256_add_epi64(loadu256(d + 1), hi);
+        }
+        _mm256_storeu_si256(d, lo);
+        _mm256_storeu_si256(d + 1, hi);
+        _mm256_storeu_si256((__m256i *)(void *)(t + b), _mm256_setzero_si256());
     }
 }
 
-AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
-                                     const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
-                                     uint64_t *c2)
+/* The groups' items into t, at most `per` items in t's 32-bit lanes at a time (a segment): t is
+ * the running sum T of the segment's groups, and eq. (10)'s sum_m w[m] S_m is, over a segment,
+ * sum (w[m] - w[m + 1]) T at the end of each group m but its last and w[m] T at the segment's
+ * end (T at group m's end is S_a + .. + S_m; the weights do not rise with m). Then c1 += T. */
+AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
+                                     const uint16_t *start, const uint16_t *len, uint32_t ncl,
+                                     const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2)
 {
-    uint32_t tmp[N];
-    uint32_t m;
-    const uint32_t *p = rec;
-    memset(tmp, 0, sizeof(tmp));
-    memset(c1, 0, N * sizeof(c1[0]));
-    memset(c2, 0, N * sizeof(c2[0]));
-    for (m = 0; m < ncls; m++) {
-        uint32_t n = cnt[m];
-        uint32_t done = 0;
-        while (n > 0) {
-            const int16_t *g[4];
-            int16_t v[4];
-            uint32_t take = (n >= 4 && done + 2 <= per) ? 4u : (n > 1 ? 2u : 1u);
-            uint32_t i;
-            for (i = 0; i < 4; i++) {
-                uint32_t r = i < take ? p[i] : 0u;
-                g[i] = gq + (r & 0xFFFFu);
-                v[i] = (int16_t)(r >> 15);
+    uint32_t tab[4 * N];
+    uint32_t t[N];
+    sample_pair_t it[N];
+    uint32_t used = 0; /* items in t */
+    int first1 = 1;    /* c1, c2 not yet written */
+    int first2 = 1;
+    uint32_t m = 0;
+    uint32_t c0;
+    uint32_t c1n;
+    uint32_t b;
+    pair_tables(gq, tab);
+    memset(t, 0, sizeof(t));
+    if (w == NULL) {
+        memset(c2, 0, N * sizeof(c2[0]));
+    }
+    for (c0 = 0; c0 < ncl; c0 = c1n, m++) {
+        /* group m: the clusters c0 .. c1n - 1 of equal length */
+        uint32_t n;
+        uint32_t k = 0;
+        for (c1n = c0 + 1; c1n < ncl && len[c1n] == len[c0]; c1n++) {
+        }
+        n = group_items(tab, q7, qmax, start + c0, c1n - c0, len[c0], it);
+        while (k < n) {
+            uint32_t q = n - k < per - used ? n - k : per - used;
+            uint32_t end = k + q;
+            int more = end < n || c1n < ncl;
+            for (; k + 4 <= end; k += 4) {
+                pass_items(t, it + k, 4);
             }
-            /* two pairs in one pass, one pair, or a lone last record paired with zeros */
-            pass_pairs(tmp, g, v, take == 4 ? 2 : 1, take != 1);
-            p += take;
-            n -= take;
-            done += take == 4 ? 2u : 1u;
-            if (done == per || n == 0) {
-                flush(tmp, w != NULL ? w[m] : 0u, w != NULL, c1, c2);
-                done = 0;
+            if (end - k == 3) {
+                pass_items(t, it + k, 3);
+            } else if (end - k == 2) {
+                pass_items(t, it + k, 2);
+            } else if (end - k == 1) {
+                pass_items(t, it + k, 1);
+            }
+            k = end;
+            used += q;
+            if (used == per || !more) {
+                /* the segment ends */
+                if (w != NULL) {
+                    weigh(t, w[m], c2, first2);
+                    first2 = 0;
+                }
+                widen(t, c1, first1);
+                first1 = 0;
+                used = 0;
+            } else if (k == n && w != NULL && w[m] != w[m + 1]) {
+                weigh(t, w[m] - w[m + 1], c2, first2);
+                first2 = 0;
             }
         }
     }
-    unpermute(c1);
-    unpermute(c2);
+    for (b = 0; b < N && w != NULL; b += 8) {
+        /* c2's bearings in order: even 0 2 4 6, odd 1 3 5 7 */
+        __m256i ev = loadu256(c2 + b);
+        __m256i od = loadu256(c2 + b + 4);
+        __m256i lo = _mm256_unpacklo_epi64(ev, od); /* 0 1 | 4 5 */
+        __m256i hi = _mm256_unpackhi_epi64(ev, od); /* 2 3 | 6 7 */
+        _mm256_storeu_si256((__m256i *)(void *)(c2 + b),
+                            _mm256_permute2x128_si256(lo, hi, 0x20));
+        _mm256_storeu_si256((__m256i *)(void *)(c2 + b + 4),
+                            _mm256_permute2x128_si256(lo, hi, 0x31));
+    }
 }
 #else
 typedef int arrest_aoa_avx2_unused_t; /* ISO C: no empty translation unit */

@@ -641,31 +641,79 @@ static uint32_t fast_records(const fast_t *f, uint32_t *rec, uint16_t *cls_len, 
 }
 
 #if AOA_SSE2
-/* Every bearing's costs at once (AVX2 or SSE2), the same exact integers as costs_at(). */
-static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest_aoa_work_t *work,
-                              const uint16_t *cls_cnt, const uint32_t *cls_w, uint32_t ncls)
+/* The curves of the costs every bearing at once gave: tracked, and the reported one stored. */
+static void track_costs(fast_t *f, arrest_aoa_work_t *work, const uint64_t *a1, const uint64_t *a2)
 {
-    uint64_t a1[N] __attribute__((aligned(16)));
-    uint64_t a2[N] __attribute__((aligned(16)));
-    /* pairs per 32-bit lane sum: each adds at most 2 emax2 */
-    uint64_t per = (uint64_t)UINT32_MAX / (2 * f->emax2);
-    per = per > 0xFFFFu ? 0xFFFFu : per;
-#if ARREST_AOA_X86
-    if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
-        arrest_aoa_samples_avx2(pattern->g_q, work->s.rec, cls_cnt, f->need2 ? cls_w : NULL, ncls,
-                                (uint32_t)per, a1, a2);
-    } else
-#endif
-    {
-        arrest_aoa_costs_all_sse2(pattern->g_q, work->s.rec, cls_cnt, f->need2 ? cls_w : NULL,
-                                  ncls, (uint32_t)per, a1, a2);
-    }
     if (f->need1) {
         arrest_aoa_track_stored(&f->t1, a1, f->shift, f->store2 ? NULL : work->curve);
     }
     if (f->need2) {
         arrest_aoa_track_stored(&f->t2, a2, f->shift2, f->store2 ? work->curve : NULL);
     }
+}
+
+/* Pairs of records per 32-bit lane sum of the SIMD correlations: each adds at most 2 emax2. */
+static uint32_t pairs_per_sum(const fast_t *f)
+{
+    uint64_t per = (uint64_t)UINT32_MAX / (2 * f->emax2);
+    return per > 0xFFFFu ? 0xFFFFu : (uint32_t)per;
+}
+
+/* Every bearing's costs at once with SSE2, the same exact integers as costs_at(). */
+static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest_aoa_work_t *work,
+                              const uint16_t *cls_cnt, const uint32_t *cls_w, uint32_t ncls)
+{
+    uint64_t a1[N] __attribute__((aligned(16)));
+    uint64_t a2[N] __attribute__((aligned(16)));
+    arrest_aoa_costs_all_sse2(pattern->g_q, work->s.rec, cls_cnt, f->need2 ? cls_w : NULL, ncls,
+                              pairs_per_sum(f), a1, a2);
+    track_costs(f, work, a1, a2);
+}
+#endif
+
+#if ARREST_AOA_X86
+/* The sample path with AVX2 (hosts only: the records of the other paths are not made). The
+ * clusters in ascending order of length (an insertion sort, stable), the groups of equal length
+ * and eq. (10)'s weights as fast_samples() computes them, then the correlation straight from the
+ * clusters (arrest_aoa_samples_avx2). */
+static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast_t *f,
+                                           arrest_aoa_work_t *work)
+{
+    uint64_t a1[N] __attribute__((aligned(32)));
+    uint64_t a2[N] __attribute__((aligned(32)));
+    uint16_t st[NC];
+    uint16_t ln[NC];
+    uint16_t cls_len[NCLS] = { 0 };
+    uint32_t cls_w[NCLS];
+    uint32_t ncls = 0;
+    uint32_t c;
+    uint32_t m;
+    for (c = 0; c < f->ncl; c++) {
+        uint16_t l = (uint16_t)f->u.cl.len[c];
+        uint32_t i = c;
+        for (; i > 0 && ln[i - 1] > l; i--) {
+            ln[i] = ln[i - 1];
+            st[i] = st[i - 1];
+        }
+        ln[i] = l;
+        st[i] = (uint16_t)f->u.cl.start[c];
+    }
+    for (c = 0; c < f->ncl; c++) {
+        if (c == 0 || ln[c] != ln[c - 1]) {
+            cls_len[ncls++] = ln[c];
+        }
+    }
+    if (f->need2) {
+        f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
+        for (m = 0; m < ncls; m++) {
+            cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
+        }
+        f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+        track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+    }
+    arrest_aoa_samples_avx2(pattern->g_q, f->q7, f->qmax, st, ln, f->ncl,
+                            f->need2 ? cls_w : NULL, pairs_per_sum(f), a1, a2);
+    track_costs(f, work, a1, a2);
 }
 #endif
 
@@ -682,10 +730,17 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
 #endif
     uint32_t *rec = work->s.rec;
-    uint32_t ncls = fast_records(f, rec, cls_len, cls_cnt);
+    uint32_t ncls;
     uint32_t m;
     uint32_t b;
     uint32_t nb;
+#if ARREST_AOA_X86
+    if (!f->l1 && 2 * f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+        fast_samples_avx2(pattern, f, work);
+        return;
+    }
+#endif
+    ncls = fast_records(f, rec, cls_len, cls_cnt);
     if (f->need2) {
         f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
         for (m = 0; m < ncls; m++) {

@@ -67,13 +67,14 @@ void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32
  * UINT32_MAX when there is none; the scalar runner-up search of summarise_fast. */
 uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t margin);
 
-/* The sample correlation for every bearing at once (the contract of aoa.c's costs_all_sse2):
- * c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2), at most `per`
- * pairs of records per 32-bit lane sum; w NULL leaves c2 at 0. AVX2 also on AVX-512 processors:
- * 32 bearings per instruction measured no faster (the setup and the per-group sums dominate). */
-void arrest_aoa_samples_avx2(const int16_t *gq, const uint32_t *rec, const uint16_t *cnt,
-                             const uint32_t *w, uint32_t ncls, uint32_t per, uint64_t *c1,
-                             uint64_t *c2);
+/* The sample correlation for every bearing at once (the contract of aoa.c's costs_all_sse2), from
+ * the clusters start[c], len[c] (c < ncl) in ascending order of length, q7 the bins' means and
+ * qmax their largest: c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2),
+ * a group being the clusters of one length, w[m] not rising with m; at most `per` pairs of
+ * records per 32-bit lane sum; w NULL leaves c2 at 0. AVX2 also on AVX-512 processors. */
+void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
+                             const uint16_t *start, const uint16_t *len, uint32_t ncl,
+                             const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2);
 #endif
 
 #endif
