@@ -115,7 +115,12 @@ static void test_rewrite(void **state)
         arrest_err_t ea, eb;
         arrest_real_t eta = (arrest_real_t)(1.0 + 3.0 * unit());
         arrest_real_t t_ref = (arrest_real_t)unit();
+        uint32_t k;
         draw_sweep(&a, n % 3);
+        for (k = 0; k < ARREST_SWEEP_BINS && n % 4 == 0; k++) {
+            /* an empty bin's sum must not count */
+            a.sum[k] = a.count[k] == 0 ? (int32_t)draw(1000u) - 500 : a.sum[k];
+        }
         b = a;
         memset(&tm, 0, sizeof(tm));
         tm.t_first_s = (arrest_real_t)(unit() - 0.5);

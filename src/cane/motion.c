@@ -97,12 +97,6 @@ static void knot(const arrest_motion_t *m, arrest_real_t t, arrest_real_t xr, ar
                             ARREST_R(0.5));
 }
 
-/* floor(a / 256) for any sign */
-static int32_t div256(int32_t a)
-{
-    return a >= 0 ? a / 256 : -((-a + 255) / 256);
-}
-
 #if ARREST_PREDICTED_BRANCHES
 /* trunc(d f / span) for f = 0, 1, 2, ... by increments (no division per step): |d| f / span =
  * qd f + floor(rd f / span) with qd, rd the quotient and remainder of |d| / span, the floor
@@ -129,6 +123,13 @@ static int32_t lin_value(const lin_t *l)
     return l->neg ? -l->q : l->q;
 }
 
+/* floor(a / 256) for any sign, without a branch: a - (a mod 256) is a multiple of 256 (int32_t is
+ * two's complement, so a & 255 is a mod 256 in [0, 255]) */
+static int32_t floor256(int32_t a)
+{
+    return (a - (a & 255)) / 256;
+}
+
 static void lin_step(lin_t *l)
 {
     int32_t wrap;
@@ -139,8 +140,8 @@ static void lin_step(lin_t *l)
 }
 
 /* segment() below on a core that predicts branches (mathx.h): the interpolations by lin_t, the
- * bins in their order of the revolution by increments, the empty bins by selects (they add
- * nothing: div256(128) = 0). The same sums and counts. */
+ * bins in their order of the revolution by increments, the empty bins by masks (they add
+ * nothing: floor256(128) = 0), the floors by floor256(). The same sums and counts. */
 static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t *tm, uint32_t ja,
                         uint32_t jb, const int32_t a[2], const int32_t b[2], uint32_t *sum,
                         uint32_t *cnt)
@@ -156,13 +157,13 @@ static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t
     lin_init(&l1, b[1] - a[1], span);
     for (j = ja; j <= jb; j++) {
         int32_t c = (int32_t)sweep->count[k];
+        int32_t keep = -(int32_t)(c != 0); /* all ones for a bin with samples */
         int32_t sh = a[0] + lin_value(&l0);
         int32_t cr = a[1] + lin_value(&l1);
-        int32_t to = (k + div256(sh + 128)) % NB;
+        int32_t to = (k + floor256(sh + 128)) % NB;
         to += to < 0 ? NB : 0;
-        nmoved += (uint32_t)(c != 0 && to != k);
-        sum[to] = (uint32_t)((int32_t)sum[to] + (c != 0 ? sweep->sum[k] : 0) +
-                             div256(cr * c + 128));
+        nmoved += (uint32_t)(keep & (to != k));
+        sum[to] = (uint32_t)((int32_t)sum[to] + (sweep->sum[k] & keep) + floor256(cr * c + 128));
         cnt[to] += (uint32_t)c;
         lin_step(&l0);
         lin_step(&l1);
@@ -172,6 +173,12 @@ static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t
     return (uint16_t)nmoved;
 }
 #else
+/* floor(a / 256) for any sign */
+static int32_t div256(int32_t a)
+{
+    return a >= 0 ? a / 256 : -((-a + 255) / 256);
+}
+
 /* Refer the samples of the steps [ja, jb] (bins of tm) into sum/cnt by the corrections linear
  * between the knots (sa, ca) at ja and (sb, cb) at jb; returns the samples' bins moved. */
 static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t *tm, uint32_t ja,
