@@ -497,7 +497,7 @@ static AVX2_FN void pair_tables(const int16_t *gq, uint32_t *pg)
  * qmax, v = -2 r'): each cluster's pairs, its lone last record when len is odd, the pattern
  * offset of bin i being (N/2 - i) mod N; tab = pg, tab + 2N = pl. Returns their count. */
 static uint32_t group_items(const uint32_t *tab, const int32_t *q7, int32_t qmax,
-                            const uint16_t *start, uint32_t n, uint32_t len, sample_pair_t *it)
+                            const bin_t *start, uint32_t n, uint32_t len, sample_pair_t *it)
 {
     uint32_t nit = 0;
     uint32_t c;
@@ -602,7 +602,7 @@ static AVX2_FN void widen(uint32_t *t, uint64_t *c1, int first)
  * sum (w[m] - w[m + 1]) T at the end of each group m but its last and w[m] T at the segment's
  * end (T at group m's end is S_a + .. + S_m; the weights do not rise with m). Then c1 += T. */
 AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
-                                     const uint16_t *start, const uint16_t *len, uint32_t ncl,
+                                     const bin_t *start, const bin_t *len, uint32_t ncl,
                                      const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2)
 {
     uint32_t tab[4 * N];

@@ -594,50 +594,56 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
     }
 }
 
+/* The clusters sorted by length in place (an insertion sort, stable: clusters of one length keep
+ * their order; the sample path's records and pairs are made from them, the last use of the
+ * clusters' storage). A group is then a run of equal lengths. */
+static void sort_clusters(fast_t *f)
+{
+    bin_t *st = f->u.cl.start;
+    bin_t *ln = f->u.cl.len;
+    uint32_t c;
+    for (c = 1; c < f->ncl; c++) {
+        bin_t l = ln[c];
+        bin_t s0 = st[c];
+        uint32_t i = c;
+        for (; i > 0 && ln[i - 1] > l; i--) {
+            ln[i] = ln[i - 1];
+            st[i] = st[i - 1];
+        }
+        ln[i] = l;
+        st[i] = s0;
+    }
+}
+
 /* One record per valid sample, grouped by cluster length (ascending): (-r') << 16 | offset. The
  * groups' lengths and sample counts; returns the number of groups. */
-static uint32_t fast_records(const fast_t *f, uint32_t *rec, uint16_t *cls_len, uint16_t *cls_cnt)
+static uint32_t fast_records(fast_t *f, uint32_t *rec, uint16_t *cls_len, uint16_t *cls_cnt)
 {
-    uint32_t prev = 0;
-    uint32_t nrec = 0;
-    uint32_t ncls = 0;
-    uint32_t m;
+    const bin_t *st = f->u.cl.start;
+    const bin_t *ln = f->u.cl.len;
+    uint32_t m = 0; /* the group of cluster c (the sweep has a cluster: arrest_aoa_estimate_ws) */
     uint32_t c;
     uint32_t k;
-    for (;;) {
-        uint32_t len = 0xFFFFu;
-        uint32_t cnt = 0;
-        for (c = 0; c < f->ncl; c++) {
-            len = (f->u.cl.len[c] > prev && f->u.cl.len[c] < len) ? f->u.cl.len[c] : len;
+    sort_clusters(f);
+    cls_len[0] = ln[0];
+    cls_cnt[0] = 0;
+    for (c = 0; c < f->ncl; c++) {
+        uint32_t len = ln[c];
+        uint32_t bin = st[c];
+        if (len != cls_len[m]) {
+            cls_len[++m] = (uint16_t)len;
+            cls_cnt[m] = 0;
         }
-        if (len == 0xFFFFu) {
-            break;
-        }
-        for (c = 0; c < f->ncl; c++) {
-            cnt += (f->u.cl.len[c] == len) ? len : 0u;
-        }
-        cls_len[ncls] = (uint16_t)len;
-        cls_cnt[ncls] = (uint16_t)cnt;
-        ncls++;
-        prev = len;
-    }
-    for (m = 0; m < ncls; m++) {
-        uint32_t len = cls_len[m];
-        for (c = 0; c < f->ncl; c++) {
-            if (f->u.cl.len[c] != len) {
-                continue;
-            }
-            uint32_t bin = f->u.cl.start[c];
-            for (k = 0; k < len; k++) {
-                uint32_t rneg = (uint32_t)(f->qmax - f->q7[bin]);
-                /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
-                uint32_t off = (bin <= N / 2) ? N / 2 - bin : N + N / 2 - bin;
-                rec[nrec++] = (rneg << 16) | off;
-                bin = (bin + 1 == N) ? 0 : bin + 1;
-            }
+        cls_cnt[m] = (uint16_t)(cls_cnt[m] + len);
+        for (k = 0; k < len; k++) {
+            uint32_t rneg = (uint32_t)(f->qmax - f->q7[bin]);
+            /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
+            uint32_t off = (bin <= N / 2) ? N / 2 - bin : N + N / 2 - bin;
+            *rec++ = (rneg << 16) | off;
+            bin = (bin + 1 == N) ? 0 : bin + 1;
         }
     }
-    return ncls;
+    return m + 1;
 }
 
 #if AOA_SSE2
@@ -673,34 +679,23 @@ static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest
 
 #if ARREST_AOA_X86
 /* The sample path with AVX2 (hosts only: the records of the other paths are not made). The
- * clusters in ascending order of length (an insertion sort, stable), the groups of equal length
- * and eq. (10)'s weights as fast_samples() computes them, then the correlation straight from the
- * clusters (arrest_aoa_samples_avx2). */
+ * clusters in ascending order of length, the groups of equal length and eq. (10)'s weights as
+ * fast_samples() computes them, then the correlation straight from the clusters
+ * (arrest_aoa_samples_avx2). */
 static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast_t *f,
                                            arrest_aoa_work_t *work)
 {
     uint64_t a1[N] __attribute__((aligned(32)));
     uint64_t a2[N] __attribute__((aligned(32)));
-    uint16_t st[NC];
-    uint16_t ln[NC];
     uint16_t cls_len[NCLS] = { 0 };
     uint32_t cls_w[NCLS];
     uint32_t ncls = 0;
     uint32_t c;
     uint32_t m;
+    sort_clusters(f);
     for (c = 0; c < f->ncl; c++) {
-        uint16_t l = (uint16_t)f->u.cl.len[c];
-        uint32_t i = c;
-        for (; i > 0 && ln[i - 1] > l; i--) {
-            ln[i] = ln[i - 1];
-            st[i] = st[i - 1];
-        }
-        ln[i] = l;
-        st[i] = (uint16_t)f->u.cl.start[c];
-    }
-    for (c = 0; c < f->ncl; c++) {
-        if (c == 0 || ln[c] != ln[c - 1]) {
-            cls_len[ncls++] = ln[c];
+        if (c == 0 || f->u.cl.len[c] != f->u.cl.len[c - 1]) {
+            cls_len[ncls++] = f->u.cl.len[c];
         }
     }
     if (f->need2) {
@@ -711,7 +706,7 @@ static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast
         f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
         track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
     }
-    arrest_aoa_samples_avx2(pattern->g_q, f->q7, f->qmax, st, ln, f->ncl,
+    arrest_aoa_samples_avx2(pattern->g_q, f->q7, f->qmax, f->u.cl.start, f->u.cl.len, f->ncl,
                             f->need2 ? cls_w : NULL, pairs_per_sum(f), a1, a2);
     track_costs(f, work, a1, a2);
 }

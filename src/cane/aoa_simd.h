@@ -73,7 +73,7 @@ uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t m
  * a group being the clusters of one length, w[m] not rising with m; at most `per` pairs of
  * records per 32-bit lane sum; w NULL leaves c2 at 0. AVX2 also on AVX-512 processors. */
 void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
-                             const uint16_t *start, const uint16_t *len, uint32_t ncl,
+                             const bin_t *start, const bin_t *len, uint32_t ncl,
                              const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2);
 #endif
 
