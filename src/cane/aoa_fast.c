@@ -69,6 +69,16 @@ static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t
     return x;
 }
 
+/* c >> s for 0 <= c < 2^63 and s <= 31 (every shift here: shift_for() and track_init() keep
+ * bounds below 2^62, see there), in 32-bit halves: the shifts of the general 64-bit sequence
+ * that a shift of 32 or more needs are not made */
+static uint64_t shr31(uint64_t c, uint32_t s)
+{
+    uint32_t lo = (uint32_t)c;
+    uint32_t hi = (uint32_t)(c >> 32);
+    return (uint64_t)(hi >> s) << 32 | (lo >> s | hi << (31 - s) << 1);
+}
+
 static void track_init(track_t *t, uint64_t bound)
 {
     memset(t, 0, sizeof(*t));
@@ -94,7 +104,7 @@ static void track_add(track_t *t, uint32_t b, int64_t c)
         t->want_right = 1;
     }
     t->prev = c;
-    t->sum += c >> t->sum_shift;
+    t->sum += (int64_t)shr31((uint64_t)c, t->sum_shift);
 }
 
 static void track_end(track_t *t)
@@ -779,8 +789,8 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
             if (f->need2) {
                 track_add(&f->t2, b0 + j, c[2 * j + 1]);
             }
-            work->curve[b0 + j] = f->store2 ? (uint32_t)((uint64_t)c[2 * j + 1] >> f->shift2)
-                                            : (uint32_t)((uint64_t)c[2 * j] >> f->shift);
+            work->curve[b0 + j] = f->store2 ? (uint32_t)shr31((uint64_t)c[2 * j + 1], f->shift2)
+                                            : (uint32_t)shr31((uint64_t)c[2 * j], f->shift);
         }
     }
 }
