@@ -173,10 +173,12 @@ static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t
     return (uint16_t)nmoved;
 }
 #else
-/* floor(a / 256) for any sign */
+/* floor(a / 256) for any sign: one arithmetic shift where the compiler shifts a negative number
+ * so (>> of a negative value is implementation-defined; every compiler here does), else by the
+ * quotient */
 static int32_t div256(int32_t a)
 {
-    return a >= 0 ? a / 256 : -((-a + 255) / 256);
+    return (-1 >> 1) == -1 ? a >> 8 : (a >= 0 ? a / 256 : -((-a + 255) / 256));
 }
 
 /* Refer the samples of the steps [ja, jb] (bins of tm) into sum/cnt by the corrections linear
