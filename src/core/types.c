@@ -3,6 +3,8 @@
  */
 #include "arrest/types.h"
 
+#include <string.h>
+
 #include "mathx.h"
 
 /* the ABI symbol of this build's configuration (arrest/types.h) */
@@ -10,10 +12,18 @@ const int ARREST_ABI_SYMBOL = 1;
 
 int arrest_isfinite(arrest_real_t x)
 {
-    /* x - x is 0 for finite x and NaN for NaN or infinity; no dependence on isfinite()'s
-     * behaviour under -ffast-math. */
-    arrest_real_t z = x - x;
-    return z == z;
+    /* finite: the exponent field is not all ones (IEEE 754 binary32 or binary64); a test of the
+     * bits, so no dependence on isfinite()'s behaviour under -ffast-math, and no floating-point
+     * operation (a soft-float subtraction and comparison on an MCU without an FPU) */
+#if ARREST_REAL_IS_DOUBLE
+    uint64_t b;
+    memcpy(&b, &x, sizeof(b));
+    return (b & 0x7FF0000000000000ull) != 0x7FF0000000000000ull;
+#else
+    uint32_t b;
+    memcpy(&b, &x, sizeof(b));
+    return (b & 0x7F800000u) != 0x7F800000u;
+#endif
 }
 
 arrest_real_t arrest_wrap_deg(arrest_real_t deg)
