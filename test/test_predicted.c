@@ -65,7 +65,9 @@ static void draw_sweep(arrest_sweep_t *s, uint32_t kind)
             continue;
         }
         for (i = 0; i < n; i++) {
-            (void)arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)(-100 + (int)draw(95)));
+            /* one sweep in five of either sign (the means' sum then changes sign too) */
+            int v = loss % 5 == 0 ? -60 + (int)draw(121) : -100 + (int)draw(95);
+            (void)arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
         }
     }
 }
