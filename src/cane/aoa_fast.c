@@ -104,7 +104,7 @@ static void track_add(track_t *t, uint32_t b, int64_t c)
         t->want_right = 1;
     }
     t->prev = c;
-    t->sum += (int64_t)shr31((uint64_t)c, t->sum_shift);
+    t->sum += t->sum_shift == 0 ? c : (int64_t)shr31((uint64_t)c, t->sum_shift);
 }
 
 static void track_end(track_t *t)
