@@ -18,8 +18,10 @@
 
 #if defined(__GNUC__)
 #define AOA_NOINLINE __attribute__((noinline)) /* its own registers: inlined, it spills */
+#define AOA_INLINE inline __attribute__((always_inline))
 #else
 #define AOA_NOINLINE
+#define AOA_INLINE inline
 #endif
 
 /* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
@@ -152,7 +154,8 @@ static void summarise_fast(const track_t *t, const uint32_t *stored, uint32_t sh
     s->cmean = cmean * unit;
 }
 
-static int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
+/* (inlined in the two cluster walks: a call per valid bin cost the Cortex-M3 8 instructions) */
+static AOA_INLINE int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
 {
     /* round(128 * sum / count), half away from zero */
     int32_t num = 256 * sweep->sum[i];
