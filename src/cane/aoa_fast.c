@@ -71,9 +71,10 @@ static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t
     return x;
 }
 
-/* c >> s for 0 <= c < 2^63 and s <= 31 (every shift here: shift_for() and track_init() keep
- * bounds below 2^62, see there), in 32-bit halves: the shifts of the general 64-bit sequence
- * that a shift of 32 or more needs are not made */
+/* c >> s for 0 <= c < 2^63 and s <= 31, in 32-bit halves: the general 64-bit shift sequence
+ * also handles shifts of 32 or more, which do not occur here. The costs' bounds are nv emax2 <
+ * 2^56 (emax2 <= 2^48) and D ncl emax2 <= 2^62 (weight_den()), so shift_for() gives at most 31
+ * and track_init() at most 7. */
 static uint64_t shr31(uint64_t c, uint32_t s)
 {
     uint32_t lo = (uint32_t)c;
