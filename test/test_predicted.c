@@ -59,15 +59,25 @@ static void draw_sweep(arrest_sweep_t *s, uint32_t kind)
     uint32_t k;
     arrest_sweep_init(s);
     for (k = 0; k < ARREST_SWEEP_BINS; k++) {
-        uint32_t n = kind == 0 ? 1u : kind == 1 ? 1u + draw(2) : 1u + draw(9);
+        /* kind 3: 1, 2, 4 or 8 samples a bin (the Cortex-M3's integer mean takes them) */
+        uint32_t n = kind == 0   ? 1u
+                     : kind == 1 ? 1u + draw(2)
+                     : kind == 2 ? 1u + draw(9)
+                                 : 1u << draw(4);
         uint32_t i;
-        if (draw(100) < loss) {
+        if (draw(100) < loss && !(kind == 3 && loss % 3 == 0)) {
             continue;
         }
         for (i = 0; i < n; i++) {
             /* one sweep in five of either sign (the means' sum then changes sign too) */
             int v = loss % 5 == 0 ? -60 + (int)draw(121) : -100 + (int)draw(95);
             (void)arrest_sweep_add_bin(s, (uint16_t)k, (int16_t)v);
+        }
+        if (kind == 3 && loss % 3 == 0) {
+            /* one in three of kind 3 with sums set beyond any RSSI, every bin valid: the
+             * integer mean's bound decides */
+            s->sum[k] = (int32_t)s->count[k] * (16000 + (int32_t)draw(16000)) +
+                        (int32_t)draw(s->count[k] + 1u);
         }
     }
 }
@@ -84,7 +94,7 @@ static void test_mean_and_codes(void **state)
         arrest_err_t ea, eb;
         int16_t floor_dbm = (int16_t)(-100 + (int)draw(40));
         int16_t sat_dbm = (int16_t)(-40 + (int)draw(35));
-        draw_sweep(&a, n % 3);
+        draw_sweep(&a, n % 4);
         if (n % 4 == 0) {
             for (k = 0; k < ARREST_SWEEP_BINS; k++) {
                 a.sum[k] = a.count[k] == 0 ? (int32_t)draw(1000u) - 500 : a.sum[k];
@@ -118,7 +128,7 @@ static void test_rewrite(void **state)
         arrest_real_t eta = (arrest_real_t)(1.0 + 3.0 * unit());
         arrest_real_t t_ref = (arrest_real_t)unit();
         uint32_t k;
-        draw_sweep(&a, n % 3);
+        draw_sweep(&a, n % 4);
         for (k = 0; k < ARREST_SWEEP_BINS && n % 4 == 0; k++) {
             /* an empty bin's sum must not count */
             a.sum[k] = a.count[k] == 0 ? (int32_t)draw(1000u) - 500 : a.sum[k];

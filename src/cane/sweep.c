@@ -99,7 +99,8 @@ arrest_err_t arrest_sweep_add(arrest_sweep_t *sweep, arrest_real_t angle_deg, in
  * every partial sum of them one of magnitude at most 2^23, which arrest_real_t represents
  * exactly, so the floating-point sum in any order is half the integer sum of the doubled means:
  * one conversion instead of two conversions, a division and an addition per bin (about 120
- * instructions per bin on a core without an FPU). Returns 0 (acc untouched) otherwise. */
+ * instructions per bin on a core without an FPU). Without predicted branches (the Cortex-M3)
+ * also 4 and 8 samples a bin, in eighths (below). Returns 0 (acc untouched) otherwise. */
 static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
 {
     const int32_t lim = (int32_t)(((int32_t)1 << 23) / ARREST_SWEEP_BINS);
@@ -174,19 +175,28 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
            ARREST_R(0.5);
     return 1;
 #else
+    /* here also 4 and 8 samples a bin: the means are multiples of 1/8, their sum 8 times an
+     * integer of magnitude at most 2^24 when every 8 sum[i] / count[i] is at most 2 lim (for one
+     * sample a bin a quarter of the range above; only sums beyond any RSSI a radio reports) */
+    static const uint8_t eighths[9] = { 0, 8, 4, 0, 2, 0, 0, 0, 1 }; /* 8 / count, 0: other */
     int32_t t = 0;
     for (i = 0; i < ARREST_SWEEP_BINS; i++) {
         int32_t v = sweep->sum[i];
         uint16_t n = sweep->count[i];
+        int32_t w;
         if (n == 0) {
             continue;
         }
-        if (n > 2 || v > lim || v < -lim) {
+        if (n > 8 || eighths[n] == 0) {
             return 0;
         }
-        t += n == 1 ? 2 * v : v;
+        w = v * eighths[n]; /* |v| <= 8 * 32768: no overflow */
+        if (w > 2 * lim || w < -2 * lim) {
+            return 0;
+        }
+        t += w;
     }
-    *acc = (arrest_real_t)t * ARREST_R(0.5);
+    *acc = (arrest_real_t)t * ARREST_R(0.125);
     return 1;
 #endif
 }
