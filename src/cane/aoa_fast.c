@@ -257,9 +257,10 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
  * (one multiply-accumulate per record and bearing, as costs_at2), the groups walked inside the
  * loop (their counts, weights and the costs through memory operands), and eq. (10)'s
  * c2 += dw[m] T_m as one 32 x 32 + 64 multiply-accumulate plus one multiply per bearing and group
- * (T dw modulo 2^64). Every register holds a value of the loop: the per-group work of two bearings
- * is shared by four. ncls >= 1 and every group has a record (arrest_aoa_estimate_ws refuses a
- * sweep without a cluster); c[2 j], c[2 j + 1]: c1, c2 of bearing b + j. */
+ * (T dw modulo 2^64; dw is never NULL: zeros when that curve is not needed). Every register holds
+ * a value of the loop: the per-group work of two bearings is shared by four. ncls >= 1 and every
+ * group has a record (arrest_aoa_estimate_ws refuses a sweep without a cluster); c[2 j],
+ * c[2 j + 1]: c1, c2 of bearing b + j. */
 #define AOA_NB 4
 static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
                                    const uint32_t *dw, uint32_t ncls, int64_t c[8])
@@ -309,8 +310,6 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "cmp %[p], %[end]\n\t"
         "bne 2b\n\t"
         "ldr %[q], %[dwp]\n\t"
-        "cmp %[q], #0\n\t"
-        "beq 4f\n\t"
         "ldr %[e], [%[q]], #4\n\t"
         "str %[q], %[dwp]\n\t"
         "ldr %[q], %[cp]\n\t"
@@ -330,7 +329,6 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "umlal %[r], %[end], %[t3l], %[e]\n\t"
         "mla %[end], %[t3h], %[e], %[end]\n\t"
         "strd %[r], %[end], [%[q], #56]\n\t"
-        "4:\n\t"
         "ldr %[r], %[left]\n\t"
         "subs %[r], %[r], #1\n\t"
         "str %[r], %[left]\n\t"
@@ -348,10 +346,14 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         : "cc", "memory");
 }
 #undef AOA_REC4
-#define AOA_COSTS(g, rec, cnt, dw, ncls, c) costs_at4(g, rec, cnt, dw, ncls, c)
+/* dw: the weights' differences, zeros when eq. (10)'s curve is not needed (never NULL here:
+ * the multiply-accumulates of zeros cost less than a test per group and pass) */
+#define AOA_COSTS(g, rec, cnt, dw, dw0, ncls, c) costs_at4(g, rec, cnt, dw0, ncls, c)
+#define AOA_DW_ZEROS 1
 #else
 #define AOA_NB 2
-#define AOA_COSTS(g, rec, cnt, dw, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
+#define AOA_COSTS(g, rec, cnt, dw, dw0, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
+#define AOA_DW_ZEROS 0
 #endif
 
 #define AOA_STEP(TERM)                                            \
@@ -765,6 +767,11 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
         f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
         track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
     }
+#if AOA_DW_ZEROS
+    else {
+        memset(cls_dw, 0, NCLS * sizeof(cls_dw[0]));
+    }
+#endif
 #if AOA_SSE2
     if (!f->l1 && 2 * f->rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
         fast_samples_simd(pattern, f, work, cls_cnt, cls_w, ncls);
@@ -783,7 +790,8 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
                         &c[1]);
         } else {
             b0 = b + AOA_NB <= N ? b : N - AOA_NB;
-            AOA_COSTS(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, c);
+            AOA_COSTS(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? cls_dw : NULL, cls_dw, ncls,
+                      c);
             nb = b0 + AOA_NB - b;
         }
         for (j = b - b0; j < b - b0 + nb; j++) {
@@ -829,7 +837,8 @@ static void fast_summaries(const fast_t *f, const arrest_aoa_config_t *cfg,
                            const arrest_aoa_work_t *work, arrest_aoa_result_t *res,
                            curve_summary_t *s1, curve_summary_t *s2)
 {
-    arrest_real_t unit = ARREST_R(1.0) / (f->l1 ? ARREST_R(256.0) : ARREST_R(65536.0));
+    /* 1/256 or 1/65536, constants (exact) */
+    arrest_real_t unit = f->l1 ? ARREST_R(1.0 / 256.0) : ARREST_R(1.0 / 65536.0);
     if (f->need1) {
         summarise_fast(&f->t1, f->store2 ? NULL : work->curve, f->shift, cfg->refine,
                        unit / (arrest_real_t)f->nv, s1);
