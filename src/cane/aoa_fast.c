@@ -224,8 +224,8 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
         }
         if (dw != NULL) {
             /* through memory: the unrolled loop above needs every register */
-            c[1] = (int64_t)((uint64_t)c[1] + (uint64_t)t0 * dw[m]);
-            c[3] = (int64_t)((uint64_t)c[3] + (uint64_t)t1 * dw[m]);
+            c[1] = (int64_t)((uint64_t)c[1] + (uint64_t)t0 * dw[2 * m]);
+            c[3] = (int64_t)((uint64_t)c[3] + (uint64_t)t1 * dw[2 * m]);
         }
     }
     c[0] = t0;
@@ -262,13 +262,11 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
  * group has a record (arrest_aoa_estimate_ws refuses a sweep without a cluster); c[2 j],
  * c[2 j + 1]: c1, c2 of bearing b + j. */
 #define AOA_NB 4
-static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
-                                   const uint32_t *dw, uint32_t ncls, int64_t c[8])
+static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const uint32_t *grp,
+                                   int64_t c[8])
 {
     const uint32_t *p = rec;
-    const uint16_t *cntp = cnt;
-    const uint32_t *dwp = dw;
-    uint32_t left = ncls;
+    const uint32_t *grpp = grp;
     int64_t *cp = c;
     uint32_t t0l;
     uint32_t t0h;
@@ -297,9 +295,11 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "mov %[t3l], %[t0l]\n\t"
         "mov %[t3h], %[t0l]\n\t"
         "1:\n\t"
-        "ldr %[q], %[cntp]\n\t"
-        "ldrh %[r], [%[q]], #2\n\t"
-        "str %[q], %[cntp]\n\t"
+        "ldr %[q], %[grpp]\n\t"
+        "ldr %[r], [%[q]], #8\n\t"
+        "cmp %[r], #0\n\t"
+        "beq 5f\n\t"
+        "str %[q], %[grpp]\n\t"
         "add %[end], %[p], %[r], lsl #2\n\t"
         "tst %[r], #1\n\t"
         "bne 3f\n\t"
@@ -309,9 +309,8 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         AOA_REC4
         "cmp %[p], %[end]\n\t"
         "bne 2b\n\t"
-        "ldr %[q], %[dwp]\n\t"
-        "ldr %[e], [%[q]], #4\n\t"
-        "str %[q], %[dwp]\n\t"
+        "ldr %[q], %[grpp]\n\t"
+        "ldr %[e], [%[q], #-4]\n\t"
         "ldr %[q], %[cp]\n\t"
         "ldrd %[r], %[end], [%[q], #8]\n\t"
         "umlal %[r], %[end], %[t0l], %[e]\n\t"
@@ -329,10 +328,8 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "umlal %[r], %[end], %[t3l], %[e]\n\t"
         "mla %[end], %[t3h], %[e], %[end]\n\t"
         "strd %[r], %[end], [%[q], #56]\n\t"
-        "ldr %[r], %[left]\n\t"
-        "subs %[r], %[r], #1\n\t"
-        "str %[r], %[left]\n\t"
-        "bne 1b\n\t"
+        "b 1b\n\t"
+        "5:\n\t"
         "ldr %[q], %[cp]\n\t"
         "strd %[t0l], %[t0h], [%[q], #0]\n\t"
         "strd %[t1l], %[t1h], [%[q], #16]\n\t"
@@ -340,20 +337,17 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         "strd %[t3l], %[t3h], [%[q], #48]"
         : [p] "+r"(p), [t0l] "=&r"(t0l), [t0h] "=&r"(t0h), [t1l] "=&r"(t1l), [t1h] "=&r"(t1h),
           [t2l] "=&r"(t2l), [t2h] "=&r"(t2h), [t3l] "=&r"(t3l), [t3h] "=&r"(t3h),
-          [r] "=&r"(r_), [q] "=&r"(q_), [e] "=&r"(e_), [end] "=&r"(end_), [cntp] "+m"(cntp),
-          [dwp] "+m"(dwp), [left] "+m"(left)
+          [r] "=&r"(r_), [q] "=&r"(q_), [e] "=&r"(e_), [end] "=&r"(end_), [grpp] "+m"(grpp)
         : [g] "r"(g0), [cp] "m"(cp)
         : "cc", "memory");
 }
 #undef AOA_REC4
-/* dw: the weights' differences, zeros when eq. (10)'s curve is not needed (never NULL here:
- * the multiply-accumulates of zeros cost less than a test per group and pass) */
-#define AOA_COSTS(g, rec, cnt, dw, dw0, ncls, c) costs_at4(g, rec, cnt, dw0, ncls, c)
-#define AOA_DW_ZEROS 1
+/* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
+ * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
+#define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at4(g, rec, grp, c)
 #else
 #define AOA_NB 2
-#define AOA_COSTS(g, rec, cnt, dw, dw0, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
-#define AOA_DW_ZEROS 0
+#define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
 #endif
 
 #define AOA_STEP(TERM)                                            \
@@ -378,7 +372,7 @@ static void costs_at_l1(const int16_t *gb, const uint32_t *rec, const uint16_t *
             AOA_STEP(AOA_ABS);
         }
         if (dw != NULL) {
-            a2 += (uint64_t)t * dw[m];
+            a2 += (uint64_t)t * dw[2 * m];
         }
     }
     *c1 = t;
@@ -439,7 +433,9 @@ typedef struct {
             bin_t len[NC];   /* per cluster: length */
         } cl;                /* the clusters, until the costs (sample path: until the records) */
         struct {
-            uint32_t dw[NCLS]; /* per group: eq. (10)'s weight D / length less the next group's */
+            /* per group m: grp[2 m] its samples, grp[2 m + 1] eq. (10)'s weight D / length less
+             * the next group's (0 when that curve is not needed); grp[2 ncls] = 0 */
+            uint32_t grp[2 * NCLS + 1];
             int64_t c[8];      /* c1, c2 of bearings b .. b + 3 */
         } sp;                  /* the sample path, once its records are made */
         struct {
@@ -736,7 +732,7 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
 {
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
-    uint32_t *cls_dw = f->u.sp.dw; /* (the clusters' storage, once the records are made) */
+    uint32_t *grp = f->u.sp.grp; /* (the clusters' storage, once the records are made) */
 #if AOA_SSE2
     uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
 #endif
@@ -758,7 +754,7 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
             /* the weights fall with the length, also when rounded down (wden <= 2^31: the
              * division in 32 bits, one instruction instead of a 64-bit library call) */
             uint32_t d = (uint32_t)f->wden;
-            cls_dw[m] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
+            grp[2 * m + 1] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
 #if AOA_SSE2
             cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
 #endif
@@ -767,17 +763,17 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
         f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
         track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
     }
-#if AOA_DW_ZEROS
-    else {
-        memset(cls_dw, 0, NCLS * sizeof(cls_dw[0]));
-    }
-#endif
 #if AOA_SSE2
     if (!f->l1 && 2 * f->rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
         fast_samples_simd(pattern, f, work, cls_cnt, cls_w, ncls);
         return;
     }
 #endif
+    for (m = 0; m < ncls; m++) {
+        grp[2 * m] = cls_cnt[m];
+        grp[2 * m + 1] = f->need2 ? grp[2 * m + 1] : 0u;
+    }
+    grp[2 * ncls] = 0;
     for (b = 0; b < N; b += nb) {
         /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b0 + j; the last pass
          * of an N not a multiple of AOA_NB starts at N - AOA_NB and keeps the bearings from b */
@@ -786,12 +782,11 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
         uint32_t j;
         nb = 1;
         if (f->l1) {
-            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? cls_dw : NULL, ncls, &c[0],
+            costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? grp + 1 : NULL, ncls, &c[0],
                         &c[1]);
         } else {
             b0 = b + AOA_NB <= N ? b : N - AOA_NB;
-            AOA_COSTS(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? cls_dw : NULL, cls_dw, ncls,
-                      c);
+            AOA_COSTS(&pattern->g_q[b0], rec, cls_cnt, f->need2 ? grp + 1 : NULL, grp, ncls, c);
             nb = b0 + AOA_NB - b;
         }
         for (j = b - b0; j < b - b0 + nb; j++) {
