@@ -344,10 +344,18 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
 #undef AOA_REC4
 /* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
  * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
+/* The band path (the basic curve only) when it costs less than the sample path. Here (measured
+ * by make bench-target) the band path takes about 102,000 instructions plus 1,450 a missing bin
+ * (its g^2 taken off the whole pattern's for every bearing), the sample path about 22,000 plus
+ * 850 a valid bin: the band path when 19 band_len + 29 (N - nv) < 17 nv (19 band_len for the
+ * difference of 82,700 with the model pattern's band of 87 bins). */
+#define AOA_BAND_CHEAPER(band_len, ncl, nv) (19u * (band_len) + 29u * (N - (nv)) < 17u * (nv))
 #define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at4(g, rec, grp, c)
 #else
 #define AOA_NB 2
 #define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at2(g, rec, cnt, dw, ncls, c)
+/* the band path when it costs less than the sample path (the costs of the x86 paths) */
+#define AOA_BAND_CHEAPER(band_len, ncl, nv) (3u * (band_len) + 12u * (ncl) < 5u * (nv))
 #endif
 
 #define AOA_STEP(TERM)                                            \
@@ -442,6 +450,7 @@ typedef struct {
             curve_summary_t s1;
             curve_summary_t s2;
         } sum;                 /* the curves' figures, after the costs */
+        bin_t om[N];           /* the band path: the missing bins' pattern offsets */
     } u;
     int32_t *q7;        /* the bins' means in 1/128 dB, in the curve's space until the costs */
     int32_t qmax;
@@ -541,9 +550,21 @@ static AOA_NOINLINE void band_simd(const arrest_sweep_t *sweep, const arrest_pat
 }
 #endif
 
+/* sum of g[o[m]]^2 over m < n (its own function: a tight loop with its sum in two registers) */
+static AOA_NOINLINE int64_t sum_sq_at(const int16_t *g, const bin_t *o, uint32_t n)
+{
+    int64_t s = 0;
+    uint32_t m;
+    for (m = 0; m < n; m++) {
+        int32_t v = g[o[m]];
+        s += (int64_t)v * v;
+    }
+    return s;
+}
+
 /* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above its
  * floor, the floor's share being floor * sum(R). The samples are laid out by bin (0 where
- * missing); sum G^2 comes per cluster from windows of the prefix sum, and
+ * missing); sum G^2 is the whole pattern's less the missing bins' terms, and
  * 4 sum R^2 + sum G^2 - 4 sum R G = sum (2R - G)^2, the same exact integers as the sample path
  * (R in 1/128 dB, G in 1/256 dB). */
 static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
@@ -559,7 +580,6 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
     uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
     uint32_t b = 0;
     uint32_t k;
-    uint32_t c;
     chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
 #if ARREST_AOA_X86
     if (chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
@@ -567,10 +587,16 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
         return;
     }
 #endif
+    uint32_t nm = 0;
     for (k = 0; k < N; k++) {
         int32_t r = (sweep->count[k] > 0) ? q7[k] - f->qmax : 0;
         sum_r += r;
         const1 += 4 * (int64_t)r * r;
+        if (sweep->count[k] == 0) {
+            /* the pattern offset of missing bin k (as a record's); the clusters are not needed
+             * after this, and om shares their storage */
+            f->u.om[nm++] = (bin_t)((k <= N / 2) ? N / 2 - k : N + N / 2 - k);
+        }
     }
     for (k = 0; k < N; k++) {
         uint32_t bin = N - 1 - k;
@@ -580,25 +606,16 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
         rr[k] = rr[k - N];
     }
     for (; b < N; b++) {
-        int64_t e = 0;
+        /* sum G^2 over the valid bins: the whole pattern's less the missing bins' (exact) */
+        int64_t e = pattern->g2_prefix[N];
         /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which is
          * rr[N - 1 - k0 + i] */
         uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
         int64_t x = (int64_t)pattern->floor_q * sum_r +
                     dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
         int64_t c1;
-        /* a sweep without gaps meets every pattern bin whatever the bearing */
-        if (f->nv == N) {
-            e = pattern->g2_prefix[N];
-        }
-        for (c = 0; c < f->ncl && f->nv < N; c++) {
-            int32_t j0 = (int32_t)((b + N + N / 2 - f->u.cl.start[c]) % N);
-            int32_t l = f->u.cl.len[c];
-            int32_t m1 = (l < j0 + 1) ? l : j0 + 1;
-            e += pattern->g2_prefix[j0 + 1] - pattern->g2_prefix[j0 + 1 - m1];
-            if (m1 < l) {
-                e += pattern->g2_prefix[N] - pattern->g2_prefix[N - (l - m1)];
-            }
+        if (nm > 0) {
+            e -= sum_sq_at(&pattern->g_q[b], f->u.om, nm);
         }
         c1 = const1 + e - 4 * x;
         track_add(&f->t1, b, c1);
@@ -899,7 +916,7 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     }
     fast_plan(pattern, cfg, &f, lam, mu, &a);
-    if (!f.l1 && !f.need2 && 3 * (uint32_t)pattern->band_len + 12 * f.ncl < 5 * f.nv) {
+    if (!f.l1 && !f.need2 && AOA_BAND_CHEAPER((uint32_t)pattern->band_len, f.ncl, f.nv)) {
         fast_band(sweep, pattern, &f, work);
     } else {
         fast_samples(pattern, &f, work);
