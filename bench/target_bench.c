@@ -4,7 +4,10 @@
  * compensation of a timed sweep, floor codes, the gate, the following behaviour; Pragmatic and
  * Blended) and in the paper's (arrest_tracker_config_paper, Pragmatic), and of the floating-point
  * reference AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs
- * both correlations (mean cluster <= mean gap). A last case gives the compensation a motion that
+ * both correlations (mean cluster <= mean gap) or, with clusters longer than their gaps, the basic
+ * curve alone from many clusters (the band path or the sample path, whichever costs less: the
+ * cost is largest where the two meet, about 165 valid bins). A last case gives the compensation a
+ * motion that
  * moves samples (a Leader crossing at v_L^max, 2 m away), two cases have two samples in every
  * bin (each bin's mean then needs a division), and the last one follows a 25 dB power drop through
  * the gate's rejections and re-initialisation; the last spans the RSSI range (the integer terms at
