@@ -5,16 +5,16 @@
  * Blended) and in the paper's (arrest_tracker_config_paper, Pragmatic), and of the floating-point
  * reference AoA, for a full 200-bin sweep and for sparse patterns where the weighted method needs
  * both correlations (mean cluster <= mean gap) or, with clusters longer than their gaps, the basic
- * curve alone from many clusters (the band path or the sample path, whichever costs less: the
- * cost is largest where the two meet, about 165 valid bins). A last case gives the compensation a
+ * curve alone from many clusters (the band path or the sample path, whichever costs less: the cost
+ * is largest where the two meet, about 165 valid bins). A last case gives the compensation a
  * motion that moves samples (a Leader crossing at v_L^max, 2 m away), two cases have two samples
  * in every bin (each bin's mean then needs a division), and the last one follows a 25 dB power
  * drop through the gate's rejections and re-initialisation; the last spans the RSSI range (the
  * integer terms at their largest: an AoA cost that depended on the values would show; the tracker
- * may gate such a sweep, so its period is not required to be the compensated one). With `-icount shift=0`
- * SysTick advances one 25 MHz tick per 40 instructions, so tick counts times 40 are instruction
- * counts (deterministic). Also checks on every pattern that the fast and the reference estimates
- * are the same, and that the default periods measured are the compensated ones.
+ * may gate such a sweep, so its period is not required to be the compensated one). With `-icount
+ * shift=0` SysTick advances one 25 MHz tick per 40 instructions, so tick counts times 40 are
+ * instruction counts (deterministic). Also checks on every pattern that the fast and the reference
+ * estimates are the same, and that the default periods measured are the compensated ones.
  */
 #include <math.h>
 #include <stdint.h>
