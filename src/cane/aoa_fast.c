@@ -342,14 +342,14 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
         : "cc", "memory");
 }
 #undef AOA_REC4
-/* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
- * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
 /* The band path (the basic curve only) when it costs less than the sample path. Here (measured
  * by make bench-target) the band path takes about 102,000 instructions plus 1,450 a missing bin
  * (its g^2 taken off the whole pattern's for every bearing), the sample path about 22,000 plus
  * 850 a valid bin: the band path when 19 band_len + 29 (N - nv) < 17 nv (19 band_len for the
  * difference of 82,700 with the model pattern's band of 87 bins). */
 #define AOA_BAND_CHEAPER(band_len, ncl, nv) (19u * (band_len) + 29u * (N - (nv)) < 17u * (nv))
+/* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
+ * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
 #define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at4(g, rec, grp, c)
 #else
 #define AOA_NB 2
@@ -580,6 +580,7 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
     uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
     uint32_t b = 0;
     uint32_t k;
+    uint32_t nm = 0; /* missing bins */
     chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
 #if ARREST_AOA_X86
     if (chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
@@ -587,7 +588,6 @@ static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pat
         return;
     }
 #endif
-    uint32_t nm = 0;
     for (k = 0; k < N; k++) {
         int32_t r = (sweep->count[k] > 0) ? q7[k] - f->qmax : 0;
         sum_r += r;
