@@ -100,6 +100,11 @@ static void test_mean_and_codes(void **state)
                 a.sum[k] = a.count[k] == 0 ? (int32_t)draw(1000u) - 500 : a.sum[k];
             }
         }
+        if (n % 7 == 0) {
+            /* a caller's sweep with one sum far beyond any RSSI (no overflow on either path) */
+            k = draw(ARREST_SWEEP_BINS);
+            a.sum[k] = a.count[k] != 0 ? (int32_t)(draw(2u) ? 1 : -1) * (1 << 30) : a.sum[k];
+        }
         b = a;
         ea = arrest_sweep_mean(&a, &ma);
         eb = ref_sweep_mean(&b, &mb);

@@ -187,10 +187,11 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
         if (n == 0) {
             continue;
         }
-        if (n > 8 || eighths[n] == 0) {
+        /* (a caller's sweep may hold any sum: bounded before the product, which then fits) */
+        if (n > 8 || eighths[n] == 0 || v > 2 * lim || v < -2 * lim) {
             return 0;
         }
-        w = v * eighths[n]; /* |v| <= 8 * 32768: no overflow */
+        w = v * eighths[n];
         if (w > 2 * lim || w < -2 * lim) {
             return 0;
         }
