@@ -252,13 +252,15 @@ static void test_repeated_and_extreme(void **state)
 }
 
 /* patterns whose floor band differs: no plateau at all (the band is the whole circle but one bin),
- * a single notch, a plateau that wraps across the array's end, and a flat pattern */
+ * a single notch, a plateau that wraps across the array's end, a narrow lobe (its band a tenth of
+ * the circle: the band layout then suits sweeps of two short clusters, more missing bins than
+ * the band path's layout holds), and a flat pattern */
 static void test_band_shapes(void **state)
 {
     trng_t r = { 77 };
     int shape;
     (void)state;
-    for (shape = 0; shape < 4; shape++) {
+    for (shape = 0; shape < 5; shape++) {
         arrest_pattern_t p;
         arrest_real_t g[N];
         uint32_t j;
@@ -269,10 +271,11 @@ static void test_band_shapes(void **state)
             case 0: g[j] = (arrest_real_t)(-10.0 + 10.0 * cos(x * 3.14159265358979 / 180.0) + 0.001 * j); break;
             case 1: g[j] = (arrest_real_t)(j == 37 ? -12.0 : 0.0); break;
             case 2: g[j] = (arrest_real_t)(fabs(x) < 50.0 ? -fabs(x) / 5.0 : -10.0); break;
+            case 3: g[j] = (arrest_real_t)(fabs(x) < 18.0 ? -fabs(x) / 2.0 : -9.0); break;
             default: g[j] = ARREST_R(-3.0); break;
             }
         }
-        if (shape == 3) {
+        if (shape == 4) {
             /* a flat pattern is refused: it has no angle information */
             assert_int_equal(arrest_pattern_set(&p, g, N), ARREST_ERR_FLAT);
             continue;
@@ -281,7 +284,18 @@ static void test_band_shapes(void **state)
         for (t = 0; t < 200; t++) {
             arrest_sweep_t s;
             uint8_t keep[N];
-            if (t % 2 == 0) {
+            if (shape == 3) {
+                /* two clusters of 8..27 bins */
+                uint32_t c;
+                memset(keep, 0, sizeof(keep));
+                for (c = 0; c < 2; c++) {
+                    uint32_t at = (uint32_t)(trng_uniform(&r) * N) % N;
+                    uint32_t len = 8 + (uint32_t)(trng_uniform(&r) * 20.0);
+                    for (j = 0; j < len; j++) {
+                        keep[(at + j) % N] = 1;
+                    }
+                }
+            } else if (t % 2 == 0) {
                 memset(keep, 1, sizeof(keep));
             } else {
                 burst_mask(keep, 10.0, 3.0, &r);

@@ -25,44 +25,22 @@
 #endif
 
 /* sum_{i<n} h[i] * r[i] for n a multiple of 8, in 32-bit partial sums of at most `chunk` terms (a
- * multiple of 8 chosen so that they cannot overflow; 0: 64-bit terms throughout). Written as the
- * plain loop that compilers vectorise where the target has SIMD (SSE2, NEON), unrolled by eight
- * by hand elsewhere (the compiler at -Os would not unroll). Define ARREST_NO_SIMD to take the
- * portable code everywhere (make test runs the unit tests so, to cover the Cortex-M3's paths). */
+ * multiple of 8, more than 0, chosen so that they cannot overflow: band_chunk()). Written as the
+ * plain loop that compilers vectorise where the target has SIMD (SSE2, NEON); elsewhere
+ * dot_band4() does four bearings at once. Define ARREST_NO_SIMD to take the portable code
+ * everywhere (make test runs the unit tests so, to cover the Cortex-M3's paths). */
 #if (defined(__SSE2__) || defined(__ARM_NEON) || defined(__ALTIVEC__)) && !defined(ARREST_NO_SIMD)
 #define AOA_VECTOR_LOOP 1
-#else
-#define AOA_VECTOR_LOOP 0
-#endif
 static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t chunk)
 {
     int64_t x = 0;
     uint32_t i;
-    if (chunk == 0) {
-        for (i = 0; i < n; i++) {
-            x += (int64_t)((int32_t)h[i] * r[i]);
-        }
-        return x;
-    }
     while (n > 0) {
         uint32_t m = n < chunk ? n : chunk;
         int32_t s = 0;
-#if AOA_VECTOR_LOOP
         for (i = 0; i < (m & ~7u); i++) {
             s += (int32_t)h[i] * r[i];
         }
-#else
-        for (i = 0; i < m; i += 8) {
-            s += (int32_t)h[i] * r[i];
-            s += (int32_t)h[i + 1] * r[i + 1];
-            s += (int32_t)h[i + 2] * r[i + 2];
-            s += (int32_t)h[i + 3] * r[i + 3];
-            s += (int32_t)h[i + 4] * r[i + 4];
-            s += (int32_t)h[i + 5] * r[i + 5];
-            s += (int32_t)h[i + 6] * r[i + 6];
-            s += (int32_t)h[i + 7] * r[i + 7];
-        }
-#endif
         x += s;
         h += m;
         r += m;
@@ -70,6 +48,9 @@ static int64_t dot_band(const int16_t *h, const int16_t *r, uint32_t n, uint32_t
     }
     return x;
 }
+#else
+#define AOA_VECTOR_LOOP 0
+#endif
 
 /* c >> s for 0 <= c < 2^63 and s <= 31, in 32-bit halves: the general 64-bit shift sequence
  * also handles shifts of 32 or more, which do not occur here. The costs' bounds are nv emax2 <
@@ -343,11 +324,12 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
 }
 #undef AOA_REC4
 /* The band path (the basic curve only) when it costs less than the sample path. Here (measured
- * by make bench-target) the band path takes about 102,000 instructions plus 1,450 a missing bin
- * (its g^2 taken off the whole pattern's for every bearing), the sample path about 22,000 plus
- * 850 a valid bin: the band path when 19 band_len + 29 (N - nv) < 17 nv (19 band_len for the
- * difference of 82,700 with the model pattern's band of 87 bins). */
-#define AOA_BAND_CHEAPER(band_len, ncl, nv) (19u * (band_len) + 29u * (N - (nv)) < 17u * (nv))
+ * by make bench-target with each path forced) the band path takes about 41,000 instructions plus
+ * 325 a band bin (its correlation, four bearings at a time) and 750 a missing bin (its g^2 taken
+ * off the whole pattern's), the sample path about 22,000 plus 850 a valid bin: the band path when
+ * 776 + 13 band_len + 30 (N - nv) < 34 nv (the same in units of 25 instructions). */
+#define AOA_BAND_CHEAPER(band_len, ncl, nv) \
+    (776u + 13u * (band_len) + 30u * (N - (nv)) < 34u * (nv))
 /* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
  * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
 #define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at4(g, rec, grp, c)
@@ -431,6 +413,10 @@ static int64_t weight_den(const uint16_t *len_of, uint32_t ncls, uint32_t ncl, u
     return (int64_t)d;
 }
 
+/* the band path's missing bins at most: their offsets take the bytes of the sample path's group
+ * table, which the band path does not use, and not the costs after it */
+#define AOA_OM (sizeof(uint32_t) * (2 * NCLS + 1) / sizeof(bin_t))
+
 /* What the steps of one fast estimate share. */
 typedef struct {
     /* what is live at each step shares the storage (the estimate's stack frame is the deepest
@@ -450,7 +436,8 @@ typedef struct {
             curve_summary_t s1;
             curve_summary_t s2;
         } sum;                 /* the curves' figures, after the costs */
-        bin_t om[N];           /* the band path: the missing bins' pattern offsets */
+        bin_t om[AOA_OM];      /* the band path: the missing bins' pattern offsets (below
+                                  sp.c, which the band path's costs use) */
     } u;
     int32_t *q7;        /* the bins' means in 1/128 dB, in the curve's space until the costs */
     int32_t qmax;
@@ -477,20 +464,15 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
 {
     int32_t *q7 = f->q7;
     uint32_t k;
-    if (f->nv == N) {
-        if (!AOA_MEANS_FAST(sweep, q7, &f->qmin, &f->qmax)) {
-            for (k = 0; k < N; k++) {
-                int32_t q = q7_of(sweep, k);
-                q7[k] = q;
-                f->qmax = q > f->qmax ? q : f->qmax;
-                f->qmin = q < f->qmin ? q : f->qmin;
-            }
-        }
+    if (f->nv == N && AOA_MEANS_FAST(sweep, q7, &f->qmin, &f->qmax)) {
         f->u.cl.start[0] = 0;
         f->u.cl.len[0] = (bin_t)N;
         f->ncl = 1;
-    } else if (f->nv > 0 && !AOA_CLUSTERS_FAST(sweep, q7, &f->qmin, &f->qmax, f->u.cl.start,
-                                                f->u.cl.len, &f->ncl)) {
+    } else if (f->nv > 0 && !(f->nv < N && AOA_CLUSTERS_FAST(sweep, q7, &f->qmin, &f->qmax,
+                                                             f->u.cl.start, f->u.cl.len,
+                                                             &f->ncl))) {
+        /* (a sweep without gaps: no bin starts a cluster, and the walk from bin 0 makes one
+         * cluster of N) */
         uint32_t start = 0;
         uint32_t i;
         int prev_valid = 0; /* bin start - 1 is missing */
@@ -550,76 +532,235 @@ static AOA_NOINLINE void band_simd(const arrest_sweep_t *sweep, const arrest_pat
 }
 #endif
 
-/* sum of g[o[m]]^2 over m < n (its own function: a tight loop with its sum in two registers) */
-static AOA_NOINLINE int64_t sum_sq_at(const int16_t *g, const bin_t *o, uint32_t n)
+#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
+#define AOA_DOT4_ASM 1
+/* s[j] = sum_{i<m} h[i] * r[i + 3 - j] for j < 4 and m > 0 a multiple of 4, in 32-bit sums, on
+ * ARMv7-M in assembly: per four bins four loads (the bins' h and the one new r value each) and
+ * sixteen multiply-accumulates, the window of four r values rotating through w0..w3, both
+ * pointers advanced by the first loads (the compiler's loop takes four instructions more). */
+static AOA_INLINE void dot4_chunk(const int16_t *h, const int16_t *r, uint32_t m, int32_t *s)
 {
-    int64_t s = 0;
-    uint32_t m;
-    for (m = 0; m < n; m++) {
-        int32_t v = g[o[m]];
-        s += (int64_t)v * v;
+    const int16_t *he = h + m;
+    const int16_t *rp = r + 3;
+    uint32_t s0;
+    uint32_t s1;
+    uint32_t s2;
+    uint32_t s3;
+    uint32_t w0;
+    uint32_t w1;
+    uint32_t w2;
+    uint32_t w3;
+    uint32_t v;
+    __asm__("ldrsh %[w0], [%[rp], #-6]\n\t"
+            "ldrsh %[w1], [%[rp], #-4]\n\t"
+            "ldrsh %[w2], [%[rp], #-2]\n\t"
+            "mov %[s0], #0\n\t"
+            "mov %[s1], %[s0]\n\t"
+            "mov %[s2], %[s0]\n\t"
+            "mov %[s3], %[s0]\n\t"
+            "1:\n\t"
+            "ldrsh %[v], [%[h]], #8\n\t"
+            "ldrsh %[w3], [%[rp]], #8\n\t"
+            "mla %[s3], %[v], %[w0], %[s3]\n\t"
+            "mla %[s2], %[v], %[w1], %[s2]\n\t"
+            "mla %[s1], %[v], %[w2], %[s1]\n\t"
+            "mla %[s0], %[v], %[w3], %[s0]\n\t"
+            "ldrsh %[v], [%[h], #-6]\n\t"
+            "ldrsh %[w0], [%[rp], #-6]\n\t"
+            "mla %[s3], %[v], %[w1], %[s3]\n\t"
+            "mla %[s2], %[v], %[w2], %[s2]\n\t"
+            "mla %[s1], %[v], %[w3], %[s1]\n\t"
+            "mla %[s0], %[v], %[w0], %[s0]\n\t"
+            "ldrsh %[v], [%[h], #-4]\n\t"
+            "ldrsh %[w1], [%[rp], #-4]\n\t"
+            "mla %[s3], %[v], %[w2], %[s3]\n\t"
+            "mla %[s2], %[v], %[w3], %[s2]\n\t"
+            "mla %[s1], %[v], %[w0], %[s1]\n\t"
+            "mla %[s0], %[v], %[w1], %[s0]\n\t"
+            "ldrsh %[v], [%[h], #-2]\n\t"
+            "ldrsh %[w2], [%[rp], #-2]\n\t"
+            "mla %[s3], %[v], %[w3], %[s3]\n\t"
+            "mla %[s2], %[v], %[w0], %[s2]\n\t"
+            "mla %[s1], %[v], %[w1], %[s1]\n\t"
+            "mla %[s0], %[v], %[w2], %[s0]\n\t"
+            "cmp %[h], %[he]\n\t"
+            "bne 1b"
+            : [h] "+r"(h), [rp] "+r"(rp), [s0] "=&r"(s0), [s1] "=&r"(s1), [s2] "=&r"(s2),
+              [s3] "=&r"(s3), [w0] "=&r"(w0), [w1] "=&r"(w1), [w2] "=&r"(w2), [w3] "=&r"(w3),
+              [v] "=&r"(v)
+            : [he] "r"(he)
+            : "cc", "memory");
+    s[0] = (int32_t)s0;
+    s[1] = (int32_t)s1;
+    s[2] = (int32_t)s2;
+    s[3] = (int32_t)s3;
+}
+#else
+#define AOA_DOT4_ASM 0
+#endif
+
+/* x[2 j] = sum_{i<n} h[i] * r[i + 3 - j] for j < 4: the band's correlation at four neighbouring
+ * bearings, in 32-bit partial sums of at most `chunk` terms as dot_band() (chunk > 0: the band
+ * path is not taken otherwise). Without SIMD in one pass: each h[i] and each r value is loaded
+ * once for four products (a window of four r values rotates through the registers), about 1.6
+ * instructions a product on the Cortex-M3 against 3.6 for one bearing at a time. */
+static AOA_NOINLINE void dot_band4(const int16_t *h, const int16_t *r, uint32_t n, uint32_t chunk,
+                                   int64_t *x)
+{
+#if AOA_VECTOR_LOOP
+    uint32_t j;
+    for (j = 0; j < 4; j++) {
+        x[2 * j] = dot_band(h, r + 3 - j, n, chunk);
     }
-    return s;
+#elif AOA_DOT4_ASM
+    x[0] = x[2] = x[4] = x[6] = 0;
+    while (n > 0) {
+        uint32_t m = n < chunk ? n : chunk;
+        int32_t s[4];
+        dot4_chunk(h, r, m, s);
+        x[0] += s[0];
+        x[2] += s[1];
+        x[4] += s[2];
+        x[6] += s[3];
+        h += m;
+        r += m;
+        n -= m;
+    }
+#else
+    int32_t r0 = r[0];
+    int32_t r1 = r[1];
+    int32_t r2 = r[2];
+    x[0] = x[2] = x[4] = x[6] = 0;
+    while (n > 0) {
+        uint32_t m = n < chunk ? n : chunk;
+        const int16_t *he = h + m;
+        int32_t s0 = 0;
+        int32_t s1 = 0;
+        int32_t s2 = 0;
+        int32_t s3 = 0;
+        /* r0, r1, r2 hold r[0], r[1], r[2] on entry to each step of four */
+        while (h < he) {
+            int32_t v = h[0];
+            int32_t r3 = r[3];
+            s3 += v * r0;
+            s2 += v * r1;
+            s1 += v * r2;
+            s0 += v * r3;
+            v = h[1];
+            r0 = r[4];
+            s3 += v * r1;
+            s2 += v * r2;
+            s1 += v * r3;
+            s0 += v * r0;
+            v = h[2];
+            r1 = r[5];
+            s3 += v * r2;
+            s2 += v * r3;
+            s1 += v * r0;
+            s0 += v * r1;
+            v = h[3];
+            r2 = r[6];
+            s3 += v * r3;
+            s2 += v * r0;
+            s1 += v * r1;
+            s0 += v * r2;
+            h += 4;
+            r += 4;
+        }
+        x[0] += s0;
+        x[2] += s1;
+        x[4] += s2;
+        x[6] += s3;
+        n -= m;
+    }
+#endif
+}
+
+/* e[2 j] = sum_{m<n} g[o[m] + j]^2 for j < 4: the missing bins' g^2 at four neighbouring bearings
+ * (its own function: a tight loop with its sums in registers) */
+static AOA_NOINLINE void sum_sq4(const int16_t *g, const bin_t *o, uint32_t n, int64_t *e)
+{
+    int64_t s0 = 0;
+    int64_t s1 = 0;
+    int64_t s2 = 0;
+    int64_t s3 = 0;
+    const bin_t *end = o + n;
+    while (o < end) {
+        const int16_t *q = g + *o++;
+        int32_t v = q[0];
+        s0 += (int64_t)v * v;
+        v = q[1];
+        s1 += (int64_t)v * v;
+        v = q[2];
+        s2 += (int64_t)v * v;
+        v = q[3];
+        s3 += (int64_t)v * v;
+    }
+    e[0] = s0;
+    e[2] = s1;
+    e[4] = s2;
+    e[6] = s3;
+}
+
+/* The band path's partial sums: every product h * r' is in [-gmax * rmax, 0] (gmax, rmax > 0),
+ * so sums of `chunk` terms fit 32 bits; a multiple of 8, 0 when not even 8 do (the band path is
+ * then not taken). */
+static AOA_NOINLINE uint32_t band_chunk(const fast_t *f)
+{
+    uint64_t maxprod = (uint64_t)f->gmax * (uint64_t)f->rmax;
+    uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
+    return chunk > 0xFFFFu ? 0xFFF8u : chunk;
 }
 
 /* Basic curve only, dense sweep: the cross-correlation runs over the pattern's band above its
  * floor, the floor's share being floor * sum(R). The samples are laid out by bin (0 where
  * missing); sum G^2 is the whole pattern's less the missing bins' terms, and
  * 4 sum R^2 + sum G^2 - 4 sum R G = sum (2R - G)^2, the same exact integers as the sample path
- * (R in 1/128 dB, G in 1/256 dB). */
-static AOA_NOINLINE void fast_band(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
-                                   fast_t *f, arrest_aoa_work_t *work)
+ * (R in 1/128 dB, G in 1/256 dB). The layout: rr the samples in reverse, twice over, and om the
+ * missing bins' pattern offsets (as a record's; the clusters are not needed after this, and om
+ * shares their storage). Returns the missing bins' count; *base what every bearing's cost
+ * shares, 4 sum R^2 + sum G^2 (the whole pattern's) - 4 floor sum R. */
+static AOA_NOINLINE uint32_t band_prep(const arrest_sweep_t *sweep,
+                                       const arrest_pattern_t *pattern, fast_t *f, int16_t *rr,
+                                       int64_t *base)
 {
-    int16_t *rr = work->s.rr;
     const int32_t *q7 = f->q7;
     int64_t sum_r = 0;
     int64_t const1 = 0;
-    uint32_t lenp = ((uint32_t)pattern->band_len + 7u) & ~7u;
-    /* every product h * r' is in [-gmax * rmax, 0]: partial sums of `chunk` terms fit 32 bits */
-    uint64_t maxprod = (uint64_t)f->gmax * (uint64_t)f->rmax;
-    uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
-    uint32_t b = 0;
     uint32_t k;
-    uint32_t nm = 0; /* missing bins */
-    chunk = chunk > 0xFFFFu ? 0xFFF8u : chunk;
-#if ARREST_AOA_X86
-    if (chunk > 0 && f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
-        band_simd(sweep, pattern, f, work, lenp, chunk);
-        return;
-    }
-#endif
+    uint32_t nm = 0;
     for (k = 0; k < N; k++) {
         int32_t r = (sweep->count[k] > 0) ? q7[k] - f->qmax : 0;
         sum_r += r;
         const1 += 4 * (int64_t)r * r;
+        rr[N - 1 - k] = (int16_t)r;
         if (sweep->count[k] == 0) {
-            /* the pattern offset of missing bin k (as a record's); the clusters are not needed
-             * after this, and om shares their storage */
             f->u.om[nm++] = (bin_t)((k <= N / 2) ? N / 2 - k : N + N / 2 - k);
         }
-    }
-    for (k = 0; k < N; k++) {
-        uint32_t bin = N - 1 - k;
-        rr[k] = (int16_t)((sweep->count[bin] > 0) ? q7[bin] - f->qmax : 0);
     }
     for (k = N; k < 2 * N + 8; k++) {
         rr[k] = rr[k - N];
     }
-    for (; b < N; b++) {
-        /* sum G^2 over the valid bins: the whole pattern's less the missing bins' (exact) */
-        int64_t e = pattern->g2_prefix[N];
-        /* band bin j = band_lo + i meets sample k0 - i, k0 = (b - band_lo + N/2) mod N, which is
-         * rr[N - 1 - k0 + i] */
-        uint32_t k0 = (b + N + N / 2 - pattern->band_lo) % N;
-        int64_t x = (int64_t)pattern->floor_q * sum_r +
-                    dot_band(pattern->band_h, &rr[N - 1 - k0], lenp, chunk);
-        int64_t c1;
-        if (nm > 0) {
-            e -= sum_sq_at(&pattern->g_q[b], f->u.om, nm);
-        }
-        c1 = const1 + e - 4 * x;
-        track_add(&f->t1, b, c1);
-        work->curve[b] = (uint32_t)((uint64_t)c1 >> f->shift);
+    *base = const1 + pattern->g2_prefix[N] - 4 * ((int64_t)pattern->floor_q * sum_r);
+    return nm;
+}
+
+/* The band layout's costs of bearings b .. b + 3 (b a multiple of 4) into c[2 j], c[2 j + 1]
+ * holding the missing bins' g^2 on the way. Bearing b meets the samples from
+ * k0 = (b + N + N/2 - band_lo) mod N on: band bin band_lo + i meets sample k0 - i, which is
+ * rr[N - 1 - k0 + i], so the four bearings read rr from N - 1 - k0 - 3 on (N further on where
+ * that is negative: rr holds the samples twice, and the reads end by 2N + 2). */
+static AOA_INLINE void band_costs4(const arrest_pattern_t *pattern, const fast_t *f,
+                                   const int16_t *rr, uint32_t b, uint32_t chunk, uint32_t nm,
+                                   int64_t base, int64_t *c)
+{
+    uint32_t lo = N - 1 - (b + N + N / 2 - (uint32_t)pattern->band_lo) % N;
+    uint32_t j;
+    lo = lo < 3 ? lo + N : lo;
+    dot_band4(pattern->band_h, &rr[lo - 3], ((uint32_t)pattern->band_len + 7u) & ~7u, chunk, c);
+    sum_sq4(&pattern->g_q[b], f->u.om, nm, c + 1);
+    for (j = 0; j < 8; j += 2) {
+        c[j] = base - c[j + 1] - 4 * c[j];
     }
 }
 
@@ -741,11 +882,13 @@ static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast
 }
 #endif
 
-/* The sample path: for every bearing the partial sums S_m of the groups give eq. (9)'s cost
- * sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at2, arrest_aoa_costs_all_sse2). */
-/* (not inlined: its frame and the band path's stay off the estimate's; docs/performance.md) */
-static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f,
-                                      arrest_aoa_work_t *work)
+/* The costs of every bearing, four (AOA_NB) a pass, by the band layout (band_prep(),
+ * band_costs4()) or by the sample records: for every bearing the partial sums S_m of the groups
+ * give eq. (9)'s cost sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at4, costs_at2,
+ * arrest_aoa_costs_all_sse2); tracked, and the reported curve stored. */
+/* (not inlined: its frame stays off the estimate's; docs/performance.md) */
+static AOA_NOINLINE void fast_costs(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
+                                    fast_t *f, arrest_aoa_work_t *work, int band)
 {
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
@@ -754,43 +897,57 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
     uint32_t cls_w[NCLS];   /* per group: eq. (10)'s weight D / length */
 #endif
     uint32_t *rec = work->s.rec;
-    uint32_t ncls;
+    uint32_t ncls = 0;
     uint32_t m;
     uint32_t b;
     uint32_t nb;
+    uint32_t chunk = 0;
+    uint32_t nm = 0;
+    int64_t base = 0;
+    if (band) {
+        chunk = band_chunk(f);
 #if ARREST_AOA_X86
-    if (!f->l1 && 2 * f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
-        fast_samples_avx2(pattern, f, work);
-        return;
-    }
-#endif
-    ncls = fast_records(f, rec, cls_len, cls_cnt);
-    if (f->need2) {
-        f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
-        for (m = 0; m < ncls; m++) {
-            /* the weights fall with the length, also when rounded down (wden <= 2^31: the
-             * division in 32 bits, one instruction instead of a 64-bit library call) */
-            uint32_t d = (uint32_t)f->wden;
-            grp[2 * m + 1] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
-#if AOA_SSE2
-            cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
-#endif
+        if (f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+            band_simd(sweep, pattern, f, work, ((uint32_t)pattern->band_len + 7u) & ~7u, chunk);
+            return;
         }
-        /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
-        f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
-        track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
-    }
-#if AOA_SSE2
-    if (!f->l1 && 2 * f->rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
-        fast_samples_simd(pattern, f, work, cls_cnt, cls_w, ncls);
-        return;
-    }
 #endif
-    for (m = 0; m < ncls; m++) {
-        grp[2 * m] = cls_cnt[m];
-        grp[2 * m + 1] = f->need2 ? grp[2 * m + 1] : 0u;
+        nm = band_prep(sweep, pattern, f, work->s.rr, &base);
+    } else {
+#if ARREST_AOA_X86
+        if (!f->l1 && 2 * f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+            fast_samples_avx2(pattern, f, work);
+            return;
+        }
+#endif
+        ncls = fast_records(f, rec, cls_len, cls_cnt);
+        if (f->need2) {
+            f->wden = weight_den(cls_len, ncls, f->ncl, f->emax2);
+            for (m = 0; m < ncls; m++) {
+                /* the weights fall with the length, also when rounded down (wden <= 2^31: the
+                 * division in 32 bits, one instruction instead of a 64-bit library call) */
+                uint32_t d = (uint32_t)f->wden;
+                grp[2 * m + 1] = d / cls_len[m] - (m + 1 < ncls ? d / cls_len[m + 1] : 0u);
+#if AOA_SSE2
+                cls_w[m] = (uint32_t)(f->wden / cls_len[m]);
+#endif
+            }
+            /* c2 <= sum over clusters of L * emax2 * D / L = ncl * D * emax2 */
+            f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+            track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
+        }
+#if AOA_SSE2
+        if (!f->l1 && 2 * f->rmax < 32768 && AOA_LEVEL() >= ARREST_SIMD_SSE2) {
+            fast_samples_simd(pattern, f, work, cls_cnt, cls_w, ncls);
+            return;
+        }
+#endif
+        for (m = 0; m < ncls; m++) {
+            grp[2 * m] = cls_cnt[m];
+            grp[2 * m + 1] = f->need2 ? grp[2 * m + 1] : 0u;
+        }
+        grp[2 * ncls] = 0;
     }
-    grp[2 * ncls] = 0;
     for (b = 0; b < N; b += nb) {
         /* c[2 j], c[2 j + 1]: eq. (9)'s and eq. (10)'s costs of bearing b0 + j; the last pass
          * of an N not a multiple of AOA_NB starts at N - AOA_NB and keeps the bearings from b */
@@ -798,7 +955,10 @@ static AOA_NOINLINE void fast_samples(const arrest_pattern_t *pattern, fast_t *f
         uint32_t b0 = b;
         uint32_t j;
         nb = 1;
-        if (f->l1) {
+        if (band) {
+            band_costs4(pattern, f, work->s.rr, b, chunk, nm, base, c);
+            nb = 4;
+        } else if (f->l1) {
             costs_at_l1(&pattern->g_q[b], rec, cls_cnt, f->need2 ? grp + 1 : NULL, ncls, &c[0],
                         &c[1]);
         } else {
@@ -916,11 +1076,10 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     }
     fast_plan(pattern, cfg, &f, lam, mu, &a);
-    if (!f.l1 && !f.need2 && AOA_BAND_CHEAPER((uint32_t)pattern->band_len, f.ncl, f.nv)) {
-        fast_band(sweep, pattern, &f, work);
-    } else {
-        fast_samples(pattern, &f, work);
-    }
+    /* the band path's layout holds up to AOA_OM missing bins */
+    fast_costs(sweep, pattern, &f, work,
+               !f.l1 && !f.need2 && AOA_BAND_CHEAPER((uint32_t)pattern->band_len, f.ncl, f.nv) &&
+                   N - f.nv <= AOA_OM && band_chunk(&f) > 0);
     track_end(&f.t1);
     track_end(&f.t2);
     memset(&f.u.sum, 0, sizeof(f.u.sum));

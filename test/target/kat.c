@@ -443,6 +443,68 @@ static void kat_aoa_samples(kat_sink_t *s, const arrest_pattern_t *pat)
     }
 }
 
+/* The band path of the fast AoA (the basic curve of a dense sweep with gaps: clusters longer
+ * than the gaps), which the Cortex-M3 runs four bearings at a time through its own assembly
+ * loop: 16 sweeps of random clusters (4..20 bins on, 1..4 off), some spanning the whole RSSI range
+ * (the correlation's 32-bit partial sums then cover a few bins each), some with up to three
+ * samples a bin; per sweep a hash of the stored curve (every bearing's cost, exact) and the
+ * reported minimum cost. */
+static const char *const aoab_curve[16] = {
+    "aoab.curve.00", "aoab.curve.01", "aoab.curve.02", "aoab.curve.03",
+    "aoab.curve.04", "aoab.curve.05", "aoab.curve.06", "aoab.curve.07",
+    "aoab.curve.08", "aoab.curve.09", "aoab.curve.10", "aoab.curve.11",
+    "aoab.curve.12", "aoab.curve.13", "aoab.curve.14", "aoab.curve.15",
+};
+static const char *const aoab_cmin[16] = {
+    "aoab.cmin.00", "aoab.cmin.01", "aoab.cmin.02", "aoab.cmin.03",
+    "aoab.cmin.04", "aoab.cmin.05", "aoab.cmin.06", "aoab.cmin.07",
+    "aoab.cmin.08", "aoab.cmin.09", "aoab.cmin.10", "aoab.cmin.11",
+    "aoab.cmin.12", "aoab.cmin.13", "aoab.cmin.14", "aoab.cmin.15",
+};
+
+static void kat_aoa_band(kat_sink_t *s, const arrest_pattern_t *pat)
+{
+    static arrest_sweep_t sw;
+    static arrest_aoa_work_t work;
+    arrest_rng_t rng;
+    uint32_t n;
+    for (n = 0; n < 16u; n++) {
+        arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
+        arrest_aoa_result_t res;
+        arrest_real_t beta = (arrest_real_t)(int32_t)(n * 53u % 360u) - ARREST_R(180.0);
+        uint32_t k;
+        uint32_t h = 0;
+        uint32_t b;
+        arrest_rng_seed(&rng, 300u + n);
+        k = arrest_rng_next(&rng) % 4u;
+        (void)arrest_sweep_init(&sw);
+        while (k < ARREST_SWEEP_BINS) {
+            uint32_t on = 4u + arrest_rng_next(&rng) % 17u;
+            uint32_t off = 1u + arrest_rng_next(&rng) % 4u;
+            for (; on > 0 && k < ARREST_SWEEP_BINS; on--, k++) {
+                arrest_real_t g = arrest_pattern_gain(pat, beta - arrest_sweep_bin_angle(k));
+                uint32_t reps = n % 4u == 2u ? 1u + arrest_rng_next(&rng) % 3u : 1u;
+                for (; reps > 0; reps--) {
+                    int32_t v = (int32_t)(g - ARREST_R(50.0)) +
+                                (int32_t)(arrest_rng_next(&rng) % 5u) - 2;
+                    if (n % 4u == 1u) {
+                        v = k == 40u ? 19 : -126 + (int32_t)(arrest_rng_next(&rng) % 3u);
+                    }
+                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
+                }
+            }
+            k += off;
+        }
+        cfg.method = ARREST_AOA_WEIGHTED;
+        (void)arrest_aoa_estimate_ws(&sw, pat, &cfg, &work, &res);
+        for (b = 0; b < ARREST_SWEEP_BINS; b++) {
+            h = h * 31u + work.curve[b];
+        }
+        s->i(s, aoab_curve[n], (int32_t)(h & 0x7FFFFFFFu));
+        s->r(s, aoab_cmin[n], R(res.cost_min));
+    }
+}
+
 static void kat_aoa_distance(kat_sink_t *s, const arrest_pattern_t *pat)
 {
     static arrest_sweep_t sw;
@@ -575,7 +637,8 @@ static void kat_tracker(kat_sink_t *s, const arrest_pattern_t *pat)
         s->r(s, names[n][4], R(res.x_post[0]));
         s->r(s, names[n][5], R(res.x_post[1]));
         flags |= (int32_t)res.flags << (4 * n);
-        /* PRICE of the emulation: turn, then drive; the Leader walks along y */
+        
+/* PRICE of the emulation: turn, then drive; the Leader walks along y */
         heading = bot.theta_rot + arrest_deg2rad(res.turn_deg);
         bot.theta_rot = heading;
         arrest_frame_to_global(&bot, res.v_f_cmd_mps * res.duration_s, ARREST_R(0.0), &xr, &yr);
@@ -827,6 +890,7 @@ void kat_run(kat_sink_t *s)
     kat_sweep_mean(s);
     kat_aoa_distance(s, &pat);
     kat_aoa_samples(s, &pat);
+    kat_aoa_band(s, &pat);
     kat_lqg(s);
     kat_tracker(s, &pat);
     kat_ranging_move(s);
