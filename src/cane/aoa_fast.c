@@ -324,12 +324,12 @@ static AOA_NOINLINE void costs_at4(const int16_t *g0, const uint32_t *rec, const
 }
 #undef AOA_REC4
 /* The band path (the basic curve only) when it costs less than the sample path. Here (measured
- * by make bench-target with each path forced) the band path takes about 41,000 instructions plus
- * 325 a band bin (its correlation, four bearings at a time) and 750 a missing bin (its g^2 taken
- * off the whole pattern's), the sample path about 22,000 plus 850 a valid bin: the band path when
- * 776 + 13 band_len + 30 (N - nv) < 34 nv (the same in units of 25 instructions). */
+ * by make bench-target with each path forced) the band path takes about 38,400 instructions plus
+ * 325 a band bin (its correlation, four bearings at a time) and 600 a missing bin (its g^2 taken
+ * off the whole pattern's), the sample path about 22,000 plus 845 a valid bin: the band path when
+ * 656 + 13 band_len + 24 (N - nv) < 34 nv (the same in units of 25 instructions). */
 #define AOA_BAND_CHEAPER(band_len, ncl, nv) \
-    (776u + 13u * (band_len) + 30u * (N - (nv)) < 34u * (nv))
+    (656u + 13u * (band_len) + 24u * (N - (nv)) < 34u * (nv))
 /* the group table grp (fast_t): the weight differences are zeros when eq. (10)'s curve is not
  * needed (the multiply-accumulates of zeros cost less than a test per group and pass) */
 #define AOA_COSTS(g, rec, cnt, dw, grp, ncls, c) costs_at4(g, rec, grp, c)
