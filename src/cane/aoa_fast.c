@@ -72,7 +72,7 @@ static void track_init(track_t *t, uint64_t bound)
     }
 }
 
-static void track_add(track_t *t, uint32_t b, int64_t c)
+static AOA_INLINE void track_add(track_t *t, uint32_t b, int64_t c)
 {
     if (t->want_right) {
         t->right = c;
@@ -705,7 +705,7 @@ static AOA_NOINLINE void sum_sq4(const int16_t *g, const bin_t *o, uint32_t n, i
 /* The band path's partial sums: every product h * r' is in [-gmax * rmax, 0] (gmax, rmax > 0),
  * so sums of `chunk` terms fit 32 bits; a multiple of 8, 0 when not even 8 do (the band path is
  * then not taken). */
-static AOA_NOINLINE uint32_t band_chunk(const fast_t *f)
+static uint32_t band_chunk(const fast_t *f)
 {
     uint64_t maxprod = (uint64_t)f->gmax * (uint64_t)f->rmax;
     uint32_t chunk = (uint32_t)(((uint64_t)INT32_MAX / maxprod) & ~(uint64_t)7u);
@@ -725,14 +725,14 @@ static AOA_NOINLINE uint32_t band_prep(const arrest_sweep_t *sweep,
                                        int64_t *base)
 {
     const int32_t *q7 = f->q7;
-    int64_t sum_r = 0;
-    int64_t const1 = 0;
+    int32_t sum_r = 0; /* |r| <= rmax < 2^15 a bin */
+    uint64_t sum_r2 = 0;
     uint32_t k;
     uint32_t nm = 0;
     for (k = 0; k < N; k++) {
         int32_t r = (sweep->count[k] > 0) ? q7[k] - f->qmax : 0;
         sum_r += r;
-        const1 += 4 * (int64_t)r * r;
+        sum_r2 += (uint32_t)(r * r);
         rr[N - 1 - k] = (int16_t)r;
         if (sweep->count[k] == 0) {
             f->u.om[nm++] = (bin_t)((k <= N / 2) ? N / 2 - k : N + N / 2 - k);
@@ -741,7 +741,7 @@ static AOA_NOINLINE uint32_t band_prep(const arrest_sweep_t *sweep,
     for (k = N; k < 2 * N + 8; k++) {
         rr[k] = rr[k - N];
     }
-    *base = const1 + pattern->g2_prefix[N] - 4 * ((int64_t)pattern->floor_q * sum_r);
+    *base = 4 * (int64_t)sum_r2 + pattern->g2_prefix[N] - 4 * ((int64_t)pattern->floor_q * sum_r);
     return nm;
 }
 
@@ -885,10 +885,11 @@ static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast
 /* The costs of every bearing, four (AOA_NB) a pass, by the band layout (band_prep(),
  * band_costs4()) or by the sample records: for every bearing the partial sums S_m of the groups
  * give eq. (9)'s cost sum_m S_m and eq. (10)'s cost D * sum_m S_m / L_m (costs_at4, costs_at2,
- * arrest_aoa_costs_all_sse2); tracked, and the reported curve stored. */
+ * arrest_aoa_costs_all_sse2); tracked, and the reported curve stored. chunk: the band path's
+ * 32-bit partial sums' length (band_chunk()), 0 for the sample path. */
 /* (not inlined: its frame stays off the estimate's; docs/performance.md) */
 static AOA_NOINLINE void fast_costs(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
-                                    fast_t *f, arrest_aoa_work_t *work, int band)
+                                    fast_t *f, arrest_aoa_work_t *work, uint32_t chunk)
 {
     uint16_t cls_len[NCLS]; /* per group of equal cluster length: the length */
     uint16_t cls_cnt[NCLS]; /* per group: its samples */
@@ -901,13 +902,11 @@ static AOA_NOINLINE void fast_costs(const arrest_sweep_t *sweep, const arrest_pa
     uint32_t m;
     uint32_t b;
     uint32_t nb;
-    uint32_t chunk = 0;
     uint32_t nm = 0;
     int64_t base = 0;
-    if (band) {
-        chunk = band_chunk(f);
+    if (chunk > 0) {
 #if ARREST_AOA_X86
-        if (f->rmax < 32768 && arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+        if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
             band_simd(sweep, pattern, f, work, ((uint32_t)pattern->band_len + 7u) & ~7u, chunk);
             return;
         }
@@ -955,7 +954,7 @@ static AOA_NOINLINE void fast_costs(const arrest_sweep_t *sweep, const arrest_pa
         uint32_t b0 = b;
         uint32_t j;
         nb = 1;
-        if (band) {
+        if (chunk > 0) {
             band_costs4(pattern, f, work->s.rr, b, chunk, nm, base, c);
             nb = 4;
         } else if (f->l1) {
@@ -1076,10 +1075,13 @@ arrest_err_t arrest_aoa_estimate_ws(const arrest_sweep_t *sweep, const arrest_pa
         }
     }
     fast_plan(pattern, cfg, &f, lam, mu, &a);
-    /* the band path's layout holds up to AOA_OM missing bins */
+    /* the band path (its layout holds up to AOA_OM missing bins and 16-bit samples) by its 32-bit
+     * sums' length, the sample path by 0 */
     fast_costs(sweep, pattern, &f, work,
                !f.l1 && !f.need2 && AOA_BAND_CHEAPER((uint32_t)pattern->band_len, f.ncl, f.nv) &&
-                   N - f.nv <= AOA_OM && band_chunk(&f) > 0);
+                       N - f.nv <= AOA_OM && f.rmax < 32768
+                   ? band_chunk(&f)
+                   : 0u);
     track_end(&f.t1);
     track_end(&f.t2);
     memset(&f.u.sum, 0, sizeof(f.u.sum));
