@@ -3,10 +3,10 @@
  * tracker runs: the sweep's means in 1/128 dB, its clusters, then the cost curves of eq. (9) and
  * (10) in exact integers by one of two layouts (the band layout for dense sweeps, the sample
  * records grouped by cluster length otherwise), tracked online for their argmin and figures. The
- * portable C is what the Cortex-M3 runs, except the sample layout's correlation, which ARMv7-M
- * cores run in assembly (costs_at4); on x86 hosts the sample layout, the means, the clusters and
- * the curve scans go through aoa_sse2.c and aoa_avx2.c, chosen at run time; all with the same
- * integers.
+ * portable C is what the Cortex-M3 runs, except the two layouts' correlations, which ARMv7-M
+ * cores run in assembly (costs_at4, dot4_chunk); on x86 hosts both layouts, the means, the
+ * clusters and the curve scans go through aoa_sse2.c and aoa_avx2.c, chosen at run time; all with
+ * the same integers.
  */
 #include "arrest/aoa.h"
 
@@ -501,7 +501,7 @@ static void fast_clusters(const arrest_sweep_t *sweep, fast_t *f)
 }
 
 #if ARREST_AOA_X86
-/* fast_band() with AVX2 (or AVX-512BW): every bearing's correlation at once; with gaps, the
+/* The band path with AVX2 (or AVX-512BW): every bearing's correlation at once; with gaps, the
  * sum G^2 of the samples per bearing, cluster by cluster from windows of the prefix sum. */
 static AOA_NOINLINE void band_simd(const arrest_sweep_t *sweep, const arrest_pattern_t *pattern,
                                    fast_t *f, arrest_aoa_work_t *work, uint32_t lenp,
@@ -850,7 +850,7 @@ static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest
 #if ARREST_AOA_X86
 /* The sample path with AVX2 (hosts only: the records of the other paths are not made). The
  * clusters in ascending order of length, the groups of equal length and eq. (10)'s weights as
- * fast_samples() computes them, then the correlation straight from the clusters
+ * fast_costs() computes them, then the correlation straight from the clusters
  * (arrest_aoa_samples_avx2). */
 static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast_t *f,
                                            arrest_aoa_work_t *work)
