@@ -5,6 +5,8 @@
 #                            text/data/bss, a size budget, no heap/stdio/exit symbols
 #   make test-target         known-answer image for QEMU mps2-an385, expected values from the
 #                            host build of the same vectors; QEMU's exit code is the verdict
+#   make test-target-O0      the same image built without optimisation (an unoptimised build
+#                            keeps the frame pointer: the portable loops instead of the assembly)
 #   make check-hdlc-vectors  regenerate test/vectors/hdlc_vectors.h, compare with the committed copy
 #
 # Variables: CROSS_PREFIX (arm-none-eabi-), CROSS_O ($(O)/cross), CROSS_FLASH_BUDGET and
@@ -66,7 +68,7 @@ $(CROSS_LIB): $(CROSS_OBJ)
 	rm -f $@
 	$(CROSS_AR) rcs $@ $^
 
-.PHONY: cross test-target check-hdlc-vectors
+.PHONY: cross test-target test-target-O0 check-hdlc-vectors
 cross: $(CROSS_LIB)
 	@echo "cross: $(CROSS_LIB): $(CROSS_CC) $(CROSS_ARCH) $(CROSS_OPT), REAL=$(REAL)"
 	@$(CROSS_SIZE) -t $(CROSS_LIB) | sed 's| (ex $(CROSS_LIB))||'
@@ -125,6 +127,13 @@ test-target: $(TARGET_ELF)
 	if [ $$rc -ne 0 ]; then echo "test-target: FAILED (exit code $$rc)"; exit 1; fi; \
 	echo "test-target: passed (exit code 0)"
 
+# A debug build (an SDK's -O0 profile) takes the portable loops; its known answers are the same.
+test-target-O0:
+	@$(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) O=$(O)/target-O0 \
+	    CROSS_OPT="-O0 -g" test-target > $(O)/target-O0.log 2>&1 || \
+	    { tail -20 $(O)/target-O0.log; echo "test-target-O0: FAILED"; exit 1; }
+	@tail -2 $(O)/target-O0.log | sed 's/^test-target:/test-target-O0:/'
+
 # The committed HDLC vectors are what their generator makes.
 check-hdlc-vectors:
 	@mkdir -p $(O)
@@ -132,4 +141,4 @@ check-hdlc-vectors:
 	cmp test/vectors/hdlc_vectors.h $(O)/hdlc_vectors.h
 	@echo "check-hdlc-vectors: test/vectors/hdlc_vectors.h is up to date"
 
-TEST_TARGETS += cross test-target check-hdlc-vectors
+TEST_TARGETS += cross test-target test-target-O0 check-hdlc-vectors

@@ -45,6 +45,7 @@ help:
 	'  test-emulate-link    arrest-emulate --link-loss: reception-time binning holds, arrival degrades' \
 	'  test-record-scan     arrest-record --scan: rows within 1 bin of the antenna when heard' \
 	'  cross, test-target   Cortex-M3 cross build with its budget; known answers under QEMU' \
+	'  test-target-O0       the same known answers from an unoptimised (debug) build' \
 	'  test-ports-host      the ports'"'"' host-side tools' \
 	'  sil, test-sil-faults the controller'"'"'s logic in the loop with a simulated radio MCU and the' \
 	'                       emulator'"'"'s world (docs/firmware.md); its fault tests' \

@@ -16,6 +16,14 @@
 #include "../core/mathx.h"
 #include "aoa_priv.h"
 
+/* The ARMv7-M assembly loops (costs_at4, dot4_chunk) want 13 registers: an optimising build (an
+ * unoptimised one keeps the frame pointer, and takes the portable loops) */
+#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__) && defined(__OPTIMIZE__)
+#define AOA_ARMV7M_ASM 1
+#else
+#define AOA_ARMV7M_ASM 0
+#endif
+
 #if defined(__GNUC__)
 #define AOA_NOINLINE __attribute__((noinline)) /* its own registers: inlined, it spills */
 #define AOA_INLINE inline __attribute__((always_inline))
@@ -171,7 +179,7 @@ static AOA_INLINE int32_t q7_of(const arrest_sweep_t *sweep, uint32_t i)
         t1 += (int64_t)e1_ * e1_;                                  \
     } while (0)
 
-#if !(defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__))
+#if !AOA_ARMV7M_ASM
 static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const uint16_t *cnt,
                                    const uint32_t *dw, uint32_t ncls, int64_t c[4])
 {
@@ -215,7 +223,7 @@ static AOA_NOINLINE void costs_at2(const int16_t *g0, const uint32_t *rec, const
 #endif
 #undef AOA_STEP2
 
-#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
+#if AOA_ARMV7M_ASM
 /* one record for the four bearings: e = g[offset + j] + 2 (-r'), T_j += e^2 */
 #define AOA_REC4 \
     "ldr %[r], [%[p]], #4\n\t" \
@@ -532,7 +540,7 @@ static AOA_NOINLINE void band_simd(const arrest_sweep_t *sweep, const arrest_pat
 }
 #endif
 
-#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_ARCH_7M__)
+#if AOA_ARMV7M_ASM
 #define AOA_DOT4_ASM 1
 /* s[j] = sum_{i<m} h[i] * r[i + 3 - j] for j < 4 and m > 0 a multiple of 4, in 32-bit sums, on
  * ARMv7-M in assembly: per four bins four loads (the bins' h and the one new r value each) and
