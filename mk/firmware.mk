@@ -127,7 +127,7 @@ test-target: $(TARGET_ELF)
 	if [ $$rc -ne 0 ]; then echo "test-target: FAILED (exit code $$rc)"; exit 1; fi; \
 	echo "test-target: passed (exit code 0)"
 
-# A debug build (an SDK's -O0 profile) takes the portable loops; its known answers are the same.
+# An unoptimised build takes the portable loops; its known answers are the same.
 test-target-O0:
 	@$(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) O=$(O)/target-O0 \
 	    CROSS_OPT="-O0 -g" test-target > $(O)/target-O0.log 2>&1 || \
