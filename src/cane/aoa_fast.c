@@ -607,6 +607,18 @@ static AOA_INLINE void dot4_chunk(const int16_t *h, const int16_t *r, uint32_t m
 #define AOA_DOT4_ASM 0
 #endif
 
+/* one bin of dot_band4()'s portable loop: h[i] times the window a (bearing 3) .. d (bearing 0),
+ * d first loaded with r[i + 3] */
+#define AOA_DOT4_STEP(i, a, b, c, d) \
+    do {                             \
+        int32_t v_ = h[i];           \
+        d = r[(i) + 3];              \
+        s3 += v_ * (a);              \
+        s2 += v_ * (b);              \
+        s1 += v_ * (c);              \
+        s0 += v_ * (d);              \
+    } while (0)
+
 /* x[2 j] = sum_{i<n} h[i] * r[i + 3 - j] for j < 4: the band's correlation at four neighbouring
  * bearings, in 32-bit partial sums of at most `chunk` terms as dot_band() (chunk > 0: the band
  * path is not taken otherwise). Without SIMD in one pass: each h[i] and each r value is loaded
@@ -638,6 +650,7 @@ static AOA_NOINLINE void dot_band4(const int16_t *h, const int16_t *r, uint32_t 
     int32_t r0 = r[0];
     int32_t r1 = r[1];
     int32_t r2 = r[2];
+    int32_t r3;
     x[0] = x[2] = x[4] = x[6] = 0;
     while (n > 0) {
         uint32_t m = n < chunk ? n : chunk;
@@ -646,32 +659,13 @@ static AOA_NOINLINE void dot_band4(const int16_t *h, const int16_t *r, uint32_t 
         int32_t s1 = 0;
         int32_t s2 = 0;
         int32_t s3 = 0;
-        /* r0, r1, r2 hold r[0], r[1], r[2] on entry to each step of four */
+        /* r0, r1, r2 hold r[0], r[1], r[2] on entry to each step of four; step i loads h[i] and
+         * r[i + 3] into the register that r[i - 1] left */
         while (h < he) {
-            int32_t v = h[0];
-            int32_t r3 = r[3];
-            s3 += v * r0;
-            s2 += v * r1;
-            s1 += v * r2;
-            s0 += v * r3;
-            v = h[1];
-            r0 = r[4];
-            s3 += v * r1;
-            s2 += v * r2;
-            s1 += v * r3;
-            s0 += v * r0;
-            v = h[2];
-            r1 = r[5];
-            s3 += v * r2;
-            s2 += v * r3;
-            s1 += v * r0;
-            s0 += v * r1;
-            v = h[3];
-            r2 = r[6];
-            s3 += v * r3;
-            s2 += v * r0;
-            s1 += v * r1;
-            s0 += v * r2;
+            AOA_DOT4_STEP(0, r0, r1, r2, r3);
+            AOA_DOT4_STEP(1, r1, r2, r3, r0);
+            AOA_DOT4_STEP(2, r2, r3, r0, r1);
+            AOA_DOT4_STEP(3, r3, r0, r1, r2);
             h += 4;
             r += 4;
         }
@@ -683,6 +677,7 @@ static AOA_NOINLINE void dot_band4(const int16_t *h, const int16_t *r, uint32_t 
     }
 #endif
 }
+#undef AOA_DOT4_STEP
 
 /* e[2 j] = sum_{m<n} g[o[m] + j]^2 for j < 4: the missing bins' g^2 at four neighbouring bearings
  * (its own function: a tight loop with its sums in registers) */

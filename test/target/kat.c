@@ -345,6 +345,33 @@ static void synth(arrest_sweep_t *sw, const arrest_pattern_t *pat, arrest_real_t
     }
 }
 
+/* A sweep of random clusters from bin k on: on_min + (0 .. on_span - 1) bins on, 1 .. off_span
+ * off, the model pattern seen from bearing beta at -50 dBm with integer noise; sweep n % 4 == 1
+ * spans the whole RSSI range (samples at -126 dBm and one at +19), n % 4 == 2 has up to three
+ * samples a bin. */
+static void random_clusters(arrest_sweep_t *sw, const arrest_pattern_t *pat, arrest_rng_t *rng,
+                            uint32_t n, arrest_real_t beta, uint32_t k, uint32_t on_min,
+                            uint32_t on_span, uint32_t off_span)
+{
+    (void)arrest_sweep_init(sw);
+    while (k < ARREST_SWEEP_BINS) {
+        uint32_t on = on_min + arrest_rng_next(rng) % on_span;
+        uint32_t off = 1u + arrest_rng_next(rng) % off_span;
+        for (; on > 0 && k < ARREST_SWEEP_BINS; on--, k++) {
+            arrest_real_t g = arrest_pattern_gain(pat, beta - arrest_sweep_bin_angle(k));
+            uint32_t reps = n % 4u == 2u ? 1u + arrest_rng_next(rng) % 3u : 1u;
+            for (; reps > 0; reps--) {
+                int32_t v = (int32_t)(g - ARREST_R(50.0)) + (int32_t)(arrest_rng_next(rng) % 5u) - 2;
+                if (n % 4u == 1u) {
+                    v = k == 40u ? 19 : -126 + (int32_t)(arrest_rng_next(rng) % 3u);
+                }
+                (void)arrest_sweep_add_bin(sw, (uint16_t)k, (int16_t)v);
+            }
+        }
+        k += off;
+    }
+}
+
 /* The sample path of the fast AoA (sweeps with gaps, many cluster lengths), which the Cortex-M3
  * runs through its own assembly loop: 16 sweeps of random clusters (1..13 bins on, 1..20 off),
  * some spanning the whole RSSI range (samples at -126 dBm and one at +19), some with up to three
@@ -405,43 +432,6 @@ static const char *const aoas_cmin[16] = {
     "aoas.cmin.15",
 };
 
-static void kat_aoa_samples(kat_sink_t *s, const arrest_pattern_t *pat)
-{
-    static arrest_sweep_t sw;
-    static arrest_aoa_work_t work;
-    arrest_rng_t rng;
-    uint32_t n;
-    for (n = 0; n < 16u; n++) {
-        arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
-        arrest_aoa_result_t res;
-        arrest_real_t beta = (arrest_real_t)(int32_t)(n * 47u % 360u) - ARREST_R(180.0);
-        uint32_t k = 0;
-        arrest_rng_seed(&rng, 100u + n);
-        (void)arrest_sweep_init(&sw);
-        while (k < ARREST_SWEEP_BINS) {
-            uint32_t on = 1u + arrest_rng_next(&rng) % 13u;
-            uint32_t off = 1u + arrest_rng_next(&rng) % 20u;
-            for (; on > 0 && k < ARREST_SWEEP_BINS; on--, k++) {
-                arrest_real_t g = arrest_pattern_gain(pat, beta - arrest_sweep_bin_angle(k));
-                uint32_t reps = n % 4u == 2u ? 1u + arrest_rng_next(&rng) % 3u : 1u;
-                for (; reps > 0; reps--) {
-                    int32_t v = (int32_t)(g - ARREST_R(50.0)) +
-                                (int32_t)(arrest_rng_next(&rng) % 5u) - 2;
-                    if (n % 4u == 1u) {
-                        v = k == 40u ? 19 : -126 + (int32_t)(arrest_rng_next(&rng) % 3u);
-                    }
-                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
-                }
-            }
-            k += off;
-        }
-        cfg.method = n % 4u == 3u ? ARREST_AOA_CLUSTER : ARREST_AOA_WEIGHTED;
-        (void)arrest_aoa_estimate_ws(&sw, pat, &cfg, &work, &res);
-        s->i(s, aoas_basic[n], (int32_t)(res.basic_deg * ARREST_R(10.0)));
-        s->i(s, aoas_cluster[n], (int32_t)(res.cluster_deg * ARREST_R(10.0)));
-        s->r(s, aoas_cmin[n], R(res.cost_min));
-    }
-}
 
 /* The band path of the fast AoA (the basic curve of a dense sweep with gaps: clusters longer
  * than the gaps), which the Cortex-M3 runs four bearings at a time through its own assembly
@@ -462,7 +452,8 @@ static const char *const aoab_cmin[16] = {
     "aoab.cmin.12", "aoab.cmin.13", "aoab.cmin.14", "aoab.cmin.15",
 };
 
-static void kat_aoa_band(kat_sink_t *s, const arrest_pattern_t *pat)
+/* The two layouts' sweeps (band: 1, the sample records: 0) and their known answers. */
+static void kat_aoa_random(kat_sink_t *s, const arrest_pattern_t *pat, int band)
 {
     static arrest_sweep_t sw;
     static arrest_aoa_work_t work;
@@ -471,37 +462,29 @@ static void kat_aoa_band(kat_sink_t *s, const arrest_pattern_t *pat)
     for (n = 0; n < 16u; n++) {
         arrest_aoa_config_t cfg = ARREST_AOA_CONFIG_INIT;
         arrest_aoa_result_t res;
-        arrest_real_t beta = (arrest_real_t)(int32_t)(n * 53u % 360u) - ARREST_R(180.0);
-        uint32_t k;
+        arrest_real_t beta =
+            (arrest_real_t)(int32_t)(n * (band ? 53u : 47u) % 360u) - ARREST_R(180.0);
         uint32_t h = 0;
         uint32_t b;
-        arrest_rng_seed(&rng, 300u + n);
-        k = arrest_rng_next(&rng) % 4u;
-        (void)arrest_sweep_init(&sw);
-        while (k < ARREST_SWEEP_BINS) {
-            uint32_t on = 4u + arrest_rng_next(&rng) % 17u;
-            uint32_t off = 1u + arrest_rng_next(&rng) % 4u;
-            for (; on > 0 && k < ARREST_SWEEP_BINS; on--, k++) {
-                arrest_real_t g = arrest_pattern_gain(pat, beta - arrest_sweep_bin_angle(k));
-                uint32_t reps = n % 4u == 2u ? 1u + arrest_rng_next(&rng) % 3u : 1u;
-                for (; reps > 0; reps--) {
-                    int32_t v = (int32_t)(g - ARREST_R(50.0)) +
-                                (int32_t)(arrest_rng_next(&rng) % 5u) - 2;
-                    if (n % 4u == 1u) {
-                        v = k == 40u ? 19 : -126 + (int32_t)(arrest_rng_next(&rng) % 3u);
-                    }
-                    (void)arrest_sweep_add_bin(&sw, (uint16_t)k, (int16_t)v);
-                }
-            }
-            k += off;
+        arrest_rng_seed(&rng, (band ? 300u : 100u) + n);
+        if (band) {
+            random_clusters(&sw, pat, &rng, n, beta, arrest_rng_next(&rng) % 4u, 4u, 17u, 4u);
+        } else {
+            random_clusters(&sw, pat, &rng, n, beta, 0, 1u, 13u, 20u);
         }
-        cfg.method = ARREST_AOA_WEIGHTED;
+        cfg.method = !band && n % 4u == 3u ? ARREST_AOA_CLUSTER : ARREST_AOA_WEIGHTED;
         (void)arrest_aoa_estimate_ws(&sw, pat, &cfg, &work, &res);
-        for (b = 0; b < ARREST_SWEEP_BINS; b++) {
-            h = h * 31u + work.curve[b];
+        if (band) {
+            for (b = 0; b < ARREST_SWEEP_BINS; b++) {
+                h = h * 31u + work.curve[b];
+            }
+            s->i(s, aoab_curve[n], (int32_t)(h & 0x7FFFFFFFu));
+            s->r(s, aoab_cmin[n], R(res.cost_min));
+        } else {
+            s->i(s, aoas_basic[n], (int32_t)(res.basic_deg * ARREST_R(10.0)));
+            s->i(s, aoas_cluster[n], (int32_t)(res.cluster_deg * ARREST_R(10.0)));
+            s->r(s, aoas_cmin[n], R(res.cost_min));
         }
-        s->i(s, aoab_curve[n], (int32_t)(h & 0x7FFFFFFFu));
-        s->r(s, aoab_cmin[n], R(res.cost_min));
     }
 }
 
@@ -889,8 +872,8 @@ void kat_run(kat_sink_t *s)
     kat_scan(s);
     kat_sweep_mean(s);
     kat_aoa_distance(s, &pat);
-    kat_aoa_samples(s, &pat);
-    kat_aoa_band(s, &pat);
+    kat_aoa_random(s, &pat, 0);
+    kat_aoa_random(s, &pat, 1);
     kat_lqg(s);
     kat_tracker(s, &pat);
     kat_ranging_move(s);
