@@ -148,11 +148,6 @@ static unsigned long period(const arrest_tracker_config_t *cfg, int on, int off,
     return worst;
 }
 
-/* A bin of this many samples or more is beyond the radio: the shortest 802.15.4 frame with its
- * turnaround takes 672 us at 250 kbit/s, about 15 frames in a bin's 10 ms dwell (2 s a revolution
- * of 200 bins). Such sweeps (the mean's float division a bin) count for the 250,000 budget only. */
-#define BEYOND_RADIO 64
-
 static const struct {
     const char *name;
     int on, off, reps, kind;
@@ -186,7 +181,8 @@ static const struct {
     { "worst case, 5 samples per bin", 0, 0, 5, 0 },
     { "worst case, 7 samples per bin", 0, 0, 7, 0 },
     { "worst case, 15 samples per bin", 0, 0, 15, 0 },
-    { "worst case, 65 a bin (beyond the radio)", 0, 0, 65, 0 },
+    { "worst case, 65 samples per bin", 0, 0, 65, 0 },
+    { "worst case, 255 samples per bin", 0, 0, 255, 0 },
     { "sparse: 4 on / 3 off, 3 samples per bin", 4, 3, 3, 0 },
     { "sparse: 19 on / 17 off, 3 samples per bin", 19, 17, 3, 0 },
     { "sparse: 8 on / 5 off, 3 samples per bin", 8, 5, 3, 0 },
@@ -222,7 +218,6 @@ int main(void)
     unsigned i;
     int mismatches = 0;
     unsigned long worst = 0;
-    unsigned long worst_all = 0;
     unsigned long worst_paper = 0;
     SYST_RVR = 0x00FFFFFFu;
     SYST_CVR = 0;
@@ -263,12 +258,8 @@ int main(void)
         }
         moved = res.n_moved;
         /* the AoA timings: on the sweep the default tracker estimated from (rewritten) */
-        worst_all = t_period > worst_all ? t_period : worst_all;
-        worst_all = t_blend > worst_all ? t_blend : worst_all;
-        if (reps < BEYOND_RADIO) {
-            worst = t_period > worst ? t_period : worst;
-            worst = t_blend > worst ? t_blend : worst;
-        }
+        worst = t_period > worst ? t_period : worst;
+        worst = t_blend > worst ? t_blend : worst;
         worst_paper = t_paper > worst_paper ? t_paper : worst_paper;
         tic();
         arrest_aoa_estimate_ws(&sw, &pat, &acfg, &trk.aoa_work, &fast);
@@ -288,11 +279,10 @@ int main(void)
                (double)t_ref / (double)t_fast, fast.aoa_deg == ref.aoa_deg ? "yes" : "NO");
     }
     printf("bench-target: instructions; target <= 250000 per period (about 2.6 ms at 96 MHz): %s "
-           "(largest: default %lu, paper %lu)\n", worst_all <= 250000ul ? "met" : "NOT met",
-           worst_all, worst_paper);
-    printf("bench-target: second-round target <= 200000 on sweeps the radio can deliver (fewer than "
-           "%d samples a bin): %s (largest %lu)\n", BEYOND_RADIO, worst <= 200000ul ? "met" : "NOT met",
-           worst);
+           "(largest: default %lu, paper %lu)\n", worst <= 250000ul ? "met" : "NOT met", worst,
+           worst_paper);
+    printf("bench-target: second-round target <= 200000: %s\n",
+           worst <= 200000ul ? "met" : "NOT met");
     return mismatches;
 }
 #endif

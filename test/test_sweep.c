@@ -289,16 +289,20 @@ static void test_mean_is_the_float_sum(void **state)
         assert_int_equal(arrest_sweep_mean(&s, &got), ARREST_OK);
         assert_true(got == plain_mean(&s));
     }
-    /* one valid bin: each quotient on its own (the integer quotient's range is 1 <= count < 64,
+    /* one valid bin: each quotient on its own (the integer quotient's range is every count and
      * 0 < |sum| < 2^24): every divisor below 64 with small sums, with sums of every magnitude
-     * up to 2^24, and random large divisors */
-    for (n = 0; n < 600000; n++) {
+     * up to 2^24, random large divisors with sums near the shortcut's limit and with sums of
+     * every magnitude */
+    for (n = 0; n < 804000; n++) {
         arrest_real_t got;
         uint32_t c = n < 400000 ? 1u + n % 63u : 1u + xs() % 65535u;
         int32_t v = n < 200000   ? (int32_t)(n / 63u) - 1588
-                    : n < 400000 ? (int32_t)(xs() >> (xs() % 32u)) % (1 << 24) *
-                                       ((xs() & 1u) ? 1 : -1)
-                                 : (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5;
+                    : n < 400000 || (n >= 600000 && n < 800000)
+                        ? (int32_t)(xs() >> (xs() % 32u)) % (1 << 24) * ((xs() & 1u) ? 1 : -1)
+                    : n < 600000 ? (int32_t)(xs() % (uint32_t)(2 * lim + 11)) - lim - 5
+                                 /* sums beside 2^24 and 2^25, where a sum stops being a float */
+                                 : ((1 << (24 + (int32_t)(n % 2u))) - 8 + (int32_t)(n % 17u)) *
+                                       ((n / 2u) % 2u ? 1 : -1);
         memset(&s, 0, sizeof(s));
         s.sum[n % ARREST_SWEEP_BINS] = v;
         s.count[n % ARREST_SWEEP_BINS] = (uint16_t)c;

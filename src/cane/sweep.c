@@ -178,20 +178,22 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
     /* here also 4 and 8 samples a bin: the means are multiples of 1/8, their sum 8 times an
      * integer of magnitude at most 2^24 when every 8 sum[i] / count[i] is at most 2 lim (for one
      * sample a bin a quarter of the range above; only sums beyond any RSSI a radio reports) */
-    static const uint8_t eighths[9] = { 0, 8, 4, 0, 2, 0, 0, 0, 1 }; /* 8 / count, 0: other */
     int32_t t = 0;
     for (i = 0; i < ARREST_SWEEP_BINS; i++) {
         int32_t v = sweep->sum[i];
-        uint16_t n = sweep->count[i];
+        uint32_t n = sweep->count[i];
+        int32_t e;
         int32_t w;
         if (n == 0) {
             continue;
         }
+        /* 8 / count for counts 1, 2, 4, 8 (nibble count - 1 of the constant), 0 for the others */
+        e = n <= 8u ? (int32_t)((0x10002048u >> (4u * n - 4u)) & 15u) : 0;
         /* (a caller's sweep may hold any sum: bounded before the product, which then fits) */
-        if (n > 8 || eighths[n] == 0 || v > 2 * lim || v < -2 * lim) {
+        if (e == 0 || v > 2 * lim || v < -2 * lim) {
             return 0;
         }
-        w = v * eighths[n];
+        w = v * e;
         if (w > 2 * lim || w < -2 * lim) {
             return 0;
         }
@@ -203,31 +205,35 @@ static int sum_small(const arrest_sweep_t *sweep, arrest_real_t *acc)
 }
 
 #if !ARREST_REAL_IS_DOUBLE && defined(__GNUC__) && UINT_MAX == 0xFFFFFFFFu
-/* (float)s / (float)n, for 0 < |s| < 2^24 (exact as a float) and 1 <= n < 64: the correctly
- * rounded quotient, as IEEE division gives it, by one 32-bit integer division (an instruction on
- * cores that have it; the soft-float division takes about 120). The numerator normalised to
- * bit 31 makes the quotient q 26 bits or more (n < 64): its top 24 are the significand, the rest
- * round it to nearest. No such quotient is a tie: one that ends at its 25th bit is t / 2^j with
- * t an integer below 2^24, a float itself. So the dropped bits at half or above (with a
- * remainder, then, above half) round up. */
+/* (float)s / (float)n, for 0 < |s| < 2^24 (exact as a float) and 1 <= n < 2^16: the correctly
+ * rounded quotient, as IEEE division gives it, by two 32-bit integer divisions (instructions on
+ * cores that have them; the soft-float division takes about 120). The numerator normalised to
+ * bit 31, A = |s| 2^la, makes q = A / n 16 bits or more; with l its leading zeros and r the
+ * remainder (r 2^l < 2^32), t = q 2^l + (r 2^l) / n is A 2^l / n rounded down to 32 bits, bit 31
+ * set. Its top 24 bits are the significand and the next one rounds it to nearest: no quotient is
+ * a tie, since one that ends at its 25th bit is an odd T over a power of two with T >= 2^24, and
+ * T would divide s < 2^24. So a set 25th bit (with a remainder, then, below it) rounds up. */
 static float quot_small(int32_t s, uint32_t n)
 {
     uint32_t a = s < 0 ? (uint32_t)-s : (uint32_t)s;
     uint32_t la = (uint32_t)__builtin_clz(a);
-    uint32_t q = (a << la) / n;
-    uint32_t drop = 8u - (uint32_t)__builtin_clz(q); /* q's bits less 24: 2..8 */
-    uint32_t m = (q >> drop) + ((q >> (drop - 1u)) & 1u);
+    uint32_t num = a << la;
+    uint32_t q = num / n;
+    uint32_t l = (uint32_t)__builtin_clz(q); /* 0 .. 16 */
+    uint32_t t = (q << l) + ((num - q * n) << l) / n;
+    uint32_t m = (t >> 8) + ((t >> 7) & 1u);
     uint32_t bits;
     float f;
-    /* s / n = m 2^(drop - la), m in [2^23, 2^24]: the exponent field drop - la + 23 + 127, less
-     * one for m's leading bit (a carry to 2^24 moves into the exponent) */
-    bits = ((drop + 149u - la) << 23) + m;
-    bits |= s < 0 ? 0x80000000u : 0u;
+    /* s / n = m 2^(8 - l - la), m in [2^23, 2^24]: the exponent field 31 - l - la + 127, less one
+     * for m's leading bit (a carry to 2^24 moves into the exponent) */
+    bits = ((157u - l - la) << 23) + m;
+    bits |= (uint32_t)s & 0x80000000u; /* s's sign */
     memcpy(&f, &bits, sizeof(f));
     return f;
 }
+/* (0 < |s| < 2^24: s + 2^24 - 1 in [0, 2^25 - 2], less the 2^24 - 1 of s = 0) */
 #define QUOT_SMALL_OK(s, n) \
-    ((uint32_t)(n) - 1u < 63u && (s) != 0 && (s) > -(1 << 24) && (s) < (1 << 24))
+    ((n) != 0u && (uint32_t)(s) + 0xFFFFFFu < 0x1FFFFFFu && (s) != 0)
 #else
 #define quot_small(s, n) ((arrest_real_t)(s) / (arrest_real_t)(n))
 #define QUOT_SMALL_OK(s, n) 0
