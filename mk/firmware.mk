@@ -129,6 +129,7 @@ test-target: $(TARGET_ELF)
 
 # An unoptimised build takes the portable loops; its known answers are the same.
 test-target-O0:
+	@mkdir -p $(O)
 	@$(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) O=$(O)/target-O0 \
 	    CROSS_OPT="-O0 -g" test-target > $(O)/target-O0.log 2>&1 || \
 	    { tail -20 $(O)/target-O0.log; echo "test-target-O0: FAILED"; exit 1; }
