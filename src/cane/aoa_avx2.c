@@ -504,7 +504,7 @@ static uint32_t group_items(const uint32_t *tab, const int32_t *q7, int32_t qmax
     uint32_t k;
     for (c = 0; c < n; c++) {
         uint32_t bin = start[c];
-        uint32_t o = bin <= N / 2 ? N / 2 - bin : N + N / 2 - bin;
+        uint32_t o = arrest_aoa_offset(bin);
         for (k = 0; k + 1 < len; k += 2) {
             uint32_t next = bin + 1 == N ? 0 : bin + 1;
             uint32_t va = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;

@@ -738,7 +738,7 @@ static AOA_NOINLINE uint32_t band_prep(const arrest_sweep_t *sweep,
         sum_r2 += (uint32_t)(r * r);
         rr[N - 1 - k] = (int16_t)r;
         if (sweep->count[k] == 0) {
-            f->u.om[nm++] = (bin_t)((k <= N / 2) ? N / 2 - k : N + N / 2 - k);
+            f->u.om[nm++] = (bin_t)arrest_aoa_offset(k);
         }
     }
     for (k = N; k < 2 * N + 8; k++) {
@@ -811,7 +811,7 @@ static uint32_t fast_records(fast_t *f, uint32_t *rec, uint16_t *cls_len, uint16
         for (k = 0; k < len; k++) {
             uint32_t rneg = (uint32_t)(f->qmax - f->q7[bin]);
             /* pattern index of (beta_b - phi_bin) = b + (N/2 - bin) mod N */
-            uint32_t off = (bin <= N / 2) ? N / 2 - bin : N + N / 2 - bin;
+            uint32_t off = arrest_aoa_offset(bin);
             *rec++ = (rneg << 16) | off;
             bin = (bin + 1 == N) ? 0 : bin + 1;
         }

@@ -21,6 +21,13 @@ typedef uint8_t bin_t;
 typedef uint16_t bin_t;
 #endif
 
+/* the pattern offset of bin k's record, (N/2 - k) mod N: bearing b meets it at g_q[b + offset] */
+static inline uint32_t arrest_aoa_offset(uint32_t k)
+{
+    return k <= ARREST_SWEEP_BINS / 2 ? ARREST_SWEEP_BINS / 2 - k
+                                      : ARREST_SWEEP_BINS + ARREST_SWEEP_BINS / 2 - k;
+}
+
 #if ARREST_AOA_X86
 /* The band path's cost curve of a sweep without gaps, every bearing at once, from the bins' means
  * q7 and their maximum (r' = q7 - qmax must fit int16): a[b] = 4 sum r'^2 + g2sum

@@ -175,7 +175,8 @@ static uint16_t segment(const arrest_sweep_t *sweep, const arrest_sweep_timing_t
 #else
 /* floor(a / 256) for any sign: one arithmetic shift where the compiler shifts a negative number
  * so (>> of a negative value is implementation-defined; every compiler here does), else by the
- * quotient */
+ * quotient. (Not floor256() above on purpose: test_predicted compares the two loops, and two ways
+ * of flooring let it catch a fault in either.) */
 static int32_t div256(int32_t a)
 {
     return (-1 >> 1) == -1 ? a >> 8 : (a >= 0 ? a / 256 : -((-a + 255) / 256));
