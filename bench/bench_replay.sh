@@ -24,22 +24,7 @@ fi
 rows=$(wc -l < "$TRACE")
 BASE=""
 if [ -n "$REV" ]; then
-    top=$(git rev-parse --show-toplevel 2>/dev/null || true)
-    if [ -n "$top" ] && git -C "$top" rev-parse --verify -q "$REV^{commit}" > /dev/null; then
-        dir=$OUT/base-$REV
-        if [ ! -x "$dir/build/bin/arrest-replay" ]; then
-            echo "bench-replay: building the baseline arrest-replay of $REV (log: $dir.log)"
-            rm -rf "$dir"
-            mkdir -p "$dir"
-            git -C "$top" archive "$REV" | tar -x -C "$dir"
-            if ! make -C "$dir" O=build MIDDLEWARE=0 build/bin/arrest-replay > "$dir.log" 2>&1; then
-                echo "bench-replay: the baseline did not build (see $dir.log); no ratio"
-            fi
-        fi
-        [ -x "$dir/build/bin/arrest-replay" ] && BASE=$dir/build/bin/arrest-replay
-    else
-        echo "bench-replay: no git revision $REV here; no baseline"
-    fi
+    BASE=$(BENCH_PREFIX=bench-replay sh "$(dirname "$0")/base_tool.sh" "$OUT" "$REV" arrest-replay)
 fi
 ms() { s=$(date +%s%N); "$@" > /dev/null; e=$(date +%s%N); echo $(( (e - s) / 1000000 )); }
 : > "$OUT/replay-times.txt"

@@ -12,6 +12,10 @@
 #                       inside a private network namespace, against the replay without publishing
 #                       (bench/bench_publish.sh; BENCH_PUB_SWEEPS, BENCH_PUB_BEACON_HZ,
 #                       BENCH_PUB_DEPTHS, BENCH_PUB_LCM, BENCH_PUB_DOMAIN, BENCH_PUB_ROBOT)
+#   make bench-emulate  arrest-emulate's periods per second of CPU on four workloads, against the
+#                       previous version (BENCH_EMU_BASE_REV) timed alternately; -j 2 against -j 1
+#   make bench-reproduce  the wall time of make reproduce's whole study (report and figures into
+#                       the bench folder, compared with the committed ones)
 #   make bench-footprint  Cortex-M3 flash of the estimator (CANE+CAST) and of the whole library,
 #                       RAM per tracker, worst-case stack of arrest_tracker_step, heap
 #                       (bench/footprint.sh; FP_STRICT=1 fails when a target is missed)
@@ -49,7 +53,7 @@ $(BENCH_O)/linestamp: bench/linestamp.c
 	$(CC) -std=c99 -D_POSIX_C_SOURCE=200809L -O2 -Wall -Wextra $< -o $@
 
 .PHONY: bench bench-host bench-target bench-target-profile bench-replay bench-machine
-.PHONY: bench-publish bench-footprint
+.PHONY: bench-publish bench-footprint bench-emulate bench-reproduce
 bench-machine:
 	@sh bench/machine.sh
 
@@ -75,6 +79,17 @@ bench-replay: bench-machine tools
 	@sh bench/machine.sh run sh bench/bench_replay.sh $(BIN) $(BENCH_O) $(BENCH_SWEEPS) $(BENCH_RUNS) \
 	    "$(BENCH_BASE_REV)"
 
+# the previous emulator timed alternately by bench-emulate ("" = none)
+BENCH_EMU_BASE_REV ?= c0ce02b
+bench-emulate: bench-machine $(EMU_BIN)
+	@sh bench/machine.sh run $(PYTHON) bench/bench_emulate.py $(EMU_BIN) $(BENCH_RUNS) \
+	    "$$(if [ -n '$(BENCH_EMU_BASE_REV)' ]; then BENCH_PREFIX=bench-emulate sh bench/base_tool.sh \
+	    $(BENCH_O) '$(BENCH_EMU_BASE_REV)' arrest-emulate; fi)"
+
+bench-reproduce: bench-machine $(EMU_BIN)
+	@sh bench/machine.sh run sh bench/bench_reproduce.sh $(EMU_BIN) $(BENCH_O)/reproduce $(JOBS) \
+	    $(PYTHON)
+
 # Every DDS/LCM process runs inside one private network namespace (the script re-executes
 # itself through test/cli/netns.sh): never on the machine's network.
 bench-publish: bench-machine tools $(BENCH_O)/linestamp
@@ -94,4 +109,5 @@ bench-footprint: bench-machine $(GAINS_TABLES) $(LIB) $(CROSS_LIB)
 	    FP_RAM_TARGET=$(FP_RAM_TARGET) FP_STACK_TARGET=$(FP_STACK_TARGET) FP_STRICT=$(FP_STRICT) \
 	    sh bench/footprint.sh $(BENCH_O)/footprint
 
-bench: bench-machine bench-host bench-target bench-replay bench-publish bench-footprint
+bench: bench-machine bench-host bench-target bench-replay bench-emulate bench-reproduce bench-publish \
+    bench-footprint

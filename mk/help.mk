@@ -61,6 +61,7 @@ help:
 	'  bench-host, bench-replay, bench-publish   host estimator, replay end to end, publishing' \
 	'  bench-target, bench-footprint             Cortex-M3 instructions per period; flash, RAM, stack' \
 	'  bench-target-profile                      the same by function, one case (BENCH_PROFILE_CASE)' \
+	'  bench-emulate, bench-reproduce            emulated periods/s per core; make reproduce timed' \
 	'  bench-pattern        arrest-pattern on 100 revolutions (BENCH_PATTERN_REVS)' \
 	'  bench-machine        the machine line alone' \
 	'Ports (need RIOTBASE / MBED_OS_PATH, see ports/README.md)' \
