@@ -16,6 +16,7 @@
 #   FP_CROSS_OBJDIR  the objects of `make cross`: their disassembly must equal this script's
 #                 (the added -fstack-usage -fcallgraph-info=su must not change the code; optional)
 #   FP_TEXT_TARGET, FP_RAM_TARGET, FP_STACK_TARGET   bytes (16384, 2048, 1024)
+#   FP_STACK_TARGET2  the second round's stack target, bytes (900): printed beside the first
 #
 # What is measured:
 #   (a) text (+ data) of the estimator's objects at -Os, summed over the objects (the Berkeley
@@ -59,6 +60,7 @@ FP_HOST_LIB=${FP_HOST_LIB:-}
 FP_TEXT_TARGET=${FP_TEXT_TARGET:-16384}
 FP_RAM_TARGET=${FP_RAM_TARGET:-2048}
 FP_STACK_TARGET=${FP_STACK_TARGET:-1024}
+FP_STACK_TARGET2=${FP_STACK_TARGET2:-900}
 FP_STRICT=${FP_STRICT:-0}
 ROOT=arrest_tracker_step
 HEAP_SYMS="malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _sbrk _sbrk_r \
@@ -401,6 +403,7 @@ EOT
     echo "    $1:"
     echo "        library frames only (calls into libm/libgcc/libc = 0): $t0 bytes --" \
          "target <= $FP_STACK_TARGET: $(verdict "$t0" "$FP_STACK_TARGET")"
+    echo "            second-round target <= $FP_STACK_TARGET2: $(verdict "$t0" "$FP_STACK_TARGET2")"
     echo "            chain: $c0" | wrap
     if [ $app_ok = 1 ]; then
         IFS='|' read -r t1 rec1 dyn1 ind1 mis1 abs1 <<EOT
@@ -409,6 +412,7 @@ EOT
         c1=$(chain_of "$O/chain-1.txt")
         echo "        with libm/libgcc/libc frames (objdump): $t1 bytes -- target <=" \
              "$FP_STACK_TARGET: $(verdict "$t1" "$FP_STACK_TARGET")"
+        echo "            second-round target <= $FP_STACK_TARGET2: $(verdict "$t1" "$FP_STACK_TARGET2")"
         echo "            chain: $c1" | wrap
         if [ -n "$abs1" ]; then
             echo "            (named by the .ci graph, not called by the linked code, counted 0:$abs1)" |
