@@ -17,7 +17,6 @@ Exit status: 0 done (whatever the verdict); 1 a run failed, the output changed b
 `-j 2` differs from `-j 1`; 2 bad usage.
 """
 import json
-import os
 import resource
 import statistics
 import subprocess

@@ -23,7 +23,7 @@ rc = subprocess.call(["sh", "scripts/reproduce.sh"], stderr=open(sys.argv[1], "w
 r = resource.getrusage(resource.RUSAGE_CHILDREN)
 open(sys.argv[2], "w").write("%.1f\n" % (r.ru_utime + r.ru_stime))
 sys.exit(rc)' "$D/reproduce.log" "$D/cpu.txt"; then
-    echo "bench-reproduce: FAILED: scripts/reproduce.sh (log: $OUT/reproduce.log)"
+    echo "bench-reproduce: FAILED: scripts/reproduce.sh (log: $D/reproduce.log)"
     exit 1
 fi
 t1=$(date +%s%N)
