@@ -44,7 +44,10 @@ def run(cmd):
     """(stdout, CPU seconds, wall seconds) of one run of cmd"""
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, check=False)
+    except OSError as e:
+        fail("%s: %s" % (cmd[0], e.strerror))
     t1 = time.monotonic()
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0:
