@@ -10,6 +10,12 @@
 
 #define TRACE_PI 3.14159265358979323846
 
+/* the column orders the writers emit (traces/FORMAT.md), each read by straight-line code
+ * (std_fields): not one of them; the ten columns (arrest-synth, arrest-emulate's traces); the four
+ * required ones (arrest-record); the four and one more that is not a known column (arrest-record
+ * --lqi) */
+enum { TRACE_STD_NONE = 0, TRACE_STD_TEN, TRACE_STD_FOUR, TRACE_STD_FOUR_MORE };
+
 /* kind of a row's field: the known column k is kind k + 1; 0 any other field */
 enum { K_OTHER = 0, K_T, K_SWEEP, K_ANGLE, K_RSSI, K_VF, K_TURN, K_OBSTACLE, K_TD, K_TA, K_TV, K_MANY };
 
@@ -71,9 +77,14 @@ static int map_header(trace_reader_t *t, FILE *warn, const char *prog)
         }
     }
     t->has_truth = t->c.td >= 0 || t->c.ta >= 0 || t->c.tv >= 0;
-    t->std = r->nfield == 10;
+    t->std = r->nfield == 10 ? TRACE_STD_TEN : r->nfield == 4 ? TRACE_STD_FOUR
+             : r->nfield == 5 ? TRACE_STD_FOUR_MORE : TRACE_STD_NONE;
     for (k = 0; k < 10; k++) {
-        t->std = t->std && *slot(&t->c, k) == k; /* the standard order, traces/FORMAT.md */
+        /* the standard order (traces/FORMAT.md), or its first four columns and nothing known else */
+        int want = t->std == TRACE_STD_TEN || k < 4 ? k : -1;
+        if (*slot(&t->c, k) != want) {
+            t->std = TRACE_STD_NONE;
+        }
     }
     memset(t->kind, K_OTHER, sizeof(t->kind));
     t->kind[CSV_MAX_FIELDS] = K_MANY;
@@ -130,9 +141,11 @@ static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
  * digit loops: the lengths repeat from row to row, so their branches predict well and the next
  * field's address is known early; word-at-a-time digit scanning measured slower, its field ends
  * being a chain of dependent computations.)
- * The standard column order (traces/FORMAT.md) has straight-line code of its own, which reads
- * from the block without finding the line's end first (std_line: where the last field ends; the
- * block's NUL sentinel bounds every scanner). angle_deg and true_aoa_deg, which take a few texts
+ * The column orders the writers emit (traces/FORMAT.md: the ten columns, and arrest-record's
+ * four required ones, with or without its lqi column) have straight-line code of their own, which
+ * reads from the block without finding the line's end first (std_line: where the last field
+ * ends; the block's NUL sentinel bounds every scanner). t_s is compared with the row before's
+ * text up to its fraction's digits, which alone are then read (ts_fast). angle_deg and true_aoa_deg, which take a few texts
  * again and again but seldom the row before's, go through direct-mapped tables of whole texts
  * (with the angle's bin and the true angle's sin and cos); v_f_mps..true_d_m is compared as one
  * span. A value is kept only once it has passed its column's checks, so a repeated text needs
@@ -189,6 +202,97 @@ static TRACE_INLINE const char *scan_number(const char *s, const char *end, doub
     *out = neg ? -v : v;
     return q;
 }
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && defined(__GNUC__)
+#define TRACE_TS_MEMO 1
+/* the eight bytes at p, the first in the lowest byte */
+static TRACE_INLINE uint64_t load8(const char *p)
+{
+    uint64_t w;
+    memcpy(&w, p, sizeof(w));
+    return w;
+}
+
+/* 0x80 in each byte of w that is not an ASCII digit, 0 in the others: a byte below '0' keeps
+ * (b | 0x80) - 0x30 under 0x80, one above '9' takes (b & 0x7F) + 0x46 to 0x80 or more, and a
+ * byte of 0x80 or more is no digit; no byte borrows from or carries into its neighbour */
+static TRACE_INLINE uint64_t nondigits(uint64_t w)
+{
+    const uint64_t hi = 0x8080808080808080ull;
+    uint64_t below = ~((w | hi) - 0x3030303030303030ull);
+    uint64_t above = (w & ~hi) + 0x4646464646464646ull;
+    return (below | above | w) & hi;
+}
+
+/* the value of the n (1 to 7) ASCII digits in w's lowest bytes, the first the most significant:
+ * moved to the top bytes (the bytes above them, shifted out, may have borrowed; the freed low
+ * bytes are leading zeros), then pairs, quads and the eight combined (the lanes hold at most 99,
+ * 9,999 and 99,999,999: no carry between lanes) */
+static TRACE_INLINE uint64_t digits_value(uint64_t w, unsigned n)
+{
+    uint64_t v = (w - 0x3030303030303030ull) << (8u * (8u - n));
+    v = (v * 10u + (v >> 8)) & 0x00FF00FF00FF00FFull;
+    v = (v * 100u + (v >> 16)) & 0x0000FFFF0000FFFFull;
+    return (v * 10000u + (v >> 32)) & 0xFFFFFFFFull;
+}
+
+/* t_s: consecutive rows' times mostly differ in their fraction's digits only. When the text at q
+ * begins with the kept sign, integer digits and point and goes on with as many fraction digits
+ * as the kept one (then a byte that is no digit), its value is the kept integer part and those
+ * digits, as scan_number computes it: m = p + the fraction's digits, m / 10^frac. Otherwise
+ * scan_number, and the text is kept when it has that form (at most 15 digits, 1 to 7 after the
+ * point, the part before them at most 16 bytes). Reads 24 bytes from q (the read block has
+ * CSV_READ_SLACK bytes after it). */
+static TRACE_INLINE const char *ts_fast(trace_reader_t *t, const char *q, const char *e,
+                                        double *out)
+{
+    trace_ts_memo_t *m = &t->ts;
+    const char *end;
+    const char *d;
+    uint64_t a, b, w;
+    uint32_t n, i;
+    uint64_t ip = 0;
+    double v;
+    memcpy(&a, q, sizeof(a));
+    memcpy(&b, q + 8, sizeof(b));
+    if (m->len != 0 && (((a ^ m->w[0]) & m->mask[0]) | ((b ^ m->w[1]) & m->mask[1])) == 0) {
+        uint64_t x;
+        w = load8(q + m->len);
+        x = nondigits(w);
+        if (x != 0 && (uint32_t)__builtin_ctzll(x) >> 3 == m->frac) {
+            v = (double)(m->p + digits_value(w, m->frac)) / pow10d[m->frac];
+            *out = m->neg ? -v : v;
+            return q + m->len + m->frac;
+        }
+    }
+    end = scan_number(q, e, out);
+    m->len = 0;
+    if (end == NULL) {
+        return NULL;
+    }
+    /* keep it when it is [+-]digits.digits of that form */
+    d = q + (*q == '-' || *q == '+');
+    for (i = 0; d + i < end && (unsigned)(d[i] - '0') < 10u; i++) {
+        ip = ip * 10u + (uint64_t)(d[i] - '0');
+    }
+    n = (uint32_t)(end - (d + i + 1)); /* digits after the point */
+    if (i == 0 || d + i >= end || d[i] != '.' || n < 1 || n > 7 || i + n > 15 ||
+        (size_t)(d + i + 1 - q) > 16) {
+        return end;
+    }
+    m->len = (uint32_t)(d + i + 1 - q);
+    m->frac = n;
+    m->neg = *q == '-';
+    m->p = ip * (uint64_t)pow10d[n];
+    m->mask[0] = m->len >= 8 ? ~0ull : (1ull << (8 * m->len)) - 1u;
+    m->mask[1] = m->len <= 8 ? 0u : m->len == 16 ? ~0ull : (1ull << (8 * (m->len - 8))) - 1u;
+    m->w[0] = a & m->mask[0];
+    m->w[1] = b & m->mask[1];
+    return end;
+}
+#else
+#define TRACE_TS_MEMO 0
+#endif
 
 /* an unsigned integer of at most `most` digits (<= 10); NULL if none */
 static TRACE_INLINE const char *scan_uint(const char *q, int most, uint64_t *out)
@@ -354,6 +458,19 @@ static TRACE_INLINE const char *sweep_fast(trace_reader_t *t, const char *q, con
 static TRACE_INLINE const char *next_field(const char *q)
 {
     return q != NULL && *q == ',' ? q + 1 : NULL;
+}
+
+/* a field of no known column (its text is not read): its end, the comma or the end of the line
+ * (e, or the first '\r' or '\n' where the line's end is not known yet); NULL at a NUL byte */
+static TRACE_INLINE const char *other_field(const char *q, const char *e)
+{
+    while (q < e && *q != ',' && *q != '\n' && *q != '\r') {
+        if (*q == '\0') {
+            return NULL;
+        }
+        q++;
+    }
+    return q;
 }
 
 /* The field at q as a key of the text tables: its length up to the comma that ends it (1..7)
@@ -541,10 +658,21 @@ static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, cons
 static TRACE_INLINE const char *std_fields(trace_reader_t *t, const char *q, const char *e,
                                            trace_row_t *row, double *obstacle)
 {
+#if TRACE_TS_MEMO
+    q = next_field(ts_fast(t, q, e, &row->t_s));
+#else
     q = next_field(scan_number(q, e, &row->t_s));
+#endif
     q = q ? next_field(sweep_fast(t, q, e, row)) : NULL;
     q = q ? next_field(angle_fast(t, q, e, row)) : NULL;
-    q = q ? next_field(rssi_fast(q, row)) : NULL;
+    q = q ? rssi_fast(q, row) : NULL;
+    if (t->std == TRACE_STD_FOUR || q == NULL) {
+        return q;
+    }
+    q = next_field(q);
+    if (t->std == TRACE_STD_FOUR_MORE) {
+        return q ? other_field(q, e) : NULL;
+    }
     q = q ? next_field(span_fast(t, q, e, row, obstacle)) : NULL;
     q = q ? next_field(aoa_fast(t, q, e, row)) : NULL;
     return q ? opt_field_fast(t, K_TV, q, e, &row->true_vl, &row->has_vl) : NULL;
@@ -559,15 +687,14 @@ static const char *any_fields(trace_reader_t *t, const char *q, const char *e, t
     for (i = 0;; i++) {
         switch (t->kind[i]) {
         case K_OTHER:
-            while (q < e && *q != ',') {
-                if (*q == '\0') {
-                    return NULL;
-                }
-                q++;
-            }
+            q = other_field(q, e);
             break;
         case K_T:
+#if TRACE_TS_MEMO
+            q = ts_fast(t, q, e, &row->t_s);
+#else
             q = scan_number(q, e, &row->t_s);
+#endif
             break;
         case K_ANGLE:
             q = angle_fast(t, q, e, row);

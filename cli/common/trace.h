@@ -74,6 +74,16 @@ typedef struct {
     int has_vf, has_turn, has_obstacle, has_d;
 } trace_span_memo_t;
 
+/** t_s as last parsed, for the next row's (trace.c): its text up to the fraction's digits. */
+typedef struct {
+    uint64_t w[2];    /* the sign, the integer digits and the point, zero-padded */
+    uint64_t mask[2];
+    uint64_t p;       /* the integer digits' value times 10^frac */
+    uint32_t len;     /* of that text, 2..16; 0: nothing kept */
+    uint32_t frac;    /* digits after the point, 1..7 */
+    int neg;
+} trace_ts_memo_t;
+
 /** sin and cos of a true_aoa_deg value (trace.c). */
 typedef struct {
     uint64_t key;     /* the bits of the value XOR TRACE_SINCOS_EMPTY: 0 (a NaN's bits) is empty */
@@ -94,13 +104,14 @@ typedef struct {
     trace_field_memo_t memo[11];        /* by kind of field (trace.c) */
     unsigned char kind[CSV_MAX_FIELDS + 1]; /* what field i of a row is (trace.c), from the header */
     trace_span_memo_t span;
+    trace_ts_memo_t ts;
     trace_text_memo_t angles[1u << TRACE_ANGLE_BITS]; /* direct-mapped by a hash of the text */
     trace_text_memo_t aoas[1u << TRACE_AOA_BITS];
     trace_sincos_t sincos[TRACE_SINCOS_SLOTS];
     double prev_t;
     long prev_sweep;
     int has_truth;          /* any of true_d_m, true_aoa_deg, true_v_l_mps */
-    int std;                /* the header is the ten columns in the order of traces/FORMAT.md */
+    int std;                /* a column order with straight-line code (trace.c: TRACE_STD_...) */
     int general_only;       /* tests: 1 reads every line by the general path (set after open) */
     unsigned long rows;     /* data rows read */
     trace_row_t pending;    /* first row of the next sweep, read ahead */

@@ -92,8 +92,9 @@ static const char *const edge[] = { "-0.0", "0", "-1e-9", "179.99", "-180", "180
                                     "0.000000000000000000000001", "10", "1.0000000000000002" };
 
 typedef struct {
-    int col[10];        /* field index of each known column (trace_cols_t order) */
+    int col[10];        /* field index of each known column (trace_cols_t order), -1 if none */
     int nf;             /* fields per row */
+    int rec;            /* the recorder's columns only: the four required ones (and lqi) */
     const char *eol;
 } layout_t;
 
@@ -105,11 +106,15 @@ static void make_layout(layout_t *L)
 {
     int order[11];
     int i;
-    L->nf = one_in(8) ? 11 : 10; /* an unknown column now and then */
-    for (i = 0; i < L->nf; i++) {
-        order[i] = i; /* order[field] = known column, 10 = unknown */
+    L->rec = one_in(3); /* arrest-record's t_s,sweep,angle_deg,rssi_dbm[,lqi] */
+    L->nf = L->rec ? (one_in(2) ? 5 : 4) : one_in(8) ? 11 : 10; /* an unknown column now and then */
+    for (i = 0; i < 10; i++) {
+        L->col[i] = -1;
     }
-    if (!one_in(3)) {
+    for (i = 0; i < L->nf; i++) {
+        order[i] = L->rec && i == 4 ? 10 : i; /* order[field] = known column, 10 = unknown */
+    }
+    if (L->rec ? one_in(4) : !one_in(3)) {
         for (i = L->nf - 1; i > 0; i--) {
             int j = (int)(next() % (unsigned)(i + 1));
             int tmp = order[i];
@@ -131,6 +136,7 @@ typedef struct {
     long sweep;
     int k, per, fmt;
     int edgy; /* values at the limits now and then (small files: one ends the file) */
+    int ms;   /* t_s to the millisecond throughout, as arrest-record writes it */
 } gen_t;
 
 static const char *const fmts[4][2] = { { "%.3f", "%.2f" }, { "%.4f", "%.3f" }, { "%g", "%g" },
@@ -163,7 +169,11 @@ static void row_fields(gen_t *g, char f[10][FIELD_MAX], long last_bad)
     if (g->aoa >= 180.0 || g->aoa < -180.0) {
         g->aoa = 0.0;
     }
-    num(f[0], 64, g->t, 1);
+    if (g->ms) {
+        snprintf(f[0], 64, "%.3f", g->t);
+    } else {
+        num(f[0], 64, g->t, 1);
+    }
     snprintf(f[1], 64, one_in(50) ? "%03ld" : "%ld", g->sweep);
     if (one_in(10)) {
         num(f[2], 64, -180.0 + 360.0 * uniform(), 0);
@@ -205,6 +215,19 @@ static void put_field(FILE *fp, const char *s)
     }
 }
 
+/* the lqi column of the recorder's layout: a link quality 0-255, now and then something else
+ * (the reader does not read a column it does not know, but must find its end) */
+static const char *lqi_text(void)
+{
+    static char b[16];
+    static const char *const odd[] = { "", "x", "1.5", "-3", " 7", "@", "\r" };
+    if (one_in(100)) {
+        return odd[next() % (sizeof(odd) / sizeof(odd[0]))];
+    }
+    snprintf(b, sizeof(b), "%u", (unsigned)(next() % 256u));
+    return b;
+}
+
 /* a random trace into PATH, its last row bad when END_BAD (the number of the bad file) */
 static long make_trace(const char *path, long rows, long end_bad)
 {
@@ -224,6 +247,11 @@ static long make_trace(const char *path, long rows, long end_bad)
     g.edgy = rows < 1000;
     g.fmt = (int)(next() % 4u);
     g.d = 3.0;
+    /* t_s from an arbitrary origin: across 0 from below now and then, or with more digits (up
+     * to ten before the point: a clock's seconds since 1970) */
+    g.t = one_in(4) ? -0.05 - uniform() : one_in(3) ? 1000.0 * uniform()
+        : one_in(2) ? 2e9 * uniform() : 0.0;
+    g.ms = L.rec ? !one_in(4) : one_in(4);
     if (one_in(10)) {
         fputs("\xEF\xBB\xBF", fp);
     }
@@ -231,11 +259,13 @@ static long make_trace(const char *path, long rows, long end_bad)
     for (j = 0; j < L.nf; j++) {
         for (c = 0; c < 10 && L.col[c] != j; c++) {
         }
-        fprintf(fp, "%s%s", j ? "," : "", c < 10 ? names[c] : "extra");
+        fprintf(fp, "%s%s", j ? "," : "", c < 10 ? names[c] : L.rec ? "lqi" : "extra");
     }
     fputs(L.eol, fp);
     for (i = 0; i < rows; i++) {
-        row_fields(&g, f, i == rows - 1 ? end_bad : 0);
+        /* (the recorder's layout: junk in one of its four columns) */
+        row_fields(&g, f, i == rows - 1 && end_bad ? (L.rec ? end_bad / 10 * 10 + end_bad % 4 : end_bad)
+                                                     : 0);
         if (one_in(200)) {
             fprintf(fp, one_in(2) ? "# a comment%s" : "%s", L.eol);
         }
@@ -245,7 +275,7 @@ static long make_trace(const char *path, long rows, long end_bad)
             if (j) {
                 fputc(',', fp);
             }
-            put_field(fp, c < 10 ? f[c] : "x");
+            put_field(fp, c < 10 ? f[c] : L.rec ? lqi_text() : "x");
         }
         fputs(L.eol, fp);
     }
@@ -456,6 +486,84 @@ static void check_sweeps(const char *path)
     trace_close(&tb);
 }
 
+/* the recorder's layouts (t_s,sweep,angle_deg,rssi_dbm and the same with lqi) with every junk
+ * text in each column, after two good rows whose t_s the third's shares all but its last digit */
+static void check_recorder_cases(const char *path, const char *const good[10])
+{
+    static char f[10][FIELD_MAX];
+    int nf, k, r, c;
+    size_t j;
+    FILE *fp;
+    for (nf = 4; nf <= 5; nf++) {
+        for (k = 0; k < nf; k++) {
+            for (j = 0; j < NJUNK; j++) {
+                fp = fopen(path, "wb");
+                if (fp == NULL) {
+                    perror(path);
+                    exit(2);
+                }
+                fputs(nf == 4 ? "t_s,sweep,angle_deg,rssi_dbm\n"
+                              : "t_s,sweep,angle_deg,rssi_dbm,lqi\n", fp);
+                for (r = 0; r < 3; r++) {
+                    for (c = 0; c < 10; c++) {
+                        snprintf(f[c], FIELD_MAX, "%s", good[c]);
+                    }
+                    snprintf(f[0], FIELD_MAX, "12.34%d", r);
+                    snprintf(f[4], FIELD_MAX, "%d", 100 + r); /* the lqi */
+                    if (r == 2) {
+                        bad_field(f, (long)(j * 10 + (size_t)k)); /* f[4] is the lqi */
+                    }
+                    for (c = 0; c < nf; c++) {
+                        if (c) {
+                            fputc(',', fp);
+                        }
+                        put_field(fp, f[c]);
+                    }
+                    fputc('\n', fp);
+                }
+                fclose(fp);
+                check_file(path);
+                check_sweeps(path);
+            }
+        }
+    }
+}
+
+/* t_s that goes back by one in the last digit before the point, the rest of the text the same
+ * as the row before's: an error for every length of the integer part (1 to 12 digits); and t_s
+ * whose point became a digit */
+static void check_ts_back(const char *path)
+{
+    int nd;
+    for (nd = 1; nd <= 12; nd++) {
+        long long sec = 1;
+        int i;
+        FILE *fp = fopen(path, "wb");
+        if (fp == NULL) {
+            perror(path);
+            exit(2);
+        }
+        for (i = 1; i < nd; i++) {
+            sec *= 10;
+        }
+        sec += 1; /* 2, 11, 101, ...: sec - 1 has as many digits */
+        fprintf(fp, "t_s,sweep,angle_deg,rssi_dbm\n%lld.500,1,0.0,-50\n%lld.600,1,1.8,-50\n"
+                    "%lld.700,1,3.6,-50\n", sec, sec, sec - 1);
+        fclose(fp);
+        check_file(path);
+        /* the point replaced by a digit, as many digits after it: a larger number, no error */
+        fp = fopen(path, "wb");
+        if (fp == NULL) {
+            perror(path);
+            exit(2);
+        }
+        fprintf(fp, "t_s,sweep,angle_deg,rssi_dbm\n%lld.340,1,0.0,-50\n%lld.341,1,1.8,-50\n"
+                    "%lld5412,1,3.6,-50\n", sec, sec, sec);
+        fclose(fp);
+        check_file(path);
+    }
+}
+
 /* every column of the standard order and of the reversed one, with every junk text, after two
  * good rows that leave their texts in the tables: then a span longer than the 32 bytes compared
  * at once, whose 33rd byte changes */
@@ -518,6 +626,8 @@ static void check_cases(const char *path)
         fclose(fp);
         check_file(path);
     }
+    check_recorder_cases(path, good);
+    check_ts_back(path);
 }
 
 int main(void)

@@ -206,6 +206,8 @@ def main():
     write(d, "office-sparse", trace_slice("traces/office-sparse.csv", 5, every=4))
     write(d, "home-track", trace_slice("traces/home-track.csv", 3, every=12))
     write(d, "minimal", "t_s,sweep,angle_deg,rssi_dbm\n0,0,-180,-50\n0.1,0,0,-40\n1,1,90,-45\n")
+    write(d, "recorder-lqi", "t_s,sweep,angle_deg,rssi_dbm,lqi\n1734567890.995,0,-180.0,-50,180\n"
+                             "1734567890.999,0,-178.2,-51,179\n1734567891.004,1,-176.4,-49,181\n")
     write(d, "crlf-bom", "\ufeff# c\r\nsweep,t_s,rssi_dbm,angle_deg,obstacle\r\n"
                          "3,0.5,-61,-179.9,1\r\n3,0.6,-62,179.9,1\r\n")
     d = out_dir("calib")
