@@ -279,21 +279,33 @@ arrest_err_t arrest_motion_drop_codes(arrest_sweep_t *sweep, int16_t floor_dbm, 
     if (sweep == NULL) {
         return ARREST_ERR_NULL;
     }
+#if ARREST_PREDICTED_BRANCHES
+    {
+        /* every bin by selects (mathx.h), without a branch: a dropped bin's count and sum masked
+         * to 0, the samples it held summed */
+        uint32_t gone = 0;
+        uint32_t nd32 = 0;
+        uint32_t ns32 = 0;
+        for (k = 0; k < NB; k++) {
+            int32_t c = (int32_t)sweep->count[k];
+            int32_t s = sweep->sum[k];
+            int32_t in = c != 0;
+            int32_t drop = in & (s <= (int32_t)floor_dbm * c);
+            int32_t keep = drop - 1; /* all ones for a bin kept */
+            ns32 += (uint32_t)(in & !drop & (s >= (int32_t)sat_dbm * c));
+            nd32 += (uint32_t)drop;
+            gone += (uint32_t)(c & -drop);
+            sweep->sum[k] = s & keep;
+            sweep->count[k] = (uint16_t)(c & keep);
+        }
+        sweep->n_samples -= gone;
+        sweep->n_valid = (uint16_t)(sweep->n_valid - nd32);
+        nd = (uint16_t)nd32;
+        ns = (uint16_t)ns32;
+    }
+#else
     for (k = 0; k < NB; k++) {
         int32_t c = (int32_t)sweep->count[k];
-#if ARREST_PREDICTED_BRANCHES
-        /* by selects (mathx.h); a drop is rare, its branch predictable */
-        int32_t in = c != 0;
-        int32_t drop = in & (sweep->sum[k] <= (int32_t)floor_dbm * c);
-        ns = (uint16_t)(ns + (in & !drop & (sweep->sum[k] >= (int32_t)sat_dbm * c)));
-        if (drop) {
-            sweep->n_samples -= (uint32_t)c;
-            sweep->sum[k] = 0;
-            sweep->count[k] = 0;
-            sweep->n_valid--;
-            nd++;
-        }
-#else
         if (c == 0) {
             continue;
         }
@@ -306,8 +318,8 @@ arrest_err_t arrest_motion_drop_codes(arrest_sweep_t *sweep, int16_t floor_dbm, 
         } else if (sweep->sum[k] >= (int32_t)sat_dbm * c) {
             ns++;
         }
-#endif
     }
+#endif
     if (dropped != NULL) {
         *dropped = nd;
     }
