@@ -80,7 +80,7 @@ static int map_header(trace_reader_t *t, FILE *warn, const char *prog)
     t->std = r->nfield == 10 ? TRACE_STD_TEN : r->nfield == 4 ? TRACE_STD_FOUR
              : r->nfield == 5 ? TRACE_STD_FOUR_MORE : TRACE_STD_NONE;
     for (k = 0; k < 10; k++) {
-        /* the standard order (traces/FORMAT.md), or its first four columns and nothing known else */
+        /* the standard order (traces/FORMAT.md), or its first four and no other known column */
         int want = t->std == TRACE_STD_TEN || k < 4 ? k : -1;
         if (*slot(&t->c, k) != want) {
             t->std = TRACE_STD_NONE;
@@ -140,16 +140,18 @@ static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
  * with '\n' (or "\r\n"), a byte that ends every number, so the scanners need no bound. (Plain
  * digit loops: the lengths repeat from row to row, so their branches predict well and the next
  * field's address is known early; word-at-a-time digit scanning measured slower, its field ends
- * being a chain of dependent computations.)
+ * being a chain of dependent computations. ts_fast reads eight bytes at once only where it knows
+ * how many digits to expect.)
  * The column orders the writers emit (traces/FORMAT.md: the ten columns, and arrest-record's
  * four required ones, with or without its lqi column) have straight-line code of their own, which
  * reads from the block without finding the line's end first (std_line: where the last field
  * ends; the block's NUL sentinel bounds every scanner). t_s is compared with the row before's
- * text up to its fraction's digits, which alone are then read (ts_fast). angle_deg and true_aoa_deg, which take a few texts
- * again and again but seldom the row before's, go through direct-mapped tables of whole texts
- * (with the angle's bin and the true angle's sin and cos); v_f_mps..true_d_m is compared as one
- * span. A value is kept only once it has passed its column's checks, so a repeated text needs
- * none. Every kept result is what the general path computes from the same bytes. */
+ * text up to its fraction's digits, which alone are then read (ts_fast). angle_deg and
+ * true_aoa_deg, which take a few texts again and again but seldom the row before's, go through
+ * direct-mapped tables of whole texts (with the angle's bin and the true angle's sin and cos);
+ * v_f_mps..true_d_m is compared as one span. A value is kept only once it has passed its
+ * column's checks, so a repeated text needs none. Every kept result is what the general path
+ * computes from the same bytes. */
 
 static const double pow10d[16] = { 1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15 };

@@ -236,6 +236,7 @@ static long make_trace(const char *path, long rows, long end_bad)
     gen_t g;
     static char f[10][FIELD_MAX];
     long i;
+    long last_bad;
     int j, c;
     if (fp == NULL) {
         perror(path);
@@ -262,10 +263,10 @@ static long make_trace(const char *path, long rows, long end_bad)
         fprintf(fp, "%s%s", j ? "," : "", c < 10 ? names[c] : L.rec ? "lqi" : "extra");
     }
     fputs(L.eol, fp);
+    /* the last row's junk (the recorder's layout: in one of its four columns) */
+    last_bad = L.rec && end_bad ? end_bad / 10 * 10 + end_bad % 4 : end_bad;
     for (i = 0; i < rows; i++) {
-        /* (the recorder's layout: junk in one of its four columns) */
-        row_fields(&g, f, i == rows - 1 && end_bad ? (L.rec ? end_bad / 10 * 10 + end_bad % 4 : end_bad)
-                                                     : 0);
+        row_fields(&g, f, i == rows - 1 ? last_bad : 0);
         if (one_in(200)) {
             fprintf(fp, one_in(2) ? "# a comment%s" : "%s", L.eol);
         }
