@@ -149,7 +149,7 @@ static int opt_field(csv_reader_t *r, int idx, const char *name, double *v)
  * text up to its fraction's digits, which alone are then read (ts_fast). angle_deg and
  * true_aoa_deg, which take a few texts again and again but seldom the row before's, go through
  * direct-mapped tables of whole texts (with the angle's bin and the true angle's sin and cos);
- * v_f_mps..true_d_m is compared as one span. A value is kept only once it has passed its
+ * v_f_mps..obstacle is compared as one span. A value is kept only once it has passed its
  * column's checks, so a repeated text needs none. Every kept result is what the general path
  * computes from the same bytes. */
 
@@ -606,8 +606,10 @@ static TRACE_INLINE const char *aoa_fast(trace_reader_t *t, const char *q, const
     return end;
 }
 
-/* v_f_mps, turn_deg, obstacle and true_d_m of the standard order: the row before's text again
- * (one comparison of up to 32 bytes), or field by field, kept when all four pass */
+/* v_f_mps, turn_deg and obstacle of the standard order with the comma after them: the row
+ * before's text again (one comparison of up to 32 bytes), or field by field, kept when all three
+ * pass. Returns where true_d_m begins (which changes from row to row far more often: a field of
+ * its own) or NULL. */
 static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, const char *e,
                                           trace_row_t *row, double *obstacle)
 {
@@ -620,21 +622,17 @@ static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, cons
     if (m->len != 0 &&
         (((w[0] ^ m->w[0]) & m->mask[0]) | ((w[1] ^ m->w[1]) & m->mask[1]) |
          ((w[2] ^ m->w[2]) & m->mask[2]) | ((w[3] ^ m->w[3]) & m->mask[3])) == 0) {
-        /* (the caller checks that a comma follows: a longer true_d_m goes the general way) */
         row->vf = m->vf;
         row->turn = m->turn;
         *obstacle = m->obstacle;
-        row->true_d = m->td;
         row->has_vf = m->has_vf;
         row->has_turn = m->has_turn;
         row->has_obstacle = m->has_obstacle;
-        row->has_d = m->has_d;
         return q + m->len;
     }
     q = next_field(opt_field_fast(t, K_VF, q, e, &row->vf, &row->has_vf));
     q = q ? next_field(opt_field_fast(t, K_TURN, q, e, &row->turn, &row->has_turn)) : NULL;
     q = q ? next_field(opt_field_fast(t, K_OBSTACLE, q, e, obstacle, &row->has_obstacle)) : NULL;
-    q = q ? opt_field_fast(t, K_TD, q, e, &row->true_d, &row->has_d) : NULL;
     n = q != NULL ? (size_t)(q - f) : 0;
     m->len = n <= 32 ? n : 0;
     if (m->len != 0) { /* the first n bytes from f (a text of numbers and commas, no line end) */
@@ -646,11 +644,9 @@ static TRACE_INLINE const char *span_fast(trace_reader_t *t, const char *q, cons
         m->vf = row->vf;
         m->turn = row->turn;
         m->obstacle = *obstacle;
-        m->td = row->true_d;
         m->has_vf = row->has_vf;
         m->has_turn = row->has_turn;
         m->has_obstacle = row->has_obstacle;
-        m->has_d = row->has_d;
     }
     return q;
 }
@@ -675,7 +671,8 @@ static TRACE_INLINE const char *std_fields(trace_reader_t *t, const char *q, con
     if (t->std == TRACE_STD_FOUR_MORE) {
         return q ? other_field(q, e) : NULL;
     }
-    q = q ? next_field(span_fast(t, q, e, row, obstacle)) : NULL;
+    q = q ? span_fast(t, q, e, row, obstacle) : NULL;
+    q = q ? next_field(opt_field_fast(t, K_TD, q, e, &row->true_d, &row->has_d)) : NULL;
     q = q ? next_field(aoa_fast(t, q, e, row)) : NULL;
     return q ? opt_field_fast(t, K_TV, q, e, &row->true_vl, &row->has_vl) : NULL;
 }

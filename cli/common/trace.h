@@ -70,8 +70,8 @@ typedef struct {
     uint64_t w[4];    /* the bytes, commas included, zero-padded */
     uint64_t mask[4];
     size_t len;       /* 1..32; 0: nothing kept */
-    double vf, turn, obstacle, td;
-    int has_vf, has_turn, has_obstacle, has_d;
+    double vf, turn, obstacle;
+    int has_vf, has_turn, has_obstacle;
 } trace_span_memo_t;
 
 /** t_s as last parsed, for the next row's (trace.c): its text up to the fraction's digits. */
