@@ -79,14 +79,16 @@ if ! cmp -s "$OUT/replay-rec-2.csv" "$OUT/replay-rec-1.csv"; then
     exit 1
 fi
 rm -f "$OUT/replay-rec-2.csv" "$OUT/replay-rec-1.csv"
+# the median of a[1..k], for both reports
+MEDIAN='function median(a, k,   i, j, t) {
+    for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+    return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2 }
+'
 rss=-
 if [ -x /usr/bin/time ]; then
     rss=$( { /usr/bin/time -f '%M' "$BIN/arrest-replay" --eta 2 --pref -40 "$TRACE" > /dev/null; } 2>&1 | tail -1)
 fi
-awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" '
-    function median(a, k,   i, j, t) {
-        for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
-        return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2 }
+awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" "$MEDIAN"'
     { nw[NR] = $1; one[NR] = $3; ro[NR] = $3 / $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
     END {
         m = median(nw, NR)
@@ -101,10 +103,7 @@ awk -v n="$N" -v rows="$rows" -v rev="$REV" -v rss="$rss" '
                 rev, mb, n / (mb / 1000.0), mb / m, median(rt, nb)
         }
     }' "$OUT/replay-times.txt"
-awk -v n="$N" -v rev="$REV" '
-    function median(a, k,   i, j, t) {
-        for (i = 1; i <= k; i++) for (j = i + 1; j <= k; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
-        return (k % 2) ? a[(k + 1) / 2] : (a[k / 2] + a[k / 2 + 1]) / 2 }
+awk -v n="$N" -v rev="$REV" "$MEDIAN"'
     { nw[NR] = $1; if ($2 != "-") { bs[++nb] = $2; rt[nb] = $2 / $1 } }
     END {
         m = median(nw, NR)
