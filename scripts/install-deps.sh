@@ -10,6 +10,8 @@ set -eu
 
 # Build and unit tests
 PKGS="build-essential pkg-config libcmocka-dev clang"
+# The AVX-512 kernel's test on processors without AVX-512: SIMDe's portable AVX-512 operations
+PKGS="$PKGS libsimde-dev"
 # libFuzzer and the sanitizer runtimes for clang (fuzz targets)
 PKGS="$PKGS libclang-rt-14-dev"
 # Reference numerics for test vectors (python3-scipy) and plots (gnuplot-nox)

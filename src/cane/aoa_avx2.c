@@ -460,216 +460,43 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
     *arg = i;
 }
 
-/* The sample correlation by pairs of records of adjacent bins. Records k and k + 1 of a cluster
- * lie at pattern offsets o and o - 1 (mod N), so for bearing b their pattern values are
- * g[o + b] and g[o + b - 1]: pg[o + b] with pg[j] = g[j] | g[j - 1] << 16 (one 32-bit lane a
- * bearing). e = pg[o + b] + (v_a | v_b << 16) in 16-bit lanes and one pmaddwd e * e give
- * e_a^2 + e_b^2 for eight consecutive bearings from one load. A cluster of odd length leaves a
- * lone record, read from pl[j] = g[j] (the upper half 0) with v_b = 0. */
-typedef struct {
-    const uint32_t *p; /* pg or pl + the first record's offset o */
-    uint32_t v;        /* v_a | v_b << 16 (v_b 0 for a lone record) */
-} sample_pair_t;
+/* arrest_aoa_samples_avx2(): the sample correlation, eight bearings a 256-bit vector */
+#define SK_NAME arrest_aoa_samples_avx2
+#define SK_SUFFIX avx2
+#define SK_FN AVX2_FN
+#define SK_V __m256i
+#define SK_W 8
+#define SK_LOADU(p) loadu256(p)
+#define SK_STOREU(p, v) _mm256_storeu_si256((__m256i *)(void *)(p), v)
+#define SK_ZERO() _mm256_setzero_si256()
+#define SK_SET1_32(x) _mm256_set1_epi32(x)
+#define SK_SET1_64(x) _mm256_set1_epi64x(x)
+#define SK_ADD16(a, b) _mm256_add_epi16(a, b)
+#define SK_ADD32(a, b) _mm256_add_epi32(a, b)
+#define SK_ADD64(a, b) _mm256_add_epi64(a, b)
+#define SK_MADD16(a, b) _mm256_madd_epi16(a, b)
+#define SK_MULU32(a, b) _mm256_mul_epu32(a, b)
+#define SK_SRLI64_32(a) _mm256_srli_epi64(a, 32)
+#define SK_LO64(a) _mm256_cvtepu32_epi64(_mm256_castsi256_si128(a))
+#define SK_HI64(a) _mm256_cvtepu32_epi64(_mm256_extracti128_si256(a, 1))
+/* even 0 2 4 6, odd 1 3 5 7: unpacked 0 1 | 4 5 and 2 3 | 6 7, then the halves recombined */
+#define SK_ORDER(ev, od, lo, hi)                                          \
+    do {                                                                  \
+        __m256i ul_ = _mm256_unpacklo_epi64(ev, od);                      \
+        __m256i uh_ = _mm256_unpackhi_epi64(ev, od);                      \
+        (lo) = _mm256_permute2x128_si256(ul_, uh_, 0x20);                 \
+        (hi) = _mm256_permute2x128_si256(ul_, uh_, 0x31);                 \
+    } while (0)
+#include "aoa_samples_kernel.h"
 
-/* pg[j] = g_q[j] | g_q[j - 1] << 16 and pl[j] = pg[2N + j] = g_q[j] (as unsigned 16 bits) for
- * j in [0, 2N), g_q[-1] being g_q[2N - 1] (= g[N - 1]) */
-static AVX2_FN void pair_tables(const int16_t *gq, uint32_t *pg)
-{
-    uint32_t *pl = pg + 2 * N;
-    uint32_t j;
-    for (j = 0; j < 8; j++) {
-        uint32_t prev = j > 0 ? j - 1 : 2 * N - 1;
-        pl[j] = (uint32_t)(uint16_t)gq[j];
-        pg[j] = pl[j] | (uint32_t)(uint16_t)gq[prev] << 16;
-    }
-    for (j = 8; j < 2 * N; j += 8) {
-        __m256i a =
-            _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(gq + j)));
-        __m256i p =
-            _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(gq + j - 1)));
-        _mm256_storeu_si256((__m256i *)(void *)(pl + j), a);
-        _mm256_storeu_si256((__m256i *)(void *)(pg + j),
-                            _mm256_or_si256(a, _mm256_slli_epi32(p, 16)));
-    }
-}
-
-/* The items of the clusters start[0 .. n - 1] of length len (records in bin order, r' = q7 -
- * qmax, v = -2 r'): each cluster's pairs, its lone last record when len is odd, the pattern
- * offset of bin i being (N/2 - i) mod N; tab = pg, tab + 2N = pl. Returns their count. */
-static uint32_t group_items(const uint32_t *tab, const int32_t *q7, int32_t qmax,
-                            const bin_t *start, uint32_t n, uint32_t len, sample_pair_t *it)
-{
-    uint32_t nit = 0;
-    uint32_t c;
-    uint32_t k;
-    for (c = 0; c < n; c++) {
-        uint32_t bin = start[c];
-        uint32_t o = arrest_aoa_offset(bin);
-        for (k = 0; k + 1 < len; k += 2) {
-            uint32_t next = bin + 1 == N ? 0 : bin + 1;
-            uint32_t va = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
-            uint32_t vb = (uint32_t)(2 * (qmax - q7[next])) & 0xFFFFu;
-            it[nit].p = tab + o;
-            it[nit].v = va | vb << 16;
-            nit++;
-            bin = next + 1 == N ? 0 : next + 1;
-            o = o >= 2 ? o - 2 : o + N - 2;
-        }
-        if (k < len) {
-            it[nit].p = tab + 2 * N + o;
-            it[nit].v = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
-            nit++;
-        }
-    }
-    return nit;
-}
-
-/* t[0 .. N - 1] += the e^2 lane sums of the n (1 to 4) items it[0 .. n - 1] */
-static AVX2_FN __attribute__((always_inline)) inline void pass_items(uint32_t *t,
-                                                                   const sample_pair_t *it, int n)
-{
-    const uint32_t *p0 = it[0].p;
-    const uint32_t *p1 = n > 1 ? it[1].p : p0;
-    const uint32_t *p2 = n > 2 ? it[2].p : p0;
-    const uint32_t *p3 = n > 3 ? it[3].p : p0;
-    __m256i v0 = _mm256_set1_epi32((int)it[0].v);
-    __m256i v1 = _mm256_set1_epi32(n > 1 ? (int)it[1].v : 0);
-    __m256i v2 = _mm256_set1_epi32(n > 2 ? (int)it[2].v : 0);
-    __m256i v3 = _mm256_set1_epi32(n > 3 ? (int)it[3].v : 0);
-    uint32_t b;
-    for (b = 0; b < N; b += 8) {
-        __m256i *d = (__m256i *)(void *)(t + b);
-        __m256i e0 = _mm256_add_epi16(loadu256(p0 + b), v0);
-        __m256i acc = _mm256_add_epi32(loadu256(d), _mm256_madd_epi16(e0, e0));
-        if (n > 1) {
-            __m256i e1 = _mm256_add_epi16(loadu256(p1 + b), v1);
-            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e1, e1));
-        }
-        if (n > 2) {
-            __m256i e2 = _mm256_add_epi16(loadu256(p2 + b), v2);
-            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e2, e2));
-        }
-        if (n > 3) {
-            __m256i e3 = _mm256_add_epi16(loadu256(p3 + b), v3);
-            acc = _mm256_add_epi32(acc, _mm256_madd_epi16(e3, e3));
-        }
-        _mm256_storeu_si256(d, acc);
-    }
-}
-
-/* c2 += wt * t in 64-bit lanes (c2 = when `first`): for each eight bearings b .. b + 7 the even
- * ones at c2[b .. b + 3], the odd ones at c2[b + 4 .. b + 7] (pmuludq takes each 64-bit lane's
- * low half) */
-static AVX2_FN void weigh(const uint32_t *t, uint32_t wt, uint64_t *c2, int first)
-{
-    __m256i wv = _mm256_set1_epi64x((long long)wt);
-    uint32_t b;
-    for (b = 0; b < N; b += 8) {
-        __m256i s = loadu256(t + b);
-        __m256i *d = (__m256i *)(void *)(c2 + b);
-        __m256i ev = _mm256_mul_epu32(s, wv);
-        __m256i od = _mm256_mul_epu32(_mm256_srli_epi64(s, 32), wv);
-        if (!first) {
-            ev = _mm256_add_epi64(loadu256(d), ev);
-            od = _mm256_add_epi64(loadu256(d + 1), od);
-        }
-        _mm256_storeu_si256(d, ev);
-        _mm256_storeu_si256(d + 1, od);
-    }
-}
-
-/* c1 += t widened to 64 bits (c1 = when `first`); t cleared */
-static AVX2_FN void widen(uint32_t *t, uint64_t *c1, int first)
-{
-    uint32_t b;
-    for (b = 0; b < N; b += 8) {
-        __m256i s = loadu256(t + b);
-        __m256i *d = (__m256i *)(void *)(c1 + b);
-        __m256i lo = _mm256_cvtepu32_epi64(_mm256_castsi256_si128(s));
-        __m256i hi = _mm256_cvtepu32_epi64(_mm256_extracti128_si256(s, 1));
-        if (!first) {
-            lo = _mm256_add_epi64(loadu256(d), lo);
-            hi = _mm256_add_epi64(loadu256(d + 1), hi);
-        }
-        _mm256_storeu_si256(d, lo);
-        _mm256_storeu_si256(d + 1, hi);
-        _mm256_storeu_si256((__m256i *)(void *)(t + b), _mm256_setzero_si256());
-    }
-}
-
-/* The groups' items into t, at most `per` items in t's 32-bit lanes at a time (a segment): t is
- * the running sum T of the segment's groups, and eq. (10)'s sum_m w[m] S_m is, over a segment,
- * sum (w[m] - w[m + 1]) T at the end of each group m but its last and w[m] T at the segment's
- * end (T at group m's end is S_a + .. + S_m; the weights do not rise with m). Then c1 += T. */
-AVX2_FN void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
-                                     const bin_t *start, const bin_t *len, uint32_t ncl,
-                                     const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2)
-{
-    uint32_t tab[4 * N];
-    uint32_t t[N];
-    sample_pair_t it[N];
-    uint32_t used = 0; /* items in t */
-    int first1 = 1;    /* c1, c2 not yet written */
-    int first2 = 1;
-    uint32_t m = 0;
-    uint32_t c0;
-    uint32_t c1n;
-    uint32_t b;
-    pair_tables(gq, tab);
-    memset(t, 0, sizeof(t));
-    if (w == NULL) {
-        memset(c2, 0, N * sizeof(c2[0]));
-    }
-    for (c0 = 0; c0 < ncl; c0 = c1n, m++) {
-        /* group m: the clusters c0 .. c1n - 1 of equal length */
-        uint32_t n;
-        uint32_t k = 0;
-        for (c1n = c0 + 1; c1n < ncl && len[c1n] == len[c0]; c1n++) {
-        }
-        n = group_items(tab, q7, qmax, start + c0, c1n - c0, len[c0], it);
-        while (k < n) {
-            uint32_t q = n - k < per - used ? n - k : per - used;
-            uint32_t end = k + q;
-            int more = end < n || c1n < ncl;
-            for (; k + 4 <= end; k += 4) {
-                pass_items(t, it + k, 4);
-            }
-            if (end - k == 3) {
-                pass_items(t, it + k, 3);
-            } else if (end - k == 2) {
-                pass_items(t, it + k, 2);
-            } else if (end - k == 1) {
-                pass_items(t, it + k, 1);
-            }
-            k = end;
-            used += q;
-            if (used == per || !more) {
-                /* the segment ends */
-                if (w != NULL) {
-                    weigh(t, w[m], c2, first2);
-                    first2 = 0;
-                }
-                widen(t, c1, first1);
-                first1 = 0;
-                used = 0;
-            } else if (k == n && w != NULL && w[m] != w[m + 1]) {
-                weigh(t, w[m] - w[m + 1], c2, first2);
-                first2 = 0;
-            }
-        }
-    }
-    for (b = 0; b < N && w != NULL; b += 8) {
-        /* c2's bearings in order: even 0 2 4 6, odd 1 3 5 7 */
-        __m256i ev = loadu256(c2 + b);
-        __m256i od = loadu256(c2 + b + 4);
-        __m256i lo = _mm256_unpacklo_epi64(ev, od); /* 0 1 | 4 5 */
-        __m256i hi = _mm256_unpackhi_epi64(ev, od); /* 2 3 | 6 7 */
-        _mm256_storeu_si256((__m256i *)(void *)(c2 + b),
-                            _mm256_permute2x128_si256(lo, hi, 0x20));
-        _mm256_storeu_si256((__m256i *)(void *)(c2 + b + 4),
-                            _mm256_permute2x128_si256(lo, hi, 0x31));
-    }
-}
+/* arrest_aoa_samples_avx512(): the same with AVX-512BW, sixteen bearings a 512-bit vector */
+#define SK_NAME arrest_aoa_samples_avx512
+#define SK_SUFFIX avx512
+#define SK_FN AVX512_FN
+#define SK512(op) _mm512_##op
+#define SK512_V __m512i
+#define SK512_CVTEPU32_EPI64 _mm512_cvtepu32_epi64
+#include "aoa_samples_kernel.h"
 #else
 typedef int arrest_aoa_avx2_unused_t; /* ISO C: no empty translation unit */
 #endif

@@ -851,15 +851,15 @@ static void fast_samples_simd(const arrest_pattern_t *pattern, fast_t *f, arrest
 #endif
 
 #if ARREST_AOA_X86
-/* The sample path with AVX2 (hosts only: the records of the other paths are not made). The
- * clusters in ascending order of length, the groups of equal length and eq. (10)'s weights as
- * fast_costs() computes them, then the correlation straight from the clusters
- * (arrest_aoa_samples_avx2). */
+/* The sample path with AVX2 or AVX-512BW (hosts only: the records of the other paths are not
+ * made). The clusters in ascending order of length, the groups of equal length and eq. (10)'s
+ * weights as fast_costs() computes them, then the correlation straight from the clusters
+ * (arrest_aoa_samples_avx2, arrest_aoa_samples_avx512). */
 static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast_t *f,
                                            arrest_aoa_work_t *work)
 {
-    uint64_t a1[N] __attribute__((aligned(32)));
-    uint64_t a2[N] __attribute__((aligned(32)));
+    uint64_t a1[ARREST_AOA_WIDE_BINS] __attribute__((aligned(64)));
+    uint64_t a2[ARREST_AOA_WIDE_BINS] __attribute__((aligned(64)));
     uint16_t cls_len[NCLS] = { 0 };
     uint32_t cls_w[NCLS];
     uint32_t ncls = 0;
@@ -879,8 +879,13 @@ static AOA_NOINLINE void fast_samples_avx2(const arrest_pattern_t *pattern, fast
         f->shift2 = shift_for((uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
         track_init(&f->t2, (uint64_t)f->ncl * (uint64_t)f->wden * f->emax2);
     }
-    arrest_aoa_samples_avx2(pattern->g_q, f->q7, f->qmax, f->u.cl.start, f->u.cl.len, f->ncl,
-                            f->need2 ? cls_w : NULL, pairs_per_sum(f), a1, a2);
+    if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX512) {
+        arrest_aoa_samples_avx512(pattern->g_q, f->q7, f->qmax, f->u.cl.start, f->u.cl.len,
+                                  f->ncl, f->need2 ? cls_w : NULL, pairs_per_sum(f), a1, a2);
+    } else {
+        arrest_aoa_samples_avx2(pattern->g_q, f->q7, f->qmax, f->u.cl.start, f->u.cl.len,
+                                f->ncl, f->need2 ? cls_w : NULL, pairs_per_sum(f), a1, a2);
+    }
     track_costs(f, work, a1, a2);
 }
 #endif

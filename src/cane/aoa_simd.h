@@ -78,10 +78,19 @@ uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t m
  * the clusters start[c], len[c] (c < ncl) in ascending order of length, q7 the bins' means and
  * qmax their largest: c1[b] = sum of e^2 over the records, c2[b] = sum_m w[m] * (group m's e^2),
  * a group being the clusters of one length, w[m] not rising with m; at most `per` pairs of
- * records per 32-bit lane sum; w NULL leaves c2 at 0. AVX2 also on AVX-512 processors. */
+ * records per 32-bit lane sum; w NULL leaves c2 at 0. */
 void arrest_aoa_samples_avx2(const int16_t *gq, const int32_t *q7, int32_t qmax,
                              const bin_t *start, const bin_t *len, uint32_t ncl,
                              const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2);
+
+/* The bearings the AVX-512 kernels compute: N rounded up to sixteen */
+#define ARREST_AOA_WIDE_BINS ((ARREST_SWEEP_BINS + 15) / 16 * 16)
+
+/* The same with AVX-512BW (sixteen bearings a vector), on processors that have it: c1 and c2
+ * hold ARREST_AOA_WIDE_BINS entries, those past N being scratch. */
+void arrest_aoa_samples_avx512(const int16_t *gq, const int32_t *q7, int32_t qmax,
+                               const bin_t *start, const bin_t *len, uint32_t ncl,
+                               const uint32_t *w, uint32_t per, uint64_t *c1, uint64_t *c2);
 #endif
 
 #endif
