@@ -7,10 +7,11 @@ UNIT_TESTS += test_types test_sweep test_aoa test_pattern test_frames test_speed
 # test_predicted: the bin loops by selects (hosts) against those that skip empty bins (Cortex-M3)
 UNIT_TESTS += test_predicted
 $(O)/test/test_predicted: src/cane/sweep.c src/cane/motion.c src/core/mathx.h
-# test_samples512: the sample correlation's kernel at both widths, the AVX-512 one also through
-# SIMDe's portable AVX-512 operations (Debian's libsimde-dev), against the kernel's contract
-UNIT_TESTS += test_samples512
-$(O)/test/test_samples512: src/cane/aoa_samples_kernel.h src/cane/aoa_simd.h
+# test_aoa512: the AVX-512 kernels (the sample correlation, the curve's scan) beside the AVX2
+# ones, also through SIMDe's portable AVX-512 operations (Debian's libsimde-dev), against their
+# contracts
+UNIT_TESTS += test_aoa512
+$(O)/test/test_aoa512: src/cane/aoa_samples_kernel.h src/cane/aoa_scan512.h src/cane/aoa_simd.h
 
 TEST_BIN := $(patsubst %,$(O)/test/%,$(UNIT_TESTS))
 TEST_LDLIBS := -lcmocka -lm

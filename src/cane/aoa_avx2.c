@@ -460,6 +460,23 @@ AVX2_FN void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift
     *arg = i;
 }
 
+/* arrest_aoa_scan_avx512(): the same with AVX-512F */
+#define SC_NAME arrest_aoa_scan_avx512
+#define SC_FN AVX512_FN
+#define SK512(op) _mm512_##op
+#define SK512_V __m512i
+#define SK256(op) _mm256_##op
+#define SK256_V __m256i
+#define SK128(op) _mm_##op
+#define SK128_V __m128i
+#include "aoa_scan512.h"
+#undef SK512
+#undef SK512_V
+#undef SK256
+#undef SK256_V
+#undef SK128
+#undef SK128_V
+
 /* arrest_aoa_samples_avx2(): the sample correlation, eight bearings a 256-bit vector */
 #define SK_NAME arrest_aoa_samples_avx2
 #define SK_SUFFIX avx2

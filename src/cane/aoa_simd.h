@@ -70,6 +70,10 @@ int arrest_aoa_clusters_avx2(const int32_t *sum, const uint16_t *count, int32_t 
 void arrest_aoa_scan_avx2(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
                           uint64_t *best, uint32_t *arg, int64_t *sum);
 
+/* The same with AVX-512F, on processors that have it. */
+void arrest_aoa_scan_avx512(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve,
+                            uint64_t *best, uint32_t *arg, int64_t *sum);
+
 /* The smallest stored[b] over the bins b more than `margin` bins (circularly) from `arg`,
  * UINT32_MAX when there is none; the scalar runner-up search of summarise_fast. */
 uint32_t arrest_aoa_runner_avx2(const uint32_t *stored, uint32_t arg, uint32_t margin);

@@ -59,10 +59,15 @@ void arrest_aoa_track_stored(track_t *t, const uint64_t *a, uint32_t shift, uint
 {
     uint32_t b;
 #if ARREST_AOA_X86
-    if (arrest_aoa_simd_level() >= ARREST_SIMD_AVX2) {
+    arrest_simd_t level = arrest_aoa_simd_level();
+    if (level >= ARREST_SIMD_AVX2) {
         uint64_t best;
         memset(t, 0, offsetof(track_t, arg));
-        arrest_aoa_scan_avx2(a, t->sum_shift, shift, curve, &best, &t->arg, &t->sum);
+        if (level >= ARREST_SIMD_AVX512) {
+            arrest_aoa_scan_avx512(a, t->sum_shift, shift, curve, &best, &t->arg, &t->sum);
+        } else {
+            arrest_aoa_scan_avx2(a, t->sum_shift, shift, curve, &best, &t->arg, &t->sum);
+        }
         t->best = (int64_t)best;
         t->left = (int64_t)a[(t->arg + N - 1) % N];
         t->right = (int64_t)a[(t->arg + 1) % N];

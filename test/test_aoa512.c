@@ -1,15 +1,21 @@
 /*
+ * The AVX-512 kernels beside the AVX2 ones, against plain scalar computations of their contracts.
+ *
  * The sample correlation's kernel (src/cane/aoa_samples_kernel.h) at both widths against a plain
  * scalar computation of its contract: c1[b] = the sum over the records of e^2, e = g_q[o + b] +
  * 2 (qmax - q7[bin]), o the record's pattern offset; c2[b] = sum_m w[m] * (group m's e^2) (modulo
  * 2^64, as the kernel's 64-bit sums). Random clusters, means, patterns, weights and segment sizes
  * `per` down to one pair a segment.
  *
- * The AVX-512 kernel is compiled here once more with SIMDe's portable implementations of the
- * AVX-512 operations, so that its lanes, its blocks of sixteen bearings past N and its
- * interleaving of the even and odd bearings are checked on a processor without AVX-512 (this
- * file's emulated copy is the same source as the library's, in SIMDe's names). The library's own
- * kernels run too: AVX2 where the processor has it, AVX-512 where it has AVX-512BW.
+ * The scan of a stored curve (src/cane/aoa_scan512.h against arrest_aoa_scan_avx2): its first
+ * minimum, the sum of a >> sh and the curve a >> shift.
+ *
+ * The AVX-512 kernels are compiled here once more with SIMDe's portable implementations of the
+ * AVX-512 operations, so that their lanes, the sample kernel's blocks of sixteen bearings past N
+ * and its interleaving of the even and odd bearings are checked on a processor without AVX-512
+ * (this file's emulated copies are the same source as the library's, in SIMDe's names). The
+ * library's own kernels run too: AVX2 where the processor has it, AVX-512 where it has
+ * AVX-512BW (the scan: AVX-512F).
  */
 #include "testutil.h"
 
@@ -37,15 +43,21 @@ static simde__m512i emu_cvtepu32_epi64(simde__m256i a)
     return simde_mm512_loadu_si512(y);
 }
 
-#define SK_NAME emu_samples512
-#define SK_SUFFIX emu512
-#define SK_FN /* the default target: SIMDe's functions take their vectors by value */
+#define SK512(op) simde_mm512_##op
+#define SK512_V simde__m512i
 #define SK256(op) simde_mm256_##op
 #define SK256_V simde__m256i
 #define SK128(op) simde_mm_##op
 #define SK128_V simde__m128i
-#define SK512(op) simde_mm512_##op
-#define SK512_V simde__m512i
+#define SC_NAME emu_scan512
+#define SC_FN /* the default target, as below */
+void emu_scan512(const uint64_t *a, uint32_t sh, uint32_t shift, uint32_t *curve, uint64_t *best,
+                 uint32_t *arg, int64_t *sum);
+#include "../src/cane/aoa_scan512.h"
+
+#define SK_NAME emu_samples512
+#define SK_SUFFIX emu512
+#define SK_FN /* the default target: SIMDe's functions take their vectors by value */
 #define SK512_CVTEPU32_EPI64 emu_cvtepu32_epi64
 void emu_samples512(const int16_t *gq, const int32_t *q7, int32_t qmax, const bin_t *start,
                     const bin_t *len, uint32_t ncl, const uint32_t *w, uint32_t per, uint64_t *c1,
@@ -226,8 +238,88 @@ static void test_kernels(void **state)
                   ncases, records, have_avx2 ? "too" : "not run (no AVX2 here)",
                   have_512 ? "too" : "not run (no AVX-512BW here)");
 }
+typedef void (*scan_fn)(const uint64_t *, uint32_t, uint32_t, uint32_t *, uint64_t *, uint32_t *,
+                        int64_t *);
+
+static void check_scan(const char *name, scan_fn fn, const uint64_t *a, uint32_t sh,
+                       uint32_t shift, int with_curve, int t)
+{
+    uint32_t curve[N];
+    uint64_t best = 1;
+    uint32_t arg = N;
+    int64_t sum = -1;
+    uint64_t rbest = a[0];
+    uint32_t rarg = 0;
+    uint64_t rsum = 0;
+    uint32_t b;
+    memset(curve, 0xA5, sizeof(curve));
+    for (b = 0; b < N; b++) {
+        if (a[b] < rbest) {
+            rbest = a[b];
+            rarg = b;
+        }
+        rsum += a[b] >> sh;
+    }
+    fn(a, sh, shift, with_curve ? curve : NULL, &best, &arg, &sum);
+    if (best != rbest || arg != rarg || (uint64_t)sum != rsum) {
+        fail_msg("%s, scan %d: minimum %llu at %u, sum %lld; the contract %llu at %u, sum %llu",
+                 name, t, (unsigned long long)best, (unsigned)arg, (long long)sum,
+                 (unsigned long long)rbest, (unsigned)rarg, (unsigned long long)rsum);
+    }
+    for (b = 0; b < N && with_curve; b++) {
+        if (curve[b] != (uint32_t)(a[b] >> shift)) {
+            fail_msg("%s, scan %d: curve[%u] = %u, the contract %u", name, t, (unsigned)b,
+                     (unsigned)curve[b], (unsigned)(uint32_t)(a[b] >> shift));
+        }
+    }
+}
+
+/* the scan of a stored curve: random costs below 2^63 (their sum of a >> sh too), ties of the
+ * minimum at random places, every shift */
+static void test_scan(void **state)
+{
+    uint64_t a[N];
+    trng_t r = { 63 };
+    int have_avx2 = __builtin_cpu_supports("avx2");
+    int have_512 = __builtin_cpu_supports("avx512f");
+    int t;
+    int ncases = 20000;
+    (void)state;
+    for (t = 0; t < ncases; t++) {
+        uint32_t bits = urange(&r, 1, 63);
+        uint32_t sh = bits + 8 > 63 ? urange(&r, bits + 8 - 63, 63) : urange(&r, 0, 63);
+        uint32_t shift = urange(&r, 0, 63);
+        uint32_t ties = urange(&r, 0, 4);
+        uint64_t lo = (uint64_t)1 << (bits - 1);
+        uint32_t b;
+        for (b = 0; b < N; b++) {
+            a[b] = trng_next(&r) >> (64 - bits);
+        }
+        while (ties-- > 0) {
+            a[urange(&r, 0, N - 1)] = lo >> urange(&r, 0, bits - 1);
+        }
+        check_scan("emulated AVX-512", emu_scan512, a, sh, shift, t % 3 != 0, t);
+        if (have_avx2) {
+            check_scan("AVX2", arrest_aoa_scan_avx2, a, sh, shift, t % 3 != 0, t);
+        }
+        if (have_512) {
+            check_scan("AVX-512", arrest_aoa_scan_avx512, a, sh, shift, t % 3 != 0, t);
+        }
+    }
+    print_message("%d scans: the emulated AVX-512 kernel equals the contract; the library's AVX2 "
+                  "kernel %s; its AVX-512 kernel %s\n",
+                  ncases, have_avx2 ? "too" : "not run (no AVX2 here)",
+                  have_512 ? "too" : "not run (no AVX-512F here)");
+}
 #else
 static void test_kernels(void **state)
+{
+    (void)state;
+    print_message("no x86 SIMD kernels in this build\n");
+    skip();
+}
+
+static void test_scan(void **state)
 {
     (void)state;
     print_message("no x86 SIMD kernels in this build\n");
@@ -239,6 +331,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kernels),
+        cmocka_unit_test(test_scan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
