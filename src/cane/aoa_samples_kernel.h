@@ -102,36 +102,50 @@ static SK_FN void SK_F(pair_tables)(const int16_t *gq, uint32_t *pg)
     }
 }
 
-/* The items of the clusters start[0 .. n - 1] of length len (records in bin order, r' = q7 -
- * qmax, v = -2 r'): each cluster's pairs, its lone last record when len is odd, the pattern
- * offset of bin i being (N/2 - i) mod N; tab = pg, tab + TL = pl. Returns their count. */
-static SK_FN uint32_t SK_F(group_items)(const uint32_t *tab, const int32_t *q7, int32_t qmax,
+/* vv[i] = v = -2 r' = 2 (qmax - q7[i mod N]) for i in [0, 2N), so that the records of a cluster
+ * starting at bin s read vv[s + k] without a wrap (s + k <= 2N - 2: s < N, k < len <= N), and a
+ * pair's v_a | v_b << 16 is the 32-bit word at vv + s + k (little-endian). v fits in int16 at the bins of the clusters (the caller
+ * checks 2 rmax < 2^15; elsewhere, as at the bins without samples, the word is not read), so the
+ * signed pack is exact there. */
+static SK_FN void SK_F(v_table)(const int32_t *q7, int32_t qmax, uint16_t *vv)
+{
+    SK256_V qm = SK256(set1_epi32)(qmax);
+    uint32_t i;
+    for (i = 0; i < N; i += 8) {
+        SK256_V q = SK256(loadu_si256)((const SK256_V *)(const void *)(q7 + i));
+        SK256_V v = SK256(slli_epi32)(SK256(sub_epi32)(qm, q), 1);
+        SK128_V h = SK128(packs_epi32)(SK256(castsi256_si128)(v), SK256(extracti128_si256)(v, 1));
+        SK128(storeu_si128)((SK128_V *)(void *)(vv + i), h);
+        SK128(storeu_si128)((SK128_V *)(void *)(vv + N + i), h);
+    }
+}
+
+/* The items of the clusters start[0 .. n - 1] of length len (records in bin order, v from
+ * v_table()): each cluster's pairs, its lone last record when len is odd, the pattern offset of
+ * bin i being (N/2 - i) mod N; tab = pg, tab + TL = pl. Returns their count. */
+static SK_FN uint32_t SK_F(group_items)(const uint32_t *tab, const uint16_t *vv,
                                         const bin_t *start, uint32_t n, uint32_t len,
                                         sample_pair_t *it)
 {
-    uint32_t nit = 0;
+    sample_pair_t *q = it;
     uint32_t c;
-    uint32_t k;
     for (c = 0; c < n; c++) {
-        uint32_t bin = start[c];
-        uint32_t o = arrest_aoa_offset(bin);
-        for (k = 0; k + 1 < len; k += 2) {
-            uint32_t next = bin + 1 == N ? 0 : bin + 1;
-            uint32_t va = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
-            uint32_t vb = (uint32_t)(2 * (qmax - q7[next])) & 0xFFFFu;
-            it[nit].p = tab + o;
-            it[nit].v = va | vb << 16;
-            nit++;
-            bin = next + 1 == N ? 0 : next + 1;
-            o = o >= 2 ? o - 2 : o + N - 2;
+        const uint16_t *v = vv + start[c];
+        const uint16_t *pairs_end = v + (len & ~1u);
+        const uint32_t *p = tab + arrest_aoa_offset(start[c]);
+        for (; v < pairs_end; v += 2) {
+            memcpy(&q->v, v, sizeof(q->v));
+            q->p = p;
+            q++;
+            p = p >= tab + 2 ? p - 2 : p + N - 2;
         }
-        if (k < len) {
-            it[nit].p = tab + SK_TL + o;
-            it[nit].v = (uint32_t)(2 * (qmax - q7[bin])) & 0xFFFFu;
-            nit++;
+        if (len & 1u) {
+            q->p = p + SK_TL;
+            q->v = *v;
+            q++;
         }
     }
-    return nit;
+    return (uint32_t)(q - it);
 }
 
 /* t[0 .. NP - 1] += the e^2 lane sums of the n (1 to 4) items it[0 .. n - 1] */
@@ -214,6 +228,7 @@ SK_FN void SK_NAME(const int16_t *gq, const int32_t *q7, int32_t qmax, const bin
                    uint64_t *c2)
 {
     uint32_t tab[2 * SK_TL];
+    uint16_t vv[2 * N];
     uint32_t t[SK_NP];
     sample_pair_t it[N];
     uint32_t used = 0; /* items in t */
@@ -224,6 +239,7 @@ SK_FN void SK_NAME(const int16_t *gq, const int32_t *q7, int32_t qmax, const bin
     uint32_t c1n;
     uint32_t b;
     SK_F(pair_tables)(gq, tab);
+    SK_F(v_table)(q7, qmax, vv);
     memset(t, 0, sizeof(t));
     if (w == NULL) {
         memset(c2, 0, SK_NP * sizeof(c2[0]));
@@ -234,7 +250,7 @@ SK_FN void SK_NAME(const int16_t *gq, const int32_t *q7, int32_t qmax, const bin
         uint32_t k = 0;
         for (c1n = c0 + 1; c1n < ncl && len[c1n] == len[c0]; c1n++) {
         }
-        n = SK_F(group_items)(tab, q7, qmax, start + c0, c1n - c0, len[c0], it);
+        n = SK_F(group_items)(tab, vv, start + c0, c1n - c0, len[c0], it);
         while (k < n) {
             uint32_t q = n - k < per - used ? n - k : per - used;
             uint32_t end = k + q;
