@@ -2,7 +2,8 @@
  * The fast AoA path's two correlations with AVX2, for x86-64 hosts whose processor has it
  * (aoa.c asks __builtin_cpu_supports and falls back to SSE2 or the portable code): the same
  * exact integers as the code they replace, sixteen bearings per instruction instead of eight; the
- * band correlation of full sweeps also with AVX-512BW where present. Compiled for any target;
+ * band correlation of full sweeps, the sample correlation and the cost curve's scan also with
+ * AVX-512 where present. Compiled for any target;
  * functions carry target attributes, so the rest of the library keeps the baseline instruction
  * set. Elsewhere this file is empty.
  */

@@ -1,11 +1,11 @@
 /*
  * The sample correlation's kernel, written once for two vector widths: aoa_avx2.c includes this
  * file once for AVX2 (arrest_aoa_samples_avx2) and once for AVX-512BW (arrest_aoa_samples_avx512),
- * and test/test_samples512.c once more with emulated AVX-512 operations (SIMDe), so that the wide
+ * and test/test_aoa512.c once more with emulated AVX-512 operations (SIMDe), so that the wide
  * kernel's lanes are checked on a processor without AVX-512. Before each inclusion define:
  *
  *   SK_NAME      the function's name;          SK_SUFFIX  the suffix of its helpers' names
- *   SK_FN        attributes (target), for every function here (the tables are built with AVX2)
+ *   SK_FN        attributes (target), for every function here
  *   SK_V         the vector type;              SK_W       its 32-bit lanes (8 or 16)
  *   SK_LOADU(p), SK_STOREU(p, v), SK_ZERO(), SK_SET1_32(x), SK_SET1_64(x)
  *   SK_ADD16, SK_ADD32, SK_ADD64 (a, b), SK_MADD16(a, b) (pmaddwd), SK_MULU32(a, b) (pmuludq),
@@ -104,9 +104,9 @@ static SK_FN void SK_F(pair_tables)(const int16_t *gq, uint32_t *pg)
 
 /* vv[i] = v = -2 r' = 2 (qmax - q7[i mod N]) for i in [0, 2N), so that the records of a cluster
  * starting at bin s read vv[s + k] without a wrap (s + k <= 2N - 2: s < N, k < len <= N), and a
- * pair's v_a | v_b << 16 is the 32-bit word at vv + s + k (little-endian). v fits in int16 at the bins of the clusters (the caller
- * checks 2 rmax < 2^15; elsewhere, as at the bins without samples, the word is not read), so the
- * signed pack is exact there. */
+ * pair's v_a | v_b << 16 is the 32-bit word at vv + s + k (little-endian). v fits in int16 at
+ * the bins of the clusters (the caller checks 2 rmax < 2^15; the other bins' entries, as those
+ * of the bins without samples, are not read), so the signed pack is exact there. */
 static SK_FN void SK_F(v_table)(const int32_t *q7, int32_t qmax, uint16_t *vv)
 {
     SK256_V qm = SK256(set1_epi32)(qmax);
@@ -114,7 +114,8 @@ static SK_FN void SK_F(v_table)(const int32_t *q7, int32_t qmax, uint16_t *vv)
     for (i = 0; i < N; i += 8) {
         SK256_V q = SK256(loadu_si256)((const SK256_V *)(const void *)(q7 + i));
         SK256_V v = SK256(slli_epi32)(SK256(sub_epi32)(qm, q), 1);
-        SK128_V h = SK128(packs_epi32)(SK256(castsi256_si128)(v), SK256(extracti128_si256)(v, 1));
+        SK128_V h =
+            SK128(packs_epi32)(SK256(castsi256_si128)(v), SK256(extracti128_si256)(v, 1));
         SK128(storeu_si128)((SK128_V *)(void *)(vv + i), h);
         SK128(storeu_si128)((SK128_V *)(void *)(vv + N + i), h);
     }
