@@ -15,7 +15,7 @@
  * and its interleaving of the even and odd bearings are checked on a processor without AVX-512
  * (this file's emulated copies are the same source as the library's, in SIMDe's names). The
  * library's own kernels run too: AVX2 where the processor has it, AVX-512 where it has
- * AVX-512BW (the scan: AVX-512F).
+ * AVX-512F and AVX-512BW (the library asks for both).
  */
 #include "testutil.h"
 
@@ -281,7 +281,8 @@ static void test_scan(void **state)
     uint64_t a[N];
     trng_t r = { 63 };
     int have_avx2 = __builtin_cpu_supports("avx2");
-    int have_512 = __builtin_cpu_supports("avx512f");
+    int have_512 = have_avx2 && __builtin_cpu_supports("avx512f") &&
+                   __builtin_cpu_supports("avx512bw"); /* as the library's choice of path */
     int t;
     int ncases = 20000;
     (void)state;
@@ -309,7 +310,7 @@ static void test_scan(void **state)
     print_message("%d scans: the emulated AVX-512 kernel equals the contract; the library's AVX2 "
                   "kernel %s; its AVX-512 kernel %s\n",
                   ncases, have_avx2 ? "too" : "not run (no AVX2 here)",
-                  have_512 ? "too" : "not run (no AVX-512F here)");
+                  have_512 ? "too" : "not run (no AVX-512BW here)");
 }
 #else
 static void test_kernels(void **state)
