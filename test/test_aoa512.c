@@ -84,7 +84,8 @@ static uint32_t urange(trng_t *r, uint32_t lo, uint32_t hi)
     return lo + (uint32_t)(trng_next(r) % (uint64_t)(hi - lo + 1));
 }
 
-/* Random clusters that do not overlap, sorted by length (stable), as the library passes them */
+/* Random clusters that do not overlap, sorted by length (stable), as the library passes them;
+ * now and then one cluster of every bin */
 static void make_clusters(case_t *c, trng_t *r)
 {
     uint32_t target = urange(r, 1, MAXCL);
@@ -94,6 +95,13 @@ static void make_clusters(case_t *c, trng_t *r)
     uint32_t i;
     uint32_t j;
     c->ncl = 0;
+    if (trng_next(r) % 40 == 0) {
+        /* every bin in one cluster */
+        c->start[0] = (bin_t)bin;
+        c->len[0] = (bin_t)N;
+        c->ncl = 1;
+        return;
+    }
     while (c->ncl < target) {
         uint32_t gap = urange(r, 1, 6);
         uint32_t l = urange(r, 1, maxlen);
