@@ -61,6 +61,14 @@ bench-host: bench-machine $(BENCH_O)/bench_host
 	@sh bench/machine.sh run $(BENCH_O)/bench_host $(BENCH_RUNS) "$(PYTHON) bench/aoa_numpy_peer.py" \
 	    $(BENCH_O)
 
+# bench_host on an emulated AVX-512 processor (Bochs; scripts/avx512-emulated.sh): instructions
+# per estimate of every path, AVX-512 included, by the emulator's instruction clock (not in
+# `make bench`: about 5 minutes, and a count, not a rate of this machine)
+.PHONY: bench-avx512-emulated
+bench-avx512-emulated: $(BENCH_O)/bench_host $(O)/bin/arrest-replay $(O)/bin/arrest-synth \
+    $(O)/test/test_aoa512
+	@sh scripts/avx512-emulated.sh count $(O) $(O)/avx512-count
+
 bench-target: bench-machine $(BENCH_ELF)
 	@timeout $(QEMU_TIMEOUT) $(QEMU) $(QEMU_FLAGS) -kernel $(BENCH_ELF)
 

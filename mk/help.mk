@@ -44,6 +44,8 @@ help:
 	'  test-reproduce-shard the study grid in shards merges to the same result' \
 	'  test-emulate-link    arrest-emulate --link-loss: reception-time binning holds, arrival degrades' \
 	'  test-record-scan     arrest-record --scan: rows within 1 bin of the antenna when heard' \
+	'  test-avx512-emulated the AVX-512 kernels and arrest-replay on an emulated AVX-512 processor' \
+	'                       (Bochs; scripts/avx512-emulated.sh)' \
 	'  cross, test-target   Cortex-M3 cross build with its budget; known answers under QEMU' \
 	'  test-target-O0       the same known answers from an unoptimised (debug) build' \
 	'  test-ports-host      the ports'"'"' host-side tools' \
@@ -64,6 +66,8 @@ help:
 	'  bench-emulate, bench-reproduce            emulated periods/s per core; make reproduce timed' \
 	'  bench-pattern        arrest-pattern on 100 revolutions (BENCH_PATTERN_REVS)' \
 	'  bench-machine        the machine line alone' \
+	'  bench-avx512-emulated instructions per estimate of every path, AVX-512 included, on an' \
+	'                       emulated AVX-512 processor (Bochs; not in make bench)' \
 	'Ports (need RIOTBASE / MBED_OS_PATH, see ports/README.md)' \
 	'  riot-apps, riot-native-demo, mbed-controller' \
 	'Docs' \

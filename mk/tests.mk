@@ -13,6 +13,14 @@ $(O)/test/test_predicted: src/cane/sweep.c src/cane/motion.c src/core/mathx.h
 UNIT_TESTS += test_aoa512
 $(O)/test/test_aoa512: src/cane/aoa_samples_kernel.h src/cane/aoa_scan512.h src/cane/aoa_simd.h
 
+# The AVX-512 paths on an emulated AVX-512 processor (Bochs; scripts/avx512-emulated.sh): the
+# library's native AVX-512 kernels against their contracts (test_aoa512) and arrest-replay's
+# output the same bytes as this machine's, on the full-sweep and the sample paths (about 2 min)
+.PHONY: test-avx512-emulated
+test-avx512-emulated: $(O)/bin/arrest-replay $(O)/bin/arrest-synth $(O)/test/test_aoa512
+	@sh scripts/avx512-emulated.sh check $(O) $(O)/avx512
+TEST_TARGETS += test-avx512-emulated
+
 TEST_BIN := $(patsubst %,$(O)/test/%,$(UNIT_TESTS))
 TEST_LDLIBS := -lcmocka -lm
 

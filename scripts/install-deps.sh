@@ -12,6 +12,9 @@ set -eu
 PKGS="build-essential pkg-config libcmocka-dev clang"
 # The AVX-512 kernel's test on processors without AVX-512: SIMDe's portable AVX-512 operations
 PKGS="$PKGS libsimde-dev"
+# The AVX-512 paths on an emulated AVX-512 processor (scripts/avx512-emulated.sh): Bochs with its
+# text display, the boot loader and image tools, busybox for the emulated machine's shell
+PKGS="$PKGS bochs bochsbios vgabios bochs-term isolinux syslinux-common genisoimage busybox-static cpio"
 # libFuzzer and the sanitizer runtimes for clang (fuzz targets)
 PKGS="$PKGS libclang-rt-14-dev"
 # Reference numerics for test vectors (python3-scipy) and plots (gnuplot-nox)
