@@ -13,14 +13,14 @@
 #        arrest-replay on shipped traces and a synthetic heavy-loss trace (the sample path), each
 #        output compared byte for byte with this machine's own run of the same command (on a
 #        machine without AVX-512 its AVX2 or SSE2 path; with AVX-512, its own AVX-512 path)
-# count  bench_host in the emulated machine. Bochs's clock advances one tick per instruction
-#        (its time stamp counter, clock: sync=none), and the kernel reads it at the frequency it
-#        reports, so a rate in sweeps per emulated second gives the instructions per estimate:
-#        that frequency / rate, on every path the emulated processor has; with the ratio to the
-#        AVX2 path of the same run
+# count  bench_host in the emulated machine. The guest kernel's clock is the time stamp counter,
+#        which Bochs advances one tick per emulated instruction (clock: sync=none), read at the
+#        frequency the kernel reports; so a rate in sweeps per emulated second gives the
+#        instructions per estimate: that frequency / rate, on every path the emulated processor
+#        has, with the ratio to the AVX2 path of the same run
 # Environment: AVX512_VMLINUZ  a kernel to boot (default: Debian's cloud kernel, downloaded by
 #              apt-get into OUT_DIR/kernel once); AVX512_TIMEOUT  seconds of wall time
-#              [check 600, count 2400; a check takes about 100 s, a count about 6 min].
+#              [check 600, count 2400; a check takes about 95 s, a count about 5 min].
 # Exit: 0 every check passed (count: the benchmark ran), 1 a check failed, 2 usage, a tool
 # missing, or the emulated machine did not finish.
 set -eu
