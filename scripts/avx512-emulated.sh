@@ -188,7 +188,7 @@ grep -q '^== init: cpu flags:.*avx512bw' "$S" || {
     say "the emulated processor shows no AVX-512BW to its kernel ($S)"
     exit 2
 }
-grep -v '^\[' "$S" | sed 's/^/  /' >&2
+grep -v -E '^\[ *[0-9]+\.[0-9]+\]' "$S" | sed 's/^/  /' >&2 # (not the kernel's log)
 fail=0
 if [ "$(grep -c '^== exit: 0' "$S")" != "$(grep -c '^== exit:' "$S")" ]; then
     fail=1
