@@ -139,8 +139,8 @@ fi
 (cd "$R" && find . | cpio -o -H newc 2> /dev/null | gzip -1 > "$OUT/iso/initrd.gz")
 cp "$VMLINUZ" "$OUT/iso/vmlinuz"
 cp "$ISOLINUX" "$LDLINUX" "$OUT/iso/isolinux/"
-# clearcpuid=xsaves,xsavec: Bochs 2.7 reports the standard XSAVE area's size as the compacted
-# one, and Linux then turns XSAVE (and with it AVX) off; the standard format is consistent.
+# clearcpuid=xsaves,xsavec: for the compacted XSAVE format Bochs 2.7 reports the standard one's
+# size, and Linux then turns XSAVE (and with it AVX) off; the standard format is consistent.
 cat > "$OUT/iso/isolinux/isolinux.cfg" << 'EOF'
 DEFAULT l
 PROMPT 0
