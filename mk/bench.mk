@@ -65,8 +65,7 @@ bench-host: bench-machine $(BENCH_O)/bench_host
 # per estimate of every path, AVX-512 included, by the emulator's instruction clock (not in
 # `make bench`: about 5 minutes, and a count, not a rate of this machine)
 .PHONY: bench-avx512-emulated
-bench-avx512-emulated: $(BENCH_O)/bench_host $(O)/bin/arrest-replay $(O)/bin/arrest-synth \
-    $(O)/test/test_aoa512
+bench-avx512-emulated: $(BENCH_O)/bench_host
 	@sh scripts/avx512-emulated.sh count $(O) $(O)/avx512-count
 
 bench-target: bench-machine $(BENCH_ELF)

@@ -15,7 +15,7 @@ $(O)/test/test_aoa512: src/cane/aoa_samples_kernel.h src/cane/aoa_scan512.h src/
 
 # The AVX-512 paths on an emulated AVX-512 processor (Bochs; scripts/avx512-emulated.sh): the
 # library's native AVX-512 kernels against their contracts (test_aoa512) and arrest-replay's
-# output the same bytes as this machine's, on the full-sweep and the sample paths (about 2 min)
+# output the same bytes as this machine's, on the full-sweep and the sample paths (about 95 s)
 .PHONY: test-avx512-emulated
 test-avx512-emulated: $(O)/bin/arrest-replay $(O)/bin/arrest-synth $(O)/test/test_aoa512
 	@sh scripts/avx512-emulated.sh check $(O) $(O)/avx512

@@ -6,8 +6,8 @@
 # emulated serial port. Nothing here is part of the library or the tools.
 #
 # Usage: scripts/avx512-emulated.sh check|count BUILD_DIR OUT_DIR
-#   BUILD_DIR  a host build (make O=BUILD_DIR tools unit): bin/arrest-replay, bin/arrest-synth,
-#              test/test_aoa512 and, for count, bench/bench_host
+#   BUILD_DIR  a host build: for check bin/arrest-replay, bin/arrest-synth and
+#              test/test_aoa512; for count bench/bench_host
 #   OUT_DIR    scratch: the image, the serial log (serial.out), the kernel (cached)
 # check  test_aoa512 with the library's native AVX-512 kernels against their contracts, and
 #        arrest-replay on shipped traces and a synthetic heavy-loss trace (the sample path), each
@@ -48,14 +48,15 @@ for t in bochs genisoimage cpio gzip busybox ldd dpkg-deb; do
         exit 2
     }
 done
-for f in "$ISOLINUX" "$LDLINUX" /usr/share/bochs/BIOS-bochs-latest /usr/share/vgabios/vgabios.bin \
-    "$B/bin/arrest-replay" "$B/bin/arrest-synth" "$B/test/test_aoa512"; do
-    [ -e "$f" ] || { say "$f: not found"; exit 2; }
-done
-if [ "$MODE" = count ] && [ ! -x "$B/bench/bench_host" ]; then
-    say "$B/bench/bench_host: not found (make O=$B $B/bench/bench_host)"
-    exit 2
+if [ "$MODE" = check ]; then
+    NEED="$B/bin/arrest-replay $B/bin/arrest-synth $B/test/test_aoa512"
+else
+    NEED="$B/bench/bench_host"
 fi
+for f in "$ISOLINUX" "$LDLINUX" /usr/share/bochs/BIOS-bochs-latest /usr/share/vgabios/vgabios.bin \
+    $NEED; do
+    [ -e "$f" ] || { say "$f: not found (make O=$B $f)"; exit 2; }
+done
 
 # The kernel: Debian's cloud kernel (small: no drivers that a machine with a CD and a serial port
 # does not use), the version linux-image-cloud-amd64 names today.
@@ -91,7 +92,7 @@ for a in sh cmp grep sort tr cat; do
     ln -s busybox "$R/bin/$a"
 done
 BINS="$B/bin/arrest-replay $B/test/test_aoa512"
-[ "$MODE" = count ] && BINS="$BINS $B/bench/bench_host"
+[ "$MODE" = count ] && BINS="$B/bench/bench_host"
 for b in $BINS; do
     cp "$b" "$R/bin/"
     ldd "$b" | grep -o '/[^ ]*' | while read -r l; do
@@ -99,9 +100,7 @@ for b in $BINS; do
     done
 done
 L="LD_LIBRARY_PATH=/lib/x86_64-linux-gnu:/usr/lib/x86_64-linux-gnu"
-# the guest's clock: the TSC (one tick per instruction in Bochs) at the frequency the kernel took
-echo "dmesg | grep -i -E 'tsc: (detected|refined)'" > "$R/cmds"
-
+: > "$R/cmds"
 if [ "$MODE" = check ]; then
     cp "$HERE"/traces/open-sparse.csv "$HERE"/traces/office-sparse.csv \
         "$HERE"/traces/open-track.csv "$HERE"/traces/open-calib.csv \
@@ -132,6 +131,9 @@ if [ "$MODE" = check ]; then
 EOF
     NCASES=$n
 else
+    # the guest's clock: the TSC (one tick per instruction in Bochs) at the frequency the kernel
+    # took
+    echo "dmesg | grep -i -E 'tsc: (detected|refined)'" >> "$R/cmds"
     echo "$L /bin/bench_host 3" >> "$R/cmds"
 fi
 
